@@ -1,0 +1,41 @@
+"""Build the self-contained HTML report with a nested ``snakemake --report``.
+
+The nested call gets exactly the configuration of the running workflow (passed as JSON) and the landed chapters as targets, so it reports the jobs of this run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import yaml
+
+from ipsw9.io import atomic_path
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--snakefile", required=True)
+    ap.add_argument("--config-json", required=True, type=json.loads)
+    ap.add_argument("--html", required=True, type=Path)
+    ap.add_argument("targets", nargs="*")
+    args = ap.parse_args(argv)
+    with tempfile.TemporaryDirectory() as tmpdir, atomic_path(args.html) as tmp:
+        config_file = Path(tmpdir, "config.yaml")
+        config_file.write_text(yaml.safe_dump(args.config_json, sort_keys=True))
+        cmd = [sys.executable, "-m", "snakemake", "--snakefile", args.snakefile,
+               "--directory", os.getcwd(), "--configfile", str(config_file), "--nolock"]
+        # The temporary name keeps the .html suffix, from which snakemake picks the format.
+        run = [*cmd, "--report", str(tmp), *args.targets]
+        print(" ".join(run), flush=True)
+        subprocess.run(run, check=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

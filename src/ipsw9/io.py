@@ -1,0 +1,334 @@
+"""Validated, atomic reading and writing of the tables passed between rules.
+
+Every table that crosses a rule boundary is Parquet with a declared :class:`TableSchema`
+(column names, dtype kinds, nullability, optional value checks).  Inputs from users may also be
+CSV.  Validation failures raise :class:`ValueError` whose message names the file, the column and
+the first offending row, so a user can fix their data without reading a traceback.
+
+Writes are atomic: the data go to a temporary file in the destination directory which is renamed
+over the target only after it is complete, so an interrupted job never leaves a truncated file
+that a later run would mistake for a finished output.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import os
+import tempfile
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import pandas as pd
+
+DtypeKind = Literal["float", "int", "str", "bool", "datetime"]
+
+__all__ = [
+    "Column",
+    "TableSchema",
+    "atomic_path",
+    "read_table",
+    "save_npy",
+    "validate_table",
+    "write_json",
+    "write_table",
+]
+
+
+@dataclass(frozen=True)
+class Column:
+    """One declared column of a table.
+
+    Parameters
+    ----------
+    name : column name.
+    kind : dtype kind: ``float``, ``int``, ``str``, ``bool`` or ``datetime``.  Integer columns
+        read from CSV are accepted for ``float``; ``int`` rejects non-integral floats.
+    nullable : whether missing values (NaN/None/NaT) are allowed.
+    required : whether the column must be present (optional columns are checked if present).
+    check : optional vectorised predicate ``values -> bool array`` (True = valid) applied to the
+        non-missing values, e.g. ``lambda v: v > 0``.
+    check_doc : what ``check`` demands, used in the error message (e.g. ``"> 0"``).
+    allowed : optional set of allowed values (for categorical string columns).
+    """
+
+    name: str
+    kind: DtypeKind
+    nullable: bool = False
+    required: bool = True
+    check: Callable[[np.ndarray], np.ndarray] | None = field(default=None, compare=False)
+    check_doc: str = ""
+    allowed: frozenset[Any] | None = None
+
+
+@dataclass(frozen=True)
+class TableSchema:
+    """An ordered set of :class:`Column` declarations.
+
+    ``allow_extra`` lets tables carry undeclared columns (user inputs with extra attributes);
+    declared tables between rules normally set it to False.
+    """
+
+    columns: tuple[Column, ...]
+    allow_extra: bool = True
+    unique: tuple[str, ...] = ()
+
+    @property
+    def names(self) -> list[str]:
+        return [c.name for c in self.columns]
+
+    def __getitem__(self, name: str) -> Column:
+        for c in self.columns:
+            if c.name == name:
+                return c
+        raise KeyError(name)
+
+
+def _bad(source: str, column: str, row: int | None, what: str) -> ValueError:
+    where = f"row {row}" if row is not None else "header"
+    return ValueError(f"{source}: column '{column}', {where}: {what}")
+
+
+def _row_label(df: pd.DataFrame, pos: int, one_based_data_row: bool) -> int:
+    # Rows are reported as 1-based data rows (line 2 of a CSV is data row 1) so the number
+    # matches what a user sees in a spreadsheet; the first data row is row 1.
+    return pos + 1 if one_based_data_row else pos
+
+
+def validate_table(
+    df: pd.DataFrame, schema: TableSchema, source: str = "<table>"
+) -> pd.DataFrame:
+    """Check ``df`` against ``schema`` and return it with declared dtypes coerced.
+
+    Raises
+    ------
+    ValueError
+        naming ``source``, the column and the first bad (1-based data) row for: a missing
+        required column, an undeclared column when ``allow_extra`` is False, a value of the wrong
+        type, a missing value in a non-nullable column, a value outside ``allowed`` or failing
+        ``check``, or a duplicated key of ``unique``.
+    """
+    out = df.copy()
+    missing = [c.name for c in schema.columns if c.required and c.name not in out.columns]
+    if missing:
+        raise _bad(source, missing[0], None, f"required column missing (have {list(out.columns)})")
+    if not schema.allow_extra:
+        extra = [c for c in out.columns if c not in schema.names]
+        if extra:
+            raise _bad(source, str(extra[0]), None, "undeclared column")
+    for col in schema.columns:
+        if col.name not in out.columns:
+            continue
+        out[col.name] = _coerce(out[col.name], col, source)
+    if schema.unique:
+        dup = out.duplicated(list(schema.unique), keep="first").to_numpy()
+        if dup.any():
+            pos = int(np.flatnonzero(dup)[0])
+            key = ", ".join(f"{k}={out[k].iloc[pos]!r}" for k in schema.unique)
+            raise _bad(
+                source, ",".join(schema.unique), pos + 1, f"duplicated key ({key})"
+            )
+    return out
+
+
+def _first(mask: np.ndarray) -> int:
+    return int(np.flatnonzero(mask)[0]) + 1
+
+
+def _coerce(s: pd.Series, col: Column, source: str) -> pd.Series:
+    name = col.name
+    isna = s.isna().to_numpy()
+    if col.kind in ("float", "int"):
+        if s.dtype == bool or pd.api.types.is_bool_dtype(s.dtype):
+            raise _bad(source, name, 1, f"expected {col.kind}, got booleans")
+        num = pd.to_numeric(s, errors="coerce")
+        bad_type = num.isna().to_numpy() & ~isna
+        if bad_type.any():
+            pos = _first(bad_type)
+            raise _bad(
+                source, name, pos, f"expected a number, got {s.iloc[pos - 1]!r}"
+            )
+        values = num.to_numpy(dtype=float, na_value=np.nan)
+        nonfinite = ~np.isfinite(values) & ~np.isnan(values)
+        if nonfinite.any():
+            raise _bad(source, name, _first(nonfinite), "non-finite value (inf)")
+        if col.kind == "int":
+            frac = ~isna & (np.where(isna, 0.0, values) % 1 != 0)
+            if frac.any():
+                pos = _first(frac)
+                raise _bad(source, name, pos, f"expected an integer, got {values[pos - 1]!r}")
+            if isna.any():
+                if not col.nullable:
+                    raise _bad(source, name, _first(isna), "missing value where none is allowed")
+                coerced = pd.Series(values, index=s.index).astype("Int64")
+            else:
+                coerced = pd.Series(values.astype(np.int64), index=s.index)
+        else:
+            coerced = pd.Series(values, index=s.index, dtype="float64")
+    elif col.kind == "str":
+        non_str = ~isna & ~s.map(lambda v: isinstance(v, str)).to_numpy(dtype=bool)
+        if non_str.any():
+            pos = _first(non_str)
+            raise _bad(source, name, pos, f"expected text, got {s.iloc[pos - 1]!r}")
+        coerced = s.astype(object)
+    elif col.kind == "bool":
+        if not (pd.api.types.is_bool_dtype(s.dtype) or isna.all()):
+            mapped = s.map({True: True, False: False, "true": True, "false": False,
+                            "True": True, "False": False, 1: True, 0: False})
+            bad_type = mapped.isna().to_numpy() & ~isna
+            if bad_type.any():
+                pos = _first(bad_type)
+                raise _bad(source, name, pos, f"expected true/false, got {s.iloc[pos - 1]!r}")
+            s = mapped
+        coerced = s.astype("boolean") if col.nullable else s
+    elif col.kind == "datetime":
+        dt = pd.to_datetime(s, errors="coerce")
+        bad_type = dt.isna().to_numpy() & ~isna
+        if bad_type.any():
+            pos = _first(bad_type)
+            raise _bad(source, name, pos, f"expected a date, got {s.iloc[pos - 1]!r}")
+        coerced = dt
+    else:  # pragma: no cover - Literal guards this
+        raise TypeError(col.kind)
+    if isna.any() and not col.nullable:
+        raise _bad(source, name, _first(isna), "missing value where none is allowed")
+    present = ~isna
+    if col.allowed is not None:
+        bad = present & ~coerced.isin(list(col.allowed)).to_numpy(dtype=bool)
+        if bad.any():
+            pos = _first(bad)
+            raise _bad(
+                source, name, pos,
+                f"value {coerced.iloc[pos - 1]!r} not in {sorted(map(str, col.allowed))}",
+            )
+    if col.check is not None:
+        vals = coerced.to_numpy()
+        ok = np.ones(len(vals), dtype=bool)
+        if present.any():
+            ok[present] = np.asarray(col.check(vals[present]), dtype=bool)
+        if not ok.all():
+            pos = _first(~ok)
+            raise _bad(
+                source, name, pos,
+                f"value {vals[pos - 1]!r} fails the check {col.check_doc or 'declared'}",
+            )
+    return coerced
+
+
+def read_table(
+    path: str | os.PathLike[str],
+    schema: TableSchema | None = None,
+    *,
+    columns: Sequence[str] | None = None,
+) -> pd.DataFrame:
+    """Read a Parquet or CSV table (by suffix) and validate it against ``schema``.
+
+    CSV is read with pandas' defaults; line endings CR, LF and CRLF are all accepted.
+    """
+    p = Path(path)
+    if not p.exists():
+        raise FileNotFoundError(f"{p}: no such file")
+    suffix = p.suffix.lower()
+    if suffix in (".parquet", ".pq"):
+        df = pd.read_parquet(p, columns=list(columns) if columns else None)
+    elif suffix in (".csv", ".txt", ".tsv"):
+        df = pd.read_csv(p, sep="\t" if suffix == ".tsv" else ",", usecols=columns)
+    else:
+        raise ValueError(f"{p}: unsupported table format '{suffix}' (use .parquet or .csv)")
+    if schema is not None:
+        df = validate_table(df, schema, source=str(p))
+    return df
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
+    """Yield a temporary path beside ``path``; rename it onto ``path`` if the block succeeds.
+
+    On any exception the temporary file is removed and the target is left untouched.
+    """
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp" + target.suffix,
+                               dir=target.parent)
+    os.close(fd)
+    tmp_path = Path(tmp)
+    try:
+        yield tmp_path
+        # mkstemp creates 0600 files; give the result the permissions a plain open() would.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp_path, 0o666 & ~umask)
+        os.replace(tmp_path, target)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            tmp_path.unlink()
+        raise
+
+
+def write_table(
+    df: pd.DataFrame,
+    path: str | os.PathLike[str],
+    schema: TableSchema | None = None,
+) -> Path:
+    """Validate ``df`` against ``schema`` and write it atomically as Parquet.
+
+    Column order follows the schema (declared columns first).  The index is not written.
+    """
+    p = Path(path)
+    if schema is not None:
+        df = validate_table(df, schema, source=str(p))
+        ordered = [c for c in schema.names if c in df.columns]
+        df = df[ordered + [c for c in df.columns if c not in ordered]]
+    with atomic_path(p) as tmp:
+        df.reset_index(drop=True).to_parquet(tmp, index=False, engine="pyarrow")
+    return p
+
+
+def _json_default(obj: Any) -> Any:
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, np.floating):
+        return float(obj)
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, Path):
+        return str(obj)
+    if isinstance(obj, pd.Timestamp):
+        return obj.isoformat()
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+def _finite(obj: Any) -> Any:
+    # JSON has no NaN/Infinity; write null so every parser accepts the file.
+    if isinstance(obj, float | np.floating):
+        return float(obj) if math.isfinite(obj) else None
+    if isinstance(obj, Mapping):
+        return {str(k): _finite(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_finite(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _finite(obj.tolist())
+    return obj
+
+
+def write_json(obj: Any, path: str | os.PathLike[str]) -> Path:
+    """Write ``obj`` as indented JSON atomically; numpy scalars/arrays allowed, NaN -> null."""
+    p = Path(path)
+    with atomic_path(p) as tmp:
+        tmp.write_text(json.dumps(_finite(obj), indent=2, sort_keys=False,
+                                  default=_json_default) + "\n")
+    return p
+
+
+def save_npy(array: np.ndarray, path: str | os.PathLike[str]) -> Path:
+    """Save an array as ``.npy`` atomically."""
+    p = Path(path)
+    with atomic_path(p) as tmp, open(tmp, "wb") as fh:
+        np.save(fh, np.asarray(array))
+    return p

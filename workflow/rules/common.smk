@@ -1,0 +1,36 @@
+# Shared set-up: config validation (before any job starts), paths and helpers for every chapter.
+
+import json
+import os
+import sys
+
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+sys.path.insert(0, os.path.join(workflow.basedir, "src"))
+from ipsw9.config import validate_config  # noqa: E402
+
+CHAPTERS = ["dinosaurs", "footwear", "seismic", "equity", "reservoir"]
+
+# Validate against workflow/schemas/*.schema.yaml, fill defaults, and check that every input
+# path given in the config exists.  Any error stops the run here, naming the key.
+validate_config(config, os.path.join(workflow.basedir, "workflow", "schemas"))
+
+SCRIPTS = os.path.join(workflow.basedir, "scripts")
+PYTHON = sys.executable
+LOGS = "results/logs"
+BENCH = "results/benchmarks"
+
+# Final targets of each chapter, filled by workflow/rules/<chapter>.smk.
+CHAPTER_TARGETS = {}
+
+
+def step(script):
+    """Command that runs ``scripts/<script>`` with this workflow's interpreter (for params)."""
+    return f"{PYTHON} {os.path.join(SCRIPTS, script)}"
+
+
+def as_json(section):
+    """A config section as one JSON string for a script's ``--params`` (quoted with :q)."""
+    return json.dumps(section, sort_keys=True)

@@ -178,7 +178,7 @@ def _coerce(s: pd.Series, col: Column, source: str) -> pd.Series:
     elif col.kind == "bool":
         if not (pd.api.types.is_bool_dtype(s.dtype) or isna.all()):
             mapped = s.map({True: True, False: False, "true": True, "false": False,
-                            "True": True, "False": False, 1: True, 0: False})
+                            "True": True, "False": False})
             bad_type = mapped.isna().to_numpy() & ~isna
             if bad_type.any():
                 pos = _first(bad_type)

@@ -8,9 +8,9 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
-from ipsw9.io import atomic_path  # noqa: E402
+from ipsw9.io import atomic_path
 
 plt.rcParams.update({
     "figure.dpi": 110,

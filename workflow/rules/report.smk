@@ -1,22 +1,87 @@
-# The Snakemake report: one self-contained HTML page with every figure, grouped by chapter.
+# The Snakemake report: one self-contained HTML page with every figure, grouped by chapter;
+# each chapter opens with an overview page (short text + its headline numbers), and the
+# pipeline's own timings close it.
 
 
 report: "../report/workflow.rst"
 
 
 LANDED_CHAPTERS = [c for c in CHAPTERS if c in CHAPTER_TARGETS]
+CHAPTER_META = __import__("yaml").safe_load(
+    open(os.path.join(workflow.basedir, "workflow", "report", "chapters.yaml"))
+)
+
+
+for _chapter in LANDED_CHAPTERS:
+
+    rule:
+        """A chapter's opening page in the report: what it computes and its headline numbers."""
+        name:
+            f"overview_{_chapter}"
+        input:
+            summary=f"results/{_chapter}/summary.json",
+            meta=os.path.join(workflow.basedir, "workflow", "report", "chapters.yaml"),
+        output:
+            report(
+                f"results/{_chapter}/overview.html",
+                caption="../report/overview.rst",
+                category=CHAPTER_META[_chapter]["category"],
+                subcategory="0 Overview",
+            ),
+        params:
+            run=step("report/chapter_overview.py"),
+            chapter=_chapter,
+        log:
+            f"{LOGS}/{_chapter}/overview_{_chapter}.log",
+        benchmark:
+            f"{BENCH}/{_chapter}/overview_{_chapter}.tsv"
+        threads: 1
+        resources:
+            mem_mb=200,
+        shell:
+            "{params.run} --chapter {params.chapter} --summary {input.summary}"
+            " --chapters-yaml {input.meta} --out {output} > {log} 2>&1"
+
+
+rule pipeline_benchmarks:
+    """Per-rule and whole-run timings of this run, from every rule's benchmark file."""
+    input:
+        [t for c in LANDED_CHAPTERS for t in CHAPTER_TARGETS[c]],
+    output:
+        table="results/benchmarks.parquet",
+        wall="results/pipeline_wall_time.json",
+        figure=report(
+            "results/figures/pipeline_timings.png",
+            caption="../report/pipeline_timings.rst",
+            category="6 Pipeline",
+        ),
+    params:
+        run=step("report/collect_benchmarks.py"),
+        bench_dir=lambda wildcards: BENCH,  # read at run time: every benchmark file so far
+    log:
+        f"{LOGS}/pipeline_benchmarks.log",
+    benchmark:
+        f"{BENCH}/pipeline/pipeline_benchmarks.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+    shell:
+        "{params.run} --bench-dir {params.bench_dir} --out {output.table}"
+        " --wall-json {output.wall} --figure {output.figure} > {log} 2>&1"
 
 
 rule report:
     """Build results/report.html by a nested `snakemake --report` over the same config/targets."""
     input:
         [t for c in LANDED_CHAPTERS for t in CHAPTER_TARGETS[c]],
+        expand("results/{chapter}/overview.html", chapter=LANDED_CHAPTERS),
+        "results/benchmarks.parquet",
     output:
         html="results/report.html",
     params:
         build=step("report/build_report.py"),
         snakefile=workflow.main_snakefile,
-        targets=LANDED_CHAPTERS,
+        targets=[*LANDED_CHAPTERS, "report_items"],
         config_json=as_json(config),
     log:
         f"{LOGS}/report.log",
@@ -29,3 +94,11 @@ rule report:
         "{params.build} --snakefile {params.snakefile:q}"
         " --config-json {params.config_json:q}"
         " --html {output.html} {params.targets} > {log} 2>&1"
+
+
+rule report_items:
+    """Target of the nested report call: the overview pages and the timing figure."""
+    input:
+        expand("results/{chapter}/overview.html", chapter=LANDED_CHAPTERS),
+        "results/benchmarks.parquet",
+    localrule: True

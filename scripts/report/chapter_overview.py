@@ -1,0 +1,30 @@
+"""Write a chapter's overview page for the report: short text and its headline-number table."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import yaml
+
+from ipsw9.io import atomic_path
+from ipsw9.report import overview_html
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--chapter", required=True)
+    ap.add_argument("--summary", required=True, type=Path)
+    ap.add_argument("--chapters-yaml", required=True, type=Path)
+    ap.add_argument("--out", required=True, type=Path)
+    args = ap.parse_args(argv)
+    meta = yaml.safe_load(args.chapters_yaml.read_text())[args.chapter]
+    summary = json.loads(args.summary.read_text())
+    with atomic_path(args.out) as tmp:
+        tmp.write_text(overview_html(meta["title"], meta["intro"], summary))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

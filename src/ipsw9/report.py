@@ -1,0 +1,103 @@
+"""Report helpers: per-rule benchmark collection and the chapter overview pages.
+
+``collect_benchmarks`` reads Snakemake's ``benchmark:`` files (one TSV per job, written when the
+job ends, with columns ``s``, ``max_rss``, ...) and estimates each job's start as the file's
+modification time minus its duration, so the whole run's wall time is the span from the first
+start to the last end.
+"""
+
+from __future__ import annotations
+
+import html
+import os
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ipsw9.io import Column, TableSchema
+
+BENCHMARK_SCHEMA = TableSchema(
+    columns=(
+        Column("chapter", "str"),
+        Column("rule", "str"),
+        Column("wall_s", "float", check=lambda v: v >= 0, check_doc=">= 0"),
+        Column("max_rss_mb", "float", nullable=True),
+        Column("start_offset_s", "float"),
+    ),
+    allow_extra=False,
+)
+
+
+def collect_benchmarks(bench_dir: str | os.PathLike[str]) -> tuple[pd.DataFrame, float]:
+    """Per-rule timings from ``bench_dir/<chapter>/<rule>.tsv`` and the whole run's wall time.
+
+    Returns
+    -------
+    table : one row per benchmark file (``chapter, rule, wall_s, max_rss_mb, start_offset_s``),
+        sorted by start; ``start_offset_s`` is seconds after the first job started.
+    wall_s : estimated wall time of the run (s): last job end minus first job start.
+    """
+    rows = []
+    for f in sorted(Path(bench_dir).rglob("*.tsv")):
+        t = pd.read_csv(f, sep="\t")
+        if t.empty:
+            continue
+        s = float(t["s"].iloc[-1])
+        rss = pd.to_numeric(t.get("max_rss", pd.Series([np.nan])), errors="coerce").iloc[-1]
+        rel = f.relative_to(bench_dir)
+        chapter = rel.parts[0] if len(rel.parts) > 1 else "pipeline"
+        end = f.stat().st_mtime
+        rows.append({"chapter": chapter, "rule": f.stem, "wall_s": s,
+                     "max_rss_mb": float(rss), "end": end, "start": end - s})
+    if not rows:
+        return pd.DataFrame(columns=BENCHMARK_SCHEMA.names), 0.0
+    df = pd.DataFrame(rows)
+    t0 = df["start"].min()
+    wall = float(df["end"].max() - t0)
+    df["start_offset_s"] = df["start"] - t0
+    df = df.sort_values("start_offset_s").drop(columns=["start", "end"]).reset_index(drop=True)
+    return df, wall
+
+
+def _flatten(d: Mapping[str, Any], prefix: str = "") -> list[tuple[str, Any]]:
+    out: list[tuple[str, Any]] = []
+    for k, v in d.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, Mapping):
+            out += _flatten(v, key + ".")
+        else:
+            out.append((key, v))
+    return out
+
+
+def _fmt(v: Any) -> str:
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    if isinstance(v, list) and len(v) <= 6 and all(isinstance(x, int | float) for x in v):
+        return "[" + ", ".join(_fmt(x) for x in v) + "]"
+    text = str(v)
+    return text if len(text) <= 120 else text[:117] + "..."
+
+
+def overview_html(title: str, intro: str, summary: Mapping[str, Any]) -> str:
+    """A self-contained HTML page: chapter title, short text and its headline-number table."""
+    rows = "\n".join(
+        f"<tr><td><code>{html.escape(k)}</code></td><td>{html.escape(_fmt(v))}</td></tr>"
+        for k, v in _flatten(summary.get("headline", {}))
+    )
+    data = summary.get("data", "unknown")
+    commit = summary.get("provenance", {}).get("git_commit")
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{html.escape(title)}</title>
+<style>body{{font-family:sans-serif;max-width:60em;margin:1em}}table{{border-collapse:collapse}}
+td{{border:1px solid #ccc;padding:2px 8px;font-size:90%}}</style></head>
+<body><h2>{html.escape(title)}</h2>
+<p>{html.escape(intro)}</p>
+<p><b>Data:</b> {html.escape(data)}. <b>Code:</b> {html.escape(str(commit))}.</p>
+<table><tr><th>headline number</th><th>value</th></tr>
+{rows}
+</table></body></html>
+"""

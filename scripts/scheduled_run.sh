@@ -41,7 +41,9 @@ STAMP="$(date -u +%Y-%m-%dT%H%M%SZ)"
 LOG="$WORKDIR/results/logs/scheduled/$STAMP.log"
 {
     echo "# ipsw9 scheduled run $STAMP (cores=$CORES, workdir=$WORKDIR)"
-    # We hold the flock, so no other snakemake of ours runs here: a lock left by a killed run is stale.
+    # We hold the flock, so no other snakemake of ours runs here: a lock left by a killed run is
+    # stale, and so are temporary files of atomic writes that a killed job never renamed.
+    find "$WORKDIR/results" -name '.*.tmp*' -type f -print -delete 2>/dev/null || true
     $SNAKEMAKE -s "$SNAKEFILE" --directory "$WORKDIR" --unlock "${EXTRA[@]}" >/dev/null 2>&1 || true
     $SNAKEMAKE -s "$SNAKEFILE" --directory "$WORKDIR" --cores "$CORES" \
         --rerun-triggers "${RERUN_TRIGGERS[@]}" --rerun-incomplete "${EXTRA[@]}"

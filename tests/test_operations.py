@@ -1,0 +1,223 @@
+"""Operations: scheduled reruns with a lock, interrupted runs repaired, cluster execution,
+determinism of results, and the report as a person sees it in a browser."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+TEST_CONFIG = ROOT / "config" / "test.yaml"
+SCHEDULED = ROOT / "scripts" / "scheduled_run.sh"
+CHAPTERS = ["dinosaurs", "footwear", "seismic", "equity", "reservoir"]
+LANDED = [c for c in CHAPTERS if (ROOT / "workflow" / "rules" / f"{c}.smk").exists()]
+RULE_RE = re.compile(r"^\s*(?:local)?rule (\w+):", re.MULTILINE)
+
+
+def fake_snakemake(tmp_path: Path, body: str) -> Path:
+    exe = tmp_path / "fake_snakemake"
+    exe.write_text(f"#!/usr/bin/env bash\n{body}\n")
+    exe.chmod(0o755)
+    return exe
+
+
+def scheduled(workdir: Path, *extra: str, env: dict | None = None, **kw) -> subprocess.Popen:
+    cmd = ["bash", str(SCHEDULED), "--workdir", str(workdir), "--cores", "2"]
+    if extra:
+        cmd += ["--", *extra]
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, **(env or {})}, **kw)
+
+
+def test_overlapping_scheduled_runs_second_exits_cleanly(tmp_path):
+    calls = tmp_path / "calls.txt"
+    exe = fake_snakemake(
+        tmp_path, f'echo "$@" >> {calls}\ncase "$*" in *--unlock*) exit 0;; esac\nsleep 3')
+    wd = tmp_path / "wd"
+    first = scheduled(wd, env={"SNAKEMAKE": str(exe)})
+    deadline = time.time() + 20
+    while not (calls.exists() and "--cores" in calls.read_text()) and time.time() < deadline:
+        time.sleep(0.05)
+    logs_before = sorted((wd / "results" / "logs" / "scheduled").glob("*.log"))
+    second = scheduled(wd, env={"SNAKEMAKE": str(exe)})
+    _, err = second.communicate(timeout=20)
+    assert second.returncode == 0
+    assert "another run holds" in err
+    assert sorted((wd / "results" / "logs" / "scheduled").glob("*.log")) == logs_before
+    assert calls.read_text().count("--cores") == 1, "the second invocation ran snakemake"
+    first.communicate(timeout=30)
+    assert first.returncode == 0
+    assert len(logs_before) == 1
+
+
+def test_failed_run_exits_nonzero_and_says_so(tmp_path):
+    exe = fake_snakemake(tmp_path, 'case "$*" in *--unlock*) exit 0;; esac\necho boom; exit 3')
+    proc = scheduled(tmp_path / "wd", env={"SNAKEMAKE": str(exe)})
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 3
+    assert "FAILED" in err
+    (log,) = (tmp_path / "wd" / "results" / "logs" / "scheduled").glob("*.log")
+    assert "boom" in log.read_text()
+
+
+def _tables(workdir: Path) -> dict[str, pd.DataFrame]:
+    out = {}
+    for chapter in LANDED:
+        for f in sorted((workdir / "results" / chapter).rglob("*.parquet")):
+            out[str(f.relative_to(workdir))] = pd.read_parquet(f)
+    return out
+
+
+def _headlines(workdir: Path) -> dict[str, dict]:
+    return {c: json.loads((workdir / "results" / c / "summary.json").read_text())["headline"]
+            for c in LANDED}
+
+
+def _assert_same_results(a: Path, b: Path) -> None:
+    ta, tb = _tables(a), _tables(b)
+    assert ta.keys() == tb.keys()
+    for name in ta:
+        pd.testing.assert_frame_equal(ta[name], tb[name], check_exact=True, obj=name)
+    assert _headlines(a) == _headlines(b)
+
+
+@pytest.mark.slow
+def test_scheduled_run_reruns_only_the_changed_chapter(smk, test_run):
+    proc = scheduled(test_run, "--configfile", str(TEST_CONFIG))
+    out, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0, err
+    assert "up to date" in out
+    chapter = LANDED[0]
+    summary = smk(test_run, "--configfile", str(TEST_CONFIG), "--summary").stdout
+    rows = [line.split("\t") for line in summary.splitlines()[1:] if "\t" in line]
+    generated = [r[0] for r in rows if len(r) > 2 and r[2] == f"simulate_{chapter}"]
+    assert generated, f"no generator outputs for {chapter}"
+    future = time.time() + 5
+    for f in generated:
+        os.utime(test_run / f, (future, future))
+    proc = scheduled(test_run, "--configfile", str(TEST_CONFIG))
+    out, err = proc.communicate(timeout=600)
+    assert proc.returncode == 0, err
+    assert "updated" in out
+    log = max((test_run / "results" / "logs" / "scheduled").glob("*.log")).read_text()
+    ran = set(RULE_RE.findall(log))
+    chapter_rules = set(RULE_RE.findall((ROOT / "workflow" / "rules" / f"{chapter}.smk").read_text()))
+    allowed = chapter_rules | {"report", "all", "pipeline_benchmarks", f"overview_{chapter}"}
+    assert ran & chapter_rules
+    assert ran <= allowed, f"reran rules outside {chapter}: {ran - allowed}"
+
+
+@pytest.mark.slow
+def test_interrupted_run_leaves_nothing_half_written_and_is_repaired(test_run, tmp_path):
+    chapter = LANDED[0]
+    wd = tmp_path / "interrupted"
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
+           str(wd), "--configfile", str(TEST_CONFIG), "--cores", "1", chapter]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    # Kill the whole process group (snakemake and its running job) once the second job started.
+    logs = wd / "results" / "logs" / chapter
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None:
+        if logs.exists() and len(list(logs.glob("*.log"))) >= 2:
+            break
+        time.sleep(0.02)
+    assert proc.poll() is None, "the run ended before it could be interrupted"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=30)
+    # Whatever exists is complete: every Parquet file under results/ reads back.
+    for f in (wd / "results").rglob("*.parquet"):
+        if not f.name.startswith("."):
+            pd.read_parquet(f)
+    sched = scheduled(wd, "--configfile", str(TEST_CONFIG), chapter)
+    out, err = sched.communicate(timeout=600)
+    assert sched.returncode == 0, (out, err)
+    assert not [p for p in (wd / "results").rglob(".*.tmp*")], "stale temporary files left"
+    tables = {k: v for k, v in _tables(wd).items() if k.startswith(f"results/{chapter}/")}
+    reference = {k: v for k, v in _tables(test_run).items() if k.startswith(f"results/{chapter}/")}
+    assert tables.keys() == reference.keys()
+    for name in tables:
+        pd.testing.assert_frame_equal(tables[name], reference[name], check_exact=True, obj=name)
+
+
+@pytest.mark.slow
+def test_cluster_generic_run_equals_local_run(smk, test_run, tmp_path):
+    """Every job runs as its own detached process through a batch-style executor; the results
+    (all Parquet tables and every headline number) equal those of the local run, which also
+    proves two runs with the same config are identical."""
+    wd = tmp_path / "cluster"
+    profile = ROOT / "profiles" / "local-cluster"
+    smk(wd, "--configfile", str(TEST_CONFIG), "--executor", "cluster-generic",
+        "--cluster-generic-submit-cmd", f"{sys.executable} {profile / 'submit.py'}",
+        "--cluster-generic-status-cmd", f"{sys.executable} {profile / 'status.py'}",
+        "--jobs", "2", "--latency-wait", "10", "--max-status-checks-per-second", "5")
+    assert (wd / ".snakemake" / "local-cluster").is_dir(), "jobs did not go through the executor"
+    _assert_same_results(test_run, wd)
+    for c in LANDED:
+        a = json.loads((test_run / "results" / c / "summary.json").read_text())["provenance"]
+        b = json.loads((wd / "results" / c / "summary.json").read_text())["provenance"]
+        assert a["inputs"].values() and list(a["inputs"].values()) == list(b["inputs"].values())
+
+
+CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+                  "--no-first-run", "--disable-background-networking",
+                  "--disable-component-update", "--disable-sync"]
+
+
+@pytest.mark.slow
+def test_report_renders_in_headless_chromium_with_every_figure_loaded(test_run, tmp_path):
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    driver_path = shutil.which("chromedriver")
+    if not chromium or not driver_path:
+        pytest.skip("Debian's chromium and chromium-driver are not installed (.ci/run installs them)")
+    webdriver = pytest.importorskip("selenium.webdriver")
+    from selenium.webdriver.chrome.service import Service
+
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = chromium
+    for flag in [*CHROMIUM_FLAGS, f"--user-data-dir={tmp_path / 'profile'}",
+                 "--window-size=1400,1000"]:
+        opts.add_argument(flag)
+    browser = webdriver.Chrome(service=Service(driver_path), options=opts)
+    try:
+        browser.get((test_run / "results" / "report.html").as_uri())
+        deadline = time.time() + 30
+        while time.time() < deadline and not browser.find_elements("css selector", "#app *"):
+            time.sleep(0.2)
+        assert browser.find_elements("css selector", "#app *"), "the report did not render"
+        browser.save_screenshot(str(test_run / "results" / "report_screenshot.png"))
+        # The report keeps each result as an embedded data URI; load every image in the page's
+        # own context and count the ones the browser cannot decode.
+        result = browser.execute_async_script(
+            """
+            const done = arguments[arguments.length - 1];
+            const uris = [];
+            const data = window.results || {};
+            for (const [k, r] of Object.entries(data)) {
+              if (r.mime_type && r.mime_type.startsWith('image/')) uris.push([k, r.data_uri]);
+            }
+            let pending = uris.length, broken = [];
+            if (!pending) { done({n: 0, broken}); return; }
+            for (const [k, uri] of uris) {
+              const img = new Image();
+              img.onload = () => { if (img.naturalWidth === 0) broken.push(k);
+                                   if (--pending === 0) done({n: uris.length, broken}); };
+              img.onerror = () => { broken.push(k); if (--pending === 0) done({n: uris.length, broken}); };
+              img.src = uri;
+            }
+            """
+        )
+    finally:
+        browser.quit()
+    assert result["n"] > 0, "no figure found in the report"
+    assert result["broken"] == [], f"broken images: {result['broken']}"

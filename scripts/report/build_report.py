@@ -33,7 +33,9 @@ def main(argv: list[str] | None = None) -> int:
         # The temporary name keeps the .html suffix, from which snakemake picks the format.
         run = [*cmd, "--report", str(tmp), *args.targets]
         print(" ".join(run), flush=True)
-        subprocess.run(run, check=True)
+        # Snakemake's report code emits an unawaited-coroutine RuntimeWarning per job; silence it.
+        env = {**os.environ, "PYTHONWARNINGS": "ignore::RuntimeWarning"}
+        subprocess.run(run, check=True, env=env)
     return 0
 
 

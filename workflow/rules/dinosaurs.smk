@@ -1,0 +1,183 @@
+# Chapter 1: mechanics and dynamics of the tails of dinosaurs (proceedings sections 1.2-1.5).
+
+DINO = "results/dinosaurs"
+DINO_CFG = config["dinosaurs"]
+DINO_SYNTHETIC = DINO_CFG["measurements"] is None
+DINO_INPUT = (f"{DINO}/measurements.parquet" if DINO_SYNTHETIC
+              else DINO_CFG["measurements"])
+DINO_CAT = "1 Dinosaur tails"
+
+
+rule simulate_dinosaurs:
+    """Seeded allometric generator (planted exponents of (1.2)); truth beside the table."""
+    output:
+        table=f"{DINO}/measurements.parquet",
+        truth=f"{DINO}/measurements_truth.json",
+    params:
+        run=step("dinosaurs/simulate.py"),
+        cfg=as_json(DINO_CFG["simulate"]),
+    log:
+        f"{LOGS}/dinosaurs/simulate_dinosaurs.log",
+    benchmark:
+        f"{BENCH}/dinosaurs/simulate_dinosaurs.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+    shell:
+        "{params.run} --params {params.cfg:q} --out {output.table} --truth {output.truth}"
+        " > {log} 2>&1"
+
+
+rule validate_dinosaurs:
+    """Validate the measurement table; optionally drop and log its bad rows."""
+    input:
+        table=DINO_INPUT,
+    output:
+        table=f"{DINO}/measurements_valid.parquet",
+        dropped=f"{DINO}/dropped_rows.parquet",
+    params:
+        run=step("dinosaurs/validate.py"),
+        cfg=as_json({"drop_bad_rows": DINO_CFG["drop_bad_rows"]}),
+    log:
+        f"{LOGS}/dinosaurs/validate_dinosaurs.log",
+    benchmark:
+        f"{BENCH}/dinosaurs/validate_dinosaurs.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+    shell:
+        "{params.run} --params {params.cfg:q} --input {input.table:q} --out {output.table}"
+        " --dropped {output.dropped} > {log} 2>&1"
+
+
+rule scaling_dinosaurs:
+    """Figure 1.4 lines (OLS, SMA), invariant (1.1), exponents (1.2), tests, verbal claims."""
+    input:
+        table=rules.validate_dinosaurs.output.table,
+    output:
+        scaling=f"{DINO}/scaling.parquet",
+        tests=f"{DINO}/tests.parquet",
+        invariants=f"{DINO}/invariants.parquet",
+        claims=f"{DINO}/claims.parquet",
+    params:
+        run=step("dinosaurs/scaling.py"),
+        cfg=as_json(DINO_CFG["scaling"]),
+    log:
+        f"{LOGS}/dinosaurs/scaling_dinosaurs.log",
+    benchmark:
+        f"{BENCH}/dinosaurs/scaling_dinosaurs.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+    shell:
+        "{params.run} --params {params.cfg:q} --table {input.table}"
+        " --scaling {output.scaling} --tests {output.tests}"
+        " --invariants {output.invariants} --claims {output.claims} > {log} 2>&1"
+
+
+rule tail_modes_dinosaurs:
+    """Block model (1.11): modes per taxon vs leg pendulum, convergence, driven simulation."""
+    input:
+        table=rules.validate_dinosaurs.output.table,
+    output:
+        modes=f"{DINO}/tail_modes.parquet",
+        shapes=f"{DINO}/mode_shapes.parquet",
+        convergence=f"{DINO}/convergence.parquet",
+        synchrony=f"{DINO}/synchrony.parquet",
+        simulation=f"{DINO}/tail_simulation.parquet",
+    params:
+        run=step("dinosaurs/tail_modes.py"),
+        cfg=as_json(DINO_CFG["tail"]),
+    log:
+        f"{LOGS}/dinosaurs/tail_modes_dinosaurs.log",
+    benchmark:
+        f"{BENCH}/dinosaurs/tail_modes_dinosaurs.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+    shell:
+        "{params.run} --params {params.cfg:q} --table {input.table} --modes {output.modes}"
+        " --shapes {output.shapes} --convergence {output.convergence}"
+        " --synchrony {output.synchrony} --simulation {output.simulation} > {log} 2>&1"
+
+
+rule figures_dinosaurs:
+    """Figures 1.4 and 1.5, mode shapes, frequency ratios and the driven tail."""
+    input:
+        table=rules.validate_dinosaurs.output.table,
+        invariants=rules.scaling_dinosaurs.output.invariants,
+        modes=rules.tail_modes_dinosaurs.output.modes,
+        shapes=rules.tail_modes_dinosaurs.output.shapes,
+        simulation=rules.tail_modes_dinosaurs.output.simulation,
+    output:
+        fig_1_4=report(f"{DINO}/figures/fig_1_4.png", caption="../report/dinosaurs/fig_1_4.rst",
+                       category=DINO_CAT),
+        fig_1_5=report(f"{DINO}/figures/fig_1_5.png", caption="../report/dinosaurs/fig_1_5.rst",
+                       category=DINO_CAT),
+        modes=report(f"{DINO}/figures/fig_tail_modes.png",
+                     caption="../report/dinosaurs/fig_tail_modes.rst", category=DINO_CAT),
+        ratio=report(f"{DINO}/figures/fig_frequency_ratio.png",
+                     caption="../report/dinosaurs/fig_frequency_ratio.rst", category=DINO_CAT),
+        sim=report(f"{DINO}/figures/fig_tail_simulation.png",
+                   caption="../report/dinosaurs/fig_tail_simulation.rst", category=DINO_CAT),
+    params:
+        run=step("dinosaurs/figures.py"),
+        cfg=as_json({"synthetic": DINO_SYNTHETIC, "alpha": DINO_CFG["scaling"]["alpha"]}),
+        outdir=lambda wildcards, output: os.path.dirname(output.fig_1_4),
+    log:
+        f"{LOGS}/dinosaurs/figures_dinosaurs.log",
+    benchmark:
+        f"{BENCH}/dinosaurs/figures_dinosaurs.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+    shell:
+        "{params.run} --params {params.cfg:q} --table {input.table}"
+        " --invariants {input.invariants} --modes {input.modes} --shapes {input.shapes}"
+        " --simulation {input.simulation} --outdir {params.outdir} > {log} 2>&1"
+
+
+rule summary_dinosaurs:
+    """results/dinosaurs/summary.json with provenance."""
+    input:
+        measurements=DINO_INPUT,
+        scaling=rules.scaling_dinosaurs.output.scaling,
+        tests=rules.scaling_dinosaurs.output.tests,
+        claims=rules.scaling_dinosaurs.output.claims,
+        synchrony=rules.tail_modes_dinosaurs.output.synchrony,
+        convergence=rules.tail_modes_dinosaurs.output.convergence,
+        truth=[f"{DINO}/measurements_truth.json"] if DINO_SYNTHETIC else [],
+    output:
+        summary=f"{DINO}/summary.json",
+    params:
+        run=step("dinosaurs/summary.py"),
+        cfg=as_json(DINO_CFG),
+        truth=lambda wildcards, input: f"--truth {input.truth[0]}" if input.truth else "",
+    log:
+        f"{LOGS}/dinosaurs/summary_dinosaurs.log",
+    benchmark:
+        f"{BENCH}/dinosaurs/summary_dinosaurs.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+    shell:
+        "{params.run} --params {params.cfg:q} --scaling {input.scaling} --tests {input.tests}"
+        " --claims {input.claims} --synchrony {input.synchrony}"
+        " --convergence {input.convergence} {params.truth} --inputs {input.measurements:q}"
+        " --out {output.summary} > {log} 2>&1"
+
+
+CHAPTER_TARGETS["dinosaurs"] = [
+    rules.summary_dinosaurs.output.summary,
+    *rules.figures_dinosaurs.output,
+    rules.scaling_dinosaurs.output.scaling,
+    rules.scaling_dinosaurs.output.tests,
+    rules.tail_modes_dinosaurs.output.modes,
+]
+
+
+rule dinosaurs:
+    """All of chapter 1."""
+    localrule: True
+    input:
+        CHAPTER_TARGETS["dinosaurs"],

@@ -92,29 +92,40 @@ def _assert_same_results(a: Path, b: Path) -> None:
 
 
 @pytest.mark.slow
-def test_scheduled_run_reruns_only_the_changed_chapter(smk, test_run):
-    proc = scheduled(test_run, "--configfile", str(TEST_CONFIG))
-    out, err = proc.communicate(timeout=300)
-    assert proc.returncode == 0, err
-    assert "up to date" in out
-    chapter = LANDED[0]
-    summary = smk(test_run, "--configfile", str(TEST_CONFIG), "--summary").stdout
-    rows = [line.split("\t") for line in summary.splitlines()[1:] if "\t" in line]
-    generated = [r[0] for r in rows if len(r) > 2 and r[2] == f"simulate_{chapter}"]
-    assert generated, f"no generator outputs for {chapter}"
-    future = time.time() + 5
-    for f in generated:
-        os.utime(test_run / f, (future, future))
-    proc = scheduled(test_run, "--configfile", str(TEST_CONFIG))
-    out, err = proc.communicate(timeout=600)
-    assert proc.returncode == 0, err
+def test_scheduled_run_reruns_only_the_changed_chapter(test_run, tmp_path):
+    """A user's input file (the dinosaur measurements as CSV) changes between two scheduled runs:
+    only the dinosaur rules, the chapter's overview and the report run again."""
+    if "dinosaurs" not in LANDED:
+        pytest.skip("dinosaurs chapter has not landed")
+    # Work on a copy (times preserved) so the session's reference run stays as it was.
+    wd = tmp_path / "scheduled"
+    shutil.copytree(test_run, wd, symlinks=True)
+    measurements = tmp_path / "measurements.csv"
+    table = pd.read_parquet(wd / "results" / "dinosaurs" / "measurements.parquet")
+    table.to_csv(measurements, index=False)
+    cfg = tmp_path / "user.yaml"
+    cfg.write_text(f"dinosaurs:\n  measurements: {measurements}\n")
+    args = ("--configfile", str(TEST_CONFIG), str(cfg))
+
+    def run() -> tuple[str, set[str]]:
+        proc = scheduled(wd, *args)
+        out, err = proc.communicate(timeout=600)
+        assert proc.returncode == 0, err
+        log = max((wd / "results" / "logs" / "scheduled").glob("*.log")).read_text()
+        return out, set(RULE_RE.findall(log))
+
+    run()  # switch the chapter to the user's file
+    out, ran = run()
+    assert "up to date" in out and not ran
+    table.loc[0, "tail_length_m"] *= 1.1
+    time.sleep(0.01)
+    table.to_csv(measurements, index=False)
+    out, ran = run()
     assert "updated" in out
-    log = max((test_run / "results" / "logs" / "scheduled").glob("*.log")).read_text()
-    ran = set(RULE_RE.findall(log))
-    chapter_rules = set(RULE_RE.findall((ROOT / "workflow" / "rules" / f"{chapter}.smk").read_text()))
-    allowed = chapter_rules | {"report", "all", "pipeline_benchmarks", f"overview_{chapter}"}
+    chapter_rules = set(RULE_RE.findall((ROOT / "workflow" / "rules" / "dinosaurs.smk").read_text()))
+    allowed = chapter_rules | {"report", "all", "pipeline_benchmarks", "overview_dinosaurs"}
     assert ran & chapter_rules
-    assert ran <= allowed, f"reran rules outside {chapter}: {ran - allowed}"
+    assert ran <= allowed, f"reran rules outside dinosaurs: {ran - allowed}"
 
 
 @pytest.mark.slow
@@ -139,7 +150,7 @@ def test_interrupted_run_leaves_nothing_half_written_and_is_repaired(test_run, t
     for f in (wd / "results").rglob("*.parquet"):
         if not f.name.startswith("."):
             pd.read_parquet(f)
-    sched = scheduled(wd, "--configfile", str(TEST_CONFIG), chapter)
+    sched = scheduled(wd, chapter, "--configfile", str(TEST_CONFIG))
     out, err = sched.communicate(timeout=600)
     assert sched.returncode == 0, (out, err)
     assert not [p for p in (wd / "results").rglob(".*.tmp*")], "stale temporary files left"

@@ -70,14 +70,19 @@ def test_changed_input_reruns_only_that_chapter(smk, test_run, chapter):
     generated = [r[0] for r in rows if len(r) > 2 and r[2] == f"simulate_{chapter}"]
     if not generated:
         pytest.skip(f"{chapter} has no generator rule simulate_{chapter}")
+    # Snakemake skips inputs that are newer but byte-identical (it keeps checksums), so change
+    # the content, not only the time; restore bytes and times afterwards.
+    saved = {f: ((test_run / f).read_bytes(), (test_run / f).stat()) for f in generated}
     future = time.time() + 60
-    for f in generated:
-        os.utime(test_run / f, (future, future))
     try:
+        for f in generated:
+            (test_run / f).write_bytes(saved[f][0] + b"\0")
+            os.utime(test_run / f, (future, future))
         jobs = planned_jobs(smk(test_run, "--configfile", str(TEST_CONFIG), "-n"))
     finally:
-        # Put the inputs back behind their outputs so later tests see a complete run.
-        smk(test_run, "--configfile", str(TEST_CONFIG), "--touch", "--cores", "1")
+        for f, (data, st) in saved.items():
+            (test_run / f).write_bytes(data)
+            os.utime(test_run / f, ns=(st.st_atime_ns, st.st_mtime_ns))
     allowed = chapter_rules(chapter) | PIPELINE_RULES | {f"overview_{chapter}"}
     assert jobs, "changing an input planned no job"
     assert set(jobs) <= allowed, f"jobs outside {chapter}: {set(jobs) - allowed}"

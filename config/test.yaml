@@ -25,11 +25,11 @@ equity:
   simulate: {n_assets: 40, n_factors: 12, n_months: 89, switch_on: 50, switch_off: 30}
   split: {train_months: 65, test_months: 24}
   models:
-    ga: {generations: 150}
+    ga: {generations: 100}
     nn: {iterations: 300}
-  slice_points: 15
+  slice_points: 11
   adaptive: {window: 36, ga_generations: 10, nn_iterations: 30}
-  overfit: {n_candidates: 200, pbo_blocks: 10, spa_reps: 200}
+  overfit: {n_candidates: 100, pbo_blocks: 10, spa_reps: 100}
 
 reservoir:
   simulate:

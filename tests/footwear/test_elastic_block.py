@@ -1,0 +1,153 @@
+"""Elastic block of section 2.4: FD scheme against analytic, variational and FE results."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ipsw9.footwear.elastic_block import (
+    CHAPTER_A,
+    CHAPTER_COND,
+    NavierFD,
+    chapter_readings,
+    cond2,
+    fe_force_response_matrix,
+    force_response_matrix,
+    grid_convergence,
+    lame_from_poisson,
+    poisson_sweep,
+    reciprocity_matrix,
+)
+
+LAM, MU = 1.0, 0.5
+
+
+def _manufactured(n: int) -> float:
+    """Max-norm error of the FD solution for u* = sin(1.3x + 0.7y) + 0.2, v* = cos(0.9x - 1.1y)
+    with its body force, Dirichlet top/bottom data and side tractions."""
+    op = NavierFD(n, LAM, MU)
+    x = np.linspace(0, 1, n + 1)
+    X, Y = np.meshgrid(x, x)
+    a1, b1, a2, b2 = 1.3, 0.7, 0.9, -1.1
+    su, cu = np.sin(a1 * X + b1 * Y), np.cos(a1 * X + b1 * Y)
+    cv, sv = np.cos(a2 * X + b2 * Y), np.sin(a2 * X + b2 * Y)
+    u, v = su + 0.2, cv
+    ux, uy, vx, vy = a1 * cu, b1 * cu, -a2 * sv, -b2 * sv
+    uxx, uyy, uxy = -a1 * a1 * su, -b1 * b1 * su, -a1 * b1 * su
+    vxx, vyy, vxy = -a2 * a2 * cv, -b2 * b2 * cv, -a2 * b2 * cv
+    fx = -((LAM + 2 * MU) * uxx + MU * uyy + (LAM + MU) * vxy)
+    fy = -(MU * vxx + (LAM + 2 * MU) * vyy + (LAM + MU) * uxy)
+    sxx = (LAM + 2 * MU) * ux + LAM * vy
+    sxy = MU * (uy + vx)
+    left = -np.stack([sxx[:, 0], sxy[:, 0]], axis=1)      # outward normal (-1, 0)
+    right = np.stack([sxx[:, -1], sxy[:, -1]], axis=1)
+    b = op.rhs((u[0], v[0]), (u[-1], v[-1]), (fx, fy), {"left": left, "right": right})
+    sol = op.solve(b)
+    return float(max(np.abs(sol.u - u).max(), np.abs(sol.v - v).max()))
+
+
+def test_manufactured_solution_converges_at_design_order():
+    e = [_manufactured(n) for n in (16, 32, 64)]
+    orders = np.log2(np.array(e[:-1]) / np.array(e[1:]))
+    assert np.all((orders > 1.8) & (orders < 2.3)), orders
+
+
+def test_printed_condition_number_is_the_two_norm_ratio():
+    # the chapter's own A, rounded to 4 decimals, gives 146.3 against its printed 147.7
+    assert cond2(CHAPTER_A) == pytest.approx(CHAPTER_COND, rel=0.015)
+    assert cond2(CHAPTER_A) == pytest.approx(np.linalg.cond(CHAPTER_A, 2))
+
+
+def test_mirror_symmetry_of_the_cases():
+    A, _ = force_response_matrix(20)
+    # compression is symmetric under x -> 1 - x: no shear force, moment = F_y / 2 about x = 0
+    assert A[1, 1] == pytest.approx(0.0, abs=1e-12)
+    assert A[2, 1] == pytest.approx(A[0, 1] / 2, abs=1e-12)
+    # shear is antisymmetric: no net normal force
+    assert A[0, 0] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_fe_reactions_satisfy_betti_reciprocity_exactly():
+    A, _ = fe_force_response_matrix(24)
+    K = reciprocity_matrix(A)
+    np.testing.assert_allclose(K, K.T, atol=1e-12)
+    assert np.all(np.linalg.eigvalsh((K + K.T) / 2) > 0)
+
+
+def test_fd_reciprocity_defect_shrinks_with_the_grid():
+    defects = []
+    for n in (16, 32, 64):
+        K = reciprocity_matrix(force_response_matrix(n)[0])
+        defects.append(np.abs(K - K.T).max())
+    assert defects[2] < defects[1] < defects[0]
+
+
+def test_variational_bounds_on_compression_and_shear():
+    a = c = 0.5
+    e_plane = 4 * MU * (LAM + MU) / (LAM + 2 * MU)  # uniaxial-stress modulus (frictionless ends)
+    for A in (fe_force_response_matrix(32)[0], grid_convergence([32, 64, 128]).richardson):
+        # clamped ends stiffen the block between uniaxial stress and uniaxial strain
+        assert e_plane * a <= -A[0, 1] <= (LAM + 2 * MU) * a
+        # pure shear of c over unit height: tangential force of order mu c, never above it
+        assert 0.5 * MU * c < -A[1, 0] <= MU * c
+    # the chapter's compression entry lies below the rigorous lower bound
+    assert abs(CHAPTER_A[0, 1]) < e_plane * a
+
+
+def test_grid_convergence_and_richardson_meet_the_fe_solution():
+    res = grid_convergence([32, 64, 128])
+    fe = fe_force_response_matrix(128)[0]
+    big = np.abs(fe) > 0.05
+    assert np.all(np.isnan(res.order[~big]) | (np.abs(res.A[-1][~big]) < 1e-10))
+    assert np.all((res.order[big] > 0.4) & (res.order[big] < 2.5))
+    err_fine = np.abs(res.A[-1] - fe)[big]
+    err_rich = np.abs(res.richardson - fe)[big]
+    assert np.all(err_rich < err_fine)
+    np.testing.assert_allclose(res.richardson[big], fe[big], rtol=0.02)
+
+
+def test_response_is_linear_in_the_bottom_amplitudes():
+    A1, c1 = force_response_matrix(16, a=0.5, b=0.5, c=0.5)
+    A2, c2 = force_response_matrix(16, a=1.0, b=1.0, c=1.0)
+    np.testing.assert_allclose(A2, 2 * A1, rtol=1e-10, atol=1e-14)
+    assert c1 == pytest.approx(c2)
+
+
+def test_literal_side_condition_is_an_option_and_differs():
+    A_std, _ = force_response_matrix(16)
+    A_lit, _ = force_response_matrix(16, side="literal")
+    assert np.abs(A_lit - A_std).max() > 1e-3
+
+
+def test_condition_number_depends_only_on_poisson_ratio():
+    _, c1 = force_response_matrix(16, lam=1.0, mu=0.5)
+    _, c2 = force_response_matrix(16, lam=3.0, mu=1.5)
+    assert c1 == pytest.approx(c2, rel=1e-10)
+    sw = poisson_sweep(np.array([0.1, 1 / 3]), n=16)
+    assert sw["lam"][1] == pytest.approx(1.0)       # nu = 1/3 with mu = 1/2 is the chapter's
+    assert sw["cond"][1] == pytest.approx(force_response_matrix(16)[1])
+    with pytest.raises(ValueError):
+        lame_from_poisson(np.array([0.5]), 1.0)
+
+
+def test_readings_contain_the_standard_reading_and_are_sorted():
+    recs = chapter_readings(n=16)
+    assert len(recs) == 2 * 2 * 3 * 2 * 2 * 2 * 2 * 2 * 2
+    d = [r["rel_distance"] for r in recs]
+    assert d == sorted(d)
+    A_std = force_response_matrix(16)[0]
+    std = [r for r in recs if r["side"] == "standard" and r["grid"] == "intervals"
+           and r["lame"] == "printed" and r["boundary"] == "top" and r["one_sided_order"] == 2
+           and r["divide_by_h"] and r["quadrature"] == "trapezoid" and r["sign"] == 1.0
+           and not r["rows_swapped"]]
+    assert len(std) == 1
+    np.testing.assert_allclose(std[0]["A"], A_std)
+
+
+def test_bad_parameters_are_rejected():
+    with pytest.raises(ValueError, match="n must be"):
+        NavierFD(2)
+    with pytest.raises(ValueError, match="Lamé"):
+        NavierFD(8, 1.0, -1.0)
+    with pytest.raises(ValueError, match="twice"):
+        grid_convergence([10, 15, 30])

@@ -135,6 +135,11 @@ def validate_table(
     return out
 
 
+def _scalar(v: Any) -> Any:
+    # numpy scalars print as np.float64(...) under numpy 2; show the plain value to users.
+    return v.item() if isinstance(v, np.generic) else v
+
+
 def _first(mask: np.ndarray) -> int:
     return int(np.flatnonzero(mask)[0]) + 1
 
@@ -160,7 +165,7 @@ def _coerce(s: pd.Series, col: Column, source: str) -> pd.Series:
             frac = ~isna & (np.where(isna, 0.0, values) % 1 != 0)
             if frac.any():
                 pos = _first(frac)
-                raise _bad(source, name, pos, f"expected an integer, got {values[pos - 1]!r}")
+                raise _bad(source, name, pos, f"expected an integer, got {_scalar(values[pos - 1])!r}")
             if isna.any():
                 if not col.nullable:
                     raise _bad(source, name, _first(isna), "missing value where none is allowed")
@@ -214,7 +219,7 @@ def _coerce(s: pd.Series, col: Column, source: str) -> pd.Series:
             pos = _first(~ok)
             raise _bad(
                 source, name, pos,
-                f"value {vals[pos - 1]!r} fails the check {col.check_doc or 'declared'}",
+                f"value {_scalar(vals[pos - 1])!r} fails the check {col.check_doc or 'declared'}",
             )
     return coerced
 

@@ -1,0 +1,129 @@
+"""Panel validation at the door, alignment of factors(t) with returns(t+1), the generator."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from ipsw9.equity.backtest import run_backtest
+from ipsw9.equity.models import NNLSRanker
+from ipsw9.equity.panel import (
+    design,
+    load_panel,
+    panel_from_frame,
+    panel_to_frame,
+    restrict,
+    simulate_equity,
+    standardize_cross_section,
+)
+
+
+def small_frame() -> pd.DataFrame:
+    dates = pd.date_range("2000-01-31", periods=4, freq="ME")
+    return pd.DataFrame({
+        "date": np.repeat(dates, 3), "asset": ["A", "B", "C"] * 4,
+        "return": np.arange(12) / 100.0, "value": np.arange(12, dtype=float)})
+
+
+def test_design_pairs_factors_of_t_with_returns_of_t_plus_1():
+    p = panel_from_frame(small_frame())
+    d = design(p, winsor=None)
+    assert d.X.shape == (3, 3, 1)
+    np.testing.assert_array_equal(d.R, p.returns[1:])
+    np.testing.assert_array_equal(d.factor_dates, p.dates[:-1])
+    np.testing.assert_array_equal(d.dates, p.dates[1:])
+
+
+def test_a_contemporaneous_peek_factor_earns_nothing_but_a_next_month_one_does():
+    """Would catch look-ahead: a factor equal to the same month's return is useless for the
+    next month (iid returns); the same information shifted one month is perfect."""
+    rng = np.random.default_rng(0)
+    T, N = 80, 40
+    r = rng.normal(0.01, 0.05, (T, N))
+    peek = r.copy()                       # known at the end of t: legitimate, no power
+    oracle = np.vstack([r[1:], np.zeros((1, N))])  # the *next* return: only look-ahead has it
+    dates = pd.date_range("2001-01-31", periods=T, freq="ME")
+    frame = pd.DataFrame({"date": np.repeat(dates, N), "asset": np.tile([f"s{i}" for i in range(N)], T),
+                          "return": r.reshape(-1), "peek": peek.reshape(-1),
+                          "oracle": oracle.reshape(-1)})
+    d = design(panel_from_frame(frame), winsor=None)
+    res_peek = run_backtest(d.X[..., 0], d.R, d.valid)
+    res_oracle = run_backtest(d.X[..., 1], d.R, d.valid)
+    assert abs(np.nanmean(res_peek.ic)) < 0.05
+    assert np.nanmean(res_oracle.ic) > 0.99
+    # A model fitted through the design also cannot exploit the peek factor.
+    w = NNLSRanker().fit(d.X[..., :1], d.R, d.valid).weights_
+    assert abs(w[0]) < 0.01
+
+
+def test_truncating_the_future_leaves_the_past_design_unchanged(synthetic):
+    frame, _, _, panel, full = synthetic
+    cut = frame[frame["date"] <= panel.dates[80]]
+    part = design(panel_from_frame(cut))
+    np.testing.assert_array_equal(part.X, full.X[: part.n_months])
+    np.testing.assert_array_equal(part.R, full.R[: part.n_months])
+
+
+def test_standardisation_is_per_month_and_missing_is_neutral():
+    f = np.array([[[1.0], [2.0], [np.nan], [5.0]], [[10.0], [10.0], [10.0], [10.0]]])
+    z = standardize_cross_section(f, winsor=None)
+    vals = np.array([1.0, 2.0, 5.0])
+    np.testing.assert_allclose(z[0, [0, 1, 3], 0], (vals - vals.mean()) / vals.std(ddof=1))
+    assert z[0, 2, 0] == 0.0 and np.all(z[1] == 0.0)
+
+
+@pytest.mark.parametrize("mutate, message", [
+    (lambda df: df.assign(value=df["value"].astype(object).where(df.index != 4, "1.2.3")),
+     r"column 'value', row 5: expected a number"),
+    (lambda df: pd.concat([df, df.iloc[[2]]], ignore_index=True),
+     r"column 'date,asset', row 13: duplicated key"),
+    (lambda df: df[df["date"] != df["date"].iloc[3]], r"column 'date', row 4: months are not"),
+    (lambda df: df.drop(columns="return"), r"column 'return', header: required column missing"),
+    (lambda df: df.assign(**{"return": df["return"].where(df.index != 7, -3.0)}),
+     r"column 'return', row 8: value .*-3.0.* fails the check"),
+])
+def test_bad_panels_are_rejected_naming_file_row_and_column(tmp_path, mutate, message):
+    path = tmp_path / "bad.csv"
+    mutate(small_frame()).to_csv(path, index=False)
+    with pytest.raises(ValueError, match=message) as err:
+        load_panel(path)
+    assert str(path) in str(err.value)
+
+
+def test_missing_returns_drop_the_stock_for_that_month(tmp_path):
+    df = small_frame()
+    df.loc[4, "return"] = np.nan     # asset B, month 2
+    path = tmp_path / "p.parquet"
+    df.to_parquet(path)
+    d = design(load_panel(path))
+    assert not d.valid[0, 1] and d.valid[0].sum() == 2 and d.R[0, 1] == 0.0
+
+
+def test_round_trip_and_restrict(synthetic):
+    _frame, _, _, panel, _ = synthetic
+    again = panel_from_frame(panel_to_frame(panel))
+    np.testing.assert_array_equal(again.factors, panel.factors)
+    sub = restrict(panel, "1995-01", "1996-12")
+    assert sub.shape[0] == 24 and str(sub.dates[0])[:7] == "1995-01"
+
+
+def test_generator_plants_what_it_says(synthetic):
+    frame, truth, meta, panel, d = synthetic
+    assert panel.shape == (150, 60, 34) and d.n_months == 149
+    lam = truth.pivot(index="date", columns="factor", values="premium").to_numpy()
+    on = int(meta["switch_on_factor"][1:]) - 1
+    assert lam[: meta["switch_on_row"], on].max() == 0 and lam[meta["switch_on_row"]:, on].min() > 0
+    # Cross-sectional regression slopes of next returns on z recover the planted premia.
+    z = d.X
+    slopes = np.einsum("mnk,mn->mk", z, d.R - d.R.mean(1, keepdims=True)) / np.einsum(
+        "mnk,mnk->mk", z, z)
+    pred = meta["predictive_factors"]
+    mean_slope = pd.Series(slopes[:60].mean(0), index=panel.factor_names)
+    sd = slopes[:60].std(0, ddof=1) / np.sqrt(60)
+    assert (mean_slope[pred[:3]] / sd[:3] > 2).all()        # decaying factors, early months
+    noise = [f for f, r in meta["roles"].items() if r == "noise"]
+    assert np.mean(np.abs(mean_slope[noise] / pd.Series(sd, index=panel.factor_names)[noise]) < 2.5) > 0.9
+    # Same seed, same data.
+    again, _, _ = simulate_equity(seed=11)
+    pd.testing.assert_frame_equal(frame, again)

@@ -1,0 +1,58 @@
+"""The thin CLI steps: outputs validated, bad inputs stop with a clear error and leave nothing."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from ipsw9.equity.tables import FACTOR_MONITOR, TRUTH
+from ipsw9.io import read_table
+
+SCRIPTS = Path(__file__).resolve().parents[2] / "scripts" / "equity"
+
+
+def script(name: str):
+    spec = importlib.util.spec_from_file_location(f"equity_{name}", SCRIPTS / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_simulate_prepare_monitor_chain(tmp_path):
+    sim = {"n_assets": 30, "n_factors": 8, "n_months": 60, "switch_on": 30, "switch_off": 20}
+    out = tmp_path / "sim"
+    assert script("simulate").main(["--params", json.dumps(sim), "--panel", str(out / "p.parquet"),
+                                    "--truth", str(out / "t.parquet"),
+                                    "--meta", str(out / "m.json")]) == 0
+    truth = read_table(out / "t.parquet", TRUTH)
+    assert len(truth) == 60 * 8
+    assert script("prepare").main(["--source", "panel", "--input", str(out / "p.parquet"),
+                                   "--synthetic", "--out", str(tmp_path / "panel.parquet"),
+                                   "--info", str(tmp_path / "info.json")]) == 0
+    info = json.loads((tmp_path / "info.json").read_text())
+    assert (info["n_months"], info["n_assets"], info["n_factors"]) == (61, 30, 8)
+    params = {"winsor": 3.0, "monitor": {"detector": "cusum", "shift": 0.1, "threshold": 8.0,
+                                         "window": 12, "t_crit": 2.0, "oos_delay": 24}}
+    assert script("monitor").main(["--params", json.dumps(params), "--panel",
+                                   str(tmp_path / "panel.parquet"), "--truth-meta",
+                                   str(out / "m.json"), "--out", str(tmp_path / "fm.parquet"),
+                                   "--info", str(tmp_path / "mi.json")]) == 0
+    fm = read_table(tmp_path / "fm.parquet", FACTOR_MONITOR)
+    assert len(fm) == 60 * 8
+    planted = json.loads((tmp_path / "mi.json").read_text())["planted"]["cusum"]
+    assert planted["out_of_sample_delay_months"] == 24
+
+
+def test_bad_input_names_the_cell_and_writes_nothing(tmp_path):
+    bad = tmp_path / "bad.csv"
+    pd.DataFrame({"date": ["2000-01-31", "2000-02-29"], "asset": ["A", "A"],
+                  "return": [0.01, "oops"], "f1": [1.0, 2.0]}).to_csv(bad, index=False)
+    out = tmp_path / "results" / "panel.parquet"
+    with pytest.raises(ValueError, match=r"bad.csv: column 'return', row 2"):
+        script("prepare").main(["--source", "panel", "--input", str(bad), "--out", str(out),
+                                "--info", str(tmp_path / "results" / "info.json")])
+    assert not out.exists() and not (tmp_path / "results" / "info.json").exists()

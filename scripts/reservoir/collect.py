@@ -1,0 +1,31 @@
+"""Gather the per-method predictions and scores into results/reservoir/{predictions,scores}."""
+
+from __future__ import annotations
+
+import argparse
+
+import pandas as pd
+
+from ipsw9.cli import configure_logging
+from ipsw9.io import read_table, write_table
+from ipsw9.reservoir.tables import PREDICTIONS_SCHEMA, SCORES_SCHEMA
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--predictions", nargs="+", required=True)
+    ap.add_argument("--scores", nargs="+", required=True)
+    ap.add_argument("--out-predictions", required=True)
+    ap.add_argument("--out-scores", required=True)
+    args = ap.parse_args(argv)
+    configure_logging()
+    preds = pd.concat([read_table(p, PREDICTIONS_SCHEMA) for p in args.predictions],
+                      ignore_index=True)
+    scores = pd.concat([read_table(p, SCORES_SCHEMA) for p in args.scores], ignore_index=True)
+    write_table(preds, args.out_predictions, PREDICTIONS_SCHEMA)
+    write_table(scores, args.out_scores, SCORES_SCHEMA)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,439 @@
+"""Inputs of the reservoir chapter: the seeded generator, the Poseidon loader and validation.
+
+The prediction problem (§5.2) needs, for each well, samples in time of a well-log target
+``t_j`` (velocity, m/s) and ``M`` seismic attributes ``x_j`` at the same time.  Every input
+reaches the models as one *dataset* table with the columns ``well``, ``time_ms``, ``target``,
+optional ``x_m``/``y_m`` (well position, used by the local depth-layer estimator of §5.6) and one
+float column per attribute, sorted by well and time.
+
+The generator (:func:`simulate_reservoir`) implements this model, with the truth written beside
+the data:
+
+1. A layered earth: ``n_layers`` interfaces whose two-way times dip linearly across the field;
+   layer velocities follow a compaction trend plus a random contrast per layer with a lateral
+   gradient, and a small AR(1) roughness along each log.
+2. Thin high-velocity beds (carbonate stringers) at each well: a Poisson process of beds
+   0.5-2 ms thick, far thinner than the seismic wavelet: the spikes no method can predict (§5.5.3,
+   §5.6).
+3. Density by Gardner's relation ``ρ = a V^b`` (``a = 0.31``, ``b = 0.25``, SI velocity, g/cm³),
+   impedance ``Z = ρ V``, normal-incidence reflectivity ``(Z_{i+1} - Z_i)/(Z_{i+1} + Z_i)``.
+4. A Ricker-wavelet synthetic trace (convolutional model, §5.1) at 0.5 ms, resampled to the
+   seismic ``dt_ms`` with additive noise, and the attributes of :mod:`.attributes` computed from
+   it; band-limited inverted impedance is the one that carries the target (Figure 5.9).
+5. The target: the velocity log averaged over each seismic sample interval.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from scipy.signal import hilbert, lfilter
+
+from ipsw9.io import Column, TableSchema, read_table, validate_table
+from ipsw9.reservoir.attributes import (
+    ATTRIBUTE_NAMES,
+    bandlimited_inversion,
+    compute_attributes,
+    convolve_traces,
+    detrend_rows,
+    ricker,
+)
+
+__all__ = [
+    "GARDNER_A",
+    "GARDNER_B",
+    "POSEIDON_SCHEMA",
+    "RESERVED",
+    "Dataset",
+    "dataset_schema",
+    "load_poseidon",
+    "prepare_dataset",
+    "simulate_reservoir",
+]
+
+log = logging.getLogger("ipsw9.reservoir")
+
+GARDNER_A = 0.31
+GARDNER_B = 0.25
+RESERVED = ("well", "time_ms", "target", "x_m", "y_m")
+
+
+def dataset_schema(features: Sequence[str], coordinates: bool) -> TableSchema:
+    """Schema of the normalised dataset table passed between rules."""
+    cols = [Column("well", "str"), Column("time_ms", "float"), Column("target", "float")]
+    if coordinates:
+        cols += [Column("x_m", "float"), Column("y_m", "float")]
+    cols += [Column(f, "float") for f in features]
+    return TableSchema(tuple(cols), allow_extra=False, unique=("well", "time_ms"))
+
+
+@dataclass
+class Dataset:
+    """A validated dataset: the table plus what validation decided.
+
+    ``table`` columns: ``well, time_ms, target[, x_m, y_m], *features``, sorted by well, time.
+    """
+
+    table: pd.DataFrame
+    features: list[str]
+    target_name: str
+    dropped: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def has_coordinates(self) -> bool:
+        return {"x_m", "y_m"} <= set(self.table.columns)
+
+    @property
+    def X(self) -> np.ndarray:
+        return self.table[self.features].to_numpy(dtype=float)
+
+    @property
+    def y(self) -> np.ndarray:
+        return self.table["target"].to_numpy(dtype=float)
+
+    @property
+    def wells(self) -> np.ndarray:
+        return self.table["well"].to_numpy(dtype=object)
+
+
+def prepare_dataset(
+    raw: pd.DataFrame,
+    *,
+    source: str,
+    target: str,
+    well_column: str = "well",
+    time_column: str = "time_ms",
+    features: Sequence[str] | None = None,
+    coordinates: Sequence[str] | None = ("x_m", "y_m"),
+    min_samples_per_well: int = 10,
+    on_invalid: str = "error",
+) -> Dataset:
+    """Validate a user table and normalise it into a :class:`Dataset`.
+
+    Parameters
+    ----------
+    raw : the table as read (one row per well and time sample).
+    source : file name used in error messages.
+    target : name of the well-log column to predict (e.g. ``velocity`` or ``vp``).
+    well_column, time_column : names of the well identifier and two-way time (ms) columns.
+    features : attribute columns; ``None`` = every other numeric column.
+    coordinates : optional ``(x, y)`` columns of the well position (m); used if present.
+    min_samples_per_well : wells with fewer samples are an error or dropped (``on_invalid``).
+    on_invalid : ``"error"``: any missing/non-finite value, short well or constant attribute
+        raises ``ValueError`` naming file, row and column; ``"drop"``: such rows, wells and
+        attributes are dropped and logged.
+
+    Raises
+    ------
+    ValueError
+        naming the file, column and (1-based data) row of the first offending value.
+    """
+    if on_invalid not in ("error", "drop"):
+        raise ValueError(f"on_invalid must be 'error' or 'drop', got {on_invalid!r}")
+    for name, what in ((well_column, "well"), (time_column, "time"), (target, "target")):
+        if name not in raw.columns:
+            raise ValueError(f"{source}: column '{name}', header: required {what} column missing"
+                             f" (have {list(map(str, raw.columns))})")
+    coord_cols = [c for c in (coordinates or ()) if c in raw.columns]
+    if coordinates and 0 < len(coord_cols) < 2:
+        raise ValueError(f"{source}: column '{coordinates[1 - coordinates.index(coord_cols[0])]}'"
+                         ", header: well coordinates need both columns")
+    skip = {well_column, time_column, target, *coord_cols}
+    if features is None:
+        features = [str(c) for c in raw.columns
+                    if c not in skip and pd.api.types.is_numeric_dtype(raw[c].dtype)]
+        ignored = [str(c) for c in raw.columns if c not in skip and c not in features]
+        if ignored:
+            log.warning("%s: non-numeric column(s) %s ignored; list them in features to have "
+                        "them validated as attributes", source, ignored)
+    else:
+        features = list(features)
+        missing = [f for f in features if f not in raw.columns]
+        if missing:
+            raise ValueError(f"{source}: column '{missing[0]}', header: listed feature missing")
+    clash = [f for f in features if f in RESERVED or f in skip]
+    if clash:
+        raise ValueError(f"{source}: column '{clash[0]}', header: feature name is reserved")
+    if not features:
+        raise ValueError(f"{source}: no attribute columns (numeric columns besides well, time, "
+                         "target and coordinates)")
+    df = raw[[well_column, time_column, target, *coord_cols, *features]].copy()
+    df[well_column] = df[well_column].map(lambda v: v if pd.isna(v) else str(v))
+    numeric = [time_column, target, *coord_cols, *features]
+    nullable = on_invalid == "drop"
+    if nullable:
+        # io rejects inf outright; in drop mode inf is treated as missing and dropped below.
+        for c in numeric:
+            vals = pd.to_numeric(df[c], errors="coerce")
+            ok_type = vals.notna() | df[c].isna()
+            df[c] = df[c].where(~ok_type, vals.replace([np.inf, -np.inf], np.nan))
+    schema = TableSchema(
+        (Column(well_column, "str"),
+         *(Column(c, "float", nullable=nullable) for c in numeric)),
+        unique=(well_column, time_column),
+    )
+    df = validate_table(df, schema, source=source)
+    dropped: dict[str, Any] = {"rows": [], "wells": [], "features": []}
+    bad = df[numeric].isna().to_numpy().any(axis=1)
+    if bad.any():
+        rows = (np.flatnonzero(bad) + 1).tolist()
+        log.warning("%s: dropping %d row(s) with missing or non-finite values (data rows %s%s)",
+                    source, len(rows), rows[:10], " ..." if len(rows) > 10 else "")
+        dropped["rows"] = rows
+        df = df.loc[~bad]
+    counts = df.groupby(well_column, sort=True).size()
+    short = counts[counts < min_samples_per_well]
+    if len(short):
+        if on_invalid == "error":
+            w = short.index[0]
+            row = int(np.flatnonzero((df[well_column] == w).to_numpy())[0]) + 1
+            raise ValueError(f"{source}: column '{well_column}', row {row}: well {w!r} has "
+                             f"{int(short.iloc[0])} samples, fewer than min_samples_per_well="
+                             f"{min_samples_per_well}")
+        log.warning("%s: dropping wells with < %d samples: %s", source, min_samples_per_well,
+                    dict(short.astype(int)))
+        dropped["wells"] = [str(w) for w in short.index]
+        df = df.loc[~df[well_column].isin(short.index)]
+    std = df[features].std(ddof=0).to_numpy()
+    const = [f for f, s in zip(features, std) if not s > 0]
+    if const:
+        if on_invalid == "error":
+            raise ValueError(f"{source}: column '{const[0]}', row 1: attribute is constant "
+                             "over all samples (it carries no information)")
+        log.warning("%s: dropping constant attribute(s) %s", source, const)
+        dropped["features"] = const
+        features = [f for f in features if f not in const]
+        if not features:
+            raise ValueError(f"{source}: every attribute is constant")
+    if coord_cols:
+        spread = df.groupby(well_column)[coord_cols].nunique().max().max()
+        if spread > 1:
+            raise ValueError(f"{source}: column '{coord_cols[0]}': a well's coordinates must be "
+                             "the same on all its rows")
+    n_wells = df[well_column].nunique()
+    if n_wells < 3:
+        raise ValueError(f"{source}: column '{well_column}': {n_wells} well(s) left; "
+                         "nested leave-one-well-out needs at least 3")
+    rename = {well_column: "well", time_column: "time_ms", target: "target"}
+    if coord_cols:
+        rename.update({coord_cols[0]: "x_m", coord_cols[1]: "y_m"})
+    df = df.rename(columns=rename)[["well", "time_ms", "target",
+                                    *(["x_m", "y_m"] if coord_cols else []), *features]]
+    df = df.sort_values(["well", "time_ms"], kind="stable").reset_index(drop=True)
+    df["well"] = df["well"].astype(object)
+    return Dataset(df, list(features), target, dropped)
+
+
+def simulate_reservoir(
+    seed: int = 20050516,
+    n_wells: int = 12,
+    n_samples: int = 855,
+    dt_ms: float = 2.0,
+    peak_hz: float = 25.0,
+    noise: float = 0.5,
+    attributes: Sequence[str] = ("impedance", "envelope", "inst_frequency", "cos_inst_phase",
+                                 "integrated_trace", "amplitude"),
+    n_layers: int = 120,
+    layer_contrast_m_s: float = 250.0,
+    spikes_per_100ms: float = 5.0,
+    spike_velocity: tuple[float, float] = (700.0, 1500.0),
+    extent_m: float = 5000.0,
+    zone_top_ms: float = 1000.0,
+    roughness_m_s: float = 100.0,
+) -> tuple[pd.DataFrame, pd.DataFrame, dict[str, Any]]:
+    """Simulate the chapter's data set: ``n_wells`` wells, ``n_samples`` samples in all.
+
+    Implements the model in the module docstring.  ``layer_contrast_m_s`` is the standard deviation
+    (m/s) of the layer velocity contrasts; ``noise`` the ratio of the noise rms to the trace rms.
+
+    Returns
+    -------
+    data : columns ``well, time_ms, velocity, x_m, y_m, *attributes`` (velocity in m/s).
+    truth_table : per sample ``well, time_ms, velocity_bandlimited`` (the velocity a noise-free
+        band-limited inversion recovers: the resolution ceiling) and ``velocity_no_spikes``.
+    truth : the planted parameters (JSON-serialisable).
+    """
+    attributes = list(attributes)
+    unknown = sorted(set(attributes) - set(ATTRIBUTE_NAMES))
+    if unknown:
+        raise ValueError(f"unknown attribute(s) {unknown}; choose from {list(ATTRIBUTE_NAMES)}")
+    if "impedance" not in attributes:
+        raise ValueError("the attributes must include 'impedance' (the chapter's attribute 1)")
+    if n_wells < 3 or n_samples < 10 * n_wells:
+        raise ValueError("need at least 3 wells and 10 samples per well")
+    rng = np.random.default_rng(seed)
+    fine = 0.5
+    step = round(dt_ms / fine)
+    if abs(step * fine - dt_ms) > 1e-9:
+        raise ValueError("dt_ms must be a multiple of 0.5 ms")
+    # Sample counts per well: a Dirichlet partition of n_samples (zone thickness varies).
+    share = rng.dirichlet(np.full(n_wells, 30.0))
+    counts = np.floor(share * n_samples).astype(int)
+    counts[np.argsort(share * n_samples - counts)[::-1][: n_samples - counts.sum()]] += 1
+    if counts.min() < 10:
+        raise ValueError("a well got fewer than 10 samples; raise n_samples")
+    xy = rng.uniform(0.0, extent_m, size=(n_wells, 2))
+    xy_c = (xy - extent_m / 2) / extent_m  # in [-0.5, 0.5]
+    dip = rng.normal(0.0, 15.0, size=2)  # ms of two-way time across the field
+    window_ms = counts.max() * dt_ms
+    margin = 150.0 + 1500.0 / peak_hz
+    t0 = zone_top_ms - margin
+    n_fine = int(np.ceil((window_ms + 2 * margin + 60.0) / fine))
+    t_fine = t0 + fine * np.arange(n_fine)
+    tau = np.sort(rng.uniform(t_fine[0], t_fine[-1], n_layers))
+    # Interfaces dip across the field; each layer has a velocity contrast and lateral gradient.
+    shift = xy_c @ dip  # (n_wells,)
+    interfaces = tau[None, :] + shift[:, None]  # (n_wells, n_layers)
+    contrast = rng.normal(0.0, layer_contrast_m_s, n_layers + 1)
+    lateral = rng.normal(0.0, 0.3 * layer_contrast_m_s, size=(n_layers + 1, 2))
+
+    def trend(t: np.ndarray) -> np.ndarray:  # compaction: m/s at two-way time t (ms)
+        return 2600.0 + 1.6 * (t - t0)
+
+    layer = (t_fine[None, :, None] > interfaces[:, None, :]).sum(axis=2)  # (n_wells, n_fine)
+    layer_time = np.concatenate([[t_fine[0]], tau])[layer]
+    v_layer = trend(layer_time) + contrast[layer] + np.einsum(
+        "wtk,wk->wt", lateral[layer], xy_c)
+    # AR(1) roughness along each log (correlation 0.9 per 0.5 ms), std roughness_m_s.
+    eps = rng.normal(0.0, roughness_m_s * np.sqrt(1 - 0.81), size=(n_wells, n_fine))
+    eps[:, 0] /= np.sqrt(1 - 0.81)  # start in the stationary distribution
+    rough = lfilter([1.0], [1.0, -0.9], eps, axis=1)
+    v_smooth = v_layer + rough
+    # Thin fast beds: Poisson starts, thickness 1-4 fine samples, velocity increase uniform.
+    starts = rng.random((n_wells, n_fine)) < spikes_per_100ms * fine / 100.0
+    thick = rng.integers(1, 5, size=(n_wells, n_fine))
+    dv = rng.uniform(*spike_velocity, size=(n_wells, n_fine))
+    s_w, s_t = np.nonzero(starts)
+    spike = np.zeros((n_wells, n_fine))
+    for lag in range(4):  # at most 4 fine samples per bed; loop over lags, not samples
+        keep = (lag < thick[s_w, s_t]) & (s_t + lag < n_fine)
+        np.maximum.at(spike, (s_w[keep], s_t[keep] + lag), dv[s_w[keep], s_t[keep]])
+    v_fine = v_smooth + spike
+    rho = GARDNER_A * v_fine ** GARDNER_B
+    z = rho * v_fine
+    refl = np.zeros_like(z)
+    refl[:, :-1] = (z[:, 1:] - z[:, :-1]) / (z[:, 1:] + z[:, :-1])
+    w_fine = ricker(peak_hz, fine)
+    trace_fine = convolve_traces(refl, w_fine)
+    n_coarse = n_fine // step
+    trace = trace_fine[:, : n_coarse * step : step]
+    clean = trace.copy()
+    trace = trace + rng.normal(0.0, noise * np.sqrt(np.mean(trace ** 2)), size=trace.shape)
+    t_coarse = t_fine[: n_coarse * step : step]
+    vel = v_fine[:, : n_coarse * step].reshape(n_wells, n_coarse, step).mean(axis=2)
+    vel_ns = v_smooth[:, : n_coarse * step].reshape(n_wells, n_coarse, step).mean(axis=2)
+    # The interpreter's low-frequency model: the compaction trend (no well-specific information).
+    bg = np.log(GARDNER_A * trend(t_coarse) ** (1 + GARDNER_B))
+    bg = np.broadcast_to(bg, trace.shape)
+    w_coarse = ricker(peak_hz, dt_ms)
+    imp = bandlimited_inversion(trace, w_coarse, dt_ms, bg)
+    imp_clean = bandlimited_inversion(clean, w_coarse, dt_ms, bg, water_level=1e-3)
+    v_band = (imp_clean / GARDNER_A) ** (1.0 / (1.0 + GARDNER_B))
+    attrs = compute_attributes(trace, dt_ms, attributes, impedance=imp)
+    # Crop each well's zone: from the dipping zone top, counts[w] samples.
+    top = zone_top_ms + shift
+    first = np.searchsorted(t_coarse, top)
+    offs = np.concatenate([[0], np.cumsum(counts)])
+    well_of = np.repeat(np.arange(n_wells), counts)
+    pos = first[well_of] + (np.arange(n_samples) - offs[well_of])
+    names = np.array([f"W{i + 1:02d}" for i in range(n_wells)], dtype=object)
+    data = pd.DataFrame({
+        "well": names[well_of],
+        "time_ms": t_coarse[pos],
+        "velocity": vel[well_of, pos],
+        "x_m": xy[well_of, 0],
+        "y_m": xy[well_of, 1],
+    })
+    for a in attributes:
+        data[a] = attrs[a][well_of, pos]
+    truth_table = pd.DataFrame({
+        "well": data["well"], "time_ms": data["time_ms"],
+        "velocity_bandlimited": v_band[well_of, pos],
+        "velocity_no_spikes": vel_ns[well_of, pos],
+    })
+    truth = {
+        "model": "layered earth, Gardner density, Ricker convolutional synthetic (see "
+                 "ipsw9.reservoir.data)",
+        "seed": seed, "n_wells": n_wells, "n_samples": n_samples, "dt_ms": dt_ms,
+        "peak_hz": peak_hz, "noise_to_signal_rms": noise, "attributes": attributes,
+        "gardner": {"a": GARDNER_A, "b": GARDNER_B},
+        "n_layers": n_layers, "layer_contrast_m_s": layer_contrast_m_s,
+        "spikes_per_100ms": spikes_per_100ms, "spike_velocity_m_s": list(spike_velocity),
+        "roughness_m_s": roughness_m_s, "dip_ms": dip.tolist(), "extent_m": extent_m, "zone_top_ms": zone_top_ms,
+        "wells": {str(n): {"x_m": float(xy[i, 0]), "y_m": float(xy[i, 1]),
+                           "n": int(counts[i])} for i, n in enumerate(names)},
+        "spike_fraction_of_target_variance": float(
+            np.var(data["velocity"] - truth_table["velocity_no_spikes"])
+            / np.var(data["velocity"])),
+    }
+    return data, truth_table, truth
+
+
+POSEIDON_SCHEMA = TableSchema((
+    Column("well_id", "str"),
+    Column("twt", "float"),
+    Column("vp", "float", check=lambda v: v > 0, check_doc="> 0"),
+    Column("seis_near", "float"),
+    Column("seis_mid", "float"),
+    Column("seis_far", "float"),
+    Column("bg_vel", "float", check=lambda v: v > 0, check_doc="> 0"),
+))
+
+POSEIDON_ATTRIBUTES = (
+    "integrated_near", "integrated_mid", "integrated_far", "envelope_near", "envelope_mid",
+    "envelope_far", "bg_vel",
+)
+
+
+def load_poseidon(
+    path: str | Path,
+    *,
+    resample_ms: float = 4.0,
+    attributes: Sequence[str] = ("integrated_near", "integrated_mid", "integrated_far",
+                                 "envelope_mid", "bg_vel"),
+    target: str = "vp",
+) -> pd.DataFrame:
+    """Read the Poseidon (GeoML 2021) well table and derive attributes at the seismic 4 ms.
+
+    The file holds six wells at 0.5 ms with the near/mid/far angle stacks interpolated from 4 ms
+    (see its PROVENANCE.md).  Samples are averaged in ``resample_ms`` bins of two-way time
+    (``floor(twt / resample_ms)``; the log is block-averaged, i.e. anti-aliased) so that samples
+    are not pseudo-replicated 8 times.  Per well and stack: ``integrated_<stack>`` is the running
+    sum of the amplitude, linearly detrended (relative impedance; §5.1), ``envelope_<stack>`` the
+    modulus of the analytic trace; ``bg_vel`` is the migration velocity.
+
+    Returns a table ``well, time_ms, <target>, *attributes`` (``well`` = ``well_id``).
+    """
+    unknown = sorted(set(attributes) - set(POSEIDON_ATTRIBUTES))
+    if unknown:
+        raise ValueError(f"unknown Poseidon attribute(s) {unknown}; choose from "
+                         f"{list(POSEIDON_ATTRIBUTES)}")
+    if target not in ("vp", "vs", "rhob"):
+        raise ValueError(f"Poseidon target must be vp, vs or rhob, got {target!r}")
+    schema = TableSchema((*POSEIDON_SCHEMA.columns, Column(target, "float")))
+    raw = read_table(path, schema)
+    raw = raw.sort_values(["well_id", "twt"], kind="stable")
+    raw["bin"] = np.floor(raw["twt"].to_numpy() / resample_ms).astype(np.int64)
+    cols = [target, "seis_near", "seis_mid", "seis_far", "bg_vel"]
+    binned = raw.groupby(["well_id", "bin"], sort=True)[cols].mean().reset_index()
+    binned["time_ms"] = (binned["bin"].to_numpy() + 0.5) * resample_ms
+    out = [binned[["well_id", "time_ms", target]].rename(columns={"well_id": "well"})]
+    derived: dict[str, np.ndarray] = {}
+    for _, g in binned.groupby("well_id", sort=True):
+        # Gaps in a well's time axis would break running sums; the file has none (PROVENANCE).
+        for stack in ("near", "mid", "far"):
+            amp = g[f"seis_{stack}"].to_numpy()[None, :]
+            derived.setdefault(f"integrated_{stack}", []).append(
+                detrend_rows(np.cumsum(amp, axis=1) * resample_ms * 1e-3)[0])
+            derived.setdefault(f"envelope_{stack}", []).append(np.abs(hilbert(amp[0])))
+        derived.setdefault("bg_vel", []).append(g["bg_vel"].to_numpy())
+    table = out[0].reset_index(drop=True)
+    for a in attributes:
+        table[a] = np.concatenate(derived[a])
+    return table

@@ -1,0 +1,159 @@
+"""Every method of the chapter under both validation protocols, by name.
+
+Methods are named ``mlr``, ``grnn``, ``rbfn``, ``gam``, ``spline``, ``local_layer`` and
+``stepwise`` in every output.  For each, :func:`evaluate_method` returns the leave-one-well-out
+predictions and per-well scores under
+
+- ``nested``: hyperparameters chosen by an inner LOWO on the training wells only (GAM: by
+  default pygam's GCV grid search on the training wells, ``inner: lowo`` for an inner LOWO;
+  stepwise: its own validation curve over the training wells);
+- ``chapter``: hyperparameters chosen on the same outer LOWO score that is reported (what the
+  chapter did), so the difference measures the optimism of that protocol.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ipsw9.reservoir.data import Dataset
+from ipsw9.reservoir.models import (
+    GAM,
+    GRNN,
+    LocalLayerEstimator,
+    MultilinearRegression,
+    RBFNetwork,
+    SplineInterpolant,
+    StepwiseRegression,
+)
+from ipsw9.reservoir.validation import WellSearch, leave_one_well_out, per_well_scores
+
+__all__ = ["DEFAULT_TUNING", "METHODS", "MethodResult", "design_matrix", "evaluate_method",
+           "make_searches"]
+
+METHODS = ("mlr", "grnn", "rbfn", "gam", "spline", "local_layer", "stepwise")
+
+# Published averages of per-well LOWO correlation in the chapter (12 wells, other data).
+PUBLISHED_MEAN_CORRELATION = {"mlr": 0.5857, "gam": 0.5860, "grnn": 0.633, "spline": 0.631}
+
+DEFAULT_TUNING: dict[str, dict[str, Any]] = {
+    "mlr": {"prewhitening": [0.0, 0.001, 0.01, 0.1, 1.0]},
+    "grnn": {"sigma": [0.25, 0.5, 1.0, 2.0], "factors": [0.5, 2.0, 8.0], "n_sweeps": 1},
+    "rbfn": {"sigma": [0.5, 1.0, 2.0], "ridge": [0.01, 1.0]},
+    "gam": {"lam": [0.01, 0.1, 1.0, 10.0, 100.0, 1000.0], "n_splines": 10, "inner": "gcv"},
+    "spline": {"alpha": [0.15, 0.5, 1.0], "prewhitening": 0.0},
+    "local_layer": {"alpha": [0.5, 1.0, 1.5], "layer_ms": 4.0, "min_wells": 3,
+                    "plane_min_wells": 5},
+    "stepwise": {"operator_length": 3, "prewhitening": 0.01, "max_attributes": None},
+}
+
+
+def design_matrix(dataset: Dataset, method: str) -> np.ndarray:
+    """``X`` for a method: the attributes ``(N, M)``; for ``local_layer`` ``(x_m, y_m, time_ms)``."""
+    if method == "local_layer":
+        if not dataset.has_coordinates:
+            raise ValueError("local_layer needs well coordinates (columns x_m, y_m)")
+        return dataset.table[["x_m", "y_m", "time_ms"]].to_numpy(dtype=float)
+    return dataset.X
+
+
+def make_searches(method: str, tuning: Mapping[str, Any], criterion: str = "correlation"
+                  ) -> tuple[Any, Any]:
+    """``(nested_estimator, chapter_search)`` for a method from its tuning section."""
+    t = {**DEFAULT_TUNING[method], **(tuning or {})}
+    if method == "mlr":
+        search = WellSearch(MultilinearRegression(), {"prewhitening": t["prewhitening"]},
+                            criterion=criterion)
+        return search, clone_search(search)
+    if method == "grnn":
+        search = WellSearch(GRNN(), {"sigma": t["sigma"]}, per_feature="sigma",
+                            factors=t["factors"], n_sweeps=t["n_sweeps"], criterion=criterion)
+        return search, clone_search(search)
+    if method == "rbfn":
+        search = WellSearch(RBFNetwork(), {"sigma": t["sigma"], "ridge": t["ridge"]},
+                            criterion=criterion)
+        return search, clone_search(search)
+    if method == "gam":
+        if t.get("inner", "gcv") == "lowo":  # inner LOWO over the λ grid (slower, ~50x fits)
+            nested = WellSearch(GAM(n_splines=t["n_splines"]), {"lam": t["lam"]},
+                                criterion=criterion)
+        else:  # pygam's GCV grid search on the training wells
+            nested = GAM(lam=None, n_splines=t["n_splines"], lam_grid=t["lam"])
+        chapter = WellSearch(GAM(n_splines=t["n_splines"]), {"lam": t["lam"]},
+                             criterion=criterion)
+        return nested, chapter
+    if method == "spline":
+        search = WellSearch(SplineInterpolant(prewhitening=t["prewhitening"]),
+                            {"alpha": t["alpha"]}, criterion=criterion)
+        return search, clone_search(search)
+    if method == "local_layer":
+        search = WellSearch(LocalLayerEstimator(layer_ms=t["layer_ms"], min_wells=t["min_wells"],
+                                                plane_min_wells=t["plane_min_wells"]),
+                            {"alpha": t["alpha"]}, criterion=criterion)
+        return search, clone_search(search)
+    if method == "stepwise":
+        base = StepwiseRegression(operator_length=t["operator_length"],
+                                  prewhitening=t["prewhitening"],
+                                  max_attributes=t["max_attributes"])
+        return base, base  # chapter: n chosen by the all-wells curve (set in evaluate_method)
+    raise ValueError(f"unknown method {method!r}; choose from {list(METHODS)}")
+
+
+def clone_search(search: WellSearch) -> WellSearch:
+    from sklearn.base import clone
+
+    return clone(search)
+
+
+@dataclass
+class MethodResult:
+    """Predictions ``(method, protocol, well, time_ms, true, predicted)``, per-well scores
+    ``(method, protocol, well, n, correlation, l2_error_sigma, l1_error_sigma)`` and the chosen
+    hyperparameters (``nested``: per held-out well; ``chapter``: one set)."""
+
+    predictions: pd.DataFrame
+    scores: pd.DataFrame
+    params: dict[str, Any]
+
+
+def evaluate_method(dataset: Dataset, method: str, tuning: Mapping[str, Any] | None = None,
+                    criterion: str = "correlation") -> MethodResult:
+    """Run ``method`` under the nested and chapter protocols on ``dataset``."""
+    X = design_matrix(dataset, method)
+    y = dataset.y
+    wells = dataset.wells
+    sigma = float(np.std(y, ddof=1))
+    nested_est, chapter_est = make_searches(method, tuning or {}, criterion)
+    nested = leave_one_well_out(nested_est, X, y, wells, sigma=sigma)
+    if method == "stepwise":
+        # EMERGE: order and number of attributes from the validation curve over all wells.
+        full = chapter_est.fit(X, y, wells=wells)
+        n_best = int(full.n_selected_)
+        fixed = StepwiseRegression(**{**chapter_est.get_params(), "n_attributes": n_best})
+        chapter_pred = leave_one_well_out(fixed, X, y, wells, sigma=sigma).predictions
+        chapter_params: dict[str, Any] = {
+            "n_attributes": n_best, "order": [dataset.features[i] for i in full.order_],
+            "training_error": full.training_error_.tolist(),
+            "validation_error": full.validation_error_.tolist()}
+    else:
+        chapter_est.fit(X, y, wells)
+        chapter_pred = chapter_est.cv_predictions_
+        chapter_params = {"best": chapter_est.best_params_,
+                          "candidates": chapter_est.cv_results_.to_dict(orient="records")}
+    chapter_scores = per_well_scores(y, chapter_pred, wells, sigma)
+    preds, scores = [], []
+    for protocol, pred, sc in (("nested", nested.predictions, nested.scores),
+                               ("chapter", chapter_pred, chapter_scores)):
+        preds.append(pd.DataFrame({
+            "method": method, "protocol": protocol, "well": wells,
+            "time_ms": dataset.table["time_ms"].to_numpy(float), "true": y, "predicted": pred}))
+        scores.append(sc.assign(method=method, protocol=protocol))
+    score_df = pd.concat(scores, ignore_index=True)[
+        ["method", "protocol", "well", "n", "correlation", "l2_error_sigma", "l1_error_sigma"]]
+    nested_params = nested.fold_params
+    return MethodResult(pd.concat(preds, ignore_index=True), score_df,
+                        {"nested": nested_params, "chapter": chapter_params})

@@ -1,0 +1,55 @@
+"""Schemas of the tables the reservoir rules pass on, and the dataset reader."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from ipsw9.io import Column, TableSchema, read_table
+from ipsw9.reservoir.data import Dataset, dataset_schema
+from ipsw9.reservoir.evaluation import METHODS
+
+__all__ = ["PREDICTIONS_SCHEMA", "SCORES_SCHEMA", "TRUTH_SCHEMA", "read_dataset"]
+
+_methods = frozenset(METHODS)
+_protocols = frozenset({"nested", "chapter"})
+
+PREDICTIONS_SCHEMA = TableSchema((
+    Column("method", "str", allowed=_methods),
+    Column("protocol", "str", allowed=_protocols),
+    Column("well", "str"),
+    Column("time_ms", "float"),
+    Column("true", "float"),
+    Column("predicted", "float"),
+), allow_extra=False, unique=("method", "protocol", "well", "time_ms"))
+
+SCORES_SCHEMA = TableSchema((
+    Column("method", "str", allowed=_methods),
+    Column("protocol", "str", allowed=_protocols),
+    Column("well", "str"),
+    Column("n", "int", check=lambda v: v > 0, check_doc="> 0"),
+    Column("correlation", "float", nullable=True,
+           check=lambda v: np.abs(v) <= 1 + 1e-9, check_doc="in [-1, 1]"),
+    Column("l2_error_sigma", "float", check=lambda v: v >= 0, check_doc=">= 0"),
+    Column("l1_error_sigma", "float", check=lambda v: v >= 0, check_doc=">= 0"),
+), allow_extra=False, unique=("method", "protocol", "well"))
+
+
+# Per-sample truth written by the generator beside its data (m/s).
+TRUTH_SCHEMA = TableSchema((
+    Column("well", "str"),
+    Column("time_ms", "float"),
+    Column("velocity_bandlimited", "float", check=lambda v: v > 0, check_doc="> 0"),
+    Column("velocity_no_spikes", "float", check=lambda v: v > 0, check_doc="> 0"),
+), allow_extra=False, unique=("well", "time_ms"))
+
+
+def read_dataset(path: str | os.PathLike[str], meta: Mapping[str, Any]) -> Dataset:
+    """Read the dataset table written by the prepare step, validated against its schema."""
+    features = list(meta["features"])
+    table = read_table(path, dataset_schema(features, bool(meta["coordinates"])))
+    table["well"] = table["well"].astype(object)
+    return Dataset(table, features, str(meta["target"]), dict(meta.get("dropped", {})))

@@ -1,0 +1,35 @@
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+POSEIDON = (Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "wells"
+            / "poseidon_gitc2021_input_label_04-22_3.csv")
+
+
+@pytest.fixture
+def poseidon_path() -> Path:
+    if not POSEIDON.is_file():
+        pytest.skip("Poseidon well file not present in ../shared/data/wells")
+    return POSEIDON
+
+
+@pytest.fixture
+def small_wells():
+    """Four wells of a planted linear + noise problem: X (120, 3), y, wells."""
+    rng = np.random.default_rng(7)
+    wells = np.repeat(np.array(["A", "B", "C", "D"], dtype=object), 30)
+    X = rng.normal(size=(120, 3))
+    y = 2.0 * X[:, 0] - X[:, 1] + 0.3 * rng.normal(size=120)
+    return X, y, wells
+
+
+@pytest.fixture(autouse=True)
+def _one_blas_thread():
+    # Oversubscribed OpenBLAS threads on the shared 2-core machine are ~20x slower.
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(1):
+        yield

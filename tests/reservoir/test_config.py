@@ -1,0 +1,46 @@
+"""The chapter's config sections validate against its schema; bad values name the key."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from ipsw9.config import ConfigError, validate_config
+
+ROOT = Path(__file__).resolve().parents[2]
+SCHEMAS = ROOT / "workflow" / "schemas"
+
+
+def _section(name: str) -> dict:
+    return yaml.safe_load((ROOT / "config" / name).read_text())["reservoir"] or {}
+
+
+@pytest.mark.parametrize("name", ["config.yaml", "test.yaml"])
+def test_shipped_configs_validate_and_fill_defaults(name):
+    cfg = {"reservoir": _section(name)}
+    validate_config(cfg, SCHEMAS)
+    r = cfg["reservoir"]
+    assert r["methods"] == ["mlr", "grnn", "rbfn", "gam", "spline", "local_layer", "stepwise"]
+    assert r["tuning"]["spline"]["alpha"]
+    assert r["simulate"]["seed"] == 20050516
+
+
+def test_poseidon_config_validates(poseidon_path, monkeypatch):
+    monkeypatch.chdir(ROOT)  # its path is relative to the repository root
+    cfg = {"reservoir": _section("reservoir_poseidon.yaml")}
+    validate_config(cfg, SCHEMAS)
+    assert cfg["reservoir"]["input_format"] == "poseidon"
+    assert "local_layer" not in cfg["reservoir"]["methods"]
+
+
+@pytest.mark.parametrize(("section", "key"), [
+    ({"methods": ["mlr", "svm"]}, "reservoir.methods.1"),
+    ({"tuning": {"grnn": {"sigmas": [1.0]}}}, "reservoir.tuning.grnn.sigmas"),
+    ({"attributes": "/no/such/file.csv"}, "reservoir.attributes"),
+    ({"on_invalid": "ignore"}, "reservoir.on_invalid"),
+])
+def test_bad_values_name_the_key(section, key):
+    with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
+        validate_config({"reservoir": section}, SCHEMAS)

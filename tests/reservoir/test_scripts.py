@@ -1,0 +1,122 @@
+"""The chapter's command-line steps end to end (synthetic and the real Poseidon wells)."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from ipsw9.io import read_table
+from ipsw9.reservoir.tables import PREDICTIONS_SCHEMA, SCORES_SCHEMA
+
+SCRIPTS = Path(__file__).resolve().parents[2] / "scripts" / "reservoir"
+
+
+def _script(name):
+    spec = importlib.util.spec_from_file_location(f"reservoir_{name}", SCRIPTS / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod.main
+
+
+PREP = {"input_format": "table", "target": "velocity", "well_column": "well",
+        "time_column": "time_ms", "features": None, "coordinates": ["x_m", "y_m"],
+        "min_samples_per_well": 10, "on_invalid": "error"}
+TUNING = {"mlr": {"prewhitening": [0.0, 0.01]}, "grnn": {"sigma": [1.0], "factors": [2.0]},
+          "spline": {"alpha": [1.0]}, "stepwise": {"operator_length": 3},
+          "gam": {"lam": [10.0, 1000.0], "n_splines": 8},
+          "rbfn": {"sigma": [1.0], "ridge": [1.0]},
+          "local_layer": {"alpha": [1.0]}}
+
+
+def _run_chain(tmp, raw, prep, methods, synthetic, truth_table=None):
+    meta, dataset = tmp / "dataset.json", tmp / "dataset.parquet"
+    argv = ["--params", json.dumps(prep), "--input", str(raw), "--out", str(dataset),
+            "--meta", str(meta)]
+    assert _script("prepare")(argv + (["--synthetic"] if synthetic else [])) == 0
+    for m in methods:
+        assert _script("evaluate")([
+            "--params", json.dumps({"tuning": TUNING[m], "criterion": "correlation"}),
+            "--method", m, "--dataset", str(dataset), "--meta", str(meta),
+            "--predictions", str(tmp / f"{m}_p.parquet"), "--scores", str(tmp / f"{m}_s.parquet"),
+            "--chosen", str(tmp / f"{m}_c.json")]) == 0
+    assert _script("collect")([
+        "--predictions", *[str(tmp / f"{m}_p.parquet") for m in methods],
+        "--scores", *[str(tmp / f"{m}_s.parquet") for m in methods],
+        "--out-predictions", str(tmp / "predictions.parquet"),
+        "--out-scores", str(tmp / "scores.parquet")]) == 0
+    figs = ["--scatter", str(tmp / "a.png"), "--logs", str(tmp / "b.png"),
+            "--correlation", str(tmp / "c.png")]
+    if "stepwise" in methods:
+        figs += ["--stepwise-chosen", str(tmp / "stepwise_c.json"), "--curve", str(tmp / "d.png")]
+    if "local_layer" in methods:
+        figs += ["--local-chosen", str(tmp / "local_layer_c.json"), "--plane",
+                 str(tmp / "e.png"), "--local-log", str(tmp / "f.png")]
+    assert _script("figures")([
+        "--params", json.dumps({"tuning": TUNING}), "--dataset", str(dataset),
+        "--meta", str(meta), "--predictions", str(tmp / "predictions.parquet"),
+        "--scores", str(tmp / "scores.parquet"), *figs]) == 0
+    extra = ["--truth-table", str(truth_table)] if truth_table else []
+    assert _script("summary")([
+        "--params", json.dumps(prep), "--scores", str(tmp / "scores.parquet"),
+        "--meta", str(meta), "--dataset", str(dataset),
+        "--chosen", *[str(tmp / f"{m}_c.json") for m in methods], *extra,
+        "--inputs", str(raw), "--out", str(tmp / "summary.json")]) == 0
+    return json.loads((tmp / "summary.json").read_text())
+
+
+def test_synthetic_chain(tmp_path):
+    sim = {"n_wells": 4, "n_samples": 140, "seed": 5}
+    assert _script("simulate")(["--params", json.dumps(sim), "--out", str(tmp_path / "raw.parquet"),
+                                "--truth-table", str(tmp_path / "truth.parquet"),
+                                "--truth", str(tmp_path / "truth.json")]) == 0
+    methods = ["mlr", "local_layer", "stepwise"]
+    summary = _run_chain(tmp_path, tmp_path / "raw.parquet", PREP, methods, True,
+                         tmp_path / "truth.parquet")
+    assert summary["data"] == "synthetic"
+    assert set(summary["headline"]["methods"]) == set(methods)
+    assert 0 < summary["headline"]["truth"]["resolution_ceiling_mean_correlation"] < 1
+    preds = read_table(tmp_path / "predictions.parquet", PREDICTIONS_SCHEMA)
+    assert len(preds) == 140 * len(methods) * 2
+    assert np.isfinite(preds["predicted"]).all()
+    for f in "abcdef":
+        assert (tmp_path / f"{f}.png").stat().st_size > 10_000
+
+
+def test_bad_input_fails_cleanly_and_leaves_nothing(tmp_path):
+    from ipsw9.reservoir.data import simulate_reservoir
+
+    raw = simulate_reservoir(n_wells=4, n_samples=120)[0]
+    raw.loc[3, "impedance"] = np.nan
+    p = tmp_path / "in.csv"
+    raw.to_csv(p, index=False)
+    with pytest.raises(ValueError, match=r"in\.csv: column 'impedance', row 4"):
+        _script("prepare")(["--params", json.dumps(PREP), "--input", str(p),
+                            "--out", str(tmp_path / "out" / "dataset.parquet"),
+                            "--meta", str(tmp_path / "out" / "dataset.json")])
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
+
+
+def test_poseidon_end_to_end(tmp_path, poseidon_path):
+    prep = {**PREP, "input_format": "poseidon", "coordinates": None,
+            "poseidon": {"resample_ms": 4.0, "target": "vp",
+                         "attributes": ["integrated_near", "integrated_mid", "integrated_far",
+                                        "envelope_mid", "bg_vel"]}}
+    methods = ["mlr", "grnn", "rbfn", "gam", "spline", "stepwise"]
+    summary = _run_chain(tmp_path, poseidon_path, prep, methods, False)
+    assert summary["data"] == "real"
+    head = summary["headline"]
+    assert head["data"]["n_wells"] == 6
+    assert 1400 < head["data"]["n_samples"] < 1600  # 12,019 rows at 0.5 ms -> 4 ms
+    scores = read_table(tmp_path / "scores.parquet", SCORES_SCHEMA)
+    assert set(scores["well"]) == {"well_01", "well_11", "well_21", "well_25", "well_27",
+                                   "well_33"}
+    # The migration velocity alone correlates 0.65-0.84 per well (PROVENANCE.md); MLR on it and
+    # the stacks must keep a clearly positive mean held-out correlation.
+    assert head["methods"]["mlr"]["nested"]["correlation"]["mean"] > 0.4
+    pd.testing.assert_index_equal(
+        pd.Index(sorted(head["methods"])), pd.Index(sorted(methods)))

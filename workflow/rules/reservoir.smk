@@ -1,0 +1,209 @@
+# Chapter 5, seismic prediction of reservoir parameters: attributes -> leave-one-well-out
+# predictions of a well log by seven methods, each under nested and the chapter's tuning.
+
+RES = config["reservoir"]
+RES_DIR = "results/reservoir"
+RES_SYNTHETIC = RES["attributes"] is None
+RES_METHODS = list(RES["methods"])
+RES_INPUT_KEYS = [
+    "input_format", "target", "well_column", "time_column", "features", "coordinates",
+    "min_samples_per_well", "on_invalid", "poseidon",
+]
+
+
+RES_RAW = RES["attributes"] if not RES_SYNTHETIC else f"{RES_DIR}/simulated/attributes.parquet"
+
+
+rule simulate_reservoir:
+    output:
+        table=f"{RES_DIR}/simulated/attributes.parquet",
+        truth_table=f"{RES_DIR}/simulated/truth.parquet",
+        truth=f"{RES_DIR}/simulated/truth.json",
+    params:
+        run=step("reservoir/simulate.py"),
+        cfg=as_json(RES["simulate"]),
+    log:
+        f"{LOGS}/reservoir/simulate_reservoir.log",
+    benchmark:
+        f"{BENCH}/reservoir/simulate_reservoir.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+    shell:
+        "{params.run} --params {params.cfg:q} --out {output.table}"
+        " --truth-table {output.truth_table} --truth {output.truth} > {log} 2>&1"
+
+
+rule prepare_reservoir:
+    input:
+        table=RES_RAW,
+    output:
+        dataset=f"{RES_DIR}/dataset.parquet",
+        meta=f"{RES_DIR}/dataset.json",
+    params:
+        run=step("reservoir/prepare.py"),
+        cfg=as_json({k: RES[k] for k in RES_INPUT_KEYS}),
+        synthetic="--synthetic" if RES_SYNTHETIC else "",
+    log:
+        f"{LOGS}/reservoir/prepare_reservoir.log",
+    benchmark:
+        f"{BENCH}/reservoir/prepare_reservoir.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+    shell:
+        "{params.run} --params {params.cfg:q} --input {input.table:q} --out {output.dataset}"
+        " --meta {output.meta} {params.synthetic} > {log} 2>&1"
+
+
+rule evaluate_reservoir:
+    input:
+        dataset=f"{RES_DIR}/dataset.parquet",
+        meta=f"{RES_DIR}/dataset.json",
+    output:
+        predictions=f"{RES_DIR}/methods/{{method}}_predictions.parquet",
+        scores=f"{RES_DIR}/methods/{{method}}_scores.parquet",
+        chosen=f"{RES_DIR}/methods/{{method}}_chosen.json",
+    wildcard_constraints:
+        method="mlr|grnn|rbfn|gam|spline|local_layer|stepwise",
+    params:
+        run=step("reservoir/evaluate.py"),
+        cfg=lambda wc: as_json(
+            {"tuning": RES["tuning"][wc.method], "criterion": RES["criterion"]}
+        ),
+    log:
+        f"{LOGS}/reservoir/evaluate_reservoir_{{method}}.log",
+    benchmark:
+        f"{BENCH}/reservoir/evaluate_reservoir_{{method}}.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+    shell:
+        "{params.run} --params {params.cfg:q} --method {wildcards.method}"
+        " --dataset {input.dataset} --meta {input.meta} --predictions {output.predictions}"
+        " --scores {output.scores} --chosen {output.chosen} --threads {threads} > {log} 2>&1"
+
+
+rule collect_reservoir:
+    input:
+        predictions=expand(f"{RES_DIR}/methods/{{m}}_predictions.parquet", m=RES_METHODS),
+        scores=expand(f"{RES_DIR}/methods/{{m}}_scores.parquet", m=RES_METHODS),
+    output:
+        predictions=f"{RES_DIR}/predictions.parquet",
+        scores=f"{RES_DIR}/scores.parquet",
+    params:
+        run=step("reservoir/collect.py"),
+    log:
+        f"{LOGS}/reservoir/collect_reservoir.log",
+    benchmark:
+        f"{BENCH}/reservoir/collect_reservoir.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+    shell:
+        "{params.run} --predictions {input.predictions} --scores {input.scores}"
+        " --out-predictions {output.predictions} --out-scores {output.scores} > {log} 2>&1"
+
+
+# Figures (name -> file stem); the stepwise and local ones only when those methods run.
+RES_FIG_NAMES = {
+    "scatter": "fig_5_9_attribute_scatter",
+    "logs": "fig_5_5_best_worst_logs",
+    "correlation": "fig_correlation_by_well",
+}
+if "stepwise" in RES_METHODS:
+    RES_FIG_NAMES["curve"] = "fig_validation_curve"
+if "local_layer" in RES_METHODS:
+    RES_FIG_NAMES["plane"] = "fig_5_14_local_layer_plane"
+    RES_FIG_NAMES["local_log"] = "fig_5_16_local_layer_log"
+RES_FIG_OUT = {
+    key: report(
+        f"{RES_DIR}/figures/{stem}.png",
+        caption=f"../report/reservoir/{stem}.rst",
+        category="5 Reservoir prediction",
+    )
+    for key, stem in RES_FIG_NAMES.items()
+}
+RES_FIG_IN = {}
+RES_FIG_ARGS = (
+    " --scatter {output.scatter} --logs {output.logs} --correlation {output.correlation}"
+)
+if "stepwise" in RES_METHODS:
+    RES_FIG_IN["stepwise"] = f"{RES_DIR}/methods/stepwise_chosen.json"
+    RES_FIG_ARGS += " --stepwise-chosen {input.stepwise} --curve {output.curve}"
+if "local_layer" in RES_METHODS:
+    RES_FIG_IN["local"] = f"{RES_DIR}/methods/local_layer_chosen.json"
+    RES_FIG_ARGS += (
+        " --local-chosen {input.local} --plane {output.plane} --local-log {output.local_log}"
+    )
+
+
+rule figures_reservoir:
+    input:
+        dataset=f"{RES_DIR}/dataset.parquet",
+        meta=f"{RES_DIR}/dataset.json",
+        predictions=f"{RES_DIR}/predictions.parquet",
+        scores=f"{RES_DIR}/scores.parquet",
+        **RES_FIG_IN,
+    output:
+        **RES_FIG_OUT,
+    params:
+        run=step("reservoir/figures.py"),
+        cfg=as_json(
+            {"tuning": {k: RES["tuning"][k] for k in ("stepwise", "local_layer")}}
+        ),
+    log:
+        f"{LOGS}/reservoir/figures_reservoir.log",
+    benchmark:
+        f"{BENCH}/reservoir/figures_reservoir.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+    shell:
+        "{params.run} --params {params.cfg:q} --dataset {input.dataset} --meta {input.meta}"
+        " --predictions {input.predictions} --scores {input.scores}"
+        + RES_FIG_ARGS
+        + " > {log} 2>&1"
+
+
+rule summary_reservoir:
+    input:
+        scores=f"{RES_DIR}/scores.parquet",
+        meta=f"{RES_DIR}/dataset.json",
+        dataset=f"{RES_DIR}/dataset.parquet",
+        chosen=expand(f"{RES_DIR}/methods/{{m}}_chosen.json", m=RES_METHODS),
+        raw=RES_RAW,
+        truth_table=[f"{RES_DIR}/simulated/truth.parquet"] if RES_SYNTHETIC else [],
+    output:
+        summary=f"{RES_DIR}/summary.json",
+    params:
+        run=step("reservoir/summary.py"),
+        cfg=as_json(RES),
+        truth=(
+            f"--truth-table {RES_DIR}/simulated/truth.parquet" if RES_SYNTHETIC else ""
+        ),
+    log:
+        f"{LOGS}/reservoir/summary_reservoir.log",
+    benchmark:
+        f"{BENCH}/reservoir/summary_reservoir.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+    shell:
+        "{params.run} --params {params.cfg:q} --scores {input.scores} --meta {input.meta}"
+        " --dataset {input.dataset} --chosen {input.chosen} {params.truth}"
+        " --inputs {input.raw:q} --out {output.summary} > {log} 2>&1"
+
+
+CHAPTER_TARGETS["reservoir"] = [
+    f"{RES_DIR}/predictions.parquet",
+    f"{RES_DIR}/scores.parquet",
+    f"{RES_DIR}/summary.json",
+    *[f"{RES_DIR}/figures/{stem}.png" for stem in RES_FIG_NAMES.values()],
+]
+
+
+rule reservoir:
+    localrule: True
+    input:
+        CHAPTER_TARGETS["reservoir"],

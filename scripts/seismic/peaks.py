@@ -1,0 +1,80 @@
+"""Peaks of every pixel's local spectrum from the cube -> peaks.parquet; Figures 3.2 and 3.3."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+import numpy as np
+
+from ipsw9.cli import configure_logging, params_arg
+from ipsw9.io import write_json, write_table
+from ipsw9.plotting import plt, save_figure
+from ipsw9.seismic.peaks import PEAKS_SCHEMA, gaussian_subtraction, peaks_from_cube
+from ipsw9.seismic.stransform import open_cube
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    params_arg(ap)
+    ap.add_argument("--cube", required=True)
+    ap.add_argument("--meta", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--stats", required=True)
+    ap.add_argument("--fig-spectrum", required=True)
+    ap.add_argument("--fig-subtraction", required=True)
+    a = ap.parse_args(argv)
+    log = configure_logging()
+    p = a.params
+    meta = json.loads(open(a.meta).read())
+    cube = open_cube(a.cube)
+    nky, nkx, ny, nx = cube.shape
+    gamma = cube.meta["gamma"]
+    n_peaks = p.get("n_peaks", 4)
+    t0 = time.perf_counter()
+    ps = peaks_from_cube(cube, n_peaks, method=p.get("method", "subtraction"), gamma=gamma,
+                         sig=p.get("pick_sig", 1.5))
+    dt = time.perf_counter() - t0
+    yy, xx = np.divmod(np.arange(ny * nx), nx)
+    write_table(ps.to_frame(yy, xx), a.out, PEAKS_SCHEMA)
+    write_json({"pixels": ny * nx, "voices": nky * nkx, "seconds": dt,
+                "pixels_per_second": ny * nx / dt, "method": p.get("method", "subtraction"),
+                "n_peaks": n_peaks}, a.stats)
+    log.info("%d pixels x %d peaks in %.2f s (%.0f px/s)", ny * nx, n_peaks, dt, ny * nx / dt)
+
+    # Figure 3.2: one pixel's local spectrum (full plane by S[-k] = conj S[k]).
+    y0, x0 = ny // 2, nx // 2
+    spec = cube.pixel(y0, x0)
+    ky, kx = cube.ky_cps, cube.kx_cps
+    unit = "Hz" if meta["sample_unit"] == "s" else "1/m"
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
+    # The half plane kx >= 0 and its mirror |S(-k)| = |S(k)| (real image).
+    im = ax[0].pcolormesh(kx, ky, spec, shading="nearest", cmap="viridis")
+    ax[0].pcolormesh(-kx[::-1], -ky[::-1], spec[::-1, ::-1], shading="nearest", cmap="viridis",
+                     vmin=im.norm.vmin, vmax=im.norm.vmax)
+    ax[0].set(xlabel="kx (cycles/trace)", ylabel="ky (cycles/sample)",
+              title=f"local spectrum |S| at pixel ({y0}, {x0})")
+    fig.colorbar(im, ax=ax[0])
+    ax[1].plot(ky / meta["sample_interval"], spec.max(axis=1), "k.-")
+    ax[1].set(xlabel=f"ky ({unit})", ylabel="max over kx of |S|", title="profile over ky")
+    save_figure(fig, a.fig_spectrum)
+
+    # Figure 3.3: the subtraction sequence at that pixel.
+    trace: list[np.ndarray] = []
+    one = gaussian_subtraction(spec[None].astype(float), ky, kx, n_peaks, gamma=gamma, trace=trace)
+    fig, axes = plt.subplots(1, len(trace), figsize=(2.6 * len(trace), 3), sharey=True)
+    vmax = float(spec.max())
+    for j, (axj, r) in enumerate(zip(axes, trace)):
+        axj.pcolormesh(kx, ky, r[0], shading="nearest", vmin=0, vmax=vmax, cmap="viridis")
+        if j < n_peaks:
+            axj.plot(one.kx[0, j], one.ky[0, j], "r+", ms=10)
+        axj.set(title="spectrum" if j == 0 else f"after {j} peak{'s' * (j > 1)}",
+                xlabel="kx (c/trace)")
+    axes[0].set_ylabel("ky (cycles/sample)")
+    save_figure(fig, a.fig_subtraction)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,64 @@
+"""results/seismic/summary.json: the chapter's headline numbers and provenance."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import pandas as pd
+
+from ipsw9.cli import configure_logging, params_arg
+from ipsw9.provenance import write_summary
+
+
+def _load(path: str) -> dict:
+    return json.loads(Path(path).read_text())
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    params_arg(ap)
+    ap.add_argument("--meta", required=True)
+    ap.add_argument("--cube", required=True)
+    ap.add_argument("--peak-stats", required=True)
+    ap.add_argument("--methods", required=True)
+    ap.add_argument("--classes", required=True)
+    ap.add_argument("--layers", required=True)
+    ap.add_argument("--sparse", required=True)
+    ap.add_argument("--inputs", nargs="*", default=[])
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args(argv)
+    configure_logging()
+    meta, cube = _load(a.meta), _load(a.cube)
+    pk, cl, la, sp = (_load(p) for p in (a.peak_stats, a.classes, a.layers, a.sparse))
+    methods = pd.read_parquet(a.methods).set_index("method")
+    headline = {
+        "image_shape": meta["shape"], "source": meta["source"],
+        "voices": cube["shape"][0] * cube["shape"][1], "n_tiles": len(cube["tiles"]),
+        "gamma": cube["gamma"],
+        "peaks_pixels_per_second": pk["pixels_per_second"],
+        "kmeans_pixels_per_second": cl["pixels_per_second"],
+        "peak_methods": {
+            m: {"dominant_found": float(r["dominant_found"]),
+                "secondary_recall": float(r["secondary_recall"]),
+                "us_per_pixel": float(r["us_per_pixel"])} for m, r in methods.iterrows()},
+        "subtraction_secondary_recall": float(methods.loc["gaussian_subtraction",
+                                                          "secondary_recall"]),
+        "boundary_fraction": la["boundary_fraction"],
+        "boundary_scores": la.get("scores"),
+        "boundary_f1_by_features": ({k: v["f1"] for k, v in la["scores_by_features"].items()}
+                                    if "scores_by_features" in la else None),
+        "lateral_correlation_z_lag4_wavenumber": la["correlation_z"][0][
+            la["lags"].index(4)] if 4 in la["lags"] else None,
+        "sparse_speedup_coarse": sp["speedup_coarse"],
+        "sparse_redundancy_ratio": sp["redundancy_ratio"],
+        "sparse_dominant_agreement_within_one_step": sp["dominant_agreement_within_one_step"],
+    }
+    write_summary(a.out, headline, chapter="seismic", inputs=a.inputs, config=a.params,
+                  synthetic=bool(meta["synthetic"]))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

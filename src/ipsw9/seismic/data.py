@@ -1,0 +1,252 @@
+"""Seismic sections in and out: validated loading and the seeded synthetic section.
+
+A section is a 2D float array ``image[y, x]``: rows ``y`` are time (or depth) samples, columns
+``x`` are traces (the layout of the proceedings' Figure 3.1 and of every file in
+``../shared/data/seismic``).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "SyntheticSection",
+    "boundary_mask",
+    "load_image",
+    "ricker",
+    "segy_sample_interval",
+    "simulate_seismic",
+    "validate_image",
+]
+
+
+def validate_image(image: np.ndarray, source: str = "<image>") -> np.ndarray:
+    """Check that ``image`` is a finite, non-constant 2D section; return it as float64.
+
+    Raises
+    ------
+    ValueError naming ``source`` and, for a non-finite value, its row and column.
+    """
+    arr = np.asarray(image)
+    if arr.ndim != 2:
+        raise ValueError(f"{source}: expected a 2D section (rows = samples, columns = traces), "
+                         f"got an array of shape {arr.shape}")
+    if arr.shape[0] < 4 or arr.shape[1] < 4:
+        raise ValueError(f"{source}: section of shape {arr.shape} is too small (need >= 4 x 4)")
+    if not np.issubdtype(arr.dtype, np.number) or np.iscomplexobj(arr):
+        raise ValueError(f"{source}: expected real numbers, got dtype {arr.dtype}")
+    arr = arr.astype(np.float64, copy=False)
+    bad = ~np.isfinite(arr)
+    if bad.any():
+        r, c = np.argwhere(bad)[0]
+        raise ValueError(f"{source}: non-finite value {float(arr[r, c])} at row {r}, column {c} "
+                         f"({int(bad.sum())} non-finite values in all)")
+    if np.ptp(arr) == 0:
+        raise ValueError(f"{source}: the section is constant (every sample = {float(arr.flat[0])}); "
+                         "it has no local spectra")
+    return arr
+
+
+def _crop_decimate(arr: np.ndarray, crop: Sequence[int] | None, decimate: Sequence[int] | None,
+                   source: str) -> np.ndarray:
+    if crop is not None:
+        if len(crop) != 4:
+            raise ValueError(f"{source}: crop must be [row0, row1, col0, col1], got {crop!r}")
+        r0, r1, c0, c1 = (int(v) for v in crop)
+        ny, nx = arr.shape
+        if not (0 <= r0 < r1 <= ny and 0 <= c0 < c1 <= nx):
+            raise ValueError(f"{source}: crop {list(crop)} outside the section of shape {arr.shape}")
+        arr = arr[r0:r1, c0:c1]
+    if decimate is not None:
+        dy, dx = (int(v) for v in decimate)
+        if dy < 1 or dx < 1:
+            raise ValueError(f"{source}: decimation factors must be >= 1, got {list(decimate)}")
+        arr = arr[::dy, ::dx]
+    return arr
+
+
+def load_image(path: str | os.PathLike[str], *, crop: Sequence[int] | None = None,
+               decimate: Sequence[int] | None = None) -> np.ndarray:
+    """Read a section from ``.npy`` or SEG-Y (``.sgy``/``.segy``, via segyio), crop, decimate.
+
+    Parameters
+    ----------
+    path : ``.npy`` holding a 2D array ``[samples, traces]``, or a SEG-Y file whose traces become
+        the columns in file order (geometry ignored, so a single 2D line of any sorting works).
+    crop : ``[row0, row1, col0, col1]`` (half-open, in samples/traces of the file), applied first.
+    decimate : ``[every_row, every_col]`` kept after cropping (no anti-alias filter: decimate
+        only data that are already band-limited, or the local spectra alias).
+
+    Returns
+    -------
+    float64 array of shape ``(rows, columns)``, validated by :func:`validate_image`.
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"{p}: no such file")
+    suffix = p.suffix.lower()
+    if suffix == ".npy":
+        try:
+            arr = np.load(p, mmap_mode="r", allow_pickle=False)
+        except ValueError as exc:
+            raise ValueError(f"{p}: not a plain numeric .npy array ({exc})") from exc
+    elif suffix in (".sgy", ".segy"):
+        import segyio
+
+        try:
+            with segyio.open(str(p), "r", ignore_geometry=True) as f:
+                arr = np.asarray(f.trace.raw[:], dtype=np.float64).T
+        except (RuntimeError, OSError) as exc:
+            raise ValueError(f"{p}: not a readable SEG-Y file ({exc})") from exc
+    else:
+        raise ValueError(f"{p}: unsupported section format '{suffix}' (use .npy or .sgy/.segy)")
+    if arr.ndim != 2:
+        return validate_image(arr, str(p))  # raises with the shape
+    arr = _crop_decimate(arr, crop, decimate, str(p))
+    return validate_image(np.array(arr, dtype=np.float64), str(p))
+
+
+def segy_sample_interval(path: str | os.PathLike[str]) -> float | None:
+    """Sample interval in seconds from a SEG-Y binary header (None if absent)."""
+    import segyio
+
+    with segyio.open(str(path), "r", ignore_geometry=True) as f:
+        dt_us = segyio.tools.dt(f, fallback_dt=0.0)
+    return dt_us * 1e-6 if dt_us > 0 else None
+
+
+def ricker(n: int, peak: float) -> np.ndarray:
+    """Ricker wavelet of ``n`` samples (centred) with peak frequency ``peak`` in cycles/sample.
+
+    ``w(t) = (1 - 2 pi^2 f^2 t^2) exp(-pi^2 f^2 t^2)``, unit maximum at ``t = 0``.
+    """
+    t = np.arange(n) - (n - 1) / 2
+    a = (np.pi * peak * t) ** 2
+    return (1 - 2 * a) * np.exp(-a)
+
+
+@dataclass
+class SyntheticSection:
+    """Output of :func:`simulate_seismic`.
+
+    image : (Ny, Nx) float64 seismic section (reflectivity * Ricker + noise).
+    layers : (Ny, Nx) int16 unit (layer) index of every pixel: the planted truth.
+    boundaries : (Ny, Nx) bool, True where the unit index differs from the pixel below or to the
+        right (4-neighbour unit boundaries, including across the fault).
+    truth : the model parameters and, per unit, its characteristic vertical wavenumber.
+    """
+
+    image: np.ndarray
+    layers: np.ndarray
+    boundaries: np.ndarray
+    truth: dict[str, Any] = field(default_factory=dict)
+
+
+def boundary_mask(layers: np.ndarray) -> np.ndarray:
+    """Pixels whose unit index differs from the pixel below or to the right, shape of ``layers``."""
+    b = np.zeros(layers.shape, dtype=bool)
+    b[:-1, :] |= layers[:-1, :] != layers[1:, :]
+    b[:, :-1] |= layers[:, :-1] != layers[:, 1:]
+    return b
+
+
+def simulate_seismic(shape: Sequence[int] = (160, 256), *, seed: int = 0, snr_db: float = 10.0,
+                     n_units: int = 5, wavelet_peak: float = 0.09,
+                     periods: Sequence[float] | None = None, anticline_height: float = 0.08,
+                     fault_throw: float = 0.06, fault_dip_deg: float = 60.0) -> SyntheticSection:
+    """Seeded layered section: anticline, reef mound, normal fault and channel (issue 5's model).
+
+    The model, in stratigraphic time ``tau(y, x)`` (in samples):
+
+    * ``tau = y + u(x) * taper(y) - T * [x right of the fault plane]``: an anticline uplift
+      ``u(x) = h Ny exp(-((x - xa)/wa)^2)`` growing with depth (``taper = y/Ny``), and a normal
+      fault of throw ``T = fault_throw * Ny`` whose plane ``x_f(y) = x0 + y / tan(dip)`` dips to
+      the right (hanging wall down on the right).
+    * ``n_units`` units bounded by flat ``tau`` levels; unit ``i`` has a cyclic reflectivity of
+      period ``periods[i]`` samples (a characteristic vertical wavenumber ``1/period``) with a
+      random amplitude modulation, so the units differ in their local spectra (seismic facies).
+    * a reef mound (unit ``n_units``) grown on the top of unit 2: chaotic, weak reflectivity;
+    * a channel (unit ``n_units + 1``) cut into the top of unit 1 and filled with flat-lying beds
+      of its own period (onlap fill, not following ``tau``).
+    * each trace is convolved with a Ricker wavelet (peak ``wavelet_peak`` cycles/sample), and
+      white Gaussian noise is added at ``snr_db`` (10 log10 of signal over noise variance).
+
+    Returns
+    -------
+    :class:`SyntheticSection` with the image, the unit index (truth) and boundary mask.
+    """
+    ny, nx = (int(v) for v in shape)
+    if ny < 16 or nx < 16:
+        raise ValueError(f"shape {shape!r} too small for the synthetic model (need >= 16 x 16)")
+    rng = np.random.default_rng(seed)
+    if periods is None:
+        periods = np.geomspace(4.5, 20.0, n_units)[rng.permutation(n_units)]
+    periods = np.asarray(periods, dtype=float)
+    if periods.shape != (n_units,):
+        raise ValueError(f"periods must have n_units={n_units} values, got {periods.shape}")
+    y = np.arange(ny, dtype=float)[:, None]
+    x = np.arange(nx, dtype=float)[None, :]
+    # Anticline uplift, growing with depth so that shallow units drape over it.
+    xa, wa = 0.3 * nx, 0.18 * nx
+    uplift = anticline_height * ny * np.exp(-(((x - xa) / wa) ** 2)) * (y / ny)
+    # Normal fault on the right: hanging wall (right of the plane) moved down by `throw`.
+    throw = fault_throw * ny
+    x_fault = 0.72 * nx + y / np.tan(np.radians(fault_dip_deg))
+    hanging = x > x_fault
+    tau = y + uplift - throw * hanging
+    # Unit boundaries: flat tau levels with jittered thicknesses.
+    thick = rng.uniform(0.7, 1.3, n_units)
+    levels = np.concatenate([[-np.inf], np.cumsum(thick / thick.sum())[:-1] * ny, [np.inf]])
+    layers = (np.searchsorted(levels, tau, side="right") - 1).astype(np.int16)
+    # Cyclic reflectivity per unit, sampled along tau (laterally continuous along strata).
+    t_fine = np.arange(-ny, 2 * ny, 0.25)
+    tau_c = np.clip(tau, t_fine[0], t_fine[-1])
+    refl = np.zeros((ny, nx))
+    for i in range(n_units):  # a handful of units, each vectorised over the whole section
+        phase = rng.uniform(0, 2 * np.pi)
+        envelope = 1.0 + 0.3 * np.sin(2 * np.pi * t_fine / rng.uniform(30, 60) + phase)
+        series = envelope * np.sign(np.sin(2 * np.pi * t_fine / periods[i] + phase))
+        series += 0.3 * rng.standard_normal(t_fine.size)
+        r_i = np.interp(tau_c, t_fine, series)
+        refl = np.where(layers == i, r_i, refl)
+    # Reef mound on top of unit 2 (tau just above its top level): chaotic, weak reflectivity.
+    top2 = levels[min(3, n_units)]
+    xr, wr, hr = 0.5 * nx, 0.1 * nx, 0.12 * ny
+    mound = hr * np.clip(1 - ((x - xr) / wr) ** 2, 0, None)
+    reef = (tau < top2) & (tau > top2 - mound) & ~hanging
+    refl = np.where(reef, 0.4 * rng.standard_normal((ny, nx)), refl)
+    layers = np.where(reef, n_units, layers)
+    # Channel cut into the top of unit 1, filled with flat beds (in y, not tau).
+    top1 = levels[min(2, n_units)]
+    xc, wc, dc = 0.15 * nx, 0.08 * nx, 0.07 * ny
+    depth = dc * np.sqrt(np.clip(1 - ((x - xc) / wc) ** 2, 0, None))
+    channel = (tau >= top1) & (tau < top1 + depth)
+    p_ch = 0.5 * (periods.min() + periods.max()) + 1.5
+    refl = np.where(channel, np.sign(np.sin(2 * np.pi * y / p_ch)) + 0 * x, refl)
+    layers = np.where(channel, n_units + 1, layers).astype(np.int16)
+    # Convolve every trace with the Ricker wavelet (FFT along the time axis, zero-padded).
+    w = ricker(min(ny, int(6 / wavelet_peak) | 1), wavelet_peak)
+    nfft = 1 << int(np.ceil(np.log2(ny + w.size)))
+    spec = np.fft.rfft(refl, nfft, axis=0) * np.fft.rfft(w, nfft)[:, None]
+    signal = np.fft.irfft(spec, nfft, axis=0)[w.size // 2: w.size // 2 + ny]
+    noise_sd = signal.std() * 10 ** (-snr_db / 20)
+    image = signal + noise_sd * rng.standard_normal((ny, nx))
+    truth = {
+        "model": "layered reflectivity (cyclic per unit) + anticline + reef mound + normal fault"
+                 " + channel, Ricker-convolved, white noise",
+        "shape": [ny, nx], "seed": seed, "snr_db": snr_db, "wavelet_peak_cps": wavelet_peak,
+        "n_units": n_units, "unit_periods_samples": periods.tolist(),
+        "unit_ky_cps": (1 / periods).tolist(), "channel_period_samples": p_ch,
+        "unit_levels_tau": levels[1:-1].tolist(), "fault_throw_samples": throw,
+        "fault_dip_deg": fault_dip_deg, "anticline_height_samples": anticline_height * ny,
+        "unit_names": [f"unit_{i}" for i in range(n_units)] + ["reef", "channel"],
+        "noise_sd": float(noise_sd),
+    }
+    return SyntheticSection(image=image, layers=layers, boundaries=boundary_mask(layers),
+                            truth=truth)

@@ -1,0 +1,277 @@
+"""Layer and edge detection from local-spectrum peaks, with a surrogate null (section 3.5).
+
+Section 3.5 asks for "a statistical test that can distinguish correlations that come from data
+with those that are merely a reflection of the slowly changing nature of the S-transform".  The
+null here is a *phase-randomised surrogate*: an image with the same 2D amplitude spectrum as the
+data and random phases (a stationary Gaussian field), run through the same transform and peak
+picking.  Any continuity or contrast it shows is the transform's own smoothness.
+
+* :func:`contrast_map` - at each pixel, the standardised difference of mean peak attributes in
+  windows above/below (layer boundaries) and left/right (faults, edges of bodies).
+* :func:`detect_boundaries` - per-pixel p-values against the pooled surrogate contrasts,
+  Benjamini-Hochberg FDR, then thinning to ridge lines.
+* :func:`neighbour_correlation` - the correlation of peak attributes between pixels ``lag``
+  traces apart (lateral continuity), for the data and the surrogates.
+* :func:`boundary_scores` - precision/recall/F1 against planted boundaries with a tolerance.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from ipsw9.seismic.peaks import PeakSet, gaussian_subtraction, pick_gaus1
+from ipsw9.seismic.stransform import stransform2d
+
+# Attributes (rows of attribute_maps) used for edges: |k_1|, log A_1, A_2/A_1.  The dip is left
+# out: it is noisy where the dominant peak sits on the kx = 0 line.
+EDGE_ATTRIBUTES = (0, 2, 3)
+
+__all__ = [
+    "EDGE_ATTRIBUTES",
+    "EdgeResult",
+    "attribute_maps",
+    "boundary_scores",
+    "contrast_map",
+    "correlation_test",
+    "detect_boundaries",
+    "local_peaks",
+    "neighbour_correlation",
+    "phase_surrogate",
+    "robust_scale",
+    "trace_attributes",
+]
+
+
+def local_peaks(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, *, gamma: float = 1.0,
+                n_peaks: int = 2, workers: int = 1, method: str = "subtraction",
+                sig: float = 1.5) -> PeakSet:
+    """Transform ``image`` in memory (single precision) and pick ``n_peaks`` per pixel.
+
+    ``ky, kx`` are integer voice indices; ``method`` as in
+    :func:`~ipsw9.seismic.peaks.peaks_from_cube`.  Memory ``4 nky nkx Ny Nx`` bytes for the
+    amplitudes: for large images use the cube on disk.
+    """
+    ny, nx = image.shape
+    amp = np.abs(stransform2d(image, ky, kx, gamma, precision="single", workers=workers))
+    spectra = amp.reshape(len(ky) * len(kx), ny * nx).T.reshape(ny * nx, len(ky), len(kx))
+    if method == "pick":
+        return pick_gaus1(spectra, ky / ny, kx / nx, n_peaks, sig=sig)
+    return gaussian_subtraction(spectra, ky / ny, kx / nx, n_peaks, gamma=gamma)
+
+
+def attribute_maps(peaks: PeakSet, shape: tuple[int, int]) -> np.ndarray:
+    """Sign-free peak attributes, shape (4, Ny, Nx): ``|k_1|`` (cycles/sample), ``dip_1``
+    (degrees), ``log A_1`` and ``A_2/A_1``.
+
+    ``ky`` itself is not used: on the ``kx = 0`` line the peak and its mirror are equal and the
+    sign of ``ky`` is arbitrary.
+    """
+    a1 = np.maximum(peaks.amplitude[:, 0], np.finfo(float).tiny)
+    f = np.stack([peaks.wavenumber[:, 0], peaks.dip_deg[:, 0], np.log(a1),
+                  peaks.amplitude[:, 1] / a1])
+    return f.reshape(4, *shape)
+
+
+def trace_attributes(image: np.ndarray) -> np.ndarray:
+    """Baseline without the S-transform: per-trace complex-trace attributes, shape (2, Ny, Nx).
+
+    ``log`` envelope and instantaneous frequency (cycles/sample) of the analytic signal along
+    the time axis (Hilbert transform), smoothed over 5 samples: what an interpreter gets from a
+    plain trace-attribute edge detector, to compare the local-spectrum attributes against.
+    """
+    from scipy.signal import hilbert
+
+    z = hilbert(np.asarray(image, dtype=float), axis=0)
+    env = np.abs(z)
+    dphi = np.angle(z[1:] * np.conj(z[:-1])) / (2 * np.pi)
+    inst = np.concatenate([dphi[:1], dphi], axis=0)
+    f = np.stack([np.log(env + 1e-12 * env.max()), np.abs(inst)])
+    return ndimage.uniform_filter1d(f, 5, axis=1, mode="nearest")
+
+
+def robust_scale(features: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per-attribute median and MAD-scale (SD where the MAD is 0), shapes (F, 1, 1).
+
+    Surrogates are standardised with the *data's* centre and scale, so that contrasts are in
+    the same units for data and null.
+    """
+    f = features.reshape(features.shape[0], -1)
+    med = np.median(f, axis=1)
+    mad = 1.4826 * np.median(np.abs(f - med[:, None]), axis=1)
+    sd = f.std(axis=1)
+    scale = np.where(mad > 0, mad, np.where(sd > 0, sd, 1.0))
+    return med[:, None, None], scale[:, None, None]
+
+
+def _side_means(f: np.ndarray, w: int, axis: int) -> tuple[np.ndarray, np.ndarray]:
+    """Means of ``f`` over the ``w`` samples strictly before and strictly after each pixel
+    along ``axis`` (cumulative sums, O(size)); NaN where the window leaves the array."""
+    n = f.shape[axis]
+    c = np.cumsum(f, axis=axis)
+    c = np.concatenate([np.zeros_like(np.take(c, [0], axis=axis)), c], axis=axis)
+    idx = np.arange(n)
+    shape = [1] * f.ndim
+    shape[axis] = n
+
+    def box(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+        ok = ((lo >= 0) & (hi <= n)).reshape(shape)
+        lo_c, hi_c = np.clip(lo, 0, n), np.clip(hi, 0, n)
+        m = (np.take(c, hi_c, axis=axis) - np.take(c, lo_c, axis=axis)) / w
+        return np.where(ok, m, np.nan)
+
+    return box(idx - w, idx), box(idx + 1, idx + 1 + w)
+
+
+def contrast_map(features: np.ndarray, half_window: int = 4, lateral: int | None = None,
+                 *, return_parts: bool = False
+                 ) -> np.ndarray | tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Edge strength ``E[y, x] = max(D_v, D_h)``, shape (Ny, Nx), NaN near the borders.
+
+    ``D_v``: root-mean-square over the (standardised) attributes of the difference between the
+    mean over the box of ``half_window`` rows directly above the pixel and the box directly
+    below, each box ``2 lateral + 1`` traces wide (``lateral`` defaults to ``2 half_window``):
+    averaging sideways rewards laterally continuous changes (layer boundaries) over the
+    speckle of a stationary field.  ``D_h``: the same with left/right boxes (faults, flanks of
+    bodies).  Box means by uniform filters and cumulative sums, O(F Ny Nx).  The transform's
+    smoothness leaves ``E`` without a textbook null; :func:`detect_boundaries` calibrates it
+    with surrogates.  ``return_parts`` also returns ``D_v`` and ``D_h``.
+    """
+    w = int(half_window)
+    lat = 2 * w if lateral is None else int(lateral)
+    f = np.asarray(features, dtype=float)
+    out = []
+    for axis, across in ((1, 2), (2, 1)):
+        m = ndimage.uniform_filter1d(f, 2 * lat + 1, axis=across, mode="nearest")
+        ma, mb = _side_means(m, w, axis)
+        out.append(np.sqrt(((ma - mb) ** 2).mean(0)))
+    e = np.fmax(out[0], out[1])
+    return (e, out[0], out[1]) if return_parts else e
+
+
+def phase_surrogate(image: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """Same 2D amplitude spectrum as ``image``, random phases (real, Hermitian-symmetric).
+
+    The phases are those of the DFT of white noise, so the surrogate is real; the mean (DC) is
+    kept.
+    """
+    spec = np.fft.rfft2(image)
+    noise_phase = np.angle(np.fft.rfft2(rng.standard_normal(image.shape)))
+    noise_phase[0, 0] = 0.0
+    return np.fft.irfft2(np.abs(spec) * np.exp(1j * noise_phase), s=image.shape)
+
+
+def correlation_test(data: np.ndarray, surrogates: Sequence[np.ndarray]) -> dict[str, np.ndarray]:
+    """Is the data's pixel-to-pixel correlation more than the transform's own smoothness gives?
+
+    ``data`` (F, L) and each surrogate (F, L) from :func:`neighbour_correlation`.  Returns the
+    surrogate mean and SD, the z-score ``(r - mean) / sd`` and the one-sided Monte-Carlo p-value
+    ``(1 + #{r_sur >= r}) / (1 + n)`` per attribute and lag.
+    """
+    sur = np.stack(surrogates)
+    mean, sd = sur.mean(0), sur.std(0, ddof=1) if len(sur) > 1 else np.zeros(data.shape)
+    z = np.where(sd > 0, (data - mean) / np.where(sd > 0, sd, 1), np.nan)
+    p = (1 + (sur >= data[None]).sum(0)) / (1 + len(sur))
+    return {"null_mean": mean, "null_sd": sd, "z": z, "pvalue": p}
+
+
+def neighbour_correlation(features: np.ndarray, lags: Sequence[int]) -> np.ndarray:
+    """Pearson correlation of each attribute between pixels ``lag`` traces apart (along x).
+
+    Returns (F, len(lags)); the chapter's "correlations between spectral peaks as one moves from
+    pixel to pixel".
+    """
+    out = np.empty((features.shape[0], len(lags)))
+    for j, lag in enumerate(lags):  # a few lags, each over all pixels
+        a = features[:, :, :-lag].reshape(features.shape[0], -1)
+        b = features[:, :, lag:].reshape(features.shape[0], -1)
+        a = a - a.mean(1, keepdims=True)
+        b = b - b.mean(1, keepdims=True)
+        den = np.sqrt((a**2).sum(1) * (b**2).sum(1))
+        out[:, j] = np.where(den > 0, (a * b).sum(1) / np.where(den > 0, den, 1), 0.0)
+    return out
+
+
+def _bh(p: np.ndarray, alpha: float) -> np.ndarray:
+    """Benjamini-Hochberg rejections for the flat array ``p`` at FDR ``alpha``."""
+    order = np.argsort(p)
+    m = p.size
+    ok = p[order] <= alpha * np.arange(1, m + 1) / m
+    k = np.flatnonzero(ok).max() + 1 if ok.any() else 0
+    rej = np.zeros(m, dtype=bool)
+    rej[order[:k]] = True
+    return rej
+
+
+@dataclass
+class EdgeResult:
+    """``boundaries`` (Ny, Nx) bool; ``pvalue`` (Ny, Nx); ``contrast`` (Ny, Nx); ``null_q95``
+    the 95th percentile of the surrogate contrasts; ``n_null`` pooled surrogate values."""
+
+    boundaries: np.ndarray
+    pvalue: np.ndarray
+    contrast: np.ndarray
+    null_q95: float
+    n_null: int
+
+
+def detect_boundaries(contrast: np.ndarray, null_contrasts: Sequence[np.ndarray], *,
+                      alpha: float = 0.05, half_window: int = 4,
+                      vertical: np.ndarray | None = None, correction: str = "none"
+                      ) -> EdgeResult:
+    """Boundaries where the contrast exceeds what phase-randomised surrogates produce.
+
+    p-value of pixel ``i``: ``(1 + #{null >= E_i}) / (1 + n_null)`` over the pooled (stationary)
+    surrogate contrasts; significant where ``p <= alpha`` (``correction="none"``: a pointwise
+    test, the surrogate's ``1 - alpha`` quantile as threshold) or by Benjamini-Hochberg FDR at
+    ``alpha`` (``"bh"``; with tens of thousands of strongly correlated pixel tests it keeps only
+    the strongest edges); then thinning to ridge lines: a pixel is kept if
+    ``E`` is the maximum within ``half_window`` across the edge, i.e. vertically where the
+    vertical contrast dominates (``vertical``, from ``contrast_map(..., return_parts=True)``:
+    ``D_v >= D_h``) and horizontally elsewhere (default: vertically everywhere).
+    """
+    null = np.sort(np.concatenate([n[np.isfinite(n)] for n in null_contrasts]))
+    if null.size == 0:
+        raise ValueError("no finite surrogate contrasts (image too small for the window?)")
+    e = np.where(np.isfinite(contrast), contrast, -np.inf)
+    exceed = null.size - np.searchsorted(null, e, side="left")
+    p = (1 + exceed) / (1 + null.size)
+    p = np.where(np.isfinite(contrast), p, 1.0)
+    if correction == "bh":
+        sig = _bh(p.ravel(), alpha).reshape(p.shape)
+    elif correction == "none":
+        sig = p <= alpha
+    else:
+        raise ValueError(f"correction must be 'none' or 'bh', got {correction!r}")
+    size = 2 * half_window + 1
+    ridge_v = e >= ndimage.maximum_filter1d(e, size, axis=0, mode="nearest")
+    ridge_h = e >= ndimage.maximum_filter1d(e, size, axis=1, mode="nearest")
+    vert = np.ones(e.shape, dtype=bool) if vertical is None else np.asarray(vertical, bool)
+    ridge = np.where(vert, ridge_v, ridge_h)
+    return EdgeResult(boundaries=sig & ridge, pvalue=p, contrast=contrast,
+                      null_q95=float(np.quantile(null, 0.95)), n_null=int(null.size))
+
+
+def boundary_scores(detected: np.ndarray, truth: np.ndarray, tolerance: float = 2.0,
+                    margin: int = 0) -> dict[str, float]:
+    """Precision, recall and F1 of a boundary map with a distance ``tolerance`` (pixels).
+
+    Precision: share of detected pixels within ``tolerance`` of a true boundary; recall: share of
+    true boundary pixels within ``tolerance`` of a detection.  ``margin`` pixels at the image
+    border (where no contrast is defined) are excluded from both.
+    """
+    det = np.asarray(detected, bool)
+    tru = np.asarray(truth, bool)
+    inner = np.zeros(det.shape, dtype=bool)
+    inner[margin: det.shape[0] - margin, margin: det.shape[1] - margin] = True
+    d_true = ndimage.distance_transform_edt(~tru) if tru.any() else np.full(det.shape, np.inf)
+    d_det = ndimage.distance_transform_edt(~det) if det.any() else np.full(det.shape, np.inf)
+    nd, nt = (det & inner).sum(), (tru & inner).sum()
+    precision = float((d_true[det & inner] <= tolerance).mean()) if nd else 0.0
+    recall = float((d_det[tru & inner] <= tolerance).mean()) if nt else 0.0
+    f1 = 2 * precision * recall / (precision + recall) if precision + recall > 0 else 0.0
+    return {"precision": precision, "recall": recall, "f1": f1, "n_detected": int(nd),
+            "n_true": int(nt)}

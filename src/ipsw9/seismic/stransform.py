@@ -1,0 +1,528 @@
+"""The S-transform (Stockwell transform) of a section, eq. (3.1) with an isotropic window.
+
+Definition (issue 5), for an image ``h[y, x]`` of shape ``(Ny, Nx)`` with 2D DFT ``H[p, q]`` and a
+voice given by integer DFT indices ``(ky, kx)``, normalised ``nu = (ky/Ny, kx/Nx)`` cycles/sample::
+
+    S[ky, kx; y, x] = (1/(Ny Nx)) sum_{p,q} H[(p+ky) mod Ny, (q+kx) mod Nx] G(p, q)
+                      exp(+2 pi i (p y/Ny + q x/Nx)),
+    G(p, q) = exp(-2 pi^2 gamma^2 ((p'/Ny)^2 + (q'/Nx)^2) / |nu|^2),
+
+``p', q'`` the signed frequency indices and ``S = mean(h)`` for ``nu = 0``.  In the space domain
+this is eq. (3.1): ``h`` times the carrier ``exp(-2 pi i k.x')`` smoothed by the periodic Gaussian
+window ``w = IDFT(G)`` whose width scales as ``gamma / |nu|``.  It follows that
+``sum_{y,x} S[k; y, x] = H[k]`` and, for a real image, ``S[-k] = conj(S[k])``.
+
+Every voice costs at most one inverse FFT of the image size (the floor of the algorithm), less
+for the low voices whose window is narrow: the FFT is pruned to the window's support
+(measured against bare ``ifft2`` calls in ``benchmarks/seismic_stransform.py``).  The full 4D cube is streamed voice by voice to disk
+(:func:`write_cube`) as float32 amplitude (and optionally phase) on the half plane ``kx >= 0``,
+and read back one pixel's local spectrum or one voice at a time (:class:`STCube`).
+
+Every pixel's local spectrum is on the same wavevector grid (the voices), which answers the
+chapter's issue 3 (section 3.6) about position grids that change with the wavevector.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import resource
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import scipy.fft as sfft
+
+from ipsw9.io import atomic_path, write_json
+
+__all__ = [
+    "STCube",
+    "open_cube",
+    "split_voices",
+    "stransform1d",
+    "stransform2d",
+    "stransform2d_reference",
+    "stransform2d_spatial",
+    "voice_grid",
+    "window",
+    "write_cube",
+    "write_tile_index",
+]
+
+CUBE_FORMAT = "ipsw9.seismic.stcube/1"
+TILES_FORMAT = "ipsw9.seismic.stcube-tiles/1"
+
+
+def window(n: int, nu2: float, gamma: float = 1.0, dtype: type = np.float64) -> np.ndarray:
+    """One axis of the separable Gaussian ``G``: ``exp(-2 pi^2 gamma^2 (p'/n)^2 / |nu|^2)``.
+
+    ``n`` samples on the axis (signed frequency order of ``fftfreq``); ``nu2 = |nu|^2`` in
+    (cycles/sample)^2.  For ``nu2 == 0`` this is the Kronecker delta at ``p' = 0`` (so the voice
+    ``nu = 0`` is the mean).  ``G(p, q) = window(Ny)[p] * window(Nx)[q]``.
+    """
+    f = sfft.fftfreq(n)
+    if nu2 == 0:
+        return (f == 0).astype(dtype)
+    return np.exp(-2 * np.pi**2 * gamma**2 * f**2 / nu2).astype(dtype)
+
+
+def _axis_window(n: int, nu2: np.ndarray, gamma: float, dtype: type) -> np.ndarray:
+    """Windows for many voices at once: shape ``(len(nu2), n)``."""
+    f2 = sfft.fftfreq(n) ** 2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        g = np.exp(-2 * np.pi**2 * gamma**2 * f2[None, :] / nu2[:, None])
+    zero = nu2 == 0
+    if zero.any():
+        g[zero] = (f2 == 0)[None, :]
+    return g.astype(dtype)
+
+
+def _as_index(k: Sequence[int] | np.ndarray, name: str) -> np.ndarray:
+    arr = np.atleast_1d(np.asarray(k))
+    if arr.ndim != 1 or arr.size == 0:
+        raise ValueError(f"{name} must be a non-empty 1D array of integer DFT indices")
+    if not np.issubdtype(arr.dtype, np.integer):
+        if not np.all(arr == np.round(arr)):
+            raise ValueError(f"{name} must hold integer DFT indices, got {arr[:5]}...")
+        arr = arr.astype(np.int64)
+    return arr.astype(np.int64)
+
+
+def _complex_dtype(precision: str) -> type:
+    if precision not in ("single", "double"):
+        raise ValueError(f"precision must be 'single' or 'double', got {precision!r}")
+    return np.complex64 if precision == "single" else np.complex128
+
+
+def _check_image(image: np.ndarray) -> np.ndarray:
+    arr = np.asarray(image)
+    if arr.ndim != 2:
+        raise ValueError(f"image must be 2D (rows = samples, columns = traces), got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError("image holds non-finite values")
+    return arr
+
+
+def _voice_batches(image: np.ndarray, kyv: np.ndarray, kxv: np.ndarray, gamma: float,
+                   precision: str, batch: int, workers: int
+                   ) -> Iterator[tuple[int, np.ndarray]]:
+    """Yield ``(start, S)`` with ``S`` of shape ``(b, Ny, Nx)`` for consecutive voices.
+
+    ``kyv, kxv`` are the flattened voice indices (same length).  The window ``G`` is separable
+    and Gaussian, so ``H(p + k) G(p)`` vanishes (below ``tiny`` = 1e-3 of the precision's
+    epsilon, relative to the peak of ``G``) outside a block of ``P`` rows and ``Q`` columns.
+    Each voice is then a *pruned* 2D inverse FFT: the first 1D pass runs only over the ``P``
+    non-zero rows (or ``Q`` columns, whichever is fewer), the second over the full image.  That
+    is at most one full ``ifft2`` per voice and much less for the low voices; the result equals
+    the definition to the working precision (the dropped terms are below its rounding).
+    The shifted spectrum ``H[(p+ky) mod Ny, (q+kx) mod Nx]`` is a gather from the spectrum
+    tiled 2x2 restricted to the block.  The yielded array is a work buffer, overwritten by the
+    next batch: consumers copy (or reduce) it before asking for more.
+    """
+    if gamma <= 0:
+        raise ValueError(f"gamma must be > 0, got {gamma}")
+    ny, nx = image.shape
+    cdt = _complex_dtype(precision)
+    rdt = np.float32 if cdt is np.complex64 else np.float64
+    tiny = 1e-3 * np.finfo(rdt).eps
+    spec = sfft.fft2(image.astype(rdt, copy=False), workers=workers).astype(cdt, copy=False)
+    tiled = np.tile(spec, (2, 2))
+    nu2 = (kyv / ny) ** 2 + (kxv / nx) ** 2
+    gy = _axis_window(ny, nu2, gamma, rdt)
+    gx = _axis_window(nx, nu2, gamma, rdt)
+    oy, ox = kyv % ny, kxv % nx
+    out = np.empty((min(batch, len(kyv)), ny, nx), dtype=cdt)
+    for start in range(0, len(kyv), batch):
+        stop = min(start + batch, len(kyv))
+        for j, v in enumerate(range(start, stop)):  # loop over voices, each a whole image
+            rsel = np.flatnonzero(gy[v] > tiny)
+            csel = np.flatnonzero(gx[v] > tiny)
+            blk = tiled[np.ix_(oy[v] + rsel, ox[v] + csel)]
+            blk *= gy[v][rsel][:, None]
+            blk *= gx[v][csel][None, :]
+            full = out[j]
+            full[...] = 0
+            if rsel.size <= csel.size:
+                part = np.zeros((rsel.size, nx), dtype=cdt)
+                part[:, csel] = blk
+                full[rsel] = sfft.ifft(part, axis=1, overwrite_x=True, workers=workers)
+                full[...] = sfft.ifft(full, axis=0, workers=workers)
+            else:
+                part = np.zeros((ny, csel.size), dtype=cdt)
+                part[rsel] = blk
+                full[:, csel] = sfft.ifft(part, axis=0, overwrite_x=True, workers=workers)
+                full[...] = sfft.ifft(full, axis=1, workers=workers)
+        yield start, out[: stop - start]
+
+
+def stransform2d(image: np.ndarray, ky: Sequence[int], kx: Sequence[int], gamma: float = 1.0,
+                 *, precision: str = "double", workers: int = 1) -> np.ndarray:
+    """2D S-transform on the Cartesian product of voices ``ky x kx`` (eq. 3.1, issue 5).
+
+    Parameters
+    ----------
+    image : (Ny, Nx) real (or complex) section.
+    ky, kx : integer DFT indices of the voices (any sign; taken modulo Ny, Nx).
+    gamma : window width factor (> 0): the Gaussian window's standard deviation is
+        ``gamma / (2 pi |nu|)`` samples in space and ``|nu| / (2 pi gamma)`` cycles/sample in
+        wavenumber.
+    precision : ``"double"`` (complex128) or ``"single"`` (complex64).
+
+    Returns
+    -------
+    complex array of shape ``(len(ky), len(kx), Ny, Nx)``.
+    """
+    img = _check_image(image)
+    kyi, kxi = _as_index(ky, "ky"), _as_index(kx, "kx")
+    kyv, kxv = (g.ravel() for g in np.meshgrid(kyi, kxi, indexing="ij"))
+    ny, nx = img.shape
+    out = np.empty((kyv.size, ny, nx), dtype=_complex_dtype(precision))
+    for start, s in _voice_batches(img, kyv, kxv, gamma, precision, 16, workers):
+        out[start: start + len(s)] = s
+    return out.reshape(kyi.size, kxi.size, ny, nx)
+
+
+def stransform1d(signal: np.ndarray, k: Sequence[int], gamma: float = 1.0) -> np.ndarray:
+    """1D S-transform (Stockwell, Mansinha & Lowe 1996 for ``gamma = 1``), same definition in 1D.
+
+    ``S[k; t] = (1/N) sum_p H[(p+k) mod N] exp(-2 pi^2 gamma^2 p'^2 / k^2) exp(2 pi i p t / N)``,
+    ``S = mean(h)`` for ``k = 0``.
+
+    Parameters
+    ----------
+    signal : (N,) samples.
+    k : integer DFT indices (voices).
+
+    Returns
+    -------
+    complex128 array of shape ``(len(k), N)``.
+    """
+    h = np.asarray(signal)
+    if h.ndim != 1:
+        raise ValueError(f"signal must be 1D, got shape {h.shape}")
+    if gamma <= 0:
+        raise ValueError(f"gamma must be > 0, got {gamma}")
+    ki = _as_index(k, "k")
+    n = h.size
+    spec = sfft.fft(h)
+    idx, g = _plan1d(n, ki.tobytes(), float(gamma))
+    return sfft.ifft(spec[idx] * g, axis=-1, overwrite_x=True)
+
+
+@lru_cache(maxsize=16)
+def _plan1d(n: int, k_bytes: bytes, gamma: float) -> tuple[np.ndarray, np.ndarray]:
+    """Shift indices and windows of a 1D voice set (cached: they do not depend on the signal)."""
+    ki = np.frombuffer(k_bytes, dtype=np.int64)
+    idx = (np.arange(n)[None, :] + ki[:, None]) % n
+    return idx, _axis_window(n, (ki / n) ** 2.0, gamma, np.float64)
+
+
+def stransform2d_reference(image: np.ndarray, ky: Sequence[int], kx: Sequence[int],
+                           gamma: float = 1.0) -> np.ndarray:
+    """Plain per-voice evaluation of the definition with explicit DFT matrices (for tests).
+
+    Independent of :func:`stransform2d`'s batching, tiling and FFTs: ``S = (1/(Ny Nx))
+    E_y (roll(H) * G) E_x^T`` with ``E[y, p] = exp(2 pi i p y / N)`` and ``G`` built in full.
+    Cost ``O(Ny Nx (Ny + Nx))`` per voice; shape ``(len(ky), len(kx), Ny, Nx)``.
+    """
+    img = np.asarray(image, dtype=float)
+    ny, nx = img.shape
+    ey = np.exp(2j * np.pi * np.outer(np.arange(ny), np.arange(ny)) / ny)
+    ex = np.exp(2j * np.pi * np.outer(np.arange(nx), np.arange(nx)) / nx)
+    spec = ey.conj() @ img @ ex.conj().T  # forward DFT by the same matrices
+    fy, fx = np.fft.fftfreq(ny)[:, None], np.fft.fftfreq(nx)[None, :]
+    out = np.empty((len(ky), len(kx), ny, nx), dtype=complex)
+    for i, a in enumerate(ky):
+        for j, b in enumerate(kx):
+            nu2 = (a / ny) ** 2 + (b / nx) ** 2
+            if nu2 == 0:
+                g = ((fy == 0) & (fx == 0)).astype(float)
+            else:
+                g = np.exp(-2 * np.pi**2 * gamma**2 * (fy**2 + fx**2) / nu2)
+            shifted = np.roll(spec, (-a, -b), axis=(0, 1))
+            out[i, j] = ey @ (shifted * g) @ ex.T / (ny * nx)
+    return out
+
+
+def stransform2d_spatial(image: np.ndarray, ky: Sequence[int], kx: Sequence[int],
+                         gamma: float = 1.0) -> np.ndarray:
+    """Direct space-domain evaluation of eq. (3.1) (periodic), for the speed-up benchmark.
+
+    ``S[k; y, x] = sum_{y', x'} h[y', x'] w_k(y - y', x - x') exp(-2 pi i k . x')``, where the
+    periodic Gaussian window ``w_k = IDFT(G_k)``.  ``O((Ny Nx)^2)`` per voice.
+    """
+    img = np.asarray(image, dtype=float)
+    ny, nx = img.shape
+    yy, xx = np.arange(ny), np.arange(nx)
+    dy = (yy[:, None] - yy[None, :]) % ny  # (y, y')
+    dx = (xx[:, None] - xx[None, :]) % nx
+    out = np.empty((len(ky), len(kx), ny, nx), dtype=complex)
+    for i, a in enumerate(ky):
+        for j, b in enumerate(kx):
+            nu2 = (a / ny) ** 2 + (b / nx) ** 2
+            w = np.fft.ifft2(np.outer(window(ny, nu2, gamma), window(nx, nu2, gamma)))
+            carrier = img * np.exp(-2j * np.pi * (a * yy[:, None] / ny + b * xx[None, :] / nx))
+            # w[(y - y'), (x - x')] as a (y, x, y', x') tensor contracted over (y', x').
+            kern = w[dy[:, None, :, None], dx[None, :, None, :]]
+            out[i, j] = np.einsum("abcd,cd->ab", kern, carrier)
+    return out
+
+
+def voice_grid(shape: Sequence[int], ky_max: float, n_ky: int, kx_max: float, n_kx: int
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """Integer voice indices on the half plane ``kx >= 0``.
+
+    ``ky``: ``n_ky`` values spread over ``[-ky_max, ky_max]`` cycles/sample, ``kx``: ``n_kx``
+    values over ``[0, kx_max]``; both rounded to DFT indices of an image of ``shape`` and made
+    unique (so a small image gets fewer, distinct voices).
+    """
+    ny, nx = (int(v) for v in shape)
+    if not (0 < ky_max <= 0.5 and 0 <= kx_max <= 0.5):
+        raise ValueError(f"ky_max must be in (0, 0.5] and kx_max in [0, 0.5] cycles/sample, "
+                         f"got {ky_max}, {kx_max}")
+    ky = np.unique(np.round(np.linspace(-ky_max, ky_max, n_ky) * ny).astype(np.int64))
+    kx = np.unique(np.round(np.linspace(0.0, kx_max, n_kx) * nx).astype(np.int64))
+    return ky, kx
+
+
+def split_voices(n_ky: int, n_tiles: int) -> list[np.ndarray]:
+    """Positions ``0..n_ky-1`` of the ky voices split into ``n_tiles`` contiguous tiles.
+
+    Always ``n_tiles`` tiles (the number of scatter jobs is fixed before the image is read);
+    with more tiles than voices the surplus tiles are empty and the gather skips them.
+    """
+    if n_tiles < 1:
+        raise ValueError(f"n_tiles must be >= 1, got {n_tiles}")
+    return list(np.array_split(np.arange(n_ky), n_tiles))
+
+
+def _rss_bytes() -> int:
+    """Current resident set size (Linux /proc; falls back to the peak from getrusage)."""
+    try:
+        with open("/proc/self/statm") as fh:
+            return int(fh.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+    except OSError:  # pragma: no cover - non-Linux
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+
+
+def _batch_size(shape: tuple[int, int], precision: str, phase: bool, memory_mb: float) -> int:
+    """Voices per batch so that this process stays within ``memory_mb`` (RSS, whole process).
+
+    Per voice in a batch: the complex work array, the IFFT output and the float32 amplitude
+    (and phase); fixed: the spectrum tiled 2x2.  The process's current RSS counts against the
+    budget too, so the budget is what ``ru_maxrss`` will show.
+    """
+    ny, nx = shape
+    c = 8 if precision == "single" else 16
+    per_voice = ny * nx * (2 * c + 4 + (4 if phase else 0))
+    fixed = ny * nx * (4 * c + 8 + 2 * c)  # tiled spectrum, image, FFT temporaries
+    avail = memory_mb * 2**20 - _rss_bytes() - fixed
+    return int(max(1, avail // per_voice))
+
+
+def write_cube(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int],
+               kx: Sequence[int], *, gamma: float = 1.0, memory_mb: float = 512.0,
+               phase: bool = False, sample_interval: float = 1.0, trace_spacing: float = 1.0,
+               sample_unit: str = "s", precision: str = "single", workers: int = 1,
+               meta: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """Stream the S-transform amplitude (and phase) of ``image`` to a float32 ``.npy`` cube.
+
+    Files (all written atomically): ``path`` (amplitude, shape ``(len(ky), len(kx), Ny, Nx)``,
+    voice-major so that each voice is one contiguous block), ``<stem>.phase.npy`` if ``phase``
+    (radians), and the sidecar ``<stem>.json`` holding axes, wavenumbers in cycles/sample and per
+    unit of the axes, the definition, ``gamma`` and ``meta`` (provenance).  Voices are computed in
+    batches sized by :func:`_batch_size` so the process's RSS stays within ``memory_mb``; the
+    batches are written with ``file.write`` at their offsets (no growing memory map in RSS).
+
+    ``kx`` should be ``>= 0`` (the half plane; ``S[-k] = conj(S[k])`` gives the rest).
+    """
+    img = _check_image(image)
+    kyi = np.asarray(ky, dtype=np.int64).ravel() if len(ky) == 0 else _as_index(ky, "ky")
+    kxi = _as_index(kx, "kx")
+    if np.any(kxi < 0):
+        raise ValueError("the cube keeps the half plane kx >= 0; got negative kx")
+    ny, nx = img.shape
+    path = Path(path)
+    if path.suffix != ".npy":
+        raise ValueError(f"{path}: the cube amplitude file must end in .npy")
+    stem = path.with_suffix("")
+    phase_path = stem.with_name(stem.name + ".phase.npy")
+    side_path = stem.with_suffix(".json")
+    shape = (kyi.size, kxi.size, ny, nx)
+    batch = _batch_size((ny, nx), precision, phase, memory_mb)
+    kyv, kxv = (g.ravel() for g in np.meshgrid(kyi, kxi, indexing="ij"))
+    targets = [path, phase_path] if phase else [path]
+    with contextlib.ExitStack() as stack:
+        tmps = [stack.enter_context(atomic_path(p)) for p in targets]
+        handles = []
+        for tmp in tmps:
+            mm = np.lib.format.open_memmap(tmp, mode="w+", dtype=np.float32, shape=shape)
+            offset = mm.offset
+            del mm  # header and size are on disk; data go in by plain writes below
+            handles.append((stack.enter_context(open(tmp, "r+b")), offset))
+        for start, s in _voice_batches(img, kyv, kxv, gamma, precision, batch, workers):
+            block = ny * nx * 4 * start
+            parts = [np.abs(s)] + ([np.angle(s)] if phase else [])
+            for (fh, off), arr in zip(handles, parts):
+                fh.seek(off + block)
+                arr.astype(np.float32, copy=False).tofile(fh)
+        for fh, _ in handles:
+            fh.flush()
+    ky_cps, kx_cps = kyi / ny, kxi / nx
+    sidecar = {
+        "format": CUBE_FORMAT,
+        "definition": "S[ky,kx;y,x] = 1/(Ny Nx) sum_pq H[(p+ky)%Ny,(q+kx)%Nx] "
+                      "exp(-2 pi^2 gamma^2 ((p'/Ny)^2+(q'/Nx)^2)/|nu|^2) exp(2 pi i (py/Ny+qx/Nx))",
+        "amplitude": path.name,
+        "phase": phase_path.name if phase else None,
+        "dtype": "float32",
+        "shape": list(shape),
+        "axes": ["ky", "kx", "y", "x"],
+        "image_shape": [ny, nx],
+        "gamma": gamma,
+        "precision": precision,
+        "ky_index": kyi.tolist(),
+        "kx_index": kxi.tolist(),
+        "ky_cycles_per_sample": ky_cps.tolist(),
+        "kx_cycles_per_sample": kx_cps.tolist(),
+        "ky_cycles_per_unit": (ky_cps / sample_interval).tolist(),
+        "kx_cycles_per_m": (kx_cps / trace_spacing).tolist(),
+        "sample_interval": sample_interval,
+        "sample_unit": sample_unit,
+        "trace_spacing_m": trace_spacing,
+        "y_axis": {"start": 0.0, "step": sample_interval, "unit": sample_unit},
+        "x_axis": {"start": 0.0, "step": trace_spacing, "unit": "m"},
+        "memory_mb": memory_mb,
+        "voices_per_batch": batch,
+        "provenance": dict(meta or {}),
+    }
+    write_json(sidecar, side_path)
+    return sidecar
+
+
+def write_tile_index(tile_sidecars: Sequence[str | os.PathLike[str]],
+                     path: str | os.PathLike[str], meta: Mapping[str, Any] | None = None
+                     ) -> dict[str, Any]:
+    """Gather: index the tile cubes (each a slab of ky voices) as one cube at ``path`` (JSON).
+
+    Checks that the tiles share image shape, kx voices and gamma and that their ky voices are
+    disjoint and ascending; tiles are referenced relative to the index (nothing is copied).
+    """
+    path = Path(path)
+    docs = [(Path(p), json.loads(Path(p).read_text())) for p in tile_sidecars]
+    docs = [(p, d) for p, d in docs if d.get("shape", [1])[0] > 0]  # surplus empty tiles
+    if not docs:
+        raise ValueError("no non-empty tiles to gather")
+    first = docs[0][1]
+    for p, d in docs:
+        if d.get("format") != CUBE_FORMAT:
+            raise ValueError(f"{p}: not an S-transform cube sidecar ({d.get('format')!r})")
+        for key in ("image_shape", "kx_index", "gamma", "sample_interval", "trace_spacing_m"):
+            if d[key] != first[key]:
+                raise ValueError(f"{p}: tile disagrees with {docs[0][0]} on '{key}'")
+    ky = np.concatenate([d["ky_index"] for _, d in docs])
+    if np.any(np.diff(ky) <= 0):
+        raise ValueError("tiles' ky voices must be disjoint and ascending in tile order")
+    base = path.parent.resolve()
+    index = {
+        "format": TILES_FORMAT,
+        "tiles": [os.path.relpath(p.resolve(), base) for p, _ in docs],
+        "ky_index": ky.tolist(),
+        "ky_cycles_per_sample": np.concatenate(
+            [d["ky_cycles_per_sample"] for _, d in docs]).tolist(),
+        **{k: first[k] for k in ("kx_index", "kx_cycles_per_sample", "kx_cycles_per_m",
+                                 "image_shape", "gamma", "sample_interval", "sample_unit",
+                                 "trace_spacing_m", "definition")},
+        "ky_cycles_per_unit": np.concatenate(
+            [d["ky_cycles_per_unit"] for _, d in docs]).tolist(),
+        "shape": [int(ky.size), len(first["kx_index"]), *first["image_shape"]],
+        "phase": all(d["phase"] for _, d in docs),
+        "provenance": dict(meta or {}),
+    }
+    write_json(index, path)
+    return index
+
+
+@dataclass
+class STCube:
+    """Read-only view of a cube (one tile or a gathered index of tiles), memory-mapped.
+
+    Attributes: ``ky_cps``, ``kx_cps`` (cycles/sample), ``shape = (nky, nkx, Ny, Nx)``, ``meta``.
+    Nothing is read until asked: :meth:`pixel` touches ``nky * nkx`` values, :meth:`voice` one
+    contiguous block.
+    """
+
+    meta: dict[str, Any]
+    amps: list[np.ndarray]
+    phases: list[np.ndarray] | None
+    ky_cps: np.ndarray
+    kx_cps: np.ndarray
+
+    @property
+    def shape(self) -> tuple[int, int, int, int]:
+        return (int(self.ky_cps.size), int(self.kx_cps.size), *self.amps[0].shape[2:])
+
+    def _locate(self, iky: int) -> tuple[int, int]:
+        for t, a in enumerate(self.amps):
+            if iky < a.shape[0]:
+                return t, iky
+            iky -= a.shape[0]
+        raise IndexError("ky voice index out of range")
+
+    def voice(self, iky: int, ikx: int, *, phase: bool = False) -> np.ndarray:
+        """Amplitude (or phase) of one voice over the whole image, shape ``(Ny, Nx)``."""
+        t, i = self._locate(int(iky))
+        src = self.amps if not phase else self.phases
+        if src is None:
+            raise ValueError("this cube was written without phase")
+        return np.array(src[t][i, ikx])
+
+    def pixel(self, y: int, x: int) -> np.ndarray:
+        """One pixel's local amplitude spectrum on the voice grid, shape ``(nky, nkx)``."""
+        return np.concatenate([np.array(a[:, :, y, x]) for a in self.amps], axis=0)
+
+    def rows(self, y0: int, y1: int) -> np.ndarray:
+        """Local spectra of image rows ``y0:y1``: shape ``(nky, nkx, y1 - y0, Nx)`` float32.
+
+        Read with one positioned read per voice (each voice's rows are contiguous) rather than
+        through the memory map, so a pass over the whole cube does not grow the process's
+        resident set by the cube's size.
+        """
+        nx = self.shape[3]
+        parts = []
+        for a in self.amps:
+            nky, nkx, ny, _ = a.shape
+            out = np.empty((nky, nkx, y1 - y0, nx), dtype=np.float32)
+            with open(a.filename, "rb") as fh:
+                for i in range(nky):
+                    for j in range(nkx):  # one contiguous read per voice
+                        fh.seek(a.offset + 4 * (((i * nkx + j) * ny + y0) * nx))
+                        fh.readinto(memoryview(out[i, j]).cast("B"))
+            parts.append(out)
+        return np.concatenate(parts, axis=0)
+
+
+def open_cube(path: str | os.PathLike[str]) -> STCube:
+    """Open a cube by its sidecar ``.json`` (one tile) or gathered tile index ``.json``."""
+    path = Path(path)
+    meta = json.loads(path.read_text())
+    fmt = meta.get("format")
+    if fmt == CUBE_FORMAT:
+        sidecars = [path]
+    elif fmt == TILES_FORMAT:
+        sidecars = [path.parent / t for t in meta["tiles"]]
+    else:
+        raise ValueError(f"{path}: not an S-transform cube ({fmt!r})")
+    amps, phases = [], []
+    for sc in sidecars:
+        d = json.loads(Path(sc).read_text())
+        amps.append(np.load(Path(sc).parent / d["amplitude"], mmap_mode="r"))
+        if d.get("phase"):
+            phases.append(np.load(Path(sc).parent / d["phase"], mmap_mode="r"))
+    return STCube(meta=meta, amps=amps, phases=phases if len(phases) == len(amps) else None,
+                  ky_cps=np.asarray(meta["ky_cycles_per_sample"], dtype=float),
+                  kx_cps=np.asarray(meta["kx_cycles_per_sample"], dtype=float))

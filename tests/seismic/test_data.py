@@ -1,0 +1,106 @@
+"""Loading sections (.npy / SEG-Y) with clear errors, and the synthetic generator's truth."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ipsw9.seismic.data import boundary_mask, load_image, ricker, simulate_seismic
+
+SHARED = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "seismic"
+
+
+def test_npy_crop_decimate(tmp_path):
+    a = np.arange(200, dtype=np.float32).reshape(10, 20)
+    np.save(tmp_path / "a.npy", a)
+    out = load_image(tmp_path / "a.npy", crop=[1, 9, 4, 16], decimate=[2, 3])
+    np.testing.assert_array_equal(out, a[1:9, 4:16][::2, ::3])
+    assert out.dtype == np.float64
+
+
+@pytest.mark.parametrize(("arr", "match"), [
+    (np.zeros(10), "2D section"),
+    (np.ones((8, 8)), "constant"),
+    (np.zeros((3, 3, 3)), "2D section"),
+])
+def test_bad_sections_are_clear_errors(tmp_path, arr, match):
+    np.save(tmp_path / "bad.npy", arr)
+    with pytest.raises(ValueError, match=match) as exc:
+        load_image(tmp_path / "bad.npy")
+    assert "bad.npy" in str(exc.value)
+
+
+def test_non_finite_names_row_and_column(tmp_path):
+    a = np.random.default_rng(0).standard_normal((6, 7))
+    a[4, 2] = np.nan
+    np.save(tmp_path / "nan.npy", a)
+    with pytest.raises(ValueError, match=r"nan.npy: non-finite value nan at row 4, column 2"):
+        load_image(tmp_path / "nan.npy")
+
+
+def test_bad_crop_format_and_missing(tmp_path):
+    np.save(tmp_path / "a.npy", np.random.default_rng(0).standard_normal((10, 10)))
+    with pytest.raises(ValueError, match="outside the section"):
+        load_image(tmp_path / "a.npy", crop=[0, 20, 0, 5])
+    (tmp_path / "a.txt").write_text("1 2 3")
+    with pytest.raises(ValueError, match="unsupported section format"):
+        load_image(tmp_path / "a.txt")
+    with pytest.raises(FileNotFoundError):
+        load_image(tmp_path / "missing.npy")
+    (tmp_path / "junk.sgy").write_bytes(b"\0" * 100)
+    with pytest.raises(ValueError, match="SEG-Y"):
+        load_image(tmp_path / "junk.sgy")
+
+
+def test_segy_matches_the_extracted_npy():
+    sgy = SHARED / "penobscot_xl1155" / "penobscot_xl1155.sgy"
+    if not sgy.exists():
+        pytest.skip("shared seismic data absent")
+    crop = [250, 400, 100, 260]
+    a = load_image(sgy, crop=crop)
+    b = load_image(sgy.with_suffix(".npy"), crop=crop)
+    np.testing.assert_array_equal(a, b)
+
+
+def test_simulation_is_seeded_and_truth_consistent():
+    a = simulate_seismic((64, 96), seed=3)
+    b = simulate_seismic((64, 96), seed=3)
+    c = simulate_seismic((64, 96), seed=4)
+    np.testing.assert_array_equal(a.image, b.image)
+    assert not np.array_equal(a.image, c.image)
+    np.testing.assert_array_equal(a.boundaries, boundary_mask(a.layers))
+    # Units 0..n-1 plus reef and channel all present; fault offsets the layers laterally.
+    assert set(np.unique(a.layers)) == set(range(a.truth["n_units"] + 2))
+    assert a.truth["unit_ky_cps"] == pytest.approx(1 / np.asarray(a.truth["unit_periods_samples"]))
+
+
+def test_simulation_snr():
+    clean = simulate_seismic((96, 96), seed=1, snr_db=200)
+    noisy = simulate_seismic((96, 96), seed=1, snr_db=6)
+    noise = noisy.image - clean.image
+    snr = 10 * np.log10(clean.image.var() / noise.var())
+    assert snr == pytest.approx(6, abs=0.3)
+
+
+def test_ricker_peak_frequency():
+    w = ricker(257, 0.1)
+    f = np.fft.rfftfreq(4096)
+    assert f[np.abs(np.fft.rfft(w, 4096)).argmax()] == pytest.approx(0.1, abs=0.002)
+
+
+def test_config_section_defaults_and_errors(tmp_path):
+    from ipsw9.config import ConfigError, validate_config
+
+    schemas = Path(__file__).resolve().parents[2] / "workflow" / "schemas"
+    cfg = {"seismic": {}}
+    validate_config(cfg, schemas)
+    s = cfg["seismic"]
+    assert s["image"] is None and s["transform"]["n_tiles"] >= 1 and s["peaks"]["n_peaks"] == 4
+    with pytest.raises(ConfigError, match=r"seismic\.transform\.n_voices"):
+        validate_config({"seismic": {"transform": {"n_voices": 3}}}, schemas)
+    with pytest.raises(ConfigError, match=r"seismic\.image"):
+        validate_config({"seismic": {"image": str(tmp_path / "none.npy")}}, schemas)
+    with pytest.raises(ConfigError, match=r"seismic\.peaks\.method"):
+        validate_config({"seismic": {"peaks": {"method": "magic"}}}, schemas)

@@ -1,0 +1,108 @@
+"""Edge/layer detection pieces: surrogates, contrast, FDR, scores, correlation test."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ipsw9.seismic.classify import peak_features, pseudosection
+from ipsw9.seismic.layers import (
+    _bh,
+    boundary_scores,
+    contrast_map,
+    correlation_test,
+    detect_boundaries,
+    neighbour_correlation,
+    phase_surrogate,
+)
+from ipsw9.seismic.peaks import PeakSet
+
+
+def test_phase_surrogate_keeps_amplitude_spectrum_and_is_real():
+    img = np.random.default_rng(0).standard_normal((31, 40)) + np.linspace(0, 3, 40)
+    sur = phase_surrogate(img, np.random.default_rng(1))
+    assert sur.shape == img.shape and np.isrealobj(sur)
+    np.testing.assert_allclose(np.abs(np.fft.fft2(sur)), np.abs(np.fft.fft2(img)), atol=1e-9)
+    assert np.corrcoef(sur.ravel(), img.ravel())[0, 1] < 0.5
+
+
+def test_contrast_peaks_at_a_step_and_detection_against_noise_null():
+    rng = np.random.default_rng(0)
+    f = rng.standard_normal((2, 60, 50)) * 0.3
+    f[:, 30:, :] += 2.0  # a boundary between rows 29 and 30
+    e, dv, dh = contrast_map(f, 4, return_parts=True)
+    rows = np.nanargmax(e[:, 10:40], axis=0)
+    assert np.all(np.abs(rows - 29.5) <= 1)
+    null = [contrast_map(rng.standard_normal((2, 60, 50)) * 0.3, 4) for _ in range(3)]
+    res = detect_boundaries(e, null, alpha=0.01, vertical=np.nan_to_num(dv) >= np.nan_to_num(dh),
+                            correction="bh")
+    ys = np.nonzero(res.boundaries)[0]
+    assert ys.size > 40 and np.mean(np.abs(ys - 29.5) <= 1.5) > 0.95
+    truth = np.zeros((60, 50), bool)
+    truth[29, :] = True
+    sc = boundary_scores(res.boundaries, truth, tolerance=1, margin=4)
+    assert sc["precision"] > 0.95 and sc["recall"] > 0.9
+
+
+def test_boundary_scores_exact_and_tolerance():
+    t = np.zeros((20, 20), bool)
+    t[10] = True
+    assert boundary_scores(t, t)["f1"] == 1.0
+    shifted = np.roll(t, 2, axis=0)
+    assert boundary_scores(shifted, t, tolerance=1)["f1"] == 0.0
+    assert boundary_scores(shifted, t, tolerance=2)["f1"] == 1.0
+    assert boundary_scores(np.zeros_like(t), t)["recall"] == 0.0
+
+
+def test_benjamini_hochberg_known_case():
+    p = np.array([0.001, 0.008, 0.039, 0.041, 0.042, 0.06, 0.074, 0.205, 0.212, 0.216])
+    np.testing.assert_array_equal(_bh(p, 0.05), [True, True] + [False] * 8)
+
+
+def test_neighbour_correlation_and_test():
+    rng = np.random.default_rng(0)
+    smooth = np.cumsum(rng.standard_normal((1, 40, 400)), axis=2)  # laterally continuous
+    r = neighbour_correlation(smooth, [1, 5])
+    assert r[0, 0] > 0.9
+    white = [neighbour_correlation(rng.standard_normal((1, 40, 400)), [1, 5]) for _ in range(9)]
+    t = correlation_test(r, white)
+    assert np.all(t["pvalue"] == pytest.approx(0.1)) and np.all(t["z"] > 10)
+
+
+def test_pseudosection_recovers_planted_classes():
+    rng = np.random.default_rng(0)
+    n = 3000
+    lab = rng.integers(0, 3, n)
+    k1 = np.array([0.05, 0.1, 0.2])[lab] + 0.003 * rng.standard_normal(n)
+    ky = np.column_stack([k1, 0.5 * k1])
+    kx = np.zeros((n, 2))
+    amp = np.column_stack([np.ones(n), np.array([0.1, 0.5, 0.9])[lab]])
+    ps = PeakSet(ky, kx, amp, np.zeros((n, 2)), np.full((n, 2), 0.3))
+    assert peak_features(ps).shape == (n, 6)
+    res = pseudosection(ps, (30, 100), 3, seed=0)
+    # Classes are ordered by dominant wavenumber, so they equal the planted labels.
+    np.testing.assert_array_equal(res.classes.ravel(), lab)
+
+
+def test_trace_attributes_of_a_cosine():
+    from ipsw9.seismic.layers import trace_attributes
+
+    y = np.arange(256)[:, None]
+    img = 3.0 * np.cos(2 * np.pi * 0.07 * y + 0.3) * np.ones((1, 12))
+    logenv, freq = trace_attributes(img)
+    inner = slice(40, 216)  # away from the Hilbert transform's end effects
+    np.testing.assert_allclose(freq[inner], 0.07, atol=2e-3)
+    np.testing.assert_allclose(np.exp(logenv[inner]), 3.0, rtol=0.02)
+
+
+def test_pseudosection_estimator_predicts_new_pixels_and_get_params():
+    from ipsw9.seismic.classify import PseudosectionClassifier
+
+    rng = np.random.default_rng(1)
+    lab = rng.integers(0, 2, 2000)
+    x = np.column_stack([np.array([0.05, 0.2])[lab] + 0.01 * rng.standard_normal(2000),
+                         rng.standard_normal((2000, 5)) * 0.01])
+    est = PseudosectionClassifier(n_classes=2, seed=0).fit(x)
+    assert est.get_params() == {"n_classes": 2, "seed": 0, "n_init": 4}
+    np.testing.assert_array_equal(est.labels_, lab)
+    np.testing.assert_array_equal(est.predict(x[:100]), lab[:100])

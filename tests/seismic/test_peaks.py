@@ -1,0 +1,156 @@
+"""Peak picking: planted peaks, the appendix's MATLAB pick/gaus1, and the method comparison."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ipsw9.io import validate_table
+from ipsw9.seismic.peaks import (
+    PEAK_METHODS_SCHEMA,
+    PEAKS_SCHEMA,
+    compare_methods,
+    derivative_2d,
+    dip_degrees,
+    gaussian_subtraction,
+    kmeans_peaks,
+    peakset_from_frame,
+    pick_gaus1,
+    plane_wave_local_spectrum,
+    planted_spectra,
+    score_peaks,
+    slices_1d,
+)
+
+KY = np.linspace(-0.25, 0.25, 51)
+KX = np.linspace(0.0, 0.12, 13)
+
+
+def _gauss(k0y, k0x, amp, sig):
+    gy, gx = np.meshgrid(KY, KX, indexing="ij")
+    return amp * np.exp(-((gy - k0y) ** 2 + (gx - k0x) ** 2) / (2 * sig**2))
+
+
+def test_subtraction_recovers_two_planted_gaussians():
+    spec = _gauss(0.1, 0.04, 1.0, 0.02) + _gauss(-0.15, 0.08, 0.4, 0.03)
+    ps = gaussian_subtraction(spec[None], KY, KX, 2, width_factors=np.linspace(0.3, 3, 40))
+    np.testing.assert_allclose([ps.ky[0, 0], ps.kx[0, 0]], [0.1, 0.04], atol=1e-3)
+    np.testing.assert_allclose([ps.ky[0, 1], ps.kx[0, 1]], [-0.15, 0.08], atol=2e-3)
+    np.testing.assert_allclose(ps.amplitude[0], [1.0, 0.4], rtol=0.03)
+    np.testing.assert_allclose(ps.sigma[0], [0.02, 0.03], rtol=0.15)
+    assert ps.energy_fraction[0].sum() <= 1.0 + 1e-9
+
+
+def test_subtraction_on_exact_plane_wave_spectrum():
+    # The transform's own peak: a plane wave of amplitude 2 gives local amplitude 1 at k0.
+    k0 = np.array([[[0.123, 0.031]]])
+    spec = plane_wave_local_spectrum(KY, KX, k0, np.array([[2.0]]), np.array([[0.0]]))
+    ps = gaussian_subtraction(spec, KY, KX, 1)
+    step = KY[1] - KY[0]
+    assert abs(ps.ky[0, 0] - 0.123) < 0.25 * step and abs(ps.kx[0, 0] - 0.031) < 0.25 * step
+    assert ps.amplitude[0, 0] == pytest.approx(1.0, rel=0.03)
+
+
+def test_subtraction_vectorised_equals_pixel_by_pixel_and_chunking():
+    spec, _, _ = planted_spectra(30, KY, KX, seed=5)
+    whole = gaussian_subtraction(spec, KY, KX, 3, chunk=7)
+    for i in (0, 13, 29):
+        one = gaussian_subtraction(spec[i:i + 1], KY, KX, 3)
+        np.testing.assert_allclose(whole.ky[i], one.ky[0])
+        np.testing.assert_allclose(whole.amplitude[i], one.amplitude[0])
+
+
+def _matlab_pick(pix_mat, npick, sig):
+    """Literal transcription of the appendix's pick/gaus1 for one spectrum (loops kept)."""
+    m_, n_ = pix_mat.shape
+    f = KY  # normalised coordinates f/M, k/N of the MATLAB, in cycles/sample here
+    k = KX
+    out = []
+    for _ in range(npick):
+        pmax = pix_mat.max()
+        f0 = k0 = 0
+        for m in range(m_):
+            for n in range(n_):
+                if pix_mat[m, n] == pmax and (f0, k0) == (0, 0):
+                    f0, k0 = m, n
+        out.append((f[f0], k[k0], pmax))
+
+        def gaus1(fc, kc):
+            p11 = np.zeros((m_, n_))
+            p22 = np.zeros((m_, n_))
+            for m in range(m_):
+                p11[m, :] = (f[m] - fc) ** 2 + (k - kc) ** 2
+                p22[m, :] = f[m] ** 2 + k**2
+            return np.exp(-2 * np.pi**2 * (p11 / (p22 + 1e-8)) / sig**2)
+
+        sub = pix_mat - gaus1(f[f0], k[k0]) * pix_mat
+        pix_mat = sub - gaus1(-f[f0], -k[k0]) * sub
+    return np.array(out)
+
+
+def test_pick_gaus1_matches_the_appendix_matlab():
+    spec, _, _ = planted_spectra(4, KY, KX, seed=9)
+    ps = pick_gaus1(spec, KY, KX, 5, sig=1.5)
+    for i in range(4):
+        ref = _matlab_pick(spec[i].copy(), 5, 1.5)
+        np.testing.assert_allclose(ps.ky[i], ref[:, 0])
+        np.testing.assert_allclose(ps.kx[i], ref[:, 1])
+        np.testing.assert_allclose(ps.amplitude[i], ref[:, 2])
+
+
+def test_local_maxima_methods_find_isolated_peaks():
+    spec = _gauss(0.1, 0.04, 1.0, 0.015) + _gauss(-0.15, 0.08, 0.5, 0.015)
+    for fn in (derivative_2d, slices_1d):
+        ps = fn(spec[None], KY, KX, 2)
+        assert ps.ky[0, 0] == pytest.approx(0.1, abs=0.006)
+    km = kmeans_peaks(spec[None], KY, KX, 2)
+    np.testing.assert_allclose(np.sort(km.ky[0]), [-0.15, 0.1], atol=0.01)
+
+
+def test_slices_duplicate_a_single_2d_peak():
+    # One wide 2D peak is a 1D maximum in several kx columns: the chapter's objection.
+    spec = _gauss(0.1, 0.06, 1.0, 0.03)
+    ps = slices_1d(spec[None], KY, KX, 3)
+    assert np.all(np.abs(ps.ky[0] - 0.1) < 0.006)  # three "peaks", all the same ky
+
+
+def test_dip_degrees():
+    np.testing.assert_allclose(dip_degrees([0.1, 0.1, -0.1, 0.0], [0.0, 0.1, 0.1, 0.1]),
+                               [0.0, -45.0, 45.0, -90.0])
+
+
+def test_peaks_table_schema_round_trip():
+    spec, _, _ = planted_spectra(6, KY, KX, seed=1)
+    ps = gaussian_subtraction(spec, KY, KX, 3)
+    df = ps.to_frame(np.repeat([0, 1], 3), np.tile([0, 1, 2], 2))
+    df = validate_table(df, PEAKS_SCHEMA, "peaks")
+    back = peakset_from_frame(df, (2, 3))
+    np.testing.assert_allclose(back.ky, ps.ky)
+    bad = df.copy()
+    bad.loc[4, "energy_fraction"] = 2.0
+    with pytest.raises(ValueError, match=r"energy_fraction.*row 5"):
+        validate_table(bad, PEAKS_SCHEMA, "peaks")
+
+
+def test_score_peaks_perfect_and_wrong():
+    _, kt, at = planted_spectra(20, KY, KX, seed=2)
+    from ipsw9.seismic.peaks import PeakSet
+
+    z = np.zeros((20, 3))
+    perfect = PeakSet(kt[:, :, 0], kt[:, :, 1], at, z, z)
+    sc = score_peaks(perfect, kt, at)
+    assert sc["dominant_found"] == sc["secondary_found"] == sc["third_found"] == 1.0
+    assert sc["false_peaks_per_spectrum"] == 0.0
+    wrong = PeakSet(kt[:, :, 0] + 0.2, kt[:, :, 1], at, z, z)
+    assert score_peaks(wrong, kt, at)["dominant_found"] < 0.2
+
+
+def test_comparison_subtraction_beats_the_failed_methods():
+    ky, kx = np.linspace(-0.25, 0.25, 41), np.linspace(0, 0.12, 11)
+    df = validate_table(compare_methods(150, ky, kx, n_peaks=4, n_lsq=8, seed=3),
+                        PEAK_METHODS_SCHEMA, "methods").set_index("method")
+    sub = df.loc["gaussian_subtraction"]
+    assert sub["dominant_found"] >= 0.9
+    for m in ("slices_1d", "derivative_2d"):
+        assert sub["secondary_recall"] > df.loc[m, "secondary_recall"]
+    assert df.loc["lsq_gaussians", "us_per_pixel"] > 10 * sub["us_per_pixel"]

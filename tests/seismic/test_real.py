@@ -1,0 +1,78 @@
+"""The chapter on crops of the real sections in ../shared/data/seismic (skipped if absent)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ipsw9.seismic.classify import pseudosection
+from ipsw9.seismic.data import load_image
+from ipsw9.seismic.layers import (
+    EDGE_ATTRIBUTES,
+    attribute_maps,
+    contrast_map,
+    detect_boundaries,
+    local_peaks,
+    neighbour_correlation,
+    phase_surrogate,
+    robust_scale,
+)
+from ipsw9.seismic.peaks import peaks_from_cube
+from ipsw9.seismic.stransform import open_cube, stransform2d, voice_grid, write_cube
+
+SHARED = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "seismic"
+SECTIONS = {
+    "f3": ("f3_inline362/f3_inline362.npy", [300, 396, 300, 428]),
+    "penobscot": ("penobscot_xl1155/penobscot_xl1155.sgy", [500, 596, 300, 428]),
+    "npra": ("npra_31_81/npra_31_81.npy", [400, 496, 200, 328]),
+}
+
+
+def _section(name: str) -> np.ndarray:
+    rel, crop = SECTIONS[name]
+    path = SHARED / rel
+    if not path.exists():
+        pytest.skip(f"shared seismic data absent ({path})")
+    return load_image(path, crop=crop)
+
+
+@pytest.mark.parametrize("name", sorted(SECTIONS))
+def test_real_crop_cube_peaks_and_classes(tmp_path, name):
+    img = _section(name)
+    ky, kx = voice_grid(img.shape, 0.25, 25, 0.1, 7)
+    write_cube(img, tmp_path / "c.npy", ky, kx, memory_mb=128, sample_interval=0.004,
+               trace_spacing=25.0)
+    cube = open_cube(tmp_path / "c.json")
+    # The cube on disk equals the in-memory transform at a pixel.
+    np.testing.assert_allclose(cube.pixel(40, 60), np.abs(stransform2d(img, ky, kx)[:, :, 40, 60]),
+                               rtol=1e-4, atol=1e-5 * np.abs(img).max())
+    ps = peaks_from_cube(cube, 3)
+    assert ps.amplitude.shape == (img.size, 3)
+    assert np.all(np.diff(ps.amplitude, axis=1) <= 1e-6 * ps.amplitude[:, :1])  # ranked
+    # Stacked sections: the dominant wavenumber lies in the seismic band, mostly sub-horizontal.
+    med_k = np.median(ps.wavenumber[:, 0])
+    assert 0.02 < med_k < 0.25
+    assert np.median(np.abs(ps.dip_deg[:, 0])) < 30
+    res = pseudosection(ps, img.shape, 4, seed=0)
+    assert set(np.unique(res.classes)) == {0, 1, 2, 3}
+
+
+def test_f3_layers_more_continuous_than_surrogate_and_edges_found():
+    img = _section("f3")
+    ky, kx = voice_grid(img.shape, 0.25, 25, 0.1, 7)
+    raw = attribute_maps(local_peaks(img, ky, kx, n_peaks=2), img.shape)
+    c, s = robust_scale(raw)
+    feats = (raw - c) / s
+    sur = (attribute_maps(local_peaks(phase_surrogate(img, np.random.default_rng(0)), ky, kx,
+                                      n_peaks=2), img.shape) - c) / s
+    # F3 reflectors are laterally continuous: the dominant wavenumber stays correlated
+    # further along the section than in a surrogate with the same amplitude spectrum.
+    r_data = neighbour_correlation(feats, [8])[0, 0]
+    r_sur = neighbour_correlation(sur, [8])[0, 0]
+    assert r_data > r_sur
+    sel = list(EDGE_ATTRIBUTES)
+    e = contrast_map(feats[sel], 4, 8)
+    res = detect_boundaries(e, [contrast_map(sur[sel], 4, 8)], alpha=0.05, half_window=4)
+    assert 0 < res.boundaries.mean() < 0.2

@@ -1,0 +1,41 @@
+"""The band-limited (non-redundant) voices of issue 3 against the full transform."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ipsw9.seismic.sparse import coarse_size, interpolation_matrix, redundancy, sparse_stransform2d
+from ipsw9.seismic.stransform import stransform2d
+
+
+def test_coarse_voices_are_the_full_voices_at_their_samples():
+    rng = np.random.default_rng(0)
+    img = rng.standard_normal((60, 72))
+    ky, kx = np.array([-6, 4, 10]), np.array([0, 3])
+    full = stransform2d(img, ky, kx)
+    coarse = sparse_stransform2d(img, ky, kx, n_sd=6.0, interpolate=False)
+    for i in range(3):
+        for j in range(2):
+            c = coarse[i][j]
+            my, mx = c.shape
+            if 60 % my == 0 and 72 % mx == 0:  # samples fall on pixels: compare exactly
+                sub = full[i, j][:: 60 // my, :: 72 // mx]
+                np.testing.assert_allclose(c, sub, atol=1e-6 * np.abs(full[i, j]).max())
+            assert my < 60 or mx < 72 or (ky[i] / 60) ** 2 + (kx[j] / 72) ** 2 > 0.02
+
+
+def test_interpolated_amplitudes_close_and_storage_smaller():
+    rng = np.random.default_rng(1)
+    img = np.cumsum(rng.standard_normal((64, 80)), axis=0)
+    ky, kx = np.arange(-12, 13, 3), np.arange(0, 9, 4)
+    full = np.abs(stransform2d(img, ky, kx))
+    approx = sparse_stransform2d(img, ky, kx)
+    assert np.abs(full - approx).max() < 0.1 * full.max()
+    assert redundancy(img.shape, ky, kx)["ratio"] > 2
+
+
+def test_interpolation_matrix_rows_sum_to_one_and_reproduce_samples():
+    w = interpolation_matrix(12, 4)
+    np.testing.assert_allclose(w.sum(1), 1.0)
+    np.testing.assert_allclose(w[::3], np.eye(4))
+    assert coarse_size(100, 0.0) == 1 and coarse_size(100, 0.5) <= 100

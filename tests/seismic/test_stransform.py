@@ -1,0 +1,168 @@
+"""The S-transform against the definition, its identities, plane waves, and the on-disk cube."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from ipsw9.seismic.peaks import plane_wave_local_spectrum
+from ipsw9.seismic.stransform import (
+    open_cube,
+    split_voices,
+    stransform1d,
+    stransform2d,
+    stransform2d_reference,
+    stransform2d_spatial,
+    voice_grid,
+    write_cube,
+    write_tile_index,
+)
+
+RNG = np.random.default_rng(42)
+IMG = RNG.standard_normal((20, 26))
+KY = np.array([-7, -3, 0, 2, 5])
+KX = np.array([0, 1, 4, 9])
+
+
+def test_matches_plain_per_voice_definition():
+    s = stransform2d(IMG, KY, KX, gamma=0.8)
+    r = stransform2d_reference(IMG, KY, KX, gamma=0.8)
+    assert s.shape == (5, 4, 20, 26)
+    np.testing.assert_allclose(s, r, atol=1e-12 * np.abs(r).max())
+
+
+def test_single_precision_close_to_double():
+    s = stransform2d(IMG, KY, KX, precision="single")
+    r = stransform2d_reference(IMG, KY, KX)
+    assert s.dtype == np.complex64
+    np.testing.assert_allclose(s, r, atol=2e-6 * np.abs(r).max())
+
+
+def test_matches_space_domain_eq_3_1():
+    small = IMG[:10, :12]
+    np.testing.assert_allclose(stransform2d(small, [-2, 3], [0, 2]),
+                               stransform2d_spatial(small, [-2, 3], [0, 2]), atol=1e-12)
+
+
+def test_sum_over_pixels_is_fourier_transform_and_mean_voice():
+    s = stransform2d(IMG, KY, KX)
+    spec = np.fft.fft2(IMG)
+    np.testing.assert_allclose(s.sum(axis=(2, 3)), spec[np.ix_(KY % 20, KX % 26)], atol=1e-10)
+    np.testing.assert_allclose(s[2, 0], IMG.mean(), atol=1e-14)  # nu = 0
+
+
+def test_conjugate_symmetry_for_real_images():
+    np.testing.assert_allclose(stransform2d(IMG, -KY, -KX), np.conj(stransform2d(IMG, KY, KX)),
+                               atol=1e-13)
+
+
+@settings(max_examples=25, deadline=None)
+@given(ny=st.integers(6, 17), nx=st.integers(6, 17), gamma=st.floats(0.3, 3.0),
+       seed=st.integers(0, 10_000))
+def test_identities_hold_for_any_image(ny, nx, gamma, seed):
+    img = np.random.default_rng(seed).standard_normal((ny, nx))
+    ky, kx = np.array([-2, 1, 3]), np.array([0, 2])
+    s = stransform2d(img, ky, kx, gamma)
+    spec = np.fft.fft2(img)
+    np.testing.assert_allclose(s.sum(axis=(2, 3)), spec[np.ix_(ky % ny, kx % nx)], atol=1e-9)
+    np.testing.assert_allclose(stransform2d(img, -ky, -kx, gamma), np.conj(s), atol=1e-10)
+
+
+def test_plane_wave_peaks_at_planted_wavevector_everywhere():
+    ny, nx, k0 = 64, 64, (6, 3)
+    y, x = np.mgrid[:ny, :nx]
+    img = np.cos(2 * np.pi * (k0[0] * y / ny + k0[1] * x / nx) + 0.4)
+    ky, kx = np.arange(-12, 13), np.arange(0, 9)
+    amp = np.abs(stransform2d(img, ky, kx))
+    flat = amp.reshape(-1, ny * nx).argmax(0)
+    iy, ix = np.unravel_index(flat, (ky.size, kx.size))
+    # Every pixel: peak at the planted voice (the image is periodic, so no border effects).
+    assert np.all(ky[iy] == k0[0]) and np.all(kx[ix] == k0[1])
+    # ... with the analytic local spectrum of a plane wave (pixel 0, phase 0.4).
+    ref = plane_wave_local_spectrum(ky / ny, kx / nx, np.array([[[k0[0] / ny, k0[1] / nx]]]),
+                                    np.array([[1.0]]), np.array([[0.4]]))[0]
+    np.testing.assert_allclose(amp[:, :, 0, 0], ref, atol=1e-12)
+
+
+def test_stransform1d_is_the_2d_definition_in_1d_and_stockwell():
+    h = RNG.standard_normal(40)
+    k = np.array([0, 1, 5, 13, -4])
+    s = stransform1d(h, k)
+    np.testing.assert_allclose(s, stransform2d(h[:, None], k, [0])[:, 0, :, 0], atol=1e-13)
+    np.testing.assert_allclose(s.sum(1), np.fft.fft(h)[k % 40], atol=1e-10)
+    # Stockwell (1996) eq. with H normalised by 1/N: S[j, n] = sum_m H[m+n] e^{-2 pi^2 m^2/n^2}
+    # e^{i 2 pi m j / N}, m over all signed frequencies.
+    n, N = 5, 40
+    big_h = np.fft.fft(h) / N
+    m = np.fft.fftfreq(N, 1 / N)
+    direct = np.array([(big_h[(m.astype(int) + n) % N] * np.exp(-2 * np.pi**2 * m**2 / n**2)
+                        * np.exp(2j * np.pi * m * j / N)).sum() for j in range(N)])
+    np.testing.assert_allclose(s[2], direct, atol=1e-12)
+
+
+def test_bad_arguments():
+    with pytest.raises(ValueError, match="2D"):
+        stransform2d(np.zeros(5), [1], [1])
+    with pytest.raises(ValueError, match="gamma"):
+        stransform2d(IMG, [1], [1], gamma=0)
+    with pytest.raises(ValueError, match="integer"):
+        stransform2d(IMG, [1.5], [1])
+    with pytest.raises(ValueError, match="non-finite"):
+        stransform2d(np.full((4, 4), np.nan), [1], [1])
+
+
+def test_voice_grid_half_plane_and_tiles():
+    ky, kx = voice_grid((100, 50), 0.2, 9, 0.1, 3)
+    assert np.all(kx >= 0) and kx[0] == 0 and np.all(np.diff(ky) > 0)
+    np.testing.assert_array_equal(ky, -ky[::-1])
+    tiles = split_voices(ky.size, 4)
+    assert len(tiles) == 4 and np.array_equal(np.concatenate(tiles), np.arange(ky.size))
+    assert len(split_voices(2, 5)) == 5  # surplus tiles are empty
+
+
+@pytest.mark.parametrize("memory_mb", [64, 1024])
+def test_cube_round_trip_pixel_voice_and_phase(tmp_path, memory_mb):
+    img = RNG.standard_normal((48, 40))
+    ky, kx = np.arange(-8, 9, 2), np.arange(0, 7, 3)
+    side = write_cube(img, tmp_path / "c.npy", ky, kx, phase=True, memory_mb=memory_mb,
+                      sample_interval=0.004, trace_spacing=25.0, meta={"who": "test"})
+    ref = stransform2d(img, ky, kx)
+    cube = open_cube(tmp_path / "c.json")
+    assert cube.shape == (9, 3, 48, 40) and side["provenance"] == {"who": "test"}
+    np.testing.assert_allclose(cube.pixel(7, 30), np.abs(ref[:, :, 7, 30]), rtol=1e-5,
+                               atol=1e-6)
+    np.testing.assert_allclose(cube.voice(3, 2), np.abs(ref[3, 2]), rtol=1e-5, atol=1e-6)
+    dphi = np.angle(np.exp(1j * (cube.voice(3, 2, phase=True) - np.angle(ref[3, 2]))))
+    big = np.abs(ref[3, 2]) > 1e-3 * np.abs(ref[3, 2]).max()
+    assert np.abs(dphi[big]).max() < 1e-4
+    meta = json.loads((tmp_path / "c.json").read_text())
+    np.testing.assert_allclose(meta["ky_cycles_per_unit"], ky / 48 / 0.004)
+    np.testing.assert_allclose(meta["kx_cycles_per_m"], kx / 40 / 25.0)
+    assert np.load(tmp_path / "c.npy", mmap_mode="r").dtype == np.float32
+
+
+def test_tiles_gather_to_the_same_cube(tmp_path):
+    img = RNG.standard_normal((32, 36))
+    ky, kx = np.arange(-6, 7, 2), np.arange(0, 5, 2)
+    sides = []
+    for t, sel in enumerate([*split_voices(ky.size, 3), np.array([], dtype=int)]):
+        write_cube(img, tmp_path / f"t{t}.npy", ky[sel], kx)
+        sides.append(tmp_path / f"t{t}.json")
+    write_tile_index(sides, tmp_path / "cube.json")
+    cube = open_cube(tmp_path / "cube.json")
+    ref = np.abs(stransform2d(img, ky, kx))
+    assert cube.shape == ref.shape
+    np.testing.assert_allclose(cube.rows(0, 32), ref, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(cube.pixel(5, 6), ref[:, :, 5, 6], rtol=1e-5, atol=1e-6)
+
+
+def test_cube_writer_rejects_negative_kx_and_leaves_nothing(tmp_path):
+    with pytest.raises(ValueError, match="half plane"):
+        write_cube(IMG, tmp_path / "c.npy", [1], [-1])
+    with pytest.raises(ValueError, match="non-finite"):
+        write_cube(np.full((8, 8), np.inf), tmp_path / "c.npy", [1], [1])
+    assert list(tmp_path.iterdir()) == []

@@ -1,0 +1,58 @@
+"""End-to-end: the chapter's Snakemake rules on the test config and on a crop of F3 (slow)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+SHARED = ROOT / ".." / "shared" / "data" / "seismic"
+
+
+def _run(workdir: Path, *configfiles: Path) -> None:
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
+           str(workdir), "--cores", "2", "seismic"]
+    for c in configfiles:
+        cmd += ["--configfile", str(c)]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=240)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+
+
+@pytest.mark.slow
+def test_chapter_on_test_config(tmp_path):
+    _run(tmp_path, ROOT / "config" / "test.yaml")
+    res = tmp_path / "results" / "seismic"
+    summary = json.loads((res / "summary.json").read_text())
+    assert summary["data"] == "synthetic" and summary["chapter"] == "seismic"
+    head = summary["headline"]
+    assert head["n_tiles"] == 2 and head["boundary_scores"]["n_true"] > 0
+    cube = json.loads((res / "cube" / "cube.json").read_text())
+    assert cube["shape"][2:] == [64, 96] and all(k >= 0 for k in cube["kx_index"])
+    assert np.load(res / "classes.npy").shape == (64, 96)
+    for fig in ("fig_3_2_local_spectrum", "fig_3_3_subtraction", "fig_peak_methods",
+                "fig_pseudosection", "fig_layers", "fig_sparse"):
+        assert (res / "figures" / f"{fig}.png").stat().st_size > 1000
+    assert not list(res.rglob(".*.tmp*"))  # atomic writes left nothing half-written
+
+
+@pytest.mark.slow
+def test_chapter_on_f3_crop(tmp_path):
+    f3 = (SHARED / "f3_inline362" / "f3_inline362.npy").resolve()
+    if not f3.exists():
+        pytest.skip("shared seismic data absent")
+    test_cfg = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())["seismic"]
+    cfg = {"seismic": {**test_cfg, "image": str(f3), "crop": [300, 396, 400, 528],
+                       "sample_interval": 0.004, "trace_spacing": 25.0}}
+    (tmp_path / "f3.yaml").write_text(yaml.safe_dump(cfg))
+    _run(tmp_path, ROOT / "config" / "test.yaml", tmp_path / "f3.yaml")
+    summary = json.loads((tmp_path / "results" / "seismic" / "summary.json").read_text())
+    assert summary["data"] == "real"
+    assert summary["headline"]["image_shape"] == [96, 128]
+    assert summary["headline"]["boundary_scores"] is None
+    assert str(f3) in summary["provenance"]["inputs"]

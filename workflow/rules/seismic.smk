@@ -1,0 +1,295 @@
+# Chapter 3: seismic image analysis using local spectra (S-transform cube, peaks, pseudosection,
+# layers).  The S-transform voices are scattered over n_tiles jobs and gathered into one cube.
+
+SEIS = config["seismic"]
+SEIS_OUT = "results/seismic"
+SEIS_FIG = f"{SEIS_OUT}/figures"
+SEIS_SYNTH = SEIS["image"] is None
+SEIS_TILES = list(range(SEIS["transform"]["n_tiles"]))
+SEIS_CAT = "3 Seismic local spectra"
+
+
+wildcard_constraints:
+    tile=r"\d+",
+
+
+rule simulate_seismic:
+    """Seeded layered section (anticline, reef, fault, channel) and its planted truth."""
+    output:
+        image=f"{SEIS_OUT}/synthetic/section.npy",
+        layers=f"{SEIS_OUT}/synthetic/truth_layers.npy",
+        boundaries=f"{SEIS_OUT}/synthetic/truth_boundaries.npy",
+        truth=f"{SEIS_OUT}/synthetic/truth.json",
+    params:
+        run=step("seismic/simulate.py"),
+        cfg=as_json(SEIS["simulate"]),
+    log:
+        f"{LOGS}/seismic/simulate_seismic.log",
+    benchmark:
+        f"{BENCH}/seismic/simulate_seismic.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+    shell:
+        "{params.run} --params {params.cfg:q} --image {output.image} --layers {output.layers}"
+        " --boundaries {output.boundaries} --truth {output.truth} > {log} 2>&1"
+
+
+rule prepare_seismic:
+    """Load (.npy / SEG-Y), crop, decimate and validate the section."""
+    input:
+        image=SEIS["image"] if not SEIS_SYNTH else f"{SEIS_OUT}/synthetic/section.npy",
+    output:
+        image=f"{SEIS_OUT}/image.npy",
+        meta=f"{SEIS_OUT}/image.json",
+    params:
+        run=step("seismic/prepare.py"),
+        cfg=as_json({k: SEIS[k] for k in ("crop", "decimate", "sample_interval", "sample_unit",
+                                          "trace_spacing")}),
+        synth="--synthetic" if SEIS_SYNTH else "",
+    log:
+        f"{LOGS}/seismic/prepare_seismic.log",
+    benchmark:
+        f"{BENCH}/seismic/prepare_seismic.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+    shell:
+        "{params.run} --params {params.cfg:q} --image {input.image:q} {params.synth}"
+        " --out {output.image} --meta {output.meta} > {log} 2>&1"
+
+
+rule stransform_tile:
+    """Scatter: one tile of ky voices of the S-transform, streamed to a float32 .npy cube."""
+    input:
+        image=f"{SEIS_OUT}/image.npy",
+        meta=f"{SEIS_OUT}/image.json",
+    output:
+        amp=f"{SEIS_OUT}/cube/tile_{{tile}}.npy",
+        side=f"{SEIS_OUT}/cube/tile_{{tile}}.json",
+        phase=[f"{SEIS_OUT}/cube/tile_{{tile}}.phase.npy"] if SEIS["transform"]["phase"] else [],
+    params:
+        run=step("seismic/transform_tile.py"),
+        cfg=as_json(SEIS["transform"]),
+    log:
+        f"{LOGS}/seismic/stransform_tile_{{tile}}.log",
+    benchmark:
+        f"{BENCH}/seismic/stransform_tile_{{tile}}.tsv"
+    threads: 1
+    resources:
+        mem_mb=int(SEIS["transform"]["memory_mb"] * 1.2),
+    shell:
+        "{params.run} --params {params.cfg:q} --image {input.image} --meta {input.meta}"
+        " --tile {wildcards.tile} --threads {threads} --out {output.amp} > {log} 2>&1"
+
+
+rule gather_cube:
+    """Gather: index the tiles as one cube (nothing copied)."""
+    input:
+        amps=expand(f"{SEIS_OUT}/cube/tile_{{tile}}.npy", tile=SEIS_TILES),
+        sides=expand(f"{SEIS_OUT}/cube/tile_{{tile}}.json", tile=SEIS_TILES),
+    output:
+        cube=f"{SEIS_OUT}/cube/cube.json",
+    params:
+        run=step("seismic/gather.py"),
+    log:
+        f"{LOGS}/seismic/gather_cube.log",
+    benchmark:
+        f"{BENCH}/seismic/gather_cube.tsv"
+    threads: 1
+    resources:
+        mem_mb=200,
+    shell:
+        "{params.run} --tiles {input.sides} --out {output.cube} > {log} 2>&1"
+
+
+rule pick_peaks:
+    """Gaussian subtraction (or the appendix's pick) at every pixel -> peaks.parquet."""
+    input:
+        cube=f"{SEIS_OUT}/cube/cube.json",
+        amps=expand(f"{SEIS_OUT}/cube/tile_{{tile}}.npy", tile=SEIS_TILES),
+        meta=f"{SEIS_OUT}/image.json",
+    output:
+        peaks=f"{SEIS_OUT}/peaks.parquet",
+        stats=f"{SEIS_OUT}/peaks_stats.json",
+        fig_spectrum=report(f"{SEIS_FIG}/fig_3_2_local_spectrum.png",
+                            caption="../report/seismic/fig_3_2_local_spectrum.rst",
+                            category=SEIS_CAT),
+        fig_subtraction=report(f"{SEIS_FIG}/fig_3_3_subtraction.png",
+                               caption="../report/seismic/fig_3_3_subtraction.rst",
+                               category=SEIS_CAT),
+    params:
+        run=step("seismic/peaks.py"),
+        cfg=as_json(SEIS["peaks"]),
+    log:
+        f"{LOGS}/seismic/pick_peaks.log",
+    benchmark:
+        f"{BENCH}/seismic/pick_peaks.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+    shell:
+        "{params.run} --params {params.cfg:q} --cube {input.cube} --meta {input.meta}"
+        " --out {output.peaks} --stats {output.stats} --fig-spectrum {output.fig_spectrum}"
+        " --fig-subtraction {output.fig_subtraction} > {log} 2>&1"
+
+
+rule compare_peak_methods:
+    """Section 3.4's comparison of peak methods on planted spectra (same voice grid)."""
+    input:
+        cube=f"{SEIS_OUT}/cube/cube.json",
+    output:
+        table=f"{SEIS_OUT}/peak_methods.parquet",
+        html=report(f"{SEIS_OUT}/peak_methods.html",
+                    caption="../report/seismic/peak_methods_table.rst", category=SEIS_CAT),
+        fig=report(f"{SEIS_FIG}/fig_peak_methods.png",
+                   caption="../report/seismic/fig_peak_methods.rst", category=SEIS_CAT),
+    params:
+        run=step("seismic/peak_methods.py"),
+        cfg=as_json(SEIS["comparison"]),
+        n_peaks=SEIS["peaks"]["n_peaks"],
+    log:
+        f"{LOGS}/seismic/compare_peak_methods.log",
+    benchmark:
+        f"{BENCH}/seismic/compare_peak_methods.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+    shell:
+        "{params.run} --params {params.cfg:q} --cube {input.cube} --n-peaks {params.n_peaks}"
+        " --out {output.table} --html {output.html} --fig {output.fig} > {log} 2>&1"
+
+
+rule pseudosection_seismic:
+    """k-means classes of every pixel from its peak features."""
+    input:
+        image=f"{SEIS_OUT}/image.npy",
+        meta=f"{SEIS_OUT}/image.json",
+        peaks=f"{SEIS_OUT}/peaks.parquet",
+    output:
+        classes=f"{SEIS_OUT}/classes.npy",
+        stats=f"{SEIS_OUT}/classes_stats.json",
+        fig=report(f"{SEIS_FIG}/fig_pseudosection.png",
+                   caption="../report/seismic/fig_pseudosection.rst", category=SEIS_CAT),
+    params:
+        run=step("seismic/pseudosection.py"),
+        cfg=as_json(SEIS["classes"]),
+    log:
+        f"{LOGS}/seismic/pseudosection_seismic.log",
+    benchmark:
+        f"{BENCH}/seismic/pseudosection_seismic.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+    shell:
+        "{params.run} --params {params.cfg:q} --image {input.image} --meta {input.meta}"
+        " --peaks {input.peaks} --out {output.classes} --stats {output.stats}"
+        " --fig {output.fig} > {log} 2>&1"
+
+
+rule detect_layers:
+    """Edge/layer detection against phase-randomised surrogates; scored on synthetic truth."""
+    input:
+        image=f"{SEIS_OUT}/image.npy",
+        peaks=f"{SEIS_OUT}/peaks.parquet",
+        cube=f"{SEIS_OUT}/cube/cube.json",
+        truth=[f"{SEIS_OUT}/synthetic/truth_boundaries.npy"] if SEIS_SYNTH else [],
+    output:
+        boundaries=f"{SEIS_OUT}/boundaries.npy",
+        stats=f"{SEIS_OUT}/layers.json",
+        fig=report(f"{SEIS_FIG}/fig_layers.png", caption="../report/seismic/fig_layers.rst",
+                   category=SEIS_CAT),
+    params:
+        run=step("seismic/layers.py"),
+        cfg=as_json(SEIS["layers"]),
+        method=SEIS["peaks"]["method"],
+        sig=SEIS["peaks"]["pick_sig"],
+        truth=lambda wildcards, input: f"--truth {input.truth}" if input.truth else "",
+    log:
+        f"{LOGS}/seismic/detect_layers.log",
+    benchmark:
+        f"{BENCH}/seismic/detect_layers.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+    shell:
+        "{params.run} --params {params.cfg:q} --image {input.image} --peaks {input.peaks}"
+        " --cube {input.cube} --method {params.method} --pick-sig {params.sig} {params.truth}"
+        " --out {output.boundaries} --stats {output.stats} --fig {output.fig} > {log} 2>&1"
+
+
+rule sparse_seismic:
+    """Issue 3: band-limited (non-redundant) voices vs the full cube."""
+    input:
+        image=f"{SEIS_OUT}/image.npy",
+        cube=f"{SEIS_OUT}/cube/cube.json",
+    output:
+        stats=f"{SEIS_OUT}/sparse.json",
+        fig=report(f"{SEIS_FIG}/fig_sparse.png", caption="../report/seismic/fig_sparse.rst",
+                   category=SEIS_CAT),
+    params:
+        run=step("seismic/sparse.py"),
+        cfg=as_json(SEIS["sparse"]),
+    log:
+        f"{LOGS}/seismic/sparse_seismic.log",
+    benchmark:
+        f"{BENCH}/seismic/sparse_seismic.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+    shell:
+        "{params.run} --params {params.cfg:q} --image {input.image} --cube {input.cube}"
+        " --out {output.stats} --fig {output.fig} > {log} 2>&1"
+
+
+rule summary_seismic:
+    """results/seismic/summary.json with provenance."""
+    input:
+        src=SEIS["image"] if not SEIS_SYNTH else f"{SEIS_OUT}/synthetic/section.npy",
+        meta=f"{SEIS_OUT}/image.json",
+        cube=f"{SEIS_OUT}/cube/cube.json",
+        peaks=f"{SEIS_OUT}/peaks_stats.json",
+        methods=f"{SEIS_OUT}/peak_methods.parquet",
+        classes=f"{SEIS_OUT}/classes_stats.json",
+        layers=f"{SEIS_OUT}/layers.json",
+        sparse=f"{SEIS_OUT}/sparse.json",
+    output:
+        summary=f"{SEIS_OUT}/summary.json",
+    params:
+        run=step("seismic/summary.py"),
+        cfg=as_json(SEIS),
+    log:
+        f"{LOGS}/seismic/summary_seismic.log",
+    benchmark:
+        f"{BENCH}/seismic/summary_seismic.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+    shell:
+        "{params.run} --params {params.cfg:q} --meta {input.meta} --cube {input.cube}"
+        " --peak-stats {input.peaks} --methods {input.methods} --classes {input.classes}"
+        " --layers {input.layers} --sparse {input.sparse} --inputs {input.src:q}"
+        " --out {output.summary} > {log} 2>&1"
+
+
+CHAPTER_TARGETS["seismic"] = [
+    f"{SEIS_OUT}/summary.json",
+    f"{SEIS_OUT}/peaks.parquet",
+    f"{SEIS_OUT}/peak_methods.parquet",
+    f"{SEIS_OUT}/peak_methods.html",
+    f"{SEIS_OUT}/classes.npy",
+    f"{SEIS_OUT}/boundaries.npy",
+    f"{SEIS_FIG}/fig_3_2_local_spectrum.png",
+    f"{SEIS_FIG}/fig_3_3_subtraction.png",
+    f"{SEIS_FIG}/fig_peak_methods.png",
+    f"{SEIS_FIG}/fig_pseudosection.png",
+    f"{SEIS_FIG}/fig_layers.png",
+    f"{SEIS_FIG}/fig_sparse.png",
+]
+
+
+rule seismic:
+    """Chapter 3 target: every output of the seismic chapter."""
+    localrule: True
+    input:
+        CHAPTER_TARGETS["seismic"],

@@ -1,0 +1,120 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >
+  Chapter 3, seismic local spectra (S-transform cube, peaks, pseudosection, layers).
+  image null = the seeded synthetic section (simulate).
+type: object
+additionalProperties: false
+properties:
+  image:
+    description: section as .npy (rows = samples, columns = traces) or SEG-Y (.sgy/.segy); null = synthetic
+    type: ["string", "null"]
+    default: null
+    x-input-file: true
+  sample_interval:
+    description: row spacing (seconds or metres, see sample_unit)
+    type: number
+    exclusiveMinimum: 0
+    default: 0.004
+  sample_unit:
+    type: string
+    enum: ["s", "m"]
+    default: "s"
+  trace_spacing:
+    description: column (trace) spacing in metres
+    type: number
+    exclusiveMinimum: 0
+    default: 25.0
+  crop:
+    description: "[row0, row1, col0, col1] half-open, applied before decimation; null = whole section"
+    type: ["array", "null"]
+    items: {type: integer, minimum: 0}
+    minItems: 4
+    maxItems: 4
+    default: null
+  decimate:
+    description: "[every_row, every_col] kept after cropping"
+    type: array
+    items: {type: integer, minimum: 1}
+    minItems: 2
+    maxItems: 2
+    default: [1, 1]
+  simulate:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      shape:
+        type: array
+        items: {type: integer, minimum: 16}
+        minItems: 2
+        maxItems: 2
+        default: [160, 256]
+      seed: {type: integer, default: 0}
+      snr_db: {type: number, default: 10.0}
+      n_units: {type: integer, minimum: 3, default: 5}
+      wavelet_peak: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.09}
+  transform:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      gamma: {type: number, exclusiveMinimum: 0, default: 1.0}
+      ky_max: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.25}
+      n_ky: {type: integer, minimum: 1, default: 41}
+      kx_max: {type: number, minimum: 0, maximum: 0.5, default: 0.1}
+      n_kx: {type: integer, minimum: 1, default: 9}
+      n_tiles: {type: integer, minimum: 1, default: 4}
+      memory_mb: {type: number, minimum: 64, default: 256}
+      phase: {type: boolean, default: false}
+  peaks:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_peaks: {type: integer, minimum: 2, maximum: 10, default: 4}
+      method: {type: string, enum: ["subtraction", "pick"], default: "subtraction"}
+      pick_sig: {type: number, exclusiveMinimum: 0, default: 1.5}
+  comparison:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_spectra: {type: integer, minimum: 10, default: 400}
+      n_lsq: {type: integer, minimum: 1, default: 20}
+      noise: {type: number, minimum: 0, default: 0.02}
+      seed: {type: integer, default: 1}
+  classes:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_classes: {type: integer, minimum: 2, default: 6}
+      seed: {type: integer, default: 0}
+  layers:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_surrogates: {type: integer, minimum: 1, default: 6}
+      half_window: {type: integer, minimum: 1, default: 6}
+      lateral: {type: integer, minimum: 0, default: 16}
+      correction: {type: string, enum: ["none", "bh"], default: "none"}
+      features:
+        description: attributes of the boundary map written (all three are scored)
+        type: string
+        enum: ["combined", "spectral", "trace"]
+        default: "combined"
+      alpha: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.05}
+      tolerance: {type: number, minimum: 0, default: 4.0}
+      seed: {type: integer, default: 2}
+      lags:
+        type: array
+        items: {type: integer, minimum: 1}
+        minItems: 1
+        default: [1, 2, 4, 8, 16]
+  sparse:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_sd: {type: number, exclusiveMinimum: 0, default: 5.0}

@@ -209,7 +209,7 @@ rule figures_equity:
         report(EQ_FIGS[7], caption="../report/equity/fig_4_8.rst", category="4 Equity ranking"),
     params:
         run=step("equity/figures.py"),
-        outdir=f"{EQ_DIR}/figures",
+        outdir=lambda wildcards, output: os.path.dirname(output[0]),
         truth=EQ_TRUTH_ARG,
     log:
         f"{LOGS}/equity/figures_equity.log",

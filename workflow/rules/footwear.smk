@@ -144,7 +144,7 @@ rule footwear_figures:
         run=step("footwear/figures.py"),
         knots=as_json(FW["force"]["knots"]),
         synthetic=FW["path_file"] is None,
-        outdir=FW_FIG,
+        outdir=lambda wildcards, output: os.path.dirname(output[0]),
     log:
         f"{LOGS}/footwear/footwear_figures.log",
     benchmark:

@@ -70,17 +70,33 @@ def test_failed_run_exits_nonzero_and_says_so(tmp_path):
     assert "boom" in log.read_text()
 
 
+# Wall-clock measurements of this machine (seconds, pixels per second, speed-ups) are the only
+# values allowed to differ between two runs of the same config; everything else must be identical.
+MEASURED_SPEED = re.compile(r"(_seconds|pixels_per_second|us_per_pixel|speedup\w*)$")
+
+
 def _tables(workdir: Path) -> dict[str, pd.DataFrame]:
     out = {}
     for chapter in LANDED:
         for f in sorted((workdir / "results" / chapter).rglob("*.parquet")):
-            out[str(f.relative_to(workdir))] = pd.read_parquet(f)
+            t = pd.read_parquet(f)
+            out[str(f.relative_to(workdir))] = t[[c for c in t.columns
+                                                  if not MEASURED_SPEED.search(str(c))]]
     return out
 
 
+def _without_speeds(obj):
+    if isinstance(obj, dict):
+        return {k: _without_speeds(v) for k, v in obj.items() if not MEASURED_SPEED.search(k)}
+    if isinstance(obj, list):
+        return [_without_speeds(v) for v in obj]
+    return obj
+
+
 def _headlines(workdir: Path) -> dict[str, dict]:
-    return {c: json.loads((workdir / "results" / c / "summary.json").read_text())["headline"]
-            for c in LANDED}
+    return {c: _without_speeds(
+        json.loads((workdir / "results" / c / "summary.json").read_text())["headline"])
+        for c in LANDED}
 
 
 def _assert_same_results(a: Path, b: Path) -> None:

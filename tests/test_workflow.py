@@ -16,6 +16,8 @@ from pathlib import Path
 import pytest
 import yaml
 
+from ipsw9.config import validate_config
+
 ROOT = Path(__file__).resolve().parents[1]
 TEST_CONFIG = ROOT / "config" / "test.yaml"
 CHAPTERS = ["dinosaurs", "footwear", "seismic", "equity", "reservoir"]
@@ -67,9 +69,9 @@ def test_second_run_does_nothing(smk, test_run):
 def test_changed_input_reruns_only_that_chapter(smk, test_run, chapter):
     summary = smk(test_run, "--configfile", str(TEST_CONFIG), "--summary").stdout
     rows = [line.split("\t") for line in summary.splitlines()[1:] if "\t" in line]
-    generated = [r[0] for r in rows if len(r) > 2 and r[2] == f"simulate_{chapter}"]
-    if not generated:
-        pytest.skip(f"{chapter} has no generator rule simulate_{chapter}")
+    generators = {r for r in chapter_rules(chapter) if r.startswith("simulate_")}
+    generated = [r[0] for r in rows if len(r) > 2 and r[2] in generators]
+    assert generated, f"{chapter} has no generator rule (simulate_*) with outputs"
     # Snakemake skips inputs that are newer but byte-identical (it keeps checksums), so change
     # the content, not only the time; restore bytes and times afterwards.
     saved = {f: ((test_run / f).read_bytes(), (test_run / f).stat()) for f in generated}
@@ -89,6 +91,14 @@ def test_changed_input_reruns_only_that_chapter(smk, test_run, chapter):
     assert set(jobs) & chapter_rules(chapter)
 
 
+def _deep_merge(base: dict, override: dict) -> dict:
+    """Snakemake's merge of config files: nested mappings are merged key by key."""
+    out = dict(base)
+    for k, v in (override or {}).items():
+        out[k] = _deep_merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+
+
 def _first_seed_path(section: dict, prefix: tuple[str, ...] = ()) -> tuple[str, ...] | None:
     """Dotted path of the first integer ``seed`` key in a config section (depth first)."""
     for key, value in section.items():
@@ -102,14 +112,12 @@ def _first_seed_path(section: dict, prefix: tuple[str, ...] = ()) -> tuple[str, 
 @pytest.mark.slow
 @pytest.mark.parametrize("chapter", LANDED)
 def test_changed_config_value_reruns_only_that_chapter(smk, test_run, chapter, tmp_path):
-    merged = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-    override = yaml.safe_load(TEST_CONFIG.read_text())
-    for k, v in override.items():
-        merged.setdefault(k, {}).update(v or {})
+    merged = _deep_merge(yaml.safe_load((ROOT / "config" / "config.yaml").read_text()),
+                         yaml.safe_load(TEST_CONFIG.read_text()))
+    validate_config(merged, ROOT / "workflow" / "schemas")  # fills the schema defaults
     cfg = yaml.safe_load(TEST_CONFIG.read_text())
     path = _first_seed_path(merged[chapter])
-    if path is None:
-        pytest.skip(f"{chapter} config has no seed to change")
+    assert path is not None, f"{chapter} config has no seed to change"
     node_src = merged[chapter]
     for p in path[:-1]:
         node_src = node_src[p]

@@ -187,7 +187,8 @@ def test_cluster_generic_run_equals_local_run(smk, test_run, tmp_path):
     smk(wd, "--configfile", str(TEST_CONFIG), "--executor", "cluster-generic",
         "--cluster-generic-submit-cmd", f"{sys.executable} {profile / 'submit.py'}",
         "--cluster-generic-status-cmd", f"{sys.executable} {profile / 'status.py'}",
-        "--jobs", "2", "--latency-wait", "10", "--max-status-checks-per-second", "5")
+        "--jobs", "2", "--latency-wait", "10", "--max-status-checks-per-second", "20",
+        "--seconds-between-status-checks", "1")
     assert (wd / ".snakemake" / "local-cluster").is_dir(), "jobs did not go through the executor"
     _assert_same_results(test_run, wd)
     for c in LANDED:

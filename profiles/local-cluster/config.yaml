@@ -8,7 +8,8 @@ cluster-generic-submit-cmd: "python profiles/local-cluster/submit.py"
 cluster-generic-status-cmd: "python profiles/local-cluster/status.py"
 jobs: 2
 latency-wait: 10
-max-status-checks-per-second: 5
+max-status-checks-per-second: 20
+seconds-between-status-checks: 2
 rerun-triggers: [mtime, params, input, code]
 default-resources:
   mem_mb: 1000

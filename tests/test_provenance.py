@@ -32,3 +32,15 @@ def test_summary_records_inputs_config_versions_and_is_reproducible(tmp_path):
 
 def test_git_commit_outside_a_repository_is_none(tmp_path):
     assert git_commit(tmp_path) is None
+
+
+def test_code_digest_changes_with_content_and_not_with_order(tmp_path):
+    from ipsw9.provenance import code_digest
+
+    a, b = tmp_path / "a.py", tmp_path / "b.py"
+    a.write_text("x = 1\n")
+    b.write_text("y = 2\n")
+    d = code_digest([a, b])
+    assert d == code_digest([b, a])
+    b.write_text("y = 3\n")
+    assert code_digest([a, b]) != d

@@ -32,6 +32,20 @@ def sha256_file(path: str | os.PathLike[str], chunk_bytes: int = 1 << 20) -> str
     return h.hexdigest()
 
 
+def code_digest(paths: Iterable[str | os.PathLike[str]]) -> str:
+    """Short SHA-256 over the names and bytes of code files (sorted), for rerun triggers.
+
+    The workflow puts it into every rule's command, so editing a chapter's scripts or its
+    ``src/ipsw9/<chapter>/`` package reruns that chapter's rules (Snakemake's own ``code``
+    trigger sees only the shell command, not the code it calls).
+    """
+    h = hashlib.sha256()
+    for p in sorted(Path(p) for p in paths):
+        h.update(p.name.encode())
+        h.update(p.read_bytes())
+    return h.hexdigest()[:16]
+
+
 def package_versions(names: Iterable[str] = PACKAGES) -> dict[str, str | None]:
     out: dict[str, str | None] = {}
     for n in names:

@@ -3,6 +3,7 @@
 import json
 import os
 import sys
+from pathlib import Path
 
 from snakemake.utils import min_version
 
@@ -10,6 +11,7 @@ min_version("9.0")
 
 sys.path.insert(0, os.path.join(workflow.basedir, "src"))
 from ipsw9.config import validate_config  # noqa: E402
+from ipsw9.provenance import code_digest  # noqa: E402
 
 CHAPTERS = ["dinosaurs", "footwear", "seismic", "equity", "reservoir"]
 
@@ -26,9 +28,21 @@ BENCH = "results/benchmarks"
 CHAPTER_TARGETS = {}
 
 
+SRC = os.path.join(workflow.basedir, "src", "ipsw9")
+SHARED_CODE = [os.path.join(SRC, f) for f in ("io.py", "cli.py", "plotting.py", "provenance.py", "report.py")]
+
+
 def step(script):
-    """Command that runs ``scripts/<script>`` with this workflow's interpreter (for params)."""
-    return f"{PYTHON} {os.path.join(SCRIPTS, script)}"
+    """Command that runs ``scripts/<script>`` with this workflow's interpreter (for params).
+
+    It starts with ``IPSW9_CODE=<digest>`` of the script, the chapter's package and the shared
+    modules, so a code change alters the rule's params and reruns just that chapter's rules.
+    """
+    chapter = script.split("/")[0]
+    path = os.path.join(SCRIPTS, script)
+    package = Path(SRC, chapter)
+    code = [path, *SHARED_CODE, *(package.rglob("*.py") if package.is_dir() else [])]
+    return f"IPSW9_CODE={code_digest(code)} {PYTHON} {path}"
 
 
 def as_json(section):

@@ -60,44 +60,38 @@ def _input_file_keys(schema: dict, prefix: str = "") -> list[str]:
     return keys
 
 
+def _first_typed_scalar(schema: dict, prefix: str = "") -> str | None:
+    """Dotted name of the first integer/number/boolean option, depth first."""
+    for name, sub in schema.get("properties", {}).items():
+        if sub.get("type") in ("integer", "number", "boolean"):
+            return f"{prefix}{name}"
+        if "properties" in sub and (found := _first_typed_scalar(sub, f"{prefix}{name}.")):
+            return found
+    return None
+
+
+def _set(cfg: dict, dotted: str, value) -> None:
+    *parents, leaf = dotted.split(".")
+    for p in parents:
+        cfg = cfg[p]
+    cfg[leaf] = value
+
+
 @pytest.mark.parametrize("chapter", ["dinosaurs", "footwear", "seismic", "equity", "reservoir"])
 def test_missing_input_file_and_wrong_type_are_named(chapter, tmp_path):
     schema = _chapter_schema_keys(chapter)
-    keys = _input_file_keys(schema)
-    for key in keys:
+    for key in _input_file_keys(schema):
         cfg = default_config()
         validate_config(cfg, SCHEMAS)  # fills defaults
-        node = cfg[chapter]
-        *parents, leaf = key.split(".")
-        for p in parents:
-            node = node[p]
-        node[leaf] = str(tmp_path / "absent.csv")
+        _set(cfg[chapter], key, str(tmp_path / "absent.csv"))
         with pytest.raises(ConfigError, match=rf"'{chapter}\.{key}': input file .* does not exist"):
             validate_config(cfg, SCHEMAS)
-    # A wrong type on some scalar key of the chapter is caught with its dotted name.
+    # A wrong type on a typed option is caught with its dotted name.
+    key = _first_typed_scalar(schema)
+    assert key is not None, f"{chapter} schema declares no typed scalar option"
     cfg = default_config()
     validate_config(cfg, SCHEMAS)
-    scalar = next(
-        (k, v) for k, v in schema.get("properties", {}).items()
-        if v.get("type") in ("integer", "number", "boolean")
-    ) if any(v.get("type") in ("integer", "number", "boolean")
-             for v in schema.get("properties", {}).values()) else None
-    if scalar is None:
-        # Search one level down for a scalar option.
-        for sec, sub in schema.get("properties", {}).items():
-            for k, v in sub.get("properties", {}).items():
-                if v.get("type") in ("integer", "number", "boolean"):
-                    scalar = (f"{sec}.{k}", v)
-                    break
-            if scalar:
-                break
-    assert scalar is not None, f"{chapter} schema declares no typed scalar option"
-    key, _ = scalar
     bad = copy.deepcopy(cfg)
-    node = bad[chapter]
-    *parents, leaf = key.split(".")
-    for p in parents:
-        node = node[p]
-    node[leaf] = "not a number"
+    _set(bad[chapter], key, "not a number")
     with pytest.raises(ConfigError, match=rf"'{chapter}\.{key}'"):
         validate_config(bad, SCHEMAS)

@@ -122,7 +122,7 @@ def main(argv: list[str] | None = None) -> int:
         axes[0, 0].contour(truth, [0.5], colors="r", linewidths=0.6)
     im = axes[0, 1].imshow(contrast, aspect="auto", cmap="magma")
     axes[0, 1].set_title(f"{chosen} attribute contrast E (null 95%: {main_edges.null_q95:.2f})")
-    fig.colorbar(im, ax=axes[0, 1], fraction=0.03)
+    fig.colorbar(im, ax=axes[0, 1], fraction=0.03, label="E (robust SDs of the attributes)")
     axes[1, 0].imshow(img, cmap="gray", aspect="auto", vmin=-v, vmax=v)
     yy, xx = np.nonzero(main_edges.boundaries)
     axes[1, 0].plot(xx, yy, ".", color="yellow", ms=1.5)
@@ -144,6 +144,11 @@ def main(argv: list[str] | None = None) -> int:
     axes[1, 1].legend(fontsize=7)
     for axj in axes.ravel()[:3]:
         axj.grid(False)
+        axj.set(xlabel="trace", ylabel="sample (row)")
+    kind = ("synthetic section, planted boundaries known" if truth is not None
+            else "real section, no boundary truth: not scored")
+    fig.suptitle(f"Layer/edge detection (section 3.5, the chapter's issue 2) against "
+                 f"{len(null_corr)} phase-randomised surrogates ({kind})", fontsize=10)
     save_figure(fig, a.fig)
     return 0
 

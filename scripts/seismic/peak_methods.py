@@ -36,20 +36,25 @@ def main(argv: list[str] | None = None) -> int:
         tmp.write_text(
             "<h3>Peak methods on planted local spectra (section 3.4)</h3>\n"
             + df.to_html(index=False, float_format=lambda v: f"{v:.4g}", border=0) + "\n")
-    fig, ax = plt.subplots(1, 2, figsize=(10, 3.4))
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True)
     x = np.arange(len(df))
     for off, col, lab in ((-0.2, "dominant_found", "dominant found"),
                           (0.2, "secondary_recall", "secondary found")):
         err = np.vstack([df[col] - df[f"{col}_ci_low"], df[f"{col}_ci_high"] - df[col]])
         ax[0].bar(x + off, df[col], 0.4, yerr=err, capsize=2, label=lab)
     ax[0].set_xticks(x, df["method"], rotation=30, ha="right")
-    ax[0].set(ylim=(0, 1), ylabel="fraction of spectra",
+    ax[0].set(ylim=(0, 1.15), ylabel="fraction of spectra",
               title="planted peaks recovered (Wilson 95% CI)")
-    ax[0].legend(fontsize=7)
+    ax[0].legend(fontsize=7, loc="upper right", ncol=2)
     ax[1].bar(x, df["us_per_pixel"])
     ax[1].set_yscale("log")
     ax[1].set_xticks(x, df["method"], rotation=30, ha="right")
     ax[1].set(ylabel="microseconds per pixel", title="cost per local spectrum")
+    sub = df.set_index("method").loc["gaussian_subtraction"]
+    fig.suptitle(f"Section 3.4's peak methods on {int(sub['n_spectra'])} synthetic planted local"
+                 f" spectra (3 plane waves each): subtraction finds the dominant peak in "
+                 f"{sub['dominant_found']:.0%}, the secondary in {sub['secondary_recall']:.0%}, "
+                 f"at {sub['us_per_pixel']:.0f} us/pixel", fontsize=9)
     save_figure(fig, a.fig)
     return 0
 

@@ -48,30 +48,38 @@ def main(argv: list[str] | None = None) -> int:
     spec = cube.pixel(y0, x0)
     ky, kx = cube.ky_cps, cube.kx_cps
     unit = "Hz" if meta["sample_unit"] == "s" else "1/m"
-    fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True)
     # The half plane kx >= 0 and its mirror |S(-k)| = |S(k)| (real image).
     im = ax[0].pcolormesh(kx, ky, spec, shading="nearest", cmap="viridis")
     ax[0].pcolormesh(-kx[::-1], -ky[::-1], spec[::-1, ::-1], shading="nearest", cmap="viridis",
                      vmin=im.norm.vmin, vmax=im.norm.vmax)
     ax[0].set(xlabel="kx (cycles/trace)", ylabel="ky (cycles/sample)",
               title=f"local spectrum |S| at pixel ({y0}, {x0})")
-    fig.colorbar(im, ax=ax[0])
+    ax[0].locator_params(axis="x", nbins=5)
+    fig.colorbar(im, ax=ax[0], label="|S| (image amplitude units)")
     ax[1].plot(ky / meta["sample_interval"], spec.max(axis=1), "k.-")
     ax[1].set(xlabel=f"ky ({unit})", ylabel="max over kx of |S|", title="profile over ky")
+    kind = "synthetic section" if meta.get("synthetic") else "real section"
+    fig.suptitle(f"Proceedings Figure 3.2 reproduced: a local spectrum, eq. (3.1), gamma = {gamma:g}"
+                 f" ({kind}, {ny} x {nx}; {nky} x {nkx} voices)", fontsize=10)
     save_figure(fig, a.fig_spectrum)
 
     # Figure 3.3: the subtraction sequence at that pixel.
     trace: list[np.ndarray] = []
     one = gaussian_subtraction(spec[None].astype(float), ky, kx, n_peaks, gamma=gamma, trace=trace)
-    fig, axes = plt.subplots(1, len(trace), figsize=(2.6 * len(trace), 3), sharey=True)
+    fig, axes = plt.subplots(1, len(trace), figsize=(2.6 * len(trace), 3.3), sharey=True,
+                             constrained_layout=True)
     vmax = float(spec.max())
     for j, (axj, r) in enumerate(zip(axes, trace)):
-        axj.pcolormesh(kx, ky, r[0], shading="nearest", vmin=0, vmax=vmax, cmap="viridis")
+        im = axj.pcolormesh(kx, ky, r[0], shading="nearest", vmin=0, vmax=vmax, cmap="viridis")
         if j < n_peaks:
             axj.plot(one.kx[0, j], one.ky[0, j], "r+", ms=10)
         axj.set(title="spectrum" if j == 0 else f"after {j} peak{'s' * (j > 1)}",
                 xlabel="kx (c/trace)")
     axes[0].set_ylabel("ky (cycles/sample)")
+    fig.colorbar(im, ax=list(axes), fraction=0.02, label="residual |S|")
+    fig.suptitle(f"Proceedings Figure 3.3 reproduced: Gaussian subtraction at pixel ({y0}, {x0}),"
+                 f" red + = picked peak, removed with its mirror -k ({kind})", fontsize=10)
     save_figure(fig, a.fig_subtraction)
     return 0
 

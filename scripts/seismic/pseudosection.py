@@ -43,6 +43,7 @@ def main(argv: list[str] | None = None) -> int:
     ny, nx = img.shape
     ext = [0, nx * meta["trace_spacing"], ny * meta["sample_interval"], 0]
     yl = f"{'time (s)' if meta['sample_unit'] == 's' else 'depth (m)'}"
+    n_cls = int(p.get("n_classes", 6))
     panels = [
         (img, "section", "gray", None),
         (ps.wavenumber[:, 0].reshape(img.shape), "dominant |k| (cycles/sample)", "viridis", None),
@@ -50,17 +51,24 @@ def main(argv: list[str] | None = None) -> int:
          (-45, 45)),
         ((ps.amplitude[:, 1] / np.maximum(ps.amplitude[:, 0], 1e-300)).reshape(img.shape),
          "secondary / dominant amplitude", "magma", (0, 1)),
-        (res.classes, f"k-means classes ({p.get('n_classes', 6)})", "tab10", None),
+        (res.classes, f"k-means classes ({n_cls}, ordered by dominant |k|)",
+         plt.get_cmap("tab10" if n_cls <= 10 else "viridis", n_cls), (-0.5, n_cls - 0.5)),
     ]
-    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.2 * len(panels)), sharex=True)
+    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.2 * len(panels)), sharex=True,
+                             constrained_layout=True)
     for axj, (arr, title, cmap, lim) in zip(axes, panels):
         v = np.percentile(np.abs(arr), 99) if title == "section" else None
         kw = {"vmin": -v, "vmax": v} if v else ({"vmin": lim[0], "vmax": lim[1]} if lim else {})
         im = axj.imshow(arr, aspect="auto", cmap=cmap, extent=ext, interpolation="nearest", **kw)
         axj.set(title=title, ylabel=yl)
         axj.grid(False)
-        fig.colorbar(im, ax=axj, fraction=0.03)
+        cb = fig.colorbar(im, ax=axj, fraction=0.03)
+        if arr is res.classes:
+            cb.set_ticks(range(n_cls))
     axes[-1].set_xlabel("distance (m)")
+    kind = "synthetic section" if meta.get("synthetic") else "real section"
+    fig.suptitle(f"Pseudosection (sections 3.2, 3.4) of the {kind} ({ny} x {nx}): peak attributes"
+                 f" and k-means classes", fontsize=10)
     save_figure(fig, a.fig)
     return 0
 

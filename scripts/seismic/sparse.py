@@ -22,6 +22,7 @@ def main(argv: list[str] | None = None) -> int:
     params_arg(ap)
     ap.add_argument("--image", required=True)
     ap.add_argument("--cube", required=True)
+    ap.add_argument("--meta", default=None, help="image.json (data kind for the figure title)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--fig", required=True)
     a = ap.parse_args(argv)
@@ -74,12 +75,23 @@ def main(argv: list[str] | None = None) -> int:
         im = axj.imshow(arr, aspect="auto", vmin=0, vmax=np.percentile(w_full, 99.5))
         axj.set_title(title)
         axj.grid(False)
-        fig.colorbar(im, ax=axj, fraction=0.03)
+        fig.colorbar(im, ax=axj, fraction=0.03, label="cycles/sample")
     im = ax[2].imshow(dk / step, aspect="auto", cmap="magma", vmin=0, vmax=2)
     ax[2].set_title(f"difference (ky steps); agree <= 1 step: "
                     f"{stats['dominant_agreement_within_one_step']:.1%}")
     ax[2].grid(False)
-    fig.colorbar(im, ax=ax[2], fraction=0.03)
+    fig.colorbar(im, ax=ax[2], fraction=0.03, label="|k_full - k_sparse| / ky step")
+    for axj in ax:
+        axj.set(xlabel="trace", ylabel="sample (row)")
+    kind = ""
+    if a.meta:
+        kind = ("synthetic section" if json.loads(Path(a.meta).read_text()).get("synthetic")
+                else "real section")
+        kind = f"; {kind}"
+    fig.suptitle(f"Issue 3 (section 3.6): band-limited voices on coarse grids vs the full cube"
+                 f" ({ny} x {nx}{kind}): {stats['speedup_coarse']:.1f}x faster without and "
+                 f"{stats['speedup_with_interpolation']:.1f}x with interpolation, "
+                 f"{stats['redundancy_ratio']:.1f}x fewer samples", fontsize=10)
     save_figure(fig, a.fig)
     return 0
 

@@ -24,6 +24,8 @@ def test_npy_crop_decimate(tmp_path):
     (np.zeros(10), "2D section"),
     (np.ones((8, 8)), "constant"),
     (np.zeros((3, 3, 3)), "2D section"),
+    (np.array([["a", "b"] * 4] * 8), "real numbers"),
+    (np.zeros((8, 8), dtype=complex), "real numbers"),
 ])
 def test_bad_sections_are_clear_errors(tmp_path, arr, match):
     np.save(tmp_path / "bad.npy", arr)
@@ -44,6 +46,8 @@ def test_bad_crop_format_and_missing(tmp_path):
     np.save(tmp_path / "a.npy", np.random.default_rng(0).standard_normal((10, 10)))
     with pytest.raises(ValueError, match="outside the section"):
         load_image(tmp_path / "a.npy", crop=[0, 20, 0, 5])
+    with pytest.raises(ValueError, match="empty"):
+        load_image(tmp_path / "a.npy", crop=[5, 5, 0, 5])
     (tmp_path / "a.txt").write_text("1 2 3")
     with pytest.raises(ValueError, match="unsupported section format"):
         load_image(tmp_path / "a.txt")

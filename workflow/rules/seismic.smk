@@ -222,6 +222,7 @@ rule sparse_seismic:
     """Issue 3: band-limited (non-redundant) voices vs the full cube."""
     input:
         image=f"{SEIS_OUT}/image.npy",
+        meta=f"{SEIS_OUT}/image.json",
         cube=f"{SEIS_OUT}/cube/cube.json",
     output:
         stats=f"{SEIS_OUT}/sparse.json",
@@ -238,8 +239,8 @@ rule sparse_seismic:
     resources:
         mem_mb=2000,
     shell:
-        "{params.run} --params {params.cfg:q} --image {input.image} --cube {input.cube}"
-        " --out {output.stats} --fig {output.fig} > {log} 2>&1"
+        "{params.run} --params {params.cfg:q} --image {input.image} --meta {input.meta}"
+        " --cube {input.cube} --out {output.stats} --fig {output.fig} > {log} 2>&1"
 
 
 rule summary_seismic:

@@ -61,7 +61,8 @@ def _crop_decimate(arr: np.ndarray, crop: Sequence[int] | None, decimate: Sequen
         r0, r1, c0, c1 = (int(v) for v in crop)
         ny, nx = arr.shape
         if not (0 <= r0 < r1 <= ny and 0 <= c0 < c1 <= nx):
-            raise ValueError(f"{source}: crop {list(crop)} outside the section of shape {arr.shape}")
+            raise ValueError(f"{source}: crop {list(crop)} empty or outside the section of shape "
+                             f"{arr.shape} (need 0 <= row0 < row1 <= {ny}, 0 <= col0 < col1 <= {nx})")
         arr = arr[r0:r1, c0:c1]
     if decimate is not None:
         dy, dx = (int(v) for v in decimate)
@@ -106,8 +107,8 @@ def load_image(path: str | os.PathLike[str], *, crop: Sequence[int] | None = Non
             raise ValueError(f"{p}: not a readable SEG-Y file ({exc})") from exc
     else:
         raise ValueError(f"{p}: unsupported section format '{suffix}' (use .npy or .sgy/.segy)")
-    if arr.ndim != 2:
-        return validate_image(arr, str(p))  # raises with the shape
+    if arr.ndim != 2 or not np.issubdtype(arr.dtype, np.number) or np.iscomplexobj(arr):
+        return validate_image(arr, str(p))  # raises with the shape or the dtype
     arr = _crop_decimate(arr, crop, decimate, str(p))
     return validate_image(np.array(arr, dtype=np.float64), str(p))
 

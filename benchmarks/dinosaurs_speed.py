@@ -2,8 +2,9 @@
 
 1. Paired BCa bootstrap of an SMA slope: ipsw9's vectorised (B, n) version against a Python
    loop over replicates and against ``scipy.stats.bootstrap`` (vectorised, BCa).
-2. Natural modes of many taxa: the batched Cholesky/eigh of ``block_modes`` on stacked tails
-   against a loop of ``scipy.linalg.eigh`` per taxon.
+2. Natural modes of many taxa: ``block_modes`` (LAPACK's subset solver, ``scipy.linalg.eigh``,
+   one tail after another, lowest modes only) against numpy's batched Cholesky reduction and
+   full ``eigh`` of the whole stack.
 3. The driven nonlinear tail: ``solve_ivp`` methods on the same problem (time, RHS calls).
 
 Run: ``python benchmarks/dinosaurs_speed.py`` (about a minute on 2 cores; the explicit

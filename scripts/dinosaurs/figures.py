@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 import numpy as np
+from matplotlib.ticker import FuncFormatter
 from scipy import stats
 
 from ipsw9.cli import configure_logging, params_arg
@@ -20,6 +21,22 @@ COLOURS = {"biped": "tab:red", "quadruped": "tab:blue"}
 
 def _colour(g: str) -> str:
     return COLOURS.get(g, "tab:gray")
+
+
+def _plain_log_ticks(ax, axes: str = "xy") -> None:
+    """Plain decimal tick labels on log axes (0.3, 0.5, 1, 2, 5), not overlapping 3x10^-1."""
+
+    def major(v, _pos):
+        return f"{v:g}"
+
+    def minor(v, _pos):
+        mant = v / 10 ** np.floor(np.log10(v) + 1e-9)
+        return f"{v:g}" if np.any(np.isclose(mant, (2.0, 3.0, 5.0))) else ""
+
+    for name in axes:
+        axis = ax.xaxis if name == "x" else ax.yaxis
+        axis.set_major_formatter(FuncFormatter(major))
+        axis.set_minor_formatter(FuncFormatter(minor))
 
 
 def fig_1_4(df, label: str, alpha: float):
@@ -41,7 +58,8 @@ def fig_1_4(df, label: str, alpha: float):
                                 color=_colour(g), alpha=0.15, lw=0)
     ax.set(xscale="log", yscale="log", xlabel="leg length $L_{leg}$ (m)",
            ylabel="tail length $L_{tail}$ (m)",
-           title=f"Figure 1.4: tail against leg ({label} data)")
+           title=f"Proceedings Figure 1.4: tail against leg ({label} data)")
+    _plain_log_ticks(ax)
     ax.legend(fontsize=6.5, loc="upper left")
     return fig
 
@@ -57,15 +75,16 @@ def fig_1_5(inv, label: str):
                        label=f"{g}: SD {np.std(z, ddof=1):.3f} dex")
         ax.axhline(0, color="k", lw=0.6)
         ax.set(xscale="log", xlabel="leg length $L_{leg}$ (m)", title=title)
+        _plain_log_ticks(ax, "x")
         ax.title.set_fontsize(8)
         ax.legend(fontsize=7)
     axes[0].set_ylabel("log10 of the expression minus its group mean")
-    fig.suptitle(f"Figure 1.5: the invariant of (1.1) against the optimal expression "
+    fig.suptitle(f"Proceedings Figure 1.5: the invariant of (1.1) against the optimal expression "
                  f"({label} data)", fontsize=9)
     return fig
 
 
-def fig_modes(shapes, modes):
+def fig_modes(shapes, modes, label: str):
     groups = sorted(shapes["group"].unique())
     fig, axes = plt.subplots(1, len(groups), figsize=(4.5 * len(groups), 3.6), squeeze=False)
     for ax, g in zip(axes[0], groups):
@@ -79,8 +98,9 @@ def fig_modes(shapes, modes):
         ax.set(xlabel="position along the tail s / L", ylabel="lateral deflection (max 1)",
                title=f"{g}: {taxon}")
         ax.legend(fontsize=7)
-    fig.suptitle("Natural modes of the block model (1.11), tapered tail, clamped at the hip",
-                 fontsize=9)
+    n_blocks = shapes.groupby(["taxon", "mode"]).size().max()
+    fig.suptitle(f"Natural modes of the block model (1.11), {n_blocks} blocks, tapered tail, "
+                 f"clamped at the hip ({label} data)", fontsize=9)
     return fig
 
 
@@ -92,17 +112,23 @@ def fig_ratio(modes, label: str):
                    label=f"{g}, mode 1: geometric mean "
                          f"{np.exp(np.log(first['ratio']).mean()):.2f}")
         rest = sub[sub["mode"] > 1]
-        ax.scatter(rest["leg_frequency_hz"], rest["ratio"], s=6, color=_colour(g), alpha=0.3,
-                   marker="x")
+        if len(rest):
+            ax.scatter(rest["leg_frequency_hz"], rest["ratio"], s=6, color=_colour(g),
+                       alpha=0.3, marker="x",
+                       label=f"{g}, modes 2-{int(sub['mode'].max())}")
     ax.axhline(1.0, color="k", lw=0.8, label="synchrony: $f_{tail} = f_{leg}$")
     ax.set(xscale="log", yscale="log", xlabel="leg pendulum frequency $\\sqrt{g/L_{leg}}/2\\pi$ (Hz)",
            ylabel="tail frequency / leg frequency",
-           title=f"Tail natural frequencies against the legs ({label} data)")
-    ax.legend(fontsize=7)
+           title=f"Tail frequencies / leg pendulum, extends section 1.2 ({label} data)")
+    # room below the synchrony line for the legend, so it hides no taxon
+    lo = float(min(modes["ratio"].min(), 1.0))
+    ax.set_ylim(bottom=lo / 6)
+    _plain_log_ticks(ax)
+    ax.legend(fontsize=6.5, loc="lower right", ncol=2)
     return fig
 
 
-def fig_simulation(sim):
+def fig_simulation(sim, label: str):
     groups = sorted(sim["group"].unique())
     fig, axes = plt.subplots(2, len(groups), figsize=(4.5 * len(groups), 6.4), squeeze=False)
     for col, g in enumerate(groups):
@@ -124,8 +150,8 @@ def fig_simulation(sim):
                    title=f"driven at the first tail mode, {f_res:.3g} Hz")
         top.legend(fontsize=7)
         bottom.legend(fontsize=7)
-    fig.suptitle("Tail driven by the hip: the block model (1.11) integrated with solve_ivp",
-                 fontsize=9)
+    fig.suptitle("Tail driven by the hip: the block model (1.11) integrated with solve_ivp "
+                 f"({label} data)", fontsize=9)
     fig.tight_layout()
     return fig
 
@@ -147,10 +173,10 @@ def main(argv: list[str] | None = None) -> int:
     modes = read_table(args.modes, TAIL_MODES)
     save_figure(fig_1_4(df, label, float(args.params.get("alpha", 0.05))), out / "fig_1_4.png")
     save_figure(fig_1_5(read_table(args.invariants, INVARIANTS), label), out / "fig_1_5.png")
-    save_figure(fig_modes(read_table(args.shapes, MODE_SHAPES), modes),
+    save_figure(fig_modes(read_table(args.shapes, MODE_SHAPES), modes, label),
                 out / "fig_tail_modes.png")
     save_figure(fig_ratio(modes, label), out / "fig_frequency_ratio.png")
-    save_figure(fig_simulation(read_table(args.simulation, SIMULATION)),
+    save_figure(fig_simulation(read_table(args.simulation, SIMULATION), label),
                 out / "fig_tail_simulation.png")
     log.info("wrote figures to %s", out)
     return 0

@@ -100,6 +100,26 @@ def test_figures_are_written(chain):
     assert not list(out.glob(".*tmp*"))
 
 
+def test_every_figure_title_states_the_data_kind(chain):
+    spec = importlib.util.spec_from_file_location("dino_figures", SCRIPTS / "figures.py")
+    figs = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(figs)
+    modes = read_table(chain / "modes.parquet")
+    made = {
+        "1.4": figs.fig_1_4(read_table(chain / "v.parquet"), "real", 0.05),
+        "1.5": figs.fig_1_5(read_table(chain / "inv.parquet"), "real"),
+        "modes": figs.fig_modes(read_table(chain / "shapes.parquet"), modes, "real"),
+        "ratio": figs.fig_ratio(modes, "real"),
+        "sim": figs.fig_simulation(read_table(chain / "sim.parquet"), "real"),
+    }
+    for name, fig in made.items():
+        titles = [fig._suptitle.get_text() if fig._suptitle else ""]
+        titles += [ax.get_title() for ax in fig.axes]
+        assert any("(real data)" in t for t in titles), (name, titles)
+        figs.plt.close(fig)
+    assert "Figure 1.4" in made["1.4"].axes[0].get_title()
+
+
 def test_bad_input_fails_clearly_and_writes_nothing(chain, tmp_path):
     df = read_table(chain / "m.parquet")
     df.loc[4, "leg_length_m"] = -2.0

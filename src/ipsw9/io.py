@@ -128,7 +128,7 @@ def validate_table(
         dup = out.duplicated(list(schema.unique), keep="first").to_numpy()
         if dup.any():
             pos = int(np.flatnonzero(dup)[0])
-            key = ", ".join(f"{k}={out[k].iloc[pos]!r}" for k in schema.unique)
+            key = ", ".join(f"{k}={_scalar(out[k].iloc[pos])!r}" for k in schema.unique)
             raise _bad(
                 source, ",".join(schema.unique), pos + 1, f"duplicated key ({key})"
             )

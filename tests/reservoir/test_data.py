@@ -104,6 +104,13 @@ def test_prepare_errors_name_file_row_and_column():
     with pytest.raises(ValueError, match=r"column 'envelope', row 3: expected a number"):
         prepare_dataset(text, source="t.csv", target="velocity",
                         features=["impedance", "envelope"])
+    # Without a features list, a numeric column with one typo is still validated (not dropped).
+    with pytest.raises(ValueError, match=r"column 'envelope', row 3: expected a number"):
+        prepare_dataset(text, source="t.csv", target="velocity")
+    moved = raw.copy()
+    moved.loc[4, "x_m"] = moved.loc[4, "x_m"] + 10.0
+    with pytest.raises(ValueError, match=r"column 'x_m', row 5: well 'W01'"):
+        prepare_dataset(moved, source="t.csv", target="velocity")
 
 
 def test_prepare_drop_mode_logs_and_drops(caplog):

@@ -158,3 +158,34 @@ def test_the_perturbation_check_catches_a_leaky_protocol(small_wells):
     y2[held] = y2[held][::-1] * 1.7 - 5.0
     assert not np.allclose(leaky(y), leaky(y2))
     np.testing.assert_allclose(honest(y), honest(y2))
+
+
+def test_lowo_standardises_and_scores_with_training_wells_only(small_wells):
+    """Independent LOWO (sklearn StandardScaler + Ridge fitted on the training wells only, the
+    errors in σ of the target over all wells) equals ours; standardising on all wells first
+    (transductive leakage of the held-out attributes) would not."""
+    from sklearn.linear_model import Ridge
+    from sklearn.preprocessing import StandardScaler
+
+    X, y, wells = small_wells
+    X = X * np.array([1.0, 50.0, 0.01]) + np.array([0.0, 3.0, -2.0])
+    X[wells == "A"] += 4.0  # the held-out well's attributes are shifted: leakage would show
+    pw = 0.5
+    res = leave_one_well_out(MultilinearRegression(prewhitening=pw), X, y, wells)
+    sigma = np.std(y, ddof=1)
+    leaky_scaler = StandardScaler().fit(X)
+    for w in np.unique(wells):
+        te = wells == w
+        sc = StandardScaler().fit(X[~te])
+        # λ = prewhitening x mean diagonal of Â^T Â = prewhitening x n_train (standardised).
+        ref = Ridge(alpha=pw * (~te).sum()).fit(sc.transform(X[~te]), y[~te])
+        p = ref.predict(sc.transform(X[te]))
+        np.testing.assert_allclose(res.predictions[te], p, rtol=1e-10)
+        row = res.scores.set_index("well").loc[w]
+        np.testing.assert_allclose(row["correlation"], np.corrcoef(p, y[te])[0, 1])
+        np.testing.assert_allclose(row["l2_error_sigma"],
+                                   np.sqrt(np.mean((p - y[te]) ** 2)) / sigma)
+        np.testing.assert_allclose(row["l1_error_sigma"], np.mean(np.abs(p - y[te])) / sigma)
+        if w == "A":
+            leaky = Ridge(alpha=pw * (~te).sum()).fit(leaky_scaler.transform(X[~te]), y[~te])
+            assert not np.allclose(leaky.predict(leaky_scaler.transform(X[te])), p, rtol=1e-6)

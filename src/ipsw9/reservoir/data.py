@@ -122,7 +122,8 @@ def prepare_dataset(
     source : file name used in error messages.
     target : name of the well-log column to predict (e.g. ``velocity`` or ``vp``).
     well_column, time_column : names of the well identifier and two-way time (ms) columns.
-    features : attribute columns; ``None`` = every other numeric column.
+    features : attribute columns; ``None`` = every other numeric column (a text column whose
+        cells are mostly numbers counts as numeric, so its bad cells are reported by row).
     coordinates : optional ``(x, y)`` columns of the well position (m); used if present.
     min_samples_per_well : wells with fewer samples are an error or dropped (``on_invalid``).
     on_invalid : ``"error"``: any missing/non-finite value, short well or constant attribute
@@ -146,8 +147,12 @@ def prepare_dataset(
                          ", header: well coordinates need both columns")
     skip = {well_column, time_column, target, *coord_cols}
     if features is None:
+        # A column read as text because a few cells are not numbers (a typo such as ``1.2e``)
+        # is still an attribute: it is validated below, so the bad cell is reported by row
+        # instead of the whole attribute silently disappearing.  Text columns are ignored.
         features = [str(c) for c in raw.columns
-                    if c not in skip and pd.api.types.is_numeric_dtype(raw[c].dtype)]
+                    if c not in skip and (pd.api.types.is_numeric_dtype(raw[c].dtype)
+                                          or _mostly_numeric(raw[c]))]
         ignored = [str(c) for c in raw.columns if c not in skip and c not in features]
         if ignored:
             log.warning("%s: non-numeric column(s) %s ignored; list them in features to have "
@@ -163,7 +168,7 @@ def prepare_dataset(
     if not features:
         raise ValueError(f"{source}: no attribute columns (numeric columns besides well, time, "
                          "target and coordinates)")
-    df = raw[[well_column, time_column, target, *coord_cols, *features]].copy()
+    df = raw[[well_column, time_column, target, *coord_cols, *features]].reset_index(drop=True)
     df[well_column] = df[well_column].map(lambda v: v if pd.isna(v) else str(v))
     numeric = [time_column, target, *coord_cols, *features]
     nullable = on_invalid == "drop"
@@ -212,10 +217,16 @@ def prepare_dataset(
         if not features:
             raise ValueError(f"{source}: every attribute is constant")
     if coord_cols:
-        spread = df.groupby(well_column)[coord_cols].nunique().max().max()
-        if spread > 1:
-            raise ValueError(f"{source}: column '{coord_cols[0]}': a well's coordinates must be "
-                             "the same on all its rows")
+        for c in coord_cols:
+            first_val = df.groupby(well_column, sort=False)[c].transform("first")
+            differs = (df[c] != first_val).to_numpy()
+            if differs.any():
+                pos = int(np.flatnonzero(differs)[0])
+                raise ValueError(
+                    f"{source}: column '{c}', row {df.index[pos] + 1}: well "
+                    f"{df[well_column].iloc[pos]!r} has {c} = {float(df[c].iloc[pos])!r}, but "
+                    f"{float(first_val.iloc[pos])!r} on its first row (a well's coordinates must be "
+                    "the same on all its rows)")
     n_wells = df[well_column].nunique()
     if n_wells < 3:
         raise ValueError(f"{source}: column '{well_column}': {n_wells} well(s) left; "
@@ -228,6 +239,15 @@ def prepare_dataset(
     df = df.sort_values(["well", "time_ms"], kind="stable").reset_index(drop=True)
     df["well"] = df["well"].astype(object)
     return Dataset(df, list(features), target, dropped)
+
+
+def _mostly_numeric(col: pd.Series) -> bool:
+    """True if most non-missing cells of a text column parse as numbers."""
+    vals = col.dropna()
+    if vals.empty or pd.api.types.is_bool_dtype(col.dtype):
+        return False
+    parsed = pd.to_numeric(vals.astype(str).str.strip(), errors="coerce")
+    return bool(parsed.notna().mean() > 0.5)
 
 
 def simulate_reservoir(

@@ -8,6 +8,7 @@ from typing import Any
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from matplotlib.ticker import MaxNLocator
 
 from ipsw9.reservoir.evaluation import METHODS, PUBLISHED_MEAN_CORRELATION
 
@@ -19,6 +20,17 @@ _COLORS = dict(zip(METHODS, plt.get_cmap("tab10").colors))
 
 def _tag(synthetic: bool) -> str:
     return "synthetic data" if synthetic else "real data"
+
+
+# Units of the targets and attributes the chapter's inputs use (unknown names: no unit).
+_UNITS = {"velocity": "m/s", "vp": "m/s", "vs": "m/s", "bg_vel": "m/s", "rhob": "g/cm³",
+          "impedance": "g/cm³·m/s", "inst_frequency": "Hz", "cos_inst_phase": "-"}
+
+
+def _label(name: str) -> str:
+    """Axis label with the unit where it is known: ``velocity (m/s)``."""
+    unit = _UNITS.get(name)
+    return f"{name} ({unit})" if unit else name
 
 
 def attribute_scatter(table: pd.DataFrame, features: Sequence[str], target: str,
@@ -34,8 +46,8 @@ def attribute_scatter(table: pd.DataFrame, features: Sequence[str], target: str,
         r = np.corrcoef(x, y)[0, 1]
         ax.scatter(x, y, s=3, alpha=0.4, color="k")
         ax.set_title(f"{f}  (r = {r:.2f})")
-        ax.set_xlabel(f)
-        ax.set_ylabel(target)
+        ax.set_xlabel(_label(f))
+        ax.set_ylabel(_label(target))
     for ax in axes.ravel()[n:]:
         ax.set_visible(False)
     fig.suptitle(f"Target vs attributes (cf. Figure 5.9), {_tag(synthetic)}")
@@ -60,7 +72,7 @@ def best_worst_logs(predictions: pd.DataFrame, scores: pd.DataFrame, target: str
             ax.plot(g["time_ms"], g["predicted"], color="tab:blue", lw=1.1, label="predicted")
             ax.set_title(f"{m}: {label} well {row['well']}, r = {row['correlation']:.2f}",
                          fontsize=8)
-            ax.set_ylabel(target)
+            ax.set_ylabel(_label(target), fontsize=8)
             if i == len(methods) - 1:
                 ax.set_xlabel("two-way time (ms)")
     axes[0, 0].legend(loc="best", fontsize=7)
@@ -84,8 +96,11 @@ def correlation_by_well(scores: pd.DataFrame, synthetic: bool) -> plt.Figure:
                width, color=_COLORS[m], label=m)
     ax.set_xticks(np.arange(len(wells)), wells, rotation=60, fontsize=7)
     ax.set_ylabel("correlation (held-out well)")
+    ax.set_xlabel("held-out well")
     ax.set_title("Per-well correlation, nested leave-one-well-out")
-    ax.legend(fontsize=7, ncol=4)
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.set_ylim(top=1.15)  # headroom so the legend does not cover the bars
+    ax.legend(fontsize=7, ncol=len(methods), loc="upper center")
     means = scores.groupby(["method", "protocol"])["correlation"].mean().unstack()
     x = np.arange(len(methods))
     bx.bar(x - 0.27, [means.loc[m, "nested"] for m in methods], 0.27, label="ours, nested",
@@ -99,11 +114,13 @@ def correlation_by_well(scores: pd.DataFrame, synthetic: bool) -> plt.Figure:
         txt = f"{means.loc[m, 'nested']:.3f}\n{means.loc[m, 'chapter']:.3f}"
         if m in PUBLISHED_MEAN_CORRELATION:
             txt += f"\n({PUBLISHED_MEAN_CORRELATION[m]:.4g})"
-        bx.text(xi, 0.02, txt, ha="center", va="bottom", fontsize=6)
+        bx.text(xi, 0.02, txt, ha="center", va="bottom", fontsize=6,
+                bbox={"facecolor": "white", "alpha": 0.85, "linewidth": 0, "pad": 1})
     bx.set_xticks(x, methods, rotation=45, fontsize=7)
     bx.set_ylabel("mean per-well correlation")
     bx.set_title("Means: ours vs proceedings (other data)")
-    bx.legend(fontsize=6, loc="upper right")
+    bx.set_ylim(top=1.15)
+    bx.legend(fontsize=6, loc="upper center", ncol=2)
     fig.suptitle(f"Leave-one-well-out correlation by method, {_tag(synthetic)}")
     fig.tight_layout()
     return fig
@@ -152,14 +169,23 @@ def local_layer_figure(wells_xy: pd.DataFrame, held_out: str, grid_x: np.ndarray
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.set_title("Wells in the depth plane (cf. Figure 5.14)")
+    ax.set_title("Wells in the time plane (cf. Figure 5.14)")
     ax.legend(fontsize=7)
-    cs = bx.contourf(grid_x, grid_y, surface, levels=20, cmap="viridis")
-    fig.colorbar(cs, ax=bx, label=target)
+    # One colour scale for the surface and the wells' values: the grid can miss the cusps of
+    # r^alpha (alpha < 1) at the wells, so a well's exact value may lie outside the surface's
+    # gridded range; widening the levels keeps it from being clipped to the end colour.
+    vals = layer_values["value"].to_numpy(float)
+    lo = float(min(np.nanmin(surface), np.nanmin(vals) if vals.size else np.inf))
+    hi = float(max(np.nanmax(surface), np.nanmax(vals) if vals.size else -np.inf))
+    cs = bx.contourf(grid_x, grid_y, surface, levels=MaxNLocator(20).tick_values(lo, hi),
+                     cmap="viridis")
+    fig.colorbar(cs, ax=bx, label=_label(target))
     bx.scatter(layer_values["x_m"], layer_values["y_m"], c=layer_values["value"],
-               cmap="viridis", vmin=surface.min(), vmax=surface.max(), edgecolor="k", s=40)
+               cmap="viridis", norm=cs.norm, edgecolor="k", s=40)
     bx.scatter(ho["x_m"], ho["y_m"], marker="x", color="tab:blue", s=70)
     bx.set_aspect("equal")
+    bx.set_xlabel("x (m)")
+    bx.set_ylabel("y (m)")
     bx.set_title(f"Spline fit in the plane t = {time_ms:.0f} ms (cf. Figure 5.15)")
     fig.suptitle(f"Local depth-layer estimator, {_tag(synthetic)}")
     fig.tight_layout()
@@ -174,7 +200,7 @@ def local_layer_log(pred: pd.DataFrame, well: str, r: float, target: str,
     ax.plot(g["time_ms"], g["true"], color="tab:red", lw=0.9, label="true")
     ax.plot(g["time_ms"], g["predicted"], color="tab:blue", lw=1.1, label="local estimate")
     ax.set_xlabel("two-way time (ms)")
-    ax.set_ylabel(target)
+    ax.set_ylabel(_label(target))
     ax.set_title(f"Local depth-layer estimator, well {well}, r = {r:.2f} (cf. Figure 5.16), "
                  f"{_tag(synthetic)}")
     ax.legend(fontsize=7)

@@ -14,8 +14,10 @@ from ipsw9.plotting import plt, save_figure
 
 FIG45 = ["hit_ratio", "information_ratio", "return_ratio", "annual_excess_return",
          "annual_return"]
-LABEL45 = ["Hit ratio", "Excess information ratio", "Information ratio (raw returns)",
-           "Annual excess return", "Annual return"]
+LABEL45 = ["Hit ratio (share of months)", "Excess information ratio\n(95% CI)",
+           "Information ratio (raw returns)", "Annual excess return (%)",
+           "Annual return (%, geometric)"]
+SCALE45 = [1.0, 1.0, 1.0, 100.0, 100.0]
 COLORS = {"ga": "C0", "nn": "C1", "nnls": "C2", "equal_weight": "C7"}
 
 
@@ -50,8 +52,8 @@ def slices_figure(sl: pd.DataFrame, info: dict, tag: str):
         ax.tick_params(labelsize=5)
     for ax in axes[n:]:
         ax.set_visible(False)
-    fig.suptitle("Training excess return (% per year) along each weight through the GA optimum "
-                 f"({tag} data)", fontsize=8)
+    fig.suptitle("Figure 4.2: training excess return (% per year) along each weight through the "
+                 f"GA optimum w0, weight on the x axes ({tag} data)", fontsize=8)
     return fig
 
 
@@ -67,7 +69,8 @@ def returns_figure(ret: pd.DataFrame, tag: str):
     a2.set_ylabel("excess over index (%)")
     a2.axhline(0, color="k", lw=0.5)
     a1.legend(fontsize=7, ncol=5)
-    a1.set_title(f"Test-period portfolios of the ranking models ({tag} data)")
+    a1.set_title(f"Figure 4.4: test-period top-quintile portfolios of the ranking models "
+                 f"({tag} data)", fontsize=9)
     return fig
 
 
@@ -75,14 +78,23 @@ def metrics_figure(met: pd.DataFrame, tag: str):
     test = met[met["period"] == "test"]
     models = list(dict.fromkeys(test["model"]))
     fig, axes = plt.subplots(1, len(FIG45), figsize=(11, 2.6))
-    for ax, m, lab in zip(axes, FIG45, LABEL45):
-        vals = [test[(test["model"] == mo) & (test["metric"] == m)]["value"].iloc[0]
-                for mo in models]
+    def val(mo: str, m: str) -> float:
+        return float(test[(test["model"] == mo) & (test["metric"] == m)]["value"].iloc[0])
+
+    for ax, m, lab, sc in zip(axes, FIG45, LABEL45, SCALE45):
+        vals = np.array([val(mo, m) for mo in models]) * sc
         ax.bar(np.arange(len(models)), vals, color=[COLORS.get(mo) for mo in models])
+        if m == "information_ratio":
+            lo = np.array([val(mo, "information_ratio_low") for mo in models])
+            hi = np.array([val(mo, "information_ratio_high") for mo in models])
+            ax.errorbar(np.arange(len(models)), vals, yerr=[vals - lo, hi - vals], fmt="none",
+                        ecolor="k", lw=0.8, capsize=2)
+        ax.axhline(0, color="k", lw=0.5)
         ax.set_xticks(np.arange(len(models)), models, rotation=45, fontsize=6)
         ax.set_title(lab, fontsize=7)
     fig.subplots_adjust(wspace=0.45, top=0.8)
-    fig.suptitle(f"Test-period performance per model ({tag} data)", fontsize=8, y=0.98)
+    fig.suptitle("Figure 4.5: test-period performance per model, top quintile vs the "
+                 f"equal-weighted index ({tag} data)", fontsize=8, y=0.98)
     return fig
 
 
@@ -102,6 +114,9 @@ def monitor_figure(mon: pd.DataFrame, minfo: dict, meta: dict | None, tag: str):
         ax2.plot(g["date"], g["statistic"], color="C3", lw=0.8, label=minfo["detector"])
         ax2.axhline(minfo["threshold"], color="C3", ls=":", lw=0.6)
         ax2.grid(False)
+        ax2.set_ylabel("detector", fontsize=6, color="C3")
+        ax2.tick_params(labelsize=6)
+        ax.tick_params(labelsize=6)
         for dte in g["date"][g["added"]]:
             ax.axvline(dte, color="g", lw=1.2)
         for dte in g["date"][g["dropped"]]:
@@ -111,24 +126,26 @@ def monitor_figure(mon: pd.DataFrame, minfo: dict, meta: dict | None, tag: str):
             ax.axvline(pd.Timestamp(meta["switch_on_date"]), color="orange", lw=2, alpha=0.5)
         if meta is not None and f == meta["switch_off_factor"]:
             ax.axvline(pd.Timestamp(meta["switch_off_date"]), color="orange", lw=2, alpha=0.5)
-        ax.set_ylabel(f"{f}\n{role}", fontsize=7)
+        ax.set_ylabel(f"{f} {role}\nIC t-stat", fontsize=6)
     np.atleast_1d(axes)[0].set_title(
-        f"Rolling IC t-statistic (blue), {minfo['detector']} statistic (red); green = add, "
-        f"black = drop, orange = planted change ({tag} data)", fontsize=7)
+        f"Figure 4.6 (extension): rolling IC t-statistic (blue, left), {minfo['detector']} "
+        f"statistic (red, right); green = add, black = drop, orange = planted change "
+        f"({tag} data)", fontsize=7)
     return fig
 
 
 def adaptive_figure(wf: pd.DataFrame, ret: pd.DataFrame, tag: str):
     fig, ax = plt.subplots(figsize=(8, 3.5))
+    ax.set_prop_cycle(color=plt.get_cmap("tab20").colors)
     for s, g in wf.groupby("strategy", sort=False):
         lw = 2.0 if s in ("rolling_selection", "factor_monitor") else 0.8
         ax.plot(g["date"], 100 * np.cumsum(g["excess"]), lw=lw, label=s)
     for m, g in ret[ret["period"] == "test"].groupby("model", sort=False):
         ax.plot(g["date"], 100 * np.cumsum(g["excess"]), "--", lw=0.8, label=f"{m} static")
-    ax.set_ylabel("cumulative excess return (%)")
-    ax.legend(fontsize=5, ncol=4)
-    ax.set_title(f"Walk-forward refits, factor monitor and rolling selection vs the static split "
-                 f"({tag} data)", fontsize=8)
+    ax.set_ylabel("sum of monthly excess returns (%)")
+    ax.legend(fontsize=6, ncol=4)
+    ax.set_title(f"Figure 4.7 (extension): walk-forward refits, factor monitor and rolling "
+                 f"selection vs the static split ({tag} data)", fontsize=8)
     return fig
 
 
@@ -137,7 +154,9 @@ def pbo_figure(pbo: pd.DataFrame, oinfo: dict, tag: str):
     ax.hist(pbo["logit"], bins=40, color="C4")
     ax.axvline(0, color="k")
     ax.set_xlabel("logit of the in-sample best's out-of-sample relative rank")
-    ax.set_title(f"CSCV, {oinfo['pbo_blocks']} blocks: PBO = {oinfo['pbo']:.2f}, "
+    ax.set_ylabel("number of splits")
+    ax.set_title(f"Figure 4.8 (extension): CSCV of {oinfo['n_candidates']} grid weightings, "
+                 f"{oinfo['pbo_blocks']} blocks\nPBO = {oinfo['pbo']:.2f}, "
                  f"DSR = {oinfo['deflated_sharpe_ratio']:.2f} ({tag} data)", fontsize=8)
     return fig
 

@@ -38,8 +38,13 @@ def main(argv: list[str] | None = None) -> int:
     K = len(d.factor_names)
     wt = read_table(args.weights, WEIGHTS)
     models = wt.pivot(index="model", columns="factor", values="weight")[list(d.factor_names)]
-    grid = np.vstack([rng.uniform(-1, 1, (int(op["n_candidates"]), K)), models.to_numpy()])
-    labels = [f"grid_{i}" for i in range(int(op["n_candidates"]))] + list(models.index)
+    # The candidate set of DSR / CSCV / SPA is Genus' pre-specified grid only.  The fitted models
+    # were estimated on all training months, so inside CSCV their "out-of-sample" half is in
+    # sample: they would always be the in-sample best and rank top out of sample (PBO = 0,
+    # DSR = 1 by construction, whatever their test performance).  They are reported beside it.
+    n_grid = int(op["n_candidates"])
+    grid = np.vstack([rng.uniform(-1, 1, (n_grid, K)), models.to_numpy()])
+    labels = [f"grid_{i}" for i in range(n_grid)] + list(models.index)
 
     def excess(rows: slice) -> tuple[np.ndarray, np.ndarray]:
         part = d.slice(rows)
@@ -47,8 +52,12 @@ def main(argv: list[str] | None = None) -> int:
         port = (w * part.R).sum(-1)  # (C, T): every candidate in one array operation
         return port, index_returns(part.R, part.valid)
 
-    port_tr, idx_tr = excess(tr)
-    port_te, idx_te = excess(te)
+    port_all_tr, idx_tr = excess(tr)
+    port_all_te, idx_te = excess(te)
+    ex_all_tr, ex_all_te = port_all_tr - idx_tr, port_all_te - idx_te
+    sr_all_tr = ex_all_tr.mean(1) / ex_all_tr.std(1, ddof=1)
+    sr_all_te = ex_all_te.mean(1) / ex_all_te.std(1, ddof=1)
+    port_tr, port_te = port_all_tr[:n_grid], port_all_te[:n_grid]
     ex_tr = port_tr - idx_tr
     sr = ex_tr.mean(1) / ex_tr.std(1, ddof=1)
     best = int(np.argmax(sr))
@@ -73,6 +82,11 @@ def main(argv: list[str] | None = None) -> int:
         "train_spa": spa,
         "rank_correlation_train_test_ir": float(pd.Series(sr).corr(pd.Series(sr_te),
                                                                      method="spearman")),
+        "fitted_models_excluded_from_candidates": list(models.index),
+        "fitted_models_information_ratio": {
+            m: {"train": float(sr_all_tr[n_grid + i] * np.sqrt(12)),
+                "test": float(sr_all_te[n_grid + i] * np.sqrt(12))}
+            for i, m in enumerate(models.index)},
     }
     write_table(pd.DataFrame({"split": np.arange(len(pbo.logits)), "logit": pbo.logits,
                               "is_best": pbo.is_best, "oos_sharpe": pbo.oos_sharpe_of_best}),

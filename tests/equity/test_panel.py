@@ -127,3 +127,16 @@ def test_generator_plants_what_it_says(synthetic):
     # Same seed, same data.
     again, _, _ = simulate_equity(seed=11)
     pd.testing.assert_frame_equal(frame, again)
+
+
+def test_text_columns_are_not_factors_but_a_bad_cell_in_a_factor_is_an_error(tmp_path):
+    df = small_frame().assign(sector=["tech", "energy", "retail"] * 4)
+    path = tmp_path / "p.csv"
+    df.to_csv(path, index=False)
+    assert load_panel(path).factor_names == ("value",)
+    df["value"] = df["value"].astype(object).where(df.index != 4, "n/a?")
+    df.to_csv(path, index=False)
+    with pytest.raises(ValueError, match=r"column 'value', row 5: expected a number"):
+        load_panel(path)
+    with pytest.raises(ValueError, match=r"column 'sector', row 1: expected a number"):
+        load_panel(path, factors=["sector"])

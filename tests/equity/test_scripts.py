@@ -56,3 +56,37 @@ def test_bad_input_names_the_cell_and_writes_nothing(tmp_path):
         script("prepare").main(["--source", "panel", "--input", str(bad), "--out", str(out),
                                 "--info", str(tmp_path / "results" / "info.json")])
     assert not out.exists() and not (tmp_path / "results" / "info.json").exists()
+
+
+def test_overfit_candidates_exclude_models_fitted_on_the_training_months(tmp_path):
+    """CSCV/DSR need candidates whose returns do not depend on the data being split: a model
+    fitted on all training months would be "out of sample" on none of the CSCV halves."""
+    import numpy as np
+
+    from ipsw9.equity.models import MODELS, NNLSRanker
+    from ipsw9.equity.panel import design, load_panel
+    from ipsw9.equity.tables import WEIGHTS, split_rows
+    from ipsw9.io import write_table
+
+    sim = {"n_assets": 30, "n_factors": 8, "n_months": 60, "switch_on": 30, "switch_off": 20}
+    out = tmp_path / "sim"
+    script("simulate").main(["--params", json.dumps(sim), "--panel", str(out / "p.parquet"),
+                             "--truth", str(out / "t.parquet"), "--meta", str(out / "m.json")])
+    d = design(load_panel(out / "p.parquet"))
+    tr, _ = split_rows(d.n_months, 40, 12)
+    w_fit = NNLSRanker().fit(d.X[tr], d.R[tr], d.valid[tr]).weights_ * 1e3  # in-sample optimum
+    write_table(pd.DataFrame([{"model": m, "factor": f, "weight": float(w)}
+                              for m in MODELS for f, w in zip(d.factor_names, w_fit)]),
+                tmp_path / "w.parquet", WEIGHTS)
+    params = {"winsor": 3.0, "split": {"train_months": 40, "test_months": 12},
+              "strategy": {"quantile": 0.2},
+              "overfit": {"seed": 3, "n_candidates": 30, "pbo_blocks": 4, "spa_reps": 50,
+                          "block_size": 3}}
+    assert script("overfit").main(["--params", json.dumps(params), "--panel",
+                                   str(out / "p.parquet"), "--weights", str(tmp_path / "w.parquet"),
+                                   "--pbo", str(tmp_path / "pbo.parquet"),
+                                   "--info", str(tmp_path / "oi.json")]) == 0
+    info = json.loads((tmp_path / "oi.json").read_text())
+    assert info["n_candidates"] == 30 and info["best_candidate"].startswith("grid_")
+    assert sorted(info["fitted_models_information_ratio"]) == sorted(MODELS)
+    assert np.isfinite(info["fitted_models_information_ratio"]["nnls"]["train"])

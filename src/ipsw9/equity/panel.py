@@ -153,6 +153,15 @@ def design(panel: Panel, *, winsor: float | None = 3.0) -> Design:
     )
 
 
+def _has_numbers(col: pd.Series) -> bool:
+    """True for a numeric (or all-missing) column, or a text column with a numeric value."""
+    if pd.api.types.is_bool_dtype(col) or pd.api.types.is_datetime64_any_dtype(col):
+        return False
+    if pd.api.types.is_numeric_dtype(col) or col.isna().all():
+        return True
+    return bool(pd.to_numeric(col, errors="coerce").notna().any())
+
+
 def panel_from_frame(
     df: pd.DataFrame,
     factors: Sequence[str] | None = None,
@@ -163,7 +172,8 @@ def panel_from_frame(
     Parameters
     ----------
     df : long table with ``date``, ``asset``, ``return`` and factor columns.
-    factors : factor columns to use; default every other column.
+    factors : factor columns to use; default every other column holding numbers (a column
+        with no numeric value, e.g. a sector name, is ignored).
     source : name used in error messages (the file).
 
     Raises
@@ -173,7 +183,10 @@ def panel_from_frame(
     the monthly calendar (factors of ``t`` could then be paired with returns of ``t+2``).
     """
     if factors is None:
-        factors = [c for c in df.columns if c not in KEY_COLUMNS]
+        # "Every other numeric column": a column none of whose values reads as a number (a
+        # sector or company name) is not a factor.  A column with some numbers is one, so a
+        # stray non-numeric cell in it is still an error naming its row.
+        factors = [c for c in df.columns if c not in KEY_COLUMNS and _has_numbers(df[c])]
     factors = list(factors)
     if not factors:
         raise ValueError(f"{source}: no factor columns (have {list(df.columns)})")

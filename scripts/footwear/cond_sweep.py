@@ -24,6 +24,10 @@ def main(argv: list[str] | None = None) -> int:
     log = configure_logging()
     p, e = args.params, args.elastic
     nu = np.linspace(p["nu_min"], p["nu_max"], int(p["count"]))
+    if p["nu_max"] > 0.45:
+        log.warning("nu_max %.3f > 0.45: the FD scheme is far from grid-converged near "
+                    "incompressibility and overstates cond(A) there (at nu = 0.499: 287 at "
+                    "n = 32, 52 at n = 256, against 23 from finite elements at n = 32)", p["nu_max"])
     sw = poisson_sweep(nu, p["n"], e["mu"], e["a"], e["b"], e["c"])
     df = pd.DataFrame({"nu": sw["nu"], "lam": sw["lam"], "mu": np.full(len(nu), e["mu"]),
                        "mu_over_lam": np.where(np.isfinite(sw["mu_over_lam"]),

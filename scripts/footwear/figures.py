@@ -113,10 +113,12 @@ def fig_2_4(el: dict) -> plt.Figure:
             ax[k].plot(Xd[:, j], Yd[:, j], "w-", lw=0.4)
         ax[k].plot([0, 1], [1, 1], "k-", lw=3)
         ax[k].set_aspect("equal")
+        ax[k].set(xlabel="x + u (block widths)", ylabel="y + v (block heights)")
         ax[k].set_title(f"{name}: F_y {A[0, k]:.3f}, F_x {A[1, k]:.3f}, M {A[2, k]:.3f}",
                         fontsize=8)
-    fig.suptitle("Figure 2.4 rebuilt: the block clamped on top (black), three bottom cases; "
-                 "displacements to scale, colour |displacement|")
+    fig.suptitle("Figure 2.4 rebuilt (model, no measured data): the block clamped on top "
+                 "(black), three bottom cases;\ndisplacements to scale, colour |displacement|; "
+                 "forces (2.5)-(2.7) in units of the Lamé constants")
     fig.tight_layout()
     return fig
 
@@ -138,8 +140,9 @@ def fig_2_5(el: dict) -> plt.Figure:
     ax[0, 1].set_title("top forces")
     ax[2, 0].set_xlabel("parametrisation")
     ax[2, 1].set_xlabel("parametrisation")
-    fig.suptitle(f"Figure 2.5 rebuilt: a {100 * f['relative_bc_change']:.0f}% change of the "
-                 f"bottom condition moves the forces {100 * f['relative_force_change']:.1f}%")
+    fig.suptitle(f"Figure 2.5 rebuilt (elastic-block model): a "
+                 f"{100 * f['relative_bc_change']:.0f}% change of the bottom condition moves the "
+                 f"forces {100 * f['relative_force_change']:.1f}%")
     fig.tight_layout()
     return fig
 
@@ -195,7 +198,9 @@ def fig_convergence(el: dict) -> plt.Figure:
                              label=f"{FORCES[r]}/{CASES[c]} p={gc['observed_order'][r][c]:.2f}")
     h = 1 / ns
     ax[0].loglog(h, 0.5 * h**2 / h[0] ** 2 * np.abs(A[0] - R).max(), "k:", label="slope 2")
-    ax[0].set(xlabel="h", ylabel="|A(h) - Richardson|", title="FD grid convergence")
+    ax[0].set(xlabel="grid spacing h = 1/n", ylabel="|A(h) - Richardson|",
+              title="FD grid convergence")
+    ax[0].xaxis.set_minor_formatter(plt.NullFormatter())
     ax[0].legend(fontsize=5)
     nf = sorted(int(k) for k in fe)
     for r, c in ((0, 1), (1, 0), (2, 2)):
@@ -204,7 +209,10 @@ def fig_convergence(el: dict) -> plt.Figure:
                    label=f"FE reactions {FORCES[r]}/{CASES[c]}")
         ax[1].axhline(R[r, c], color="grey", lw=0.6)
     ax[1].set_xscale("log")
-    ax[1].set(xlabel="n", title="FD vs bilinear FE (grey: Richardson)")
+    ax[1].set_xticks(ns, [str(k) for k in ns])
+    ax[1].xaxis.set_minor_formatter(plt.NullFormatter())
+    ax[1].set(xlabel="grid intervals n", ylabel="entry of A (units of the Lamé constants)",
+              title="FD vs bilinear FE (grey: Richardson)")
     ax[1].legend(fontsize=5)
     x = np.arange(9)
     ax[2].bar(x - 0.2, CHAPTER_A.ravel(), 0.4, label=f"chapter (cond {CHAPTER_COND})")
@@ -212,14 +220,23 @@ def fig_convergence(el: dict) -> plt.Figure:
     ax[2].set_xticks(x, [f"{FORCES[r]}\n{CASES[c][:5]}" for r in range(3) for c in range(3)],
                      fontsize=6)
     ax[2].legend(fontsize=7)
-    ax[2].set_title("A: chapter vs grid-converged")
+    ax[2].set(ylabel="entry of A", title="A: chapter vs grid-converged")
+    fe_fine = fe[str(nf[-1])]
+    fig.suptitle(f"Section 2.4, (2.2)-(2.7), model only: cond(A) = "
+                 f"{gc['cond'][0]:.1f} (FD, n = {ns[0]}), {gc['richardson_cond']:.1f} "
+                 f"(Richardson), {fe_fine['cond']:.1f} (FE, n = {nf[-1]}); chapter 147.7 "
+                 f"(its printed A gives {el['chapter']['cond_of_printed_A']:.1f}): not reproduced"
+                 if abs(gc["richardson_cond"] / CHAPTER_COND - 1) >= 0.1 else
+                 f"Section 2.4, (2.2)-(2.7), model only: cond(A) = "
+                 f"{gc['richardson_cond']:.1f} (Richardson); chapter 147.7: reproduced",
+                 fontsize=10)
     fig.tight_layout()
     return fig
 
 
 def fig_sweep(sw: pd.DataFrame, el: dict) -> plt.Figure:
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-    ax[0].plot(sw["nu"], sw["cond"], "o-", ms=3, label=f"FD, n = {el['standard']['n']}")
+    ax[0].plot(sw["nu"], sw["cond"], "o-", ms=3, label="FD solve of (2.2)-(2.4)")
     ax[0].axhline(CHAPTER_COND, color="r", ls="--", label="chapter 147.7")
     nu0 = el["parameters"]["lam"] / (2 * (el["parameters"]["lam"] + el["parameters"]["mu"]))
     ax[0].axvline(nu0, color="k", lw=0.6, label=f"chapter's nu = {nu0:.3f}")
@@ -230,11 +247,14 @@ def fig_sweep(sw: pd.DataFrame, el: dict) -> plt.Figure:
     ax[1].loglog(sw["mu_over_lam"][ok], sw["cond"][ok], "o-", ms=3)
     ax[1].axhline(CHAPTER_COND, color="r", ls="--")
     ax[1].set(xlabel="mu / lambda", ylabel="cond(A)", title="same, against mu/lambda")
+    fig.suptitle(f"Section 2.4 extended (model only): cond(A) from {sw['cond'].min():.1f} to "
+                 f"{sw['cond'].max():.1f} for nu in [{sw['nu'].min():.2f}, "
+                 f"{sw['nu'].max():.2f}]; chapter 147.7", fontsize=10)
     fig.tight_layout()
     return fig
 
 
-def fig_force(fc: pd.DataFrame, fj: dict) -> plt.Figure:
+def fig_force(fc: pd.DataFrame, fj: dict, data: str) -> plt.Figure:
     fig, axes = plt.subplots(2, 3, figsize=(15, 7))
     ax = axes[:, :2]
     sweep = pd.DataFrame(fj["friction_sweep"])
@@ -257,7 +277,8 @@ def fig_force(fc: pd.DataFrame, fj: dict) -> plt.Figure:
         for q in ("F_x", "F_z"):
             v = g[g["quantity"] == q]
             ax[0, 0].plot(v["index"], v["value"], sty[str(case)], label=f"{q} {case}")
-    ax[0, 0].set(xlabel="time step", ylabel="N", title="load cell along the human path")
+    ax[0, 0].set(xlabel="time step of the contact phase", ylabel="force on the foot (N)",
+                 title="load cell along the movement path")
     ax[0, 0].legend(fontsize=7)
     pr = fc[(fc["study"] == "probe") & (fc["quantity"] == "singular_value")]
     labels = list(dict.fromkeys(pr["label"]))
@@ -284,6 +305,12 @@ def fig_force(fc: pd.DataFrame, fj: dict) -> plt.Figure:
     ax[1, 1].set(xlabel="runs of the robot (function evaluations)",
                  ylabel="best relative force error", title="34-parameter path optimisation")
     ax[1, 1].legend(fontsize=7)
+    nm = fj["cases"]["slip"]["optimisers"].get("nelder-mead", {}).get("runs_to", {}).get("0.05")
+    irr = max(p["irreversibility_max_percent"] for p in fj["cases"]["slip"]["probes"])
+    fig.suptitle(f"Sections 2.2 and 2.5 on a simulated robot ({data} path, model contact): "
+                 f"0.1 mm and back changes forces up to {irr:.2g}% with slip (chapter: 5%);\n"
+                 f"Nelder-Mead needs {nm if nm is not None else 'more than the allowed'} runs "
+                 f"to 5% force error (chapter: 'hundreds')", fontsize=10)
     fig.tight_layout()
     return fig
 
@@ -329,7 +356,7 @@ def main(argv: list[str] | None = None) -> int:
         "fig_2_6_2_7": fig_2_6_2_7(path, args.knots, data),
         "fig_2_4_convergence": fig_convergence(el),
         "fig_2_4_cond_sweep": fig_sweep(sw, el),
-        "fig_2_2_force_control": fig_force(fc, fj),
+        "fig_2_2_force_control": fig_force(fc, fj, data),
         "fig_2_verdict": fig_verdict(verdicts(el, sj, fj)),
     }
     for name, fig in figs.items():

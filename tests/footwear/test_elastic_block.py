@@ -151,3 +151,14 @@ def test_bad_parameters_are_rejected():
         NavierFD(8, 1.0, -1.0)
     with pytest.raises(ValueError, match="twice"):
         grid_convergence([10, 15, 30])
+
+
+def test_chapter_condition_number_is_not_reproduced_by_two_independent_solvers():
+    # at the chapter's parameters FD (Richardson) and Q1 finite elements agree on cond(A) ~ 23;
+    # the printed 147.7 comes from a shear column ~12x smaller than both solvers give
+    rich = grid_convergence([32, 64, 128]).richardson
+    fe, cond_fe = fe_force_response_matrix(64)
+    assert cond2(rich) == pytest.approx(cond_fe, rel=0.05)  # 23.5 vs 23.0 from these grids
+    assert 20 < cond_fe < 26
+    assert abs(fe[1, 0]) > 10 * abs(CHAPTER_A[1, 0])
+    assert cond_fe < CHAPTER_COND / 5

@@ -20,9 +20,21 @@ CHAPTERS = ["dinosaurs", "footwear", "seismic", "equity", "reservoir"]
 validate_config(config, os.path.join(workflow.basedir, "workflow", "schemas"))
 
 SCRIPTS = os.path.join(workflow.basedir, "scripts")
-PYTHON = sys.executable
-LOGS = "results/logs"
-BENCH = "results/benchmarks"
+# Every output of a run goes under RESULTS: `results/` for the default run, `results/<run>/` for a
+# named run (config key `run`), so a real-data run never overwrites another.
+RESULTS = "results" if config["run"] is None else f"results/{config['run']}"
+LOGS = f"{RESULTS}/logs"
+BENCH = f"{RESULTS}/benchmarks"
+# Jobs run this interpreter and import this workflow's own src/ (so the code fingerprinted by
+# step() is the code that runs).  Both travel as environment variables, not in params: the
+# interpreter's spelling differs between `snakemake` and `python -m snakemake`, and it must not
+# make every job look changed.
+os.environ["IPSW9_PYTHON"] = sys.executable
+_SRC_ROOT = os.path.join(workflow.basedir, "src")
+_PYTHONPATH = [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]
+os.environ["PYTHONPATH"] = os.pathsep.join(
+    [_SRC_ROOT, *(p for p in _PYTHONPATH if p != _SRC_ROOT)]
+)
 
 # Final targets of each chapter, filled by workflow/rules/<chapter>.smk.
 CHAPTER_TARGETS = {}
@@ -35,6 +47,9 @@ SHARED_CODE = [os.path.join(SRC, f) for f in ("io.py", "cli.py", "plotting.py", 
 def step(script):
     """Command that runs ``scripts/<script>`` with this workflow's interpreter (for params).
 
+    The interpreter is ``$IPSW9_PYTHON`` (set above), so the command is the same text whichever
+    way Snakemake was started.
+
     It starts with ``IPSW9_CODE=<digest>`` of the script, the chapter's package and the shared
     modules, so a code change alters the rule's params and reruns just that chapter's rules.
     """
@@ -42,7 +57,7 @@ def step(script):
     path = os.path.join(SCRIPTS, script)
     package = Path(SRC, chapter)
     code = [path, *SHARED_CODE, *(package.rglob("*.py") if package.is_dir() else [])]
-    return f"IPSW9_CODE={code_digest(code)} {PYTHON} {path}"
+    return f'IPSW9_CODE={code_digest(code)} "$IPSW9_PYTHON" {path}'
 
 
 def as_json(section):

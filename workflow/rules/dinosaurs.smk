@@ -1,6 +1,6 @@
 # Chapter 1: mechanics and dynamics of the tails of dinosaurs (proceedings sections 1.2-1.5).
 
-DINO = "results/dinosaurs"
+DINO = f"{RESULTS}/dinosaurs"
 DINO_CFG = config["dinosaurs"]
 DINO_SYNTHETIC = DINO_CFG["measurements"] is None
 DINO_INPUT = (f"{DINO}/measurements.parquet" if DINO_SYNTHETIC

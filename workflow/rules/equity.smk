@@ -3,7 +3,7 @@
 # per model, run in parallel) -> adaptive (selection), overfit -> figures -> summary.
 
 EQ = config["equity"]
-EQ_DIR = "results/equity"
+EQ_DIR = f"{RESULTS}/equity"
 _EQ_SOURCES = {k: EQ[k] for k in ("panel", "french_industries", "sp500_returns") if EQ[k]}
 if len(_EQ_SOURCES) > 1:
     raise ValueError(f"config keys {sorted('equity.' + k for k in _EQ_SOURCES)}: "

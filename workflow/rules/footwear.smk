@@ -3,7 +3,7 @@
 # path is the seeded generator's unless footwear.path_file names a file.
 
 FW = config["footwear"]
-FW_OUT = "results/footwear"
+FW_OUT = f"{RESULTS}/footwear"
 FW_FIG = f"{FW_OUT}/figures"
 FW_CAT = "2 Footwear robot"
 # the movement path: the user's file if given, else the generator's output

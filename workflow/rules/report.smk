@@ -19,11 +19,11 @@ for _chapter in LANDED_CHAPTERS:
         name:
             f"overview_{_chapter}"
         input:
-            summary=f"results/{_chapter}/summary.json",
+            summary=f"{RESULTS}/{_chapter}/summary.json",
             meta=os.path.join(workflow.basedir, "workflow", "report", "chapters.yaml"),
         output:
             report(
-                f"results/{_chapter}/overview.html",
+                f"{RESULTS}/{_chapter}/overview.html",
                 caption="../report/overview.rst",
                 category=CHAPTER_META[_chapter]["category"],
                 subcategory="0 Overview",
@@ -48,10 +48,10 @@ rule pipeline_benchmarks:
     input:
         [t for c in LANDED_CHAPTERS for t in CHAPTER_TARGETS[c]],
     output:
-        table="results/benchmarks.parquet",
-        wall="results/pipeline_wall_time.json",
+        table=f"{RESULTS}/benchmarks.parquet",
+        wall=f"{RESULTS}/pipeline_wall_time.json",
         figure=report(
-            "results/figures/pipeline_timings.png",
+            f"{RESULTS}/figures/pipeline_timings.png",
             caption="../report/pipeline_timings.rst",
             category="6 Pipeline",
         ),
@@ -74,10 +74,10 @@ rule report:
     """Build results/report.html by a nested `snakemake --report` over the same config/targets."""
     input:
         [t for c in LANDED_CHAPTERS for t in CHAPTER_TARGETS[c]],
-        expand("results/{chapter}/overview.html", chapter=LANDED_CHAPTERS),
-        "results/benchmarks.parquet",
+        [f"{RESULTS}/{c}/overview.html" for c in LANDED_CHAPTERS],
+        f"{RESULTS}/benchmarks.parquet",
     output:
-        html="results/report.html",
+        html=f"{RESULTS}/report.html",
     params:
         build=step("report/build_report.py"),
         snakefile=workflow.main_snakefile,
@@ -99,6 +99,6 @@ rule report:
 rule report_items:
     """Target of the nested report call: the overview pages and the timing figure."""
     input:
-        expand("results/{chapter}/overview.html", chapter=LANDED_CHAPTERS),
-        "results/benchmarks.parquet",
+        [f"{RESULTS}/{c}/overview.html" for c in LANDED_CHAPTERS],
+        f"{RESULTS}/benchmarks.parquet",
     localrule: True

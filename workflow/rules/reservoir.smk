@@ -2,7 +2,7 @@
 # predictions of a well log by seven methods, each under nested and the chapter's tuning.
 
 RES = config["reservoir"]
-RES_DIR = "results/reservoir"
+RES_DIR = f"{RESULTS}/reservoir"
 RES_SYNTHETIC = RES["attributes"] is None
 RES_METHODS = list(RES["methods"])
 RES_INPUT_KEYS = [

@@ -2,7 +2,7 @@
 # layers).  The S-transform voices are scattered over n_tiles jobs and gathered into one cube.
 
 SEIS = config["seismic"]
-SEIS_OUT = "results/seismic"
+SEIS_OUT = f"{RESULTS}/seismic"
 SEIS_FIG = f"{SEIS_OUT}/figures"
 SEIS_SYNTH = SEIS["image"] is None
 SEIS_TILES = list(range(SEIS["transform"]["n_tiles"]))

@@ -21,6 +21,7 @@ Methods (all vectorised over pixels except the least-squares fit, which is inher
 
 from __future__ import annotations
 
+import itertools
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -47,6 +48,7 @@ __all__ = [
     "pick_gaus1",
     "plane_wave_local_spectrum",
     "planted_spectra",
+    "row_tiles",
     "score_peaks",
     "slices_1d",
 ]
@@ -621,30 +623,56 @@ def peakset_from_frame(df: pd.DataFrame, shape: tuple[int, int]) -> PeakSet:
     return PeakSet(get["ky"], get["kx"], get["amplitude"], get["sigma"], get["energy_fraction"])
 
 
+def row_tiles(ny: int, n_tiles: int) -> list[tuple[int, int]]:
+    """Image rows ``[y0, y1)`` of each of ``n_tiles`` peak-picking jobs (contiguous, in order;
+    surplus tiles are empty ``(ny, ny)`` ranges when there are more tiles than rows)."""
+    if n_tiles < 1:
+        raise ValueError(f"n_tiles must be >= 1, got {n_tiles}")
+    edges = np.linspace(0, ny, n_tiles + 1).round().astype(int)
+    return [(int(a), int(b)) for a, b in itertools.pairwise(edges)]
+
+
 def peaks_from_cube(cube, n_peaks: int = 4, *, method: str = "subtraction", gamma: float = 1.0,
                     rows_per_block: int | None = None, sig: float = 1.5,
-                    memory_mb: float = 256.0) -> PeakSet:
+                    memory_mb: float = 256.0, rows: tuple[int, int] | None = None,
+                    engine: str = "auto") -> PeakSet:
     """Peaks of every pixel of an :class:`~ipsw9.seismic.stransform.STCube`, in row blocks.
 
-    A block of image rows is read from the memory-mapped cube (``nky nkx rows Nx`` float32),
-    reordered to ``(pixels, nky, nkx)`` and picked by ``method`` (``"subtraction"``: the
-    chapter's :func:`gaussian_subtraction`; ``"pick"``: the appendix's :func:`pick_gaus1`).
-    ``rows_per_block`` defaults to what fits ``memory_mb`` (about 10 copies of a block).
+    A block of image rows is read from the cube (``nky nkx rows Nx`` float32) and picked by
+    ``method`` (``"subtraction"``: the chapter's Gaussian subtraction, by the compiled
+    :func:`~ipsw9.seismic.peaks_fast.gaussian_subtraction_fast` reading the block in place, or
+    the numpy :func:`gaussian_subtraction` with ``engine="numpy"``; ``"pick"``: the appendix's
+    :func:`pick_gaus1`).  ``rows = (y0, y1)`` restricts to those image rows (one scatter job);
+    pixels are returned in row-major order.  ``rows_per_block`` defaults to what fits
+    ``memory_mb`` (the numpy paths hold about 10 float64 copies of a block, the compiled one the
+    block itself).
     """
+    from ipsw9.seismic.peaks_fast import gaussian_subtraction_fast
+
     nky, nkx, ny, nx = cube.shape
+    y_lo, y_hi = (0, ny) if rows is None else (int(rows[0]), int(rows[1]))
+    if not 0 <= y_lo <= y_hi <= ny:
+        raise ValueError(f"rows {rows} outside the image's {ny} rows")
+    compiled = method == "subtraction" and engine != "numpy"
     if rows_per_block is None:
-        rows_per_block = int(max(1, memory_mb * 2**20 // (10 * 8 * nky * nkx * nx)))
+        per_row = (2 * 4 if compiled else 10 * 8) * nky * nkx * nx
+        rows_per_block = int(max(1, memory_mb * 2**20 // per_row))
     parts = []
-    for y0 in range(0, ny, rows_per_block):
-        y1 = min(ny, y0 + rows_per_block)
-        block = cube.rows(y0, y1)  # (nky, nkx, r, Nx)
-        spec = np.moveaxis(block, (0, 1), (2, 3)).reshape(-1, nky, nkx)
+    rows_per_block = min(rows_per_block, max(1, y_hi - y_lo))
+    buf = np.empty(nky * nkx * rows_per_block * nx, dtype=np.float32)  # reused by every block
+    for y0 in range(y_lo, y_hi, rows_per_block):
+        y1 = min(y_hi, y0 + rows_per_block)
+        block = cube.rows(y0, y1, out=buf)  # (nky, nkx, r, Nx)
+        spec = np.moveaxis(block.reshape(nky, nkx, -1), 2, 0)  # (pixels, nky, nkx), a view
         if method == "subtraction":
-            parts.append(gaussian_subtraction(spec, cube.ky_cps, cube.kx_cps, n_peaks,
-                                              gamma=gamma))
+            parts.append(gaussian_subtraction_fast(spec, cube.ky_cps, cube.kx_cps, n_peaks,
+                                                   gamma=gamma, engine=engine))
         elif method == "pick":
             parts.append(pick_gaus1(spec, cube.ky_cps, cube.kx_cps, n_peaks, sig=sig))
         else:
             raise ValueError(f"unknown peak method {method!r} (use 'subtraction' or 'pick')")
+    if not parts:
+        empty = np.zeros((0, n_peaks))
+        return PeakSet(empty, empty.copy(), empty.copy(), empty.copy(), empty.copy())
     return PeakSet(*(np.concatenate([getattr(p, f) for p in parts]) for f in
                      ("ky", "kx", "amplitude", "sigma", "energy_fraction")))

@@ -52,33 +52,46 @@ def _kernel(spec, ky, kx, n_peaks, gamma, factors, floor, mirror_ky, amp_only_la
     tail = math.exp(lo)  # the numpy path's floored value, exp(-27.6) in float32
     ky32 = ky.astype(np.float32)
     kx32 = kx.astype(np.float32)
-    r = np.empty((nky, nkx), np.float32)
+    # The residual is held transposed, (kx, ky): the loops over ky are then contiguous and
+    # independent (SIMD), while each ky row's sum over kx keeps its order.
+    r = np.empty((nkx, nky), np.float32)
     gy = np.empty((nf, nky), np.float32)
     my = np.empty((nf, nky), np.float32)
     gx = np.empty((nf, nkx), np.float32)
     mx = np.empty((nf, nkx), np.float32)
+    tg = np.empty(nky, np.float32)
+    tm = np.empty(nky, np.float32)
+    acc = np.empty(nky)
     sse = np.empty(nf)
     gg = np.empty(nf)
     two_pi_gamma = 2.0 * np.pi * gamma
     half = f32(0.5)
     two = f32(2.0)
+    zero = f32(0.0)
     for p in range(npix):
+        for j in range(nkx):
+            for i in range(nky):
+                r[j, i] = f32(spec[p, i, j])
+        for i in range(nky):
+            acc[i] = 0.0
+        for j in range(nkx):
+            for i in range(nky):
+                acc[i] += f32(r[j, i] * r[j, i])
         total = 0.0
         for i in range(nky):
-            for j in range(nkx):
-                v = f32(spec[p, i, j])
-                r[i, j] = v
-                total += f32(v * v)
+            total += acc[i]
+        rr = total
         if not total > 0:
             total = 1.0
         for pk in range(n_peaks):
+            # Highest point, first in (ky, kx) row-major order as numpy's argmax.
             best = r[0, 0]
             iy = 0
             ix = 0
             for i in range(nky):
                 for j in range(nkx):
-                    if r[i, j] > best:
-                        best = r[i, j]
+                    if r[j, i] > best:
+                        best = r[j, i]
                         iy = i
                         ix = j
             amp = best
@@ -92,25 +105,21 @@ def _kernel(spec, ky, kx, n_peaks, gamma, factors, floor, mirror_ky, amp_only_la
             # Sub-grid position: 3-point parabolas (as peaks._refine / _parabolic, float32).
             oy = 0.0
             if 0 < iy < nky - 1:
-                den = r[iy - 1, ix] - two * amp + r[iy + 1, ix]
+                den = r[ix, iy - 1] - two * amp + r[ix, iy + 1]
                 if den < 0:
-                    off = half * (r[iy - 1, ix] - r[iy + 1, ix]) / den
+                    off = half * (r[ix, iy - 1] - r[ix, iy + 1]) / den
                     if np.isfinite(off):
                         oy = min(max(float(off), -0.5), 0.5)
             ox = 0.0
             if 0 < ix < nkx - 1:
-                den = r[iy, ix - 1] - two * amp + r[iy, ix + 1]
+                den = r[ix - 1, iy] - two * amp + r[ix + 1, iy]
                 if den < 0:
-                    off = half * (r[iy, ix - 1] - r[iy, ix + 1]) / den
+                    off = half * (r[ix - 1, iy] - r[ix + 1, iy]) / den
                     if np.isfinite(off):
                         ox = min(max(float(off), -0.5), 0.5)
             k0y = _interp(iy + oy, ky)
             k0x = _interp(ix + ox, kx)
             base = math.hypot(k0y, k0x) / two_pi_gamma
-            rr = 0.0
-            for i in range(nky):
-                for j in range(nkx):
-                    rr += f32(r[i, j] * r[i, j])
             k0y32 = f32(k0y)
             k0x32 = f32(k0x)
             a64 = float(amp)
@@ -136,19 +145,22 @@ def _kernel(spec, ky, kx, n_peaks, gamma, factors, floor, mirror_ky, amp_only_la
                     d = kx32[j] + k0x32
                     e = d * d * inv
                     mx[f, j] = math.exp(e) if e > lo else tail
-                # Bilinear forms gy^T R gx + my^T R mx and the model's squared norm.
-                rg = 0.0
+                # Bilinear forms gy^T R gx + my^T R mx: (R gx)_i for all ky rows at once.
                 for i in range(nky):
-                    tg = f32(0.0)
-                    tm = f32(0.0)
-                    for j in range(nkx):
-                        tg += r[i, j] * gx[f, j]
-                        tm += r[i, j] * mx[f, j]
-                    rg += float(f32(tg * gy[f, i])) + float(f32(tm * my[f, i]))
+                    tg[i] = zero
+                    tm[i] = zero
+                for j in range(nkx):
+                    g = gx[f, j]
+                    m = mx[f, j]
+                    for i in range(nky):
+                        tg[i] += r[j, i] * g
+                        tm[i] += r[j, i] * m
+                rg = 0.0
                 syy = 0.0
                 smm = 0.0
                 sym = 0.0
                 for i in range(nky):
+                    rg += float(f32(tg[i] * gy[f, i])) + float(f32(tm[i] * my[f, i]))
                     syy += f32(gy[f, i] * gy[f, i])
                     smm += f32(my[f, i] * my[f, i])
                     sym += f32(gy[f, i] * my[f, i])
@@ -170,19 +182,29 @@ def _kernel(spec, ky, kx, n_peaks, gamma, factors, floor, mirror_ky, amp_only_la
             o_amp[p, pk] = amp
             o_sig[p, pk] = max(factors[b] * base, factors[b] * floor)
             o_ef[p, pk] = min(max(a64 * a64 * gg[b] / total, 0.0), 1.0)
+            # R <- max(R - A m, 0), and its energy for the next pick, in one pass.
             for i in range(nky):
-                for j in range(nkx):
-                    m = gy[b, i] * gx[b, j]
-                    m = m + my[b, i] * mx[b, j]
-                    m = m * amp
-                    v = r[i, j] - m
-                    r[i, j] = v if v > 0 else f32(0.0)
+                acc[i] = 0.0
+            for j in range(nkx):
+                g = gx[b, j]
+                m = mx[b, j]
+                for i in range(nky):
+                    v = gy[b, i] * g
+                    v = v + my[b, i] * m
+                    v = v * amp
+                    v = r[j, i] - v
+                    v = v if v > zero else zero
+                    r[j, i] = v
+                    acc[i] += f32(v * v)
+            rr = 0.0
+            for i in range(nky):
+                rr += acc[i]
 
 
 def _interp(pos, axis):  # pragma: no cover - compiled
     """``np.interp(pos, arange(n), axis)`` for ``pos`` in ``[0, n - 1]``."""
     n = axis.size
-    i = int(math.floor(pos))
+    i = math.floor(pos)
     if i >= n - 1:
         return axis[n - 1]
     if i < 0:

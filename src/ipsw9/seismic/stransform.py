@@ -485,25 +485,30 @@ class STCube:
         """One pixel's local amplitude spectrum on the voice grid, shape ``(nky, nkx)``."""
         return np.concatenate([np.array(a[:, :, y, x]) for a in self.amps], axis=0)
 
-    def rows(self, y0: int, y1: int) -> np.ndarray:
+    def rows(self, y0: int, y1: int, out: np.ndarray | None = None) -> np.ndarray:
         """Local spectra of image rows ``y0:y1``: shape ``(nky, nkx, y1 - y0, Nx)`` float32.
 
         Read with one positioned read per voice (each voice's rows are contiguous) rather than
         through the memory map, so a pass over the whole cube does not grow the process's
-        resident set by the cube's size.
+        resident set by the cube's size.  ``out`` (float32, at least ``nky nkx (y1 - y0) Nx``
+        elements) is filled and returned reshaped: reusing one buffer across blocks avoids
+        first-touch page faults, which on this machine cost more than the read itself.
         """
-        nx = self.shape[3]
-        parts = []
+        nky_all, nkx, _, nx = self.shape
+        need = nky_all * nkx * (y1 - y0) * nx
+        if out is None:
+            out = np.empty(need, dtype=np.float32)
+        buf = out.reshape(-1)[:need].reshape(nky_all, nkx, y1 - y0, nx)
+        k0 = 0
         for a in self.amps:
-            nky, nkx, ny, _ = a.shape
-            out = np.empty((nky, nkx, y1 - y0, nx), dtype=np.float32)
+            nky, _, ny, _ = a.shape
             with open(a.filename, "rb") as fh:
                 for i in range(nky):
                     for j in range(nkx):  # one contiguous read per voice
                         fh.seek(a.offset + 4 * (((i * nkx + j) * ny + y0) * nx))
-                        fh.readinto(memoryview(out[i, j]).cast("B"))
-            parts.append(out)
-        return np.concatenate(parts, axis=0)
+                        fh.readinto(memoryview(buf[k0 + i, j]).cast("B"))
+            k0 += nky
+        return buf
 
 
 def open_cube(path: str | os.PathLike[str]) -> STCube:

@@ -5,7 +5,9 @@ direct definition.  Ratios are measured side by side in this one run.
 
 Prints, per image size: the time of all voices by ``ipsw9.seismic.stransform`` against the bare
 ``scipy.fft.ifft2`` calls for the same voices, size and precision (issue 5's goal: <= 1.3x);
-the cube writer's bytes/s against this disk's write speed measured in the same run; and the
+the cube writer's bytes/s (alone, and with the compute) against this disk's write speed measured
+in the same run (the writer reuses one float32 buffer and small batches: fresh pages cost a
+first-touch fault each, which had made it 0.11x the disk); and the
 speed-up over direct evaluation of the definition (space-domain eq. 3.1 and explicit DFT
 matrices) on a small image.
 """
@@ -82,7 +84,13 @@ def disk_vs_cube(n: int, n_voices: int, tmp: Path) -> tuple[float, float, int]:
     t_cube = time.perf_counter() - t0
     for f in tmp.iterdir():
         f.unlink()
-    return nbytes / t_raw, nbytes / t_cube, nbytes
+    # The same voices computed and dropped (what the writer adds is the rest).
+    kyv, kxv = (g.ravel() for g in np.meshgrid(ky, kx, indexing="ij"))
+    t0 = time.perf_counter()
+    for _, s in _voice_batches(img, kyv, kxv, 1.0, "single", 8, 1):
+        np.abs(s)
+    t_compute = time.perf_counter() - t0
+    return nbytes / t_raw, nbytes / t_cube, nbytes, nbytes / max(t_cube - t_compute, 1e-9)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -100,10 +108,11 @@ def main(argv: list[str] | None = None) -> int:
               f"{t_ours / a.voices * 1e3:.2f} ms/voice")
     with tempfile.TemporaryDirectory(dir=os.environ.get("IPSW9_BENCH_DIR")) as d:
         n = a.sizes[0]
-        raw, cube, nbytes = disk_vs_cube(n, min(a.voices, 256), Path(d))
+        raw, cube, nbytes, writer = disk_vs_cube(n, min(a.voices, 256), Path(d))
         print(f"# disk: {nbytes / 2**20:.0f} MiB at {n}x{n}: raw write+fsync "
-              f"{raw / 2**20:.0f} MiB/s, cube writer (compute+write+fsync) {cube / 2**20:.0f} "
-              f"MiB/s, ratio {cube / raw:.2f}")
+              f"{raw / 2**20:.0f} MiB/s; cube writer alone (write_cube minus the same voices' "
+              f"compute) {writer / 2**20:.0f} MiB/s, ratio {writer / raw:.2f} (goal >= 0.5); "
+              f"compute+write+fsync {cube / 2**20:.0f} MiB/s, ratio {cube / raw:.2f}")
     img = np.random.default_rng(0).standard_normal((24, 24))
     ky, kx = np.arange(-4, 4), np.arange(0, 4)
     t_fast = best(lambda: stransform2d(img, ky, kx), 3)

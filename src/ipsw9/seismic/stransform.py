@@ -54,6 +54,7 @@ __all__ = [
 ]
 
 CUBE_FORMAT = "ipsw9.seismic.stcube/1"
+WORK_BYTES = 32 << 20  # cap on the per-batch work buffers of write_cube
 TILES_FORMAT = "ipsw9.seismic.stcube-tiles/1"
 
 
@@ -321,7 +322,11 @@ def _batch_size(shape: tuple[int, int], precision: str, phase: bool, memory_mb: 
     per_voice = ny * nx * (2 * c + 4 + (4 if phase else 0))
     fixed = ny * nx * (4 * c + 8 + 2 * c)  # tiled spectrum, image, FFT temporaries
     avail = memory_mb * 2**20 - _rss_bytes() - fixed
-    return int(max(1, avail // per_voice))
+    # The budget is a ceiling, not a target: beyond a few MiB of voices a batch gains nothing
+    # and every fresh page of a larger buffer costs a first-touch fault (measured: more than
+    # the FFTs on this machine), so the work buffers are capped at WORK_BYTES.
+    cap = max(1, WORK_BYTES // (ny * nx * (2 * c + 4 + (4 if phase else 0))))
+    return int(max(1, min(avail // per_voice, cap)))
 
 
 def write_cube(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int],
@@ -364,12 +369,16 @@ def write_cube(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int
             offset = mm.offset
             del mm  # header and size are on disk; data go in by plain writes below
             handles.append((stack.enter_context(open(tmp, "r+b")), offset))
+        # One float32 buffer per output, reused by every batch (no fresh pages per batch).
+        bufs = [np.empty((min(batch, kyv.size), ny, nx), dtype=np.float32) for _ in handles]
         for start, s in _voice_batches(img, kyv, kxv, gamma, precision, batch, workers):
             block = ny * nx * 4 * start
-            parts = [np.abs(s)] + ([np.angle(s)] if phase else [])
-            for (fh, off), arr in zip(handles, parts):
-                fh.seek(off + block)
-                arr.astype(np.float32, copy=False).tofile(fh)
+            b = len(s)
+            np.abs(s, out=bufs[0][:b], casting="same_kind")
+            if phase:
+                np.arctan2(s.imag, s.real, out=bufs[1][:b], casting="same_kind")  # = angle
+            for (fh, off), buf in zip(handles, bufs):
+                os.pwrite(fh.fileno(), memoryview(buf[:b]).cast("B"), off + block)
         for fh, _ in handles:
             fh.flush()
     ky_cps, kx_cps = kyi / ny, kxi / nx

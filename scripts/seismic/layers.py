@@ -1,10 +1,8 @@
-"""Layer/edge detection with a phase-randomised surrogate null; scores against planted truth."""
+"""Gather: layer/edge detection against the surrogate tiles' null; scores against planted truth."""
 
 from __future__ import annotations
 
 import argparse
-import json
-from pathlib import Path
 
 import numpy as np
 
@@ -18,9 +16,7 @@ from ipsw9.seismic.layers import (
     contrast_map,
     correlation_test,
     detect_boundaries,
-    local_peaks,
     neighbour_correlation,
-    phase_surrogate,
     robust_scale,
     trace_attributes,
 )
@@ -32,9 +28,8 @@ def main(argv: list[str] | None = None) -> int:
     params_arg(ap)
     ap.add_argument("--image", required=True)
     ap.add_argument("--peaks", required=True)
-    ap.add_argument("--cube", required=True)
-    ap.add_argument("--method", default="subtraction")
-    ap.add_argument("--pick-sig", type=float, default=1.5)
+    ap.add_argument("--nulls", nargs="+", required=True,
+                    help="surrogate attribute maps (n, 6, Ny, Nx) from layers_null.py")
     ap.add_argument("--truth", default=None, help="planted boundaries (.npy), if synthetic")
     ap.add_argument("--out", required=True)
     ap.add_argument("--stats", required=True)
@@ -43,8 +38,6 @@ def main(argv: list[str] | None = None) -> int:
     log = configure_logging()
     p = a.params
     img = np.load(a.image).astype(float)
-    cube = json.loads(Path(a.cube).read_text())
-    ky, kx = np.asarray(cube["ky_index"]), np.asarray(cube["kx_index"])
     w, lags = p.get("half_window", 4), p.get("lags", [1, 2, 4, 8, 16])
     lags = [lag for lag in lags if lag < img.shape[1]]
     ps = peakset_from_frame(read_table(a.peaks, PEAKS_SCHEMA), img.shape)
@@ -66,18 +59,17 @@ def main(argv: list[str] | None = None) -> int:
 
     data_f = edge_features(feats, trace_raw)
     parts = {k: contrast_map(v, w, lat, return_parts=True) for k, v in data_f.items()}
-    rng = np.random.default_rng(p.get("seed", 2))
     nulls: dict[str, list[np.ndarray]] = {k: [] for k in data_f}
     null_corr = []
-    for i in range(p.get("n_surrogates", 6)):  # each surrogate is a whole transform + peaks
-        sur = phase_surrogate(img, rng)
-        sp = local_peaks(sur, ky, kx, gamma=cube["gamma"], n_peaks=2, method=a.method,
-                         sig=a.pick_sig)
-        sf = (attribute_maps(sp, img.shape) - centre) / scale
-        null_corr.append(neighbour_correlation(sf, lags))
-        for k, v in edge_features(sf, trace_attributes(sur)).items():
-            nulls[k].append(contrast_map(v, w, lat))
-        log.info("surrogate %d done", i + 1)
+    for path in a.nulls:  # each surrogate's maps came from a whole transform + peaks
+        maps = np.load(path, mmap_mode="r")
+        for m in maps:
+            sf = (np.asarray(m[:4], dtype=float) - centre) / scale
+            null_corr.append(neighbour_correlation(sf, lags))
+            for k, v in edge_features(sf, np.asarray(m[4:], dtype=float)).items():
+                nulls[k].append(contrast_map(v, w, lat))
+        del maps
+    log.info("%d surrogates from %d tiles", len(null_corr), len(a.nulls))
     edges = {}
     for k, (e, d_v, d_h) in parts.items():
         edges[k] = detect_boundaries(

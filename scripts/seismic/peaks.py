@@ -1,17 +1,17 @@
-"""Peaks of every pixel's local spectrum from the cube -> peaks.parquet; Figures 3.2 and 3.3."""
+"""Gather: the row tiles' peaks -> peaks.parquet and its stats; Figures 3.2 and 3.3."""
 
 from __future__ import annotations
 
 import argparse
 import json
-import time
 
 import numpy as np
+import pandas as pd
 
 from ipsw9.cli import configure_logging, params_arg
-from ipsw9.io import write_json, write_table
+from ipsw9.io import read_table, write_json, write_table
 from ipsw9.plotting import plt, save_figure
-from ipsw9.seismic.peaks import PEAKS_SCHEMA, gaussian_subtraction, peaks_from_cube
+from ipsw9.seismic.peaks import PEAKS_SCHEMA, gaussian_subtraction
 from ipsw9.seismic.stransform import open_cube
 
 
@@ -19,6 +19,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     params_arg(ap)
     ap.add_argument("--cube", required=True)
+    ap.add_argument("--tiles", nargs="+", required=True, help="row-tile tables, in row order")
+    ap.add_argument("--tile-stats", nargs="+", required=True)
     ap.add_argument("--meta", required=True)
     ap.add_argument("--out", required=True)
     ap.add_argument("--stats", required=True)
@@ -32,16 +34,19 @@ def main(argv: list[str] | None = None) -> int:
     nky, nkx, ny, nx = cube.shape
     gamma = cube.meta["gamma"]
     n_peaks = p.get("n_peaks", 4)
-    t0 = time.perf_counter()
-    ps = peaks_from_cube(cube, n_peaks, method=p.get("method", "subtraction"), gamma=gamma,
-                         sig=p.get("pick_sig", 1.5))
-    dt = time.perf_counter() - t0
-    yy, xx = np.divmod(np.arange(ny * nx), nx)
-    write_table(ps.to_frame(yy, xx), a.out, PEAKS_SCHEMA)
+    parts = [read_table(t, PEAKS_SCHEMA) for t in a.tiles]
+    table = pd.concat([t for t in parts if len(t)], ignore_index=True)
+    if len(table) != ny * nx * n_peaks:
+        raise ValueError(f"tiles hold {len(table)} rows; expected {ny * nx} pixels x {n_peaks}")
+    write_table(table, a.out, PEAKS_SCHEMA)
+    tiles = [json.loads(open(t).read()) for t in a.tile_stats]
+    dt = sum(t["seconds"] for t in tiles)
     write_json({"pixels": ny * nx, "voices": nky * nkx, "seconds": dt,
+                "cpu_seconds": sum(t["cpu_seconds"] for t in tiles), "n_tiles": len(tiles),
                 "pixels_per_second": ny * nx / dt, "method": p.get("method", "subtraction"),
                 "n_peaks": n_peaks}, a.stats)
-    log.info("%d pixels x %d peaks in %.2f s (%.0f px/s)", ny * nx, n_peaks, dt, ny * nx / dt)
+    log.info("%d pixels x %d peaks from %d tiles in %.2f s (%.0f px/s)", ny * nx, n_peaks,
+             len(tiles), dt, ny * nx / dt)
 
     # Figure 3.2: one pixel's local spectrum (full plane by S[-k] = conj S[k]).
     y0, x0 = ny // 2, nx // 2

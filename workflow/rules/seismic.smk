@@ -103,11 +103,39 @@ rule gather_cube:
         "{params.run} --tiles {input.sides} --out {output.cube} > {log} 2>&1"
 
 
-rule pick_peaks:
-    """Gaussian subtraction (or the appendix's pick) at every pixel -> peaks.parquet."""
+rule pick_peaks_tile:
+    """Scatter: Gaussian subtraction (or the appendix's pick) at every pixel of one row tile."""
     input:
         cube=f"{SEIS_OUT}/cube/cube.json",
         amps=expand(f"{SEIS_OUT}/cube/tile_{{tile}}.npy", tile=SEIS_TILES),
+    output:
+        peaks=temp(f"{SEIS_OUT}/peaks/tile_{{tile}}.parquet"),
+        stats=f"{SEIS_OUT}/peaks/tile_{{tile}}.json",
+    params:
+        run=step("seismic/peaks_tile.py"),
+        cfg=as_json(SEIS["peaks"]),
+        n_tiles=len(SEIS_TILES),
+        memory_mb=SEIS["transform"]["memory_mb"],
+    log:
+        f"{LOGS}/seismic/pick_peaks_tile_{{tile}}.log",
+    benchmark:
+        f"{BENCH}/seismic/pick_peaks_tile_{{tile}}.tsv"
+    threads: 1
+    resources:
+        mem_mb=int(SEIS["transform"]["memory_mb"] * 1.2),
+    shell:
+        "{params.run} --params {params.cfg:q} --cube {input.cube} --tile {wildcards.tile}"
+        " --n-tiles {params.n_tiles} --memory-mb {params.memory_mb} --out {output.peaks}"
+        " --stats {output.stats} > {log} 2>&1"
+
+
+rule pick_peaks:
+    """Gather the row tiles' peaks -> peaks.parquet; Figures 3.2 and 3.3."""
+    input:
+        cube=f"{SEIS_OUT}/cube/cube.json",
+        amps=expand(f"{SEIS_OUT}/cube/tile_{{tile}}.npy", tile=SEIS_TILES),
+        tiles=expand(f"{SEIS_OUT}/peaks/tile_{{tile}}.parquet", tile=SEIS_TILES),
+        tile_stats=expand(f"{SEIS_OUT}/peaks/tile_{{tile}}.json", tile=SEIS_TILES),
         meta=f"{SEIS_OUT}/image.json",
     output:
         peaks=f"{SEIS_OUT}/peaks.parquet",
@@ -129,7 +157,8 @@ rule pick_peaks:
     resources:
         mem_mb=1000,
     shell:
-        "{params.run} --params {params.cfg:q} --cube {input.cube} --meta {input.meta}"
+        "{params.run} --params {params.cfg:q} --cube {input.cube} --tiles {input.tiles}"
+        " --tile-stats {input.tile_stats} --meta {input.meta}"
         " --out {output.peaks} --stats {output.stats} --fig-spectrum {output.fig_spectrum}"
         " --fig-subtraction {output.fig_subtraction} > {log} 2>&1"
 
@@ -187,12 +216,41 @@ rule pseudosection_seismic:
         " --fig {output.fig} > {log} 2>&1"
 
 
+rule layers_null_tile:
+    """Scatter: phase-randomised surrogates i = tile, tile + n_tiles, ... (transform + peaks each)."""
+    input:
+        image=f"{SEIS_OUT}/image.npy",
+        cube=f"{SEIS_OUT}/cube/cube.json",
+    output:
+        maps=temp(f"{SEIS_OUT}/layers_null/tile_{{tile}}.npy"),
+        stats=f"{SEIS_OUT}/layers_null/tile_{{tile}}.json",
+    params:
+        run=step("seismic/layers_null.py"),
+        cfg=as_json(SEIS["layers"]),
+        method=SEIS["peaks"]["method"],
+        sig=SEIS["peaks"]["pick_sig"],
+        n_tiles=len(SEIS_TILES),
+        memory_mb=SEIS["transform"]["memory_mb"],
+    log:
+        f"{LOGS}/seismic/layers_null_tile_{{tile}}.log",
+    benchmark:
+        f"{BENCH}/seismic/layers_null_tile_{{tile}}.tsv"
+    threads: 1
+    resources:
+        mem_mb=int(SEIS["transform"]["memory_mb"] * 1.2),
+    shell:
+        "{params.run} --params {params.cfg:q} --image {input.image} --cube {input.cube}"
+        " --tile {wildcards.tile} --n-tiles {params.n_tiles} --method {params.method}"
+        " --pick-sig {params.sig} --memory-mb {params.memory_mb} --out {output.maps}"
+        " --stats {output.stats} > {log} 2>&1"
+
+
 rule detect_layers:
-    """Edge/layer detection against phase-randomised surrogates; scored on synthetic truth."""
+    """Gather: edge/layer detection against the surrogates; scored on synthetic truth."""
     input:
         image=f"{SEIS_OUT}/image.npy",
         peaks=f"{SEIS_OUT}/peaks.parquet",
-        cube=f"{SEIS_OUT}/cube/cube.json",
+        nulls=expand(f"{SEIS_OUT}/layers_null/tile_{{tile}}.npy", tile=SEIS_TILES),
         truth=[f"{SEIS_OUT}/synthetic/truth_boundaries.npy"] if SEIS_SYNTH else [],
     output:
         boundaries=f"{SEIS_OUT}/boundaries.npy",
@@ -202,8 +260,6 @@ rule detect_layers:
     params:
         run=step("seismic/layers.py"),
         cfg=as_json(SEIS["layers"]),
-        method=SEIS["peaks"]["method"],
-        sig=SEIS["peaks"]["pick_sig"],
         truth=lambda wildcards, input: f"--truth {input.truth}" if input.truth else "",
     log:
         f"{LOGS}/seismic/detect_layers.log",
@@ -214,7 +270,7 @@ rule detect_layers:
         mem_mb=2000,
     shell:
         "{params.run} --params {params.cfg:q} --image {input.image} --peaks {input.peaks}"
-        " --cube {input.cube} --method {params.method} --pick-sig {params.sig} {params.truth}"
+        " --nulls {input.nulls} {params.truth}"
         " --out {output.boundaries} --stats {output.stats} --fig {output.fig} > {log} 2>&1"
 
 

@@ -95,7 +95,13 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      n_surrogates: {type: integer, minimum: 1, default: 6}
+      n_surrogates:
+        description: >
+          phase-randomised surrogates (19 lets the Monte-Carlo p (1 + #)/(1 + n) reach 0.05),
+          scattered over transform.n_tiles jobs
+        type: integer
+        minimum: 1
+        default: 19
       half_window: {type: integer, minimum: 1, default: 6}
       lateral: {type: integer, minimum: 0, default: 16}
       correction: {type: string, enum: ["none", "bh"], default: "none"}

@@ -17,14 +17,17 @@ picking.  Any continuity or contrast it shows is the transform's own smoothness.
 
 from __future__ import annotations
 
+import os
+import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from scipy import ndimage
 
-from ipsw9.seismic.peaks import PeakSet, gaussian_subtraction, pick_gaus1
-from ipsw9.seismic.stransform import stransform2d
+from ipsw9.seismic.peaks import PeakSet, gaussian_subtraction, peaks_from_cube, pick_gaus1
+from ipsw9.seismic.stransform import open_cube, stransform2d, write_cube
 
 # Attributes (rows of attribute_maps) used for edges: |k_1|, log A_1, A_2/A_1.  The dip is left
 # out: it is noisy where the dominant peak sits on the kx = 0 line.
@@ -42,6 +45,8 @@ __all__ = [
     "neighbour_correlation",
     "phase_surrogate",
     "robust_scale",
+    "surrogate_attributes",
+    "surrogate_rng",
     "trace_attributes",
 ]
 
@@ -61,6 +66,37 @@ def local_peaks(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, *, gamma: flo
     if method == "pick":
         return pick_gaus1(spectra, ky / ny, kx / nx, n_peaks, sig=sig)
     return gaussian_subtraction(spectra, ky / ny, kx / nx, n_peaks, gamma=gamma)
+
+
+def surrogate_rng(seed: int, index: int) -> np.random.Generator:
+    """Generator of surrogate ``index``: its own stream, so surrogates can be computed in any
+    order and in separate jobs and still be the same fields."""
+    return np.random.default_rng([int(seed), int(index)])
+
+
+def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed: int,
+                         index: int, *, gamma: float = 1.0, method: str = "subtraction",
+                         sig: float = 1.5, memory_mb: float = 256.0,
+                         workdir: str | os.PathLike[str] | None = None
+                         ) -> tuple[np.ndarray, np.ndarray]:
+    """Raw attribute maps of phase-randomised surrogate ``index``: ``(4, Ny, Nx)`` peak
+    attributes (:func:`attribute_maps`) and ``(2, Ny, Nx)`` trace attributes.
+
+    Same treatment as the data, in bounded memory: the surrogate's cube is streamed to a
+    temporary file (``workdir``) by :func:`~ipsw9.seismic.stransform.write_cube` and picked in
+    row blocks.  Only what the attributes use is picked: the first peak in full and the second
+    peak's height (for Gaussian subtraction, ``second_amplitude_only``: the same heights as the
+    full pick, exactly).
+    """
+    sur = phase_surrogate(np.asarray(image, dtype=float), surrogate_rng(seed, index))
+    with tempfile.TemporaryDirectory(dir=workdir, prefix="surrogate_") as d:
+        path = Path(d) / "cube.npy"
+        write_cube(sur, path, ky, kx, gamma=gamma, memory_mb=memory_mb)
+        cube = open_cube(path.with_suffix(".json"))
+        ps = peaks_from_cube(cube, 2, method=method, gamma=gamma, sig=sig,
+                             memory_mb=memory_mb / 4, second_amplitude_only=True)
+        del cube
+    return attribute_maps(ps, sur.shape), trace_attributes(sur)
 
 
 def attribute_maps(peaks: PeakSet, shape: tuple[int, int]) -> np.ndarray:

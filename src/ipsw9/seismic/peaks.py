@@ -635,7 +635,7 @@ def row_tiles(ny: int, n_tiles: int) -> list[tuple[int, int]]:
 def peaks_from_cube(cube, n_peaks: int = 4, *, method: str = "subtraction", gamma: float = 1.0,
                     rows_per_block: int | None = None, sig: float = 1.5,
                     memory_mb: float = 256.0, rows: tuple[int, int] | None = None,
-                    engine: str = "auto") -> PeakSet:
+                    engine: str = "auto", second_amplitude_only: bool = False) -> PeakSet:
     """Peaks of every pixel of an :class:`~ipsw9.seismic.stransform.STCube`, in row blocks.
 
     A block of image rows is read from the cube (``nky nkx rows Nx`` float32) and picked by
@@ -643,7 +643,8 @@ def peaks_from_cube(cube, n_peaks: int = 4, *, method: str = "subtraction", gamm
     :func:`~ipsw9.seismic.peaks_fast.gaussian_subtraction_fast` reading the block in place, or
     the numpy :func:`gaussian_subtraction` with ``engine="numpy"``; ``"pick"``: the appendix's
     :func:`pick_gaus1`).  ``rows = (y0, y1)`` restricts to those image rows (one scatter job);
-    pixels are returned in row-major order.  ``rows_per_block`` defaults to what fits
+    pixels are returned in row-major order.  ``second_amplitude_only`` (subtraction only): the
+    last pick reports its height only (see :mod:`ipsw9.seismic.peaks_fast`).  ``rows_per_block`` defaults to what fits
     ``memory_mb`` (the numpy paths hold about 10 float64 copies of a block, the compiled one the
     block itself).
     """
@@ -665,8 +666,9 @@ def peaks_from_cube(cube, n_peaks: int = 4, *, method: str = "subtraction", gamm
         block = cube.rows(y0, y1, out=buf)  # (nky, nkx, r, Nx)
         spec = np.moveaxis(block.reshape(nky, nkx, -1), 2, 0)  # (pixels, nky, nkx), a view
         if method == "subtraction":
-            parts.append(gaussian_subtraction_fast(spec, cube.ky_cps, cube.kx_cps, n_peaks,
-                                                   gamma=gamma, engine=engine))
+            parts.append(gaussian_subtraction_fast(
+                spec, cube.ky_cps, cube.kx_cps, n_peaks, gamma=gamma, engine=engine,
+                second_amplitude_only=second_amplitude_only))
         elif method == "pick":
             parts.append(pick_gaus1(spec, cube.ky_cps, cube.kx_cps, n_peaks, sig=sig))
         else:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import time
 from pathlib import Path
 
@@ -41,16 +42,18 @@ def main(argv: list[str] | None = None) -> int:
     t0, c0 = time.perf_counter(), time.process_time()
     out = Path(a.out)
     with atomic_path(out) as tmp:
-        maps = np.lib.format.open_memmap(tmp, mode="w+", dtype=np.float32,
-                                         shape=(len(mine), 6, *img.shape))
-        for j, i in enumerate(mine):  # each surrogate is a whole transform + peaks
-            spec, trace = surrogate_attributes(
-                img, ky, kx, p.get("seed", 2), i, gamma=cube["gamma"], method=a.method,
-                sig=a.pick_sig, memory_mb=a.memory_mb, workdir=out.parent)
-            maps[j, :4], maps[j, 4:] = spec, trace
-            maps.flush()
-            log.info("surrogate %d done", i)
-        del maps
+        mm = np.lib.format.open_memmap(tmp, mode="w+", dtype=np.float32,
+                                       shape=(len(mine), 6, *img.shape))
+        offset = mm.offset
+        del mm  # header on disk; each surrogate goes in by a positioned write
+        with open(tmp, "r+b") as fh:
+            for j, i in enumerate(mine):  # each surrogate is a whole transform + peaks
+                spec, trace = surrogate_attributes(
+                    img, ky, kx, p.get("seed", 2), i, gamma=cube["gamma"], method=a.method,
+                    sig=a.pick_sig, memory_mb=a.memory_mb, workdir=out.parent)
+                block = np.concatenate([spec, trace]).astype(np.float32)
+                os.pwrite(fh.fileno(), memoryview(block).cast("B"), offset + j * block.nbytes)
+                log.info("surrogate %d done", i)
     write_json({"tile": a.tile, "surrogates": mine, "seconds": time.perf_counter() - t0,
                 "cpu_seconds": time.process_time() - c0}, a.stats)
     return 0

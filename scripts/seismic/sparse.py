@@ -1,20 +1,19 @@
-"""Issue 3 (section 3.6): band-limited (non-redundant) voices vs the full cube - speed, agreement."""
+"""Gather, issue 3 (section 3.6): band-limited (non-redundant) voices vs the full cube."""
 
 from __future__ import annotations
 
 import argparse
 import json
-import time
 from pathlib import Path
 
 import numpy as np
 
 from ipsw9.cli import configure_logging, params_arg
-from ipsw9.io import write_json
+from ipsw9.io import read_table, write_json
 from ipsw9.plotting import plt, save_figure
-from ipsw9.seismic.peaks import gaussian_subtraction
-from ipsw9.seismic.sparse import redundancy, sparse_stransform2d
-from ipsw9.seismic.stransform import stransform2d
+from ipsw9.seismic.peaks import PEAKS_SCHEMA, peaks_from_cube
+from ipsw9.seismic.sparse import redundancy
+from ipsw9.seismic.stransform import open_cube, write_tile_index
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -22,42 +21,47 @@ def main(argv: list[str] | None = None) -> int:
     params_arg(ap)
     ap.add_argument("--image", required=True)
     ap.add_argument("--cube", required=True)
+    ap.add_argument("--tiles", nargs="+", required=True, help="band-limited tile sidecars")
+    ap.add_argument("--peaks", required=True, help="the full cube's peaks.parquet")
+    ap.add_argument("--memory-mb", type=float, default=256.0)
     ap.add_argument("--meta", default=None, help="image.json (data kind for the figure title)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--fig", required=True)
     a = ap.parse_args(argv)
     log = configure_logging()
     p = a.params
-    img = np.load(a.image).astype(float)
+    img = np.load(a.image, mmap_mode="r")
+    ny, nx = img.shape
     cube = json.loads(Path(a.cube).read_text())
     ky, kx, gamma = np.asarray(cube["ky_index"]), np.asarray(cube["kx_index"]), cube["gamma"]
     n_sd = p.get("n_sd", 5.0)
-    ny, nx = img.shape
-    t0 = time.perf_counter()
-    full = np.abs(stransform2d(img, ky, kx, gamma, precision="single"))
-    t_full = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    sparse_stransform2d(img, ky, kx, gamma, n_sd=n_sd, interpolate=False)
-    t_coarse = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    interp = sparse_stransform2d(img, ky, kx, gamma, n_sd=n_sd)
-    t_interp = time.perf_counter() - t0
-
-    def dominant(amp: np.ndarray) -> np.ndarray:
-        spec = amp.reshape(ky.size * kx.size, -1).T.reshape(-1, ky.size, kx.size)
-        pk = gaussian_subtraction(spec, ky / ny, kx / nx, 1, gamma=gamma)
-        return np.stack([pk.ky[:, 0], pk.kx[:, 0]]).reshape(2, ny, nx)
-
-    d_full, d_sparse = dominant(full), dominant(interp)
+    tiles = [json.loads(Path(t).read_text()) for t in a.tiles]
+    bl = [t["band_limited"] for t in tiles]
+    t_full = sum(b["cpu_seconds_full_compute"] for b in bl)
+    t_coarse = sum(b["cpu_seconds_coarse"] for b in bl)
+    t_interp = t_coarse + sum(b["cpu_seconds_interpolation"] for b in bl)
+    index = Path(a.out).with_name("sparse_cube.json")
+    write_tile_index(a.tiles, index)
+    sparse_cube = open_cube(index)
+    # Dominant peak: the first pick of Gaussian subtraction, on the band-limited cube and (the
+    # same first pick) rank 0 of the full cube's peaks.
+    ps = peaks_from_cube(sparse_cube, 1, gamma=gamma, memory_mb=a.memory_mb / 4)
+    d_sparse = np.stack([ps.ky[:, 0], ps.kx[:, 0]]).reshape(2, ny, nx)
+    full = read_table(a.peaks, PEAKS_SCHEMA)
+    first = full[full["rank"] == 0].sort_values(["y", "x"])
+    d_full = np.stack([first["ky"].to_numpy(), first["kx"].to_numpy()]).reshape(2, ny, nx)
+    del full, first
     step = float(np.diff(ky).min() / ny)
     dk = np.hypot(*(d_full - d_sparse))
     # Peaks at k and at its mirror -k are the same peak (kx = 0 line): compare sign-free.
     dk = np.minimum(dk, np.hypot(d_full[0] + d_sparse[0], d_full[1] - d_sparse[1]))
     red = redundancy(img.shape, ky, kx, gamma, n_sd)
-    rel = float(np.abs(full - interp).max() / full.max())
+    rel = max(b["max_abs_difference"] for b in bl) / max(b["max_amplitude"] for b in bl)
     stats = {
         "n_sd": n_sd, "seconds_full": t_full, "seconds_coarse": t_coarse,
         "seconds_coarse_plus_interpolation": t_interp,
+        "seconds_are": "CPU seconds summed over the tiles: the transform's compute (no disk "
+                       "writes) vs the band-limited voices' coarse FFTs (+ interpolation)",
         "speedup_coarse": t_full / t_coarse, "speedup_with_interpolation": t_full / t_interp,
         **{f"redundancy_{k}": v for k, v in red.items()},
         "max_relative_amplitude_difference": rel,

@@ -274,19 +274,48 @@ rule detect_layers:
         " --out {output.boundaries} --stats {output.stats} --fig {output.fig} > {log} 2>&1"
 
 
+rule sparse_tile:
+    """Scatter, issue 3: band-limited voices of one ky tile beside the transform's tile."""
+    input:
+        image=f"{SEIS_OUT}/image.npy",
+        full=f"{SEIS_OUT}/cube/tile_{{tile}}.json",
+        amp=f"{SEIS_OUT}/cube/tile_{{tile}}.npy",
+    output:
+        amp=temp(f"{SEIS_OUT}/sparse/tile_{{tile}}.npy"),
+        side=temp(f"{SEIS_OUT}/sparse/tile_{{tile}}.json"),
+    params:
+        run=step("seismic/sparse_tile.py"),
+        cfg=as_json(SEIS["sparse"]),
+    log:
+        f"{LOGS}/seismic/sparse_tile_{{tile}}.log",
+    benchmark:
+        f"{BENCH}/seismic/sparse_tile_{{tile}}.tsv"
+    threads: 1
+    resources:
+        mem_mb=int(SEIS["transform"]["memory_mb"] * 1.2),
+    shell:
+        "{params.run} --params {params.cfg:q} --image {input.image} --full {input.full}"
+        " --out {output.amp} > {log} 2>&1"
+
+
 rule sparse_seismic:
-    """Issue 3: band-limited (non-redundant) voices vs the full cube."""
+    """Gather, issue 3: band-limited (non-redundant) voices vs the full cube."""
     input:
         image=f"{SEIS_OUT}/image.npy",
         meta=f"{SEIS_OUT}/image.json",
         cube=f"{SEIS_OUT}/cube/cube.json",
+        peaks=f"{SEIS_OUT}/peaks.parquet",
+        amps=expand(f"{SEIS_OUT}/sparse/tile_{{tile}}.npy", tile=SEIS_TILES),
+        sides=expand(f"{SEIS_OUT}/sparse/tile_{{tile}}.json", tile=SEIS_TILES),
     output:
         stats=f"{SEIS_OUT}/sparse.json",
+        index=temp(f"{SEIS_OUT}/sparse_cube.json"),
         fig=report(f"{SEIS_FIG}/fig_sparse.png", caption="../report/seismic/fig_sparse.rst",
                    category=SEIS_CAT),
     params:
         run=step("seismic/sparse.py"),
         cfg=as_json(SEIS["sparse"]),
+        memory_mb=SEIS["transform"]["memory_mb"],
     log:
         f"{LOGS}/seismic/sparse_seismic.log",
     benchmark:
@@ -296,7 +325,8 @@ rule sparse_seismic:
         mem_mb=2000,
     shell:
         "{params.run} --params {params.cfg:q} --image {input.image} --meta {input.meta}"
-        " --cube {input.cube} --out {output.stats} --fig {output.fig} > {log} 2>&1"
+        " --cube {input.cube} --tiles {input.sides} --peaks {input.peaks}"
+        " --memory-mb {params.memory_mb} --out {output.stats} --fig {output.fig} > {log} 2>&1"
 
 
 rule summary_seismic:

@@ -15,15 +15,21 @@ cube (section 3.6's "100 million data points" for 100 x 100); :func:`redundancy`
 
 from __future__ import annotations
 
+import os
+import time
 from collections.abc import Sequence
 from functools import lru_cache
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 import scipy.fft as sfft
 
+from ipsw9.io import atomic_path
 from ipsw9.seismic.stransform import window
 
-__all__ = ["coarse_size", "interpolation_matrix", "redundancy", "sparse_stransform2d"]
+__all__ = ["coarse_size", "interpolate_voice", "interpolation_matrix", "redundancy",
+           "sparse_stransform2d", "write_sparse_tile"]
 
 
 def coarse_size(n: int, nu: float, gamma: float = 1.0, n_sd: float = 5.0) -> int:
@@ -61,6 +67,28 @@ def _coarse_voice(spec: np.ndarray, a: int, b: int, gamma: float, n_sd: float) -
     return sfft.ifft2(block) * (my * mx) / (ny * nx)
 
 
+@lru_cache(maxsize=256)
+def _taps(n: int, m: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The two non-zero columns and weights of each row of :func:`interpolation_matrix`."""
+    pos = np.arange(n) * m / n
+    i0 = np.floor(pos).astype(np.intp)
+    frac = (pos - i0).astype(np.float32)
+    return i0 % m, (i0 + 1) % m, frac
+
+
+def interpolate_voice(coarse: np.ndarray, shape: Sequence[int]) -> np.ndarray:
+    """``|W_y c W_x^T|`` with the periodic linear interpolation matrices of
+    :func:`interpolation_matrix`, by two taps per axis (``O(Ny Nx)``, not dense products):
+    float32 amplitude of shape ``shape``."""
+    ny, nx = (int(v) for v in shape)
+    c = np.asarray(coarse, dtype=np.complex64)
+    a0, a1, fy = _taps(ny, c.shape[0])
+    b0, b1, fx = _taps(nx, c.shape[1])
+    rows = c[a0] * (1 - fy)[:, None] + c[a1] * fy[:, None]  # (Ny, Mx)
+    full = rows[:, b0] * (1 - fx)[None, :] + rows[:, b1] * fx[None, :]
+    return np.abs(full)
+
+
 def sparse_stransform2d(image: np.ndarray, ky: Sequence[int], kx: Sequence[int],
                         gamma: float = 1.0, *, n_sd: float = 5.0, interpolate: bool = True
                         ) -> np.ndarray | list[list[np.ndarray]]:
@@ -78,11 +106,48 @@ def sparse_stransform2d(image: np.ndarray, ky: Sequence[int], kx: Sequence[int],
         return coarse
     out = np.empty((len(ky), len(kx), ny, nx), dtype=np.float32)
     for i, row in enumerate(coarse):
-        for j, c in enumerate(row):  # one voice per iteration, each a pair of small matmuls
-            wy = interpolation_matrix(ny, c.shape[0])
-            wx = interpolation_matrix(nx, c.shape[1])
-            out[i, j] = np.abs(wy @ c @ wx.T)
+        for j, c in enumerate(row):  # one voice per iteration, two taps per axis
+            out[i, j] = interpolate_voice(c, (ny, nx))
     return out
+
+
+def write_sparse_tile(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int],
+                      kx: Sequence[int], full_amplitude: np.ndarray, gamma: float = 1.0, *,
+                      n_sd: float = 5.0) -> dict[str, Any]:
+    """One tile of band-limited voices, interpolated and streamed to a float32 ``.npy`` cube
+    ``(len(ky), len(kx), Ny, Nx)`` (the transform's tile layout), voice by voice.
+
+    ``full_amplitude`` is the full cube's tile of the same voices (memory-mapped), read one
+    voice at a time for the agreement.  Returns CPU seconds of the coarse voices and of the
+    interpolation, and the largest absolute difference and amplitude.
+    """
+    img = np.asarray(image, dtype=float)
+    ny, nx = img.shape
+    spec = sfft.fft2(img)
+    t_coarse = t_interp = 0.0
+    max_diff = max_amp = 0.0
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        mm = np.lib.format.open_memmap(tmp, mode="w+", dtype=np.float32,
+                                       shape=(len(ky), len(kx), ny, nx))
+        offset = mm.offset
+        del mm  # header on disk; voices go in by positioned writes (not in RSS)
+        with open(tmp, "r+b") as fh:
+            for i, a in enumerate(ky):
+                for j, b in enumerate(kx):  # one voice at a time: memory O(Ny Nx)
+                    c0 = time.process_time()
+                    c = _coarse_voice(spec, int(a), int(b), gamma, n_sd)
+                    c1 = time.process_time()
+                    amp = np.ascontiguousarray(interpolate_voice(c, (ny, nx)), np.float32)
+                    t_coarse += c1 - c0
+                    t_interp += time.process_time() - c1
+                    os.pwrite(fh.fileno(), memoryview(amp).cast("B"),
+                              offset + 4 * ny * nx * (i * len(kx) + j))
+                    ref = np.array(full_amplitude[i, j])
+                    max_diff = max(max_diff, float(np.abs(ref - amp).max()))
+                    max_amp = max(max_amp, float(ref.max()))
+    return {"cpu_seconds_coarse": t_coarse, "cpu_seconds_interpolation": t_interp,
+            "max_abs_difference": max_diff, "max_amplitude": max_amp}
 
 
 def redundancy(shape: Sequence[int], ky: Sequence[int], kx: Sequence[int], gamma: float = 1.0,

@@ -28,6 +28,7 @@ import contextlib
 import json
 import os
 import resource
+import time
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
@@ -371,14 +372,19 @@ def write_cube(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int
             handles.append((stack.enter_context(open(tmp, "r+b")), offset))
         # One float32 buffer per output, reused by every batch (no fresh pages per batch).
         bufs = [np.empty((min(batch, kyv.size), ny, nx), dtype=np.float32) for _ in handles]
+        t_write = 0.0
+        c0 = time.process_time()
         for start, s in _voice_batches(img, kyv, kxv, gamma, precision, batch, workers):
             block = ny * nx * 4 * start
             b = len(s)
             np.abs(s, out=bufs[0][:b], casting="same_kind")
             if phase:
                 np.arctan2(s.imag, s.real, out=bufs[1][:b], casting="same_kind")  # = angle
+            w0 = time.process_time()
             for (fh, off), buf in zip(handles, bufs):
                 os.pwrite(fh.fileno(), memoryview(buf[:b]).cast("B"), off + block)
+            t_write += time.process_time() - w0
+        t_compute = time.process_time() - c0 - t_write
         for fh, _ in handles:
             fh.flush()
     ky_cps, kx_cps = kyi / ny, kxi / nx
@@ -407,6 +413,8 @@ def write_cube(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int
         "x_axis": {"start": 0.0, "step": trace_spacing, "unit": "m"},
         "memory_mb": memory_mb,
         "voices_per_batch": batch,
+        "cpu_seconds_compute": t_compute,
+        "cpu_seconds_write": t_write,
         "provenance": dict(meta or {}),
     }
     write_json(sidecar, side_path)

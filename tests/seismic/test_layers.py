@@ -12,8 +12,13 @@ from ipsw9.seismic.layers import (
     contrast_map,
     correlation_test,
     detect_boundaries,
+    attribute_maps,
+    local_peaks,
     neighbour_correlation,
     phase_surrogate,
+    surrogate_attributes,
+    surrogate_rng,
+    trace_attributes,
 )
 from ipsw9.seismic.peaks import PeakSet
 
@@ -106,3 +111,22 @@ def test_pseudosection_estimator_predicts_new_pixels_and_get_params():
     assert est.get_params() == {"n_classes": 2, "seed": 0, "n_init": 4}
     np.testing.assert_array_equal(est.labels_, lab)
     np.testing.assert_array_equal(est.predict(x[:100]), lab[:100])
+
+
+def test_surrogate_path_equals_the_full_treatment(tmp_path):
+    # The layer test's cheaper surrogate path (cube streamed to disk, compiled picker, second
+    # peak's height only) gives the attributes of the full in-memory transform + 2-peak pick.
+    rng = np.random.default_rng(3)
+    img = np.cumsum(rng.standard_normal((48, 64)), axis=0) + np.sin(np.arange(64) / 3)
+    ky, kx = np.unique(np.round(np.linspace(-12, 12, 13))).astype(int), np.arange(0, 7, 2)
+    spec, trace = surrogate_attributes(img, ky, kx, 5, 2, memory_mb=64, workdir=tmp_path)
+    sur = phase_surrogate(img, surrogate_rng(5, 2))
+    ref = attribute_maps(local_peaks(sur, ky, kx, n_peaks=2), img.shape)
+    # Dip on the kx = 0 line: +-0 either way; the rest to float32 rounding.
+    np.testing.assert_allclose(spec, ref, rtol=1e-4, atol=1e-6)
+    np.testing.assert_allclose(trace, trace_attributes(sur))
+    assert not list(tmp_path.iterdir())  # the temporary cube is gone
+    # Each surrogate has its own stream: the same field whichever job computes it.
+    a = phase_surrogate(img, surrogate_rng(5, 2))
+    np.testing.assert_array_equal(a, sur)
+    assert not np.allclose(phase_surrogate(img, surrogate_rng(5, 3)), sur)

@@ -1,0 +1,146 @@
+"""The seismic chapter rule by rule against its S-transform and the one-pass floor.
+
+    python benchmarks/seismic_chapter.py [--sections f3 penobscot synth2048] [--cores 2]
+        [--workdir DIR] [--keep]
+
+Runs the chapter's Snakemake target (default settings: 41 x 9 voices, 4 tiles, 19 surrogates,
+``transform.memory_mb`` 256) on each section in its own work folder, then reads the rules'
+``benchmark:`` files and prints, per rule (tiles summed): CPU seconds, the ratio to the
+transform's CPU seconds (the ``stransform_tile`` jobs) and to the one-pass floor, and the
+largest peak RSS of its jobs against ``transform.memory_mb`` (the tile jobs' budget).  The floor
+is one pass over the finished cube in this process: every block of rows read and reduced over
+the voices (``max``), as a peak picker must at least do.
+
+Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
+crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
+
+Where the time went (pyinstrument, F3, before this benchmark's rules were rebuilt): the numpy
+Gaussian subtraction spent it on ``(pixels, voices, widths)`` temporaries and small batched
+matmuls (73 us/pixel, 5.2x the transform); the compiled kernel keeps one spectrum in cache and
+runs the width search SIMD over ky (11 us/pixel).  The cube writer lost 90% of its time to
+first-touch page faults of a fresh output array per batch (300 MB/s on this VM) - it now
+reuses one buffer.  The layer test repeats transform + peaks per surrogate: 19 of them are
+most of the chapter (see the table).  ``sparse_seismic`` recomputed the whole cube in memory
+and interpolated with dense matrices; it now reads the cube's tiles and interpolates by two
+taps.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+SHARED = ROOT / ".." / "shared" / "data" / "seismic"
+SECTIONS = {
+    "f3": {"image": str((SHARED / "f3_inline362" / "f3_inline362.npy").resolve())},
+    "penobscot": {"image": str((SHARED / "penobscot_xl1155" / "penobscot_xl1155.sgy").resolve())},
+    "synth2048": {"image": None, "simulate": {"shape": [2048, 2048]}},
+}
+TILE = re.compile(r"_(\d+)$")
+
+
+def run_chapter(name: str, workdir: Path, cores: int) -> float:
+    """Run the chapter on section ``name`` in ``workdir``; wall seconds."""
+    workdir.mkdir(parents=True, exist_ok=True)
+    cfg = workdir / "section.yaml"
+    cfg.write_text(yaml.safe_dump({"seismic": SECTIONS[name]}))
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
+           str(workdir), "--cores", str(cores), "--configfile", str(cfg), "-q", "--", "seismic"]
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    if proc.returncode:
+        raise RuntimeError(f"{name}: snakemake failed\n{proc.stdout[-3000:]}{proc.stderr[-3000:]}")
+    return time.perf_counter() - t0
+
+
+def rule_table(bench: Path) -> dict[str, dict[str, float]]:
+    """Per rule (tiles summed): CPU s, wall s, jobs, largest max_rss (MB)."""
+    out: dict[str, dict[str, float]] = defaultdict(lambda: {"cpu": 0.0, "wall": 0.0, "jobs": 0,
+                                                             "rss": 0.0})
+    for f in sorted(bench.glob("*.tsv")):
+        rule = TILE.sub("", f.stem)
+        with open(f) as fh:
+            row = next(csv.DictReader(fh, delimiter="\t"))
+        r = out[rule]
+        r["cpu"] += float(row["cpu_time"])
+        r["wall"] += float(row["s"])
+        r["jobs"] += 1
+        r["rss"] = max(r["rss"], float(row["max_rss"]) if row["max_rss"] != "-" else 0.0)
+    return dict(out)
+
+
+def one_pass_floor(cube_json: Path) -> float:
+    """CPU seconds of one pass over the cube: read every row block, reduce over the voices."""
+    from ipsw9.seismic.stransform import open_cube
+
+    cube = open_cube(cube_json)
+    nky, nkx, ny, nx = cube.shape
+    rows = max(1, (64 << 20) // (4 * nky * nkx * nx))
+    buf = np.empty(nky * nkx * rows * nx, dtype=np.float32)
+    c0 = time.process_time()
+    for y0 in range(0, ny, rows):
+        block = cube.rows(y0, min(ny, y0 + rows), out=buf)
+        block.reshape(nky * nkx, -1).max(axis=0)
+    return time.process_time() - c0
+
+
+def report(name: str, workdir: Path, wall: float) -> None:
+    res = workdir / "results"
+    table = rule_table(res / "benchmarks" / "seismic")
+    floor = one_pass_floor(res / "seismic" / "cube" / "cube.json")
+    cfg = yaml.safe_load((workdir / "section.yaml").read_text())["seismic"]
+    mem = cfg.get("transform", {}).get("memory_mb", 256)
+    shape = np.load(res / "seismic" / "image.npy", mmap_mode="r").shape
+    t_tr = table["stransform_tile"]["cpu"]
+    print(f"\n## {name}: {shape[0]} x {shape[1]}, wall {wall:.0f} s on the chapter, "
+          f"one-pass floor {floor:.2f} CPU s, transform.memory_mb {mem}")
+    print("| rule | jobs | CPU s | x transform | x floor | max RSS MB |")
+    print("| --- | --- | --- | --- | --- | --- |")
+    order = sorted(table, key=lambda r: -table[r]["cpu"])
+    for rule in order:
+        r = table[rule]
+        print(f"| {rule} | {r['jobs']} | {r['cpu']:.1f} | {r['cpu'] / t_tr:.2f} | "
+              f"{r['cpu'] / floor:.1f} | {r['rss']:.0f} |")
+    peaks = table["pick_peaks_tile"]["cpu"] + table["pick_peaks"]["cpu"]
+    total = sum(r["cpu"] for r in table.values())
+    tiles = [r for r in table if r.endswith("_tile")]
+    over = [r for r in tiles if table[r]["rss"] > mem]
+    print(f"\npick_peaks (tiles + gather) {peaks:.1f} CPU s = {peaks / t_tr:.2f}x the transform "
+          f"(goal <= 1.5x), {peaks / floor:.1f}x the floor; whole chapter {total:.1f} CPU s = "
+          f"{total / t_tr:.1f}x the transform (goal <= 12x); tile jobs over memory_mb: "
+          f"{over or 'none'}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sections", nargs="+", default=["f3", "penobscot", "synth2048"],
+                    choices=list(SECTIONS))
+    ap.add_argument("--cores", type=int, default=2)
+    ap.add_argument("--workdir", default=None, help="keep the runs here (default: a temp dir)")
+    ap.add_argument("--report-only", action="store_true",
+                    help="tabulate existing runs in --workdir without running them")
+    a = ap.parse_args(argv)
+    base = Path(a.workdir) if a.workdir else Path(tempfile.mkdtemp(
+        prefix="seismic_chapter_", dir=os.environ.get("IPSW9_BENCH_DIR")))
+    print(f"# seismic chapter per rule, default settings, {a.cores} cores; runs in {base}")
+    for name in a.sections:
+        wd = base / name
+        wall = float("nan") if a.report_only else run_chapter(name, wd, a.cores)
+        report(name, wd, wall)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

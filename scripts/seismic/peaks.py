@@ -6,12 +6,11 @@ import argparse
 import json
 
 import numpy as np
-import pandas as pd
 
 from ipsw9.cli import configure_logging, params_arg
-from ipsw9.io import read_table, write_json, write_table
+from ipsw9.io import write_json, write_table
 from ipsw9.plotting import plt, save_figure
-from ipsw9.seismic.peaks import PEAKS_SCHEMA, gaussian_subtraction
+from ipsw9.seismic.peaks import PEAKS_SCHEMA, PEAKSET_FIELDS, PeakSet, gaussian_subtraction
 from ipsw9.seismic.stransform import open_cube
 
 
@@ -19,7 +18,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     params_arg(ap)
     ap.add_argument("--cube", required=True)
-    ap.add_argument("--tiles", nargs="+", required=True, help="row-tile tables, in row order")
+    ap.add_argument("--tiles", nargs="+", required=True,
+                    help="row tiles' (5, pixels, n_peaks) arrays, in row order")
     ap.add_argument("--tile-stats", nargs="+", required=True)
     ap.add_argument("--meta", required=True)
     ap.add_argument("--out", required=True)
@@ -34,11 +34,13 @@ def main(argv: list[str] | None = None) -> int:
     nky, nkx, ny, nx = cube.shape
     gamma = cube.meta["gamma"]
     n_peaks = p.get("n_peaks", 4)
-    parts = [read_table(t, PEAKS_SCHEMA) for t in a.tiles]
-    table = pd.concat([t for t in parts if len(t)], ignore_index=True)
-    if len(table) != ny * nx * n_peaks:
-        raise ValueError(f"tiles hold {len(table)} rows; expected {ny * nx} pixels x {n_peaks}")
-    write_table(table, a.out, PEAKS_SCHEMA)
+    arr = np.concatenate([np.load(t) for t in a.tiles], axis=1)
+    if arr.shape != (len(PEAKSET_FIELDS), ny * nx, n_peaks):
+        raise ValueError(f"tiles hold {arr.shape[1:]} (pixels, peaks); expected "
+                         f"{ny * nx} x {n_peaks}")
+    yy, xx = np.divmod(np.arange(ny * nx), nx)
+    write_table(PeakSet(*arr).to_frame(yy, xx), a.out, PEAKS_SCHEMA)
+    del arr
     tiles = [json.loads(open(t).read()) for t in a.tile_stats]
     dt = sum(t["seconds"] for t in tiles)
     write_json({"pixels": ny * nx, "voices": nky * nkx, "seconds": dt,

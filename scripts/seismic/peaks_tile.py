@@ -1,4 +1,8 @@
-"""Scatter: peaks of one row tile of the cube (all voices of those pixels) -> a tile table."""
+"""Scatter: peaks of one row tile of the cube (all voices of those pixels) -> (5, pixels, n) .npy.
+
+Rows of the array: ky, kx, amplitude, sigma, energy_fraction (PeakSet fields); the gather
+writes the table.  No table here keeps the job light (time and memory).
+"""
 
 from __future__ import annotations
 
@@ -8,8 +12,8 @@ import time
 import numpy as np
 
 from ipsw9.cli import configure_logging, params_arg
-from ipsw9.io import write_json, write_table
-from ipsw9.seismic.peaks import PEAKS_SCHEMA, peaks_from_cube, row_tiles
+from ipsw9.io import save_npy, write_json
+from ipsw9.seismic.peaks import PEAKSET_FIELDS, peaks_from_cube, row_tiles
 from ipsw9.seismic.stransform import open_cube
 
 
@@ -30,13 +34,13 @@ def main(argv: list[str] | None = None) -> int:
     y0, y1 = row_tiles(ny, a.n_tiles)[a.tile]
     n_peaks = p.get("n_peaks", 4)
     t0, c0 = time.perf_counter(), time.process_time()
-    # A quarter of the budget for the block of spectra; the rest is the tile's table.
+    # An eighth of the budget for the block of spectra: the interpreter with numpy, scipy,
+    # pandas (ipsw9.io) and numba takes most of it.
     ps = peaks_from_cube(cube, n_peaks, method=p.get("method", "subtraction"),
                          gamma=cube.meta["gamma"], sig=p.get("pick_sig", 1.5),
-                         memory_mb=a.memory_mb / 4, rows=(y0, y1))
+                         memory_mb=a.memory_mb / 8, rows=(y0, y1))
     dt, cpu = time.perf_counter() - t0, time.process_time() - c0
-    yy, xx = np.divmod(np.arange(y0 * nx, y1 * nx), nx)
-    write_table(ps.to_frame(yy, xx), a.out, PEAKS_SCHEMA)
+    save_npy(np.stack([getattr(ps, f) for f in PEAKSET_FIELDS]), a.out)
     write_json({"rows": [y0, y1], "pixels": (y1 - y0) * nx, "seconds": dt, "cpu_seconds": cpu},
                a.stats)
     log.info("tile %d rows %d-%d: %d pixels in %.2f s", a.tile, y0, y1, (y1 - y0) * nx, dt)

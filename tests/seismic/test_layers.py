@@ -8,11 +8,11 @@ import pytest
 from ipsw9.seismic.classify import peak_features, pseudosection
 from ipsw9.seismic.layers import (
     _bh,
+    attribute_maps,
     boundary_scores,
     contrast_map,
     correlation_test,
     detect_boundaries,
-    attribute_maps,
     local_peaks,
     neighbour_correlation,
     phase_surrogate,

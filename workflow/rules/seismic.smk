@@ -109,7 +109,7 @@ rule pick_peaks_tile:
         cube=f"{SEIS_OUT}/cube/cube.json",
         amps=expand(f"{SEIS_OUT}/cube/tile_{{tile}}.npy", tile=SEIS_TILES),
     output:
-        peaks=temp(f"{SEIS_OUT}/peaks/tile_{{tile}}.parquet"),
+        peaks=temp(f"{SEIS_OUT}/peaks/tile_{{tile}}.npy"),
         stats=f"{SEIS_OUT}/peaks/tile_{{tile}}.json",
     params:
         run=step("seismic/peaks_tile.py"),
@@ -134,7 +134,7 @@ rule pick_peaks:
     input:
         cube=f"{SEIS_OUT}/cube/cube.json",
         amps=expand(f"{SEIS_OUT}/cube/tile_{{tile}}.npy", tile=SEIS_TILES),
-        tiles=expand(f"{SEIS_OUT}/peaks/tile_{{tile}}.parquet", tile=SEIS_TILES),
+        tiles=expand(f"{SEIS_OUT}/peaks/tile_{{tile}}.npy", tile=SEIS_TILES),
         tile_stats=expand(f"{SEIS_OUT}/peaks/tile_{{tile}}.json", tile=SEIS_TILES),
         meta=f"{SEIS_OUT}/image.json",
     output:

@@ -94,7 +94,7 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
         write_cube(sur, path, ky, kx, gamma=gamma, memory_mb=memory_mb)
         cube = open_cube(path.with_suffix(".json"))
         ps = peaks_from_cube(cube, 2, method=method, gamma=gamma, sig=sig,
-                             memory_mb=memory_mb / 4, second_amplitude_only=True)
+                             memory_mb=memory_mb / 8, second_amplitude_only=True)
         del cube
     return attribute_maps(ps, sur.shape), trace_attributes(sur)
 

@@ -28,12 +28,27 @@ from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
-from scipy.optimize import least_squares
-from statsmodels.stats.proportion import proportion_confint
 
 from ipsw9.io import Column, TableSchema
 
+
+# scipy.optimize and statsmodels are imported when first used: the peak-picking jobs need
+# neither, and importing them cost each job ~0.5 s and ~40 MB of its memory budget.
+def least_squares(*args, **kwargs):
+    """``scipy.optimize.least_squares``, imported on first use."""
+    from scipy.optimize import least_squares as fn
+
+    return fn(*args, **kwargs)
+
+
+def proportion_confint(*args, **kwargs):
+    """``statsmodels.stats.proportion.proportion_confint``, imported on first use."""
+    from statsmodels.stats.proportion import proportion_confint as fn
+
+    return fn(*args, **kwargs)
+
 __all__ = [
+    "PEAKSET_FIELDS",
     "PEAKS_SCHEMA",
     "PEAK_METHODS_SCHEMA",
     "PeakSet",
@@ -92,6 +107,9 @@ PEAK_METHODS_SCHEMA = TableSchema(
     allow_extra=False,
     unique=("method",),
 )
+
+
+PEAKSET_FIELDS = ("ky", "kx", "amplitude", "sigma", "energy_fraction")
 
 
 @dataclass

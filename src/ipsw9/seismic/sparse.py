@@ -117,8 +117,9 @@ def write_sparse_tile(image: np.ndarray, path: str | os.PathLike[str], ky: Seque
     """One tile of band-limited voices, interpolated and streamed to a float32 ``.npy`` cube
     ``(len(ky), len(kx), Ny, Nx)`` (the transform's tile layout), voice by voice.
 
-    ``full_amplitude`` is the full cube's tile of the same voices (memory-mapped), read one
-    voice at a time for the agreement.  Returns CPU seconds of the coarse voices and of the
+    ``full_amplitude`` is the full cube's tile of the same voices (``np.load(...,
+    mmap_mode="r")``), read one voice at a time by positioned reads (pages of a map would
+    count in the job's RSS) for the agreement.  Returns CPU seconds of the coarse voices and of the
     interpolation, and the largest absolute difference and amplitude.
     """
     img = np.asarray(image, dtype=float)
@@ -132,7 +133,9 @@ def write_sparse_tile(image: np.ndarray, path: str | os.PathLike[str], ky: Seque
                                        shape=(len(ky), len(kx), ny, nx))
         offset = mm.offset
         del mm  # header on disk; voices go in by positioned writes (not in RSS)
-        with open(tmp, "r+b") as fh:
+        ref = np.empty((ny, nx), dtype=np.float32)
+        full_offset = full_amplitude.offset
+        with open(tmp, "r+b") as fh, open(full_amplitude.filename, "rb") as src:
             for i, a in enumerate(ky):
                 for j, b in enumerate(kx):  # one voice at a time: memory O(Ny Nx)
                     c0 = time.process_time()
@@ -143,7 +146,8 @@ def write_sparse_tile(image: np.ndarray, path: str | os.PathLike[str], ky: Seque
                     t_interp += time.process_time() - c1
                     os.pwrite(fh.fileno(), memoryview(amp).cast("B"),
                               offset + 4 * ny * nx * (i * len(kx) + j))
-                    ref = np.array(full_amplitude[i, j])
+                    src.seek(full_offset + 4 * ny * nx * (i * len(kx) + j))
+                    src.readinto(memoryview(ref).cast("B"))
                     max_diff = max(max_diff, float(np.abs(ref - amp).max()))
                     max_amp = max(max_amp, float(ref.max()))
     return {"cpu_seconds_coarse": t_coarse, "cpu_seconds_interpolation": t_interp,

@@ -4,10 +4,14 @@
         [--workdir DIR] [--keep]
 
 Runs the chapter's Snakemake target (default settings: 41 x 9 voices, 4 tiles, 19 surrogates,
-``transform.memory_mb`` 256) on each section in its own work folder, then reads the rules'
-``benchmark:`` files and prints, per rule (tiles summed): CPU seconds, the ratio to the
-transform's CPU seconds (the ``stransform_tile`` jobs) and to the one-pass floor, and the
-largest peak RSS of its jobs against ``transform.memory_mb`` (the tile jobs' budget).  The floor
+``transform.memory_mb`` 256) on each section in its own work folder and prints, per rule
+(tiles summed): CPU seconds, the ratio to the transform's CPU seconds (the ``stransform_tile``
+jobs) and to the one-pass floor, and the largest peak RSS of its jobs against
+``transform.memory_mb`` (the tile jobs' budget).  CPU and RSS are each job's own
+``getrusage`` at exit (user + system, ``ru_maxrss``), recorded by a ``sitecustomize`` hook put
+on the jobs' ``PYTHONPATH``: Snakemake's ``benchmark:`` files sample the process tree every
+few seconds and miss the end of short jobs (they showed 4.5 CPU s for a job whose own clock
+counted 7.8), so they are not used for the ratios.  The floor
 is one pass over the finished cube in this process: every block of rows read and reduced over
 the voices (``max``), as a peak picker must at least do.
 
@@ -28,7 +32,7 @@ taps.
 from __future__ import annotations
 
 import argparse
-import csv
+import json
 import os
 import re
 import subprocess
@@ -51,33 +55,68 @@ SECTIONS = {
 TILE = re.compile(r"_(\d+)$")
 
 
-def run_chapter(name: str, workdir: Path, cores: int) -> float:
-    """Run the chapter on section ``name`` in ``workdir``; wall seconds."""
+HOOK = """
+import atexit, json, os, resource, sys, time
+_T0 = time.perf_counter()
+def _ipsw9_rusage():
+    ru = resource.getrusage(resource.RUSAGE_SELF)
+    rec = {"argv": sys.argv, "cpu": ru.ru_utime + ru.ru_stime, "rss_mb": ru.ru_maxrss / 1024,
+           "wall": time.perf_counter() - _T0}
+    with open(os.environ["IPSW9_RUSAGE_LOG"], "a") as fh:
+        fh.write(json.dumps(rec) + "\\n")
+if os.environ.get("IPSW9_RUSAGE_LOG") and sys.argv and sys.argv[0].endswith(".py") \\
+        and "/scripts/seismic/" in sys.argv[0]:
+    atexit.register(_ipsw9_rusage)
+"""
+RULE_OF_SCRIPT = {
+    "simulate": "simulate_seismic", "prepare": "prepare_seismic",
+    "transform_tile": "stransform_tile", "gather": "gather_cube",
+    "peaks_tile": "pick_peaks_tile", "peaks": "pick_peaks",
+    "peak_methods": "compare_peak_methods", "pseudosection": "pseudosection_seismic",
+    "layers_null": "layers_null_tile", "layers": "detect_layers",
+    "sparse_tile": "sparse_tile", "sparse": "sparse_seismic", "summary": "summary_seismic",
+}
+
+
+def run_chapter(name: str, workdir: Path, cores: int) -> tuple[float, list[str]]:
+    """Run the chapter on section ``name`` in ``workdir``: wall seconds and failed rules (the
+    run goes on past a failed job, ``--keep-going``, so the other rules are still measured)."""
     workdir.mkdir(parents=True, exist_ok=True)
     cfg = workdir / "section.yaml"
     cfg.write_text(yaml.safe_dump({"seismic": SECTIONS[name]}))
+    hook = workdir / "rusage_hook"
+    hook.mkdir(exist_ok=True)
+    (hook / "sitecustomize.py").write_text(HOOK)
+    log = workdir / "rusage.jsonl"
+    log.unlink(missing_ok=True)
+    env = {**os.environ, "IPSW9_RUSAGE_LOG": str(log),
+           "PYTHONPATH": os.pathsep.join([str(hook), *filter(None, [os.environ.get("PYTHONPATH")])])}
     cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
-           str(workdir), "--cores", str(cores), "--configfile", str(cfg), "-q", "--", "seismic"]
+           str(workdir), "--cores", str(cores), "--configfile", str(cfg), "--keep-going", "-q",
+           "--", "seismic"]
     t0 = time.perf_counter()
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    if proc.returncode:
+    proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    wall = time.perf_counter() - t0
+    failed = sorted(set(re.findall(r"Error in rule (\w+):", proc.stdout + proc.stderr)))
+    if proc.returncode and not failed:
         raise RuntimeError(f"{name}: snakemake failed\n{proc.stdout[-3000:]}{proc.stderr[-3000:]}")
-    return time.perf_counter() - t0
+    return wall, failed
 
 
-def rule_table(bench: Path) -> dict[str, dict[str, float]]:
-    """Per rule (tiles summed): CPU s, wall s, jobs, largest max_rss (MB)."""
+def rule_table(log: Path) -> dict[str, dict[str, float]]:
+    """Per rule (tiles summed) from the jobs' own rusage: CPU s, wall s, jobs, largest RSS MB."""
     out: dict[str, dict[str, float]] = defaultdict(lambda: {"cpu": 0.0, "wall": 0.0, "jobs": 0,
                                                              "rss": 0.0})
-    for f in sorted(bench.glob("*.tsv")):
-        rule = TILE.sub("", f.stem)
-        with open(f) as fh:
-            row = next(csv.DictReader(fh, delimiter="\t"))
+    for line in log.read_text().splitlines():
+        rec = json.loads(line)
+        rule = RULE_OF_SCRIPT.get(Path(rec["argv"][0]).stem)
+        if rule is None:
+            continue
         r = out[rule]
-        r["cpu"] += float(row["cpu_time"])
-        r["wall"] += float(row["s"])
+        r["cpu"] += rec["cpu"]
+        r["wall"] += rec["wall"]
         r["jobs"] += 1
-        r["rss"] = max(r["rss"], float(row["max_rss"]) if row["max_rss"] != "-" else 0.0)
+        r["rss"] = max(r["rss"], rec["rss_mb"])
     return dict(out)
 
 
@@ -96,9 +135,9 @@ def one_pass_floor(cube_json: Path) -> float:
     return time.process_time() - c0
 
 
-def report(name: str, workdir: Path, wall: float) -> None:
+def report(name: str, workdir: Path, wall: float, failed: list[str]) -> None:
     res = workdir / "results"
-    table = rule_table(res / "benchmarks" / "seismic")
+    table = rule_table(workdir / "rusage.jsonl")
     floor = one_pass_floor(res / "seismic" / "cube" / "cube.json")
     cfg = yaml.safe_load((workdir / "section.yaml").read_text())["seismic"]
     mem = cfg.get("transform", {}).get("memory_mb", 256)
@@ -113,6 +152,8 @@ def report(name: str, workdir: Path, wall: float) -> None:
         r = table[rule]
         print(f"| {rule} | {r['jobs']} | {r['cpu']:.1f} | {r['cpu'] / t_tr:.2f} | "
               f"{r['cpu'] / floor:.1f} | {r['rss']:.0f} |")
+    if failed:
+        print(f"\nFAILED rules (not in the sums): {failed}")
     peaks = table["pick_peaks_tile"]["cpu"] + table["pick_peaks"]["cpu"]
     total = sum(r["cpu"] for r in table.values())
     tiles = [r for r in table if r.endswith("_tile")]
@@ -137,8 +178,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"# seismic chapter per rule, default settings, {a.cores} cores; runs in {base}")
     for name in a.sections:
         wd = base / name
-        wall = float("nan") if a.report_only else run_chapter(name, wd, a.cores)
-        report(name, wd, wall)
+        wall, failed = (float("nan"), []) if a.report_only else run_chapter(name, wd, a.cores)
+        report(name, wd, wall, failed)
     return 0
 
 

@@ -39,3 +39,20 @@ def test_interpolation_matrix_rows_sum_to_one_and_reproduce_samples():
     np.testing.assert_allclose(w.sum(1), 1.0)
     np.testing.assert_allclose(w[::3], np.eye(4))
     assert coarse_size(100, 0.0) == 1 and coarse_size(100, 0.5) <= 100
+
+
+def test_streamed_tile_equals_in_memory_band_limited_voices(tmp_path):
+    from ipsw9.seismic.sparse import write_sparse_tile
+    from ipsw9.seismic.stransform import write_cube
+
+    rng = np.random.default_rng(2)
+    img = np.cumsum(rng.standard_normal((40, 56)), axis=1)
+    ky, kx = np.array([-8, -3, 0, 5, 9]), np.array([0, 2, 5])
+    write_cube(img, tmp_path / "full.npy", ky, kx, memory_mb=64)
+    full = np.load(tmp_path / "full.npy", mmap_mode="r")
+    res = write_sparse_tile(img, tmp_path / "sparse.npy", ky, kx, full)
+    got = np.load(tmp_path / "sparse.npy")
+    want = sparse_stransform2d(img, ky, kx)
+    np.testing.assert_allclose(got, want, rtol=1e-4, atol=1e-5 * want.max())
+    assert res["max_abs_difference"] == np.float32(np.abs(np.asarray(full) - got).max())
+    assert res["max_amplitude"] == np.asarray(full).max()

@@ -676,23 +676,22 @@ def peaks_from_cube(cube, n_peaks: int = 4, *, method: str = "subtraction", gamm
     if rows_per_block is None:
         per_row = (2 * 4 if compiled else 10 * 8) * nky * nkx * nx
         rows_per_block = int(max(1, memory_mb * 2**20 // per_row))
-    parts = []
     rows_per_block = min(rows_per_block, max(1, y_hi - y_lo))
     buf = np.empty(nky * nkx * rows_per_block * nx, dtype=np.float32)  # reused by every block
+    out = [np.empty(((y_hi - y_lo) * nx, n_peaks)) for _ in PEAKSET_FIELDS]  # filled per block
     for y0 in range(y_lo, y_hi, rows_per_block):
         y1 = min(y_hi, y0 + rows_per_block)
         block = cube.rows(y0, y1, out=buf)  # (nky, nkx, r, Nx)
         spec = np.moveaxis(block.reshape(nky, nkx, -1), 2, 0)  # (pixels, nky, nkx), a view
         if method == "subtraction":
-            parts.append(gaussian_subtraction_fast(
+            ps = gaussian_subtraction_fast(
                 spec, cube.ky_cps, cube.kx_cps, n_peaks, gamma=gamma, engine=engine,
-                second_amplitude_only=second_amplitude_only))
+                second_amplitude_only=second_amplitude_only)
         elif method == "pick":
-            parts.append(pick_gaus1(spec, cube.ky_cps, cube.kx_cps, n_peaks, sig=sig))
+            ps = pick_gaus1(spec, cube.ky_cps, cube.kx_cps, n_peaks, sig=sig)
         else:
             raise ValueError(f"unknown peak method {method!r} (use 'subtraction' or 'pick')")
-    if not parts:
-        empty = np.zeros((0, n_peaks))
-        return PeakSet(empty, empty.copy(), empty.copy(), empty.copy(), empty.copy())
-    return PeakSet(*(np.concatenate([getattr(p, f) for p in parts]) for f in
-                     ("ky", "kx", "amplitude", "sigma", "energy_fraction")))
+        sl = slice((y0 - y_lo) * nx, (y1 - y_lo) * nx)
+        for arr, f in zip(out, PEAKSET_FIELDS):
+            arr[sl] = getattr(ps, f)
+    return PeakSet(*out)

@@ -25,7 +25,7 @@ seismic:
   peaks: {n_peaks: 4, method: subtraction, pick_sig: 1.5}
   comparison: {n_spectra: 400, n_lsq: 20, noise: 0.02, seed: 1}
   classes: {n_classes: 6, seed: 0}
-  layers: {n_surrogates: 6, half_window: 6, lateral: 16, correction: none, alpha: 0.05, tolerance: 4.0, seed: 2,
+  layers: {n_surrogates: 19, half_window: 6, lateral: 16, correction: none, alpha: 0.05, tolerance: 4.0, seed: 2,
            lags: [1, 2, 4, 8, 16]}
   sparse: {n_sd: 5.0}
 

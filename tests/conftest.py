@@ -35,3 +35,32 @@ def test_run(tmp_path_factory) -> Path:
 def smk():
     """``smk(workdir, *args, check=True)``: run snakemake on this repository's Snakefile."""
     return snakemake
+
+
+@pytest.fixture(scope="session")
+def real_dataset():
+    """``real_dataset(name)``: local path of a dataset of data/sources.yaml, fetched if needed.
+
+    Fetched into the repository's ``data/raw/`` (what the workflow uses) from the mirror
+    (``../shared/data``) or the network.  When neither can supply it the test is skipped with
+    the fetch error, unless ``IPSW9_REQUIRE_REAL_DATA=1`` (set by CI), which makes it fail.
+    """
+    import os
+
+    from ipsw9.datasets import DatasetError, default_mirror, fetch, load_sources
+
+    sources = load_sources(ROOT / "data" / "sources.yaml")
+    cache: dict[str, Path] = {}
+
+    def get(name: str) -> Path:
+        if name not in cache:
+            try:
+                cache[name] = fetch(sources[name], ROOT / "data" / "raw", default_mirror(ROOT),
+                                    progress=False)[0]
+            except DatasetError as e:
+                if os.environ.get("IPSW9_REQUIRE_REAL_DATA") == "1":
+                    raise
+                pytest.skip(f"real data unavailable: {e}")
+        return cache[name]
+
+    return get

@@ -2,7 +2,7 @@
 cores: 2
 rerun-triggers: [mtime, params, input, code]
 rerun-incomplete: true
-printshellcmds: true
+printshellcmds: false
 show-failed-logs: true
 keep-going: false
 default-resources:

@@ -16,7 +16,8 @@ default-resources:
   slurm_account: "my_account"
   mem_mb: 2000
   runtime: 60
-  cpus_per_task: 1
+# No cpus_per_task here: the SLURM plugin lets that resource override every rule's `threads:`,
+# so each job asks for exactly the cores its rule declares.
 # Per-rule overrides (uncomment), e.g. more cores and memory for the S-transform tiles:
 # set-threads:
 #   stransform_tile: 4

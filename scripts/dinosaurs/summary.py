@@ -48,6 +48,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.add_argument(f"--{name}", required=True)
     parser.add_argument("--truth", default=None, help="truth JSON of the generator, if used")
     parser.add_argument("--inputs", nargs="*", default=[], help="input files to fingerprint")
+    parser.add_argument("--limbs", default=None, help="limbs.json of the real-limb-data fit")
+    parser.add_argument("--limbs-input", default=None, help="the limb table behind --limbs")
     args = parser.parse_args(argv)
     log = configure_logging()
     scaling = read_table(args.scaling, SCALING)
@@ -80,7 +82,15 @@ def main(argv: list[str] | None = None) -> int:
     if synthetic:
         with open(args.truth) as fh:
             headline["planted_truth_inside_95ci"] = truth_check(scaling, json.load(fh))
-    write_summary(args.out, headline, chapter="dinosaurs", inputs=args.inputs,
+    inputs = list(args.inputs)
+    if args.limbs:
+        with open(args.limbs) as fh:
+            headline["limbs_real_data"] = {
+                "data": "real", "what": "body mass on femoral circumference by gait "
+                "(MASSTIMATE, Campione & Evans 2020); the tail analyses above use the "
+                f"{'synthetic' if synthetic else 'given'} measurements", **json.load(fh)}
+        inputs.append(args.limbs_input)
+    write_summary(args.out, headline, chapter="dinosaurs", inputs=inputs,
                   config=args.params, synthetic=synthetic)
     log.info("wrote %s (%s data); p-values: %s", args.out,
              "synthetic" if synthetic else "real",

@@ -1,5 +1,8 @@
 """Build the self-contained HTML report with a nested ``snakemake --report``.
 
+Captions are rendered strictly (any docutils warning fails the build) and safely (no raw HTML,
+no file inclusion): see :mod:`ipsw9.strict_report`.
+
 The nested call gets exactly the configuration of the running workflow (passed as JSON) and the landed chapters as targets, so it reports the jobs of this run.
 """
 
@@ -28,7 +31,7 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as tmpdir, atomic_path(args.html) as tmp:
         config_file = Path(tmpdir, "config.yaml")
         config_file.write_text(yaml.safe_dump(args.config_json, sort_keys=True))
-        cmd = [sys.executable, "-m", "snakemake", "--snakefile", args.snakefile,
+        cmd = [sys.executable, "-m", "ipsw9.strict_report", "--snakefile", args.snakefile,
                "--directory", os.getcwd(), "--configfile", str(config_file), "--nolock"]
         # The temporary name keeps the .html suffix, from which snakemake picks the format.
         run = [*cmd, "--report", str(tmp), *args.targets]

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import json
+import logging
 
 import pandas as pd
 
@@ -17,8 +19,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scores", nargs="+", required=True)
     ap.add_argument("--out-predictions", required=True)
     ap.add_argument("--out-scores", required=True)
+    ap.add_argument("--skipped", type=json.loads, default={},
+                    help='JSON {method: reason} of configured methods that were not run')
     args = ap.parse_args(argv)
     configure_logging()
+    for method, reason in args.skipped.items():
+        logging.getLogger("ipsw9").warning("method %s was not run: %s", method, reason)
     preds = pd.concat([read_table(p, PREDICTIONS_SCHEMA) for p in args.predictions],
                       ignore_index=True)
     scores = pd.concat([read_table(p, SCORES_SCHEMA) for p in args.scores], ignore_index=True)

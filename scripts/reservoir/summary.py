@@ -26,6 +26,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--truth-table", default=None)
     ap.add_argument("--inputs", nargs="*", default=[])
     ap.add_argument("--out", required=True)
+    ap.add_argument("--skipped", type=json.loads, default={},
+                    help='JSON {method: reason} of configured methods that were not run')
     args = ap.parse_args(argv)
     configure_logging()
     with open(args.meta) as fh:
@@ -49,6 +51,7 @@ def main(argv: list[str] | None = None) -> int:
                          "band-limited inversion recovers: no method using the seismic can "
                          "expect much more"}
     head = headline(scores, meta, chosen, truth)
+    head["skipped_methods"] = dict(args.skipped)
     head["published_mean_correlation"] = {
         **PUBLISHED_MEAN_CORRELATION,
         "note": "proceedings chapter 5, 12 wells and 855 samples of Hampson-Russell's data: "

@@ -10,7 +10,7 @@ before any job starts.
 from __future__ import annotations
 
 import os
-from collections.abc import Iterator, MutableMapping
+from collections.abc import Iterator, Mapping, MutableMapping
 from pathlib import Path
 from typing import Any
 
@@ -77,15 +77,24 @@ def _input_file_keys(schema: dict[str, Any], instance: Any, path: tuple[str, ...
                 yield from _input_file_keys(sub, instance[prop], (*path, prop))
 
 
-def validate_config(config: MutableMapping[str, Any], schema_dir: str | os.PathLike[str]) -> None:
+def validate_config(config: MutableMapping[str, Any], schema_dir: str | os.PathLike[str],
+                    datasets: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """Validate ``config`` in place (filling defaults); raise :class:`ConfigError` naming the key.
 
     Parameters
     ----------
     config : the merged Snakemake config (``config`` in the Snakefile).
     schema_dir : folder holding ``config.schema.yaml`` and ``<chapter>.schema.yaml``.
+    datasets : the datasets of ``data/sources.yaml`` (:func:`ipsw9.datasets.load_sources`). An
+        input-file key whose value is a dataset's name is replaced by that dataset's primary file
+        under ``data.raw_dir`` (fetched by the workflow), instead of having to exist.
+
+    Returns
+    -------
+    ``{dotted key: Dataset}`` for every input key that named a dataset.
     """
     schema_dir = Path(schema_dir)
+    used: dict[str, Any] = {}
     top = load_schema(schema_dir / "config.schema.yaml")
     _validate(config, top, "")
     for chapter in top.get("properties", {}):
@@ -97,5 +106,22 @@ def validate_config(config: MutableMapping[str, Any], schema_dir: str | os.PathL
         for key, value in _input_file_keys(sub, config[chapter], (chapter,)):
             if value is None:
                 continue
+            if datasets is not None and isinstance(value, str) and value in datasets:
+                ds = datasets[value]
+                _set_dotted(config, key, str(Path(config["data"]["raw_dir"], ds.name,
+                                                  ds.primary.name)))
+                used[key] = ds
+                continue
             if not isinstance(value, str) or not Path(value).is_file():
-                raise ConfigError(f"config key '{key}': input file {value!r} does not exist")
+                known = f" nor a dataset of data/sources.yaml ({', '.join(datasets)})" if datasets else ""
+                raise ConfigError(f"config key '{key}': input file {value!r} does not exist"
+                                  f"{known}")
+    return used
+
+
+def _set_dotted(config: MutableMapping[str, Any], key: str, value: Any) -> None:
+    *parents, leaf = key.split(".")
+    node: Any = config
+    for p in parents:
+        node = node[p]
+    node[leaf] = value

@@ -154,3 +154,16 @@ def test_comparison_subtraction_beats_the_failed_methods():
     for m in ("slices_1d", "derivative_2d"):
         assert sub["secondary_recall"] > df.loc[m, "secondary_recall"]
     assert df.loc["lsq_gaussians", "us_per_pixel"] > 10 * sub["us_per_pixel"]
+
+
+def test_wilson_interval_contains_perfect_and_zero_rates():
+    """20/20 gave an upper bound of 0.9999999999999999 < 1.0 and a negative error bar (issue 11)."""
+    from statsmodels.stats.proportion import proportion_confint
+
+    from ipsw9.seismic.peaks import wilson_interval
+
+    for k, n in ((20, 20), (0, 20), (7, 20), (1, 1), (399, 400)):
+        lo, hi = wilson_interval(k / n, n)
+        ref_lo, ref_hi = proportion_confint(k, n, method="wilson")
+        assert 0.0 <= lo <= k / n <= hi <= 1.0
+        assert lo == pytest.approx(ref_lo, abs=1e-12) and hi == pytest.approx(ref_hi, abs=1e-12)

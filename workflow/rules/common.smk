@@ -11,13 +11,22 @@ min_version("9.0")
 
 sys.path.insert(0, os.path.join(workflow.basedir, "src"))
 from ipsw9.config import validate_config  # noqa: E402
+from ipsw9.datasets import default_mirror, load_sources  # noqa: E402
 from ipsw9.provenance import code_digest  # noqa: E402
 
 CHAPTERS = ["dinosaurs", "footwear", "seismic", "equity", "reservoir"]
 
 # Validate against workflow/schemas/*.schema.yaml, fill defaults, and check that every input
-# path given in the config exists.  Any error stops the run here, naming the key.
-validate_config(config, os.path.join(workflow.basedir, "workflow", "schemas"))
+# path given in the config exists.  Any error stops the run here, naming the key.  An input key
+# may instead name a dataset of data/sources.yaml: it then resolves to the dataset's file under
+# data.raw_dir, which rule fetch_<dataset> (workflow/rules/data.smk) fetches.
+DATASETS = load_sources(os.path.join(workflow.basedir, "data", "sources.yaml"))
+DATASETS_USED = validate_config(
+    config, os.path.join(workflow.basedir, "workflow", "schemas"), datasets=DATASETS
+)
+DATA_MIRROR = config["data"]["mirror"] or default_mirror(workflow.basedir)
+if DATA_MIRROR is not None:
+    os.environ["IPSW9_DATA_MIRROR"] = str(DATA_MIRROR)
 
 SCRIPTS = os.path.join(workflow.basedir, "scripts")
 # Every output of a run goes under RESULTS: `results/` for the default run, `results/<run>/` for a
@@ -57,6 +66,8 @@ def step(script):
     path = os.path.join(SCRIPTS, script)
     package = Path(SRC, chapter)
     code = [path, *SHARED_CODE, *(package.rglob("*.py") if package.is_dir() else [])]
+    if chapter == "data":
+        code.append(os.path.join(SRC, "datasets.py"))
     return f'IPSW9_CODE={code_digest(code)} "$IPSW9_PYTHON" {path}'
 
 

@@ -137,6 +137,36 @@ rule figures_dinosaurs:
         " --simulation {input.simulation} --outdir {params.outdir} > {log} 2>&1"
 
 
+if DINO_CFG["limbs"] is not None:
+
+    rule limb_scaling_dinosaurs:
+        """Real limb data: body mass on femoral circumference per gait (OLS/SMA, tests)."""
+        input:
+            limbs=DINO_CFG["limbs"],
+        output:
+            fits=f"{DINO}/limb_scaling.parquet",
+            tests=f"{DINO}/limb_tests.parquet",
+            headline=f"{DINO}/limbs.json",
+            figure=report(
+                f"{DINO}/figures/fig_limb_scaling.png",
+                caption="../report/dinosaurs/fig_limb_scaling.rst",
+                category=DINO_CAT,
+            ),
+        params:
+            run=step("dinosaurs/limb_scaling.py"),
+            cfg=as_json(DINO_CFG["scaling"]),
+        log:
+            f"{LOGS}/dinosaurs/limb_scaling_dinosaurs.log",
+        benchmark:
+            f"{BENCH}/dinosaurs/limb_scaling_dinosaurs.tsv"
+        resources:
+            mem_mb=500,
+        shell:
+            "{params.run} --params {params.cfg:q} --limbs {input.limbs:q} --fits {output.fits}"
+            " --tests {output.tests} --headline {output.headline} --figure {output.figure}"
+            " > {log} 2>&1"
+
+
 rule summary_dinosaurs:
     """results/dinosaurs/summary.json with provenance."""
     input:
@@ -147,12 +177,16 @@ rule summary_dinosaurs:
         synchrony=rules.tail_modes_dinosaurs.output.synchrony,
         convergence=rules.tail_modes_dinosaurs.output.convergence,
         truth=[f"{DINO}/measurements_truth.json"] if DINO_SYNTHETIC else [],
+        limbs=[f"{DINO}/limbs.json", DINO_CFG["limbs"]] if DINO_CFG["limbs"] else [],
     output:
         summary=f"{DINO}/summary.json",
     params:
         run=step("dinosaurs/summary.py"),
         cfg=as_json(DINO_CFG),
         truth=lambda wildcards, input: f"--truth {input.truth[0]}" if input.truth else "",
+        limbs=lambda wildcards, input: (
+            f"--limbs {input.limbs[0]} --limbs-input {input.limbs[1]}" if input.limbs else ""
+        ),
     log:
         f"{LOGS}/dinosaurs/summary_dinosaurs.log",
     benchmark:
@@ -163,7 +197,8 @@ rule summary_dinosaurs:
     shell:
         "{params.run} --params {params.cfg:q} --scaling {input.scaling} --tests {input.tests}"
         " --claims {input.claims} --synchrony {input.synchrony}"
-        " --convergence {input.convergence} {params.truth} --inputs {input.measurements:q}"
+        " --convergence {input.convergence} {params.truth} {params.limbs}"
+        " --inputs {input.measurements:q}"
         " --out {output.summary} > {log} 2>&1"
 
 
@@ -174,6 +209,8 @@ CHAPTER_TARGETS["dinosaurs"] = [
     rules.scaling_dinosaurs.output.tests,
     rules.tail_modes_dinosaurs.output.modes,
 ]
+if DINO_CFG["limbs"] is not None:
+    CHAPTER_TARGETS["dinosaurs"] += [*rules.limb_scaling_dinosaurs.output]
 
 
 rule dinosaurs:

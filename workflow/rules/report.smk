@@ -102,3 +102,31 @@ rule report_items:
         [f"{RESULTS}/{c}/overview.html" for c in LANDED_CHAPTERS],
         f"{RESULTS}/benchmarks.parquet",
     localrule: True
+
+
+for _chapter in LANDED_CHAPTERS:
+
+    rule:
+        """One chapter's own report (its figures and overview), without running the others."""
+        name:
+            f"{_chapter}_report"
+        input:
+            CHAPTER_TARGETS[_chapter],
+            f"{RESULTS}/{_chapter}/overview.html",
+        output:
+            html=f"{RESULTS}/{_chapter}/report.html",
+        params:
+            build=step("report/build_report.py"),
+            snakefile=workflow.main_snakefile,
+            targets=[_chapter, f"{RESULTS}/{_chapter}/overview.html"],
+            config_json=as_json(config),
+        log:
+            f"{LOGS}/{_chapter}/{_chapter}_report.log",
+        benchmark:
+            f"{BENCH}/{_chapter}/{_chapter}_report.tsv"
+        resources:
+            mem_mb=1000,
+        shell:
+            "{params.build} --snakefile {params.snakefile:q}"
+            " --config-json {params.config_json:q}"
+            " --html {output.html} {params.targets} > {log} 2>&1"

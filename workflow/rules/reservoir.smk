@@ -5,6 +5,19 @@ RES = config["reservoir"]
 RES_DIR = f"{RESULTS}/reservoir"
 RES_SYNTHETIC = RES["attributes"] is None
 RES_METHODS = list(RES["methods"])
+RES_RAW_FILE = None if RES["attributes"] is None else RES["attributes"]
+# The local depth-layer estimator (5.6) needs each well's position.  A user's table without the
+# coordinate columns (or the Poseidon file, which has none) skips it, with the reason in the
+# console, the collect log and summary.json, instead of failing late in the estimator's job.
+RES_SKIPPED = {}
+if "local_layer" in RES_METHODS and RES_RAW_FILE is not None:
+    from ipsw9.reservoir.data import coordinate_columns_missing  # noqa: E402
+
+    _why = coordinate_columns_missing(RES_RAW_FILE, RES["input_format"], RES["coordinates"])
+    if _why:
+        RES_METHODS.remove("local_layer")
+        RES_SKIPPED["local_layer"] = _why
+        print(f"reservoir: local_layer skipped: {_why}", file=sys.stderr)
 RES_INPUT_KEYS = [
     "input_format", "target", "well_column", "time_column", "features", "coordinates",
     "min_samples_per_well", "on_invalid", "poseidon",
@@ -100,8 +113,10 @@ rule collect_reservoir:
     threads: 1
     resources:
         mem_mb=500,
+        skipped=as_json(RES_SKIPPED),
     shell:
         "{params.run} --predictions {input.predictions} --scores {input.scores}"
+        " --skipped {params.skipped:q}"
         " --out-predictions {output.predictions} --out-scores {output.scores} > {log} 2>&1"
 
 
@@ -182,6 +197,7 @@ rule summary_reservoir:
         truth=(
             f"--truth-table {RES_DIR}/simulated/truth.parquet" if RES_SYNTHETIC else ""
         ),
+        skipped=as_json(RES_SKIPPED),
     log:
         f"{LOGS}/reservoir/summary_reservoir.log",
     benchmark:
@@ -192,6 +208,7 @@ rule summary_reservoir:
     shell:
         "{params.run} --params {params.cfg:q} --scores {input.scores} --meta {input.meta}"
         " --dataset {input.dataset} --chosen {input.chosen} {params.truth}"
+        " --skipped {params.skipped:q}"
         " --inputs {input.raw:q} --out {output.summary} > {log} 2>&1"
 
 

@@ -13,6 +13,16 @@ properties:
     type: ["string", "null"]
     default: null
     x-input-file: true
+  limbs:
+    description: >
+      Real limb data, MASSTIMATE's original dino_comparisons.csv (Clade, Taxon, Recon.Method,
+      Recon.BM [g], Gait bip/quad, HCFC, HC, FC [mm]) or the dataset name masstimate_limbs. When
+      set, rule limb_scaling_dinosaurs fits body mass on femoral circumference per gait (the
+      only scaling law of the chapter's kind that public dinosaur data support: no public table
+      holds tail lengths). null = not run.
+    type: ["string", "null"]
+    default: null
+    x-input-file: true
   drop_bad_rows:
     description: >
       false = a bad row (missing or non-positive length, unknown group) stops the run naming

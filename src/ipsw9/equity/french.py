@@ -2,7 +2,8 @@
 
 * Kenneth French industry portfolio files (``49_Industry_Portfolios.CSV`` and the like): several
   tables in one CSV, returns in **percent**, missing values coded **-99.99 / -999**.
-* The 200-stock S&P 500 monthly return panel (``sp500_rets.csv``: ``sp500_dates`` = YYYY-MM and
+* The 200-stock S&P 500 monthly return panel (the original ``sp500_rets.rda`` or its CSV;
+  ``sp500_dates`` = YYYY-MM and
   one column of simple returns, as fractions, per company).
 
 Characteristics are computed *point in time*: the value dated month ``t`` uses only data
@@ -193,6 +194,33 @@ def industry_panel(path: str | Path, *, weighting: str = "value", start: str | N
     return _to_panel(ret.index[sel], assets, r[sel], {k: v[sel] for k, v in chars.items()})
 
 
+def read_return_frame(path: Path) -> pd.DataFrame:
+    """The wide return table: CSV, or the original R data file (``.rda``/``.RData``).
+
+    The R file (``sp500_rets.rda`` of the auxPort package) is read with the pure-Python
+    ``rdata`` package; it must hold exactly one data frame.  Its ``sp500_dates`` factor becomes
+    text, as in the CSV made from it.
+    """
+    if path.suffix.lower() not in (".rda", ".rdata"):
+        return pd.read_csv(path)
+    import rdata
+
+    try:
+        objects = rdata.read_rda(str(path))
+    except Exception as e:  # rdata raises plain Exceptions/ValueErrors for malformed files
+        raise ValueError(f"{path}: not a readable R data file ({type(e).__name__}: "
+                         f"{str(e)[:200]})") from None
+    frames = [v for v in objects.values() if isinstance(v, pd.DataFrame)]
+    if len(frames) != 1:
+        raise ValueError(f"{path}: expected one data frame in the R data file, found "
+                         f"{len(frames)} (objects: {', '.join(objects)[:200]})")
+    df = frames[0].reset_index(drop=True)
+    for c in df.columns:
+        if isinstance(df[c].dtype, pd.CategoricalDtype):
+            df[c] = df[c].astype(str)
+    return df
+
+
 def sp500_panel(path: str | Path, *, start: str | None = None, end: str | None = None) -> Panel:
     """The 200-stock S&P 500 return panel with return-based characteristics.
 
@@ -201,7 +229,7 @@ def sp500_panel(path: str | Path, *, start: str | None = None, end: str | None =
     non-numeric value.
     """
     p = Path(path)
-    df = pd.read_csv(p)
+    df = read_return_frame(p)
     if "sp500_dates" not in df.columns:
         raise ValueError(f"{p}: column 'sp500_dates', header: required column missing")
     dates = pd.to_datetime(df["sp500_dates"].astype(str), format="%Y-%m", errors="coerce")

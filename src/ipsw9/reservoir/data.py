@@ -26,6 +26,7 @@ the data:
 from __future__ import annotations
 
 import logging
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -457,3 +458,31 @@ def load_poseidon(
     for a in attributes:
         table[a] = np.concatenate(derived[a])
     return table
+
+
+def coordinate_columns_missing(path: str | os.PathLike[str], input_format: str,
+                               coordinates: Sequence[str] | None) -> str | None:
+    """Why the local depth-layer estimator (5.6) cannot run on this input, or None if it can.
+
+    Reads only the header (CSV) or the schema (Parquet), so the workflow can decide when the
+    Snakefile is parsed, before any job starts.  The Poseidon well file has no well positions.
+    """
+    p = Path(path)
+    if input_format == "poseidon":
+        return f"{p.name} (Poseidon well file) has no well coordinates"
+    if not coordinates:
+        return "reservoir.coordinates is null: no well coordinates to fit a layer plane on"
+    try:
+        if p.suffix.lower() in (".parquet", ".pq"):
+            import pyarrow.parquet as pq
+
+            columns = list(pq.read_schema(p).names)
+        else:
+            columns = [str(c).strip() for c in pd.read_csv(p, nrows=0).columns]
+    except Exception:  # unreadable: the prepare step reports it with file, row and column
+        return None
+    missing = [c for c in coordinates if c not in columns]
+    if missing:
+        return (f"{p.name} lacks the well coordinate column(s) {', '.join(missing)} "
+                f"(config key reservoir.coordinates) that it needs")
+    return None

@@ -19,6 +19,7 @@ __all__ = [
     "SyntheticSection",
     "boundary_mask",
     "load_image",
+    "read_opendtect_ascii",
     "ricker",
     "segy_sample_interval",
     "simulate_seismic",
@@ -72,14 +73,78 @@ def _crop_decimate(arr: np.ndarray, crop: Sequence[int] | None, decimate: Sequen
     return arr
 
 
+ASCII_SUFFIXES = (".ascii", ".asc", ".txt", ".dat")
+
+
+def read_opendtect_ascii(path: str | os.PathLike[str]) -> np.ndarray:
+    """Read a 2D line exported by OpendTect as ASCII: one row per trace, whitespace-separated.
+
+    Each row is ``inline crossline a_0 a_1 ... a_{n-1}`` (the layout of the F3 inline 362 export
+    of the SEG 2017 colored-inversion tutorial: 951 rows of 2 + 463 numbers).  The inline and
+    crossline numbers are checked (integers; one of them constant, the other strictly
+    monotonic, i.e. a single straight line) and dropped.
+
+    Returns
+    -------
+    float64 array of shape ``(samples, traces)`` (rows = time samples, as every section here).
+
+    Raises
+    ------
+    ValueError naming the file and the 1-based line of a ragged or non-numeric row.
+    """
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="ascii")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{p}: not an OpendTect ASCII export (non-ASCII byte at offset "
+                         f"{exc.start})") from None
+    rows: list[list[str]] = [line.split() for line in text.splitlines()]
+    lines = [i for i, r in enumerate(rows, start=1) if r]
+    if not lines:
+        raise ValueError(f"{p}: empty file, expected one row per trace "
+                         "(inline crossline samples...)")
+    width = len(rows[lines[0] - 1])
+    if width < 3 + 4:
+        raise ValueError(f"{p}: line {lines[0]} has {width} fields; an OpendTect ASCII export has "
+                         "inline, crossline and the trace's samples on each line")
+    for i in lines:
+        if len(rows[i - 1]) != width:
+            raise ValueError(f"{p}: line {i} has {len(rows[i - 1])} fields, line {lines[0]} has "
+                             f"{width} (every trace must have the same number of samples)")
+    try:
+        table = np.array([rows[i - 1] for i in lines], dtype=np.float64)
+    except ValueError:
+        for i in lines:
+            for j, v in enumerate(rows[i - 1], start=1):
+                try:
+                    float(v)
+                except ValueError:
+                    raise ValueError(f"{p}: line {i}, field {j}: {v[:40]!r} is not a number"
+                                     ) from None
+        raise
+    keys = table[:, :2]
+    if not np.all(np.isfinite(keys)) or np.any(keys != np.round(keys)):
+        raise ValueError(f"{p}: the first two fields (inline, crossline) must be whole numbers")
+    steps = np.diff(keys, axis=0)
+    straight = any(np.all(steps[:, a] == 0) and (np.all(steps[:, 1 - a] > 0)
+                                                 or np.all(steps[:, 1 - a] < 0))
+                   for a in (0, 1))
+    if len(table) > 1 and not straight:
+        raise ValueError(f"{p}: traces are not one straight line (inline or crossline must be "
+                         "constant and the other strictly monotonic)")
+    return table[:, 2:].T.copy()
+
+
 def load_image(path: str | os.PathLike[str], *, crop: Sequence[int] | None = None,
                decimate: Sequence[int] | None = None) -> np.ndarray:
-    """Read a section from ``.npy`` or SEG-Y (``.sgy``/``.segy``, via segyio), crop, decimate.
+    """Read a section from ``.npy``, SEG-Y or OpendTect ASCII, then crop and decimate.
 
     Parameters
     ----------
-    path : ``.npy`` holding a 2D array ``[samples, traces]``, or a SEG-Y file whose traces become
-        the columns in file order (geometry ignored, so a single 2D line of any sorting works).
+    path : ``.npy`` holding a 2D array ``[samples, traces]``, a SEG-Y file (``.sgy``/``.segy``,
+        via segyio) whose traces become the columns in file order (geometry ignored, so a single
+        2D line of any sorting works), or an OpendTect ASCII export (``.ascii``, ``.asc``,
+        ``.txt``, ``.dat``; see :func:`read_opendtect_ascii`).
     crop : ``[row0, row1, col0, col1]`` (half-open, in samples/traces of the file), applied first.
     decimate : ``[every_row, every_col]`` kept after cropping (no anti-alias filter: decimate
         only data that are already band-limited, or the local spectra alias).
@@ -105,8 +170,11 @@ def load_image(path: str | os.PathLike[str], *, crop: Sequence[int] | None = Non
                 arr = np.asarray(f.trace.raw[:], dtype=np.float64).T
         except (RuntimeError, OSError) as exc:
             raise ValueError(f"{p}: not a readable SEG-Y file ({exc})") from exc
+    elif suffix in ASCII_SUFFIXES:
+        arr = read_opendtect_ascii(p)
     else:
-        raise ValueError(f"{p}: unsupported section format '{suffix}' (use .npy or .sgy/.segy)")
+        raise ValueError(f"{p}: unsupported section format '{suffix}' (use .npy, .sgy/.segy or "
+                         f"an OpendTect ASCII export {'/'.join(ASCII_SUFFIXES)})")
     if arr.ndim != 2 or not np.issubdtype(arr.dtype, np.number) or np.iscomplexobj(arr):
         return validate_image(arr, str(p))  # raises with the shape or the dtype
     arr = _crop_decimate(arr, crop, decimate, str(p))

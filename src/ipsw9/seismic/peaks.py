@@ -590,8 +590,8 @@ def compare_methods(n_spectra: int, ky: np.ndarray, kx: np.ndarray, *, n_peaks: 
         dt = time.perf_counter() - t0
         sc = score_peaks(found, kt[:m], at[:m], gamma=gamma)
         # Wilson 95% intervals of the recovery rates (binomial over the planted spectra).
-        d_lo, d_hi = proportion_confint(round(sc["dominant_found"] * m), m, method="wilson")
-        s_lo, s_hi = proportion_confint(round(sc["secondary_found"] * m), m, method="wilson")
+        d_lo, d_hi = wilson_interval(sc["dominant_found"], m)
+        s_lo, s_hi = wilson_interval(sc["secondary_found"], m)
         rows.append({
             "method": name, "n_spectra": m,
             "dominant_found": sc["dominant_found"],
@@ -607,6 +607,18 @@ def compare_methods(n_spectra: int, ky: np.ndarray, kx: np.ndarray, *, n_peaks: 
             "us_per_pixel": 1e6 * dt / m,
         })
     return pd.DataFrame(rows)
+
+
+def wilson_interval(rate: float, n: int, alpha: float = 0.05) -> tuple[float, float]:
+    """Wilson score interval of a binomial proportion observed as ``rate`` over ``n`` trials.
+
+    The bounds are clipped to ``[0, 1]`` and to contain ``rate``: in floating point the upper
+    bound for ``n`` successes out of ``n`` is 0.9999999999999999, below the rate 1.0, which made
+    the error bar of a perfect score negative (matplotlib refuses it).
+    """
+
+    lo, hi = proportion_confint(round(rate * n), n, alpha=alpha, method="wilson")
+    return float(min(max(lo, 0.0), rate)), float(max(min(hi, 1.0), rate))
 
 
 def peakset_from_frame(df: pd.DataFrame, shape: tuple[int, int]) -> PeakSet:

@@ -6,8 +6,12 @@
 
 from pathlib import Path
 
+# This workflow's own folder: the repository root, also when the workflow is used as a
+# Snakemake `module` from another Snakefile (then workflow.basedir is the importer's folder).
+IPSW9_ROOT = str(Path(str(workflow.current_basedir)).resolve())
 
-configfile: str(Path(workflow.basedir, "config", "config.yaml"))
+
+configfile: str(Path(IPSW9_ROOT, "config", "config.yaml"))
 
 
 include: "workflow/rules/common.smk"
@@ -16,7 +20,7 @@ include: "workflow/rules/data.smk"
 
 # Chapters land one by one; each rule file registers its final targets in CHAPTER_TARGETS.
 for _chapter in CHAPTERS:
-    if Path(workflow.basedir, "workflow", "rules", f"{_chapter}.smk").exists():
+    if Path(IPSW9_ROOT, "workflow", "rules", f"{_chapter}.smk").exists():
 
         include: f"workflow/rules/{_chapter}.smk"
 

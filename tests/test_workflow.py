@@ -65,6 +65,44 @@ def test_second_run_does_nothing(smk, test_run):
 
 
 @pytest.mark.slow
+def test_console_script_and_python_m_plan_the_same_jobs(test_run):
+    """The interpreter's spelling is not part of any rule's params (issue 11): after a run
+    made with ``python -m snakemake``, the ``snakemake`` console script has nothing to do."""
+    import sys
+
+    script = Path(sys.executable).parent / "snakemake"
+    proc = subprocess.run([str(script), "-s", str(ROOT / "Snakefile"), "--directory",
+                           str(test_run), "--configfile", str(TEST_CONFIG), "-n"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert "Nothing to be done" in proc.stdout + proc.stderr, planned_jobs(proc)
+
+
+def test_workflow_usable_as_a_module(tmp_path):
+    """Another Snakefile imports ipsw9 as a Snakemake module: schemas, datasets and scripts are
+    found relative to this workflow, not the importer."""
+    import sys
+
+    (tmp_path / "Snakefile").write_text(
+        f'configfile: "{TEST_CONFIG}"\n\n'
+        f'module ipsw9:\n    snakefile: "{ROOT / "Snakefile"}"\n    config: config\n\n'
+        "use rule * from ipsw9 as ipsw9_*\n")
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--directory", str(tmp_path),
+                           "-s", str(tmp_path / "Snakefile"), "ipsw9_dinosaurs"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    jobs = planned_jobs(proc)
+    assert "ipsw9_simulate_dinosaurs" in jobs and "ipsw9_summary_dinosaurs" in jobs
+
+
+def test_named_run_writes_under_its_own_folder(smk, tmp_path):
+    proc = smk(tmp_path, "-n", "dinosaurs", "--configfile", str(TEST_CONFIG), "--config",
+               "run=mine")
+    outputs = re.findall(r"output: (\S+)", proc.stdout + proc.stderr)
+    assert outputs and all(o.rstrip(",").startswith("results/mine/") for o in outputs), outputs
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize("chapter", LANDED)
 def test_changed_input_reruns_only_that_chapter(smk, test_run, chapter):
     summary = smk(test_run, "--configfile", str(TEST_CONFIG), "--summary").stdout

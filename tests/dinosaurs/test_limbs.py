@@ -25,8 +25,8 @@ def _planted(tmp_path, n=40, slope=2.75, seed=0):
         gait = "bip" if i % 2 else "quad"
         fc = float(np.exp(rng.uniform(np.log(30), np.log(700))))
         mass_g = 10 ** (-3.7 + slope * np.log10(fc) + rng.normal(0, 0.1)) * 1000
-        for rep in range(1 + (i % 3 == 0)):  # some taxa reconstructed twice
-            rows.append(f"Theropoda,Taxon {i} ,Scan,{mass_g * (1 + 0.01 * rep):.3f},{gait},,,{fc:.3f}")
+        rows.extend(f"Theropoda,Taxon {i} ,Scan,{mass_g * (1 + 0.01 * rep):.3f},{gait},,,{fc:.3f}"
+                    for rep in range(1 + (i % 3 == 0)))  # some taxa reconstructed twice
     path = tmp_path / "dino_comparisons.csv"
     path.write_text(HEADER + "\n".join(rows) + "\n")
     return path

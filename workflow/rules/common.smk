@@ -9,7 +9,7 @@ from snakemake.utils import min_version
 
 min_version("9.0")
 
-sys.path.insert(0, os.path.join(workflow.basedir, "src"))
+sys.path.insert(0, os.path.join(IPSW9_ROOT, "src"))
 from ipsw9.config import validate_config  # noqa: E402
 from ipsw9.datasets import default_mirror, load_sources  # noqa: E402
 from ipsw9.provenance import code_digest  # noqa: E402
@@ -20,15 +20,15 @@ CHAPTERS = ["dinosaurs", "footwear", "seismic", "equity", "reservoir"]
 # path given in the config exists.  Any error stops the run here, naming the key.  An input key
 # may instead name a dataset of data/sources.yaml: it then resolves to the dataset's file under
 # data.raw_dir, which rule fetch_<dataset> (workflow/rules/data.smk) fetches.
-DATASETS = load_sources(os.path.join(workflow.basedir, "data", "sources.yaml"))
+DATASETS = load_sources(os.path.join(IPSW9_ROOT, "data", "sources.yaml"))
 DATASETS_USED = validate_config(
-    config, os.path.join(workflow.basedir, "workflow", "schemas"), datasets=DATASETS
+    config, os.path.join(IPSW9_ROOT, "workflow", "schemas"), datasets=DATASETS
 )
-DATA_MIRROR = config["data"]["mirror"] or default_mirror(workflow.basedir)
+DATA_MIRROR = config["data"]["mirror"] or default_mirror(IPSW9_ROOT)
 if DATA_MIRROR is not None:
     os.environ["IPSW9_DATA_MIRROR"] = str(DATA_MIRROR)
 
-SCRIPTS = os.path.join(workflow.basedir, "scripts")
+SCRIPTS = os.path.join(IPSW9_ROOT, "scripts")
 # Every output of a run goes under RESULTS: `results/` for the default run, `results/<run>/` for a
 # named run (config key `run`), so a real-data run never overwrites another.
 RESULTS = "results" if config["run"] is None else f"results/{config['run']}"
@@ -39,7 +39,7 @@ BENCH = f"{RESULTS}/benchmarks"
 # interpreter's spelling differs between `snakemake` and `python -m snakemake`, and it must not
 # make every job look changed.
 os.environ["IPSW9_PYTHON"] = sys.executable
-_SRC_ROOT = os.path.join(workflow.basedir, "src")
+_SRC_ROOT = os.path.join(IPSW9_ROOT, "src")
 _PYTHONPATH = [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]
 os.environ["PYTHONPATH"] = os.pathsep.join(
     [_SRC_ROOT, *(p for p in _PYTHONPATH if p != _SRC_ROOT)]
@@ -49,7 +49,7 @@ os.environ["PYTHONPATH"] = os.pathsep.join(
 CHAPTER_TARGETS = {}
 
 
-SRC = os.path.join(workflow.basedir, "src", "ipsw9")
+SRC = os.path.join(IPSW9_ROOT, "src", "ipsw9")
 SHARED_CODE = [os.path.join(SRC, f) for f in ("io.py", "cli.py", "plotting.py", "provenance.py", "report.py")]
 
 

@@ -14,7 +14,7 @@ for _dataset in sorted({ds.name: ds for ds in DATASETS_USED.values()}.values(), 
         params:
             run=step("data/fetch.py"),
             dataset=_dataset.name,
-            sources=os.path.join(workflow.basedir, "data", "sources.yaml"),
+            sources=os.path.join(IPSW9_ROOT, "data", "sources.yaml"),
             raw_dir=config["data"]["raw_dir"],
         log:
             f"{LOGS}/data/fetch_{_dataset.name}.log",

@@ -8,7 +8,7 @@ report: "../report/workflow.rst"
 
 LANDED_CHAPTERS = [c for c in CHAPTERS if c in CHAPTER_TARGETS]
 CHAPTER_META = __import__("yaml").safe_load(
-    open(os.path.join(workflow.basedir, "workflow", "report", "chapters.yaml"))
+    open(os.path.join(IPSW9_ROOT, "workflow", "report", "chapters.yaml"))
 )
 
 
@@ -20,7 +20,7 @@ for _chapter in LANDED_CHAPTERS:
             f"overview_{_chapter}"
         input:
             summary=f"{RESULTS}/{_chapter}/summary.json",
-            meta=os.path.join(workflow.basedir, "workflow", "report", "chapters.yaml"),
+            meta=os.path.join(IPSW9_ROOT, "workflow", "report", "chapters.yaml"),
         output:
             report(
                 f"{RESULTS}/{_chapter}/overview.html",
@@ -80,7 +80,7 @@ rule report:
         html=f"{RESULTS}/report.html",
     params:
         build=step("report/build_report.py"),
-        snakefile=workflow.main_snakefile,
+        snakefile=os.path.join(IPSW9_ROOT, "Snakefile"),
         targets=[*LANDED_CHAPTERS, "report_items"],
         config_json=as_json(config),
     log:
@@ -117,7 +117,7 @@ for _chapter in LANDED_CHAPTERS:
             html=f"{RESULTS}/{_chapter}/report.html",
         params:
             build=step("report/build_report.py"),
-            snakefile=workflow.main_snakefile,
+            snakefile=os.path.join(IPSW9_ROOT, "Snakefile"),
             targets=[_chapter, f"{RESULTS}/{_chapter}/overview.html"],
             config_json=as_json(config),
         log:

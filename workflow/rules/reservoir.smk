@@ -106,6 +106,7 @@ rule collect_reservoir:
         scores=f"{RES_DIR}/scores.parquet",
     params:
         run=step("reservoir/collect.py"),
+        skipped=as_json(RES_SKIPPED),
     log:
         f"{LOGS}/reservoir/collect_reservoir.log",
     benchmark:
@@ -113,7 +114,6 @@ rule collect_reservoir:
     threads: 1
     resources:
         mem_mb=500,
-        skipped=as_json(RES_SKIPPED),
     shell:
         "{params.run} --predictions {input.predictions} --scores {input.scores}"
         " --skipped {params.skipped:q}"

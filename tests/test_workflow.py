@@ -190,3 +190,18 @@ def test_bad_config_stops_before_any_job(smk, tmp_path, override, expected):
     assert re.search(expected, out), out[-3000:]
     assert "Building DAG" not in out
     assert not (tmp_path / "wd" / "results").exists()
+
+
+def test_reservoir_table_without_coordinates_skips_local_layer_before_any_job(smk, tmp_path):
+    """Issue 11, item 8: the documented columns only (no x_m, y_m) must not crash late."""
+    table = tmp_path / "wells.csv"
+    table.write_text("well,time_ms,velocity,a1\n" + "".join(
+        f"w{w},{t},{2000 + t},{0.1 * t}\n" for w in range(3) for t in range(12)))
+    cfg = tmp_path / "user.yaml"
+    cfg.write_text(yaml.safe_dump({"run": "user", "reservoir": {
+        "attributes": str(table), "target": "velocity"}}))
+    proc = smk(tmp_path, "-n", "reservoir", "--configfile", str(cfg))
+    out = proc.stdout + proc.stderr
+    assert "local_layer skipped: wells.csv lacks the well coordinate column(s) x_m, y_m" in out
+    assert "local_layer_predictions" not in out
+    assert "mlr_predictions" in out

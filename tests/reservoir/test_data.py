@@ -157,3 +157,17 @@ def test_poseidon_bad_file_names_row_and_column(tmp_path, poseidon_path):
     raw.to_csv(p, index=False)
     with pytest.raises(ValueError, match=r"bad\.csv: column 'vp', row 11"):
         load_poseidon(p)
+
+
+def test_local_layer_skip_reason_from_header_only(tmp_path):
+    """Issue 11: a table without well coordinates skips the local estimator before any job."""
+    from ipsw9.reservoir.data import coordinate_columns_missing
+
+    no_xy = tmp_path / "wells.csv"
+    no_xy.write_text("well,time_ms,velocity,a1\nw1,0,2000,0.1\n")
+    with_xy = tmp_path / "wells_xy.csv"
+    with_xy.write_text("well,time_ms,velocity,a1,x_m,y_m\nw1,0,2000,0.1,5,6\n")
+    why = coordinate_columns_missing(no_xy, "table", ["x_m", "y_m"])
+    assert "wells.csv" in why and "x_m, y_m" in why and "reservoir.coordinates" in why
+    assert coordinate_columns_missing(with_xy, "table", ["x_m", "y_m"]) is None
+    assert "no well coordinates" in coordinate_columns_missing(with_xy, "poseidon", ["x_m", "y_m"])

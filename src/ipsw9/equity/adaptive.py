@@ -22,6 +22,7 @@ import numpy as np
 from sklearn.base import BaseEstimator, clone
 
 from ipsw9.equity.backtest import spearman_ic
+from ipsw9.progress import progress
 
 __all__ = [
     "MonitorResult",
@@ -66,7 +67,7 @@ def walk_forward(
     out = np.full((M, N), np.nan)
     wts = np.full((M, K), np.nan)
     fitted = None
-    for m in range(start, M):
+    for m in progress(range(start, M), label=f"walk-forward {type(model).__name__} months"):
         if fitted is None or (m - start) % refit_every == 0:
             lo = 0 if expanding else max(0, m - window)
             est = clone(model)

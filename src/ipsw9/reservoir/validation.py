@@ -25,6 +25,8 @@ from scipy import stats
 from sklearn.base import BaseEstimator, RegressorMixin, clone
 from sklearn.utils.validation import check_is_fitted
 
+from ipsw9.progress import progress
+
 __all__ = [
     "LOWOResult",
     "WellSearch",
@@ -125,7 +127,7 @@ def leave_one_well_out(
         raise ValueError("leave-one-well-out needs at least 2 wells")
     pred = np.full(y.shape, np.nan)
     fold_params: dict[str, dict[str, Any]] = {}
-    for well in names:  # loop over wells: each fold is a full fit
+    for well in progress(names, label="leave-one-well-out folds"):  # each fold is a full fit
         test = wells == well
         est = _fit(clone(estimator), X[~test], y[~test], wells[~test])
         pred[test] = _predict(est, X[test], wells[test])

@@ -155,3 +155,20 @@ masstimate_limbs:
       url: https://raw.githubusercontent.com/cran/MASSTIMATE/a7a13616ef52b67019640a0c41e72a86480003d5/data/dino_comparisons.csv
       sha256: 645a59d11128df27110354b464019ef360ee5198301f28f2f2fac0bfec0cdece
       mirror: dinosaurs/masstimate_dino_comparisons.csv
+
+ff_research_factors:
+  description: >
+    Kenneth R. French Data Library, Fama/French 3 research factors (Mkt-RF, SMB, HML, RF; monthly
+    1926-07 to 2023-01, percent), CRSP 202301 vintage: risk-free rate and market benchmark.
+  kind: equity_french
+  licence: >
+    Copyright Eugene F. Fama and Kenneth R. French; free to download, no licence stated; the
+    right to redistribute is unconfirmed.
+  citation: >
+    Fama, E. F. and French, K. R., Kenneth R. French Data Library, Fama/French 3 Factors.
+  origin: "taveltjuven/SystematicInvestingResearch @ ff5b231f831e37c5a871d4150fc6dcc310b952ea: F-F_Research_Data_Factors.CSV"
+  files:
+    - name: F-F_Research_Data_Factors.CSV
+      url: https://raw.githubusercontent.com/taveltjuven/SystematicInvestingResearch/ff5b231f831e37c5a871d4150fc6dcc310b952ea/F-F_Research_Data_Factors.CSV
+      sha256: f58fd326320dd6815ebdd2a6a08dcaa4bc7fafe70262ed8c216b836430a99a81
+      mirror: equity/F-F_Research_Data_Factors.CSV

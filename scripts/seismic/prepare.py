@@ -36,6 +36,11 @@ def main(argv: list[str] | None = None) -> int:
         "sample_interval": dt * dec[0], "segy_header_sample_interval": header_dt,
         "sample_unit": p.get("sample_unit", "s"),
         "trace_spacing": p.get("trace_spacing", 25.0) * dec[1],
+        # Where the (cropped) section starts on the file's axes: figures label time/depth and
+        # distance from here, not from 0 (a crop starting at row 100 of 4 ms data starts at
+        # 0.4 s).
+        "y_start": (p["crop"][0] if p.get("crop") else 0) * p.get("sample_interval", 0.004),
+        "x_start": (p["crop"][2] if p.get("crop") else 0) * p.get("trace_spacing", 25.0),
         "rms": float(img.std()),
     }, a.meta)
     log.info("section %s from %s", img.shape, a.image)

@@ -41,7 +41,8 @@ def main(argv: list[str] | None = None) -> int:
                 "class_mean_wavenumber_cps": res.centres[:, 0].tolist()}, a.stats)
     log.info("k-means of %d pixels in %.2f s", img.size, dt)
     ny, nx = img.shape
-    ext = [0, nx * meta["trace_spacing"], ny * meta["sample_interval"], 0]
+    y0, x0 = meta.get("y_start", 0.0), meta.get("x_start", 0.0)
+    ext = [x0, x0 + nx * meta["trace_spacing"], y0 + ny * meta["sample_interval"], y0]
     yl = f"{'time (s)' if meta['sample_unit'] == 's' else 'depth (m)'}"
     n_cls = int(p.get("n_classes", 6))
     panels = [

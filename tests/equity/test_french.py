@@ -1,4 +1,4 @@
-"""Kenneth French and S&P 500 loaders on ../shared/data/equity (skipped when absent)."""
+"""Kenneth French and S&P 500 loaders on the original files (fetched via data/sources.yaml)."""
 
 from __future__ import annotations
 
@@ -98,7 +98,7 @@ def test_real_industry_panel_end_to_end(data_dir):
 
 
 def test_sp500_panel(data_dir):
-    p = sp500_panel(data_dir / "sp500_rets.csv")
+    p = sp500_panel(data_dir / "sp500_rets.rda")  # the original R data file
     assert p.shape == (383, 200, 4)
     assert np.isfinite(p.returns).all() and np.nanmax(p.returns) == pytest.approx(2.45, abs=0.01)
     assert np.isnan(p.factors[:11, :, 0]).all() and np.isfinite(p.factors[12:, :, 0]).all()

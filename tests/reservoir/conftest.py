@@ -5,15 +5,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-POSEIDON = (Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "wells"
-            / "poseidon_gitc2021_input_label_04-22_3.csv")
-
 
 @pytest.fixture
-def poseidon_path() -> Path:
-    if not POSEIDON.is_file():
-        pytest.skip("Poseidon well file not present in ../shared/data/wells")
-    return POSEIDON
+def poseidon_path(real_dataset) -> Path:
+    """The original Poseidon well CSV, fetched via data/sources.yaml (poseidon_wells)."""
+    return real_dataset("poseidon_wells")
 
 
 @pytest.fixture

@@ -27,12 +27,17 @@ def test_shipped_configs_validate_and_fill_defaults(name):
     assert r["simulate"]["seed"] == 20050516
 
 
-def test_poseidon_config_validates(poseidon_path, monkeypatch):
-    monkeypatch.chdir(ROOT)  # its path is relative to the repository root
+def test_poseidon_config_validates(monkeypatch):
+    from ipsw9.datasets import load_sources
+
+    monkeypatch.chdir(ROOT)
     cfg = {"reservoir": _section("reservoir_poseidon.yaml")}
-    validate_config(cfg, SCHEMAS)
+    used = validate_config(cfg, SCHEMAS, datasets=load_sources())
     assert cfg["reservoir"]["input_format"] == "poseidon"
-    assert "local_layer" not in cfg["reservoir"]["methods"]
+    # the dataset name resolves to the original CSV under data/raw/ (fetched by the workflow)
+    assert used["reservoir.attributes"].name == "poseidon_wells"
+    assert cfg["reservoir"]["attributes"] == (
+        "data/raw/poseidon_wells/poseidon_gitc2021_input_label_04-22_3.csv")
 
 
 @pytest.mark.parametrize(("section", "key"), [

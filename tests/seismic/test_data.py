@@ -108,3 +108,45 @@ def test_config_section_defaults_and_errors(tmp_path):
         validate_config({"seismic": {"image": str(tmp_path / "none.npy")}}, schemas)
     with pytest.raises(ConfigError, match=r"seismic\.peaks\.method"):
         validate_config({"seismic": {"peaks": {"method": "magic"}}}, schemas)
+
+
+def _ascii(tmp_path, rows, name="line.ascii"):
+    path = tmp_path / name
+    path.write_text("\n".join("\t".join(str(v) for v in r) for r in rows) + "\n")
+    return path
+
+
+def test_opendtect_ascii_export_is_transposed_to_samples_by_traces(tmp_path):
+    from ipsw9.seismic.data import load_image
+
+    rng = np.random.default_rng(0)
+    amp = rng.integers(-20000, 20000, size=(6, 9))  # 6 traces of 9 samples
+    path = _ascii(tmp_path, [[362, 300 + i, *amp[i]] for i in range(6)])
+    img = load_image(path)
+    np.testing.assert_array_equal(img, amp.T.astype(float))
+    np.testing.assert_array_equal(load_image(path, crop=[2, 7, 1, 5]), amp.T[2:7, 1:5])
+
+
+@pytest.mark.parametrize(("rows", "match"), [
+    ([[362, 300, *range(8)], [362, 301, *range(7)]], r"line 2 has 9 fields, line 1 has 10"),
+    ([[362, 300, *range(8)], [362, 301, 1, "x7", *range(6)]], r"line 2, field 4: 'x7'"),
+    ([[362, 300, *range(8)], [362, 300, *range(8)]], r"not one straight line"),
+    ([[362.5, 300, *range(8)], [362.5, 301, *range(8)]], r"whole numbers"),
+    ([[1, 2, 3]], r"has 3 fields"),
+])
+def test_opendtect_ascii_errors_name_file_and_line(tmp_path, rows, match):
+    from ipsw9.seismic.data import read_opendtect_ascii
+
+    path = _ascii(tmp_path, rows, "bad.ascii")
+    with pytest.raises(ValueError, match=r"bad\.ascii: .*" + match):
+        read_opendtect_ascii(path)
+
+
+def test_f3_original_ascii_export_reads_as_published(real_dataset):
+    """The original OpendTect export of F3 inline 362: 463 samples x 951 traces, whole numbers
+    between -20567 and 15762 (PROVENANCE.md), no derived .npy needed."""
+    from ipsw9.seismic.data import load_image
+
+    img = load_image(real_dataset("f3_inline362"))
+    assert img.shape == (463, 951)
+    assert img.min() == -20567 and img.max() == 15762 and np.all(img == np.round(img))

@@ -73,7 +73,7 @@ def _crop_decimate(arr: np.ndarray, crop: Sequence[int] | None, decimate: Sequen
     return arr
 
 
-ASCII_SUFFIXES = (".ascii", ".asc", ".txt", ".dat")
+ASCII_SUFFIXES = (".ascii", ".asc", ".dat")
 
 
 def read_opendtect_ascii(path: str | os.PathLike[str]) -> np.ndarray:
@@ -144,7 +144,7 @@ def load_image(path: str | os.PathLike[str], *, crop: Sequence[int] | None = Non
     path : ``.npy`` holding a 2D array ``[samples, traces]``, a SEG-Y file (``.sgy``/``.segy``,
         via segyio) whose traces become the columns in file order (geometry ignored, so a single
         2D line of any sorting works), or an OpendTect ASCII export (``.ascii``, ``.asc``,
-        ``.txt``, ``.dat``; see :func:`read_opendtect_ascii`).
+        ``.dat``; see :func:`read_opendtect_ascii`).
     crop : ``[row0, row1, col0, col1]`` (half-open, in samples/traces of the file), applied first.
     decimate : ``[every_row, every_col]`` kept after cropping (no anti-alias filter: decimate
         only data that are already band-limited, or the local spectra alias).

@@ -8,7 +8,7 @@ report: "../report/workflow.rst"
 
 LANDED_CHAPTERS = [c for c in CHAPTERS if c in CHAPTER_TARGETS]
 CHAPTER_META = __import__("yaml").safe_load(
-    open(os.path.join(workflow.basedir, "workflow", "report", "chapters.yaml"))
+    open(os.path.join(IPSW9_ROOT, "workflow", "report", "chapters.yaml"))
 )
 
 
@@ -20,7 +20,7 @@ for _chapter in LANDED_CHAPTERS:
             f"overview_{_chapter}"
         input:
             summary=f"{RESULTS}/{_chapter}/summary.json",
-            meta=os.path.join(workflow.basedir, "workflow", "report", "chapters.yaml"),
+            meta=os.path.join(IPSW9_ROOT, "workflow", "report", "chapters.yaml"),
         output:
             report(
                 f"{RESULTS}/{_chapter}/overview.html",
@@ -80,7 +80,7 @@ rule report:
         html=f"{RESULTS}/report.html",
     params:
         build=step("report/build_report.py"),
-        snakefile=workflow.main_snakefile,
+        snakefile=os.path.join(IPSW9_ROOT, "Snakefile"),
         targets=[*LANDED_CHAPTERS, "report_items"],
         config_json=as_json(config),
     log:
@@ -102,3 +102,31 @@ rule report_items:
         [f"{RESULTS}/{c}/overview.html" for c in LANDED_CHAPTERS],
         f"{RESULTS}/benchmarks.parquet",
     localrule: True
+
+
+for _chapter in LANDED_CHAPTERS:
+
+    rule:
+        """One chapter's own report (its figures and overview), without running the others."""
+        name:
+            f"{_chapter}_report"
+        input:
+            CHAPTER_TARGETS[_chapter],
+            f"{RESULTS}/{_chapter}/overview.html",
+        output:
+            html=f"{RESULTS}/{_chapter}/report.html",
+        params:
+            build=step("report/build_report.py"),
+            snakefile=os.path.join(IPSW9_ROOT, "Snakefile"),
+            targets=[_chapter, f"{RESULTS}/{_chapter}/overview.html"],
+            config_json=as_json(config),
+        log:
+            f"{LOGS}/{_chapter}/{_chapter}_report.log",
+        benchmark:
+            f"{BENCH}/{_chapter}/{_chapter}_report.tsv"
+        resources:
+            mem_mb=1000,
+        shell:
+            "{params.build} --snakefile {params.snakefile:q}"
+            " --config-json {params.config_json:q}"
+            " --html {output.html} {params.targets} > {log} 2>&1"

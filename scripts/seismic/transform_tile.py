@@ -32,7 +32,8 @@ def main(argv: list[str] | None = None) -> int:
                       memory_mb=p.get("memory_mb", 256), phase=p.get("phase", False),
                       sample_interval=meta["sample_interval"], trace_spacing=meta["trace_spacing"],
                       sample_unit=meta["sample_unit"], workers=a.threads,
-                      meta={"image": a.image, "tile": a.tile, "n_tiles": len(tiles)})
+                      meta={"image": a.image, "tile": a.tile, "n_tiles": len(tiles)},
+                      y_start=meta.get("y_start", 0.0), x_start=meta.get("x_start", 0.0))
     log.info("tile %d: %d x %d voices, batch %d", a.tile, sel.size, kx.size,
              side["voices_per_batch"])
     return 0

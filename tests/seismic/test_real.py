@@ -1,8 +1,6 @@
-"""The chapter on crops of the real sections in ../shared/data/seismic (skipped if absent)."""
+"""The chapter on crops of the real sections (original files, fetched via data/sources.yaml)."""
 
 from __future__ import annotations
-
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -22,25 +20,26 @@ from ipsw9.seismic.layers import (
 from ipsw9.seismic.peaks import peaks_from_cube
 from ipsw9.seismic.stransform import open_cube, stransform2d, voice_grid, write_cube
 
-SHARED = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "seismic"
+# The original files of data/sources.yaml (OpendTect ASCII, SEG-Y), fetched by `real_dataset`.
 SECTIONS = {
-    "f3": ("f3_inline362/f3_inline362.npy", [300, 396, 300, 428]),
-    "penobscot": ("penobscot_xl1155/penobscot_xl1155.sgy", [500, 596, 300, 428]),
-    "npra": ("npra_31_81/npra_31_81.npy", [400, 496, 200, 328]),
+    "f3": ("f3_inline362", [300, 396, 300, 428]),
+    "penobscot": ("penobscot_xl1155", [500, 596, 300, 428]),
+    "npra": ("npra_31_81", [400, 496, 200, 328]),
 }
 
 
-def _section(name: str) -> np.ndarray:
-    rel, crop = SECTIONS[name]
-    path = SHARED / rel
-    if not path.exists():
-        pytest.skip(f"shared seismic data absent ({path})")
-    return load_image(path, crop=crop)
+@pytest.fixture
+def section(real_dataset):
+    def get(name: str) -> np.ndarray:
+        dataset, crop = SECTIONS[name]
+        return load_image(real_dataset(dataset), crop=crop)
+
+    return get
 
 
 @pytest.mark.parametrize("name", sorted(SECTIONS))
-def test_real_crop_cube_peaks_and_classes(tmp_path, name):
-    img = _section(name)
+def test_real_crop_cube_peaks_and_classes(tmp_path, name, section):
+    img = section(name)
     ky, kx = voice_grid(img.shape, 0.25, 25, 0.1, 7)
     write_cube(img, tmp_path / "c.npy", ky, kx, memory_mb=128, sample_interval=0.004,
                trace_spacing=25.0)
@@ -59,8 +58,8 @@ def test_real_crop_cube_peaks_and_classes(tmp_path, name):
     assert set(np.unique(res.classes)) == {0, 1, 2, 3}
 
 
-def test_f3_layers_more_continuous_than_surrogate_and_edges_found():
-    img = _section("f3")
+def test_f3_layers_more_continuous_than_surrogate_and_edges_found(section):
+    img = section("f3")
     ky, kx = voice_grid(img.shape, 0.25, 25, 0.1, 7)
     raw = attribute_maps(local_peaks(img, ky, kx, n_peaks=2), img.shape)
     c, s = robust_scale(raw)

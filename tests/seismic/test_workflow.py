@@ -12,7 +12,6 @@ import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
-SHARED = ROOT / ".." / "shared" / "data" / "seismic"
 
 
 def _run(workdir: Path, *configfiles: Path) -> None:
@@ -43,11 +42,9 @@ def test_chapter_on_test_config(tmp_path):
 
 @pytest.mark.slow
 def test_chapter_on_f3_crop(tmp_path):
-    f3 = (SHARED / "f3_inline362" / "f3_inline362.npy").resolve()
-    if not f3.exists():
-        pytest.skip("shared seismic data absent")
+    # The dataset by name: the workflow fetches the original ASCII export (fetch rule).
     test_cfg = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())["seismic"]
-    cfg = {"seismic": {**test_cfg, "image": str(f3), "crop": [300, 396, 400, 528],
+    cfg = {"seismic": {**test_cfg, "image": "f3_inline362", "crop": [300, 396, 400, 528],
                        "sample_interval": 0.004, "trace_spacing": 25.0}}
     (tmp_path / "f3.yaml").write_text(yaml.safe_dump(cfg))
     _run(tmp_path, ROOT / "config" / "test.yaml", tmp_path / "f3.yaml")
@@ -55,4 +52,4 @@ def test_chapter_on_f3_crop(tmp_path):
     assert summary["data"] == "real"
     assert summary["headline"]["image_shape"] == [96, 128]
     assert summary["headline"]["boundary_scores"] is None
-    assert str(f3) in summary["provenance"]["inputs"]
+    assert "data/raw/f3_inline362/export_inline362.ascii" in summary["provenance"]["inputs"]

@@ -334,7 +334,8 @@ def write_cube(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int
                kx: Sequence[int], *, gamma: float = 1.0, memory_mb: float = 512.0,
                phase: bool = False, sample_interval: float = 1.0, trace_spacing: float = 1.0,
                sample_unit: str = "s", precision: str = "single", workers: int = 1,
-               meta: Mapping[str, Any] | None = None) -> dict[str, Any]:
+               meta: Mapping[str, Any] | None = None, y_start: float = 0.0,
+               x_start: float = 0.0) -> dict[str, Any]:
     """Stream the S-transform amplitude (and phase) of ``image`` to a float32 ``.npy`` cube.
 
     Files (all written atomically): ``path`` (amplitude, shape ``(len(ky), len(kx), Ny, Nx)``,
@@ -409,8 +410,9 @@ def write_cube(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int
         "sample_interval": sample_interval,
         "sample_unit": sample_unit,
         "trace_spacing_m": trace_spacing,
-        "y_axis": {"start": 0.0, "step": sample_interval, "unit": sample_unit},
-        "x_axis": {"start": 0.0, "step": trace_spacing, "unit": "m"},
+        # the (cropped) section's first row/column on the file's axes (s or m, and m)
+        "y_axis": {"start": float(y_start), "step": sample_interval, "unit": sample_unit},
+        "x_axis": {"start": float(x_start), "step": trace_spacing, "unit": "m"},
         "memory_mb": memory_mb,
         "voices_per_batch": batch,
         "cpu_seconds_compute": t_compute,
@@ -453,7 +455,8 @@ def write_tile_index(tile_sidecars: Sequence[str | os.PathLike[str]],
             [d["ky_cycles_per_sample"] for _, d in docs]).tolist(),
         **{k: first[k] for k in ("kx_index", "kx_cycles_per_sample", "kx_cycles_per_m",
                                  "image_shape", "gamma", "sample_interval", "sample_unit",
-                                 "trace_spacing_m", "definition")},
+                                 "trace_spacing_m", "definition", "y_axis", "x_axis")
+           if k in first},
         "ky_cycles_per_unit": np.concatenate(
             [d["ky_cycles_per_unit"] for _, d in docs]).tolist(),
         "shape": [int(ky.size), len(first["kx_index"]), *first["image_shape"]],

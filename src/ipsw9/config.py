@@ -9,7 +9,9 @@ before any job starts.
 
 from __future__ import annotations
 
+import math
 import os
+import re
 from collections.abc import Iterator, MutableMapping
 from pathlib import Path
 from typing import Any
@@ -20,6 +22,61 @@ import yaml
 
 class ConfigError(ValueError):
     """A configuration value is invalid; the message names the key."""
+
+
+# A config is a small tree; a YAML alias bomb ("a: &a [x, x]", "b: &b [*a, *a]", ...) is a tiny
+# file that expands to billions of values when walked, dumped or echoed in an error.
+MAX_CONFIG_VALUES = 100_000
+# Echoed config values are cut to this many characters in error messages.
+MAX_ECHO = 120
+_CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f]")
+# reStructuredText / HTML markup in a file name: directive or comment start, role or literal
+# quote, substitution, interpreted text, tags.  No real data path needs these characters.
+_MARKUP = re.compile(r"(^|\s)\.\.(\s|$)|::|`|\||<|>|\*\*|_`")
+
+
+def _echo(value: Any) -> str:
+    """``repr(value)`` cut to :data:`MAX_ECHO` characters (error messages stay one short line)."""
+    text = repr(value)
+    return text if len(text) <= MAX_ECHO else text[:MAX_ECHO] + f"... ({len(text)} characters)"
+
+
+def _walk(node: Any, path: tuple[str, ...], budget: list[int]) -> Iterator[tuple[str, Any]]:
+    budget[0] -= 1
+    if budget[0] < 0:
+        raise ConfigError(f"config holds more than {MAX_CONFIG_VALUES} values (a YAML alias "
+                          f"bomb?); stopped at key '{'.'.join(path) or '<top level>'}'")
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _walk(v, (*path, str(k)), budget)
+    elif isinstance(node, (list, tuple)):
+        for i, v in enumerate(node):
+            yield from _walk(v, (*path, str(i)), budget)
+    else:
+        yield ".".join(path) or "<top level>", node
+
+
+def check_config_values(config: Any) -> None:
+    """Reject what a JSON schema cannot: too many values, non-finite numbers, control characters.
+
+    Walks every value (shared YAML aliases counted each time they are reached, so an alias bomb
+    stops after :data:`MAX_CONFIG_VALUES`).  NaN and +-Inf pass ``minimum``/``exclusiveMinimum``
+    (every comparison with NaN is false) and would crash a job later, so they are errors here;
+    so are control characters (newlines, escapes) in any string.  Raises :class:`ConfigError`
+    naming the dotted key.
+    """
+    for key, value in _walk(config, (), [MAX_CONFIG_VALUES]):
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ConfigError(f"config key '{key}': {value} is not a finite number")
+        if isinstance(value, str) and _CONTROL.search(value):
+            raise ConfigError(f"config key '{key}': control character in {_echo(value)}")
+
+
+def check_path_text(key: str, value: str) -> None:
+    """Reject file names holding markup (see :data:`_MARKUP`): paths are data, never markup."""
+    if _CONTROL.search(value) or _MARKUP.search(value):
+        raise ConfigError(f"config key '{key}': file name {_echo(value)} holds control or markup "
+                          "characters (:: .. ` | < > **); rename the file or folder")
 
 
 def _extend_with_default(validator_class: type) -> type:
@@ -61,7 +118,11 @@ def _validate(instance: Any, schema: dict[str, Any], prefix: str) -> None:
             extra = sorted(set(e.instance) - set(e.schema.get("properties", {})))
             raise ConfigError(f"config key '{_key(key if key != '<top level>' else '', [extra[0]])}'"
                               f": unknown key (allowed: {sorted(e.schema.get('properties', {}))})")
-        raise ConfigError(f"config key '{key}': {e.message}")
+        # jsonschema's message starts with repr(instance): cut it, a value may be huge.
+        message = e.message
+        if len(message) > 2 * MAX_ECHO:
+            message = f"{_echo(e.instance)} fails '{e.validator}' {_echo(e.validator_value)}"
+        raise ConfigError(f"config key '{key}': {message}")
 
 
 def _input_file_keys(schema: dict[str, Any], instance: Any, path: tuple[str, ...] = ()
@@ -86,6 +147,7 @@ def validate_config(config: MutableMapping[str, Any], schema_dir: str | os.PathL
     schema_dir : folder holding ``config.schema.yaml`` and ``<chapter>.schema.yaml``.
     """
     schema_dir = Path(schema_dir)
+    check_config_values(config)
     top = load_schema(schema_dir / "config.schema.yaml")
     _validate(config, top, "")
     for chapter in top.get("properties", {}):
@@ -97,5 +159,7 @@ def validate_config(config: MutableMapping[str, Any], schema_dir: str | os.PathL
         for key, value in _input_file_keys(sub, config[chapter], (chapter,)):
             if value is None:
                 continue
+            if isinstance(value, str):
+                check_path_text(key, value)
             if not isinstance(value, str) or not Path(value).is_file():
-                raise ConfigError(f"config key '{key}': input file {value!r} does not exist")
+                raise ConfigError(f"config key '{key}': input file {_echo(value)} does not exist")

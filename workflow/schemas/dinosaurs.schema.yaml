@@ -25,9 +25,9 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      seed: {type: integer, default: 2005}
-      n_biped: {type: integer, minimum: 4, default: 20}
-      n_quadruped: {type: integer, minimum: 4, default: 20}
+      seed: {type: integer, minimum: 0, maximum: 4294967295, default: 2005}
+      n_biped: {type: integer, minimum: 4, maximum: 2000, default: 20}
+      n_quadruped: {type: integer, minimum: 4, maximum: 2000, default: 20}
       models:
         description: >
           Overrides of the planted per-group model (ipsw9.dinosaurs.data.GroupModel fields:
@@ -45,14 +45,14 @@ properties:
     default: {}
     properties:
       alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05}
-      n_boot: {type: integer, minimum: 0, default: 2000, description: "BCa bootstrap replicates (0 = none)"}
-      boot_seed: {type: integer, default: 0}
+      n_boot: {type: integer, minimum: 0, maximum: 200000, default: 2000, description: "BCa bootstrap replicates (0 = none)"}
+      boot_seed: {type: integer, minimum: 0, maximum: 4294967295, default: 0}
   tail:
     type: object
     additionalProperties: false
     default: {}
     properties:
-      n_blocks: {type: integer, minimum: 2, default: 40}
+      n_blocks: {type: integer, minimum: 2, maximum: 4000, default: 40}
       n_modes: {type: integer, minimum: 1, maximum: 10, default: 3}
       tip_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1}
       density_kg_m3: {type: number, exclusiveMinimum: 0, default: 1050.0}
@@ -64,11 +64,11 @@ properties:
       synchrony_band: {type: number, exclusiveMinimum: 0, default: 0.2}
       convergence_blocks:
         type: array
-        items: {type: integer, minimum: 2}
+        items: {type: integer, maximum: 5000, minimum: 2}
         minItems: 1
         default: [10, 20, 40, 80, 160]
-      fe_elements: {type: integer, minimum: 4, default: 200}
-      sim_blocks: {type: integer, minimum: 2, default: 10}
+      fe_elements: {type: integer, minimum: 4, maximum: 20000, default: 200}
+      sim_blocks: {type: integer, minimum: 2, maximum: 1000, default: 10}
       n_strides: {type: number, exclusiveMinimum: 0, default: 8}
       damping_ratio: {type: number, minimum: 0, default: 0.05}
       yaw_amplitude_rad: {type: number, exclusiveMinimum: 0, default: 0.2}

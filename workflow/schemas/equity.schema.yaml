@@ -50,23 +50,23 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      n_assets: {type: integer, minimum: 10, default: 60}
-      n_factors: {type: integer, minimum: 5, default: 34}
-      n_months: {type: integer, minimum: 24, default: 149}
-      seed: {type: integer, default: 20050516}
-      n_decaying: {type: integer, minimum: 0, default: 3}
+      n_assets: {type: integer, minimum: 10, maximum: 6000, default: 60}
+      n_factors: {type: integer, minimum: 5, maximum: 3400, default: 34}
+      n_months: {type: integer, minimum: 24, maximum: 14900, default: 149}
+      seed: {type: integer, minimum: 0, maximum: 4294967295, default: 20050516}
+      n_decaying: {type: integer, minimum: 0, maximum: 1000, default: 3}
       premium: {type: number, minimum: 0, default: 0.012}
       half_life: {type: number, exclusiveMinimum: 0, default: 60.0}
-      switch_on: {type: integer, minimum: 1, default: 100}
-      switch_off: {type: integer, minimum: 1, default: 60}
+      switch_on: {type: integer, minimum: 1, maximum: 10000, default: 100}
+      switch_off: {type: integer, minimum: 1, maximum: 6000, default: 60}
       idio_vol: {type: number, exclusiveMinimum: 0, default: 0.08}
   split:
     type: object
     additionalProperties: false
     default: {}
     properties:
-      train_months: {type: [integer, "null"], minimum: 2, default: 113}
-      test_months: {type: integer, minimum: 2, default: 36}
+      train_months: {type: [integer, "null"], minimum: 2, maximum: 11300, default: 113}
+      test_months: {type: integer, minimum: 2, maximum: 3600, default: 36}
   strategy:
     type: object
     additionalProperties: false
@@ -85,26 +85,27 @@ properties:
         additionalProperties: false
         default: {}
         properties:
-          population: {type: integer, minimum: 2, multipleOf: 2, default: 30}
-          generations: {type: integer, minimum: 1, default: 1000}
+          population: {type: integer, minimum: 2, maximum: 3000, multipleOf: 2, default: 30}
+          generations: {type: integer, minimum: 1, maximum: 100000, default: 1000}
           mutation_prob: {type: number, minimum: 0, maximum: 1, default: 0.01}
           bounds: {type: array, items: {type: number}, minItems: 2, maxItems: 2,
                    default: [-1.0, 1.0]}
-          seed: {type: integer, default: 1}
+          seed: {type: integer, minimum: 0, maximum: 4294967295, default: 1}
       nn:
         type: object
         additionalProperties: false
         default: {}
         properties:
-          n_inputs: {type: integer, minimum: 1, default: 6}
-          hidden: {type: integer, minimum: 1, default: 2}
-          iterations: {type: integer, minimum: 1, default: 1000}
+          n_inputs: {type: integer, minimum: 1, maximum: 1000, default: 6}
+          hidden: {type: integer, minimum: 1, maximum: 1000, default: 2}
+          iterations: {type: integer, minimum: 1, maximum: 100000, default: 1000}
           learning_rate: {type: number, exclusiveMinimum: 0, default: 0.1}
-          seed: {type: integer, default: 1}
+          seed: {type: integer, minimum: 0, maximum: 4294967295, default: 1}
   slice_points:
     description: points per coordinate slice of the GA objective (Figure 4.2)
     type: integer
     minimum: 3
+    maximum: 4100
     default: 41
   monitor:
     type: object
@@ -116,11 +117,11 @@ properties:
               default: 0.1}
       threshold: {description: decision interval h (null-sd units), type: number,
                   exclusiveMinimum: 0, default: 8.0}
-      window: {description: rolling IC t-statistic window (months), type: integer, minimum: 3,
+      window: {description: rolling IC t-statistic window (months), type: integer, minimum: 3, maximum: 2400,
                default: 24}
       t_crit: {type: number, default: 2.0}
       oos_delay: {description: the out-of-sample delay compared against (months),
-                  type: integer, minimum: 0, default: 24}
+                  type: integer, minimum: 0, maximum: 2400, default: 24}
   adaptive:
     type: object
     additionalProperties: false
@@ -131,21 +132,21 @@ properties:
         items: {enum: [ga, nn, nnls, equal_weight]}
         default: [ga, nn, nnls, equal_weight]
       window: {description: rolling window and first expanding window (months),
-               type: integer, minimum: 6, default: 60}
-      refit_every: {type: integer, minimum: 1, default: 1}
+               type: integer, minimum: 6, maximum: 6000, default: 60}
+      refit_every: {type: integer, minimum: 1, maximum: 1000, default: 1}
       ga_generations: {description: GA generations per warm-started monthly refit,
-                       type: integer, minimum: 1, default: 20}
+                       type: integer, minimum: 1, maximum: 100000, default: 20}
       nn_iterations: {description: back-propagation steps per warm-started monthly refit,
-                      type: integer, minimum: 1, default: 100}
-      selection_lookback: {type: integer, minimum: 2, default: 12}
+                      type: integer, minimum: 1, maximum: 100000, default: 100}
+      selection_lookback: {type: integer, minimum: 2, maximum: 1200, default: 12}
       selection_measure: {enum: [information_ratio, mean_excess], default: information_ratio}
   overfit:
     type: object
     additionalProperties: false
     default: {}
     properties:
-      n_candidates: {type: integer, minimum: 2, default: 1000}
-      pbo_blocks: {type: integer, minimum: 2, multipleOf: 2, default: 16}
-      spa_reps: {type: integer, minimum: 10, default: 1000}
-      block_size: {type: integer, minimum: 1, default: 6}
-      seed: {type: integer, default: 7}
+      n_candidates: {type: integer, minimum: 2, maximum: 100000, default: 1000}
+      pbo_blocks: {type: integer, minimum: 2, maximum: 1600, multipleOf: 2, default: 16}
+      spa_reps: {type: integer, minimum: 10, maximum: 100000, default: 1000}
+      block_size: {type: integer, minimum: 1, maximum: 1000, default: 6}
+      seed: {type: integer, minimum: 0, maximum: 4294967295, default: 7}

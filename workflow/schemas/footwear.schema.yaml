@@ -19,7 +19,7 @@ properties:
     default: {}
     properties:
       duration_s: {type: number, exclusiveMinimum: 0, default: 0.25}
-      samples: {type: integer, minimum: 8, default: 101}
+      samples: {type: integer, minimum: 8, maximum: 10100, default: 101}
       amplitude: {type: number, exclusiveMinimum: 0, default: 1.0}
       heel_toe_length: {type: number, exclusiveMinimum: 0, default: 0.20}
   elastic:
@@ -27,7 +27,7 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      n: {type: integer, minimum: 4, default: 50, description: grid intervals per side}
+      n: {type: integer, minimum: 4, maximum: 5000, default: 50, description: grid intervals per side}
       lam: {type: number, default: 1.0}
       mu: {type: number, exclusiveMinimum: 0, default: 0.5}
       a: {type: number, default: 0.5, description: compression amplitude}
@@ -35,15 +35,15 @@ properties:
       c: {type: number, default: 0.5, description: shear amplitude}
       convergence_grids:
         type: array
-        items: {type: integer, minimum: 4}
+        items: {type: integer, maximum: 4000, minimum: 4}
         minItems: 3
         default: [50, 100, 200, 400]
       fe_grids:
         type: array
-        items: {type: integer, minimum: 2}
+        items: {type: integer, maximum: 2000, minimum: 2}
         minItems: 1
         default: [50, 100, 200]
-      readings_n: {type: integer, minimum: 4, default: 50}
+      readings_n: {type: integer, minimum: 4, maximum: 5000, default: 50}
   sweep:
     type: object
     additionalProperties: false
@@ -51,8 +51,8 @@ properties:
     properties:
       nu_min: {type: number, minimum: -0.99, maximum: 0.499, default: 0.0}
       nu_max: {type: number, minimum: -0.99, maximum: 0.499, default: 0.45}
-      count: {type: integer, minimum: 2, default: 19}
-      n: {type: integer, minimum: 4, default: 50}
+      count: {type: integer, minimum: 2, maximum: 1900, default: 19}
+      n: {type: integer, minimum: 4, maximum: 5000, default: 50}
   stewart:
     type: object
     additionalProperties: false
@@ -74,15 +74,15 @@ properties:
         minItems: 2
         items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
         default: [[0.0, 0.0], [0.05, 0.0], [0.0, 0.05]]
-      waypoints: {type: integer, minimum: 3, default: 11}
-      steps_per_segment: {type: integer, minimum: 4, default: 20}
+      waypoints: {type: integer, minimum: 3, maximum: 1100, default: 11}
+      steps_per_segment: {type: integer, minimum: 4, maximum: 2000, default: 20}
       waypoint_sweep:
         description: waypoint counts for the origin-difference against density study
         type: array
-        items: {type: integer, minimum: 3}
+        items: {type: integer, maximum: 10000, minimum: 3}
         default: [6, 11, 21, 41, 81, 161]
-      inverse_check_poses: {type: integer, minimum: 1, default: 500}
-      seed: {type: integer, default: 2005}
+      inverse_check_poses: {type: integer, minimum: 1, maximum: 50000, default: 500}
+      seed: {type: integer, minimum: 0, maximum: 4294967295, default: 2005}
   force:
     type: object
     additionalProperties: false
@@ -90,9 +90,9 @@ properties:
     properties:
       friction: {type: number, exclusiveMinimum: 0, default: 0.3, description: worn platform}
       k_normal: {type: number, exclusiveMinimum: 0, default: 2.0e+5, description: N/m}
-      nx: {type: integer, minimum: 2, default: 10}
-      ny: {type: integer, minimum: 1, default: 4}
-      samples: {type: integer, minimum: 8, default: 41, description: time steps per run}
+      nx: {type: integer, minimum: 2, maximum: 1000, default: 10}
+      ny: {type: integer, minimum: 1, maximum: 1000, default: 4}
+      samples: {type: integer, minimum: 8, maximum: 4100, default: 41, description: time steps per run}
       probe_points:
         type: array
         items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
@@ -112,16 +112,16 @@ properties:
         maxItems: 6
         default: [1.0, -1.0, 0.5, 0.3, -0.3, 0.3]
       newton_tol: {type: number, exclusiveMinimum: 0, default: 1.0e-3}
-      newton_max_iter: {type: integer, minimum: 1, default: 30}
+      newton_max_iter: {type: integer, minimum: 1, maximum: 3000, default: 30}
       knots:
         description: spline control points per pose variable (x, y, z, roll, pitch, yaw)
         type: array
-        items: {type: integer, minimum: 2}
+        items: {type: integer, maximum: 1000, minimum: 2}
         minItems: 6
         maxItems: 6
         default: [6, 5, 7, 5, 6, 5]
       start_sigma: {type: number, exclusiveMinimum: 0, default: 1.0, description: mm and deg}
-      max_runs: {type: integer, minimum: 10, default: 2000}
+      max_runs: {type: integer, minimum: 10, maximum: 200000, default: 2000}
       optimisers:
         type: array
         items: {enum: ["nelder-mead", "powell"]}
@@ -131,4 +131,4 @@ properties:
         type: array
         items: {type: number, exclusiveMinimum: 0}
         default: [0.1, 0.05, 0.02, 0.01]
-      seed: {type: integer, default: 2005}
+      seed: {type: integer, minimum: 0, maximum: 4294967295, default: 2005}

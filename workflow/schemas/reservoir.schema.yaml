@@ -43,6 +43,7 @@ properties:
   min_samples_per_well:
     type: integer
     minimum: 2
+    maximum: 100000
     default: 10
   on_invalid:
     description: error = stop naming file/row/column; drop = drop bad rows, short wells, constant attributes (logged)
@@ -72,9 +73,9 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      seed: {type: integer, default: 20050516}
-      n_wells: {type: integer, minimum: 3, default: 12}
-      n_samples: {type: integer, minimum: 30, default: 855}
+      seed: {type: integer, minimum: 0, maximum: 4294967295, default: 20050516}
+      n_wells: {type: integer, minimum: 3, maximum: 1200, default: 12}
+      n_samples: {type: integer, minimum: 30, maximum: 85500, default: 855}
       dt_ms: {type: number, exclusiveMinimum: 0, default: 2.0}
       peak_hz: {type: number, exclusiveMinimum: 0, default: 25.0}
       noise: {type: number, minimum: 0, default: 0.5}
@@ -86,7 +87,7 @@ properties:
         minItems: 1
         default: [impedance, envelope, inst_frequency, cos_inst_phase, integrated_trace,
                   amplitude]
-      n_layers: {type: integer, minimum: 1, default: 120}
+      n_layers: {type: integer, minimum: 1, maximum: 12000, default: 120}
       layer_contrast_m_s: {type: number, minimum: 0, default: 250.0}
       spikes_per_100ms: {type: number, minimum: 0, default: 5.0}
       roughness_m_s: {type: number, minimum: 0, default: 100.0}
@@ -122,7 +123,7 @@ properties:
                   default: [0.25, 0.5, 1.0, 2.0]}
           factors: {type: array, items: {type: number, exclusiveMinimum: 0},
                     default: [0.5, 2.0, 8.0]}
-          n_sweeps: {type: integer, minimum: 0, default: 1}
+          n_sweeps: {type: integer, minimum: 0, maximum: 1000, default: 1}
       rbfn:
         type: object
         additionalProperties: false
@@ -139,7 +140,7 @@ properties:
         properties:
           lam: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1,
                 default: [0.01, 0.1, 1.0, 10.0, 100.0, 1000.0]}
-          n_splines: {type: integer, minimum: 4, default: 10}
+          n_splines: {type: integer, minimum: 4, maximum: 1000, default: 10}
           inner:
             description: nested choice of lambda, pygam's GCV on the training wells or an inner LOWO
             enum: [gcv, lowo]
@@ -160,13 +161,13 @@ properties:
           alpha: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 2},
                   minItems: 1, default: [0.5, 1.0, 1.5]}
           layer_ms: {type: number, exclusiveMinimum: 0, default: 4.0}
-          min_wells: {type: integer, minimum: 1, default: 3}
-          plane_min_wells: {type: integer, minimum: 3, default: 5}
+          min_wells: {type: integer, minimum: 1, maximum: 1000, default: 3}
+          plane_min_wells: {type: integer, minimum: 3, maximum: 1000, default: 5}
       stepwise:
         type: object
         additionalProperties: false
         default: {}
         properties:
-          operator_length: {type: integer, minimum: 1, default: 3}
+          operator_length: {type: integer, minimum: 1, maximum: 1000, default: 3}
           prewhitening: {type: number, minimum: 0, default: 0.01}
-          max_attributes: {type: [integer, "null"], minimum: 1, default: null}
+          max_attributes: {type: [integer, "null"], minimum: 1, maximum: 100000, default: null}

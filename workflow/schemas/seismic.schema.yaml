@@ -27,14 +27,14 @@ properties:
   crop:
     description: "[row0, row1, col0, col1] half-open, applied before decimation; null = whole section"
     type: ["array", "null"]
-    items: {type: integer, minimum: 0}
+    items: {type: integer, maximum: 1000000, minimum: 0}
     minItems: 4
     maxItems: 4
     default: null
   decimate:
     description: "[every_row, every_col] kept after cropping"
     type: array
-    items: {type: integer, minimum: 1}
+    items: {type: integer, maximum: 10000, minimum: 1}
     minItems: 2
     maxItems: 2
     default: [1, 1]
@@ -45,13 +45,13 @@ properties:
     properties:
       shape:
         type: array
-        items: {type: integer, minimum: 16}
+        items: {type: integer, maximum: 20000, minimum: 16}
         minItems: 2
         maxItems: 2
         default: [160, 256]
-      seed: {type: integer, default: 0}
+      seed: {type: integer, minimum: 0, maximum: 4294967295, default: 0}
       snr_db: {type: number, default: 10.0}
-      n_units: {type: integer, minimum: 3, default: 5}
+      n_units: {type: integer, minimum: 3, maximum: 1000, default: 5}
       wavelet_peak: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.09}
   transform:
     type: object
@@ -60,10 +60,10 @@ properties:
     properties:
       gamma: {type: number, exclusiveMinimum: 0, default: 1.0}
       ky_max: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.25}
-      n_ky: {type: integer, minimum: 1, default: 41}
+      n_ky: {type: integer, minimum: 1, maximum: 4100, default: 41}
       kx_max: {type: number, minimum: 0, maximum: 0.5, default: 0.1}
-      n_kx: {type: integer, minimum: 1, default: 9}
-      n_tiles: {type: integer, minimum: 1, default: 4}
+      n_kx: {type: integer, minimum: 1, maximum: 1000, default: 9}
+      n_tiles: {type: integer, minimum: 1, maximum: 1000, default: 4}
       memory_mb: {type: number, minimum: 64, default: 256}
       phase: {type: boolean, default: false}
   peaks:
@@ -79,25 +79,25 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      n_spectra: {type: integer, minimum: 10, default: 400}
-      n_lsq: {type: integer, minimum: 1, default: 20}
+      n_spectra: {type: integer, minimum: 10, maximum: 40000, default: 400}
+      n_lsq: {type: integer, minimum: 1, maximum: 2000, default: 20}
       noise: {type: number, minimum: 0, default: 0.02}
-      seed: {type: integer, default: 1}
+      seed: {type: integer, minimum: 0, maximum: 4294967295, default: 1}
   classes:
     type: object
     additionalProperties: false
     default: {}
     properties:
-      n_classes: {type: integer, minimum: 2, default: 6}
-      seed: {type: integer, default: 0}
+      n_classes: {type: integer, minimum: 2, maximum: 1000, default: 6}
+      seed: {type: integer, minimum: 0, maximum: 4294967295, default: 0}
   layers:
     type: object
     additionalProperties: false
     default: {}
     properties:
-      n_surrogates: {type: integer, minimum: 1, default: 6}
-      half_window: {type: integer, minimum: 1, default: 6}
-      lateral: {type: integer, minimum: 0, default: 16}
+      n_surrogates: {type: integer, minimum: 1, maximum: 1000, default: 6}
+      half_window: {type: integer, minimum: 1, maximum: 1000, default: 6}
+      lateral: {type: integer, minimum: 0, maximum: 1600, default: 16}
       correction: {type: string, enum: ["none", "bh"], default: "none"}
       features:
         description: attributes of the boundary map written (all three are scored)
@@ -106,10 +106,10 @@ properties:
         default: "combined"
       alpha: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.05}
       tolerance: {type: number, minimum: 0, default: 4.0}
-      seed: {type: integer, default: 2}
+      seed: {type: integer, minimum: 0, maximum: 4294967295, default: 2}
       lags:
         type: array
-        items: {type: integer, minimum: 1}
+        items: {type: integer, maximum: 1000, minimum: 1}
         minItems: 1
         default: [1, 2, 4, 8, 16]
   sparse:

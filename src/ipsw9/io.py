@@ -25,6 +25,8 @@ from typing import Any, Literal
 import numpy as np
 import pandas as pd
 
+from ipsw9.runlock import RUN_ENV, run_alive
+
 DtypeKind = Literal["float", "int", "str", "bool", "datetime"]
 
 __all__ = [
@@ -86,6 +88,10 @@ class TableSchema:
             if c.name == name:
                 return c
         raise KeyError(name)
+
+
+class OrphanedJobError(RuntimeError):
+    """A job outlived its Snakemake run; its outputs are not committed."""
 
 
 def _bad(source: str, column: str, row: int | None, what: str) -> ValueError:
@@ -253,7 +259,9 @@ def read_table(
 def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; rename it onto ``path`` if the block succeeds.
 
-    On any exception the temporary file is removed and the target is left untouched.
+    On any exception the temporary file is removed and the target is left untouched.  A job
+    whose Snakemake run has died (``kill -9``; see :mod:`ipsw9.runlock`) does not commit: it
+    raises :class:`OrphanedJobError` instead, so a late orphan never replaces a newer result.
     """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
@@ -267,6 +275,9 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp_path, 0o666 & ~umask)
+        if not run_alive():
+            raise OrphanedJobError(f"{target}: not written, the Snakemake run of this job "
+                                   f"({os.environ.get(RUN_ENV)}) is gone")
         os.replace(tmp_path, target)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):

@@ -173,7 +173,7 @@ def test_4_a_job_whose_run_died_does_not_overwrite_the_newer_result(tmp_path, mo
     target = tmp_path / "tail_modes.json"
     write_json({"config": "new"}, target)
     monkeypatch.setenv(runlock.RUN_ENV, token)
-    with pytest.raises(OrphanedJobError, match="tail_modes.json"):
+    with pytest.raises(OrphanedJobError, match=r"tail_modes\.json"):
         write_json({"config": "old"}, target)
     assert '"new"' in target.read_text()
     assert [p.name for p in tmp_path.iterdir()] == ["tail_modes.json"]  # no temporary left

@@ -13,9 +13,12 @@ that a later run would mistake for a finished output.
 from __future__ import annotations
 
 import contextlib
+import csv
+import io as _io
 import json
 import math
 import os
+import re
 import tempfile
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -31,8 +34,14 @@ DtypeKind = Literal["float", "int", "str", "bool", "datetime"]
 
 __all__ = [
     "Column",
+    "InputError",
+    "OrphanedJobError",
     "TableSchema",
     "atomic_path",
+    "binary_format",
+    "date_order_problem",
+    "read_csv_checked",
+    "read_parquet_checked",
     "read_table",
     "save_npy",
     "validate_table",
@@ -90,13 +99,29 @@ class TableSchema:
         raise KeyError(name)
 
 
+class InputError(ValueError):
+    """A user's file is unreadable or invalid; the one-line message names the file (and the row
+    and column where there is one).  A script that dies of it prints that line, no traceback
+    (the exception hook installed by :mod:`ipsw9`).
+    """
+
+    ipsw9_input_error = True
+
+    def __init__(self, message: str) -> None:
+        # One short line whatever the file holds: cut echoed cells and names, no line breaks.
+        message = message.replace("\r", "\\r").replace("\n", "\\n")
+        if len(message) > 400:
+            message = message[:380] + f"... ({len(message)} characters)"
+        super().__init__(message)
+
+
 class OrphanedJobError(RuntimeError):
     """A job outlived its Snakemake run; its outputs are not committed."""
 
 
-def _bad(source: str, column: str, row: int | None, what: str) -> ValueError:
+def _bad(source: str, column: str, row: int | None, what: str) -> InputError:
     where = f"row {row}" if row is not None else "header"
-    return ValueError(f"{source}: column '{column}', {where}: {what}")
+    return InputError(f"{source}: column '{column}', {where}: {what}")
 
 
 def _row_label(df: pd.DataFrame, pos: int, one_based_data_row: bool) -> int:
@@ -150,13 +175,25 @@ def _first(mask: np.ndarray) -> int:
     return int(np.flatnonzero(mask)[0]) + 1
 
 
+def _as_float(v: Any) -> Any:
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return v
+    except OverflowError:
+        return math.inf if str(v).strip()[:1] != "-" else -math.inf
+
+
 def _coerce(s: pd.Series, col: Column, source: str) -> pd.Series:
     name = col.name
     isna = s.isna().to_numpy()
     if col.kind in ("float", "int"):
         if s.dtype == bool or pd.api.types.is_bool_dtype(s.dtype):
             raise _bad(source, name, 1, f"expected {col.kind}, got booleans")
-        num = pd.to_numeric(s, errors="coerce")
+        try:
+            num = pd.to_numeric(s, errors="coerce")
+        except OverflowError:  # an integer literal beyond float range: compare as floats
+            num = pd.to_numeric(s.map(_as_float), errors="coerce")
         bad_type = num.isna().to_numpy() & ~isna
         if bad_type.any():
             pos = _first(bad_type)
@@ -245,13 +282,135 @@ def read_table(
         raise FileNotFoundError(f"{p}: no such file")
     suffix = p.suffix.lower()
     if suffix in (".parquet", ".pq"):
-        df = pd.read_parquet(p, columns=list(columns) if columns else None)
+        df = read_parquet_checked(p, columns=columns)
     elif suffix in (".csv", ".txt", ".tsv"):
-        df = pd.read_csv(p, sep="\t" if suffix == ".tsv" else ",", usecols=columns)
+        df = read_csv_checked(p, sep="\t" if suffix == ".tsv" else ",", usecols=columns)
     else:
-        raise ValueError(f"{p}: unsupported table format '{suffix}' (use .parquet or .csv)")
+        raise InputError(f"{p}: unsupported table format '{suffix}' (use .parquet or .csv)")
     if schema is not None:
         df = validate_table(df, schema, source=str(p))
+    return df
+
+
+# First bytes of formats a user may hand over under the wrong name.
+_MAGIC = {b"PAR1": "a Parquet file", b"\x93NUMPY": "a NumPy .npy file", b"PK\x03\x04":
+          "a zip archive (an .xlsx workbook?)", b"\x1f\x8b": "a gzip archive",
+          b"\xd0\xcf\x11\xe0": "an old Excel/Office file", b"%PDF": "a PDF"}
+
+
+def binary_format(head: bytes) -> str | None:
+    """What a file starting with ``head`` is, if a known binary format (else None)."""
+    for magic, what in _MAGIC.items():
+        if head.startswith(magic):
+            return what
+    return None
+
+
+def date_order_problem(ordinal: np.ndarray, unit: str = "month") -> tuple[int, str] | None:
+    """First position breaking a consecutive, increasing calendar, and what breaks it.
+
+    ``ordinal`` are integer periods (e.g. ``year * 12 + month``) in file order.  Returns
+    ``(position, text)`` for the first repeated or out-of-order period (reported before gaps,
+    since a swap also looks like a gap), else for the first gap, else None.
+    """
+    step = np.diff(np.asarray(ordinal, dtype=np.int64))
+    back = np.flatnonzero(step <= 0)
+    if back.size:
+        k = int(back[0])
+        return k + 1, ("repeats the previous date" if step[k] == 0 else
+                       "comes before the previous date (rows out of order)")
+    gap = np.flatnonzero(step > 1)
+    if gap.size:
+        k = int(gap[0])
+        return k + 1, f"skips {int(step[k]) - 1} {unit}(s)"
+    return None
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return (text[0] if text else type(exc).__name__)[:200]
+
+
+def read_csv_checked(path: str | os.PathLike[str], *, encoding: str = "utf-8",
+                     **kwargs: Any) -> pd.DataFrame:
+    """``pandas.read_csv`` of a user's file, with one-line :class:`InputError` s naming it.
+
+    Refused: an empty file, a file that is another format under a text name (Parquet, npy, zip,
+    ...), bytes that are not ``encoding`` (the line is named), a header naming a column twice
+    (pandas would silently rename the second ``x.1``), rows with more fields than the header
+    (the line is named), and anything else the parser rejects.
+    """
+    p = Path(path)
+    raw = p.read_bytes()
+    if not raw.strip():
+        raise InputError(f"{p}: empty file (no header, no rows)")
+    what = binary_format(raw[:8])
+    if what or b"\0" in raw[:65536]:
+        raise InputError(f"{p}: not a CSV text file ({what or 'binary data'})")
+    try:
+        text = raw.decode(encoding)
+    except UnicodeDecodeError as e:
+        line = raw.count(b"\n", 0, e.start) + 1
+        raise InputError(f"{p}: line {line}: byte 0x{raw[e.start]:02x} is not {encoding} text "
+                         f"(save the file as {encoding.upper()})") from None
+    sep = kwargs.get("sep", ",")
+    if kwargs.get("header", "infer") is not None and "names" not in kwargs and len(sep) == 1:
+        records = csv.reader(_io.StringIO(text, newline=None), delimiter=sep)
+        try:
+            names = [n.strip() for n in next(records, [])]
+            seen: set[str] = set()
+            for n in names:
+                if n in seen and n:
+                    raise InputError(f"{p}: header: column name '{n[:60]}' appears more than "
+                                     "once")
+                seen.add(n)
+            for rec in records:
+                if rec and len(rec) != len(names):
+                    raise InputError(f"{p}: line {records.line_num}: {len(rec)} fields where the "
+                                     f"header has {len(names)} (a ragged row)")
+        except csv.Error as e:
+            raise InputError(f"{p}: line {records.line_num}: {e}") from None
+    try:
+        return pd.read_csv(_io.StringIO(text), **kwargs)
+    except pd.errors.ParserError as e:
+        m = re.search(r"Expected (\d+) fields in line (\d+), saw (\d+)", str(e))
+        if m:
+            raise InputError(f"{p}: line {m.group(2)}: {m.group(3)} fields where the header has "
+                             f"{m.group(1)} (a ragged row)") from None
+        raise InputError(f"{p}: not readable as CSV: {_first_line(e)}") from None
+    except pd.errors.EmptyDataError:
+        raise InputError(f"{p}: empty file (no header, no rows)") from None
+    except (ValueError, TypeError, OverflowError) as e:
+        raise InputError(f"{p}: not readable as CSV: {_first_line(e)}") from None
+
+
+def read_parquet_checked(path: str | os.PathLike[str],
+                         columns: Sequence[str] | None = None) -> pd.DataFrame:
+    """``pandas.read_parquet`` of a user's file, with one-line :class:`InputError` s naming it
+    (empty, another format, truncated or corrupt, a column name twice)."""
+    p = Path(path)
+    with open(p, "rb") as fh:
+        head = fh.read(8)
+        fh.seek(0, os.SEEK_END)
+        size = fh.tell()
+        fh.seek(max(0, size - 4))
+        tail = fh.read(4)
+    if size == 0:
+        raise InputError(f"{p}: empty file")
+    if not head.startswith(b"PAR1"):
+        what = binary_format(head) or ("text (a CSV file? name it .csv)"
+                                     if all(32 <= b < 127 or b in (9, 10, 13) for b in head)
+                                     else "not Parquet")
+        raise InputError(f"{p}: not a Parquet file ({what})")
+    if tail != b"PAR1":
+        raise InputError(f"{p}: truncated Parquet file (no footer)")
+    try:
+        df = pd.read_parquet(p, columns=list(columns) if columns else None)
+    except Exception as e:  # pyarrow raises many types (ArrowInvalid, OSError, ...)
+        raise InputError(f"{p}: corrupt Parquet file: {_first_line(e)}") from None
+    dup = df.columns[df.columns.duplicated()]
+    if len(dup):
+        raise InputError(f"{p}: header: column name '{str(dup[0])[:60]}' appears more than once")
     return df
 
 

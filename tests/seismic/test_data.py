@@ -13,19 +13,22 @@ SHARED = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "seism
 
 
 def test_npy_crop_decimate(tmp_path):
-    a = np.arange(200, dtype=np.float32).reshape(10, 20)
+    a = np.arange(3200, dtype=np.float32).reshape(40, 80)
     np.save(tmp_path / "a.npy", a)
-    out = load_image(tmp_path / "a.npy", crop=[1, 9, 4, 16], decimate=[2, 3])
-    np.testing.assert_array_equal(out, a[1:9, 4:16][::2, ::3])
+    out = load_image(tmp_path / "a.npy", crop=[1, 39, 4, 76], decimate=[2, 3])
+    np.testing.assert_array_equal(out, a[1:39, 4:76][::2, ::3])
     assert out.dtype == np.float64
 
 
 @pytest.mark.parametrize(("arr", "match"), [
     (np.zeros(10), "2D section"),
-    (np.ones((8, 8)), "constant"),
+    (np.ones((16, 16)), "constant"),
+    (np.ones((4, 4)), "too small"),
+    (np.full((16, 16), 1e300) * np.eye(16), "beyond the plausible"),
+    (np.eye(16) * 1e-50, "constant once stored as float32"),
     (np.zeros((3, 3, 3)), "2D section"),
-    (np.array([["a", "b"] * 4] * 8), "real numbers"),
-    (np.zeros((8, 8), dtype=complex), "real numbers"),
+    (np.array([["a", "b"] * 8] * 16), "real numbers"),
+    (np.zeros((16, 16), dtype=complex), "real numbers"),
 ])
 def test_bad_sections_are_clear_errors(tmp_path, arr, match):
     np.save(tmp_path / "bad.npy", arr)
@@ -35,7 +38,7 @@ def test_bad_sections_are_clear_errors(tmp_path, arr, match):
 
 
 def test_non_finite_names_row_and_column(tmp_path):
-    a = np.random.default_rng(0).standard_normal((6, 7))
+    a = np.random.default_rng(0).standard_normal((16, 17))
     a[4, 2] = np.nan
     np.save(tmp_path / "nan.npy", a)
     with pytest.raises(ValueError, match=r"nan.npy: non-finite value nan at row 4, column 2"):
@@ -43,9 +46,9 @@ def test_non_finite_names_row_and_column(tmp_path):
 
 
 def test_bad_crop_format_and_missing(tmp_path):
-    np.save(tmp_path / "a.npy", np.random.default_rng(0).standard_normal((10, 10)))
+    np.save(tmp_path / "a.npy", np.random.default_rng(0).standard_normal((20, 20)))
     with pytest.raises(ValueError, match="outside the section"):
-        load_image(tmp_path / "a.npy", crop=[0, 20, 0, 5])
+        load_image(tmp_path / "a.npy", crop=[0, 40, 0, 5])
     with pytest.raises(ValueError, match="empty"):
         load_image(tmp_path / "a.npy", crop=[5, 5, 0, 5])
     (tmp_path / "a.txt").write_text("1 2 3")

@@ -45,17 +45,28 @@ from ipsw9.io import Column, TableSchema, validate_table
 GROUPS = ("biped", "quadruped")
 LENGTHS = ("tail_length_m", "leg_length_m", "tail_radius_m")
 
-_pos = {"check": lambda v: v > 0, "check_doc": "> 0"}
+# Plausible ranges (upper bounds ~3x the largest known animal; documented in
+# workflow/schemas/dinosaurs.schema.yaml): a value outside is a unit or typing error, and a
+# 1e308 length would overflow the log-log fits.
+RANGES = {"tail_length_m": 100.0, "leg_length_m": 30.0, "tail_radius_m": 10.0,
+          "total_length_m": 200.0, "mass_kg": 1e6}
+
+
+def _in_range(col: str) -> dict[str, Any]:
+    hi = RANGES[col]
+    return {"check": lambda v: (v > 0) & (v <= hi), "check_doc": f"> 0 and <= {hi:g}"}
+
 
 MEASUREMENTS = TableSchema(
     columns=(
         Column("taxon", "str"),
         Column("group", "str", allowed=frozenset(GROUPS)),
-        Column("tail_length_m", "float", **_pos),
-        Column("leg_length_m", "float", **_pos),
-        Column("tail_radius_m", "float", **_pos),
-        Column("total_length_m", "float", nullable=True, required=False, **_pos),
-        Column("mass_kg", "float", nullable=True, required=False, **_pos),
+        Column("tail_length_m", "float", **_in_range("tail_length_m")),
+        Column("leg_length_m", "float", **_in_range("leg_length_m")),
+        Column("tail_radius_m", "float", **_in_range("tail_radius_m")),
+        Column("total_length_m", "float", nullable=True, required=False,
+               **_in_range("total_length_m")),
+        Column("mass_kg", "float", nullable=True, required=False, **_in_range("mass_kg")),
         Column("source", "str", nullable=True, required=False),
     ),
     allow_extra=True,
@@ -96,6 +107,7 @@ def bad_rows(df: pd.DataFrame) -> pd.DataFrame:
             add(missing, f"{col}: missing")
         add(np.isnan(num) & ~missing, f"{col}: not a number")
         add(~np.isnan(num) & ~(np.isfinite(num) & (num > 0)), f"{col}: not a finite value > 0")
+        add(np.isfinite(num) & (num > RANGES[col]), f"{col}: above the plausible {RANGES[col]:g}")
     out = pd.DataFrame({
         "row": np.arange(1, len(df) + 1),
         "taxon": df["taxon"].astype(object).to_numpy() if "taxon" in df else None,

@@ -19,7 +19,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ipsw9.equity.panel import Panel
+from ipsw9.equity.panel import MAX_MONTHLY_RETURN, Panel, check_panel
+from ipsw9.io import InputError, binary_format, date_order_problem, read_csv_checked
 
 __all__ = ["industry_panel", "read_french_tables", "return_characteristics", "sp500_panel"]
 
@@ -36,11 +37,18 @@ def read_french_tables(path: str | Path) -> dict[str, pd.DataFrame]:
     A header without a title (the factor file's monthly table) gets the title ``"Monthly"``.
     Column names are stripped; -99.99 and -999 become NaN; values stay in the file's units.
 
-    Raises ValueError naming the file and line for a data row with the wrong number of fields
-    or a non-numeric value.
+    Raises InputError naming the file and line for a data row with the wrong number of fields,
+    a non-numeric or non-finite value, or dates that are not consecutive and increasing
+    (swapped, repeated or missing months/years would silently break point-in-time order).
     """
     p = Path(path)
-    lines = p.read_text(encoding="latin-1").splitlines()
+    raw = p.read_bytes()
+    if not raw.strip():
+        raise InputError(f"{p}: empty file")
+    if b"\0" in raw[:65536] or binary_format(raw[:8]):
+        raise InputError(f"{p}: not a Kenneth French CSV text file "
+                         f"({binary_format(raw[:8]) or 'binary data'})")
+    lines = raw.decode("latin-1").splitlines()
     tables: dict[str, pd.DataFrame] = {}
     i = 0
     while i < len(lines):
@@ -58,33 +66,60 @@ def read_french_tables(path: str | Path) -> dict[str, pd.DataFrame]:
             tables[name] = _parse_block(lines[i + 1:j], header, p, i + 2)
         i = j
     if not tables:
-        raise ValueError(f"{p}: no Kenneth French tables found (header lines start with ',')")
+        raise InputError(f"{p}: no Kenneth French tables found (header lines start with ',')")
     return tables
 
 
 def _parse_block(body: list[str], header: list[str], path: Path, first_line: int
                  ) -> pd.DataFrame:
     ncol = len(header) + 1
+    dup = [h for i, h in enumerate(header) if h in header[:i]]
+    if dup:
+        raise InputError(f"{path}: line {first_line - 1}: column name '{dup[0]}' appears twice")
     for k, row in enumerate(body):
         if row.count(",") + 1 != ncol:
-            raise ValueError(f"{path}: line {first_line + k}: expected {ncol} fields, "
+            raise InputError(f"{path}: line {first_line + k}: expected {ncol} fields, "
                              f"got {row.count(',') + 1}")
-    df = pd.read_csv(io.StringIO("\n".join(body)), header=None, names=["key", *header],
-                     skipinitialspace=True)
+    try:
+        df = pd.read_csv(io.StringIO("\n".join(body)), header=None, names=["key", *header],
+                         skipinitialspace=True, dtype=str)
+    except (pd.errors.ParserError, ValueError) as e:
+        raise InputError(f"{path}: line {first_line}: table not readable "
+                         f"({str(e).splitlines()[0][:120]})") from None
     vals = df[header].apply(pd.to_numeric, errors="coerce")
     bad = vals.isna().to_numpy() & df[header].notna().to_numpy()
     if bad.any():
         r, c = np.argwhere(bad)[0]
-        raise ValueError(f"{path}: line {first_line + r}, column '{header[c]}': "
+        raise InputError(f"{path}: line {first_line + r}, column '{header[c]}': "
                          f"not a number: {df[header[c]].iloc[r]!r}")
     arr = vals.to_numpy(dtype=float, copy=True)
+    nonfinite = ~np.isfinite(arr) & ~np.isnan(arr)
+    if nonfinite.any():
+        r, c = np.argwhere(nonfinite)[0]
+        raise InputError(f"{path}: line {first_line + r}, column '{header[c]}': non-finite "
+                         f"value {arr[r, c]}")
     arr[np.isin(arr, MISSING_CODES)] = np.nan
     key = df["key"].astype(str).str.strip()
-    if key.str.len().iloc[0] == 6:
-        idx = pd.to_datetime(key, format="%Y%m") + pd.offsets.MonthEnd(0)
+    monthly = key.str.len().iloc[0] == 6
+    if monthly:
+        idx = pd.to_datetime(key, format="%Y%m", errors="coerce")
+        if idx.isna().any():
+            r = int(np.flatnonzero(idx.isna().to_numpy())[0])
+            raise InputError(f"{path}: line {first_line + r}: {key.iloc[r]!r} is not a month "
+                             "YYYYMM")
+        idx = idx + pd.offsets.MonthEnd(0)
+        ordinal = (idx.dt.year * 12 + idx.dt.month - 1).to_numpy()
     else:
         idx = key.astype(int)
-    return pd.DataFrame(arr, index=pd.Index(idx, name="date"), columns=header)
+        ordinal = idx.to_numpy()
+    problem = date_order_problem(ordinal, "month" if monthly else "year")
+    if problem:
+        r, what = problem
+        raise InputError(f"{path}: line {first_line + r}: date {key.iloc[r]} {what}; dates must "
+                         "be consecutive and increasing")
+    out = pd.DataFrame(arr, index=pd.Index(idx, name="date"), columns=header)
+    out.attrs["first_line"] = first_line
+    return out
 
 
 def return_characteristics(returns: np.ndarray, market: np.ndarray | None = None,
@@ -169,12 +204,19 @@ def industry_panel(path: str | Path, *, weighting: str = "value", start: str | N
     needed = [key, "Number of Firms in Portfolios", "Average Firm Size", "Sum of BE / Sum of ME"]
     for k in needed:
         if k not in tables:
-            raise ValueError(f"{p}: table '{k}' not found (have {sorted(tables)})")
+            raise InputError(f"{p}: table '{k}' not found (have {sorted(tables)})")
     ret = tables[key]
     assets = list(ret.columns)
+    for k in needed[1:]:
+        missing = [a for a in assets if a not in tables[k].columns]
+        if missing:
+            raise InputError(f"{p}: table '{k}' has no column '{missing[0]}' of the returns table"
+                             f" (line {tables[k].attrs['first_line'] - 1})")
     nfirm = tables["Number of Firms in Portfolios"].reindex(ret.index)[assets]
     size = tables["Average Firm Size"].reindex(ret.index)[assets]
     r = ret.to_numpy(dtype=float, copy=True) / 100.0
+    _check_returns(r, list(ret.columns), p, lambda i: f"line {ret.attrs['first_line'] + i}",
+                   "%")
     r[~(nfirm.to_numpy() > 0)] = np.nan
     chars = return_characteristics(r)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -189,8 +231,21 @@ def industry_panel(path: str | Path, *, weighting: str = "value", start: str | N
     if end:
         sel &= ret.index <= pd.Timestamp(end) + pd.offsets.MonthEnd(0)
     if sel.sum() < 2:
-        raise ValueError(f"{p}: fewer than two months between start={start} and end={end}")
-    return _to_panel(ret.index[sel], assets, r[sel], {k: v[sel] for k, v in chars.items()})
+        raise InputError(f"{p}: fewer than two months between start={start} and end={end}")
+    return check_panel(_to_panel(ret.index[sel], assets, r[sel],
+                                 {k: v[sel] for k, v in chars.items()}), str(p))
+
+
+def _check_returns(r: np.ndarray, assets: list[str], path: Path, where, unit: str) -> None:
+    """Simple returns must lie in (-100 %, MAX_MONTHLY_RETURN]: below -100 % is impossible, far
+    above is a unit or typing error.  Raises InputError naming the line/row and column."""
+    scale = 100.0 if unit == "%" else 1.0
+    bad = ~np.isnan(r) & ~((r > -1.0) & (r <= MAX_MONTHLY_RETURN))
+    if bad.any():
+        i, j = np.argwhere(bad)[0]
+        raise InputError(f"{path}: {where(i)}, column '{assets[j]}': return {r[i, j] * scale:g}"
+                         f"{unit} outside the plausible (-100 %, {MAX_MONTHLY_RETURN * 100:g} %] "
+                         "of a monthly simple return")
 
 
 def sp500_panel(path: str | Path, *, start: str | None = None, end: str | None = None) -> Panel:
@@ -201,27 +256,35 @@ def sp500_panel(path: str | Path, *, start: str | None = None, end: str | None =
     non-numeric value.
     """
     p = Path(path)
-    df = pd.read_csv(p)
+    df = read_csv_checked(p)
     if "sp500_dates" not in df.columns:
-        raise ValueError(f"{p}: column 'sp500_dates', header: required column missing")
+        raise InputError(f"{p}: column 'sp500_dates', header: required column missing")
     dates = pd.to_datetime(df["sp500_dates"].astype(str), format="%Y-%m", errors="coerce")
     if dates.isna().any():
         row = int(np.flatnonzero(dates.isna().to_numpy())[0]) + 1
-        raise ValueError(f"{p}: column 'sp500_dates', row {row}: expected YYYY-MM, got "
+        raise InputError(f"{p}: column 'sp500_dates', row {row}: expected YYYY-MM, got "
                          f"{df['sp500_dates'].iloc[row - 1]!r}")
     dates = pd.DatetimeIndex(dates) + pd.offsets.MonthEnd(0)
+    problem = date_order_problem((dates.year * 12 + dates.month).to_numpy())
+    if problem:
+        row, what = problem[0] + 1, problem[1]
+        raise InputError(f"{p}: column 'sp500_dates', row {row}: "
+                         f"{df['sp500_dates'].iloc[row - 1]} {what}; months must be consecutive "
+                         "and increasing")
     assets = [c for c in df.columns if c != "sp500_dates"]
     vals = df[assets].apply(pd.to_numeric, errors="coerce")
     bad = vals.isna().to_numpy() & df[assets].notna().to_numpy()
     if bad.any():
         r0, c0 = np.argwhere(bad)[0]
-        raise ValueError(f"{p}: column '{assets[c0]}', row {r0 + 1}: not a number: "
+        raise InputError(f"{p}: column '{assets[c0]}', row {r0 + 1}: not a number: "
                          f"{df[assets[c0]].iloc[r0]!r}")
     r = vals.to_numpy(dtype=float, copy=True)
+    _check_returns(r, assets, p, lambda i: f"row {i + 1}", "")
     chars = return_characteristics(r)
     sel = np.ones(len(dates), bool)
     if start:
         sel &= dates >= pd.Timestamp(start) + pd.offsets.MonthEnd(0)
     if end:
         sel &= dates <= pd.Timestamp(end) + pd.offsets.MonthEnd(0)
-    return _to_panel(dates[sel], assets, r[sel], {k: v[sel] for k, v in chars.items()})
+    return check_panel(_to_panel(dates[sel], assets, r[sel],
+                                 {k: v[sel] for k, v in chars.items()}), str(p))

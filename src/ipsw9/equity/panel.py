@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ipsw9.io import Column, TableSchema, validate_table
+from ipsw9.io import Column, InputError, TableSchema, read_table, validate_table
 
 __all__ = [
     "Design",
@@ -41,6 +41,34 @@ __all__ = [
 ]
 
 KEY_COLUMNS = ("date", "asset", "return")
+#: Largest plausible simple monthly return (a fraction: 10 = +1000 %); above is a unit error.
+MAX_MONTHLY_RETURN = 10.0
+#: Fewest months and assets a panel needs: two training and two test months (the schema minima
+#: of split.train_months and split.test_months), and a cross-section to rank.
+MIN_MONTHS, MIN_ASSETS = 4, 2
+
+
+def check_panel(panel: Panel, source: str) -> Panel:
+    """Refuse a panel the chapter cannot honestly analyse; return it unchanged.
+
+    An all-missing or single-asset panel would still yield a complete-looking summary (an
+    annual return of 0.0); so would one too short to split.  Raises InputError naming
+    ``source``.
+    """
+    have = np.isfinite(panel.returns)
+    n_assets = int(have.any(axis=0).sum())
+    if not have.any():
+        raise InputError(f"{source}: column 'return': every return is missing")
+    if n_assets < MIN_ASSETS:
+        raise InputError(f"{source}: {n_assets} asset(s) with returns; a cross-sectional model "
+                         f"needs at least {MIN_ASSETS}")
+    n_months = int((have.sum(axis=1) >= MIN_ASSETS).sum())
+    if n_months < MIN_MONTHS:
+        raise InputError(f"{source}: {n_months} month(s) with returns of at least {MIN_ASSETS} "
+                         f"assets; the chapter needs at least {MIN_MONTHS}")
+    if panel.factors.size and not np.isfinite(panel.factors).any():
+        raise InputError(f"{source}: every factor value is missing")
+    return panel
 
 
 @dataclass(frozen=True)
@@ -182,6 +210,8 @@ def panel_from_frame(
     non-numeric factor or return, a duplicated (date, asset), an unparseable date, or a gap in
     the monthly calendar (factors of ``t`` could then be paired with returns of ``t+2``).
     """
+    if len(df) == 0:
+        raise InputError(f"{source}: no data rows")
     if factors is None:
         # "Every other numeric column": a column none of whose values reads as a number (a
         # sector or company name) is not a factor.  A column with some numbers is one, so a
@@ -189,16 +219,18 @@ def panel_from_frame(
         factors = [c for c in df.columns if c not in KEY_COLUMNS and _has_numbers(df[c])]
     factors = list(factors)
     if not factors:
-        raise ValueError(f"{source}: no factor columns (have {list(df.columns)})")
+        raise InputError(f"{source}: no factor columns (have {list(df.columns)})")
     missing = [c for c in factors if c not in df.columns]
     if missing:
-        raise ValueError(f"{source}: column '{missing[0]}', header: factor column missing")
+        raise InputError(f"{source}: column '{missing[0]}', header: factor column missing")
     schema = TableSchema(
         columns=(
             Column("date", "datetime"),
             Column("asset", "str"),
-            Column("return", "float", nullable=True, check=lambda v: v > -1.0,
-                   check_doc="> -1 (a simple return, as a fraction)"),
+            Column("return", "float", nullable=True,
+                   check=lambda v: (v > -1.0) & (v <= MAX_MONTHLY_RETURN),
+                   check_doc=f"in (-1, {MAX_MONTHLY_RETURN:g}] (a simple monthly return, as a "
+                             "fraction)"),
             *(Column(f, "float", nullable=True) for f in factors),
         ),
         allow_extra=True,
@@ -214,14 +246,14 @@ def panel_from_frame(
     dup = pd.DataFrame({"m": month, "a": df["asset"].to_numpy()}).duplicated().to_numpy()
     if dup.any():
         pos = int(np.flatnonzero(dup)[0])
-        raise ValueError(f"{source}: column 'date,asset', row {pos + 1}: duplicated key "
+        raise InputError(f"{source}: column 'date,asset', row {pos + 1}: duplicated key "
                          f"(date={df['date'].iloc[pos].date()}, asset={df['asset'].iloc[pos]!r})")
     ordinal = np.unique(month)
     gaps = np.flatnonzero(np.diff(ordinal) != 1)
     if gaps.size:
         before, after = (f"{o // 12}-{o % 12 + 1:02d}" for o in ordinal[gaps[0]:gaps[0] + 2])
         row = int(np.flatnonzero(month == ordinal[gaps[0] + 1])[0]) + 1
-        raise ValueError(f"{source}: column 'date', row {row}: months are not consecutive "
+        raise InputError(f"{source}: column 'date', row {row}: months are not consecutive "
                          f"(nothing between {before} and {after})")
     t_idx = (month - ordinal[0]).astype(np.int64)
     assets, a_idx = np.unique(df["asset"].to_numpy(dtype=str), return_inverse=True)
@@ -241,14 +273,8 @@ def load_panel(path: str | Path, factors: Sequence[str] | None = None) -> Panel:
     p = Path(path)
     if not p.exists():
         raise FileNotFoundError(f"{p}: no such file")
-    suffix = p.suffix.lower()
-    if suffix in (".parquet", ".pq"):
-        df = pd.read_parquet(p)
-    elif suffix in (".csv", ".txt"):
-        df = pd.read_csv(p)
-    else:
-        raise ValueError(f"{p}: unsupported table format '{suffix}' (use .parquet or .csv)")
-    return panel_from_frame(df, factors, source=str(p))
+    df = read_table(p)  # one-line errors for empty, corrupt, mis-named or ragged files
+    return check_panel(panel_from_frame(df, factors, source=str(p)), str(p))
 
 
 def panel_to_frame(panel: Panel) -> pd.DataFrame:

@@ -8,17 +8,23 @@ import numpy as np
 import pandas as pd
 
 from ipsw9.footwear.stewart import POSE
-from ipsw9.io import Column, TableSchema, read_table
+from ipsw9.io import Column, InputError, TableSchema, read_table
 
 
 def _finite(v: np.ndarray) -> np.ndarray:
     return np.isfinite(v.astype(float))
 
 
+#: Plausible extent of a heel-toe contact (documented in workflow/schemas/footwear.schema.yaml):
+#: a contact phase lasts seconds, a foot moves within a metre; beyond is a unit error.
+MAX_PATH_TIME_S, MAX_PATH_OFFSET_M = 3600.0, 10.0
+
 #: A movement path: time (s) and contact pose (m, rad) -- the generator's output or a user file.
 PATH_SCHEMA = TableSchema(
-    (Column("t", "float", check=lambda v: v >= 0, check_doc=">= 0 s"),
-     *(Column(p, "float", check=_finite, check_doc="finite") for p in POSE[:3]),
+    (Column("t", "float", check=lambda v: (v >= 0) & (v <= MAX_PATH_TIME_S),
+            check_doc=f">= 0 and <= {MAX_PATH_TIME_S:g} s"),
+     *(Column(p, "float", check=lambda v: np.abs(v) <= MAX_PATH_OFFSET_M,
+              check_doc=f"|offset| <= {MAX_PATH_OFFSET_M:g} m") for p in POSE[:3]),
      *(Column(p, "float", check=lambda v: np.abs(v) < np.pi / 2, check_doc="|angle| < pi/2 rad")
        for p in POSE[3:])),
     allow_extra=True, unique=("t",),
@@ -58,9 +64,9 @@ def read_path(path: str | os.PathLike[str]) -> pd.DataFrame:
     df = read_table(path, PATH_SCHEMA).sort_index()
     t = df["t"].to_numpy()
     if len(df) < 8:
-        raise ValueError(f"{path}: column 't', header: need at least 8 rows, got {len(df)}")
+        raise InputError(f"{path}: column 't', header: need at least 8 rows, got {len(df)}")
     bad = np.flatnonzero(np.diff(t) <= 0)
     if bad.size:
-        raise ValueError(f"{path}: column 't', row {bad[0] + 2}: times must increase strictly "
+        raise InputError(f"{path}: column 't', row {bad[0] + 2}: times must increase strictly "
                          f"(got {t[bad[0] + 1]!r} after {t[bad[0]]!r})")
     return df

@@ -26,7 +26,7 @@ the data:
 from __future__ import annotations
 
 import logging
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -35,7 +35,7 @@ import numpy as np
 import pandas as pd
 from scipy.signal import hilbert, lfilter
 
-from ipsw9.io import Column, TableSchema, read_table, validate_table
+from ipsw9.io import Column, InputError, TableSchema, read_table, validate_table
 from ipsw9.reservoir.attributes import (
     ATTRIBUTE_NAMES,
     bandlimited_inversion,
@@ -395,15 +395,32 @@ def simulate_reservoir(
     return data, truth_table, truth
 
 
+# Plausibility ranges (documented in workflow/schemas/reservoir.schema.yaml, `poseidon`): values
+# outside are unit or typing errors (a twt of 1e308 would overflow the integer time bins).
+TWT_RANGE_MS = (0.0, 20_000.0)      # two-way time, ms: the deepest marine wells stay < 10 s
+VELOCITY_RANGE_M_S = (100.0, 20_000.0)
+RHOB_RANGE_G_CC = (0.5, 6.0)
+AMPLITUDE_MAX = 1e12                 # |seismic amplitude|, any scaling
+
+
+def _within(lo: float, hi: float) -> Callable[[np.ndarray], np.ndarray]:
+    return lambda v: (v >= lo) & (v <= hi)
+
+
 POSEIDON_SCHEMA = TableSchema((
     Column("well_id", "str"),
-    Column("twt", "float"),
-    Column("vp", "float", check=lambda v: v > 0, check_doc="> 0"),
-    Column("seis_near", "float"),
-    Column("seis_mid", "float"),
-    Column("seis_far", "float"),
-    Column("bg_vel", "float", check=lambda v: v > 0, check_doc="> 0"),
-))
+    Column("twt", "float", check=_within(*TWT_RANGE_MS),
+           check_doc=f"in [{TWT_RANGE_MS[0]:g}, {TWT_RANGE_MS[1]:g}] ms"),
+    Column("vp", "float", check=_within(*VELOCITY_RANGE_M_S),
+           check_doc=f"in [{VELOCITY_RANGE_M_S[0]:g}, {VELOCITY_RANGE_M_S[1]:g}] m/s"),
+    *(Column(f"seis_{s}", "float", check=_within(-AMPLITUDE_MAX, AMPLITUDE_MAX),
+             check_doc=f"|amplitude| <= {AMPLITUDE_MAX:g}") for s in ("near", "mid", "far")),
+    Column("bg_vel", "float", check=_within(*VELOCITY_RANGE_M_S),
+           check_doc=f"in [{VELOCITY_RANGE_M_S[0]:g}, {VELOCITY_RANGE_M_S[1]:g}] m/s"),
+), unique=("well_id", "twt"))
+
+_TARGET_RANGE = {"vp": (VELOCITY_RANGE_M_S, "m/s"), "vs": (VELOCITY_RANGE_M_S, "m/s"),
+                 "rhob": (RHOB_RANGE_G_CC, "g/cc")}
 
 POSEIDON_ATTRIBUTES = (
     "integrated_near", "integrated_mid", "integrated_far", "envelope_near", "envelope_mid",
@@ -436,13 +453,36 @@ def load_poseidon(
                          f"{list(POSEIDON_ATTRIBUTES)}")
     if target not in ("vp", "vs", "rhob"):
         raise ValueError(f"Poseidon target must be vp, vs or rhob, got {target!r}")
-    schema = TableSchema((*POSEIDON_SCHEMA.columns, Column(target, "float")))
+    (lo, hi), unit = _TARGET_RANGE[target]
+    target_col = Column(target, "float", check=_within(lo, hi),
+                        check_doc=f"in [{lo:g}, {hi:g}] {unit}")
+    schema = TableSchema((*(c for c in POSEIDON_SCHEMA.columns if c.name != target), target_col),
+                         unique=POSEIDON_SCHEMA.unique)
     raw = read_table(path, schema)
+    if len(raw) == 0:
+        raise InputError(f"{path}: no data rows")
+    raw["row"] = np.arange(1, len(raw) + 1)  # data row of the file, for error messages
     raw = raw.sort_values(["well_id", "twt"], kind="stable")
     raw["bin"] = np.floor(raw["twt"].to_numpy() / resample_ms).astype(np.int64)
+    # A gap in a well's time axis would make the running sums integrate across it.
+    step = np.diff(raw["bin"].to_numpy())
+    same_well = raw["well_id"].to_numpy()[1:] == raw["well_id"].to_numpy()[:-1]
+    gap = same_well & (step > 1)
+    if gap.any():
+        k = int(np.flatnonzero(gap)[0])
+        a, b = raw["twt"].iloc[k], raw["twt"].iloc[k + 1]
+        raise InputError(f"{path}: column 'twt', row {int(raw['row'].iloc[k + 1])}: well "
+                         f"{raw['well_id'].iloc[k]!r} has no sample between twt {a:g} and {b:g} ms"
+                         f" (a gap of more than one {resample_ms:g} ms bin; running sums would "
+                         "integrate across it)")
     cols = [target, "seis_near", "seis_mid", "seis_far", "bg_vel"]
     binned = raw.groupby(["well_id", "bin"], sort=True)[cols].mean().reset_index()
     binned["time_ms"] = (binned["bin"].to_numpy() + 0.5) * resample_ms
+    per_well = binned.groupby("well_id", sort=True).size()
+    if (per_well < 4).any():
+        w = per_well.index[np.argmax((per_well < 4).to_numpy())]
+        raise InputError(f"{path}: column 'well_id': well {w!r} spans {int(per_well[w])} "
+                         f"{resample_ms:g} ms bin(s); at least 4 are needed for its attributes")
     out = [binned[["well_id", "time_ms", target]].rename(columns={"well_id": "well"})]
     derived: dict[str, np.ndarray] = {}
     for _, g in binned.groupby("well_id", sort=True):

@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from ipsw9.io import InputError
+
 __all__ = [
     "SyntheticSection",
     "boundary_mask",
@@ -26,30 +28,53 @@ __all__ = [
 ]
 
 
+#: Largest plausible |amplitude| (documented in workflow/schemas/seismic.schema.yaml): the
+#: section is stored and transformed in float32 (max 3.4e38); sums over a tile of samples must
+#: not overflow, so amplitudes beyond 1e20 (any real scaling is far below) are refused.
+MAX_AMPLITUDE = 1e20
+#: Smallest section the chapter's local spectra, classes and layer windows can work on.
+MIN_SHAPE = 16
+
+
 def validate_image(image: np.ndarray, source: str = "<image>") -> np.ndarray:
     """Check that ``image`` is a finite, non-constant 2D section; return it as float64.
 
+    Also refused: a section smaller than :data:`MIN_SHAPE` samples or traces, and amplitudes
+    beyond :data:`MAX_AMPLITUDE` (they overflow the float32 section and spectra).
+
     Raises
     ------
-    ValueError naming ``source`` and, for a non-finite value, its row and column.
+    ValueError naming ``source`` and, for a bad value, its row and column.
     """
     arr = np.asarray(image)
     if arr.ndim != 2:
-        raise ValueError(f"{source}: expected a 2D section (rows = samples, columns = traces), "
+        raise InputError(f"{source}: expected a 2D section (rows = samples, columns = traces), "
                          f"got an array of shape {arr.shape}")
-    if arr.shape[0] < 4 or arr.shape[1] < 4:
-        raise ValueError(f"{source}: section of shape {arr.shape} is too small (need >= 4 x 4)")
+    if arr.shape[0] < MIN_SHAPE or arr.shape[1] < MIN_SHAPE:
+        raise InputError(f"{source}: section of shape {arr.shape} is too small (need >= "
+                         f"{MIN_SHAPE} x {MIN_SHAPE})")
     if not np.issubdtype(arr.dtype, np.number) or np.iscomplexobj(arr):
-        raise ValueError(f"{source}: expected real numbers, got dtype {arr.dtype}")
+        raise InputError(f"{source}: expected real numbers, got dtype {arr.dtype}")
     arr = arr.astype(np.float64, copy=False)
     bad = ~np.isfinite(arr)
     if bad.any():
         r, c = np.argwhere(bad)[0]
-        raise ValueError(f"{source}: non-finite value {float(arr[r, c])} at row {r}, column {c} "
+        raise InputError(f"{source}: non-finite value {float(arr[r, c])} at row {r}, column {c} "
                          f"({int(bad.sum())} non-finite values in all)")
+    big = np.abs(arr) > MAX_AMPLITUDE
+    if big.any():
+        r, c = np.argwhere(big)[0]
+        raise InputError(f"{source}: amplitude {float(arr[r, c]):g} at row {r}, column {c} is "
+                         f"beyond the plausible {MAX_AMPLITUDE:g} (the float32 section and its "
+                         "spectra would overflow); rescale the data")
     if np.ptp(arr) == 0:
-        raise ValueError(f"{source}: the section is constant (every sample = {float(arr.flat[0])}); "
+        raise InputError(f"{source}: the section is constant (every sample = {float(arr.flat[0])}); "
                          "it has no local spectra")
+    # The section is stored as float32: amplitudes too small for it all become 0 (or one value).
+    if np.ptp(arr.astype(np.float32)) == 0:
+        raise InputError(f"{source}: the section is constant once stored as float32 (amplitudes "
+                         f"around {float(np.abs(arr).max()):g} are below its range); rescale the "
+                         "data")
     return arr
 
 
@@ -57,17 +82,17 @@ def _crop_decimate(arr: np.ndarray, crop: Sequence[int] | None, decimate: Sequen
                    source: str) -> np.ndarray:
     if crop is not None:
         if len(crop) != 4:
-            raise ValueError(f"{source}: crop must be [row0, row1, col0, col1], got {crop!r}")
+            raise InputError(f"{source}: crop must be [row0, row1, col0, col1], got {crop!r}")
         r0, r1, c0, c1 = (int(v) for v in crop)
         ny, nx = arr.shape
         if not (0 <= r0 < r1 <= ny and 0 <= c0 < c1 <= nx):
-            raise ValueError(f"{source}: crop {list(crop)} empty or outside the section of shape "
+            raise InputError(f"{source}: crop {list(crop)} empty or outside the section of shape "
                              f"{arr.shape} (need 0 <= row0 < row1 <= {ny}, 0 <= col0 < col1 <= {nx})")
         arr = arr[r0:r1, c0:c1]
     if decimate is not None:
         dy, dx = (int(v) for v in decimate)
         if dy < 1 or dx < 1:
-            raise ValueError(f"{source}: decimation factors must be >= 1, got {list(decimate)}")
+            raise InputError(f"{source}: decimation factors must be >= 1, got {list(decimate)}")
         arr = arr[::dy, ::dx]
     return arr
 
@@ -95,18 +120,22 @@ def load_image(path: str | os.PathLike[str], *, crop: Sequence[int] | None = Non
     if suffix == ".npy":
         try:
             arr = np.load(p, mmap_mode="r", allow_pickle=False)
-        except ValueError as exc:
-            raise ValueError(f"{p}: not a plain numeric .npy array ({exc})") from exc
+        except (ValueError, OSError, EOFError) as exc:
+            raise InputError(f"{p}: not a plain numeric .npy array "
+                             f"({str(exc).splitlines()[0][:160] if str(exc) else 'unreadable'})"
+                             ) from None
     elif suffix in (".sgy", ".segy"):
         import segyio
 
         try:
             with segyio.open(str(p), "r", ignore_geometry=True) as f:
                 arr = np.asarray(f.trace.raw[:], dtype=np.float64).T
-        except (RuntimeError, OSError) as exc:
-            raise ValueError(f"{p}: not a readable SEG-Y file ({exc})") from exc
+        except (RuntimeError, OSError, ValueError, IndexError, MemoryError) as exc:
+            raise InputError(f"{p}: not a readable SEG-Y file "
+                             f"({str(exc).splitlines()[0][:160] if str(exc) else 'unreadable'})"
+                             ) from None
     else:
-        raise ValueError(f"{p}: unsupported section format '{suffix}' (use .npy or .sgy/.segy)")
+        raise InputError(f"{p}: unsupported section format '{suffix}' (use .npy or .sgy/.segy)")
     if arr.ndim != 2 or not np.issubdtype(arr.dtype, np.number) or np.iscomplexobj(arr):
         return validate_image(arr, str(p))  # raises with the shape or the dtype
     arr = _crop_decimate(arr, crop, decimate, str(p))

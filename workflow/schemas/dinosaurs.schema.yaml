@@ -9,6 +9,8 @@ properties:
     description: >
       Measurement table (CSV or Parquet): taxon, group (biped | quadruped), tail_length_m,
       leg_length_m, tail_radius_m (> 0); optional total_length_m, mass_kg, source.
+      Plausibility ranges (larger is a unit error): tail_length_m <= 100, leg_length_m <= 30,
+      tail_radius_m <= 10, total_length_m <= 200, mass_kg <= 1e6.
       null = the seeded allometric generator (rule simulate_dinosaurs).
     type: ["string", "null"]
     default: null

@@ -7,7 +7,10 @@ additionalProperties: false
 default: {}
 properties:
   panel:
-    description: long panel (Parquet/CSV) with date, asset, return (fraction) and factor columns
+    description: >
+      long panel (Parquet/CSV) with date, asset, return (fraction) and factor columns; returns in
+      (-1, 10] (-100 % to +1000 % a month), consecutive months, one row per (month, asset), at
+      least 2 assets and 4 months with returns.
     type: [string, "null"]
     default: null
     x-input-file: true
@@ -17,7 +20,9 @@ properties:
     items: {type: string}
     default: null
   french_industries:
-    description: a Kenneth French industry portfolio CSV (e.g. 49_Industry_Portfolios.CSV)
+    description: >
+      a Kenneth French industry portfolio CSV (e.g. 49_Industry_Portfolios.CSV); each table's
+      dates consecutive and increasing, returns in (-100, 1000] percent (-99.99 = missing).
     type: [string, "null"]
     default: null
     x-input-file: true
@@ -26,7 +31,9 @@ properties:
     enum: [value, equal]
     default: value
   sp500_returns:
-    description: the 200-stock S&P 500 monthly return CSV (sp500_rets.csv)
+    description: >
+      the 200-stock S&P 500 monthly return CSV (sp500_rets.csv); sp500_dates consecutive
+      increasing YYYY-MM, returns in (-1, 10] (fractions).
     type: [string, "null"]
     default: null
     x-input-file: true

@@ -10,6 +10,8 @@ properties:
     description: >
       Movement path of a heel-toe contact phase (CSV or Parquet; columns t [s], x, y, z [m],
       roll, pitch, yaw [rad]). null = the seeded generator's documented synthetic path.
+      Plausibility ranges: 0 <= t <= 3600 s increasing strictly, |x|, |y|, |z| <= 10 m,
+      |roll|, |pitch|, |yaw| < pi/2; at least 8 rows.
     type: ["string", "null"]
     default: null
     x-input-file: true

@@ -11,6 +11,9 @@ properties:
     description: >
       Table (Parquet or CSV) of well, time, target and attribute columns (input_format table),
       or the Poseidon well file (input_format poseidon). null = the seeded generator.
+      Plausibility ranges: time (twt) in [0, 20000] ms, coordinates |x|, |y| <= 1e8 m, target
+      and attributes |v| <= 1e12; Poseidon vp, vs, bg_vel in [100, 20000] m/s, rhob in
+      [0.5, 6] g/cc, one row per (well, twt) and no gap of more than one resample_ms bin.
     type: [string, "null"]
     default: null
     x-input-file: true

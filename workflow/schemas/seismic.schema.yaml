@@ -6,7 +6,10 @@ type: object
 additionalProperties: false
 properties:
   image:
-    description: section as .npy (rows = samples, columns = traces) or SEG-Y (.sgy/.segy); null = synthetic
+    description: >
+      section as .npy (rows = samples, columns = traces) or SEG-Y (.sgy/.segy); null = synthetic.
+      At least 16 x 16 samples, finite, |amplitude| <= 1e20 and not constant once stored as
+      float32.
     type: ["string", "null"]
     default: null
     x-input-file: true

@@ -64,6 +64,19 @@ GARDNER_B = 0.25
 RESERVED = ("well", "time_ms", "target", "x_m", "y_m")
 
 
+# Plausibility ranges (documented in workflow/schemas/reservoir.schema.yaml, `poseidon`): values
+# outside are unit or typing errors (a twt of 1e308 would overflow the integer time bins).
+TWT_RANGE_MS = (0.0, 20_000.0)      # two-way time, ms: the deepest marine wells stay < 10 s
+VELOCITY_RANGE_M_S = (100.0, 20_000.0)
+RHOB_RANGE_G_CC = (0.5, 6.0)
+AMPLITUDE_MAX = 1e12                 # |seismic amplitude| or any attribute/target, any scaling
+COORDINATE_MAX_M = 1e8               # |easting|, |northing|: beyond the Earth's circumference
+
+
+def _within(lo: float, hi: float) -> Callable[[np.ndarray], np.ndarray]:
+    return lambda v: (v >= lo) & (v <= hi)
+
+
 def dataset_schema(features: Sequence[str], coordinates: bool) -> TableSchema:
     """Schema of the normalised dataset table passed between rules."""
     cols = [Column("well", "str"), Column("time_ms", "float"), Column("target", "float")]
@@ -178,9 +191,15 @@ def prepare_dataset(
             vals = pd.to_numeric(df[c], errors="coerce")
             ok_type = vals.notna() | df[c].isna()
             df[c] = df[c].where(~ok_type, vals.replace([np.inf, -np.inf], np.nan))
+    def plausible(c: str) -> Column:
+        lo, hi = (TWT_RANGE_MS if c == time_column else
+                   (-COORDINATE_MAX_M, COORDINATE_MAX_M) if c in coord_cols else
+                   (-AMPLITUDE_MAX, AMPLITUDE_MAX))
+        return Column(c, "float", nullable=nullable, check=_within(lo, hi),
+                      check_doc=f"in [{lo:g}, {hi:g}]")
+
     schema = TableSchema(
-        (Column(well_column, "str"),
-         *(Column(c, "float", nullable=nullable) for c in numeric)),
+        (Column(well_column, "str"), *(plausible(c) for c in numeric)),
         unique=(well_column, time_column),
     )
     df = validate_table(df, schema, source=source)
@@ -393,18 +412,6 @@ def simulate_reservoir(
             / np.var(data["velocity"])),
     }
     return data, truth_table, truth
-
-
-# Plausibility ranges (documented in workflow/schemas/reservoir.schema.yaml, `poseidon`): values
-# outside are unit or typing errors (a twt of 1e308 would overflow the integer time bins).
-TWT_RANGE_MS = (0.0, 20_000.0)      # two-way time, ms: the deepest marine wells stay < 10 s
-VELOCITY_RANGE_M_S = (100.0, 20_000.0)
-RHOB_RANGE_G_CC = (0.5, 6.0)
-AMPLITUDE_MAX = 1e12                 # |seismic amplitude|, any scaling
-
-
-def _within(lo: float, hi: float) -> Callable[[np.ndarray], np.ndarray]:
-    return lambda v: (v >= lo) & (v <= hi)
 
 
 POSEIDON_SCHEMA = TableSchema((

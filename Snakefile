@@ -12,6 +12,7 @@ configfile: str(Path(workflow.basedir, "config", "config.yaml"))
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/runlock.smk"
+include: "workflow/rules/provenance.smk"
 
 
 # Chapters land one by one; each rule file registers its final targets in CHAPTER_TARGETS.

@@ -234,3 +234,60 @@ def test_9_a_second_checkout_runs_its_own_code_and_records_its_own_commit(tmp_pa
     log = next((wd / "results" / "logs").rglob("simulate_dinosaurs*.log")).read_text()
     assert "ran the edited checkout" in log
     assert not (wd / SMALL_TARGET).exists()
+
+
+# --- 8: provenance that cannot lie ----------------------------------------------------------------
+
+def _user_measurements(wd: Path) -> tuple[Path, Path]:
+    sys.path.insert(0, str(ROOT / "tests"))
+    from test_loaders_hostile import write_dinosaurs
+
+    wd.mkdir(exist_ok=True)
+    data = wd / "m.csv"
+    write_dinosaurs(data)
+    cfg = wd / "cfg.yaml"
+    cfg.write_text(f"dinosaurs:\n  measurements: {data}\n")
+    return data, cfg
+
+
+def test_8_new_content_with_an_older_mtime_still_reruns_the_reading_rule(tmp_path):
+    wd = tmp_path / "wd"
+    data, cfg = _user_measurements(wd)
+    target = "results/dinosaurs/measurements_valid.parquet"
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), "--directory", str(wd),
+           "--configfile", str(TEST_CONFIG), str(cfg), "--cores", "1", target]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120, env=ENV)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    st = data.stat()
+    lines = data.read_text().splitlines()
+    fields = lines[1].split(",")
+    fields[2] = "5.5"  # tail_length_m of the first taxon
+    lines[1] = ",".join(fields)
+    data.write_text("\n".join(lines) + "\n")
+    os.utime(data, ns=(st.st_atime_ns - 10**10, st.st_mtime_ns - 10**10))  # as cp -p would
+    dry = subprocess.run([*cmd, "-n"], capture_output=True, text=True, timeout=120, env=ENV)
+    assert "validate_dinosaurs" in dry.stdout + dry.stderr
+    assert "Nothing to be done" not in dry.stdout + dry.stderr
+
+
+def test_8_a_file_replaced_mid_run_stops_the_job_and_the_summary(tmp_path, monkeypatch):
+    import json
+
+    from ipsw9.dinosaurs.data import MEASUREMENTS
+    from ipsw9.io import INPUT_DIGESTS_ENV, InputError, read_table
+    from ipsw9.provenance import sha256_file, write_summary
+
+    data, _ = _user_measurements(tmp_path / "wd")
+    recorded = sha256_file(data)  # as hashed when the DAG was built
+    monkeypatch.setenv(INPUT_DIGESTS_ENV, json.dumps({str(data.resolve()): recorded}))
+    read_table(data, MEASUREMENTS)  # unchanged: reads
+    summary = tmp_path / "summary.json"
+    write_summary(summary, {"n": 1}, chapter="dinosaurs", inputs=[data], synthetic=False)
+    assert recorded in summary.read_text()
+    summary.unlink()
+    data.write_text(data.read_text().replace("biped", "quadruped", 1))  # replaced mid-run
+    with pytest.raises(InputError, match="changed since this run started"):
+        read_table(data, MEASUREMENTS)
+    with pytest.raises(InputError, match="changed since this run started"):
+        write_summary(summary, {"n": 1}, chapter="dinosaurs", inputs=[data], synthetic=False)
+    assert not summary.exists()

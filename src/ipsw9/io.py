@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import hashlib
 import io as _io
 import json
 import math
@@ -39,6 +40,7 @@ __all__ = [
     "TableSchema",
     "atomic_path",
     "binary_format",
+    "check_input_digest",
     "date_order_problem",
     "read_csv_checked",
     "read_parquet_checked",
@@ -306,6 +308,40 @@ def binary_format(head: bytes) -> str | None:
     return None
 
 
+#: Environment variable holding ``{absolute path: SHA-256}`` of the user files a job reads, as
+#: hashed when the run's DAG was built (``reading()`` in ``workflow/rules/provenance.smk``).
+INPUT_DIGESTS_ENV = "IPSW9_INPUT_SHA256"
+
+
+def expected_digest(path: str | os.PathLike[str]) -> str | None:
+    """The SHA-256 this run recorded for ``path`` when it started, if any."""
+    text = os.environ.get(INPUT_DIGESTS_ENV)
+    if not text:
+        return None
+    return json.loads(text).get(str(Path(path).resolve()))
+
+
+def check_input_digest(path: str | os.PathLike[str], data: bytes | None = None) -> str:
+    """SHA-256 of a user file as read now (``data``: the bytes read), checked against the run's.
+
+    Raises :class:`InputError` when the file no longer holds what it held when the run started
+    (replaced mid-run): the numbers computed from it would not belong to the recorded hash.
+    """
+    if data is not None:
+        digest = hashlib.sha256(data).hexdigest()
+    else:
+        h = hashlib.sha256()
+        with open(path, "rb") as fh:
+            while block := fh.read(1 << 20):
+                h.update(block)
+        digest = h.hexdigest()
+    expected = expected_digest(path)
+    if expected is not None and digest != expected:
+        raise InputError(f"{path}: changed since this run started (SHA-256 {digest[:12]}..., "
+                         f"recorded {expected[:12]}...); rerun to use the new content")
+    return digest
+
+
 def date_order_problem(ordinal: np.ndarray, unit: str = "month") -> tuple[int, str] | None:
     """First position breaking a consecutive, increasing calendar, and what breaks it.
 
@@ -342,6 +378,7 @@ def read_csv_checked(path: str | os.PathLike[str], *, encoding: str = "utf-8",
     """
     p = Path(path)
     raw = p.read_bytes()
+    check_input_digest(p, raw)  # the bytes parsed are the bytes the run recorded
     if not raw.strip():
         raise InputError(f"{p}: empty file (no header, no rows)")
     what = binary_format(raw[:8])
@@ -404,6 +441,7 @@ def read_parquet_checked(path: str | os.PathLike[str],
         raise InputError(f"{p}: not a Parquet file ({what})")
     if tail != b"PAR1":
         raise InputError(f"{p}: truncated Parquet file (no footer)")
+    check_input_digest(p)
     try:
         df = pd.read_parquet(p, columns=list(columns) if columns else None)
     except Exception as e:  # pyarrow raises many types (ArrowInvalid, OSError, ...)

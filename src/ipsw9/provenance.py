@@ -7,6 +7,7 @@ No timestamps are written, so two runs with the same inputs and config give iden
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
 import subprocess
@@ -15,12 +16,41 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-from ipsw9.io import write_json
+from ipsw9.io import check_input_digest, write_json
 
 PACKAGES = (
     "ipsw9", "numpy", "scipy", "pandas", "statsmodels", "scikit-learn", "pygam", "pyarrow",
     "matplotlib", "snakemake", "segyio", "arch",
 )
+
+
+def input_digest(path: str | os.PathLike[str], cache: str | os.PathLike[str]) -> str:
+    """SHA-256 of ``path``, cached in the JSON file ``cache`` by (device, inode, size, mtime,
+    ctime): an unchanged file is not re-read at every DAG build, and any change of content
+    (even one that restores an older mtime, as ``cp -p`` and ``tar x`` do) changes the ctime,
+    which no user can set, so it is hashed again.
+    """
+    import json
+
+    st = os.stat(path)
+    key = str(Path(path).resolve())
+    stamp = [st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns]
+    cache = Path(cache)
+    try:
+        known = json.loads(cache.read_text())
+    except (OSError, ValueError):
+        known = {}
+    hit = known.get(key)
+    if isinstance(hit, dict) and hit.get("stat") == stamp:
+        return str(hit["sha256"])
+    digest = sha256_file(path)
+    known[key] = {"stat": stamp, "sha256": digest}
+    with contextlib.suppress(OSError):
+        cache.parent.mkdir(parents=True, exist_ok=True)
+        tmp = cache.with_name(f".{cache.name}.{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(known, indent=1, sort_keys=True))
+        os.replace(tmp, cache)
+    return digest
 
 
 def sha256_file(path: str | os.PathLike[str], chunk_bytes: int = 1 << 20) -> str:
@@ -73,8 +103,11 @@ def git_commit(cwd: str | os.PathLike[str] | None = None) -> str | None:
 def provenance(
     inputs: Iterable[str | os.PathLike[str]] = (), config: Mapping[str, Any] | None = None
 ) -> dict[str, Any]:
+    # check_input_digest: the SHA-256 the run recorded when it started, which every job that
+    # read the file verified against the bytes it parsed; a file replaced since is an error,
+    # never a new hash over numbers computed from the old content.
     return {
-        "inputs": {str(p): sha256_file(p) for p in inputs},
+        "inputs": {str(p): check_input_digest(p) for p in inputs},
         "config": dict(config or {}),
         "packages": package_versions(),
         "git_commit": git_commit(),

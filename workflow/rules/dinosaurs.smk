@@ -36,7 +36,7 @@ rule validate_dinosaurs:
         table=f"{DINO}/measurements_valid.parquet",
         dropped=f"{DINO}/dropped_rows.parquet",
     params:
-        run=step("dinosaurs/validate.py"),
+        run=reading([DINO_INPUT], step("dinosaurs/validate.py")),
         cfg=as_json({"drop_bad_rows": DINO_CFG["drop_bad_rows"]}),
     log:
         f"{LOGS}/dinosaurs/validate_dinosaurs.log",
@@ -150,7 +150,7 @@ rule summary_dinosaurs:
     output:
         summary=f"{DINO}/summary.json",
     params:
-        run=step("dinosaurs/summary.py"),
+        run=reading([DINO_INPUT], step("dinosaurs/summary.py")),
         cfg=as_json(DINO_CFG),
         truth=lambda wildcards, input: f"--truth {input.truth[0]}" if input.truth else "",
     log:

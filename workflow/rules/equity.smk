@@ -44,7 +44,7 @@ rule prepare_equity:
         panel=f"{EQ_DIR}/panel.parquet",
         info=f"{EQ_DIR}/panel_info.json",
     params:
-        run=step("equity/prepare.py"),
+        run=reading([EQ_INPUT], step("equity/prepare.py")),
         cfg=as_json({k: EQ[k] for k in ("factors", "french_weighting", "start", "end")}),
         source=EQ_SOURCE,
         synthetic="--synthetic" if EQ_SYNTHETIC else "",
@@ -243,7 +243,7 @@ rule summary_equity:
     output:
         summary=f"{EQ_DIR}/summary.json",
     params:
-        run=step("equity/summary.py"),
+        run=reading([EQ_INPUT], step("equity/summary.py")),
         cfg=as_json(EQ),
         truth=EQ_TRUTH_ARG,
     log:

@@ -72,7 +72,7 @@ rule footwear_stewart:
         table=f"{FW_OUT}/stewart_paths.parquet",
         json=f"{FW_OUT}/stewart.json",
     params:
-        run=step("footwear/stewart_paths.py"),
+        run=reading([FW_PATH], step("footwear/stewart_paths.py")),
         cfg=as_json(FW["stewart"]),
     log:
         f"{LOGS}/footwear/footwear_stewart.log",
@@ -93,7 +93,7 @@ rule footwear_force_control:
         table=f"{FW_OUT}/force_control.parquet",
         json=f"{FW_OUT}/force_control.json",
     params:
-        run=step("footwear/force_control.py"),
+        run=reading([FW_PATH], step("footwear/force_control.py")),
         cfg=as_json(FW["force"]),
         elastic=as_json(FW["elastic"]),
     log:
@@ -141,7 +141,7 @@ rule footwear_figures:
             for k, v in FW_FIGURES.items()
         },
     params:
-        run=step("footwear/figures.py"),
+        run=reading([FW_PATH], step("footwear/figures.py")),
         knots=as_json(FW["force"]["knots"]),
         synthetic=FW["path_file"] is None,
         outdir=lambda wildcards, output: os.path.dirname(output[0]),
@@ -169,7 +169,7 @@ rule footwear_summary:
     output:
         json=f"{FW_OUT}/summary.json",
     params:
-        run=step("footwear/summary.py"),
+        run=reading([FW_PATH], step("footwear/summary.py")),
         cfg=as_json(FW),
     log:
         f"{LOGS}/footwear/footwear_summary.log",

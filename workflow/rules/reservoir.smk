@@ -41,7 +41,7 @@ rule prepare_reservoir:
         dataset=f"{RES_DIR}/dataset.parquet",
         meta=f"{RES_DIR}/dataset.json",
     params:
-        run=step("reservoir/prepare.py"),
+        run=reading([RES_RAW], step("reservoir/prepare.py")),
         cfg=as_json({k: RES[k] for k in RES_INPUT_KEYS}),
         synthetic="--synthetic" if RES_SYNTHETIC else "",
     log:
@@ -177,7 +177,7 @@ rule summary_reservoir:
     output:
         summary=f"{RES_DIR}/summary.json",
     params:
-        run=step("reservoir/summary.py"),
+        run=reading([RES_RAW], step("reservoir/summary.py")),
         cfg=as_json(RES),
         truth=(
             f"--truth-table {RES_DIR}/simulated/truth.parquet" if RES_SYNTHETIC else ""

@@ -43,7 +43,7 @@ rule prepare_seismic:
         image=f"{SEIS_OUT}/image.npy",
         meta=f"{SEIS_OUT}/image.json",
     params:
-        run=step("seismic/prepare.py"),
+        run=reading([SEIS["image"]], step("seismic/prepare.py")),
         cfg=as_json({k: SEIS[k] for k in ("crop", "decimate", "sample_interval", "sample_unit",
                                           "trace_spacing")}),
         synth="--synthetic" if SEIS_SYNTH else "",
@@ -257,7 +257,7 @@ rule summary_seismic:
     output:
         summary=f"{SEIS_OUT}/summary.json",
     params:
-        run=step("seismic/summary.py"),
+        run=reading([SEIS["image"]], step("seismic/summary.py")),
         cfg=as_json(SEIS),
     log:
         f"{LOGS}/seismic/summary_seismic.log",

@@ -20,7 +20,13 @@ import numpy as np
 import pandas as pd
 
 from ipsw9.equity.panel import MAX_MONTHLY_RETURN, Panel, check_panel
-from ipsw9.io import InputError, binary_format, date_order_problem, read_csv_checked
+from ipsw9.io import (
+    InputError,
+    binary_format,
+    check_input_digest,
+    date_order_problem,
+    read_csv_checked,
+)
 
 __all__ = ["industry_panel", "read_french_tables", "return_characteristics", "sp500_panel"]
 
@@ -43,6 +49,7 @@ def read_french_tables(path: str | Path) -> dict[str, pd.DataFrame]:
     """
     p = Path(path)
     raw = p.read_bytes()
+    check_input_digest(p, raw)
     if not raw.strip():
         raise InputError(f"{p}: empty file")
     if b"\0" in raw[:65536] or binary_format(raw[:8]):

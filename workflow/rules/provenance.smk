@@ -1,0 +1,33 @@
+# Provenance that cannot lie (src/ipsw9/provenance.py, ipsw9.io.check_input_digest): every rule
+# that reads a user's file gets that file's SHA-256, hashed when the DAG is built, in its command.
+#  - A content change reruns the rule through the params trigger, even when the new file carries
+#    an older mtime (cp -p, tar x).
+#  - The job checks the bytes it parses against that hash, and the summary records it only after
+#    checking again, so a file replaced mid-run stops the run instead of being recorded with the
+#    new hash over numbers computed from the old content.
+
+import shlex as _shlex
+
+from ipsw9.provenance import input_digest as _input_digest  # noqa: E402
+
+_DIGEST_CACHE = os.path.join(".snakemake", "ipsw9-input-sha256.json")
+
+
+def reading(paths, command):
+    """``command`` (from step()) preceded by the SHA-256 of each user file in ``paths``.
+
+    Files the workflow writes itself (under RESULTS) are skipped: their content is Snakemake's
+    to track, and they are rewritten during a run.
+    """
+    results = Path(RESULTS).resolve()
+    digests = {}
+    for p in paths:
+        if not p or not Path(p).is_file():
+            continue
+        full = Path(p).resolve()
+        if full.is_relative_to(results):
+            continue
+        digests[str(full)] = _input_digest(full, _DIGEST_CACHE)
+    if not digests:
+        return command
+    return f"IPSW9_INPUT_SHA256={_shlex.quote(json.dumps(digests, sort_keys=True))} {command}"

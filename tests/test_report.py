@@ -45,3 +45,15 @@ def test_overview_escapes_and_flattens_headline():
     assert "[1.1, 1.4]" in page
     assert "&lt;b&gt;x&lt;/b&gt;" in page
     assert "synthetic" in page
+
+
+def test_10_benchmarks_hold_only_this_runs_jobs(tmp_path):
+    """A partial rerun at t=1000 reran one 23 s job: earlier runs' files (a full 343 s run, a
+    tile that no longer exists) must not be counted."""
+    _bench(tmp_path / "seismic" / "transform_tile_7.tsv", 300.0, 400.0)  # stale tile, old run
+    _bench(tmp_path / "seismic" / "gather.tsv", 43.0, 443.0)             # old run
+    _bench(tmp_path / "dinosaurs" / "scaling.tsv", 23.0, 1023.0)          # this run
+    table, wall = collect_benchmarks(tmp_path, since=1000.0)
+    assert table["rule"].tolist() == ["scaling"]
+    assert wall == pytest.approx(23.0)
+    assert collect_benchmarks(tmp_path)[1] == pytest.approx(923.0)  # without: the misleading span

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +25,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--figure", required=True, type=Path)
     args = ap.parse_args(argv)
     configure_logging()
-    table, wall = collect_benchmarks(args.bench_dir)
+    # Only the jobs of this run (see workflow/rules/runlock.smk, which sets the start time).
+    started = os.environ.get("IPSW9_RUN_STARTED")
+    table, wall = collect_benchmarks(args.bench_dir, float(started) if started else None)
     # The report job's own timing is not yet written when this runs.
     write_table(table, args.out, BENCHMARK_SCHEMA)
     per_chapter = table.groupby("chapter")["wall_s"].sum().round(3).to_dict()

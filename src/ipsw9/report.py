@@ -31,8 +31,13 @@ BENCHMARK_SCHEMA = TableSchema(
 )
 
 
-def collect_benchmarks(bench_dir: str | os.PathLike[str]) -> tuple[pd.DataFrame, float]:
+def collect_benchmarks(bench_dir: str | os.PathLike[str], since: float | None = None
+                       ) -> tuple[pd.DataFrame, float]:
     """Per-rule timings from ``bench_dir/<chapter>/<rule>.tsv`` and the whole run's wall time.
+
+    ``since`` (seconds since the epoch; the run's start, ``$IPSW9_RUN_STARTED``): only files
+    written since count, so the table holds the jobs of this run, not those of earlier runs
+    (a partial rerun is not reported as the full run, a tile that no longer exists is absent).
 
     Returns
     -------
@@ -42,6 +47,8 @@ def collect_benchmarks(bench_dir: str | os.PathLike[str]) -> tuple[pd.DataFrame,
     """
     rows = []
     for f in sorted(Path(bench_dir).rglob("*.tsv")):
+        if since is not None and f.stat().st_mtime < since:
+            continue
         t = pd.read_csv(f, sep="\t")
         if t.empty:
             continue

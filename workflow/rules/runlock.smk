@@ -20,3 +20,5 @@ onstart:
         print(f"ipsw9: ended job process {_pid} orphaned by an earlier, killed run",
               file=sys.stderr)
     os.environ[_runlock.RUN_ENV] = _runlock.run_token()
+    # results/benchmarks.parquet counts only the jobs of this run (rule pipeline_benchmarks).
+    os.environ["IPSW9_RUN_STARTED"] = repr(__import__("time").time())

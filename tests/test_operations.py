@@ -100,6 +100,13 @@ def _headlines(workdir: Path) -> dict[str, dict]:
 
 
 def _assert_same_results(a: Path, b: Path) -> None:
+    # Byte for byte, except the tables that still carry a wall-clock column (issue 13, item 10).
+    for chapter in LANDED:
+        for fa in sorted((a / "results" / chapter).rglob("*.parquet")):
+            fb = b / fa.relative_to(a)
+            if fa.read_bytes() != fb.read_bytes():
+                timed = [c for c in pd.read_parquet(fa).columns if MEASURED_SPEED.search(str(c))]
+                assert timed, f"{fa.relative_to(a)} differs in its bytes between the runs"
     ta, tb = _tables(a), _tables(b)
     assert ta.keys() == tb.keys()
     for name in ta:

@@ -42,6 +42,7 @@ __all__ = [
     "binary_format",
     "check_input_digest",
     "date_order_problem",
+    "expected_digest",
     "read_csv_checked",
     "read_parquet_checked",
     "read_table",
@@ -378,7 +379,8 @@ def read_csv_checked(path: str | os.PathLike[str], *, encoding: str = "utf-8",
     """
     p = Path(path)
     raw = p.read_bytes()
-    check_input_digest(p, raw)  # the bytes parsed are the bytes the run recorded
+    if expected_digest(p) is not None:
+        check_input_digest(p, raw)  # the bytes parsed are the bytes the run recorded
     if not raw.strip():
         raise InputError(f"{p}: empty file (no header, no rows)")
     what = binary_format(raw[:8])
@@ -441,7 +443,8 @@ def read_parquet_checked(path: str | os.PathLike[str],
         raise InputError(f"{p}: not a Parquet file ({what})")
     if tail != b"PAR1":
         raise InputError(f"{p}: truncated Parquet file (no footer)")
-    check_input_digest(p)
+    if expected_digest(p) is not None:
+        check_input_digest(p)
     try:
         df = pd.read_parquet(p, columns=list(columns) if columns else None)
     except Exception as e:  # pyarrow raises many types (ArrowInvalid, OSError, ...)

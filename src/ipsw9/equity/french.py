@@ -25,6 +25,7 @@ from ipsw9.io import (
     binary_format,
     check_input_digest,
     date_order_problem,
+    expected_digest,
     read_csv_checked,
 )
 
@@ -49,7 +50,8 @@ def read_french_tables(path: str | Path) -> dict[str, pd.DataFrame]:
     """
     p = Path(path)
     raw = p.read_bytes()
-    check_input_digest(p, raw)
+    if expected_digest(p) is not None:
+        check_input_digest(p, raw)
     if not raw.strip():
         raise InputError(f"{p}: empty file")
     if b"\0" in raw[:65536] or binary_format(raw[:8]):

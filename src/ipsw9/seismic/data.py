@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from ipsw9.io import InputError, check_input_digest
+from ipsw9.io import InputError, check_input_digest, expected_digest
 
 __all__ = [
     "SyntheticSection",
@@ -117,7 +117,8 @@ def load_image(path: str | os.PathLike[str], *, crop: Sequence[int] | None = Non
     if not p.is_file():
         raise FileNotFoundError(f"{p}: no such file")
     suffix = p.suffix.lower()
-    check_input_digest(p)  # still the file the run recorded when it started
+    if expected_digest(p) is not None:
+        check_input_digest(p)  # still the file the run recorded when it started
     if suffix == ".npy":
         try:
             arr = np.load(p, mmap_mode="r", allow_pickle=False)

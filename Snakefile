@@ -16,6 +16,8 @@ configfile: str(Path(IPSW9_ROOT, "config", "config.yaml"))
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/data.smk"
+include: "workflow/rules/runlock.smk"
+include: "workflow/rules/provenance.smk"
 
 
 # Chapters land one by one; each rule file registers its final targets in CHAPTER_TARGETS.

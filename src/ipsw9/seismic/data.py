@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from ipsw9.io import InputError, check_input_digest, expected_digest
+
 __all__ = [
     "SyntheticSection",
     "boundary_mask",
@@ -27,30 +29,53 @@ __all__ = [
 ]
 
 
+#: Largest plausible |amplitude| (documented in workflow/schemas/seismic.schema.yaml): the
+#: section is stored and transformed in float32 (max 3.4e38); sums over a tile of samples must
+#: not overflow, so amplitudes beyond 1e20 (any real scaling is far below) are refused.
+MAX_AMPLITUDE = 1e20
+#: Smallest section the chapter's local spectra, classes and layer windows can work on.
+MIN_SHAPE = 16
+
+
 def validate_image(image: np.ndarray, source: str = "<image>") -> np.ndarray:
     """Check that ``image`` is a finite, non-constant 2D section; return it as float64.
 
+    Also refused: a section smaller than :data:`MIN_SHAPE` samples or traces, and amplitudes
+    beyond :data:`MAX_AMPLITUDE` (they overflow the float32 section and spectra).
+
     Raises
     ------
-    ValueError naming ``source`` and, for a non-finite value, its row and column.
+    ValueError naming ``source`` and, for a bad value, its row and column.
     """
     arr = np.asarray(image)
     if arr.ndim != 2:
-        raise ValueError(f"{source}: expected a 2D section (rows = samples, columns = traces), "
+        raise InputError(f"{source}: expected a 2D section (rows = samples, columns = traces), "
                          f"got an array of shape {arr.shape}")
-    if arr.shape[0] < 4 or arr.shape[1] < 4:
-        raise ValueError(f"{source}: section of shape {arr.shape} is too small (need >= 4 x 4)")
+    if arr.shape[0] < MIN_SHAPE or arr.shape[1] < MIN_SHAPE:
+        raise InputError(f"{source}: section of shape {arr.shape} is too small (need >= "
+                         f"{MIN_SHAPE} x {MIN_SHAPE})")
     if not np.issubdtype(arr.dtype, np.number) or np.iscomplexobj(arr):
-        raise ValueError(f"{source}: expected real numbers, got dtype {arr.dtype}")
+        raise InputError(f"{source}: expected real numbers, got dtype {arr.dtype}")
     arr = arr.astype(np.float64, copy=False)
     bad = ~np.isfinite(arr)
     if bad.any():
         r, c = np.argwhere(bad)[0]
-        raise ValueError(f"{source}: non-finite value {float(arr[r, c])} at row {r}, column {c} "
+        raise InputError(f"{source}: non-finite value {float(arr[r, c])} at row {r}, column {c} "
                          f"({int(bad.sum())} non-finite values in all)")
+    big = np.abs(arr) > MAX_AMPLITUDE
+    if big.any():
+        r, c = np.argwhere(big)[0]
+        raise InputError(f"{source}: amplitude {float(arr[r, c]):g} at row {r}, column {c} is "
+                         f"beyond the plausible {MAX_AMPLITUDE:g} (the float32 section and its "
+                         "spectra would overflow); rescale the data")
     if np.ptp(arr) == 0:
-        raise ValueError(f"{source}: the section is constant (every sample = {float(arr.flat[0])}); "
+        raise InputError(f"{source}: the section is constant (every sample = {float(arr.flat[0])}); "
                          "it has no local spectra")
+    # The section is stored as float32: amplitudes too small for it all become 0 (or one value).
+    if np.ptp(arr.astype(np.float32)) == 0:
+        raise InputError(f"{source}: the section is constant once stored as float32 (amplitudes "
+                         f"around {float(np.abs(arr).max()):g} are below its range); rescale the "
+                         "data")
     return arr
 
 
@@ -58,17 +83,17 @@ def _crop_decimate(arr: np.ndarray, crop: Sequence[int] | None, decimate: Sequen
                    source: str) -> np.ndarray:
     if crop is not None:
         if len(crop) != 4:
-            raise ValueError(f"{source}: crop must be [row0, row1, col0, col1], got {crop!r}")
+            raise InputError(f"{source}: crop must be [row0, row1, col0, col1], got {crop!r}")
         r0, r1, c0, c1 = (int(v) for v in crop)
         ny, nx = arr.shape
         if not (0 <= r0 < r1 <= ny and 0 <= c0 < c1 <= nx):
-            raise ValueError(f"{source}: crop {list(crop)} empty or outside the section of shape "
+            raise InputError(f"{source}: crop {list(crop)} empty or outside the section of shape "
                              f"{arr.shape} (need 0 <= row0 < row1 <= {ny}, 0 <= col0 < col1 <= {nx})")
         arr = arr[r0:r1, c0:c1]
     if decimate is not None:
         dy, dx = (int(v) for v in decimate)
         if dy < 1 or dx < 1:
-            raise ValueError(f"{source}: decimation factors must be >= 1, got {list(decimate)}")
+            raise InputError(f"{source}: decimation factors must be >= 1, got {list(decimate)}")
         arr = arr[::dy, ::dx]
     return arr
 
@@ -90,26 +115,26 @@ def read_opendtect_ascii(path: str | os.PathLike[str]) -> np.ndarray:
 
     Raises
     ------
-    ValueError naming the file and the 1-based line of a ragged or non-numeric row.
+    InputError naming the file and the 1-based line of a ragged or non-numeric row.
     """
     p = Path(path)
     try:
         text = p.read_text(encoding="ascii")
     except UnicodeDecodeError as exc:
-        raise ValueError(f"{p}: not an OpendTect ASCII export (non-ASCII byte at offset "
+        raise InputError(f"{p}: not an OpendTect ASCII export (non-ASCII byte at offset "
                          f"{exc.start})") from None
     rows: list[list[str]] = [line.split() for line in text.splitlines()]
     lines = [i for i, r in enumerate(rows, start=1) if r]
     if not lines:
-        raise ValueError(f"{p}: empty file, expected one row per trace "
+        raise InputError(f"{p}: empty file, expected one row per trace "
                          "(inline crossline samples...)")
     width = len(rows[lines[0] - 1])
     if width < 3 + 4:
-        raise ValueError(f"{p}: line {lines[0]} has {width} fields; an OpendTect ASCII export has "
+        raise InputError(f"{p}: line {lines[0]} has {width} fields; an OpendTect ASCII export has "
                          "inline, crossline and the trace's samples on each line")
     for i in lines:
         if len(rows[i - 1]) != width:
-            raise ValueError(f"{p}: line {i} has {len(rows[i - 1])} fields, line {lines[0]} has "
+            raise InputError(f"{p}: line {i} has {len(rows[i - 1])} fields, line {lines[0]} has "
                              f"{width} (every trace must have the same number of samples)")
     try:
         table = np.array([rows[i - 1] for i in lines], dtype=np.float64)
@@ -119,18 +144,18 @@ def read_opendtect_ascii(path: str | os.PathLike[str]) -> np.ndarray:
                 try:
                     float(v)
                 except ValueError:
-                    raise ValueError(f"{p}: line {i}, field {j}: {v[:40]!r} is not a number"
+                    raise InputError(f"{p}: line {i}, field {j}: {v[:40]!r} is not a number"
                                      ) from None
         raise
     keys = table[:, :2]
     if not np.all(np.isfinite(keys)) or np.any(keys != np.round(keys)):
-        raise ValueError(f"{p}: the first two fields (inline, crossline) must be whole numbers")
+        raise InputError(f"{p}: the first two fields (inline, crossline) must be whole numbers")
     steps = np.diff(keys, axis=0)
     straight = any(np.all(steps[:, a] == 0) and (np.all(steps[:, 1 - a] > 0)
                                                  or np.all(steps[:, 1 - a] < 0))
                    for a in (0, 1))
     if len(table) > 1 and not straight:
-        raise ValueError(f"{p}: traces are not one straight line (inline or crossline must be "
+        raise InputError(f"{p}: traces are not one straight line (inline or crossline must be "
                          "constant and the other strictly monotonic)")
     return table[:, 2:].T.copy()
 
@@ -157,23 +182,29 @@ def load_image(path: str | os.PathLike[str], *, crop: Sequence[int] | None = Non
     if not p.is_file():
         raise FileNotFoundError(f"{p}: no such file")
     suffix = p.suffix.lower()
+    if expected_digest(p) is not None:
+        check_input_digest(p)  # still the file the run recorded when it started
     if suffix == ".npy":
         try:
             arr = np.load(p, mmap_mode="r", allow_pickle=False)
-        except ValueError as exc:
-            raise ValueError(f"{p}: not a plain numeric .npy array ({exc})") from exc
+        except (ValueError, OSError, EOFError) as exc:
+            raise InputError(f"{p}: not a plain numeric .npy array "
+                             f"({str(exc).splitlines()[0][:160] if str(exc) else 'unreadable'})"
+                             ) from None
     elif suffix in (".sgy", ".segy"):
         import segyio
 
         try:
             with segyio.open(str(p), "r", ignore_geometry=True) as f:
                 arr = np.asarray(f.trace.raw[:], dtype=np.float64).T
-        except (RuntimeError, OSError) as exc:
-            raise ValueError(f"{p}: not a readable SEG-Y file ({exc})") from exc
+        except (RuntimeError, OSError, ValueError, IndexError, MemoryError) as exc:
+            raise InputError(f"{p}: not a readable SEG-Y file "
+                             f"({str(exc).splitlines()[0][:160] if str(exc) else 'unreadable'})"
+                             ) from None
     elif suffix in ASCII_SUFFIXES:
         arr = read_opendtect_ascii(p)
     else:
-        raise ValueError(f"{p}: unsupported section format '{suffix}' (use .npy, .sgy/.segy or "
+        raise InputError(f"{p}: unsupported section format '{suffix}' (use .npy, .sgy/.segy or "
                          f"an OpendTect ASCII export {'/'.join(ASCII_SUFFIXES)})")
     if arr.ndim != 2 or not np.issubdtype(arr.dtype, np.number) or np.iscomplexobj(arr):
         return validate_image(arr, str(p))  # raises with the shape or the dtype

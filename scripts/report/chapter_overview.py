@@ -8,7 +8,8 @@ from pathlib import Path
 
 import yaml
 
-from ipsw9.io import atomic_path
+from ipsw9.claims import CLAIMS_SCHEMA
+from ipsw9.io import atomic_path, read_table
 from ipsw9.report import overview_html
 
 
@@ -17,12 +18,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--chapter", required=True)
     ap.add_argument("--summary", required=True, type=Path)
     ap.add_argument("--chapters-yaml", required=True, type=Path)
+    ap.add_argument("--claims", type=Path, default=None,
+                    help="the chapter's claims.parquet (ipsw9.claims.CLAIMS_SCHEMA), if any")
     ap.add_argument("--out", required=True, type=Path)
     args = ap.parse_args(argv)
     meta = yaml.safe_load(args.chapters_yaml.read_text())[args.chapter]
     summary = json.loads(args.summary.read_text())
+    claims = read_table(args.claims, CLAIMS_SCHEMA) if args.claims else None
     with atomic_path(args.out) as tmp:
-        tmp.write_text(overview_html(meta["title"], meta["intro"], summary))
+        tmp.write_text(overview_html(meta["title"], meta["intro"], summary, claims))
     return 0
 
 

@@ -82,8 +82,32 @@ def _fmt(v: Any) -> str:
     return text if len(text) <= 120 else text[:117] + "..."
 
 
-def overview_html(title: str, intro: str, summary: Mapping[str, Any]) -> str:
-    """A self-contained HTML page: chapter title, short text and its headline-number table."""
+def claims_html(claims: pd.DataFrame) -> str:
+    """The chapter's claims ledger (:data:`ipsw9.claims.CLAIMS_SCHEMA`) as an HTML table.
+
+    Every cell is HTML-escaped; numbers are shown to 4 significant figures, missing ones blank.
+    """
+    cols = ["claim_id", "section", "statement", "evidence", "value", "ci_low", "ci_high",
+            "verdict", "robustness", "n_trials", "data"]
+
+    def cell(v: Any) -> str:
+        if v is None or (isinstance(v, float) and not np.isfinite(v)) or v is pd.NA:
+            return ""
+        return html.escape(_fmt(v) if isinstance(v, float) else str(v))
+
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in cols)
+    body = "\n".join(
+        f'<tr class="verdict-{html.escape(str(r["verdict"]))}">'
+        + "".join(f"<td>{cell(r[c])}</td>" for c in cols) + "</tr>"
+        for r in claims[cols].to_dict("records")
+    )
+    return f'<h3>Claims ledger</h3>\n<table class="claims"><tr>{head}</tr>\n{body}\n</table>'
+
+
+def overview_html(title: str, intro: str, summary: Mapping[str, Any],
+                  claims: pd.DataFrame | None = None) -> str:
+    """A self-contained HTML page: chapter title, short text, its headline-number table and,
+    when given, its claims ledger (:func:`claims_html`)."""
     rows = "\n".join(
         f"<tr><td><code>{html.escape(k)}</code></td><td>{html.escape(_fmt(v))}</td></tr>"
         for k, v in _flatten(summary.get("headline", {}))
@@ -99,5 +123,7 @@ td{{border:1px solid #ccc;padding:2px 8px;font-size:90%}}</style></head>
 <p><b>Data:</b> {html.escape(data)}. <b>Code:</b> {html.escape(str(commit))}.</p>
 <table><tr><th>headline number</th><th>value</th></tr>
 {rows}
-</table></body></html>
+</table>
+{claims_html(claims) if claims is not None else ""}
+</body></html>
 """

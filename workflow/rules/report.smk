@@ -20,6 +20,8 @@ for _chapter in LANDED_CHAPTERS:
             f"overview_{_chapter}"
         input:
             summary=f"{RESULTS}/{_chapter}/summary.json",
+            # the chapter's claims ledger, where its rules declare one
+            claims=[t for t in CHAPTER_TARGETS[_chapter] if t.endswith("/claims.parquet")],
             meta=os.path.join(workflow.basedir, "workflow", "report", "chapters.yaml"),
         output:
             report(
@@ -31,6 +33,7 @@ for _chapter in LANDED_CHAPTERS:
         params:
             run=step("report/chapter_overview.py"),
             chapter=_chapter,
+            claims=lambda wildcards, input: f"--claims {input.claims[0]}" if input.claims else "",
         log:
             f"{LOGS}/{_chapter}/overview_{_chapter}.log",
         benchmark:
@@ -40,7 +43,7 @@ for _chapter in LANDED_CHAPTERS:
             mem_mb=200,
         shell:
             "{params.run} --chapter {params.chapter} --summary {input.summary}"
-            " --chapters-yaml {input.meta} --out {output} > {log} 2>&1"
+            " --chapters-yaml {input.meta} {params.claims} --out {output} > {log} 2>&1"
 
 
 rule pipeline_benchmarks:

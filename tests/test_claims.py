@@ -1,0 +1,61 @@
+"""The claims-ledger schema, its row builder and its HTML table in the overview pages."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from ipsw9.claims import CLAIMS_SCHEMA, Claim, ledger, seeded_verdict
+from ipsw9.io import read_table, validate_table, write_table
+from ipsw9.report import overview_html
+
+
+def _rows():
+    return [
+        Claim("c1", "1.2", "a <claim>", "we computed & found", "reproduced", "real",
+              value=0.5, ci_low=0.4, ci_high=0.6, robustness=0.9, n_trials=10),
+        Claim("c2", "1.5", "an open question", "nothing computed", "open", "synthetic",
+              n_trials=0),
+    ]
+
+
+def test_ledger_round_trips_through_the_schema(tmp_path):
+    df = ledger(_rows())
+    assert list(df.columns) == CLAIMS_SCHEMA.names
+    write_table(df, tmp_path / "claims.parquet", CLAIMS_SCHEMA)
+    back = read_table(tmp_path / "claims.parquet", CLAIMS_SCHEMA)
+    assert back["verdict"].tolist() == ["reproduced", "open"]
+    assert math.isnan(back.loc[1, "value"]) and back.loc[0, "ci_high"] == 0.6
+
+
+@pytest.mark.parametrize("column, bad", [("verdict", "maybe"), ("data", "made-up"),
+                                         ("robustness", 1.5), ("n_trials", -1)])
+def test_schema_rejects_bad_values(column, bad):
+    df = ledger(_rows())
+    df.loc[0, column] = bad
+    with pytest.raises(ValueError, match=column):
+        validate_table(df, CLAIMS_SCHEMA)
+
+
+def test_duplicate_claim_ids_and_bad_verdicts_are_errors():
+    with pytest.raises(ValueError, match="duplicated"):
+        validate_table(ledger(_rows() + _rows()[:1]), CLAIMS_SCHEMA)
+    with pytest.raises(ValueError, match="verdict"):
+        Claim("x", "1", "s", "e", "maybe", "real")  # type: ignore[arg-type]
+
+
+def test_seeded_data_cannot_reproduce_its_own_numbers():
+    assert seeded_verdict("reproduced", "synthetic") == "not_testable"
+    assert seeded_verdict("contradicted", "synthetic") == "not_testable"
+    assert seeded_verdict("reproduced", "real") == "reproduced"
+    assert seeded_verdict("explained", "synthetic") == "explained"
+
+
+def test_overview_shows_the_claims_escaped():
+    page = overview_html("T", "i", {"headline": {}}, ledger(_rows()))
+    assert "Claims ledger" in page
+    assert "a &lt;claim&gt;" in page and "we computed &amp; found" in page
+    assert '<tr class="verdict-open">' in page
+    # a missing value is a blank cell, not "nan"
+    assert "nan" not in page.split("Claims ledger")[1]

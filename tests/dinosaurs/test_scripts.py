@@ -162,3 +162,50 @@ def test_snakemake_target_on_a_users_csv_with_bad_rows(chain, tmp_path):
     modes = pd.read_parquet(wd / "results" / "dinosaurs" / "tail_modes.parquet")
     assert modes.taxon.nunique() == len(df) - 1
     assert np.isfinite(modes.ratio).all()
+
+
+def test_claims_ledger_verdicts_match_independent_computations(chain):
+    from scipy import stats
+
+    from ipsw9.claims import CLAIMS_SCHEMA
+    d = chain
+    sweep = {"hip_factors": [1.0, 1e-3, 0.0], "sweep_column_fractions": [0.35],
+             **SMALL_TAIL}
+    assert script("claims")(["--params", json.dumps({"tail": sweep}),
+                             "--table", str(d / "v.parquet"), "--verbal", str(d / "claims.parquet"),
+                             "--tests", str(d / "tests.parquet"),
+                             "--scaling", str(d / "scaling.parquet"),
+                             "--invariants", str(d / "inv.parquet"),
+                             "--synchrony", str(d / "sync.parquet"),
+                             "--convergence", str(d / "conv.parquet"), "--data", "synthetic",
+                             "--sweep", str(d / "sweep.parquet"),
+                             "--out", str(d / "ledger.parquet")]) == 0
+    led = read_table(d / "ledger.parquet", CLAIMS_SCHEMA).set_index("claim_id")
+    # data seeded with the chapter's numbers never "reproduce" them
+    assert not (led["verdict"] == "reproduced").any() or set(
+        led.index[led["verdict"] == "reproduced"]) <= {"eq-1.1-radius-grows",
+                                                       "eq-1.10-block-model"}
+    # tail/leg ratio: independent t interval of the log ratio
+    v = read_table(d / "v.parquet")
+    b = v[v.group == "biped"]
+    lr = np.log(b.tail_length_m / b.leg_length_m)
+    half = stats.t.ppf(0.975, lr.size - 1) * lr.std(ddof=1) / np.sqrt(lr.size)
+    row = led.loc["1.2-tail-to-leg-biped"]
+    assert row["ci_low"] == pytest.approx(np.exp(lr.mean() - half))
+    assert row["verdict"] == "not_testable"
+    # one-eighth: 2^(-b/a) of the published quadruped exponents, and 2^(-a/b) is not it
+    assert led.loc["1.2-doubling-quadruped", "value"] == pytest.approx(2 ** (-0.69 / 0.23))
+    assert abs(np.log(2 ** (-0.23 / 0.69) * 8)) > np.log(1.25)
+    assert led.loc["1.2-doubling-quadruped", "verdict"] == "explained"
+    # synchrony: the 1e-3 hip spring puts some group's tail within 20 % of the legs' beat
+    sw = read_table(d / "sweep.parquet")
+    soft = sw[sw.hip_factor == 1e-3]
+    near = (np.abs(np.log(soft.geomean_ratio)) <= np.log(1.2)).any()
+    row = led.loc["1.5-balance-not-locomotion"]
+    assert row["verdict"] == ("conditional" if near else "not_testable")
+    assert row["robustness"] == pytest.approx(
+        sw.groupby("hip_factor")["asynchronous"].all().mean())
+    # Figure 1.4: the slope p-value is the tests table's
+    t = read_table(d / "tests.parquet").set_index("test")
+    assert led.loc["fig-1.4", "value"] == pytest.approx(t.loc["sma_common_slope", "p_value"])
+    assert (led.loc[["1.3-continuous-model", "1.5-living-animal"], "verdict"] == "open").all()

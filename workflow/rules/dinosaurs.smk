@@ -58,7 +58,7 @@ rule scaling_dinosaurs:
         scaling=f"{DINO}/scaling.parquet",
         tests=f"{DINO}/tests.parquet",
         invariants=f"{DINO}/invariants.parquet",
-        claims=f"{DINO}/claims.parquet",
+        claims=f"{DINO}/verbal_claims.parquet",
     params:
         run=step("dinosaurs/scaling.py"),
         cfg=as_json(DINO_CFG["scaling"]),
@@ -167,7 +167,39 @@ rule summary_dinosaurs:
         " --out {output.summary} > {log} 2>&1"
 
 
+rule claims_dinosaurs:
+    """Chapter 1's claims ledger from its outputs, with the hip-stiffness / bone-column sweep."""
+    input:
+        table=rules.validate_dinosaurs.output.table,
+        verbal=rules.scaling_dinosaurs.output.claims,
+        tests=rules.scaling_dinosaurs.output.tests,
+        scaling=rules.scaling_dinosaurs.output.scaling,
+        invariants=rules.scaling_dinosaurs.output.invariants,
+        synchrony=rules.tail_modes_dinosaurs.output.synchrony,
+        convergence=rules.tail_modes_dinosaurs.output.convergence,
+    output:
+        claims=f"{DINO}/claims.parquet",
+        sweep=f"{DINO}/synchrony_sweep.parquet",
+    params:
+        run=step("dinosaurs/claims.py"),
+        cfg=as_json({"tail": DINO_CFG["tail"], "alpha": DINO_CFG["scaling"]["alpha"]}),
+        data="synthetic" if DINO_SYNTHETIC else "real",
+    log:
+        f"{LOGS}/dinosaurs/claims_dinosaurs.log",
+    benchmark:
+        f"{BENCH}/dinosaurs/claims_dinosaurs.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+    shell:
+        "{params.run} --params {params.cfg:q} --table {input.table} --verbal {input.verbal}"
+        " --tests {input.tests} --scaling {input.scaling} --invariants {input.invariants}"
+        " --synchrony {input.synchrony} --convergence {input.convergence}"
+        " --data {params.data} --sweep {output.sweep} --out {output.claims} > {log} 2>&1"
+
+
 CHAPTER_TARGETS["dinosaurs"] = [
+    rules.claims_dinosaurs.output.claims,
     rules.summary_dinosaurs.output.summary,
     *rules.figures_dinosaurs.output,
     rules.scaling_dinosaurs.output.scaling,

@@ -62,6 +62,18 @@ properties:
       column_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.35}
       rotary_inertia: {type: boolean, default: true}
       synchrony_band: {type: number, exclusiveMinimum: 0, default: 0.2}
+      hip_factors:
+        description: "hip-spring multipliers of the claims sweep (1 = default, clamped-like; 0 = hinged)"
+        type: array
+        items: {type: number, minimum: 0}
+        minItems: 1
+        default: [1.0, 0.1, 0.01, 0.001, 0.0001, 0.0]
+      sweep_column_fractions:
+        description: "bone-column fractions of the claims sweep"
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 1}
+        minItems: 1
+        default: [0.2, 0.35, 0.5]
       convergence_blocks:
         type: array
         items: {type: integer, minimum: 2}

@@ -62,6 +62,8 @@ __all__ = [
 BEAM_PENDULUM = (4.0, -2.0)          # (1.1): L_tail^4 / (L_leg R_tail^2), i.e. the 4th root
 CANTILEVER = (2.0 / 3.0, 1.0 / 3.0)  # the tipping balance of Figure 1.6
 #: The chapter's variance-minimising exponents (1.2).
+# smatr's slope.com weights each group's log-likelihood ratio by n_i - 2.5 (not n_i - 1).
+SMATR_LR_OFFSET = 2.5
 PUBLISHED_EXPONENTS = {"biped": (0.45, 0.39), "quadruped": (0.23, 0.69)}
 
 Method = str  # "ols" | "sma"
@@ -318,8 +320,11 @@ def common_slope_test(x: np.ndarray, y: np.ndarray, groups: np.ndarray,
     """Test H0: all groups share one slope (elevations free).
 
     SMA: Warton & Weber (2002) likelihood ratio
-    ``T = sum_i (n_i - 1) log[l1_i(b) l2_i(b) / (l1_i(b_i) l2_i(b_i))]`` minimised over the
-    common slope b (its maximum-likelihood estimate, returned as ``estimate``); ``T ~ chi2(g-1)``.
+    ``T = sum_i w_i log[l1_i(b) l2_i(b) / (l1_i(b_i) l2_i(b_i))]`` at the common slope b that
+    minimises it with weights ``n_i - 1`` (the maximum-likelihood estimate, returned as
+    ``estimate``), with ``w_i = n_i - 2.5`` in the statistic as smatr's ``slope.com`` does (a
+    Bartlett-type small-sample correction: with ``n_i - 1`` the test rejects 8.4 % at nominal
+    5 % for two groups of 8); ``T ~ chi2(g-1)``.
     OLS: ANCOVA F test of the group-by-x interaction, ``F(g - 1, n - 2g)``.
     """
     labels, members = _group_arrays(x, y, groups)
@@ -340,14 +345,14 @@ def common_slope_test(x: np.ndarray, y: np.ndarray, groups: np.ndarray,
     l1_0, l2_0 = _sma_l12(b_i, vx, vy, cxy)
     sign = np.sign(np.sum((n_i - 1) * cxy))
 
-    def lr(logb: float) -> float:
+    def lr(logb: float, weights: np.ndarray = n_i - 1) -> float:
         l1, l2 = _sma_l12(sign * np.exp(logb), vx, vy, cxy)
-        return float(np.sum((n_i - 1) * np.log(l1 * l2 / (l1_0 * l2_0))))
+        return float(np.sum(weights * np.log(l1 * l2 / (l1_0 * l2_0))))
 
     lo, hi = np.log(np.abs(b_i)).min(), np.log(np.abs(b_i)).max()
     res = optimize.minimize_scalar(lr, bounds=(lo - 1e-9, hi + 1e-9), method="bounded",
                                    options={"xatol": 1e-10})
-    stat = max(float(res.fun), 0.0)
+    stat = max(lr(float(res.x), n_i - SMATR_LR_OFFSET), 0.0)
     return TestResult("sma_common_slope", stat, float(stats.chi2.sf(stat, g - 1)),
                       (float(g - 1),), "chi2", float(sign * np.exp(res.x)))
 

@@ -62,3 +62,10 @@ SIMULATION = TableSchema(columns=(
     Column("drive_hz", "float"), Column("t_s", "float"), Column("t_over_period", "float"), Column("hip_yaw_rad", "float"),
     Column("tip_y_m", "float"), Column("tip_y_linear_m", "float"),
 ), allow_extra=False)
+
+SWEEP = TableSchema(columns=(
+    Column("group", "str"), Column("hip_factor", "float", check=lambda v: v >= 0,
+                                   check_doc=">= 0"),
+    Column("column_fraction", "float"), Column("geomean_ratio", "float"), Column("n", "int"),
+    Column("asynchronous", "bool"),
+), allow_extra=False, unique=("group", "hip_factor", "column_fraction"))

@@ -60,6 +60,7 @@ __all__ = [
     "linear_tip_response",
     "simulate_driven",
     "synchrony_requirements",
+    "synchrony_sweep",
     "synchrony_tests",
     "taxon_modes",
 ]
@@ -492,4 +493,47 @@ def synchrony_requirements(modes: pd.DataFrame, template: TaperedTail) -> pd.Dat
             rows.append({"group": grp, "statistic": stat, "estimate": float(value),
                          "ci_low": np.nan, "ci_high": np.nan, "p_value": np.nan,
                          "n": int(n[grp])})
+    return pd.DataFrame(rows)
+
+
+# ------------------------------------------------------------- hip boundary and bone sweep
+
+
+def synchrony_sweep(table: pd.DataFrame, template: TaperedTail, hip_factors: list[float],
+                    column_fractions: list[float], *, n_blocks: int = 40, g: float = G,
+                    band: float = 0.2) -> pd.DataFrame:
+    """Tail / leg frequency ratio over the hip boundary condition and the bone-column fraction.
+
+    Section 1.3.1 leaves the base condition open ("clamped, hinged, or simply supported").  The
+    block model's hip spring ``kappa_0`` is scaled by each ``hip_factor``: 1 is the default
+    (clamped-like: ``E I_0 / (L_1 / 2)``), 0 a hinge.  A hinged chain seen from above has a
+    rigid rotation of zero frequency, so for ``hip_factor == 0`` the tail's frequency is that
+    of its second mode (the first flexible one); any positive spring keeps the lowest mode.  ``column_fraction``
+    replaces ``template.column_fraction``.
+
+    Returns
+    -------
+    one row per (group, hip_factor, column_fraction): ``geomean_ratio`` (geometric mean over
+    the group's taxa of f_tail / f_leg), ``n`` taxa and ``asynchronous`` -- True when the ratio
+    lies outside ``[1 / (1 + band), 1 + band]``, i.e. the tail does not beat with the legs.
+    """
+    f_leg = leg_pendulum_frequency(table["leg_length_m"].to_numpy(dtype=float), g)
+    groups = table["group"].astype(str).to_numpy()
+    rows = []
+    for c in column_fractions:
+        tails = replace(template, length=table["tail_length_m"].to_numpy(dtype=float),
+                        base_radius=table["tail_radius_m"].to_numpy(dtype=float),
+                        column_fraction=float(c))
+        base = tails.blocks(n_blocks)
+        for h in hip_factors:
+            stiff = base.stiffness.copy()
+            stiff[..., 0] *= h
+            omega, _ = block_modes(replace(base, stiffness=stiff), 2)
+            f_tail = omega[:, 1 if h == 0 else 0] / (2 * np.pi)
+            lr = np.log(f_tail / f_leg)
+            for grp in np.unique(groups):
+                r = float(np.exp(lr[groups == grp].mean()))
+                rows.append({"group": grp, "hip_factor": float(h), "column_fraction": float(c),
+                             "geomean_ratio": r, "n": int((groups == grp).sum()),
+                             "asynchronous": bool(abs(np.log(r)) > np.log1p(band))})
     return pd.DataFrame(rows)

@@ -1,0 +1,92 @@
+"""Chapter 1's ledger pieces: smatr's common-slope weighting, and the hip/bone sweep."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats
+
+from ipsw9.dinosaurs import scaling as sc
+from ipsw9.dinosaurs import tail as tl
+from ipsw9.dinosaurs.claims import swapped_factor
+
+
+def _pair(n, seed, r=0.7):
+    z = np.random.default_rng(seed).multivariate_normal([0, 0], [[1, r], [r, 1]], size=2 * n)
+    return z[:, 0], z[:, 1], np.repeat(["a", "b"], n)
+
+
+def test_common_slope_statistic_uses_smatr_weights():
+    # independent: profile the (n-1)-weighted likelihood on a fine grid for the common slope,
+    # then weigh each group's log ratio by n_i - 2.5 as smatr's slope.com does
+    x, y, g = _pair(9, 4)
+    res = sc.common_slope_test(x, y, g, "sma")
+    parts = [(x[g == k], y[g == k]) for k in ("a", "b")]
+    mom = np.array([[np.var(u, ddof=1), np.var(w, ddof=1), np.cov(u, w)[0, 1]]
+                    for u, w in parts])
+    vx, vy, cxy = mom.T
+    n = np.full(2, 9.0)
+
+    def terms(b):
+        l1 = (b**2 * vx + 2 * b * cxy + vy) / (2 * abs(b))
+        l2 = (b**2 * vx - 2 * b * cxy + vy) / (2 * abs(b))
+        bi = np.sign(cxy) * np.sqrt(vy / vx)
+        l10 = (bi**2 * vx + 2 * bi * cxy + vy) / (2 * abs(bi))
+        l20 = (bi**2 * vx - 2 * bi * cxy + vy) / (2 * abs(bi))
+        return np.log(l1 * l2 / (l10 * l20))
+
+    grid = np.exp(np.linspace(-1.5, 1.5, 200001)) * np.sign(cxy.sum())
+    prof = np.array([(n - 1) @ terms(b) for b in grid[::100]])
+    b_hat = grid[::100][prof.argmin()]
+    assert res.estimate == pytest.approx(b_hat, rel=5e-3)
+    assert res.statistic == pytest.approx((n - 2.5) @ terms(res.estimate), rel=1e-9)
+    assert res.p_value == pytest.approx(stats.chi2.sf(res.statistic, 1))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("n", [8, 12, 20])
+def test_common_slope_test_holds_its_size_tightly(n):
+    # 2000 null simulations: the rejection rate's standard error is 0.5 %; with n - 1
+    # weights the rate at n = 8 was 8.4 %
+    rejections = np.mean([sc.common_slope_test(*_pair(n, 10_000 * n + s), "sma").p_value < 0.05
+                          for s in range(2000)])
+    assert 0.035 <= rejections <= 0.065
+
+
+def test_swapped_factor_gives_the_chapters_round_numbers():
+    assert swapped_factor(0.23, 0.69) == pytest.approx(1 / 8)
+    assert swapped_factor(0.45, 0.39) == pytest.approx(0.548, abs=1e-3)
+
+
+def _table(n=6):
+    rng = np.random.default_rng(0)
+    leg = rng.uniform(0.5, 3.0, 2 * n)
+    return pd.DataFrame({"taxon": [f"t{i}" for i in range(2 * n)],
+                         "group": np.repeat(["biped", "quadruped"], n),
+                         "leg_length_m": leg, "tail_length_m": 2.2 * leg,
+                         "tail_radius_m": 0.05 * leg})
+
+
+def test_sweep_at_the_default_hip_is_the_chapters_modes():
+    table, template = _table(), tl.TaperedTail(length=1.0, base_radius=1.0)
+    sw = tl.synchrony_sweep(table, template, [1.0], [template.column_fraction], n_blocks=16)
+    modes, _ = tl.taxon_modes(table, template, n_blocks=16, n_modes=1)
+    ref = np.exp(np.log(modes["ratio"]).groupby(modes["group"]).mean())
+    got = sw.set_index("group")["geomean_ratio"]
+    np.testing.assert_allclose(got[ref.index], ref, rtol=1e-10)
+    # EI ~ c^4 while mass does not depend on c: frequencies scale as c^2
+    sw2 = tl.synchrony_sweep(table, template, [1.0], [0.5], n_blocks=16)
+    np.testing.assert_allclose(sw2["geomean_ratio"] / sw["geomean_ratio"], (0.5 / 0.35) ** 2,
+                               rtol=1e-9)
+
+
+def test_hinged_hip_gives_the_pinned_free_beam():
+    # uniform Euler-Bernoulli beam: first flexible mode of pinned-free (beta L = 3.9266)
+    # over the clamped-free first mode (1.8751), squared
+    table = _table(2)
+    uniform = tl.TaperedTail(length=1.0, base_radius=1.0, tip_fraction=1.0,
+                             rotary_inertia=False)
+    sw = tl.synchrony_sweep(table, uniform, [1.0, 0.0], [0.35], n_blocks=120)
+    r = sw.pivot_table(index="group", columns="hip_factor", values="geomean_ratio")
+    np.testing.assert_allclose(r[0.0] / r[1.0], (3.9266 / 1.8751) ** 2, rtol=0.01)

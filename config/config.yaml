@@ -41,4 +41,4 @@ equity:
 
 reservoir:
   attributes: null   # null: seeded generator (12 wells, 855 samples); or a table / Poseidon file
-  methods: [mlr, grnn, rbfn, gam, spline, local_layer, stepwise]
+  methods: [mlr, grnn, rbfn, rbfn_exact, gam, spline, local_layer, stepwise]

@@ -10,4 +10,4 @@ reservoir:
     resample_ms: 4.0
     target: vp
     attributes: [integrated_near, integrated_mid, integrated_far, envelope_mid, bg_vel]
-  methods: [mlr, grnn, rbfn, gam, spline, stepwise]
+  methods: [mlr, grnn, rbfn, rbfn_exact, gam, spline, stepwise]

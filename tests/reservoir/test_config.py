@@ -22,7 +22,8 @@ def test_shipped_configs_validate_and_fill_defaults(name):
     cfg = {"reservoir": _section(name)}
     validate_config(cfg, SCHEMAS)
     r = cfg["reservoir"]
-    assert r["methods"] == ["mlr", "grnn", "rbfn", "gam", "spline", "local_layer", "stepwise"]
+    assert r["methods"] == ["mlr", "grnn", "rbfn", "rbfn_exact", "gam", "spline", "local_layer",
+                            "stepwise"]
     assert r["tuning"]["spline"]["alpha"]
     assert r["simulate"]["seed"] == 20050516
 

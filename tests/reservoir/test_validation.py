@@ -90,6 +90,7 @@ SMALL = {
     "mlr": {"prewhitening": [0.0, 0.1]},
     "grnn": {"sigma": [0.5, 1.0], "factors": [2.0]},
     "rbfn": {"sigma": [1.0, 2.0], "ridge": [1.0]},
+    "rbfn_exact": {"sigma": [1.0, 2.0]},
     "gam": {"lam": [1.0, 100.0], "n_splines": 6},
     "spline": {"alpha": [0.15, 1.0]},
     "local_layer": {"alpha": [1.0, 1.5]},

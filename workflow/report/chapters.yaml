@@ -32,6 +32,7 @@ reservoir:
   category: "5 Reservoir prediction"
   title: "Chapter 5 — Seismic prediction of reservoir parameters"
   intro: >-
-    Well-log velocity predicted from seismic attributes by multilinear regression, GRNN, RBF network,
+    Well-log velocity predicted from seismic attributes by multilinear regression, GRNN, the RBF
+    network (exact interpolation, and with a ridge: kernel ridge regression),
     GAM, spline interpolation, a local layer estimator and stepwise attribute selection, each scored
     by leave-one-well-out cross-validation with hyperparameters tuned inside the training wells.

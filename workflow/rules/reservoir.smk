@@ -65,7 +65,7 @@ rule evaluate_reservoir:
         scores=f"{RES_DIR}/methods/{{method}}_scores.parquet",
         chosen=f"{RES_DIR}/methods/{{method}}_chosen.json",
     wildcard_constraints:
-        method="mlr|grnn|rbfn|gam|spline|local_layer|stepwise",
+        method="mlr|grnn|rbfn|rbfn_exact|gam|spline|local_layer|stepwise",
     params:
         run=step("reservoir/evaluate.py"),
         cfg=lambda wc: as_json(
@@ -84,10 +84,34 @@ rule evaluate_reservoir:
         " --scores {output.scores} --chosen {output.chosen} --threads {threads} > {log} 2>&1"
 
 
+rule baselines_reservoir:
+    """Leave-one-well-out of a least-squares line on each attribute alone (baseline:<name>)."""
+    input:
+        dataset=f"{RES_DIR}/dataset.parquet",
+        meta=f"{RES_DIR}/dataset.json",
+    output:
+        predictions=f"{RES_DIR}/methods/baselines_predictions.parquet",
+        scores=f"{RES_DIR}/methods/baselines_scores.parquet",
+    params:
+        run=step("reservoir/baselines.py"),
+    log:
+        f"{LOGS}/reservoir/baselines_reservoir.log",
+    benchmark:
+        f"{BENCH}/reservoir/baselines_reservoir.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+    shell:
+        "{params.run} --dataset {input.dataset} --meta {input.meta}"
+        " --predictions {output.predictions} --scores {output.scores} > {log} 2>&1"
+
+
 rule collect_reservoir:
     input:
-        predictions=expand(f"{RES_DIR}/methods/{{m}}_predictions.parquet", m=RES_METHODS),
-        scores=expand(f"{RES_DIR}/methods/{{m}}_scores.parquet", m=RES_METHODS),
+        predictions=[*expand(f"{RES_DIR}/methods/{{m}}_predictions.parquet", m=RES_METHODS),
+                     rules.baselines_reservoir.output.predictions],
+        scores=[*expand(f"{RES_DIR}/methods/{{m}}_scores.parquet", m=RES_METHODS),
+                rules.baselines_reservoir.output.scores],
     output:
         predictions=f"{RES_DIR}/predictions.parquet",
         scores=f"{RES_DIR}/scores.parquet",
@@ -195,7 +219,33 @@ rule summary_reservoir:
         " --inputs {input.raw:q} --out {output.summary} > {log} 2>&1"
 
 
+rule claims_reservoir:
+    """Chapter 5's claims ledger from its scores, with per-well detrended scores."""
+    input:
+        scores=f"{RES_DIR}/scores.parquet",
+        predictions=f"{RES_DIR}/predictions.parquet",
+        meta=f"{RES_DIR}/dataset.json",
+        chosen=expand(f"{RES_DIR}/methods/{{m}}_chosen.json", m=RES_METHODS),
+    output:
+        claims=f"{RES_DIR}/claims.parquet",
+        detrended=f"{RES_DIR}/scores_detrended.parquet",
+    params:
+        run=step("reservoir/claims.py"),
+    log:
+        f"{LOGS}/reservoir/claims_reservoir.log",
+    benchmark:
+        f"{BENCH}/reservoir/claims_reservoir.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+    shell:
+        "{params.run} --scores {input.scores} --predictions {input.predictions}"
+        " --meta {input.meta} --chosen {input.chosen} --detrended {output.detrended}"
+        " --out {output.claims} > {log} 2>&1"
+
+
 CHAPTER_TARGETS["reservoir"] = [
+    f"{RES_DIR}/claims.parquet",
     f"{RES_DIR}/predictions.parquet",
     f"{RES_DIR}/scores.parquet",
     f"{RES_DIR}/summary.json",

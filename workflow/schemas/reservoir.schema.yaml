@@ -93,10 +93,10 @@ properties:
   methods:
     type: array
     items:
-      enum: [mlr, grnn, rbfn, gam, spline, local_layer, stepwise]
+      enum: [mlr, grnn, rbfn, rbfn_exact, gam, spline, local_layer, stepwise]
     minItems: 1
     uniqueItems: true
-    default: [mlr, grnn, rbfn, gam, spline, local_layer, stepwise]
+    default: [mlr, grnn, rbfn, rbfn_exact, gam, spline, local_layer, stepwise]
   criterion:
     description: score the tuning maximises (correlation) or minimises (errors)
     enum: [correlation, l2_error_sigma, l1_error_sigma]
@@ -132,6 +132,14 @@ properties:
                   default: [0.5, 1.0, 2.0]}
           ridge: {type: array, items: {type: number, minimum: 0}, minItems: 1,
                   default: [0.01, 1.0]}
+      rbfn_exact:
+        description: "the chapter's exact interpolation (5.8), no ridge: only sigma is tuned"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          sigma: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1,
+                  default: [0.5, 1.0, 2.0]}
       gam:
         type: object
         additionalProperties: false

@@ -1,7 +1,11 @@
 """Every method of the chapter under both validation protocols, by name.
 
-Methods are named ``mlr``, ``grnn``, ``rbfn``, ``gam``, ``spline``, ``local_layer`` and
-``stepwise`` in every output.  For each, :func:`evaluate_method` returns the leave-one-well-out
+Methods are named ``mlr``, ``grnn``, ``rbfn``, ``rbfn_exact``, ``gam``, ``spline``,
+``local_layer`` and ``stepwise`` in every output.  ``rbfn`` is the ridge-regularised network,
+i.e. Gaussian kernel ridge regression (ridge from the tuning grid); ``rbfn_exact`` is the
+chapter's exact interpolation ``Φ w = t`` of (5.7)-(5.8).  Single-attribute multilinear
+regressions, the baselines that show how much one attribute carries, are named
+``baseline:<attribute>`` (:func:`single_attribute_baselines`).  For each, :func:`evaluate_method` returns the leave-one-well-out
 predictions and per-well scores under
 
 - ``nested``: hyperparameters chosen by an inner LOWO on the training wells only (GAM: by
@@ -32,10 +36,12 @@ from ipsw9.reservoir.models import (
 )
 from ipsw9.reservoir.validation import WellSearch, leave_one_well_out, per_well_scores
 
-__all__ = ["DEFAULT_TUNING", "METHODS", "MethodResult", "design_matrix", "evaluate_method",
-           "make_searches"]
+__all__ = ["BASELINE_PREFIX", "DEFAULT_TUNING", "METHODS", "MethodResult", "design_matrix",
+           "detrended_scores", "evaluate_method", "is_method_name", "make_searches",
+           "single_attribute_baselines"]
 
-METHODS = ("mlr", "grnn", "rbfn", "gam", "spline", "local_layer", "stepwise")
+METHODS = ("mlr", "grnn", "rbfn", "rbfn_exact", "gam", "spline", "local_layer", "stepwise")
+BASELINE_PREFIX = "baseline:"
 
 # Published averages of per-well LOWO correlation in the chapter (12 wells, other data).
 PUBLISHED_MEAN_CORRELATION = {"mlr": 0.5857, "gam": 0.5860, "grnn": 0.633, "spline": 0.631}
@@ -44,6 +50,7 @@ DEFAULT_TUNING: dict[str, dict[str, Any]] = {
     "mlr": {"prewhitening": [0.0, 0.001, 0.01, 0.1, 1.0]},
     "grnn": {"sigma": [0.25, 0.5, 1.0, 2.0], "factors": [0.5, 2.0, 8.0], "n_sweeps": 1},
     "rbfn": {"sigma": [0.5, 1.0, 2.0], "ridge": [0.01, 1.0]},
+    "rbfn_exact": {"sigma": [0.5, 1.0, 2.0]},
     "gam": {"lam": [0.01, 0.1, 1.0, 10.0, 100.0, 1000.0], "n_splines": 10, "inner": "gcv"},
     "spline": {"alpha": [0.15, 0.5, 1.0], "prewhitening": 0.0},
     "local_layer": {"alpha": [0.5, 1.0, 1.5], "layer_ms": 4.0, "min_wells": 3,
@@ -76,6 +83,9 @@ def make_searches(method: str, tuning: Mapping[str, Any], criterion: str = "corr
     if method == "rbfn":
         search = WellSearch(RBFNetwork(), {"sigma": t["sigma"], "ridge": t["ridge"]},
                             criterion=criterion)
+        return search, clone_search(search)
+    if method == "rbfn_exact":  # (5.8) solved exactly: no ridge
+        search = WellSearch(RBFNetwork(ridge=0.0), {"sigma": t["sigma"]}, criterion=criterion)
         return search, clone_search(search)
     if method == "gam":
         if t.get("inner", "gcv") == "lowo":  # inner LOWO over the λ grid (slower, ~50x fits)
@@ -157,3 +167,75 @@ def evaluate_method(dataset: Dataset, method: str, tuning: Mapping[str, Any] | N
     nested_params = nested.fold_params
     return MethodResult(pd.concat(preds, ignore_index=True), score_df,
                         {"nested": nested_params, "chapter": chapter_params})
+
+
+def is_method_name(names: np.ndarray) -> np.ndarray:
+    """True where a name is one of :data:`METHODS` or ``baseline:<attribute>``."""
+    return np.array([str(v) in METHODS or (str(v).startswith(BASELINE_PREFIX)
+                                           and len(str(v)) > len(BASELINE_PREFIX))
+                     for v in names], dtype=bool)
+
+
+def single_attribute_baselines(dataset: Dataset) -> MethodResult:
+    """Leave-one-well-out of an ordinary least-squares line on each attribute alone.
+
+    Method ``baseline:<attribute>``.  With no hyperparameter nothing is chosen on the reported
+    score, so the ``chapter`` protocol equals ``nested``; both are written so every method has
+    both protocols.  On Poseidon ``bg_vel`` (the migration velocity) alone scores almost as
+    well as every seismic method, which shows how much of their score is the velocity trend.
+    """
+    y, wells = dataset.y, dataset.wells
+    sigma = float(np.std(y, ddof=1))
+    preds, scores = [], []
+    for j, name in enumerate(dataset.features):
+        res = leave_one_well_out(MultilinearRegression(), dataset.X[:, [j]], y, wells,
+                                 sigma=sigma)
+        method = f"{BASELINE_PREFIX}{name}"
+        for protocol in ("nested", "chapter"):
+            preds.append(pd.DataFrame({
+                "method": method, "protocol": protocol, "well": wells,
+                "time_ms": dataset.table["time_ms"].to_numpy(float), "true": y,
+                "predicted": res.predictions}))
+            scores.append(res.scores.assign(method=method, protocol=protocol))
+    score_df = pd.concat(scores, ignore_index=True)[
+        ["method", "protocol", "well", "n", "correlation", "l2_error_sigma", "l1_error_sigma"]]
+    return MethodResult(pd.concat(preds, ignore_index=True), score_df, {})
+
+
+def detrended_scores(predictions: pd.DataFrame) -> pd.DataFrame:
+    """Per-well correlation of prediction and truth before and after removing each well's
+    linear trend in time from both.
+
+    A log's slow trend with depth (compaction; the migration velocity) is shared by every
+    attribute that follows depth, so the raw correlation credits a method for the trend; the
+    detrended one scores only what it adds within the well.
+
+    Returns ``method, protocol, well, n, correlation, correlation_detrended``.
+    """
+    df = predictions
+    keys = ["method", "protocol", "well"]
+    codes, uniques = pd.factorize(pd.MultiIndex.from_frame(df[keys]))
+    k = len(uniques)
+    t = df["time_ms"].to_numpy(float)
+    n = np.bincount(codes, minlength=k).astype(float)
+
+    def centred(v: np.ndarray) -> np.ndarray:
+        return v - (np.bincount(codes, v, k) / n)[codes]
+
+    tc = centred(t)
+    stt = np.bincount(codes, tc * tc, k)
+    out = {}
+    for label, detrend in (("correlation", False), ("correlation_detrended", True)):
+        a = centred(df["true"].to_numpy(float))
+        b = centred(df["predicted"].to_numpy(float))
+        if detrend:  # subtract the within-well least-squares line in time
+            with np.errstate(invalid="ignore", divide="ignore"):
+                a = a - (np.bincount(codes, a * tc, k) / stt)[codes] * tc
+                b = b - (np.bincount(codes, b * tc, k) / stt)[codes] * tc
+        sab, saa, sbb = (np.bincount(codes, u * v, k) for u, v in ((a, b), (a, a), (b, b)))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            r = sab / np.sqrt(saa * sbb)
+        out[label] = np.where((saa > 0) & (sbb > 1e-24 * np.maximum(saa, 1e-300)), r, np.nan)
+    frame = uniques.to_frame(index=False)
+    frame.columns = keys
+    return frame.assign(n=n.astype(np.int64), **out).sort_values(keys, ignore_index=True)

@@ -252,7 +252,9 @@ def _gaussian(d2: np.ndarray, sigma: float) -> np.ndarray:
 
 
 class RBFNetwork(_Standardised):
-    """Radial basis function network, eqs. (5.7)-(5.8), one global σ.
+    """Radial basis function network, eqs. (5.7)-(5.8), one global σ; with ``ridge > 0`` it is
+    Gaussian kernel ridge regression (method ``rbfn``), with ``ridge = 0`` the chapter's exact
+    interpolation ``Φ w = t`` (method ``rbfn_exact``).
 
     Weights solve ``(Φ + ρ I) w = t - t̄`` with ``Φ_kj = exp(-|x_k - x_j|^2 / σ^2)`` (5.5);
     ``ρ = ridge`` (relative to ``Φ_jj = 1``) keeps the Cholesky solve stable when σ is large or

@@ -10,15 +10,18 @@ import numpy as np
 
 from ipsw9.io import Column, TableSchema, read_table
 from ipsw9.reservoir.data import Dataset, dataset_schema
-from ipsw9.reservoir.evaluation import METHODS
+from ipsw9.reservoir.evaluation import METHODS, is_method_name
 
-__all__ = ["PREDICTIONS_SCHEMA", "SCORES_SCHEMA", "TRUTH_SCHEMA", "read_dataset"]
+__all__ = ["DETRENDED_SCHEMA", "PREDICTIONS_SCHEMA", "SCORES_SCHEMA", "TRUTH_SCHEMA",
+           "read_dataset"]
 
 _methods = frozenset(METHODS)
+# a method of METHODS or a single-attribute baseline "baseline:<attribute>"
+_method = {"check": is_method_name, "check_doc": f"one of {sorted(_methods)} or baseline:<attribute>"}
 _protocols = frozenset({"nested", "chapter"})
 
 PREDICTIONS_SCHEMA = TableSchema((
-    Column("method", "str", allowed=_methods),
+    Column("method", "str", **_method),
     Column("protocol", "str", allowed=_protocols),
     Column("well", "str"),
     Column("time_ms", "float"),
@@ -27,7 +30,7 @@ PREDICTIONS_SCHEMA = TableSchema((
 ), allow_extra=False, unique=("method", "protocol", "well", "time_ms"))
 
 SCORES_SCHEMA = TableSchema((
-    Column("method", "str", allowed=_methods),
+    Column("method", "str", **_method),
     Column("protocol", "str", allowed=_protocols),
     Column("well", "str"),
     Column("n", "int", check=lambda v: v > 0, check_doc="> 0"),
@@ -35,6 +38,16 @@ SCORES_SCHEMA = TableSchema((
            check=lambda v: np.abs(v) <= 1 + 1e-9, check_doc="in [-1, 1]"),
     Column("l2_error_sigma", "float", check=lambda v: v >= 0, check_doc=">= 0"),
     Column("l1_error_sigma", "float", check=lambda v: v >= 0, check_doc=">= 0"),
+), allow_extra=False, unique=("method", "protocol", "well"))
+
+
+DETRENDED_SCHEMA = TableSchema((
+    Column("method", "str", **_method),
+    Column("protocol", "str", allowed=_protocols),
+    Column("well", "str"),
+    Column("n", "int", check=lambda v: v > 0, check_doc="> 0"),
+    Column("correlation", "float", nullable=True),
+    Column("correlation_detrended", "float", nullable=True),
 ), allow_extra=False, unique=("method", "protocol", "well"))
 
 

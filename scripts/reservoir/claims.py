@@ -1,0 +1,44 @@
+"""results/reservoir/claims.parquet: chapter 5's claims ledger, and per-well detrended scores."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from ipsw9.claims import CLAIMS_SCHEMA
+from ipsw9.cli import configure_logging
+from ipsw9.io import read_table, write_table
+from ipsw9.reservoir.claims import chapter_claims
+from ipsw9.reservoir.evaluation import detrended_scores
+from ipsw9.reservoir.tables import DETRENDED_SCHEMA, PREDICTIONS_SCHEMA, SCORES_SCHEMA
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--scores", required=True)
+    ap.add_argument("--predictions", required=True)
+    ap.add_argument("--meta", required=True)
+    ap.add_argument("--chosen", nargs="*", default=[])
+    ap.add_argument("--detrended", required=True)
+    ap.add_argument("--out", required=True)
+    args = ap.parse_args(argv)
+    log = configure_logging()
+    with open(args.meta) as fh:
+        meta = json.load(fh)
+    chosen = {}
+    for path in args.chosen:
+        with open(path) as fh:
+            c = json.load(fh)
+        chosen[c["method"]] = c
+    det = detrended_scores(read_table(args.predictions, PREDICTIONS_SCHEMA))
+    write_table(det, args.detrended, DETRENDED_SCHEMA)
+    claims = chapter_claims(read_table(args.scores, SCORES_SCHEMA), det, chosen,
+                            data="synthetic" if meta.get("synthetic") else "real")
+    write_table(claims, args.out, CLAIMS_SCHEMA)
+    for r in claims.itertuples():
+        log.info("%s: %s (value %s)", r.claim_id, r.verdict, r.value)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,120 @@
+"""Chapter 5's ledger: exact RBF interpolation, single-attribute baselines, detrended scores,
+and verdicts that follow independent paired-difference intervals."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats
+
+from ipsw9.io import validate_table
+from ipsw9.reservoir.claims import chapter_claims, paired_difference
+from ipsw9.reservoir.data import Dataset
+from ipsw9.reservoir.evaluation import (
+    detrended_scores,
+    make_searches,
+    single_attribute_baselines,
+)
+from ipsw9.reservoir.tables import SCORES_SCHEMA
+
+
+def _dataset(small_wells):
+    X, y, wells = small_wells
+    t = np.tile(np.arange(30) * 2.0, 4)
+    table = pd.DataFrame({"well": wells, "time_ms": t, "target": y,
+                          **{f"a{j}": X[:, j] for j in range(3)}})
+    return Dataset(table, ["a0", "a1", "a2"], "target")
+
+
+def test_rbfn_exact_interpolates_the_training_targets(small_wells):
+    X, y, _ = small_wells
+    nested, _ = make_searches("rbfn_exact", {"sigma": [2.0]})
+    assert nested.estimator.ridge == 0.0
+    est = nested.estimator.set_params(sigma=2.0).fit(X[:40], y[:40])
+    np.testing.assert_allclose(est.predict(X[:40]), y[:40], atol=1e-6)
+
+
+def test_single_attribute_baselines_are_leave_one_well_out_lines(small_wells):
+    ds = _dataset(small_wells)
+    res = single_attribute_baselines(ds)
+    X, y, wells = small_wells
+    got = res.scores[(res.scores.method == "baseline:a0") & (res.scores.protocol == "nested")
+                     ].set_index("well")["correlation"]
+    for w in ("A", "B", "C", "D"):
+        test = wells == w
+        slope, icpt = np.polyfit(X[~test, 0], y[~test], 1)
+        r = np.corrcoef(slope * X[test, 0] + icpt, y[test])[0, 1]
+        assert got[w] == pytest.approx(r)
+    validate_table(res.scores, SCORES_SCHEMA)  # baseline:<attribute> names are accepted
+    assert set(res.scores.method) == {"baseline:a0", "baseline:a1", "baseline:a2"}
+
+
+@pytest.mark.parametrize("bad", ["baseline:", "ridge", "rbfn_exactly"])
+def test_scores_schema_rejects_unknown_methods(small_wells, bad):
+    res = single_attribute_baselines(_dataset(small_wells))
+    res.scores.loc[0, "method"] = bad
+    with pytest.raises(ValueError, match="method"):
+        validate_table(res.scores, SCORES_SCHEMA)
+
+
+def test_detrended_scores_remove_each_wells_line_in_time():
+    rng = np.random.default_rng(1)
+    t = np.tile(np.arange(50.0), 2)
+    wells = np.repeat(["A", "B"], 50)
+    trend = 3.0 * t
+    true = trend + rng.normal(size=100)
+    pred = trend + rng.normal(size=100)  # shares only the trend with the truth
+    df = pd.DataFrame({"method": "mlr", "protocol": "nested", "well": wells, "time_ms": t,
+                       "true": true, "predicted": pred})
+    out = detrended_scores(df).set_index("well")
+    for w in ("A", "B"):
+        m = wells == w
+        ra = true[m] - np.polyval(np.polyfit(t[m], true[m], 1), t[m])
+        rb = pred[m] - np.polyval(np.polyfit(t[m], pred[m], 1), t[m])
+        assert out.loc[w, "correlation_detrended"] == pytest.approx(np.corrcoef(ra, rb)[0, 1])
+        assert out.loc[w, "correlation"] == pytest.approx(np.corrcoef(true[m], pred[m])[0, 1])
+        assert out.loc[w, "correlation"] > 0.99 and abs(out.loc[w, "correlation_detrended"]) < 0.4
+
+
+def _scores(per_method):
+    return pd.DataFrame([
+        {"method": m, "protocol": protocol, "well": f"W{i}", "n": 10, "correlation": r,
+         "l2_error_sigma": 1.0, "l1_error_sigma": 1.0}
+        for m, rs in per_method.items() for i, r in enumerate(rs)
+        for protocol in ("nested", "chapter")])
+
+
+def test_verdicts_follow_paired_intervals():
+    mlr = np.array([0.50, 0.62, 0.41, 0.70, 0.55, 0.66])
+    jitter = np.array([0.01, -0.01, 0.02, -0.02, 0.0, 0.005])
+    scores = _scores({"mlr": mlr, "gam": mlr + jitter,
+                      "grnn": mlr + 0.08 + jitter,
+                      "rbfn_exact": mlr - 0.3, "rbfn": mlr - 0.1, "spline": mlr + 0.02,
+                      "baseline:bg_vel": mlr + 0.1, "baseline:amp": mlr - 0.4})
+    det = pd.DataFrame({"method": "baseline:bg_vel", "protocol": "nested", "well": ["W0"],
+                        "n": [10], "correlation": [0.6], "correlation_detrended": [0.1]})
+    led = chapter_claims(scores, det, {}, data="real").set_index("claim_id")
+    # independent paired t interval of GAM - MLR: contains 0, so "no improvement" holds
+    d = (scores.query("method == 'gam' and protocol == 'nested'").correlation.to_numpy() - mlr)
+    lo, hi = stats.t.interval(0.95, d.size - 1, d.mean(), stats.sem(d))
+    assert led.loc["5.4.4-gam-vs-mlr", "ci_low"] == pytest.approx(lo)
+    assert (lo <= 0 <= hi) and led.loc["5.4.4-gam-vs-mlr", "verdict"] == "reproduced"
+    assert led.loc["5.3.3-grnn-best", "verdict"] == "reproduced"
+    assert paired_difference(scores, "grnn", "mlr")[1] > 0
+    # the best single attribute beats every method: the results are that attribute's
+    assert led.loc["5.6-one-attribute", "value"] == pytest.approx((mlr + 0.1).mean()
+                                                                  / (mlr + 0.08).mean(),
+                                                                  rel=0.02)
+    assert led.loc["5.6-one-attribute", "verdict"] == "reproduced"
+    # spline is not the best (GRNN is): contradicted
+    assert led.loc["5.6-spline-best", "verdict"] == "contradicted"
+    # the published numbers come from wells we do not have
+    assert (led.loc[led.index.str.startswith("5-published"), "verdict"] == "not_testable").all()
+    # a science change that flips the comparison flips the verdict
+    flipped = _scores({"mlr": mlr, "gam": mlr + 0.1 + jitter})
+    led2 = chapter_claims(flipped, det.iloc[:0], {}, data="real").set_index("claim_id")
+    assert led2.loc["5.4.4-gam-vs-mlr", "verdict"] == "contradicted"
+    # synthetic data cannot decide these
+    led3 = chapter_claims(scores, det, {}, data="synthetic").set_index("claim_id")
+    assert led3.loc["5.4.4-gam-vs-mlr", "verdict"] == "not_testable"

@@ -21,6 +21,9 @@ PBO_TABLE = TableSchema((Column("split", "int"), Column("logit", "float"),
                         allow_extra=False)
 
 
+LINEARISED = {"nn": "nn_linearised"}
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     params_arg(parser)
@@ -42,6 +45,9 @@ def main(argv: list[str] | None = None) -> int:
     # were estimated on all training months, so inside CSCV their "out-of-sample" half is in
     # sample: they would always be the in-sample best and rank top out of sample (PBO = 0,
     # DSR = 1 by construction, whatever their test performance).  They are reported beside it.
+    # The network enters here through its weights table row: d yhat / dx at x = 0, a linear
+    # weighting, not the network's nonlinear scores -- so it is named for what it is.
+    fitted = [LINEARISED.get(m, m) for m in models.index]
     n_grid = int(op["n_candidates"])
     grid = np.vstack([rng.uniform(-1, 1, (n_grid, K)), models.to_numpy()])
     labels = [f"grid_{i}" for i in range(n_grid)] + list(models.index)
@@ -82,11 +88,11 @@ def main(argv: list[str] | None = None) -> int:
         "train_spa": spa,
         "rank_correlation_train_test_ir": float(pd.Series(sr).corr(pd.Series(sr_te),
                                                                      method="spearman")),
-        "fitted_models_excluded_from_candidates": list(models.index),
+        "fitted_models_excluded_from_candidates": fitted,
         "fitted_models_information_ratio": {
             m: {"train": float(sr_all_tr[n_grid + i] * np.sqrt(12)),
                 "test": float(sr_all_te[n_grid + i] * np.sqrt(12))}
-            for i, m in enumerate(models.index)},
+            for i, m in enumerate(fitted)},
     }
     write_table(pd.DataFrame({"split": np.arange(len(pbo.logits)), "logit": pbo.logits,
                               "is_best": pbo.is_best, "oos_sharpe": pbo.oos_sharpe_of_best}),

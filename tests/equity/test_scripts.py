@@ -88,5 +88,7 @@ def test_overfit_candidates_exclude_models_fitted_on_the_training_months(tmp_pat
                                    "--info", str(tmp_path / "oi.json")]) == 0
     info = json.loads((tmp_path / "oi.json").read_text())
     assert info["n_candidates"] == 30 and info["best_candidate"].startswith("grid_")
-    assert sorted(info["fitted_models_information_ratio"]) == sorted(MODELS)
+    # the network enters the overfit table as its linearised weights, named so
+    assert sorted(info["fitted_models_information_ratio"]) == sorted(
+        "nn_linearised" if m == "nn" else m for m in MODELS)
     assert np.isfinite(info["fitted_models_information_ratio"]["nnls"]["train"])

@@ -262,7 +262,58 @@ rule summary_equity:
         " --inputs {input.data:q} --out {output.summary} > {log} 2>&1"
 
 
+if EQ_SYNTHETIC:
+
+    rule cusum_calibration_equity:
+        """CUSUM h calibrated on separate seeds; false alarms and delays over fresh seeds."""
+        output:
+            trials=f"{EQ_DIR}/cusum_trials.parquet",
+            info=f"{EQ_DIR}/cusum_calibration.json",
+        params:
+            run=step("equity/cusum_calibration.py"),
+            cfg=as_json({k: EQ[k] for k in ("winsor", "monitor", "simulate")}),
+        log:
+            f"{LOGS}/equity/cusum_calibration_equity.log",
+        benchmark:
+            f"{BENCH}/equity/cusum_calibration_equity.tsv"
+        threads: 1
+        resources:
+            mem_mb=1000,
+        shell:
+            "{params.run} --params {params.cfg:q} --trials {output.trials}"
+            " --info {output.info} > {log} 2>&1"
+
+
+rule claims_equity:
+    """Chapter 4's claims ledger from its outputs."""
+    input:
+        returns=rules.fit_equity.output.returns,
+        overfit=rules.overfit_equity.output.info,
+        monitor=rules.monitor_equity.output.info,
+        calibration=[f"{EQ_DIR}/cusum_calibration.json"] if EQ_SYNTHETIC else [],
+    output:
+        claims=f"{EQ_DIR}/claims.parquet",
+    params:
+        run=step("equity/claims.py"),
+        data="synthetic" if EQ_SYNTHETIC else "real",
+        source=EQ_SOURCE if not EQ_SYNTHETIC else "synthetic",
+        calibration=lambda wildcards, input: (f"--calibration {input.calibration[0]}"
+                                              if input.calibration else ""),
+    log:
+        f"{LOGS}/equity/claims_equity.log",
+    benchmark:
+        f"{BENCH}/equity/claims_equity.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+    shell:
+        "{params.run} --returns {input.returns} --overfit {input.overfit}"
+        " --monitor {input.monitor} {params.calibration} --data {params.data}"
+        " --source {params.source} --out {output.claims} > {log} 2>&1"
+
+
 CHAPTER_TARGETS["equity"] = [
+    rules.claims_equity.output.claims,
     rules.summary_equity.output.summary,
     rules.fit_equity.output.weights,
     rules.fit_equity.output.returns,

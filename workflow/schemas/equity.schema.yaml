@@ -121,6 +121,15 @@ properties:
       t_crit: {type: number, default: 2.0}
       oos_delay: {description: the out-of-sample delay compared against (months),
                   type: integer, minimum: 0, default: 24}
+      calibration_seeds: {description: "synthetic seeds on which the CUSUM h is calibrated",
+                          type: integer, minimum: 1, default: 20}
+      evaluation_seeds: {description: "fresh synthetic seeds reporting false alarms and delays",
+                         type: integer, minimum: 1, default: 60}
+      thresholds: {description: "grid of decision intervals h searched by the calibration",
+                   type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1,
+                   default: [4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 12.0, 14.0, 16.0, 20.0]}
+      target_false_alarms: {description: "mean noise-factor false alarms per run the calibrated h may give",
+                            type: number, minimum: 0, default: 0.5}
   adaptive:
     type: object
     additionalProperties: false

@@ -96,3 +96,10 @@ def split_rows(n_rows: int, train_months: int | None, test_months: int) -> tuple
     if test0 - train0 < 2:
         raise ValueError("the training period needs at least 2 months")
     return slice(train0, test0), slice(test0, n_rows)
+
+CUSUM_TRIALS = TableSchema(columns=(
+    Column("role", "str", allowed=frozenset({"calibration", "evaluation"})),
+    Column("seed", "int"), Column("threshold", "float"), Column("false_alarms", "int"),
+    Column("n_noise", "int"), Column("n_months", "int"),
+    Column("start_delay", "float", nullable=True), Column("stop_delay", "float", nullable=True),
+), allow_extra=False, unique=("role", "seed", "threshold"))

@@ -1,0 +1,43 @@
+"""results/equity/claims.parquet: chapter 4's claims ledger."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from ipsw9.claims import CLAIMS_SCHEMA
+from ipsw9.cli import configure_logging
+from ipsw9.equity.claims import chapter_claims
+from ipsw9.equity.tables import RETURNS
+from ipsw9.io import read_table, write_table
+
+
+def _json(path: str | None) -> dict | None:
+    if not path:
+        return None
+    with open(path) as fh:
+        return json.load(fh)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--returns", required=True)
+    ap.add_argument("--overfit", required=True)
+    ap.add_argument("--monitor", required=True)
+    ap.add_argument("--calibration", default=None)
+    ap.add_argument("--data", required=True, choices=["synthetic", "real"])
+    ap.add_argument("--source", default="synthetic")
+    ap.add_argument("--out", required=True)
+    args = ap.parse_args(argv)
+    log = configure_logging()
+    claims = chapter_claims(read_table(args.returns, RETURNS), _json(args.overfit),
+                            _json(args.monitor), _json(args.calibration), data=args.data,
+                            source=args.source)
+    write_table(claims, args.out, CLAIMS_SCHEMA)
+    for r in claims.itertuples():
+        log.info("%s: %s (value %s)", r.claim_id, r.verdict, r.value)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,92 @@
+"""Chapter 4's ledger: CUSUM calibration on its own seeds, equal-weight comparisons, verdicts."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats
+
+from ipsw9.equity.adaptive import factor_monitor
+from ipsw9.equity.calibration import calibrate_threshold, monitor_trials
+from ipsw9.equity.claims import chapter_claims, excess_over
+from ipsw9.equity.panel import design, panel_from_frame, simulate_equity
+
+SMALL = {"n_assets": 30, "n_factors": 8, "n_months": 60, "switch_on": 30, "switch_off": 20}
+
+
+def test_trials_count_noise_adds_as_the_monitor_does():
+    trials = monitor_trials([3], SMALL, [2.0, 6.0, 30.0])
+    frame, _, meta = simulate_equity(**SMALL, seed=3)
+    d = design(panel_from_frame(frame))
+    noise = np.array([meta["roles"][n] == "noise" for n in d.factor_names])
+    mon = factor_monitor(d.X, d.R, d.valid, threshold=6.0)
+    row = trials.set_index("threshold").loc[6.0]
+    assert row["false_alarms"] == mon.added[:, noise].sum()
+    # a larger decision interval never raises more alarms on the same draw
+    assert trials.sort_values("threshold")["false_alarms"].is_monotonic_decreasing
+    assert trials.set_index("threshold").loc[30.0, "false_alarms"] == 0
+
+
+def test_calibration_picks_the_smallest_h_meeting_the_target():
+    t = pd.DataFrame({"threshold": [4, 4, 8, 8, 12, 12], "false_alarms": [3, 2, 1, 0, 0, 0]})
+    assert calibrate_threshold(t, 0.5) == 8.0
+    assert calibrate_threshold(t, 0.0) == 12.0
+    assert calibrate_threshold(t, -1.0) == 12.0  # nothing meets it: the largest
+
+
+def _returns(gain: float, seed: int = 0) -> pd.DataFrame:
+    rng = np.random.default_rng(seed)
+    dates = pd.date_range("2000-01-31", periods=36, freq="ME")
+    index = rng.normal(0.01, 0.04, 36)
+    ew = index + rng.normal(0.002, 0.01, 36)
+    rows = []
+    for m, p in (("equal_weight", ew), ("ga", ew + gain + rng.normal(0, 0.005, 36)),
+                 ("nn", ew + rng.normal(0, 0.01, 36)), ("nnls", ew - 0.001 + rng.normal(0, 0.005, 36))):
+        rows.append(pd.DataFrame({"model": m, "date": dates, "period": "test", "portfolio": p,
+                                  "index": index, "excess": p - index}))
+    return pd.concat(rows, ignore_index=True)
+
+
+OVERFIT = {"deflated_sharpe_ratio": 0.54, "pbo": 0.03, "train_spa": {"spa_pvalue": 0.0},
+           "best_train_information_ratio": 1.9, "best_test_information_ratio": -0.29,
+           "n_candidates": 100}
+
+
+def test_equal_weight_verdicts_follow_an_independent_interval():
+    ret = _returns(gain=0.0)
+    led = chapter_claims(ret, OVERFIT, {}, None, data="real").set_index("claim_id")
+    e = excess_over(ret, "nn", "equal_weight")
+    sr = e.mean() / e.std(ddof=1)
+    var = (1 - stats.skew(e) * sr + (stats.kurtosis(e, fisher=False) - 1) / 4 * sr**2) / e.size
+    lo = (sr - 1.959964 * np.sqrt(var)) * np.sqrt(12)
+    row = led.loc["4.5-nn-vs-equal-weight"]
+    assert row["ci_low"] == pytest.approx(lo, rel=1e-5)
+    assert row["verdict"] == ("reproduced" if lo > 0 else "contradicted")
+    # a model with a real gain over equal weights flips the verdict
+    led2 = chapter_claims(_returns(gain=0.01), OVERFIT, {}, None,
+                          data="real").set_index("claim_id")
+    assert led2.loc["4.5-ga-vs-equal-weight", "verdict"] == "reproduced"
+    assert led2.loc["4.5-ga-vs-equal-weight", "ci_low"] > 0
+    # DSR below 0.95 with a test IR below the in-sample IR: the controls are reconciled
+    assert led.loc["4.2-in-sample-search", "verdict"] == "explained"
+    assert led.loc["4.2-cusum-calibrated", "verdict"] == "not_testable"
+
+
+def test_cusum_rows_compare_the_draw_with_fresh_seeds():
+    cal = {"target_false_alarms": 0.5,
+           "configured": {"threshold": 8.0, "n_seeds": 60, "false_alarms_per_run": 2.88},
+           "calibrated": {"threshold": 14.0, "n_seeds": 60, "false_alarms_per_run": 0.4,
+                          "start_detected": 0.9, "stop_detected": 0.7,
+                          "median_start_delay": 16.0, "median_stop_delay": 30.0}}
+    mon = {"detector": "cusum", "planted": {"cusum": {"noise_false_alarms": 0,
+                                                      "out_of_sample_delay_months": 24}}}
+    led = chapter_claims(_returns(0.0), OVERFIT, mon, cal, data="synthetic").set_index(
+        "claim_id")
+    assert led.loc["4.2-cusum-tuned-on-draw", "verdict"] == "explained"
+    assert led.loc["4.2-cusum-calibrated", "verdict"] == "conditional"
+    assert led.loc["4.2-cusum-calibrated", "robustness"] == 0.9
+    slow = {**cal, "calibrated": {**cal["calibrated"], "median_start_delay": 30.0}}
+    led2 = chapter_claims(_returns(0.0), OVERFIT, mon, slow, data="synthetic").set_index(
+        "claim_id")
+    assert led2.loc["4.2-cusum-calibrated", "verdict"] == "contradicted"

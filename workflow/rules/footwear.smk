@@ -184,7 +184,34 @@ rule footwear_summary:
         " --out {output.json} > {log} 2>&1"
 
 
+rule claims_footwear:
+    """Chapter 2's claims ledger; the Gauss-Seidel reading of the printed A and cond(A)."""
+    input:
+        elastic=f"{FW_OUT}/elastic_block.json",
+        stewart=f"{FW_OUT}/stewart.json",
+        force=f"{FW_OUT}/force_control.json",
+        force_table=f"{FW_OUT}/force_control.parquet",
+    output:
+        claims=f"{FW_OUT}/claims.parquet",
+        gauss_seidel=f"{FW_OUT}/gauss_seidel_readings.parquet",
+    params:
+        run=step("footwear/claims.py"),
+        data="real" if FW["path_file"] else "synthetic",
+    log:
+        f"{LOGS}/footwear/claims_footwear.log",
+    benchmark:
+        f"{BENCH}/footwear/claims_footwear.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+    shell:
+        "{params.run} --elastic {input.elastic} --stewart {input.stewart} --force {input.force}"
+        " --force-table {input.force_table} --data {params.data}"
+        " --gauss-seidel {output.gauss_seidel} --out {output.claims} > {log} 2>&1"
+
+
 CHAPTER_TARGETS["footwear"] = [
+    f"{FW_OUT}/claims.parquet",
     f"{FW_OUT}/summary.json",
     f"{FW_OUT}/elastic_block.json",
     f"{FW_OUT}/stewart_paths.parquet",

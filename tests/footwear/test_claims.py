@@ -1,0 +1,90 @@
+"""Chapter 2's ledger: the Gauss-Seidel reading of the printed A, unit-free conditioning, and
+verdicts that follow the planted force-control outcomes."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from ipsw9.footwear.claims import (
+    chapter_claims,
+    equilibrated_cond,
+    gauss_seidel_force_response,
+    reference_point_conditioning,
+)
+from ipsw9.footwear.elastic_block import CHAPTER_A, CHAPTER_COND, cond2, force_response_matrix
+
+
+def test_gauss_seidel_converges_to_the_direct_solve():
+    # on a small grid many sweeps reach the sparse-LU answer: the reading is of the same system
+    gs = gauss_seidel_force_response(n=8, sweeps=[5000])
+    _, c = force_response_matrix(8)
+    assert gs["residual"].iloc[0] < 1e-10
+    assert gs["cond"].iloc[0] == pytest.approx(c, rel=1e-6)
+
+
+def test_about_600_sweeps_on_the_chapters_grid_give_the_printed_A():
+    gs = gauss_seidel_force_response(sweeps=range(400, 801, 20))
+    best = gs.loc[gs["rel_distance"].idxmin()]
+    assert 500 <= best["sweeps"] <= 700
+    assert best["rel_distance"] < 0.06
+    assert best["cond"] == pytest.approx(CHAPTER_COND, rel=0.1)
+    assert best["residual"] > 1e-3  # far from converged: that is the explanation
+
+
+def test_conditioning_depends_on_units_but_the_equilibrated_one_does_not():
+    A = CHAPTER_A
+    assert reference_point_conditioning(A, np.array([0.0]))[0] == pytest.approx(cond2(A))
+    spread = reference_point_conditioning(A, np.linspace(0, 1, 11))
+    assert spread.max() / spread.min() > 1.15  # 122-147 for the printed A
+    rng = np.random.default_rng(0)
+    D1, D2 = np.diag(rng.uniform(0.1, 10, 3)), np.diag(rng.uniform(0.1, 10, 3))
+    assert equilibrated_cond(D1 @ A @ D2) == pytest.approx(equilibrated_cond(A), rel=1e-6)
+    assert equilibrated_cond(A) <= cond2(A)
+
+
+def _inputs(iterations, friction_irr, dn, dt):
+    el = {"grid_convergence": {"richardson_A": np.diag([0.7, 0.2, 0.1])},
+          "readings": {"count": 1, "closest_A": [{"rel_distance": 0.4, "side": "standard",
+                                                   "lame": "printed", "sign": 1.0}]},
+          "figure_2_5": {"relative_force_change": 0.01, "relative_bc_change": 0.5}}
+    st = {"max_origin_difference_mm": 0.001, "waypoints": 11, "max_kink_deg": 5.0,
+          "waypoint_density": []}
+    newton = [{"converged": True, "iterations": k} for k in iterations]
+    case = {"probes": [{"irreversibility_max_percent": 1.0, "cond": 50.0}], "newton": newton,
+            "optimisers": {}}
+    fc = {"cases": {"slip": case, "no_slip": {**case, "probes": [
+        {"irreversibility_max_percent": 0.0, "cond": 40.0}]}},
+          "friction_sweep": [{"friction": f, "max_irreversibility_percent": v}
+                             for f, v in friction_irr]}
+    idx = np.arange(5)
+    base = 100 + 10 * idx
+    runs = pd.concat([pd.DataFrame({"study": "run", "case": case_, "label": "human_path",
+                                    "index": idx, "quantity": q, "value": v})
+                      for q, scale in (("F_z", dn), ("F_x", dt), ("F_y", dt))
+                      for case_, v in (("no_slip", base * 1.0), ("slip", base * (1 + scale)))],
+                     ignore_index=True)
+    return el, st, fc, runs
+
+
+def test_verdicts_follow_the_model_outcomes():
+    gs = pd.DataFrame({"sweeps": [590, 600], "rel_distance": [0.05, 0.04],
+                       "cond": [150.0, 148.0], "residual": [0.1, 0.1]})
+    el, st, fc, runs = _inputs([3, 7], [(0.1, 1.0), (0.6, 2.0)], 0.008, 0.4)
+    led = chapter_claims(el, st, fc, runs, gs, data="synthetic").set_index("claim_id")
+    assert led.loc["2.4-cond", "verdict"] == "explained"
+    assert led.loc["2.4-cond", "value"] == 148.0
+    assert led.loc["2.1-slip-mismatch", "verdict"] == "explained"
+    assert led.loc["2.1-slip-mismatch", "value"] == pytest.approx(0.008)
+    assert led.loc["2.6-closed-loop", "verdict"] == "contradicted"
+    assert led.loc["2.6-resurface", "verdict"] == "contradicted"
+    # the opposite world flips each verdict
+    far = gs.assign(rel_distance=[0.3, 0.3])
+    el, st, fc, runs = _inputs([3], [(0.1, 3.0), (0.6, 1.0)], 0.3, 0.3)
+    fc["cases"]["slip"]["newton"][0]["converged"] = False
+    led = chapter_claims(el, st, fc, runs, far, data="synthetic").set_index("claim_id")
+    assert led.loc["2.4-cond", "verdict"] == "contradicted"
+    assert led.loc["2.1-slip-mismatch", "verdict"] == "contradicted"
+    assert led.loc["2.6-closed-loop", "verdict"] == "reproduced"
+    assert led.loc["2.6-resurface", "verdict"] == "reproduced"

@@ -6,10 +6,12 @@ import argparse
 import json
 
 import numpy as np
+import pandas as pd
 
 from ipsw9.cli import configure_logging, params_arg
 from ipsw9.io import atomic_path, write_table
 from ipsw9.plotting import plt, save_figure
+from ipsw9.seismic.appendix import score_literal
 from ipsw9.seismic.peaks import PEAK_METHODS_SCHEMA, compare_methods
 
 
@@ -30,6 +32,10 @@ def main(argv: list[str] | None = None) -> int:
     df = compare_methods(p.get("n_spectra", 400), ky, kx, n_peaks=a.n_peaks,
                          gamma=cube["gamma"], seed=p.get("seed", 1), noise=p.get("noise", 0.02),
                          n_lsq=p.get("n_lsq", 40))
+    # the appendix's MATLAB as printed, beside the corrected pick_gaus1 (same planted spectra)
+    literal = score_literal(p.get("n_spectra", 400), ky, kx, n_peaks=a.n_peaks,
+                            gamma=cube["gamma"], seed=p.get("seed", 1), noise=p.get("noise", 0.02))
+    df = pd.concat([df, pd.DataFrame([literal])], ignore_index=True)
     write_table(df, a.out, PEAK_METHODS_SCHEMA)
     log.info("\n%s", df.to_string())
     with atomic_path(a.html) as tmp:

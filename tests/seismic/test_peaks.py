@@ -61,7 +61,9 @@ def test_subtraction_vectorised_equals_pixel_by_pixel_and_chunking():
 
 
 def _matlab_pick(pix_mat, npick, sig):
-    """Literal transcription of the appendix's pick/gaus1 for one spectrum (loops kept)."""
+    """Loop transcription of the corrected reading that pick_gaus1 implements (window centred
+    on the picked peak, cycles/sample coordinates); the printed MATLAB, one grid step off, is
+    ported literally in ipsw9.seismic.appendix and tested in test_appendix.py."""
     m_, n_ = pix_mat.shape
     f = KY  # normalised coordinates f/M, k/N of the MATLAB, in cycles/sample here
     k = KX
@@ -88,7 +90,7 @@ def _matlab_pick(pix_mat, npick, sig):
     return np.array(out)
 
 
-def test_pick_gaus1_matches_the_appendix_matlab():
+def test_pick_gaus1_matches_its_corrected_loop_reading():
     spec, _, _ = planted_spectra(4, KY, KX, seed=9)
     ps = pick_gaus1(spec, KY, KX, 5, sig=1.5)
     for i in range(4):

@@ -273,7 +273,37 @@ rule summary_seismic:
         " --out {output.summary} > {log} 2>&1"
 
 
+rule claims_seismic:
+    """Chapter 3's claims ledger; the pseudosection's adjusted Rand index on planted units."""
+    input:
+        methods=f"{SEIS_OUT}/peak_methods.parquet",
+        layers=f"{SEIS_OUT}/layers.json",
+        sparse=f"{SEIS_OUT}/sparse.json",
+        image=f"{SEIS_OUT}/image.npy",
+        classes=f"{SEIS_OUT}/classes.npy",
+        units=[f"{SEIS_OUT}/synthetic/truth_layers.npy"] if SEIS_SYNTH else [],
+    output:
+        claims=f"{SEIS_OUT}/claims.parquet",
+        agreement=f"{SEIS_OUT}/pseudosection_agreement.json",
+    params:
+        run=step("seismic/claims.py"),
+        data="synthetic" if SEIS_SYNTH else "real",
+        units=lambda wildcards, input: f"--units {input.units[0]}" if input.units else "",
+    log:
+        f"{LOGS}/seismic/claims_seismic.log",
+    benchmark:
+        f"{BENCH}/seismic/claims_seismic.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+    shell:
+        "{params.run} --methods {input.methods} --layers {input.layers} --sparse {input.sparse}"
+        " --image {input.image} --classes {input.classes} {params.units} --data {params.data}"
+        " --agreement {output.agreement} --out {output.claims} > {log} 2>&1"
+
+
 CHAPTER_TARGETS["seismic"] = [
+    f"{SEIS_OUT}/claims.parquet",
     f"{SEIS_OUT}/summary.json",
     f"{SEIS_OUT}/peaks.parquet",
     f"{SEIS_OUT}/peak_methods.parquet",

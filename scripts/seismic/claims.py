@@ -1,0 +1,50 @@
+"""results/seismic/claims.parquet: chapter 3's claims ledger (with the pseudosection's ARI)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+
+from ipsw9.claims import CLAIMS_SCHEMA
+from ipsw9.cli import configure_logging
+from ipsw9.io import read_table, write_json, write_table
+from ipsw9.seismic.claims import chapter_claims, pseudosection_agreement
+from ipsw9.seismic.peaks import PEAK_METHODS_SCHEMA
+
+
+def _json(path: str) -> dict:
+    with open(path) as fh:
+        return json.load(fh)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--methods", required=True)
+    ap.add_argument("--layers", required=True)
+    ap.add_argument("--sparse", required=True)
+    ap.add_argument("--image", required=True)
+    ap.add_argument("--classes", required=True)
+    ap.add_argument("--units", default=None, help="planted unit labels (.npy), synthetic only")
+    ap.add_argument("--data", required=True, choices=["synthetic", "real"])
+    ap.add_argument("--agreement", required=True, help="ARI summary (JSON)")
+    ap.add_argument("--out", required=True)
+    args = ap.parse_args(argv)
+    log = configure_logging()
+    agreement = None
+    if args.units:
+        agreement = pseudosection_agreement(np.load(args.classes), np.load(args.units),
+                                            np.load(args.image))
+        log.info("ARI: %s", agreement)
+    write_json(agreement or {}, args.agreement)
+    claims = chapter_claims(read_table(args.methods, PEAK_METHODS_SCHEMA), _json(args.layers),
+                            _json(args.sparse), agreement, data=args.data)
+    write_table(claims, args.out, CLAIMS_SCHEMA)
+    for r in claims.itertuples():
+        log.info("%s: %s (value %s)", r.claim_id, r.verdict, r.value)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,188 @@
+"""Chapter 3's claims ledger (see :mod:`ipsw9.claims`), built from the chapter's outputs.
+
+New here: :func:`pseudosection_agreement`, the adjusted Rand index of the spectral
+pseudosection (``classes.npy``) against the planted geological units, beside a baseline that
+needs no S-transform -- k-means of the plain trace attributes (log envelope, instantaneous
+frequency) with the same number of classes.  Everything else is read from the peak-method
+table, the layer statistics and the band-limited comparison.  The synthetic section is planted
+from a geological model, not from the chapter's numbers (it printed none), so its verdicts
+stand; on real data without planted units the scored rows are ``not_testable``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from sklearn.cluster import KMeans
+from sklearn.metrics import adjusted_rand_score
+
+from ipsw9.claims import Claim, ledger
+from ipsw9.seismic.layers import robust_scale, trace_attributes
+
+__all__ = ["chapter_claims", "pseudosection_agreement"]
+
+
+def pseudosection_agreement(classes: np.ndarray, units: np.ndarray, image: np.ndarray,
+                            seeds: Sequence[int] = (0, 1, 2, 3, 4)) -> dict[str, Any]:
+    """ARI of the pseudosection and of a trace-attribute k-means baseline against the units.
+
+    ``classes`` (Ny, Nx) the pipeline's k-means classes of the peak features; ``units`` (Ny, Nx)
+    planted unit labels; the baseline clusters the robust-scaled trace attributes of ``image``
+    into as many classes, once per seed.  Returns ``ari_spectral``, ``ari_trace`` (per seed),
+    ``n_classes``.
+    """
+    k = int(np.unique(classes).size)
+    f = trace_attributes(image)
+    med, scale = robust_scale(f)
+    X = ((f - med) / scale).reshape(f.shape[0], -1).T
+    truth = np.asarray(units).ravel()
+    ari_trace = [float(adjusted_rand_score(truth, KMeans(k, n_init=4, random_state=s)
+                                           .fit_predict(X))) for s in seeds]
+    return {"ari_spectral": float(adjusted_rand_score(truth, np.asarray(classes).ravel())),
+            "ari_trace": ari_trace, "n_classes": k}
+
+
+def chapter_claims(methods: pd.DataFrame, layers: Mapping[str, Any], sparse: Mapping[str, Any],
+                   agreement: Mapping[str, Any] | None, *, data: str,
+                   alpha: float = 0.05) -> pd.DataFrame:
+    """The ledger rows of chapter 3 (sections 3.4-3.9)."""
+    rows: list[Claim] = []
+    m = methods.set_index("method")
+
+    # ---- 3.4: Gaussian subtraction, chosen over the other peak methods
+    if "gaussian_subtraction" in m.index:
+        sub = m.loc["gaussian_subtraction"]
+        others = m.drop(index=["gaussian_subtraction", "pick_gaus1_literal"], errors="ignore")
+        best_other = others["dominant_found"].idxmax()
+        beats = bool(sub["dominant_found_ci_low"] > others["dominant_found_ci_high"].max())
+        ties = bool(sub["dominant_found"] >= others["dominant_found"].max())
+        rows.append(Claim(
+            "3.4-subtraction", "3.4",
+            "Gaussian subtraction is the peak-finding method to use (1-D slices, 2-D "
+            "derivatives, least squares and k-means were tried and set aside).",
+            f"Planted spectra ({int(sub['n_spectra'])}): subtraction finds the dominant peak in "
+            f"{sub['dominant_found']:.0%} [{sub['dominant_found_ci_low']:.0%}, "
+            f"{sub['dominant_found_ci_high']:.0%}]; best other, {best_other}, "
+            f"{others.loc[best_other, 'dominant_found']:.0%}.",
+            "reproduced" if beats else ("conditional" if ties else "contradicted"), data,
+            value=float(sub["dominant_found"]), ci_low=float(sub["dominant_found_ci_low"]),
+            ci_high=float(sub["dominant_found_ci_high"]), n_trials=int(sub["n_spectra"])))
+        if "lsq_gaussians" in m.index:
+            ratio = float(m.loc["lsq_gaussians", "us_per_pixel"] / sub["us_per_pixel"])
+            rows.append(Claim(
+                "3.4-lsq-cost", "3.4",
+                "Least squares over a sum of Gaussians failed because of its computational cost.",
+                f"Time per pixel, least squares / subtraction: {ratio:.0f}x.",
+                "reproduced" if ratio > 10 else "contradicted", data, value=ratio,
+                n_trials=int(m.loc["lsq_gaussians", "n_spectra"])))
+        if "slices_1d" in m.index:
+            fs, fsub = m.loc["slices_1d", "false_peaks_per_spectrum"], sub[
+                "false_peaks_per_spectrum"]
+            rows.append(Claim(
+                "3.4-slices-duplicate", "3.4",
+                "1-D slices find the same 2-D peak several times.",
+                f"False peaks per spectrum: slices {fs:.2f}, subtraction {fsub:.2f}.",
+                "reproduced" if fs > fsub else "contradicted", data, value=float(fs),
+                n_trials=int(m.loc["slices_1d", "n_spectra"])))
+
+    # ---- the appendix's code, literally, against its corrected reading
+    if {"pick_gaus1", "pick_gaus1_literal"} <= set(m.index):
+        lit, cor = m.loc["pick_gaus1_literal"], m.loc["pick_gaus1"]
+        rows.append(Claim(
+            "3.9-appendix-pick", "3.9",
+            "The appendix's MATLAB pick/gaus1 removes each picked peak (and its mirror).",
+            f"Ported literally it centres each window one grid step off the peak: secondary "
+            f"peak found in {lit['secondary_recall']:.0%} of planted spectra against "
+            f"{cor['secondary_recall']:.0%} for the corrected pick_gaus1, "
+            f"{lit['false_peaks_per_spectrum']:.2f} vs {cor['false_peaks_per_spectrum']:.2f} "
+            "false peaks per spectrum (value: literal secondary recall).",
+            "explained" if lit["secondary_recall"] < cor["secondary_recall"] else "reproduced",
+            data, value=float(lit["secondary_recall"]),
+            ci_low=float(lit["secondary_recall_ci_low"]),
+            ci_high=float(lit["secondary_recall_ci_high"]), n_trials=int(lit["n_spectra"])))
+
+    # ---- 3.5: edges from the local spectra (the chapter's idea) against trace attributes
+    sc = layers.get("scores_by_features")
+    if sc:
+        f1 = {k: v["f1"] for k, v in sc.items()}
+        spectral_better = f1.get("spectral", 0) > f1.get("trace", 0)
+        rows.append(Claim(
+            "3.5-spectral-edges", "3.5",
+            "Spectral peak attributes of the local spectra locate layer boundaries (the "
+            "chapter's issue 2, left undone at the workshop).",
+            f"F1 against the planted boundaries: spectral attributes alone (the chapter's idea) "
+            f"{f1.get('spectral', float('nan')):.3f}, plain trace attributes (baseline) "
+            f"{f1.get('trace', float('nan')):.3f}, combined {f1.get('combined', float('nan')):.3f}"
+            " (value: spectral).",
+            "reproduced" if spectral_better else "contradicted", data,
+            value=f1.get("spectral"), n_trials=int(sc["spectral"]["n_true"])))
+    elif "scores" not in layers:
+        rows.append(Claim(
+            "3.5-spectral-edges", "3.5",
+            "Spectral peak attributes of the local spectra locate layer boundaries.",
+            "No planted boundaries in these data.", "not_testable", data, n_trials=0))
+
+    # ---- 3.5: lateral continuity of the attributes against phase-randomised surrogates
+    n_sur = int(layers.get("n_surrogates", 0))
+    p = np.asarray(layers.get("correlation_pvalue", [[np.nan]]), float)
+    floor = 1.0 / (n_sur + 1)
+    attainable = floor <= alpha
+    rows.append(Claim(
+        "3.5-continuity", "3.5",
+        "Layers are laterally continuous in the spectral attributes.",
+        f"Neighbour correlation of the attributes against {n_sur} phase-randomised surrogates "
+        "(same amplitude spectrum, so exactly the data's 2-D autocorrelation; only the phase "
+        f"alignment is removed): smallest p = {np.nanmin(p):.3f}; with {n_sur} surrogates p "
+        f"cannot go below {floor:.3f}" + ("" if attainable else f" > {alpha:g}, so the test "
+                                          "cannot reject") + ".",
+        ("reproduced" if np.nanmin(p) <= alpha else "contradicted") if attainable
+        else "not_testable", data, value=float(np.nanmin(p)), n_trials=n_sur))
+
+    # ---- 3.6: the band-limited (non-redundant) transform
+    if sparse:
+        err = float(sparse["max_relative_amplitude_difference"])
+        red = float(sparse["redundancy_ratio"])
+        speed = float(sparse["speedup_with_interpolation"])
+        rows.append(Claim(
+            "3.6-band-limited", "3.6",
+            "A band-limited, non-redundant S-transform would cut the transform's redundancy "
+            "at little loss.",
+            f"Coarse (band-limited) voices hold {red:.1f}x fewer samples; interpolated back "
+            f"to the full grid the amplitude differs by at most {err:.1%} (value) and the "
+            f"dominant peak agrees within half a step at "
+            f"{sparse['dominant_agreement_within_half_step']:.1%} of pixels; with the "
+            f"interpolation it runs {speed:.2f}x as fast as the full cube.",
+            # the verdict is on memory and accuracy; the timing is reported, not judged (it
+            # depends on the machine's load)
+            "reproduced" if red > 1 and err < 0.05 else "contradicted", data, value=err))
+
+    # ---- 3.2 / 3.7: the pseudosection classifies the geology
+    if agreement is not None:
+        base = np.asarray(agreement["ari_trace"], float)
+        a = float(agreement["ari_spectral"])
+        frac = float(np.mean(a > base))
+        rows.append(Claim(
+            "3.2-pseudosection", "3.2, 3.7",
+            "Classifying each pixel by its spectral peaks gives an enhanced pseudosection.",
+            f"Adjusted Rand index against the planted units: spectral pseudosection {a:.3f}; "
+            f"k-means of trace attributes ({agreement['n_classes']} classes) "
+            f"{base.min():.3f}-{base.max():.3f} over {base.size} seeds; robustness: share of "
+            "baseline seeds it beats.",
+            "reproduced" if frac == 1 else ("conditional" if frac > 0 else "contradicted"),
+            data, value=a, robustness=frac, n_trials=int(base.size)))
+    else:
+        rows.append(Claim(
+            "3.2-pseudosection", "3.2, 3.7",
+            "Classifying each pixel by its spectral peaks gives an enhanced pseudosection.",
+            "No planted units in these data to score the classes against.",
+            "not_testable", data, n_trials=0))
+
+    # ---- open
+    rows.append(Claim(
+        "3.7-back-to-seismic", "3.7",
+        "Open: what the enhanced pseudosection means for interpretation of real seismic.",
+        "Not computable without interpreted real sections.", "open", data, n_trials=0))
+    return ledger(rows)

@@ -59,3 +59,43 @@ def test_overview_shows_the_claims_escaped():
     assert '<tr class="verdict-open">' in page
     # a missing value is a blank cell, not "nan"
     assert "nan" not in page.split("Claims ledger")[1]
+
+
+def _script(name):
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "scripts" / "report" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(f"report_{name}", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod.main
+
+
+def test_ledger_page_gathers_every_chapter_and_overview_shows_its_rows(tmp_path):
+    import json
+
+    from ipsw9.report import ledger_html
+
+    paths = []
+    for chapter in ("dinosaurs", "seismic"):
+        p = tmp_path / chapter / "claims.parquet"
+        p.parent.mkdir()
+        write_table(ledger(_rows()), p, CLAIMS_SCHEMA)
+        paths.append(str(p))
+    table, page = tmp_path / "ledger.parquet", tmp_path / "ledger.html"
+    assert _script("claims_ledger")(["--claims", *paths, "--table", str(table),
+                                     "--html", str(page)]) == 0
+    led = read_table(table)
+    assert sorted(set(led["chapter"])) == ["dinosaurs", "seismic"] and len(led) == 4
+    text = page.read_text()
+    assert "dinosaurs/c1" in text and "a &lt;claim&gt;" in text and 'id="f-verdict"' in text
+    assert ledger_html(led).count('<tr class="verdict-') == 4
+    # the chapter overview script takes the ledger as an option
+    summary, meta, out = tmp_path / "s.json", tmp_path / "m.yaml", tmp_path / "o.html"
+    summary.write_text(json.dumps({"headline": {"x": 1.0}, "data": "synthetic"}))
+    meta.write_text("dinosaurs: {title: T, intro: I, category: C}\n")
+    assert _script("chapter_overview")(["--chapter", "dinosaurs", "--summary", str(summary),
+                                        "--chapters-yaml", str(meta), "--claims", paths[0],
+                                        "--out", str(out)]) == 0
+    assert "Claims ledger" in out.read_text()

@@ -127,3 +127,56 @@ td{{border:1px solid #ccc;padding:2px 8px;font-size:90%}}</style></head>
 {claims_html(claims) if claims is not None else ""}
 </body></html>
 """
+
+
+def ledger_html(claims: pd.DataFrame) -> str:
+    """The claims of every chapter (``chapter`` + :data:`ipsw9.claims.CLAIMS_SCHEMA` columns)
+    as one self-contained page, filterable by chapter, verdict, data kind and free text.
+
+    Values are HTML-escaped; the filter is a few lines of inline JavaScript that hide rows.
+    """
+    counts = claims.groupby(["chapter", "verdict"]).size().unstack(fill_value=0)
+    summary = counts.to_html(border=0, escape=True)
+
+    def options(col: str) -> str:
+        vals = sorted(map(str, claims[col].unique()))
+        return "".join(f'<option value="{html.escape(v)}">{html.escape(v)}</option>'
+                       for v in vals)
+
+    table = claims_html(claims.drop(columns="chapter").assign(
+        claim_id=claims["chapter"].astype(str) + "/" + claims["claim_id"].astype(str)))
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>Claims ledger</title>
+<style>body{{font-family:sans-serif;margin:1em}}table{{border-collapse:collapse}}
+td,th{{border:1px solid #ccc;padding:2px 6px;font-size:85%;vertical-align:top}}</style></head>
+<body><h2>Claims ledger: every conclusion of the proceedings and the evidence that tests it</h2>
+<p>Verdicts: <b>reproduced</b>, <b>contradicted</b>, <b>explained</b> (a discrepancy whose cause
+is shown), <b>conditional</b> (holds only under the stated assumption), <b>open</b>,
+<b>not_testable</b> (these data cannot decide it; synthetic data seeded with a chapter's own
+numbers never "reproduce" them).</p>
+{summary}
+<p>Chapter <select id="f-chapter"><option value="">all</option>{options("chapter")}</select>
+Verdict <select id="f-verdict"><option value="">all</option>{options("verdict")}</select>
+Data <select id="f-data"><option value="">all</option>{options("data")}</select>
+Text <input id="f-text" size="20"></p>
+{table}
+<script>
+function applyFilter() {{
+  var c = document.getElementById("f-chapter").value,
+      v = document.getElementById("f-verdict").value,
+      d = document.getElementById("f-data").value,
+      t = document.getElementById("f-text").value.toLowerCase();
+  var rows = document.querySelectorAll("table.claims tr");
+  for (var i = 1; i < rows.length; i++) {{
+    var cells = rows[i].cells, id = cells[0].textContent;
+    var ok = (!c || id.indexOf(c + "/") === 0) && (!v || cells[7].textContent === v)
+             && (!d || cells[10].textContent === d)
+             && (!t || rows[i].textContent.toLowerCase().indexOf(t) >= 0);
+    rows[i].style.display = ok ? "" : "none";
+  }}
+}}
+["f-chapter", "f-verdict", "f-data"].forEach(function (id) {{
+  document.getElementById(id).addEventListener("change", applyFilter); }});
+document.getElementById("f-text").addEventListener("input", applyFilter);
+</script></body></html>
+"""

@@ -46,6 +46,31 @@ for _chapter in LANDED_CHAPTERS:
             " --chapters-yaml {input.meta} {params.claims} --out {output} > {log} 2>&1"
 
 
+CLAIMS_FILES = [t for c in LANDED_CHAPTERS for t in CHAPTER_TARGETS[c]
+                if t.endswith("/claims.parquet")]
+
+
+rule claims_ledger:
+    """The report's opening page: all chapters' claims ledgers in one filterable table."""
+    input:
+        CLAIMS_FILES,
+    output:
+        table=f"{RESULTS}/claims_ledger.parquet",
+        html=report(f"{RESULTS}/claims_ledger.html", caption="../report/claims_ledger.rst",
+                    category="0 Claims ledger"),
+    params:
+        run=step("report/claims_ledger.py"),
+    log:
+        f"{LOGS}/claims_ledger.log",
+    benchmark:
+        f"{BENCH}/pipeline/claims_ledger.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+    shell:
+        "{params.run} --claims {input} --table {output.table} --html {output.html} > {log} 2>&1"
+
+
 rule pipeline_benchmarks:
     """Per-rule and whole-run timings of this run, from every rule's benchmark file."""
     input:
@@ -79,6 +104,7 @@ rule report:
         [t for c in LANDED_CHAPTERS for t in CHAPTER_TARGETS[c]],
         [f"{RESULTS}/{c}/overview.html" for c in LANDED_CHAPTERS],
         f"{RESULTS}/benchmarks.parquet",
+        [f"{RESULTS}/claims_ledger.html"] if CLAIMS_FILES else [],
     output:
         html=f"{RESULTS}/report.html",
     params:
@@ -100,8 +126,10 @@ rule report:
 
 
 rule report_items:
-    """Target of the nested report call: the overview pages and the timing figure."""
+    """Target of the nested report call: the overview pages, the claims ledger and the timing
+    figure."""
     input:
         [f"{RESULTS}/{c}/overview.html" for c in LANDED_CHAPTERS],
         f"{RESULTS}/benchmarks.parquet",
+        [f"{RESULTS}/claims_ledger.html"] if CLAIMS_FILES else [],
     localrule: True

@@ -5,17 +5,28 @@ from __future__ import annotations
 import argparse
 import json
 
+import pandas as pd
+
 from ipsw9.claims import CLAIMS_SCHEMA
-from ipsw9.cli import configure_logging
+from ipsw9.cli import configure_logging, params_arg
 from ipsw9.io import read_table, write_table
 from ipsw9.reservoir.claims import chapter_claims
-from ipsw9.reservoir.evaluation import detrended_scores
-from ipsw9.reservoir.tables import DETRENDED_SCHEMA, PREDICTIONS_SCHEMA, SCORES_SCHEMA
+from ipsw9.reservoir.evaluation import detrended_scores, training_size_curve
+from ipsw9.reservoir.tables import (
+    DETRENDED_SCHEMA,
+    PREDICTIONS_SCHEMA,
+    SCORES_SCHEMA,
+    SIZE_CURVE_SCHEMA,
+    read_dataset,
+)
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
+    params_arg(ap)
     ap.add_argument("--scores", required=True)
+    ap.add_argument("--dataset", required=True)
+    ap.add_argument("--size-curve", required=True, help="GRNN vs RBFN by training points")
     ap.add_argument("--predictions", required=True)
     ap.add_argument("--meta", required=True)
     ap.add_argument("--chosen", nargs="*", default=[])
@@ -32,8 +43,20 @@ def main(argv: list[str] | None = None) -> int:
         chosen[c["method"]] = c
     det = detrended_scores(read_table(args.predictions, PREDICTIONS_SCHEMA))
     write_table(det, args.detrended, DETRENDED_SCHEMA)
+    curve = None
+    if {"grnn", "rbfn_exact"} <= set(chosen):
+        p = args.params
+        curve = training_size_curve(
+            read_dataset(args.dataset, meta), [int(n) for n in p.get("training_sizes", [20])],
+            grnn_sigma=chosen["grnn"]["chapter"]["best"]["sigma"],
+            rbf_sigma=float(chosen["rbfn_exact"]["chapter"]["best"]["sigma"]),
+            seeds=tuple(range(int(p.get("size_seeds", 1)))))
+    write_table(curve if curve is not None else
+                pd.DataFrame(columns=SIZE_CURVE_SCHEMA.names), args.size_curve,
+                SIZE_CURVE_SCHEMA)
     claims = chapter_claims(read_table(args.scores, SCORES_SCHEMA), det, chosen,
-                            data="synthetic" if meta.get("synthetic") else "real")
+                            data="synthetic" if meta.get("synthetic") else "real",
+                            size_curve=curve)
     write_table(claims, args.out, CLAIMS_SCHEMA)
     for r in claims.itertuples():
         log.info("%s: %s (value %s)", r.claim_id, r.verdict, r.value)

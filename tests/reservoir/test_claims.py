@@ -118,3 +118,45 @@ def test_verdicts_follow_paired_intervals():
     # synthetic data cannot decide these
     led3 = chapter_claims(scores, det, {}, data="synthetic").set_index("claim_id")
     assert led3.loc["5.4.4-gam-vs-mlr", "verdict"] == "not_testable"
+
+
+def test_training_size_curve_uses_equal_sizes_and_learns_with_more_points(small_wells):
+    from ipsw9.reservoir.evaluation import training_size_curve
+
+    ds = _dataset(small_wells)
+    curve = training_size_curve(ds, [8, 30, 1000], grnn_sigma=1.0, rbf_sigma=2.0, seeds=(0, 1))
+    assert sorted(curve.n_train.unique()) == [8, 30, 90]      # capped at 3 wells x 30 rows
+    assert len(curve) == 2 * 3 * 2 * 4                        # methods x sizes x seeds x wells
+    mean = curve.groupby(["method", "n_train"])["correlation"].mean()
+    assert mean["grnn", 90] > mean["grnn", 8]
+
+
+def test_size_and_beta_rows_follow_their_numbers():
+    mlr = np.array([0.5, 0.6, 0.55])
+    scores = _scores({"mlr": mlr, "grnn": mlr})
+    rows = []
+    for n, gain in ((10, 0.1), (100, 0.01)):
+        for i in range(3):
+            rows += [{"method": "grnn", "n_train": n, "seed": 0, "well": f"W{i}",
+                      "correlation": 0.5},
+                     {"method": "rbfn_exact", "n_train": n, "seed": 0, "well": f"W{i}",
+                      "correlation": 0.5 + gain}]
+    curve = pd.DataFrame(rows)
+    chosen = {"spline": {"chapter": {"best": {"alpha": 0.15, "beta": 0.0},
+                                     "candidates": [{"beta": 0.0}, {"beta": 1.0}]},
+                         "nested": {"W0": {"alpha": 0.15, "beta": 0.0},
+                                    "W1": {"alpha": 0.15, "beta": 1.0}}}}
+    det = pd.DataFrame(columns=["method", "protocol", "well", "n", "correlation",
+                                "correlation_detrended"])
+    led = chapter_claims(scores, det, chosen, data="real", size_curve=curve).set_index(
+        "claim_id")
+    assert led.loc["5.3.2-grnn-rbfn-size", "verdict"] == "reproduced"
+    assert led.loc["5.3.2-grnn-rbfn-size", "value"] == pytest.approx(0.1)
+    assert led.loc["5.5.3-beta", "verdict"] == "reproduced"
+    assert led.loc["5.5.3-beta", "robustness"] == 0.5
+    worse = curve.assign(correlation=np.where(curve.method == "rbfn_exact", 0.3, 0.5))
+    chosen["spline"]["chapter"]["best"]["beta"] = 1.0
+    led = chapter_claims(scores, det, chosen, data="real", size_curve=worse).set_index(
+        "claim_id")
+    assert led.loc["5.3.2-grnn-rbfn-size", "verdict"] == "contradicted"
+    assert led.loc["5.5.3-beta", "verdict"] == "contradicted"

@@ -225,12 +225,15 @@ rule claims_reservoir:
         scores=f"{RES_DIR}/scores.parquet",
         predictions=f"{RES_DIR}/predictions.parquet",
         meta=f"{RES_DIR}/dataset.json",
+        dataset=f"{RES_DIR}/dataset.parquet",
         chosen=expand(f"{RES_DIR}/methods/{{m}}_chosen.json", m=RES_METHODS),
     output:
         claims=f"{RES_DIR}/claims.parquet",
         detrended=f"{RES_DIR}/scores_detrended.parquet",
+        size_curve=f"{RES_DIR}/grnn_rbfn_training_size.parquet",
     params:
         run=step("reservoir/claims.py"),
+        cfg=as_json(RES["claims"]),
     log:
         f"{LOGS}/reservoir/claims_reservoir.log",
     benchmark:
@@ -239,8 +242,10 @@ rule claims_reservoir:
     resources:
         mem_mb=500,
     shell:
-        "{params.run} --scores {input.scores} --predictions {input.predictions}"
+        "{params.run} --params {params.cfg:q} --scores {input.scores}"
+        " --predictions {input.predictions} --dataset {input.dataset}"
         " --meta {input.meta} --chosen {input.chosen} --detrended {output.detrended}"
+        " --size-curve {output.size_curve}"
         " --out {output.claims} > {log} 2>&1"
 
 

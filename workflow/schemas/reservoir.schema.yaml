@@ -97,6 +97,15 @@ properties:
     minItems: 1
     uniqueItems: true
     default: [mlr, grnn, rbfn, rbfn_exact, gam, spline, local_layer, stepwise]
+  claims:
+    description: "the claims ledger's GRNN-vs-RBFN comparison against training points (5.3.2)"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      training_sizes: {type: array, items: {type: integer, minimum: 2}, minItems: 2,
+                       default: [10, 25, 50, 100, 200, 100000]}
+      size_seeds: {type: integer, minimum: 1, default: 3}
   criterion:
     description: score the tuning maximises (correlation) or minimises (errors)
     enum: [correlation, l2_error_sigma, l1_error_sigma]
@@ -159,6 +168,8 @@ properties:
         properties:
           alpha: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 2},
                   minItems: 1, default: [0.15, 0.5, 1.0]}
+          beta: {description: "constant beta of phi(z) = z^alpha + beta (5.5.3), tuned with alpha",
+                 type: array, items: {type: number}, minItems: 1, default: [0.0, 1.0]}
           prewhitening: {type: number, minimum: 0, default: 0.0}
       local_layer:
         type: object

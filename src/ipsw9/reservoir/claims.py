@@ -60,7 +60,8 @@ def _compare(diff: tuple[float, float, float, int], *, equal: bool = False) -> s
 
 def chapter_claims(scores: pd.DataFrame, detrended: pd.DataFrame,
                    chosen: Mapping[str, Mapping[str, Any]], *, data: str,
-                   alpha: float = 0.05) -> pd.DataFrame:
+                   alpha: float = 0.05, size_curve: pd.DataFrame | None = None
+                   ) -> pd.DataFrame:
     """The ledger rows of chapter 5 (sections 5.3-5.6, Figures 5.5-5.16, open questions).
 
     Parameters
@@ -69,6 +70,7 @@ def chapter_claims(scores: pd.DataFrame, detrended: pd.DataFrame,
     detrended : :func:`ipsw9.reservoir.evaluation.detrended_scores` of the predictions.
     chosen : each method's chosen-hyperparameter JSON, by method.
     data : ``synthetic`` or ``real``.
+    size_curve : :func:`ipsw9.reservoir.evaluation.training_size_curve` (optional).
     """
     present = [m for m in METHODS if m in set(scores["method"])]
     means = {m: float(_nested(scores, m).mean()) for m in present}
@@ -205,15 +207,41 @@ def chapter_claims(scores: pd.DataFrame, detrended: pd.DataFrame,
             "not_testable", data, value=float(r.max()), n_trials=int(r.size)))
 
     # ---- what the chapter states but the ledger does not yet compute
-    rows.append(Claim(
-        "5.3.2-grnn-rbfn-size", "5.3.2",
-        "GRNN and RBFN give similar results for many training points; RBFN is superior for "
-        "few.",
-        "Not computed yet: needs scores against the number of training points.",
-        "open", data, n_trials=0))
-    rows.append(Claim(
-        "5.5.3-beta", "5.5.3",
-        "phi(z) = z^alpha + beta was explored; beta = 0 is best.",
-        "Not computed yet: only alpha is tuned (beta fixed at 0).",
-        "open", data, n_trials=0))
+    statement = ("GRNN and RBFN give similar results for many training points; RBFN is "
+                 "superior for few.")
+    if size_curve is not None and len(size_curve):
+        c = size_curve.pivot_table(index=["n_train", "seed", "well"], columns="method",
+                                   values="correlation")
+        d = (c["rbfn_exact"] - c["grnn"]).groupby(level="n_train").mean()
+        small, large = float(d.iloc[0]), float(d.iloc[-1])
+        ok = small > 0 and abs(large) < 0.05
+        rows.append(Claim(
+            "5.3.2-grnn-rbfn-size", "5.3.2", statement,
+            "Mean per-well r, RBFN (exact) - GRNN, by training points: "
+            + ", ".join(f"{int(n)}: {v:+.3f}" for n, v in d.items())
+            + " (value: at the fewest points).",
+            sv("reproduced" if ok else "contradicted"), data, value=small,
+            n_trials=len(c)))
+    else:
+        rows.append(Claim("5.3.2-grnn-rbfn-size", "5.3.2", statement,
+                          "Not computed in this run (no GRNN / exact RBFN choices).", "open",
+                          data, n_trials=0))
+    betas = [p.get("beta") for p in spline.get("nested", {}).values() if "beta" in p]
+    best_beta = spline.get("chapter", {}).get("best", {}).get("beta")
+    if best_beta is not None:
+        share = float(np.mean(np.isclose(betas, 0.0))) if betas else None
+        grid = sorted({c.get("beta") for c in spline.get("chapter", {}).get("candidates", [])
+                       if c.get("beta") is not None})
+        rows.append(Claim(
+            "5.5.3-beta", "5.5.3",
+            "Of phi(z) = z^alpha + beta, the best has beta = 0 (5.16: phi = z^0.15).",
+            f"beta tuned with alpha over {grid}: chosen {best_beta:g} on the reported score; "
+            "robustness is the share of nested folds choosing beta = 0.",
+            sv("reproduced" if np.isclose(best_beta, 0.0) else "contradicted"), data,
+            value=float(best_beta), robustness=share, n_trials=len(betas)))
+    else:
+        rows.append(Claim(
+            "5.5.3-beta", "5.5.3",
+            "Of phi(z) = z^alpha + beta, the best has beta = 0 (5.16: phi = z^0.15).",
+            "beta was not tuned in this run.", "open", data, n_trials=0))
     return ledger(rows)

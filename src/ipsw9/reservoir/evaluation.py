@@ -38,7 +38,7 @@ from ipsw9.reservoir.validation import WellSearch, leave_one_well_out, per_well_
 
 __all__ = ["BASELINE_PREFIX", "DEFAULT_TUNING", "METHODS", "MethodResult", "design_matrix",
            "detrended_scores", "evaluate_method", "is_method_name", "make_searches",
-           "single_attribute_baselines"]
+           "single_attribute_baselines", "training_size_curve"]
 
 METHODS = ("mlr", "grnn", "rbfn", "rbfn_exact", "gam", "spline", "local_layer", "stepwise")
 BASELINE_PREFIX = "baseline:"
@@ -52,7 +52,7 @@ DEFAULT_TUNING: dict[str, dict[str, Any]] = {
     "rbfn": {"sigma": [0.5, 1.0, 2.0], "ridge": [0.01, 1.0]},
     "rbfn_exact": {"sigma": [0.5, 1.0, 2.0]},
     "gam": {"lam": [0.01, 0.1, 1.0, 10.0, 100.0, 1000.0], "n_splines": 10, "inner": "gcv"},
-    "spline": {"alpha": [0.15, 0.5, 1.0], "prewhitening": 0.0},
+    "spline": {"alpha": [0.15, 0.5, 1.0], "beta": [0.0, 1.0], "prewhitening": 0.0},
     "local_layer": {"alpha": [0.5, 1.0, 1.5], "layer_ms": 4.0, "min_wells": 3,
                     "plane_min_wells": 5},
     "stepwise": {"operator_length": 3, "prewhitening": 0.01, "max_attributes": None},
@@ -98,7 +98,7 @@ def make_searches(method: str, tuning: Mapping[str, Any], criterion: str = "corr
         return nested, chapter
     if method == "spline":
         search = WellSearch(SplineInterpolant(prewhitening=t["prewhitening"]),
-                            {"alpha": t["alpha"]}, criterion=criterion)
+                            {"alpha": t["alpha"], "beta": t["beta"]}, criterion=criterion)
         return search, clone_search(search)
     if method == "local_layer":
         search = WellSearch(LocalLayerEstimator(layer_ms=t["layer_ms"], min_wells=t["min_wells"],
@@ -239,3 +239,36 @@ def detrended_scores(predictions: pd.DataFrame) -> pd.DataFrame:
     frame = uniques.to_frame(index=False)
     frame.columns = keys
     return frame.assign(n=n.astype(np.int64), **out).sort_values(keys, ignore_index=True)
+
+
+def training_size_curve(dataset: Dataset, sizes: list[int], *, grnn_sigma: Any,
+                        rbf_sigma: float, seeds: tuple[int, ...] = (0, 1, 2)) -> pd.DataFrame:
+    """GRNN (5.9) against the exactly interpolating RBFN (5.7)-(5.8) as training points shrink.
+
+    Section 5.3.2: "the two methods give similar results for large numbers of training points,
+    but RBFN is superior when the number of points is small".  For every held-out well, size
+    ``n`` and seed, ``n`` training samples are drawn without replacement from the other wells
+    (sizes are capped at the smallest training set over the folds, so every fold uses the same
+    ``n``); both networks are fitted with fixed widths (the chapter-protocol choices) and
+    scored on the held-out well.
+
+    Returns ``method, n_train, seed, well, correlation`` (Pearson r within the well).
+    """
+    X, y, wells = dataset.X, dataset.y, dataset.wells
+    rows = []
+    names = np.unique(wells)
+    cap = int(min((wells != w).sum() for w in names))
+    for well in names:
+        test = wells == well
+        train = np.flatnonzero(~test)
+        for n in sorted({min(int(s), cap) for s in sizes}):
+            for seed in seeds:
+                pick = np.random.default_rng([seed, n]).choice(train, n, replace=False)
+                for name, est in (("grnn", GRNN(sigma=grnn_sigma)),
+                                  ("rbfn_exact", RBFNetwork(sigma=rbf_sigma, ridge=0.0))):
+                    pred = est.fit(X[pick], y[pick]).predict(X[test])
+                    sc = per_well_scores(y[test], pred, wells[test])
+                    rows.append({"method": name, "n_train": n,
+                                 "seed": int(seed), "well": str(well),
+                                 "correlation": float(sc["correlation"].iloc[0])})
+    return pd.DataFrame(rows)

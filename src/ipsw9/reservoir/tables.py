@@ -12,8 +12,8 @@ from ipsw9.io import Column, TableSchema, read_table
 from ipsw9.reservoir.data import Dataset, dataset_schema
 from ipsw9.reservoir.evaluation import METHODS, is_method_name
 
-__all__ = ["DETRENDED_SCHEMA", "PREDICTIONS_SCHEMA", "SCORES_SCHEMA", "TRUTH_SCHEMA",
-           "read_dataset"]
+__all__ = ["DETRENDED_SCHEMA", "PREDICTIONS_SCHEMA", "SCORES_SCHEMA", "SIZE_CURVE_SCHEMA",
+           "TRUTH_SCHEMA", "read_dataset"]
 
 _methods = frozenset(METHODS)
 # a method of METHODS or a single-attribute baseline "baseline:<attribute>"
@@ -49,6 +49,15 @@ DETRENDED_SCHEMA = TableSchema((
     Column("correlation", "float", nullable=True),
     Column("correlation_detrended", "float", nullable=True),
 ), allow_extra=False, unique=("method", "protocol", "well"))
+
+
+SIZE_CURVE_SCHEMA = TableSchema((
+    Column("method", "str", allowed=frozenset({"grnn", "rbfn_exact"})),
+    Column("n_train", "int", check=lambda v: v > 0, check_doc="> 0"),
+    Column("seed", "int"),
+    Column("well", "str"),
+    Column("correlation", "float", nullable=True),
+), allow_extra=False, unique=("method", "n_train", "seed", "well"))
 
 
 # Per-sample truth written by the generator beside its data (m/s).

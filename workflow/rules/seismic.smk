@@ -294,3 +294,36 @@ rule seismic:
     localrule: True
     input:
         CHAPTER_TARGETS["seismic"],
+
+
+rule explorer_seismic:
+    """Issue 17: self-contained local-spectrum explorer (cube decimated to seismic.explorer.max_mb)."""
+    input:
+        image=f"{SEIS_OUT}/image.npy",
+        meta=f"{SEIS_OUT}/image.json",
+        classes=f"{SEIS_OUT}/classes.npy",
+        peaks=f"{SEIS_OUT}/peaks.parquet",
+        cube=f"{SEIS_OUT}/cube/cube.json",
+        amps=expand(f"{SEIS_OUT}/cube/tile_{{tile}}.npy", tile=SEIS_TILES),
+    output:
+        html=report(f"{SEIS_OUT}/explorer.html", caption="../report/seismic/explorer.rst",
+                    category=SEIS_CAT, subcategory="Interactive",
+                    labels={"name": "Local-spectrum explorer"}),
+    params:
+        run=step("seismic/explorer.py"),
+        page_code=code_digest([os.path.join(SRC, "interactive.py")]),
+        cfg=as_json(SEIS["explorer"]),
+    log:
+        f"{LOGS}/seismic/explorer_seismic.log",
+    benchmark:
+        f"{BENCH}/seismic/explorer_seismic.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+    shell:
+        "{params.run} --params {params.cfg:q} --image {input.image} --meta {input.meta}"
+        " --classes {input.classes} --peaks {input.peaks} --cube {input.cube}"
+        " --out {output.html} > {log} 2>&1"
+
+
+CHAPTER_TARGETS["seismic"].append(f"{SEIS_OUT}/explorer.html")

@@ -118,3 +118,16 @@ properties:
     default: {}
     properties:
       n_sd: {type: number, exclusiveMinimum: 0, default: 5.0}
+  explorer:
+    description: the self-contained local-spectrum explorer page (explorer.html)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      max_mb:
+        description: >-
+          size budget of explorer.html in MiB; the cube is decimated (every s-th sample and
+          trace kept, all voices) with the smallest stride s that fits
+        type: number
+        exclusiveMinimum: 0
+        default: 20.0

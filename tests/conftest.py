@@ -64,3 +64,56 @@ def real_dataset():
         return cache[name]
 
     return get
+
+
+@pytest.fixture(scope="session")
+def chromium_browser(tmp_path_factory):
+    """A headless Debian Chromium driven by Selenium (one per session), or skip if missing."""
+    import shutil
+
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    driver_path = shutil.which("chromedriver")
+    if not chromium or not driver_path:
+        pytest.skip("Debian's chromium and chromium-driver are not installed (.ci/run installs them)")
+    webdriver = pytest.importorskip("selenium.webdriver")
+    from selenium.webdriver.chrome.service import Service
+
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = chromium
+    profile = tmp_path_factory.mktemp("chromium-profile")
+    for flag in ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+                 "--no-first-run", "--disable-background-networking",
+                 "--disable-component-update", "--disable-sync", f"--user-data-dir={profile}",
+                 "--window-size=1600,1000"]:
+        opts.add_argument(flag)
+    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    browser = webdriver.Chrome(service=Service(driver_path), options=opts)
+    try:
+        yield browser
+    finally:
+        browser.quit()
+
+
+@pytest.fixture
+def open_page(chromium_browser):
+    """``open_page(url)``: load a page of ipsw9.interactive in the session's Chromium and wait
+    until its script has set ``body[data-ready]``; returns the browser."""
+
+    def load(url: str, timeout: float = 30.0):
+        return _open_interactive_page(chromium_browser, url, timeout)
+
+    return load
+
+
+def _open_interactive_page(browser, url: str, timeout: float = 30.0):
+    import time
+
+    browser.get_log("browser")  # drop the previous page's messages
+    browser.get(url)
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        if browser.execute_script("return document.body && document.body.dataset.ready") == "1":
+            return browser
+        time.sleep(0.05)
+    errors = [e["message"] for e in browser.get_log("browser") if e["level"] == "SEVERE"]
+    raise AssertionError(f"{url} did not become ready in {timeout} s; console errors: {errors}")

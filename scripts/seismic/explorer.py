@@ -22,7 +22,7 @@ def main(argv: list[str] | None = None) -> int:
     log = configure_logging()
     data = load_explorer_files(a.image, a.meta, a.classes, a.peaks, a.cube)
     dec = write_explorer(data, a.out, float(a.params["max_mb"]))
-    log.info("%s", dec.describe())
+    log.info("%s Page: %.2f MiB.", dec.describe(), dec.page_bytes / 2**20)
     return 0
 
 

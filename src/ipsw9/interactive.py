@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["DATA_ID", "b64_float32", "embedded_data", "f32_from_b64", "page_html"]
+__all__ = ["DATA_ID", "b64_float32", "embedded_data", "f32_from_b64", "page_html", "script_json"]
 
 DATA_ID = "page-data"
 
@@ -79,7 +79,8 @@ def f32_from_b64(s: str) -> np.ndarray:
     return np.frombuffer(base64.b64decode(s), dtype="<f4")
 
 
-def _script_json(data: Mapping[str, Any]) -> str:
+def script_json(data: Any) -> str:
+    """``data`` as JSON safe inside a ``<script>`` element."""
     # "</" would end the <script> element early; JSON allows the escaped solidus.
     return json.dumps(data, separators=(",", ":"), allow_nan=False).replace("</", "<\\/")
 
@@ -92,7 +93,7 @@ def embedded_data(page: str) -> dict[str, Any]:
     return json.loads(m.group(1))
 
 
-def page_html(title: str, body: str, plots: Mapping[str, Any], data: Mapping[str, Any],
+def page_html(title: str, body: str, plots: Mapping[str, Any], data: Any,
               script: str) -> str:
     """One self-contained HTML page.
 
@@ -114,6 +115,6 @@ def page_html(title: str, body: str, plots: Mapping[str, Any], data: Mapping[str
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
         f"<title>{html.escape(title)}</title>\n<style>{_STYLE}</style>\n"
         f"{res.render_js()}\n</head>\n<body>\n{body}\n"
-        f'<script type="application/json" id="{DATA_ID}">{_script_json(data)}</script>\n'
+        f'<script type="application/json" id="{DATA_ID}">{script_json(data)}</script>\n'
         f"<script>{_HELPERS}\n{script}\n</script>\n{bokeh_script}\n</body>\n</html>\n"
     )

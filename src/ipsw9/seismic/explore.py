@@ -40,7 +40,7 @@ from urllib.parse import parse_qs, urlparse
 import numpy as np
 import pandas as pd
 
-from ipsw9.interactive import b64_float32, page_html
+from ipsw9.interactive import b64_float32, page_html, script_json
 from ipsw9.seismic.stransform import STCube, open_cube
 
 __all__ = [
@@ -90,9 +90,9 @@ class Decimation:
                f"{2 * self.stride}, ...), values exactly the cube's at those pixels, no averaging")
         return (f"Cube of {self.n_voices} voices on {ny} x {nx} pixels "
                 f"({self.cube_bytes_full / 2**20:.1f} MiB float32): {how}; {ky} x {kx} pixels "
-                f"embedded ({self.cube_bytes_kept / 2**20:.1f} MiB float32). Page "
-                f"{self.page_bytes / 2**20:.1f} MiB of a {self.budget_bytes / 2**20:.1f} MiB "
-                f"budget. Section drawn with stride {self.section_stride}. For full resolution "
+                f"embedded ({self.cube_bytes_kept / 2**20:.1f} MiB float32) to keep the page within "
+                f"its {self.budget_bytes / 2**20:.1f} MiB budget. Section drawn with stride "
+                f"{self.section_stride}. For full resolution "
                 f"serve the cube: python -m ipsw9.seismic.explore <results>/seismic")
 
 
@@ -306,7 +306,7 @@ _JS = r"""
 """
 
 
-def _figures(data: ExplorerData, dec_stride: int, section_stride: int, voice_init: np.ndarray,
+def _figures(data: ExplorerData, section_stride: int, voice_init: np.ndarray,
              voice_stride: int) -> dict[str, Any]:
     """The three Bokeh figures (section, spectrum, voice map) with named models."""
     from bokeh.models import ColumnDataSource, CustomJS, LinearColorMapper, Range1d
@@ -379,7 +379,7 @@ def _figures(data: ExplorerData, dec_stride: int, section_stride: int, voice_ini
                    line_width=3, legend_label="picked peaks")
     vm = ColumnDataSource({"kx": [float(kx[0])], "ky": [float(ky[0])]}, name="voice-marker")
     p_spec.scatter("kx", "ky", source=vm, marker="square", size=12,
-                   fill_alpha=0, line_color="white", line_width=2, legend_label="shown voice")
+                   fill_alpha=0, line_color="#ff9900", line_width=2, legend_label="shown voice")
     legend = p_spec.legend[0]
     p_spec.legend.orientation = "horizontal"
     p_spec.add_layout(legend, "below")
@@ -421,34 +421,21 @@ def _section_stride(shape: tuple[int, int], budget_bytes: float) -> int:
     return _stride_for(_B64 * 8 * ny * nx, _SECTION_SHARE * budget_bytes, ny, nx) or max(ny, nx)
 
 
-def _page(data: ExplorerData, *, mode: str, stride: int, section_stride: int,
-          kept: np.ndarray | None, peaks: Mapping[str, np.ndarray] | None,
-          decimation: Decimation | None, voice0: int) -> str:
-    ny, nx = data.section.shape
+_DATA_TOKEN = "__ipsw9_explorer_data__"
+_HOW_TOKEN = "__ipsw9_explorer_decimation__"
+
+
+def _page_shell(data: ExplorerData, *, section_stride: int, voice0: int) -> str:
+    """The page with its Bokeh plots and controls, the data block and the decimation note left
+    as tokens (:func:`_fill`), so one Bokeh build serves every stride tried."""
     nky, nkx = data.cube.shape[:2]
-    n_peaks = int(data.peaks["rank"].max()) + 1
     ky, kx = data.cube.ky_cps, data.cube.kx_cps
-    if kept is not None:
-        voice_init, voice_stride = kept[voice0 // nkx, voice0 % nkx], stride
-    else:
-        voice_stride = section_stride
-        voice_init = data.cube.voice(voice0 // nkx, voice0 % nkx)[::voice_stride, ::voice_stride]
-    d: dict[str, Any] = {
-        "mode": mode, "ny": ny, "nx": nx, "nky": nky, "nkx": nkx, "n_peaks": n_peaks,
-        "ky": [float(v) for v in ky], "kx": [float(v) for v in kx], "stride": stride,
-        "kept_ny": -(-ny // stride), "kept_nx": -(-nx // stride),
-        "initial_voice": voice0, "initial_pixel": [ny // 2, nx // 2],
-        "decimation": asdict(decimation) if decimation is not None else None,
-    }
-    if kept is not None:
-        d["cube"] = b64_float32(kept)
-        d["peaks"] = {k: b64_float32(v) for k, v in peaks.items()}
+    t = section_stride
+    voice_init = data.cube.voice(voice0 // nkx, voice0 % nkx)[::t, ::t]
     options = "".join(f'<option value="{i * nkx + j}">ky = {ky[i]:.4f}, kx = {kx[j]:.4f}'
                       "</option>" for i in range(nky) for j in range(nkx))
     m = data.meta
     unit = html.escape(str(m.get("sample_unit", "s")))
-    how = (html.escape(decimation.describe()) if decimation is not None else
-           "Served at full resolution from the memory-mapped cube by a local server.")
     body = f"""
 <h1>Local-spectrum explorer (S-transform, chapter 3)</h1>
 <p class="note">Click a pixel of the section (or of the voice map) to see its local amplitude
@@ -467,18 +454,36 @@ the section. Wavenumbers in cycles/sample (ky) and cycles/trace (kx); one sample
   <div id="spectrum" class="plot">{{plot:spectrum}}</div>
   <div id="voice-map" class="plot">{{plot:voice}}</div>
 </div>
-<p class="note" id="decimation">{how}</p>
+<p class="note" id="decimation">{_HOW_TOKEN}</p>
 """
-    figs = _figures(data, stride, section_stride, voice_init, voice_stride)
-    return page_html("Local-spectrum explorer", body, figs, d, _JS)
+    figs = _figures(data, section_stride, voice_init, section_stride)
+    return page_html("Local-spectrum explorer", body, figs, _DATA_TOKEN, _JS)
+
+
+def _fill(shell: str, data: ExplorerData, *, mode: str, stride: int, voice0: int,
+          kept: np.ndarray | None, peaks: Mapping[str, np.ndarray] | None, how: str) -> str:
+    ny, nx = data.section.shape
+    nky, nkx = data.cube.shape[:2]
+    d: dict[str, Any] = {
+        "mode": mode, "ny": ny, "nx": nx, "nky": nky, "nkx": nkx,
+        "n_peaks": int(data.peaks["rank"].max()) + 1,
+        "ky": [float(v) for v in data.cube.ky_cps], "kx": [float(v) for v in data.cube.kx_cps],
+        "stride": stride, "kept_ny": _kept(ny, stride), "kept_nx": _kept(nx, stride),
+        "initial_voice": voice0, "initial_pixel": [ny // 2, nx // 2],
+    }
+    if kept is not None:
+        d["cube"] = b64_float32(kept)
+        d["peaks"] = {k: b64_float32(v) for k, v in peaks.items()}
+    return (shell.replace(script_json(_DATA_TOKEN), script_json(d), 1)
+            .replace(_HOW_TOKEN, html.escape(how), 1))
 
 
 def explorer_page(data: ExplorerData, max_mb: float = 20.0) -> tuple[str, Decimation]:
     """Self-contained explorer page within ``max_mb`` MiB, and how the cube was decimated.
 
-    The fixed part (BokehJS, section, pseudosection, controls) is measured by building the page
-    with a one-pixel cube; the stride then follows from :func:`choose_stride` and the finished
-    page is checked against the budget (the stride grows until it fits).
+    The fixed part (BokehJS, section, pseudosection, controls) is measured on the page shell;
+    the stride then follows from :func:`choose_stride` and the finished page is checked against
+    the budget (the stride grows until it fits).
     """
     budget = int(max_mb * 2**20)
     ny, nx = data.section.shape
@@ -486,35 +491,24 @@ def explorer_page(data: ExplorerData, max_mb: float = 20.0) -> tuple[str, Decima
     n_peaks = int(data.peaks["rank"].max()) + 1
     t = _section_stride((ny, nx), budget)
     voice0 = _initial_voice(data.cube)
-    big = max(ny, nx)
-
-    def build(stride: int) -> tuple[str, Decimation]:
+    shell = _page_shell(data, section_stride=t, voice0=voice0)
+    fixed = len(shell.encode()) + 2000  # + the data block's keys and the decimation note
+    stride = choose_stride((nky, nkx, ny, nx), n_peaks, budget, fixed)
+    while True:
         kept = decimate_cube(data.cube, stride)
-        pk = peaks_grid(data.peaks, (ny, nx), stride)
         dec = Decimation(stride=stride, section_stride=t, full_shape=(ny, nx),
                          kept_shape=kept.shape[2:], n_voices=nky * nkx,
                          cube_bytes_full=4 * nky * nkx * ny * nx, cube_bytes_kept=kept.nbytes,
                          budget_bytes=budget)
-        page = _page(data, mode="embedded", stride=stride, section_stride=t, kept=kept,
-                     peaks=pk, decimation=dec, voice0=voice0)
-        # the page states its own size: the digits' count barely changes it, so two passes
-        for _ in range(2):
-            dec = Decimation(**{**asdict(dec), "page_bytes": len(page.encode())})
-            page = _page(data, mode="embedded", stride=stride, section_stride=t, kept=kept,
-                         peaks=pk, decimation=dec, voice0=voice0)
-        return page, dec
-
-    fixed_page, _ = build(big)
-    fixed = len(fixed_page.encode())
-    stride = choose_stride((nky, nkx, ny, nx), n_peaks, budget, fixed)
-    while True:
-        page, dec = build(stride)
-        if len(page.encode()) <= budget or stride >= big:
+        page = _fill(shell, data, mode="embedded", stride=stride, voice0=voice0, kept=kept,
+                     peaks=peaks_grid(data.peaks, (ny, nx), stride), how=dec.describe())
+        size = len(page.encode())
+        if size <= budget or stride >= max(ny, nx):
             break
         stride += 1
-    if len(page.encode()) > budget:
+    if size > budget:
         raise ValueError(f"seismic.explorer.max_mb = {max_mb} MiB is too small for this section")
-    return page, dec
+    return page, Decimation(**{**asdict(dec), "page_bytes": size})
 
 
 def write_explorer(data: ExplorerData, out: _Path, max_mb: float = 20.0) -> Decimation:
@@ -539,9 +533,11 @@ class _Explorer:
         g = peaks_grid(data.peaks, (ny, nx), 1)
         self.peaks = {k: v.reshape(ny * nx, -1) for k, v in g.items()}
         self.section_stride = _section_stride((ny, nx), budget_mb * 2**20)
-        self.page = _page(data, mode="server", stride=1, section_stride=self.section_stride,
-                          kept=None, peaks=None, decimation=None,
-                          voice0=_initial_voice(data.cube)).encode()
+        v0 = _initial_voice(data.cube)
+        shell = _page_shell(data, section_stride=self.section_stride, voice0=v0)
+        self.page = _fill(shell, data, mode="server", stride=1, voice0=v0, kept=None, peaks=None,
+                          how="Served at full resolution from the memory-mapped cube by a "
+                              "local server (pixels and voices read on request).").encode()
 
     def pixel(self, y: int, x: int) -> dict[str, Any]:
         ny, nx = self.shape

@@ -1,0 +1,35 @@
+"""Small synthetic inputs of the local-spectrum explorer: a layered section, its S-transform
+cube on disk, the peaks picked from it and a two-class pseudosection."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from ipsw9.io import write_table
+from ipsw9.seismic.peaks import PEAKS_SCHEMA, peaks_from_cube
+from ipsw9.seismic.stransform import open_cube, voice_grid, write_cube
+
+
+@pytest.fixture(scope="session")
+def explorer_dir(tmp_path_factory):
+    """A seismic results folder (image.npy, image.json, classes.npy, cube/, peaks.parquet)."""
+    d = tmp_path_factory.mktemp("explorer")
+    ny, nx = 40, 56
+    rng = np.random.default_rng(3)
+    y, x = np.mgrid[0:ny, 0:nx]
+    img = (np.sin(2 * np.pi * (0.12 * y + 0.02 * x)) * (y < 22)
+           + np.sin(2 * np.pi * 0.2 * y) * (y >= 22) + 0.1 * rng.standard_normal((ny, nx)))
+    np.save(d / "image.npy", img)
+    (d / "image.json").write_text(json.dumps({"sample_interval": 0.004, "sample_unit": "s",
+                                              "trace_spacing": 25.0}))
+    np.save(d / "classes.npy", ((y >= 22).astype(np.int16) + (x > 40)).astype(np.int16))
+    ky, kx = voice_grid((ny, nx), 0.25, 9, 0.1, 4)
+    (d / "cube").mkdir()
+    write_cube(img, d / "cube" / "cube.npy", ky, kx)
+    ps = peaks_from_cube(open_cube(d / "cube" / "cube.json"), n_peaks=3)
+    frame = ps.to_frame(np.repeat(np.arange(ny), nx), np.tile(np.arange(nx), ny))
+    write_table(frame, d / "peaks.parquet", PEAKS_SCHEMA)
+    return d

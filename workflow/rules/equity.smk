@@ -277,3 +277,31 @@ rule equity:
     localrule: True
     input:
         CHAPTER_TARGETS["equity"],
+
+
+rule selection_page_equity:
+    """Issue 17: self-contained interactive page of the rolling model selection over time."""
+    input:
+        selection=rules.adaptive_equity.output.selection,
+        walk_forward=rules.adaptive_equity.output.walk_forward,
+        info=rules.adaptive_equity.output.info,
+    output:
+        html=report(f"{EQ_DIR}/selection.html", caption="../report/equity/selection.rst",
+                    category="4 Equity ranking", subcategory="Interactive",
+                    labels={"name": "Rolling model selection (interactive)"}),
+    params:
+        run=step("equity/interactive.py"),
+        page_code=code_digest([os.path.join(SRC, "interactive.py")]),
+    log:
+        f"{LOGS}/equity/selection_page_equity.log",
+    benchmark:
+        f"{BENCH}/equity/selection_page_equity.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+    shell:
+        "{params.run} --selection {input.selection} --walk-forward {input.walk_forward}"
+        " --info {input.info} --out {output.html} > {log} 2>&1"
+
+
+CHAPTER_TARGETS["equity"].append(f"{EQ_DIR}/selection.html")

@@ -224,3 +224,31 @@ rule reservoir:
     localrule: True
     input:
         CHAPTER_TARGETS["reservoir"],
+
+
+rule logs_reservoir:
+    """Issue 17: self-contained interactive per-well logs (true vs prediction by well and method)."""
+    input:
+        predictions=f"{RES_DIR}/predictions.parquet",
+        scores=f"{RES_DIR}/scores.parquet",
+        meta=f"{RES_DIR}/dataset.json",
+    output:
+        html=report(f"{RES_DIR}/logs.html", caption="../report/reservoir/logs.rst",
+                    category="5 Reservoir prediction", subcategory="Interactive",
+                    labels={"name": "Per-well logs (interactive)"}),
+    params:
+        run=step("reservoir/interactive.py"),
+        page_code=code_digest([os.path.join(SRC, "interactive.py")]),
+    log:
+        f"{LOGS}/reservoir/logs_reservoir.log",
+    benchmark:
+        f"{BENCH}/reservoir/logs_reservoir.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+    shell:
+        "{params.run} --predictions {input.predictions} --scores {input.scores}"
+        " --meta {input.meta} --out {output.html} > {log} 2>&1"
+
+
+CHAPTER_TARGETS["reservoir"].append(f"{RES_DIR}/logs.html")

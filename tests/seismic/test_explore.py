@@ -246,3 +246,28 @@ def test_served_explorer_in_chromium_shows_full_resolution_spectra(explorer_dir,
     st1 = _wait_pixel_change(browser, st0["pixel"])
     _check_pixel(st1, cube, table, 1)
     browser.save_screenshot(str(tmp_path / "served_explorer.png"))
+
+
+def _script(name):
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "scripts" / "seismic" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(f"seismic_{name}", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_explorer_script_writes_a_page_within_the_budget_without_local_paths(explorer_dir,
+                                                                           tmp_path):
+    d, out = explorer_dir, tmp_path / "explorer.html"
+    assert _script("explorer").main([
+        "--params", json.dumps({"max_mb": 1.6}), "--image", str(d / "image.npy"),
+        "--meta", str(d / "image.json"), "--classes", str(d / "classes.npy"),
+        "--peaks", str(d / "peaks.parquet"), "--cube", str(d / "cube" / "cube.json"),
+        "--out", str(out)]) == 0
+    page = out.read_text()
+    assert out.stat().st_size <= 1.6 * 2**20
+    assert embedded_data(page)["stride"] > 1
+    assert str(d) not in page and str(tmp_path) not in page

@@ -286,12 +286,13 @@ rule selection_page_equity:
         walk_forward=rules.adaptive_equity.output.walk_forward,
         info=rules.adaptive_equity.output.info,
     output:
-        html=report(f"{EQ_DIR}/selection.html", caption="../report/equity/selection.rst",
-                    category="4 Equity ranking", subcategory="Interactive",
-                    labels={"name": "Rolling model selection (interactive)"}),
-    params:
-        run=step("equity/interactive.py"),
-        page_code=code_digest([os.path.join(SRC, "interactive.py")]),
+        html=report(
+            f"{EQ_DIR}/selection.html",
+            caption="../report/equity/selection.rst",
+            category="4 Equity ranking",
+            subcategory="Interactive",
+            labels={"name": "Rolling model selection (interactive)"},
+        ),
     log:
         f"{LOGS}/equity/selection_page_equity.log",
     benchmark:
@@ -299,6 +300,9 @@ rule selection_page_equity:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=step("equity/interactive.py"),
+        page_code=code_digest([os.path.join(SRC, "interactive.py")]),
     shell:
         "{params.run} --selection {input.selection} --walk-forward {input.walk_forward}"
         " --info {input.info} --out {output.html} > {log} 2>&1"

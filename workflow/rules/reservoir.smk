@@ -233,12 +233,13 @@ rule logs_reservoir:
         scores=f"{RES_DIR}/scores.parquet",
         meta=f"{RES_DIR}/dataset.json",
     output:
-        html=report(f"{RES_DIR}/logs.html", caption="../report/reservoir/logs.rst",
-                    category="5 Reservoir prediction", subcategory="Interactive",
-                    labels={"name": "Per-well logs (interactive)"}),
-    params:
-        run=step("reservoir/interactive.py"),
-        page_code=code_digest([os.path.join(SRC, "interactive.py")]),
+        html=report(
+            f"{RES_DIR}/logs.html",
+            caption="../report/reservoir/logs.rst",
+            category="5 Reservoir prediction",
+            subcategory="Interactive",
+            labels={"name": "Per-well logs (interactive)"},
+        ),
     log:
         f"{LOGS}/reservoir/logs_reservoir.log",
     benchmark:
@@ -246,6 +247,9 @@ rule logs_reservoir:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=step("reservoir/interactive.py"),
+        page_code=code_digest([os.path.join(SRC, "interactive.py")]),
     shell:
         "{params.run} --predictions {input.predictions} --scores {input.scores}"
         " --meta {input.meta} --out {output.html} > {log} 2>&1"

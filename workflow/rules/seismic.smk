@@ -306,13 +306,13 @@ rule explorer_seismic:
         cube=f"{SEIS_OUT}/cube/cube.json",
         amps=expand(f"{SEIS_OUT}/cube/tile_{{tile}}.npy", tile=SEIS_TILES),
     output:
-        html=report(f"{SEIS_OUT}/explorer.html", caption="../report/seismic/explorer.rst",
-                    category=SEIS_CAT, subcategory="Interactive",
-                    labels={"name": "Local-spectrum explorer"}),
-    params:
-        run=step("seismic/explorer.py"),
-        page_code=code_digest([os.path.join(SRC, "interactive.py")]),
-        cfg=as_json(SEIS["explorer"]),
+        html=report(
+            f"{SEIS_OUT}/explorer.html",
+            caption="../report/seismic/explorer.rst",
+            category=SEIS_CAT,
+            subcategory="Interactive",
+            labels={"name": "Local-spectrum explorer"},
+        ),
     log:
         f"{LOGS}/seismic/explorer_seismic.log",
     benchmark:
@@ -320,6 +320,10 @@ rule explorer_seismic:
     threads: 1
     resources:
         mem_mb=1000,
+    params:
+        run=step("seismic/explorer.py"),
+        page_code=code_digest([os.path.join(SRC, "interactive.py")]),
+        cfg=as_json(SEIS["explorer"]),
     shell:
         "{params.run} --params {params.cfg:q} --image {input.image} --meta {input.meta}"
         " --classes {input.classes} --peaks {input.peaks} --cube {input.cube}"

@@ -1,5 +1,6 @@
 """Interactive rolling model selection page (selection.html): the model chosen each month with
-its trailing measure, beside every candidate's."""
+its trailing measure, beside every candidate's; written packed (ipsw9.interactive.pack_page)
+to fit the report."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ from pathlib import Path
 from ipsw9.cli import configure_logging
 from ipsw9.equity.interactive import selection_page
 from ipsw9.equity.tables import ROLLING_SELECTION, WALK_FORWARD
+from ipsw9.interactive import pack_page
 from ipsw9.io import atomic_path, read_table
 
 
@@ -22,9 +24,11 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     log = configure_logging()
     info = json.loads(Path(a.info).read_text())
-    page = selection_page(read_table(a.selection, ROLLING_SELECTION),
-                          read_table(a.walk_forward, WALK_FORWARD),
-                          int(info["selection_lookback"]), str(info["selection_measure"]))
+    page = pack_page(selection_page(read_table(a.selection, ROLLING_SELECTION),
+                                    read_table(a.walk_forward, WALK_FORWARD),
+                                    int(info["selection_lookback"]),
+                                    str(info["selection_measure"])),
+                     "Rolling model selection")
     with atomic_path(a.out) as tmp:
         Path(tmp).write_text(page, encoding="utf-8")
     log.info("wrote %s (%.2f MiB)", a.out, len(page.encode()) / 2**20)

@@ -1,5 +1,5 @@
 """Interactive per-well logs page (logs.html): true vs leave-one-well-out prediction, by well,
-method and tuning protocol."""
+method and tuning protocol; written packed (ipsw9.interactive.pack_page) to fit the report."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ import json
 from pathlib import Path
 
 from ipsw9.cli import configure_logging
+from ipsw9.interactive import pack_page
 from ipsw9.io import atomic_path, read_table
 from ipsw9.reservoir.interactive import logs_page
 from ipsw9.reservoir.tables import PREDICTIONS_SCHEMA, SCORES_SCHEMA
@@ -22,9 +23,10 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     log = configure_logging()
     meta = json.loads(Path(a.meta).read_text())
-    page = logs_page(read_table(a.predictions, PREDICTIONS_SCHEMA),
-                     read_table(a.scores, SCORES_SCHEMA), target=str(meta["target"]),
-                     synthetic=bool(meta.get("synthetic")))
+    page = pack_page(logs_page(read_table(a.predictions, PREDICTIONS_SCHEMA),
+                               read_table(a.scores, SCORES_SCHEMA), target=str(meta["target"]),
+                               synthetic=bool(meta.get("synthetic"))),
+                     "Reservoir per-well logs")
     with atomic_path(a.out) as tmp:
         Path(tmp).write_text(page, encoding="utf-8")
     log.info("wrote %s (%.2f MiB)", a.out, len(page.encode()) / 2**20)

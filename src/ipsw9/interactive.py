@@ -14,6 +14,7 @@ page by ``ipsw9.f32``.
 from __future__ import annotations
 
 import base64
+import gzip
 import html
 import json
 import re
@@ -22,7 +23,16 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["DATA_ID", "b64_float32", "embedded_data", "f32_from_b64", "page_html", "script_json"]
+__all__ = [
+    "DATA_ID",
+    "b64_float32",
+    "embedded_data",
+    "f32_from_b64",
+    "pack_page",
+    "page_html",
+    "script_json",
+    "unpack_page",
+]
 
 DATA_ID = "page-data"
 
@@ -86,7 +96,9 @@ def script_json(data: Any) -> str:
 
 
 def embedded_data(page: str) -> dict[str, Any]:
-    """The JSON data block of a page written by :func:`page_html` (for tests and tools)."""
+    """The JSON data block of a page written by :func:`page_html` (for tests and tools); a
+    packed page (:func:`pack_page`) is unpacked first."""
+    page = unpack_page(page)
     m = re.search(f'<script type="application/json" id="{DATA_ID}">(.*?)</script>', page, re.S)
     if m is None:
         raise ValueError("no embedded data block in this page")
@@ -118,3 +130,44 @@ def page_html(title: str, body: str, plots: Mapping[str, Any], data: Any,
         f'<script type="application/json" id="{DATA_ID}">{script_json(data)}</script>\n'
         f"<script>{_HELPERS}\n{script}\n</script>\n{bokeh_script}\n</body>\n</html>\n"
     )
+
+
+_PACKED_ID = "ipsw9-packed"
+_LOADER = """<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>TITLE</title></head><body>
+<p id="ipsw9-unpack">Unpacking the page... (this needs JavaScript and a browser with
+DecompressionStream: Chrome/Edge 80+, Firefox 113+, Safari 16.4+)</p>
+<script type="application/octet-stream" id="PACKED_ID">DATA</script>
+<script>
+(async function () {
+  const bin = atob(document.getElementById('PACKED_ID').textContent);
+  const u8 = new Uint8Array(bin.length);
+  for (let i = 0; i < bin.length; i++) u8[i] = bin.charCodeAt(i);
+  const page = await new Response(
+    new Blob([u8]).stream().pipeThrough(new DecompressionStream('gzip'))).text();
+  document.open(); document.write(page); document.close();
+})();
+</script></body></html>
+"""
+
+
+def pack_page(page: str, title: str = "ipsw9") -> str:
+    """A self-extracting copy of ``page``: gzip + base64 inside a small loader that inflates it
+    in the browser (``DecompressionStream``) and writes it in place of itself.
+
+    The same page at about a third of the size for Bokeh pages (BokehJS compresses 3.6:1).
+    Used for pages that travel inside the Snakemake report, which embeds every result as a
+    ``data:`` URL: Chromium does not open a ``data:`` URL longer than 2 MiB in a frame.
+    """
+    data = base64.b64encode(gzip.compress(page.encode("utf-8"), 9, mtime=0)).decode("ascii")
+    return (_LOADER.replace("TITLE", html.escape(title)).replace("PACKED_ID", _PACKED_ID)
+            .replace("DATA", data))
+
+
+def unpack_page(page: str) -> str:
+    """The page inside a :func:`pack_page` loader (any other page is returned unchanged)."""
+    m = re.search(f'<script type="application/octet-stream" id="{_PACKED_ID}">([^<]*)</script>',
+                  page)
+    if m is None:
+        return page
+    return gzip.decompress(base64.b64decode(m.group(1))).decode("utf-8")

@@ -10,7 +10,7 @@ import pandas as pd
 
 from ipsw9.equity.adaptive import rolling_selection
 from ipsw9.equity.interactive import candidate_measures, selection_page
-from ipsw9.interactive import embedded_data
+from ipsw9.interactive import embedded_data, pack_page
 
 LOOKBACK = 6
 
@@ -74,7 +74,8 @@ def test_selection_page_in_chromium_model_choice_and_month_click(open_page, tmp_
 
     wf, selection = _tables("information_ratio", seed=4)
     path = tmp_path / "selection.html"
-    path.write_text(selection_page(selection, wf, LOOKBACK, "information_ratio"))
+    # packed, as scripts/equity/interactive.py writes it
+    path.write_text(pack_page(selection_page(selection, wf, LOOKBACK, "information_ratio")))
     browser = open_page(path.as_uri())
     counts = selection["chosen"].value_counts()
     name = counts.index[0]

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ipsw9.interactive import embedded_data
+from ipsw9.interactive import embedded_data, pack_page, unpack_page
 from ipsw9.reservoir.interactive import logs_page
 
 
@@ -46,7 +46,7 @@ def test_logs_page_in_chromium_selectors_draw_the_chosen_well(open_page, tmp_pat
 
     pred, scores = _tables(1)
     path = tmp_path / "logs.html"
-    path.write_text(logs_page(pred, scores, synthetic=True))
+    path.write_text(pack_page(logs_page(pred, scores, synthetic=True)))  # as the script does
     browser = open_page(path.as_uri())
     state = "return [ipsw9.reservoir.current, ipsw9.model('log-source').data];"
     first, _ = browser.execute_script(state)
@@ -89,6 +89,6 @@ def test_logs_page_script(tmp_path):
     assert mod.main(["--predictions", str(tmp_path / "p.parquet"), "--scores",
                      str(tmp_path / "s.parquet"), "--meta", str(tmp_path / "dataset.json"),
                      "--out", str(out)]) == 0
-    page = out.read_text()
+    page = unpack_page(out.read_text())
     assert embedded_data(page)["target_label"].startswith("porosity")
     assert "on the input wells" in page and str(tmp_path) not in page

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import threading
 import time
 import urllib.error
@@ -68,7 +69,7 @@ def test_page_fits_budget_and_embeds_the_cube_and_peaks_at_kept_pixels(explorer_
     assert dec.stride > 1
     assert len(page.encode()) <= dec.budget_bytes == int(budget_mb * 2**20)
     assert dec.page_bytes == len(page.encode())
-    assert f"every {dec.stride}-th sample and trace kept" in page
+    assert re.search(rf"every {dec.stride}(st|nd|rd|th) sample and trace kept", page)
 
     d = embedded_data(page)
     s = d["stride"]
@@ -271,3 +272,31 @@ def test_explorer_script_writes_a_page_within_the_budget_without_local_paths(exp
     assert out.stat().st_size <= 1.6 * 2**20
     assert embedded_data(page)["stride"] > 1
     assert str(d) not in page and str(tmp_path) not in page
+
+
+def test_explore_command_serves_on_loopback_and_stops_after_max_requests(explorer_dir):
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[2] / "src")}
+    proc = subprocess.Popen([sys.executable, "-m", "ipsw9.seismic.explore", str(explorer_dir),
+                             "--port", "0", "--max-requests", "2", "--idle-timeout", "60"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    try:
+        line = proc.stdout.readline()
+        url = re.search(r"http://127\.0\.0\.1:\d+/", line).group(0)
+        with urllib.request.urlopen(url, timeout=10) as r:
+            assert b'id="selected-pixel"' in r.read()
+        got = _get_json(url + "pixel?y=0&x=0")
+        np.testing.assert_array_equal(f32_from_b64(got["spectrum"]),
+                                      _cube(explorer_dir).pixel(0, 0).ravel())
+        assert proc.wait(timeout=20) == 0  # bounded: exits after its two requests
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    bad = subprocess.run([sys.executable, "-m", "ipsw9.seismic.explore", str(explorer_dir),
+                          "--host", "0.0.0.0"], capture_output=True, text=True, env=env,
+                         timeout=60)
+    assert bad.returncode == 2 and "loopback" in bad.stderr

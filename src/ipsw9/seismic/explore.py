@@ -86,7 +86,7 @@ class Decimation:
         ny, nx = self.full_shape
         ky, kx = self.kept_shape
         how = ("full resolution, nothing dropped" if self.stride == 1 else
-               f"every {self.stride}-th sample and trace kept (rows and columns 0, {self.stride}, "
+               f"every {_ordinal(self.stride)} sample and trace kept (rows and columns 0, {self.stride}, "
                f"{2 * self.stride}, ...), values exactly the cube's at those pixels, no averaging")
         return (f"Cube of {self.n_voices} voices on {ny} x {nx} pixels "
                 f"({self.cube_bytes_full / 2**20:.1f} MiB float32): {how}; {ky} x {kx} pixels "
@@ -94,6 +94,11 @@ class Decimation:
                 f"its {self.budget_bytes / 2**20:.1f} MiB budget. Section drawn with stride "
                 f"{self.section_stride}. For full resolution "
                 f"serve the cube: python -m ipsw9.seismic.explore <results>/seismic")
+
+
+def _ordinal(n: int) -> str:
+    suffix = "th" if 10 <= n % 100 <= 20 else {1: "st", 2: "nd", 3: "rd"}.get(n % 10, "th")
+    return f"{n}{suffix}"
 
 
 def _kept(n: int, stride: int) -> int:

@@ -300,3 +300,15 @@ def test_explore_command_serves_on_loopback_and_stops_after_max_requests(explore
                           "--host", "0.0.0.0"], capture_output=True, text=True, env=env,
                          timeout=60)
     assert bad.returncode == 2 and "loopback" in bad.stderr
+
+
+def test_page_opens_on_the_voice_of_the_most_frequent_dominant_peak(explorer_dir):
+    data = load_explorer(explorer_dir)
+    cube = _cube(explorer_dir)
+    nkx = cube.shape[1]
+    top = pd.read_parquet(explorer_dir / "peaks.parquet").query("rank == 0")
+    voice = [int(np.abs(cube.ky_cps - a).argmin()) * nkx + int(np.abs(cube.kx_cps - b).argmin())
+             for a, b in zip(top["ky"], top["kx"])]
+    d = embedded_data(explorer_page(data, max_mb=20)[0])
+    counts = pd.Series(voice).value_counts()
+    assert counts.get(d["initial_voice"], 0) == counts.max()

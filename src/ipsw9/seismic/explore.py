@@ -406,18 +406,21 @@ def _cells(k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return (edges[1:] + edges[:-1]) / 2, np.diff(edges)
 
 
-def _initial_voice(cube: STCube) -> int:
-    """The non-zero voice with the largest mean amplitude (a map with visible structure)."""
-    nky, nkx = cube.shape[:2]
-    best, bv = 0, -np.inf
-    for i in range(nky):
-        for j in range(nkx):
-            if cube.ky_cps[i] == 0 and cube.kx_cps[j] == 0:
-                continue
-            m = float(np.mean(cube.voice(i, j)[::8, ::8]))
-            if m > bv:
-                best, bv = i * nkx + j, m
-    return best
+def _initial_voice(cube: STCube, peaks: pd.DataFrame) -> int:
+    """The voice nearest the dominant (rank-0) peak most often: the section's main wavevector.
+
+    Counted on at most about 20 000 pixels (an even subsample of the table).
+    """
+    nkx = cube.shape[1]
+    r0 = peaks[peaks["rank"] == 0]
+    r0 = r0.iloc[:: max(1, len(r0) // 20000)]
+    ky, kx = r0["ky"].to_numpy(dtype=float), r0["kx"].to_numpy(dtype=float)
+    ok = np.isfinite(ky) & np.isfinite(kx)
+    if not ok.any():
+        return 0
+    iky = np.abs(ky[ok, None] - cube.ky_cps[None, :]).argmin(axis=1)
+    ikx = np.abs(kx[ok, None] - cube.kx_cps[None, :]).argmin(axis=1)
+    return int(np.bincount(iky * nkx + ikx, minlength=cube.shape[0] * nkx).argmax())
 
 
 def _section_stride(shape: tuple[int, int], budget_bytes: float) -> int:
@@ -495,7 +498,7 @@ def explorer_page(data: ExplorerData, max_mb: float = 20.0) -> tuple[str, Decima
     nky, nkx = data.cube.shape[:2]
     n_peaks = int(data.peaks["rank"].max()) + 1
     t = _section_stride((ny, nx), budget)
-    voice0 = _initial_voice(data.cube)
+    voice0 = _initial_voice(data.cube, data.peaks)
     shell = _page_shell(data, section_stride=t, voice0=voice0)
     fixed = len(shell.encode()) + 2000  # + the data block's keys and the decimation note
     stride = choose_stride((nky, nkx, ny, nx), n_peaks, budget, fixed)
@@ -538,7 +541,7 @@ class _Explorer:
         g = peaks_grid(data.peaks, (ny, nx), 1)
         self.peaks = {k: v.reshape(ny * nx, -1) for k, v in g.items()}
         self.section_stride = _section_stride((ny, nx), budget_mb * 2**20)
-        v0 = _initial_voice(data.cube)
+        v0 = _initial_voice(data.cube, data.peaks)
         shell = _page_shell(data, section_stride=self.section_stride, voice0=v0)
         self.page = _fill(shell, data, mode="server", stride=1, voice0=v0, kept=None, peaks=None,
                           how="Served at full resolution from the memory-mapped cube by a "

@@ -249,4 +249,5 @@ rule dinosaurs:
     """All of chapter 1."""
     localrule: True
     input:
-        CHAPTER_TARGETS["dinosaurs"],
+        # read when the DAG is built: rules further down append to the list
+        lambda wildcards: CHAPTER_TARGETS["dinosaurs"],

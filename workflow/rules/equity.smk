@@ -327,7 +327,8 @@ CHAPTER_TARGETS["equity"] = [
 rule equity:
     localrule: True
     input:
-        CHAPTER_TARGETS["equity"],
+        # read when the DAG is built: rules further down append to the list
+        lambda wildcards: CHAPTER_TARGETS["equity"],
 
 
 rule selection_page_equity:

@@ -223,4 +223,5 @@ CHAPTER_TARGETS["footwear"] = [
 rule footwear:
     localrule: True
     input:
-        CHAPTER_TARGETS["footwear"],
+        # read when the DAG is built: rules further down append to the list
+        lambda wildcards: CHAPTER_TARGETS["footwear"],

@@ -278,7 +278,8 @@ CHAPTER_TARGETS["reservoir"] = [
 rule reservoir:
     localrule: True
     input:
-        CHAPTER_TARGETS["reservoir"],
+        # read when the DAG is built: rules further down append to the list
+        lambda wildcards: CHAPTER_TARGETS["reservoir"],
 
 
 rule logs_reservoir:

@@ -409,7 +409,8 @@ rule seismic:
     """Chapter 3 target: every output of the seismic chapter."""
     localrule: True
     input:
-        CHAPTER_TARGETS["seismic"],
+        # read when the DAG is built: rules further down append to the list
+        lambda wildcards: CHAPTER_TARGETS["seismic"],
 
 
 rule explorer_seismic:

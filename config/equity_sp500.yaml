@@ -8,3 +8,6 @@ equity:
   sp500_returns: sp500_200_stocks
   start: "1993-01"
   end: "2004-12"
+  # 200 stocks x 144 months: re-estimating the walk-forward models every 3 months instead of
+  # monthly keeps this run to a few minutes on 2 cores (set 1 for the chapter's monthly refits).
+  adaptive: {refit_every: 3}

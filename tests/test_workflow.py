@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 TEST_CONFIG = ROOT / "config" / "test.yaml"
 CHAPTERS = ["dinosaurs", "footwear", "seismic", "equity", "reservoir"]
 LANDED = [c for c in CHAPTERS if (ROOT / "workflow" / "rules" / f"{c}.smk").exists()]
-PIPELINE_RULES = {"report", "all", "pipeline_benchmarks"}
+PIPELINE_RULES = {"report", "all", "pipeline_benchmarks", "claims_ledger"}
 RULE_RE = re.compile(r"^\s*(?:local)?rule (\w+):", re.MULTILINE)
 
 

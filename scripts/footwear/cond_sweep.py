@@ -27,7 +27,9 @@ def main(argv: list[str] | None = None) -> int:
     if p["nu_max"] > 0.45:
         log.warning("nu_max %.3f > 0.45: the FD scheme is far from grid-converged near "
                     "incompressibility and overstates cond(A) there (at nu = 0.499: 287 at "
-                    "n = 32, 52 at n = 256, against 23 from finite elements at n = 32)", p["nu_max"])
+                    "n = 32, 52 at n = 256); the bilinear finite elements (23 at n = 32) are no "
+                    "reference there either: fully integrated Q1 elements lock volumetrically "
+                    "as nu -> 0.5", p["nu_max"])
     sw = poisson_sweep(nu, p["n"], e["mu"], e["a"], e["b"], e["c"])
     df = pd.DataFrame({"nu": sw["nu"], "lam": sw["lam"], "mu": np.full(len(nu), e["mu"]),
                        "mu_over_lam": np.where(np.isfinite(sw["mu_over_lam"]),

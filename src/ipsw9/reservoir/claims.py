@@ -168,12 +168,17 @@ def chapter_claims(scores: pd.DataFrame, detrended: pd.DataFrame,
         m_best = max(finite, key=finite.get)
         share = b_means[b_best] / finite[m_best]
         d = paired_difference(scores, m_best, b_best, alpha)
+        nest = detrended[detrended["protocol"] == "nested"]
+        det_mean = nest.groupby("method")["correlation_detrended"].mean()
+        detr = (f" Detrended within wells: {b_best[len(BASELINE_PREFIX):]} "
+                f"{det_mean[b_best]:.3f}, {m_best} {det_mean[m_best]:.3f}."
+                if {b_best, m_best} <= set(det_mean.index) else "")
         rows.append(Claim(
             "5.6-one-attribute", "5.6",
             "Open question: to what degree are the results dominated by the first attribute?",
             f"Best single attribute {b_best[len(BASELINE_PREFIX):]} alone: mean r "
             f"{b_means[b_best]:.3f}; best method {m_best}: {finite[m_best]:.3f}; value is the "
-            f"share ({share:.0%}); interval: paired gain of {m_best} over it.",
+            f"share ({share:.0%}); interval: paired gain of {m_best} over it." + detr,
             sv("reproduced" if share >= 0.9 else "contradicted"), data, value=share,
             ci_low=d[1], ci_high=d[2], n_trials=d[3]))
 

@@ -90,3 +90,14 @@ def test_hinged_hip_gives_the_pinned_free_beam():
     sw = tl.synchrony_sweep(table, uniform, [1.0, 0.0], [0.35], n_blocks=120)
     r = sw.pivot_table(index="group", columns="hip_factor", values="geomean_ratio")
     np.testing.assert_allclose(r[0.0] / r[1.0], (3.9266 / 1.8751) ** 2, rtol=0.01)
+
+
+def test_synchrony_crossings_interpolate_where_the_ratio_is_one():
+    from ipsw9.dinosaurs.claims import synchrony_crossings
+
+    # ratio = (h / 1e-3)^0.5: equals 1 at h = 1e-3 exactly, in log-log it is a straight line
+    h = np.array([1e-5, 1e-4, 1e-2, 1.0, 0.0])
+    sweep = pd.DataFrame({"group": "biped", "hip_factor": h, "column_fraction": 0.35,
+                          "geomean_ratio": np.where(h > 0, np.sqrt(np.maximum(h, 1e-300) / 1e-3),
+                                                    5.0)})
+    np.testing.assert_allclose(synchrony_crossings(sweep), [1e-3], rtol=1e-12)

@@ -15,7 +15,7 @@ import pandas as pd
 from ipsw9.claims import Claim, ledger, seeded_verdict
 from ipsw9.dinosaurs.scaling import BEAM_PENDULUM, PUBLISHED_EXPONENTS
 
-__all__ = ["chapter_claims", "swapped_factor"]
+__all__ = ["chapter_claims", "swapped_factor", "synchrony_crossings"]
 
 #: the factors the chapter states for "doubling the tail" (section 1.2): halved, one-eighth.
 STATED_FACTORS = {"biped": 0.5, "quadruped": 1 / 8}
@@ -224,6 +224,11 @@ def _synchrony_claim(synchrony: pd.DataFrame, sweep: pd.DataFrame, data: str) ->
         where = (f"at {len(holds) - len(failing)} of {len(holds)} sweep points; a tail/leg "
                  f"ratio within the synchrony band occurs at hip-spring factors {soft} of the "
                  "default (1 = clamped-like, 0 = hinged)")
+    crossings = synchrony_crossings(sweep)
+    if crossings.size:
+        where += (f"; between the swept points the ratio passes 1 at hip-spring factors "
+                  f"{crossings.min():.1e}-{crossings.max():.1e} of the default for some group "
+                  "and column fraction")
     return Claim(
         "1.5-balance-not-locomotion", "1.2, 1.5",
         "Tail proportions are chosen for balance rather than to aid locomotion (no synchrony "
@@ -232,3 +237,17 @@ def _synchrony_claim(synchrony: pd.DataFrame, sweep: pd.DataFrame, data: str) ->
         f"stiffness (clamped to hinged) and bone-column fraction, the tail is asynchronous "
         f"{where}.  Value is the share of sweep points where it holds.",
         verdict, data, value=frac, robustness=frac, n_trials=len(holds))
+
+
+def synchrony_crossings(sweep: pd.DataFrame) -> np.ndarray:
+    """Hip-spring factors where a group's tail/leg ratio passes 1, by log-log interpolation
+    between adjacent positive factors of the sweep (one value per crossing)."""
+    out = []
+    pos = sweep[sweep["hip_factor"] > 0]
+    for _, g in pos.groupby(["group", "column_fraction"]):
+        g = g.sort_values("hip_factor")
+        lh, lr = np.log(g["hip_factor"].to_numpy()), np.log(g["geomean_ratio"].to_numpy())
+        for i in np.flatnonzero(np.sign(lr[:-1]) != np.sign(lr[1:])):
+            t = lr[i] / (lr[i] - lr[i + 1])
+            out.append(float(np.exp(lh[i] + t * (lh[i + 1] - lh[i]))))
+    return np.array(sorted(out))

@@ -36,6 +36,8 @@ from pathlib import Path
 LOCK_RELATIVE = Path(".snakemake") / "ipsw9.run.lock"
 #: ``host:pid:starttime`` of the executing Snakemake, set in ``onstart`` for its jobs.
 RUN_ENV = "IPSW9_RUN"
+#: the run's start (seconds since the epoch), set in ``onstart``: benchmarks since count.
+STARTED_ENV = "IPSW9_RUN_STARTED"
 #: set by ``scheduled_run.sh`` to the workdir whose run lock it already holds for its child.
 HELD_ENV = "IPSW9_RUN_LOCK_HELD"
 JOB_MARK = b"IPSW9_CODE="

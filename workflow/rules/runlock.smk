@@ -21,4 +21,4 @@ onstart:
               file=sys.stderr)
     os.environ[_runlock.RUN_ENV] = _runlock.run_token()
     # results/benchmarks.parquet counts only the jobs of this run (rule pipeline_benchmarks).
-    os.environ["IPSW9_RUN_STARTED"] = repr(__import__("time").time())
+    os.environ[_runlock.STARTED_ENV] = repr(__import__("time").time())

@@ -6,18 +6,23 @@
 
 from pathlib import Path
 
+# This workflow's own folder: the repository root, also when the workflow is used as a
+# Snakemake `module` from another Snakefile (then workflow.basedir is the importer's folder).
+IPSW9_ROOT = str(Path(str(workflow.current_basedir)).resolve())
 
-configfile: str(Path(workflow.basedir, "config", "config.yaml"))
+
+configfile: str(Path(IPSW9_ROOT, "config", "config.yaml"))
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/data.smk"
 include: "workflow/rules/runlock.smk"
 include: "workflow/rules/provenance.smk"
 
 
 # Chapters land one by one; each rule file registers its final targets in CHAPTER_TARGETS.
 for _chapter in CHAPTERS:
-    if Path(workflow.basedir, "workflow", "rules", f"{_chapter}.smk").exists():
+    if Path(IPSW9_ROOT, "workflow", "rules", f"{_chapter}.smk").exists():
 
         include: f"workflow/rules/{_chapter}.smk"
 
@@ -29,3 +34,14 @@ rule all:
     default_target: True
     input:
         f"{RESULTS}/report.html",
+
+
+onsuccess:
+    # The last line of a run names the report to open (the newest one this run can have built).
+    _reports = [Path(RESULTS, "report.html"), *(Path(RESULTS, c, "report.html") for c in CHAPTERS)]
+    _built = sorted((p for p in _reports if p.exists()), key=lambda p: p.stat().st_mtime)
+    _last = (f"ipsw9: done. Report: {_built[-1].resolve()}" if _built else
+             f"ipsw9: done. Results in {Path(RESULTS).resolve()}/ "
+             "(build the report with: snakemake --cores 2 report)")
+    # Printed at exit, after Snakemake's own closing lines, so it is the run's last line.
+    __import__("atexit").register(print, _last)

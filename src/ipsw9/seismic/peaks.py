@@ -21,18 +21,34 @@ Methods (all vectorised over pixels except the least-squares fit, which is inher
 
 from __future__ import annotations
 
+import itertools
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
-from scipy.optimize import least_squares
-from statsmodels.stats.proportion import proportion_confint
 
 from ipsw9.io import Column, TableSchema
 
+
+# scipy.optimize and statsmodels are imported when first used: the peak-picking jobs need
+# neither, and importing them cost each job ~0.5 s and ~40 MB of its memory budget.
+def least_squares(*args, **kwargs):
+    """``scipy.optimize.least_squares``, imported on first use."""
+    from scipy.optimize import least_squares as fn
+
+    return fn(*args, **kwargs)
+
+
+def proportion_confint(*args, **kwargs):
+    """``statsmodels.stats.proportion.proportion_confint``, imported on first use."""
+    from statsmodels.stats.proportion import proportion_confint as fn
+
+    return fn(*args, **kwargs)
+
 __all__ = [
+    "PEAKSET_FIELDS",
     "PEAKS_SCHEMA",
     "PEAK_METHODS_SCHEMA",
     "PeakSet",
@@ -47,6 +63,7 @@ __all__ = [
     "pick_gaus1",
     "plane_wave_local_spectrum",
     "planted_spectra",
+    "row_tiles",
     "score_peaks",
     "slices_1d",
 ]
@@ -90,6 +107,9 @@ PEAK_METHODS_SCHEMA = TableSchema(
     allow_extra=False,
     unique=("method",),
 )
+
+
+PEAKSET_FIELDS = ("ky", "kx", "amplitude", "sigma", "energy_fraction")
 
 
 @dataclass
@@ -590,8 +610,8 @@ def compare_methods(n_spectra: int, ky: np.ndarray, kx: np.ndarray, *, n_peaks: 
         dt = time.perf_counter() - t0
         sc = score_peaks(found, kt[:m], at[:m], gamma=gamma)
         # Wilson 95% intervals of the recovery rates (binomial over the planted spectra).
-        d_lo, d_hi = proportion_confint(round(sc["dominant_found"] * m), m, method="wilson")
-        s_lo, s_hi = proportion_confint(round(sc["secondary_found"] * m), m, method="wilson")
+        d_lo, d_hi = wilson_interval(sc["dominant_found"], m)
+        s_lo, s_hi = wilson_interval(sc["secondary_found"], m)
         rows.append({
             "method": name, "n_spectra": m,
             "dominant_found": sc["dominant_found"],
@@ -609,6 +629,18 @@ def compare_methods(n_spectra: int, ky: np.ndarray, kx: np.ndarray, *, n_peaks: 
     return pd.DataFrame(rows)
 
 
+def wilson_interval(rate: float, n: int, alpha: float = 0.05) -> tuple[float, float]:
+    """Wilson score interval of a binomial proportion observed as ``rate`` over ``n`` trials.
+
+    The bounds are clipped to ``[0, 1]`` and to contain ``rate``: in floating point the upper
+    bound for ``n`` successes out of ``n`` is 0.9999999999999999, below the rate 1.0, which made
+    the error bar of a perfect score negative (matplotlib refuses it).
+    """
+
+    lo, hi = proportion_confint(round(rate * n), n, alpha=alpha, method="wilson")
+    return float(min(max(lo, 0.0), rate)), float(max(min(hi, 1.0), rate))
+
+
 def peakset_from_frame(df: pd.DataFrame, shape: tuple[int, int]) -> PeakSet:
     """Rebuild a :class:`PeakSet` (pixels in row-major order) from a ``PEAKS_SCHEMA`` table."""
     ny, nx = shape
@@ -621,30 +653,57 @@ def peakset_from_frame(df: pd.DataFrame, shape: tuple[int, int]) -> PeakSet:
     return PeakSet(get["ky"], get["kx"], get["amplitude"], get["sigma"], get["energy_fraction"])
 
 
+def row_tiles(ny: int, n_tiles: int) -> list[tuple[int, int]]:
+    """Image rows ``[y0, y1)`` of each of ``n_tiles`` peak-picking jobs (contiguous, in order;
+    surplus tiles are empty ``(ny, ny)`` ranges when there are more tiles than rows)."""
+    if n_tiles < 1:
+        raise ValueError(f"n_tiles must be >= 1, got {n_tiles}")
+    edges = np.linspace(0, ny, n_tiles + 1).round().astype(int)
+    return [(int(a), int(b)) for a, b in itertools.pairwise(edges)]
+
+
 def peaks_from_cube(cube, n_peaks: int = 4, *, method: str = "subtraction", gamma: float = 1.0,
                     rows_per_block: int | None = None, sig: float = 1.5,
-                    memory_mb: float = 256.0) -> PeakSet:
+                    memory_mb: float = 256.0, rows: tuple[int, int] | None = None,
+                    engine: str = "auto", second_amplitude_only: bool = False) -> PeakSet:
     """Peaks of every pixel of an :class:`~ipsw9.seismic.stransform.STCube`, in row blocks.
 
-    A block of image rows is read from the memory-mapped cube (``nky nkx rows Nx`` float32),
-    reordered to ``(pixels, nky, nkx)`` and picked by ``method`` (``"subtraction"``: the
-    chapter's :func:`gaussian_subtraction`; ``"pick"``: the appendix's :func:`pick_gaus1`).
-    ``rows_per_block`` defaults to what fits ``memory_mb`` (about 10 copies of a block).
+    A block of image rows is read from the cube (``nky nkx rows Nx`` float32) and picked by
+    ``method`` (``"subtraction"``: the chapter's Gaussian subtraction, by the compiled
+    :func:`~ipsw9.seismic.peaks_fast.gaussian_subtraction_fast` reading the block in place, or
+    the numpy :func:`gaussian_subtraction` with ``engine="numpy"``; ``"pick"``: the appendix's
+    :func:`pick_gaus1`).  ``rows = (y0, y1)`` restricts to those image rows (one scatter job);
+    pixels are returned in row-major order.  ``second_amplitude_only`` (subtraction only): the
+    last pick reports its height only (see :mod:`ipsw9.seismic.peaks_fast`).  ``rows_per_block`` defaults to what fits
+    ``memory_mb`` (the numpy paths hold about 10 float64 copies of a block, the compiled one the
+    block itself).
     """
+    from ipsw9.seismic.peaks_fast import gaussian_subtraction_fast
+
     nky, nkx, ny, nx = cube.shape
+    y_lo, y_hi = (0, ny) if rows is None else (int(rows[0]), int(rows[1]))
+    if not 0 <= y_lo <= y_hi <= ny:
+        raise ValueError(f"rows {rows} outside the image's {ny} rows")
+    compiled = method == "subtraction" and engine != "numpy"
     if rows_per_block is None:
-        rows_per_block = int(max(1, memory_mb * 2**20 // (10 * 8 * nky * nkx * nx)))
-    parts = []
-    for y0 in range(0, ny, rows_per_block):
-        y1 = min(ny, y0 + rows_per_block)
-        block = cube.rows(y0, y1)  # (nky, nkx, r, Nx)
-        spec = np.moveaxis(block, (0, 1), (2, 3)).reshape(-1, nky, nkx)
+        per_row = (2 * 4 if compiled else 10 * 8) * nky * nkx * nx
+        rows_per_block = int(max(1, memory_mb * 2**20 // per_row))
+    rows_per_block = min(rows_per_block, max(1, y_hi - y_lo))
+    buf = np.empty(nky * nkx * rows_per_block * nx, dtype=np.float32)  # reused by every block
+    out = [np.empty(((y_hi - y_lo) * nx, n_peaks)) for _ in PEAKSET_FIELDS]  # filled per block
+    for y0 in range(y_lo, y_hi, rows_per_block):
+        y1 = min(y_hi, y0 + rows_per_block)
+        block = cube.rows(y0, y1, out=buf)  # (nky, nkx, r, Nx)
+        spec = np.moveaxis(block.reshape(nky, nkx, -1), 2, 0)  # (pixels, nky, nkx), a view
         if method == "subtraction":
-            parts.append(gaussian_subtraction(spec, cube.ky_cps, cube.kx_cps, n_peaks,
-                                              gamma=gamma))
+            ps = gaussian_subtraction_fast(
+                spec, cube.ky_cps, cube.kx_cps, n_peaks, gamma=gamma, engine=engine,
+                second_amplitude_only=second_amplitude_only)
         elif method == "pick":
-            parts.append(pick_gaus1(spec, cube.ky_cps, cube.kx_cps, n_peaks, sig=sig))
+            ps = pick_gaus1(spec, cube.ky_cps, cube.kx_cps, n_peaks, sig=sig)
         else:
             raise ValueError(f"unknown peak method {method!r} (use 'subtraction' or 'pick')")
-    return PeakSet(*(np.concatenate([getattr(p, f) for p in parts]) for f in
-                     ("ky", "kx", "amplitude", "sigma", "energy_fraction")))
+        sl = slice((y0 - y_lo) * nx, (y1 - y_lo) * nx)
+        for arr, f in zip(out, PEAKSET_FIELDS):
+            arr[sl] = getattr(ps, f)
+    return PeakSet(*out)

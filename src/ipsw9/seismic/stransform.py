@@ -28,6 +28,7 @@ import contextlib
 import json
 import os
 import resource
+import time
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
@@ -54,6 +55,7 @@ __all__ = [
 ]
 
 CUBE_FORMAT = "ipsw9.seismic.stcube/1"
+WORK_BYTES = 32 << 20  # cap on the per-batch work buffers of write_cube
 TILES_FORMAT = "ipsw9.seismic.stcube-tiles/1"
 
 
@@ -321,14 +323,19 @@ def _batch_size(shape: tuple[int, int], precision: str, phase: bool, memory_mb: 
     per_voice = ny * nx * (2 * c + 4 + (4 if phase else 0))
     fixed = ny * nx * (4 * c + 8 + 2 * c)  # tiled spectrum, image, FFT temporaries
     avail = memory_mb * 2**20 - _rss_bytes() - fixed
-    return int(max(1, avail // per_voice))
+    # The budget is a ceiling, not a target: beyond a few MiB of voices a batch gains nothing
+    # and every fresh page of a larger buffer costs a first-touch fault (measured: more than
+    # the FFTs on this machine), so the work buffers are capped at WORK_BYTES.
+    cap = max(1, WORK_BYTES // (ny * nx * (2 * c + 4 + (4 if phase else 0))))
+    return int(max(1, min(avail // per_voice, cap)))
 
 
 def write_cube(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int],
                kx: Sequence[int], *, gamma: float = 1.0, memory_mb: float = 512.0,
                phase: bool = False, sample_interval: float = 1.0, trace_spacing: float = 1.0,
                sample_unit: str = "s", precision: str = "single", workers: int = 1,
-               meta: Mapping[str, Any] | None = None) -> dict[str, Any]:
+               meta: Mapping[str, Any] | None = None, y_start: float = 0.0,
+               x_start: float = 0.0) -> dict[str, Any]:
     """Stream the S-transform amplitude (and phase) of ``image`` to a float32 ``.npy`` cube.
 
     Files (all written atomically): ``path`` (amplitude, shape ``(len(ky), len(kx), Ny, Nx)``,
@@ -364,12 +371,21 @@ def write_cube(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int
             offset = mm.offset
             del mm  # header and size are on disk; data go in by plain writes below
             handles.append((stack.enter_context(open(tmp, "r+b")), offset))
+        # One float32 buffer per output, reused by every batch (no fresh pages per batch).
+        bufs = [np.empty((min(batch, kyv.size), ny, nx), dtype=np.float32) for _ in handles]
+        t_write = 0.0
+        c0 = time.process_time()
         for start, s in _voice_batches(img, kyv, kxv, gamma, precision, batch, workers):
             block = ny * nx * 4 * start
-            parts = [np.abs(s)] + ([np.angle(s)] if phase else [])
-            for (fh, off), arr in zip(handles, parts):
-                fh.seek(off + block)
-                arr.astype(np.float32, copy=False).tofile(fh)
+            b = len(s)
+            np.abs(s, out=bufs[0][:b], casting="same_kind")
+            if phase:
+                np.arctan2(s.imag, s.real, out=bufs[1][:b], casting="same_kind")  # = angle
+            w0 = time.process_time()
+            for (fh, off), buf in zip(handles, bufs):
+                os.pwrite(fh.fileno(), memoryview(buf[:b]).cast("B"), off + block)
+            t_write += time.process_time() - w0
+        t_compute = time.process_time() - c0 - t_write
         for fh, _ in handles:
             fh.flush()
     ky_cps, kx_cps = kyi / ny, kxi / nx
@@ -394,10 +410,13 @@ def write_cube(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int
         "sample_interval": sample_interval,
         "sample_unit": sample_unit,
         "trace_spacing_m": trace_spacing,
-        "y_axis": {"start": 0.0, "step": sample_interval, "unit": sample_unit},
-        "x_axis": {"start": 0.0, "step": trace_spacing, "unit": "m"},
+        # the (cropped) section's first row/column on the file's axes (s or m, and m)
+        "y_axis": {"start": float(y_start), "step": sample_interval, "unit": sample_unit},
+        "x_axis": {"start": float(x_start), "step": trace_spacing, "unit": "m"},
         "memory_mb": memory_mb,
         "voices_per_batch": batch,
+        "cpu_seconds_compute": t_compute,
+        "cpu_seconds_write": t_write,
         "provenance": dict(meta or {}),
     }
     write_json(sidecar, side_path)
@@ -436,7 +455,8 @@ def write_tile_index(tile_sidecars: Sequence[str | os.PathLike[str]],
             [d["ky_cycles_per_sample"] for _, d in docs]).tolist(),
         **{k: first[k] for k in ("kx_index", "kx_cycles_per_sample", "kx_cycles_per_m",
                                  "image_shape", "gamma", "sample_interval", "sample_unit",
-                                 "trace_spacing_m", "definition")},
+                                 "trace_spacing_m", "definition", "y_axis", "x_axis")
+           if k in first},
         "ky_cycles_per_unit": np.concatenate(
             [d["ky_cycles_per_unit"] for _, d in docs]).tolist(),
         "shape": [int(ky.size), len(first["kx_index"]), *first["image_shape"]],
@@ -485,25 +505,30 @@ class STCube:
         """One pixel's local amplitude spectrum on the voice grid, shape ``(nky, nkx)``."""
         return np.concatenate([np.array(a[:, :, y, x]) for a in self.amps], axis=0)
 
-    def rows(self, y0: int, y1: int) -> np.ndarray:
+    def rows(self, y0: int, y1: int, out: np.ndarray | None = None) -> np.ndarray:
         """Local spectra of image rows ``y0:y1``: shape ``(nky, nkx, y1 - y0, Nx)`` float32.
 
         Read with one positioned read per voice (each voice's rows are contiguous) rather than
         through the memory map, so a pass over the whole cube does not grow the process's
-        resident set by the cube's size.
+        resident set by the cube's size.  ``out`` (float32, at least ``nky nkx (y1 - y0) Nx``
+        elements) is filled and returned reshaped: reusing one buffer across blocks avoids
+        first-touch page faults, which on this machine cost more than the read itself.
         """
-        nx = self.shape[3]
-        parts = []
+        nky_all, nkx, _, nx = self.shape
+        need = nky_all * nkx * (y1 - y0) * nx
+        if out is None:
+            out = np.empty(need, dtype=np.float32)
+        buf = out.reshape(-1)[:need].reshape(nky_all, nkx, y1 - y0, nx)
+        k0 = 0
         for a in self.amps:
-            nky, nkx, ny, _ = a.shape
-            out = np.empty((nky, nkx, y1 - y0, nx), dtype=np.float32)
+            nky, _, ny, _ = a.shape
             with open(a.filename, "rb") as fh:
                 for i in range(nky):
                     for j in range(nkx):  # one contiguous read per voice
                         fh.seek(a.offset + 4 * (((i * nkx + j) * ny + y0) * nx))
-                        fh.readinto(memoryview(out[i, j]).cast("B"))
-            parts.append(out)
-        return np.concatenate(parts, axis=0)
+                        fh.readinto(memoryview(buf[k0 + i, j]).cast("B"))
+            k0 += nky
+        return buf
 
 
 def open_cube(path: str | os.PathLike[str]) -> STCube:

@@ -116,6 +116,12 @@ def write_segy(p: Path) -> None:
         (20, 24)).astype(np.float32), dt=4000)
 
 
+def write_ascii(p: Path) -> None:  # OpendTect ASCII export: inline crossline samples...
+    a = np.random.default_rng(8).standard_normal((24, 20))
+    p.write_text("".join(f"362 {300 + i} " + " ".join(f"{v:.5f}" for v in row) + "\n"
+                         for i, row in enumerate(a)))
+
+
 def load_reservoir(p: Path):  # as scripts/reservoir/prepare.py does
     return prepare_dataset(read_table(p), source=str(p), target="velocity", coordinates=None)
 
@@ -130,6 +136,7 @@ LOADERS: dict[str, tuple[str, Callable[[Path], None], Callable[[Path], object]]]
     "reservoir": ("attributes.csv", write_reservoir, load_reservoir),
     "seismic_npy": ("section.npy", write_npy, load_image),
     "seismic_segy": ("section.sgy", write_segy, load_image),
+    "seismic_ascii": ("line.ascii", write_ascii, load_image),
 }
 
 
@@ -403,7 +410,7 @@ def test_fuzz_text_loaders_give_a_result_or_one_line_naming_the_file(tmp_path, n
     check_loader(name, p)
 
 
-@pytest.mark.parametrize("name", ["seismic_npy", "seismic_segy"])
+@pytest.mark.parametrize("name", ["seismic_npy", "seismic_segy", "seismic_ascii"])
 @FUZZ
 @given(kind=st.sampled_from(["truncate", "flip", "prepend", "value"]),
        k=st.integers(0, 10**6),

@@ -11,6 +11,13 @@ import shlex as _shlex
 from ipsw9.provenance import input_digest as _input_digest  # noqa: E402
 
 _DIGEST_CACHE = os.path.join(".snakemake", "ipsw9-input-sha256.json")
+# Files of public datasets (data/sources.yaml) have a published SHA-256, which their fetch rule
+# verifies: use it, so the command is the same before and after the file is fetched.
+_KNOWN_DIGESTS = {
+    str(Path(config["data"]["raw_dir"], ds.name, f.name).resolve()): f.sha256
+    for ds in DATASETS_USED.values()
+    for f in ds.files
+}
 
 
 def reading(paths, command):
@@ -22,9 +29,14 @@ def reading(paths, command):
     results = Path(RESULTS).resolve()
     digests = {}
     for p in paths:
-        if not p or not Path(p).is_file():
+        if not p:
             continue
         full = Path(p).resolve()
+        if str(full) in _KNOWN_DIGESTS:
+            digests[str(full)] = _KNOWN_DIGESTS[str(full)]
+            continue
+        if not full.is_file():
+            continue
         if full.is_relative_to(results):
             continue
         digests[str(full)] = _input_digest(full, _DIGEST_CACHE)

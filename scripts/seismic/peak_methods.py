@@ -10,7 +10,7 @@ import numpy as np
 from ipsw9.cli import configure_logging, params_arg
 from ipsw9.io import atomic_path, write_table
 from ipsw9.plotting import plt, save_figure
-from ipsw9.seismic.peaks import PEAK_METHODS_SCHEMA, compare_methods
+from ipsw9.seismic.peaks import PEAK_METHODS_SCHEMA, PEAK_TIMING_SCHEMA, compare_methods
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -19,6 +19,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cube", required=True, help="cube index (for its voice grid and gamma)")
     ap.add_argument("--n-peaks", type=int, default=4)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--timing", required=True, help="us_per_pixel of each method (Parquet)")
     ap.add_argument("--html", required=True)
     ap.add_argument("--fig", required=True)
     a = ap.parse_args(argv)
@@ -30,7 +31,9 @@ def main(argv: list[str] | None = None) -> int:
     df = compare_methods(p.get("n_spectra", 400), ky, kx, n_peaks=a.n_peaks,
                          gamma=cube["gamma"], seed=p.get("seed", 1), noise=p.get("noise", 0.02),
                          n_lsq=p.get("n_lsq", 40))
-    write_table(df, a.out, PEAK_METHODS_SCHEMA)
+    # Wall-clock costs go to their own table, so the scores' table is identical between runs.
+    write_table(df[PEAK_METHODS_SCHEMA.names], a.out, PEAK_METHODS_SCHEMA)
+    write_table(df[PEAK_TIMING_SCHEMA.names], a.timing, PEAK_TIMING_SCHEMA)
     log.info("\n%s", df.to_string())
     with atomic_path(a.html) as tmp:
         tmp.write_text(

@@ -23,6 +23,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cube", required=True)
     ap.add_argument("--peak-stats", required=True)
     ap.add_argument("--methods", required=True)
+    ap.add_argument("--methods-timing", required=True)
     ap.add_argument("--classes", required=True)
     ap.add_argument("--layers", required=True)
     ap.add_argument("--sparse", required=True)
@@ -33,6 +34,7 @@ def main(argv: list[str] | None = None) -> int:
     meta, cube = _load(a.meta), _load(a.cube)
     pk, cl, la, sp = (_load(p) for p in (a.peak_stats, a.classes, a.layers, a.sparse))
     methods = pd.read_parquet(a.methods).set_index("method")
+    methods = methods.join(pd.read_parquet(a.methods_timing).set_index("method"))
     headline = {
         "image_shape": meta["shape"], "source": meta["source"],
         "voices": cube["shape"][0] * cube["shape"][1], "n_tiles": len(cube["tiles"]),

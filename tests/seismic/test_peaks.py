@@ -8,6 +8,7 @@ import pytest
 from ipsw9.io import validate_table
 from ipsw9.seismic.peaks import (
     PEAK_METHODS_SCHEMA,
+    PEAK_TIMING_SCHEMA,
     PEAKS_SCHEMA,
     compare_methods,
     derivative_2d,
@@ -147,8 +148,11 @@ def test_score_peaks_perfect_and_wrong():
 
 def test_comparison_subtraction_beats_the_failed_methods():
     ky, kx = np.linspace(-0.25, 0.25, 41), np.linspace(0, 0.12, 11)
-    df = validate_table(compare_methods(150, ky, kx, n_peaks=4, n_lsq=8, seed=3),
-                        PEAK_METHODS_SCHEMA, "methods").set_index("method")
+    both = compare_methods(150, ky, kx, n_peaks=4, n_lsq=8, seed=3)
+    df = validate_table(both[PEAK_METHODS_SCHEMA.names], PEAK_METHODS_SCHEMA,
+                        "methods").set_index("method")
+    df = df.join(validate_table(both[PEAK_TIMING_SCHEMA.names], PEAK_TIMING_SCHEMA,
+                                "timing").set_index("method"))
     sub = df.loc["gaussian_subtraction"]
     assert sub["dominant_found"] >= 0.9
     for m in ("slices_1d", "derivative_2d"):

@@ -169,6 +169,7 @@ rule compare_peak_methods:
         cube=f"{SEIS_OUT}/cube/cube.json",
     output:
         table=f"{SEIS_OUT}/peak_methods.parquet",
+        timing=f"{SEIS_OUT}/peak_methods_timing.parquet",
         html=report(f"{SEIS_OUT}/peak_methods.html",
                     caption="../report/seismic/peak_methods_table.rst", category=SEIS_CAT),
         fig=report(f"{SEIS_FIG}/fig_peak_methods.png",
@@ -186,7 +187,8 @@ rule compare_peak_methods:
         mem_mb=1000,
     shell:
         "{params.run} --params {params.cfg:q} --cube {input.cube} --n-peaks {params.n_peaks}"
-        " --out {output.table} --html {output.html} --fig {output.fig} > {log} 2>&1"
+        " --out {output.table} --timing {output.timing} --html {output.html} --fig {output.fig}"
+        " > {log} 2>&1"
 
 
 rule pseudosection_seismic:
@@ -337,6 +339,7 @@ rule summary_seismic:
         cube=f"{SEIS_OUT}/cube/cube.json",
         peaks=f"{SEIS_OUT}/peaks_stats.json",
         methods=f"{SEIS_OUT}/peak_methods.parquet",
+        methods_timing=f"{SEIS_OUT}/peak_methods_timing.parquet",
         classes=f"{SEIS_OUT}/classes_stats.json",
         layers=f"{SEIS_OUT}/layers.json",
         sparse=f"{SEIS_OUT}/sparse.json",
@@ -354,7 +357,8 @@ rule summary_seismic:
         mem_mb=500,
     shell:
         "{params.run} --params {params.cfg:q} --meta {input.meta} --cube {input.cube}"
-        " --peak-stats {input.peaks} --methods {input.methods} --classes {input.classes}"
+        " --peak-stats {input.peaks} --methods {input.methods}"
+        " --methods-timing {input.methods_timing} --classes {input.classes}"
         " --layers {input.layers} --sparse {input.sparse} --inputs {input.src:q}"
         " --out {output.summary} > {log} 2>&1"
 

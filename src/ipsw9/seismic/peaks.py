@@ -51,6 +51,7 @@ __all__ = [
     "PEAKSET_FIELDS",
     "PEAKS_SCHEMA",
     "PEAK_METHODS_SCHEMA",
+    "PEAK_TIMING_SCHEMA",
     "PeakSet",
     "compare_methods",
     "derivative_2d",
@@ -102,6 +103,16 @@ PEAK_METHODS_SCHEMA = TableSchema(
         Column("secondary_amplitude_rel_error", "float", nullable=True),
         Column("third_recall", "float"),
         Column("false_peaks_per_spectrum", "float"),
+    ),
+    allow_extra=False,
+    unique=("method",),
+)
+
+#: The wall-clock cost of each method, kept apart from :data:`PEAK_METHODS_SCHEMA` (whose table
+#: is then byte-identical between runs): ``compare_methods`` returns both sets of columns.
+PEAK_TIMING_SCHEMA = TableSchema(
+    columns=(
+        Column("method", "str"),
         Column("us_per_pixel", "float", check=lambda v: v >= 0, check_doc=">= 0"),
     ),
     allow_extra=False,
@@ -590,7 +601,7 @@ def compare_methods(n_spectra: int, ky: np.ndarray, kx: np.ndarray, *, n_peaks: 
     """Section 3.4's comparison with numbers: every method on the same planted spectra.
 
     ``n_lsq`` limits the least-squares method to the first spectra (it is timed per pixel, and
-    is orders of magnitude slower).  Returns one row per method (``PEAK_METHODS_SCHEMA``), with
+    is orders of magnitude slower).  Returns one row per method (``PEAK_METHODS_SCHEMA`` + ``PEAK_TIMING_SCHEMA``), with
     Wilson 95% confidence intervals of the dominant and secondary recovery rates.
     """
     spec, kt, at = planted_spectra(n_spectra, ky, kx, gamma=gamma, seed=seed, noise=noise)

@@ -363,7 +363,39 @@ rule summary_seismic:
         " --out {output.summary} > {log} 2>&1"
 
 
+rule claims_seismic:
+    """Chapter 3's claims ledger; the pseudosection's adjusted Rand index on planted units."""
+    input:
+        methods=f"{SEIS_OUT}/peak_methods.parquet",
+        methods_timing=f"{SEIS_OUT}/peak_methods_timing.parquet",
+        layers=f"{SEIS_OUT}/layers.json",
+        sparse=f"{SEIS_OUT}/sparse.json",
+        image=f"{SEIS_OUT}/image.npy",
+        classes=f"{SEIS_OUT}/classes.npy",
+        units=[f"{SEIS_OUT}/synthetic/truth_layers.npy"] if SEIS_SYNTH else [],
+    output:
+        claims=f"{SEIS_OUT}/claims.parquet",
+        agreement=f"{SEIS_OUT}/pseudosection_agreement.json",
+    params:
+        run=step("seismic/claims.py"),
+        data="synthetic" if SEIS_SYNTH else "real",
+        units=lambda wildcards, input: f"--units {input.units[0]}" if input.units else "",
+    log:
+        f"{LOGS}/seismic/claims_seismic.log",
+    benchmark:
+        f"{BENCH}/seismic/claims_seismic.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+    shell:
+        "{params.run} --methods {input.methods} --methods-timing {input.methods_timing}"
+        " --layers {input.layers} --sparse {input.sparse}"
+        " --image {input.image} --classes {input.classes} {params.units} --data {params.data}"
+        " --agreement {output.agreement} --out {output.claims} > {log} 2>&1"
+
+
 CHAPTER_TARGETS["seismic"] = [
+    f"{SEIS_OUT}/claims.parquet",
     f"{SEIS_OUT}/summary.json",
     f"{SEIS_OUT}/peaks.parquet",
     f"{SEIS_OUT}/peak_methods.parquet",
@@ -383,4 +415,42 @@ rule seismic:
     """Chapter 3 target: every output of the seismic chapter."""
     localrule: True
     input:
-        CHAPTER_TARGETS["seismic"],
+        # read when the DAG is built: rules further down append to the list
+        lambda wildcards: CHAPTER_TARGETS["seismic"],
+
+
+rule explorer_seismic:
+    """Issue 17: self-contained local-spectrum explorer (cube decimated to seismic.explorer.max_mb)."""
+    input:
+        image=f"{SEIS_OUT}/image.npy",
+        meta=f"{SEIS_OUT}/image.json",
+        classes=f"{SEIS_OUT}/classes.npy",
+        peaks=f"{SEIS_OUT}/peaks.parquet",
+        cube=f"{SEIS_OUT}/cube/cube.json",
+        amps=expand(f"{SEIS_OUT}/cube/tile_{{tile}}.npy", tile=SEIS_TILES),
+    output:
+        html=report(
+            f"{SEIS_OUT}/explorer.html",
+            caption="../report/seismic/explorer.rst",
+            category=SEIS_CAT,
+            subcategory="Interactive",
+            labels={"name": "Local-spectrum explorer"},
+        ),
+    log:
+        f"{LOGS}/seismic/explorer_seismic.log",
+    benchmark:
+        f"{BENCH}/seismic/explorer_seismic.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+    params:
+        run=step("seismic/explorer.py"),
+        page_code=code_digest([os.path.join(SRC, "interactive.py")]),
+        cfg=as_json(SEIS["explorer"]),
+    shell:
+        "{params.run} --params {params.cfg:q} --image {input.image} --meta {input.meta}"
+        " --classes {input.classes} --peaks {input.peaks} --cube {input.cube}"
+        " --out {output.html} > {log} 2>&1"
+
+
+CHAPTER_TARGETS["seismic"].append(f"{SEIS_OUT}/explorer.html")

@@ -107,9 +107,9 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      training_sizes: {type: array, items: {type: integer, minimum: 2}, minItems: 2,
+      training_sizes: {type: array, items: {type: integer, minimum: 2, maximum: 1000000}, minItems: 2,
                        default: [10, 25, 50, 100, 200, 100000]}
-      size_seeds: {type: integer, minimum: 1, default: 3}
+      size_seeds: {type: integer, minimum: 1, maximum: 1000, default: 3}
   criterion:
     description: score the tuning maximises (correlation) or minimises (errors)
     enum: [correlation, l2_error_sigma, l1_error_sigma]

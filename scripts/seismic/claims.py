@@ -11,7 +11,7 @@ from ipsw9.claims import CLAIMS_SCHEMA
 from ipsw9.cli import configure_logging
 from ipsw9.io import read_table, write_json, write_table
 from ipsw9.seismic.claims import chapter_claims, pseudosection_agreement
-from ipsw9.seismic.peaks import PEAK_METHODS_SCHEMA
+from ipsw9.seismic.peaks import PEAK_METHODS_SCHEMA, PEAK_TIMING_SCHEMA
 
 
 def _json(path: str) -> dict:
@@ -22,6 +22,7 @@ def _json(path: str) -> dict:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--methods", required=True)
+    ap.add_argument("--methods-timing", required=True, help="us_per_pixel of each method")
     ap.add_argument("--layers", required=True)
     ap.add_argument("--sparse", required=True)
     ap.add_argument("--image", required=True)
@@ -38,7 +39,9 @@ def main(argv: list[str] | None = None) -> int:
                                             np.load(args.image))
         log.info("ARI: %s", agreement)
     write_json(agreement or {}, args.agreement)
-    claims = chapter_claims(read_table(args.methods, PEAK_METHODS_SCHEMA), _json(args.layers),
+    methods = read_table(args.methods, PEAK_METHODS_SCHEMA).merge(
+        read_table(args.methods_timing, PEAK_TIMING_SCHEMA), on="method", how="left")
+    claims = chapter_claims(methods, _json(args.layers),
                             _json(args.sparse), agreement, data=args.data)
     write_table(claims, args.out, CLAIMS_SCHEMA)
     for r in claims.itertuples():

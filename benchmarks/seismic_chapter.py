@@ -18,15 +18,31 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
-Where the time went (pyinstrument, F3, before this benchmark's rules were rebuilt): the numpy
-Gaussian subtraction spent it on ``(pixels, voices, widths)`` temporaries and small batched
-matmuls (73 us/pixel, 5.2x the transform); the compiled kernel keeps one spectrum in cache and
-runs the width search SIMD over ky (11 us/pixel).  The cube writer lost 90% of its time to
-first-touch page faults of a fresh output array per batch (300 MB/s on this VM) - it now
-reuses one buffer.  The layer test repeats transform + peaks per surrogate: 19 of them are
-most of the chapter (see the table).  ``sparse_seismic`` recomputed the whole cube in memory
-and interpolated with dense matrices; it now reads the cube's tiles and interpolates by two
-taps.
+Where the time went (pyinstrument on F3 before these changes; the issue's table had pick_peaks
+37.5 s = 5.2x, detect_layers with 6 surrogates 142 s, sparse_seismic 41.7 s, transform 7.2 s):
+
+* pick_peaks: the numpy Gaussian subtraction spent 73 us/pixel on ``(pixels, voices, widths)``
+  temporaries and small batched matmuls; the compiled kernel (``peaks_fast``) keeps one
+  spectrum in cache and runs the width search SIMD over ky: 11 us/pixel (benchmarks/
+  seismic_peaks.py), peaks equal to float32 rounding.  What is left above the kernel is five
+  interpreter start-ups (numpy, scipy, pandas, numba: ~0.8 CPU s each) and the gather's table
+  (frame 0.5 s, validation 0.45 s, Parquet 0.55 s) and two figures.
+* the cube writer lost 90% of its time to first-touch page faults of a fresh output array per
+  batch (300 MB/s on this VM): one reused buffer, capped batches, ``pwrite``.
+* detect_layers: each surrogate is a whole transform + pick; the transform is at its FFT floor,
+  so 19 surrogates cost ~19 transforms (6.5 CPU s each on F3 here: transform to a temporary
+  cube, first peak + the second's height, read back).  This is most of the chapter and why
+  the whole chapter stays near 27x the transform: the 12x goal needs a surrogate path cheaper
+  than a transform (not done; see the issue's report).
+* sparse_seismic recomputed the whole cube in memory and interpolated with dense matrices; it
+  now reads the transform's tiles and interpolates by two taps, in tile jobs.
+
+Measured on 2 shared cores (load average 8-16 from other work during these runs: CPU seconds
+are inflated by contention, ratios within one run are comparable).  F3, whole section, 19
+surrogates: transform 6.5 CPU s; pick_peaks 12.3 s = 1.90x (tiles 1.32x + gather 0.58x); floor
+0.21 s; layers (tiles + gather) 135 s; whole chapter 175 s = 27x; peak-picking tiles 262 MB and
+surrogate tiles 398 MB RSS against memory_mb 256 (the interpreter with numpy, scipy, pandas and
+numba is 160 MB before any data).
 """
 
 from __future__ import annotations

@@ -7,20 +7,19 @@ import argparse
 import numpy as np
 
 from ipsw9.cli import configure_logging, params_arg
-from ipsw9.io import read_table, save_npy, write_json
+from ipsw9.io import save_npy, write_json
 from ipsw9.plotting import plt, save_figure
 from ipsw9.seismic.layers import (
     EDGE_ATTRIBUTES,
-    attribute_maps,
     boundary_scores,
     contrast_map,
     correlation_test,
     detect_boundaries,
     neighbour_correlation,
+    peak_attributes_from_table,
     robust_scale,
     trace_attributes,
 )
-from ipsw9.seismic.peaks import PEAKS_SCHEMA, peakset_from_frame
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -40,8 +39,7 @@ def main(argv: list[str] | None = None) -> int:
     img = np.load(a.image).astype(float)
     w, lags = p.get("half_window", 4), p.get("lags", [1, 2, 4, 8, 16])
     lags = [lag for lag in lags if lag < img.shape[1]]
-    ps = peakset_from_frame(read_table(a.peaks, PEAKS_SCHEMA), img.shape)
-    spec_raw = attribute_maps(ps, img.shape)
+    spec_raw = peak_attributes_from_table(a.peaks, img.shape)  # the columns it needs only
     centre, scale = robust_scale(spec_raw)
     feats = (spec_raw - centre) / scale
     corr = neighbour_correlation(feats, lags)

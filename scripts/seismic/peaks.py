@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 
 import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
 
 from ipsw9.cli import configure_logging, params_arg
-from ipsw9.io import write_json, write_table
+from ipsw9.io import atomic_path, validate_table, write_json
 from ipsw9.plotting import plt, save_figure
 from ipsw9.seismic.peaks import PEAKS_SCHEMA, PEAKSET_FIELDS, PeakSet, gaussian_subtraction
 from ipsw9.seismic.stransform import open_cube
@@ -34,14 +37,30 @@ def main(argv: list[str] | None = None) -> int:
     nky, nkx, ny, nx = cube.shape
     gamma = cube.meta["gamma"]
     n_peaks = p.get("n_peaks", 4)
-    arr = np.concatenate([np.load(t) for t in a.tiles], axis=1)
-    if arr.shape != (len(PEAKSET_FIELDS), ny * nx, n_peaks):
-        raise ValueError(f"tiles hold {arr.shape[1:]} (pixels, peaks); expected "
-                         f"{ny * nx} x {n_peaks}")
-    yy, xx = np.divmod(np.arange(ny * nx), nx)
-    write_table(PeakSet(*arr).to_frame(yy, xx), a.out, PEAKS_SCHEMA)
-    del arr
     tiles = [json.loads(open(t).read()) for t in a.tile_stats]
+    rows = [t["rows"] for t in tiles]
+    if rows[0][0] != 0 or rows[-1][1] != ny or any(
+            r[1] != s[0] for r, s in itertools.pairwise(rows)):
+        raise ValueError(f"row tiles {rows} do not cover the image's {ny} rows once, in order")
+    # Tile by tile into one Parquet file (one row group each): memory of one tile's table.
+    with atomic_path(a.out) as tmp:
+        writer = None
+        for path, (y0, y1) in zip(a.tiles, rows):
+            arr = np.load(path)
+            if arr.shape != (len(PEAKSET_FIELDS), (y1 - y0) * nx, n_peaks):
+                raise ValueError(f"{path}: shape {arr.shape}, expected "
+                                 f"{(len(PEAKSET_FIELDS), (y1 - y0) * nx, n_peaks)}")
+            if y1 == y0:
+                continue
+            yy, xx = np.divmod(np.arange(y0 * nx, y1 * nx), nx)
+            df = validate_table(PeakSet(*arr).to_frame(yy, xx), PEAKS_SCHEMA,
+                                source=f"{a.out} (rows {y0}-{y1})")
+            table = pa.Table.from_pandas(df[list(PEAKS_SCHEMA.names)], preserve_index=False)
+            if writer is None:
+                writer = pq.ParquetWriter(tmp, table.schema)
+            writer.write_table(table)
+            del arr, df, table
+        writer.close()
     dt = sum(t["seconds"] for t in tiles)
     write_json({"pixels": ny * nx, "voices": nky * nkx, "seconds": dt,
                 "cpu_seconds": sum(t["cpu_seconds"] for t in tiles), "n_tiles": len(tiles),

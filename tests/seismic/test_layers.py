@@ -130,3 +130,25 @@ def test_surrogate_path_equals_the_full_treatment(tmp_path):
     a = phase_surrogate(img, surrogate_rng(5, 2))
     np.testing.assert_array_equal(a, sur)
     assert not np.allclose(phase_surrogate(img, surrogate_rng(5, 3)), sur)
+
+
+def test_attributes_from_the_table_equal_attribute_maps(tmp_path):
+    from ipsw9.io import write_table
+    from ipsw9.seismic.layers import peak_attributes_from_table
+    from ipsw9.seismic.peaks import PEAKS_SCHEMA, gaussian_subtraction, peakset_from_frame
+
+    rng = np.random.default_rng(4)
+    ny, nx = 6, 7
+    spec = rng.random((ny * nx, 9, 5)) + np.eye(9, 5)[None]
+    ps = gaussian_subtraction(spec, np.linspace(-0.2, 0.2, 9), np.linspace(0, 0.1, 5), 3)
+    yy, xx = np.divmod(np.arange(ny * nx), nx)
+    frame = ps.to_frame(yy, xx).sample(frac=1.0, random_state=0)  # any row order
+    write_table(frame, tmp_path / "p.parquet", PEAKS_SCHEMA)
+    got = peak_attributes_from_table(tmp_path / "p.parquet", (ny, nx))
+    from ipsw9.io import read_table
+    want = attribute_maps(peakset_from_frame(read_table(tmp_path / "p.parquet", PEAKS_SCHEMA),
+                                             (ny, nx)), (ny, nx))
+    np.testing.assert_array_equal(got, want)
+    write_table(frame.iloc[3:], tmp_path / "q.parquet", PEAKS_SCHEMA)
+    with pytest.raises(ValueError, match="pixels"):
+        peak_attributes_from_table(tmp_path / "q.parquet", (ny, nx))

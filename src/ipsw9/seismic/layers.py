@@ -26,7 +26,14 @@ from pathlib import Path
 import numpy as np
 from scipy import ndimage
 
-from ipsw9.seismic.peaks import PeakSet, gaussian_subtraction, peaks_from_cube, pick_gaus1
+from ipsw9.io import TableSchema, read_table
+from ipsw9.seismic.peaks import (
+    PEAKS_SCHEMA,
+    PeakSet,
+    gaussian_subtraction,
+    peaks_from_cube,
+    pick_gaus1,
+)
 from ipsw9.seismic.stransform import open_cube, stransform2d, write_cube
 
 # Attributes (rows of attribute_maps) used for edges: |k_1|, log A_1, A_2/A_1.  The dip is left
@@ -43,6 +50,7 @@ __all__ = [
     "detect_boundaries",
     "local_peaks",
     "neighbour_correlation",
+    "peak_attributes_from_table",
     "phase_surrogate",
     "robust_scale",
     "surrogate_attributes",
@@ -110,6 +118,41 @@ def attribute_maps(peaks: PeakSet, shape: tuple[int, int]) -> np.ndarray:
     f = np.stack([peaks.wavenumber[:, 0], peaks.dip_deg[:, 0], np.log(a1),
                   peaks.amplitude[:, 1] / a1])
     return f.reshape(4, *shape)
+
+
+_ATTRIBUTE_COLUMNS = ("y", "x", "rank", "wavenumber", "dip_deg", "amplitude")
+
+
+def peak_attributes_from_table(path, shape: tuple[int, int]) -> np.ndarray:
+    """:func:`attribute_maps` of a ``peaks.parquet`` (``PEAKS_SCHEMA``) read in bounded memory.
+
+    Only the columns the attributes use are read and validated (the table's ``wavenumber`` and
+    ``dip_deg`` are those of :class:`~ipsw9.seismic.peaks.PeakSet`), and only ranks 0 and 1 are
+    kept; pixels are placed by ``y Nx + x`` (no sort).  Same result as
+    ``attribute_maps(peakset_from_frame(read_table(path, PEAKS_SCHEMA), shape), shape)``.
+    """
+    ny, nx = shape
+    schema = TableSchema(columns=tuple(c for c in PEAKS_SCHEMA.columns
+                                       if c.name in _ATTRIBUTE_COLUMNS),
+                         allow_extra=False, unique=("y", "x", "rank"))
+    df = read_table(path, schema, columns=_ATTRIBUTE_COLUMNS)
+    out = np.full((4, ny * nx), np.nan)
+    amp = np.full((2, ny * nx), np.nan)
+    for rank in (0, 1):
+        d = df[df["rank"] == rank]
+        y, x = d["y"].to_numpy(), d["x"].to_numpy()
+        if len(d) != ny * nx or y.max(initial=0) >= ny or x.max(initial=0) >= nx:
+            raise ValueError(f"{path}: rank {rank} holds {len(d)} pixels; expected {ny} x {nx}")
+        idx = y * nx + x  # unique (validated), in range, as many as pixels: every pixel once
+        amp[rank, idx] = d["amplitude"].to_numpy()
+        if rank == 0:
+            out[0, idx] = d["wavenumber"].to_numpy()
+            out[1, idx] = d["dip_deg"].to_numpy()
+    del df
+    a1 = np.maximum(amp[0], np.finfo(float).tiny)
+    out[2] = np.log(a1)
+    out[3] = amp[1] / a1
+    return out.reshape(4, ny, nx)
 
 
 def trace_attributes(image: np.ndarray) -> np.ndarray:
@@ -269,7 +312,8 @@ def detect_boundaries(contrast: np.ndarray, null_contrasts: Sequence[np.ndarray]
     vertical contrast dominates (``vertical``, from ``contrast_map(..., return_parts=True)``:
     ``D_v >= D_h``) and horizontally elsewhere (default: vertically everywhere).
     """
-    null = np.sort(np.concatenate([n[np.isfinite(n)] for n in null_contrasts]))
+    null = np.concatenate([n[np.isfinite(n)] for n in null_contrasts])
+    null.sort()  # in place: the pooled null can be large
     if null.size == 0:
         raise ValueError("no finite surrogate contrasts (image too small for the window?)")
     e = np.where(np.isfinite(contrast), contrast, -np.inf)

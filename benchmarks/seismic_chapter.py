@@ -125,9 +125,8 @@ def rule_table(log: Path) -> dict[str, dict[str, float]]:
                                                              "rss": 0.0})
     for line in log.read_text().splitlines():
         rec = json.loads(line)
-        rule = RULE_OF_SCRIPT.get(Path(rec["argv"][0]).stem)
-        if rule is None:
-            continue
+        stem = Path(rec["argv"][0]).stem
+        rule = RULE_OF_SCRIPT.get(stem, f"{stem}.py")  # a script added later: its own row
         r = out[rule]
         r["cpu"] += rec["cpu"]
         r["wall"] += rec["wall"]

@@ -61,6 +61,7 @@ def main(argv: list[str] | None = None) -> int:
         y0 = ny // 2 - a.rows // 2
         gaussian_subtraction_fast(np.ones((2, nky, nkx), np.float32), cube.ky_cps, cube.kx_cps)
         buf = np.empty(nky * nkx * a.rows * nx, dtype=np.float32)
+        buf[:] = 0  # touched once: the workflow reuses its block buffer the same way
         t_floor, block = cpu(lambda: cube.rows(y0, y0 + a.rows, out=buf))
         t_max, _ = cpu(lambda: block.reshape(nky * nkx, -1).max(axis=0))
         spec = np.moveaxis(block.reshape(nky, nkx, -1), 2, 0)

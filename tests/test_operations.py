@@ -146,7 +146,8 @@ def test_scheduled_run_reruns_only_the_changed_chapter(test_run, tmp_path):
     out, ran = run()
     assert "updated" in out
     chapter_rules = set(RULE_RE.findall((ROOT / "workflow" / "rules" / "dinosaurs.smk").read_text()))
-    allowed = chapter_rules | {"report", "all", "pipeline_benchmarks", "overview_dinosaurs"}
+    allowed = chapter_rules | {"report", "all", "pipeline_benchmarks", "claims_ledger",
+                               "overview_dinosaurs"}
     assert ran & chapter_rules
     assert ran <= allowed, f"reran rules outside dinosaurs: {ran - allowed}"
 

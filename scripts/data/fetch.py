@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 from ipsw9.datasets import DatasetError, fetch, load_sources
+from ipsw9.jobenv import MIRROR_ENV
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -20,7 +21,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sources", type=Path, required=True)
     ap.add_argument("--dataset", required=True)
     ap.add_argument("--raw-dir", type=Path, required=True)
-    ap.add_argument("--mirror", default=os.environ.get("IPSW9_DATA_MIRROR") or None)
+    ap.add_argument("--mirror", default=os.environ.get(MIRROR_ENV) or None)
     args = ap.parse_args(argv)
     try:
         sources = load_sources(args.sources)

@@ -16,7 +16,10 @@ from ipsw9.dinosaurs import tail as tl
 from ipsw9.dinosaurs.data import simulate_measurements
 
 ROOT = Path(__file__).resolve().parents[2]
-CAPTIONS = sorted((ROOT / "workflow" / "report" / "dinosaurs").glob("*.rst"))
+# fig_limb_scaling is always real data (dinosaurs.limbs); the others follow the measurements.
+LIMB_CAPTION = ROOT / "workflow" / "report" / "dinosaurs" / "fig_limb_scaling.rst"
+CAPTIONS = sorted(p for p in (ROOT / "workflow" / "report" / "dinosaurs").glob("*.rst")
+                  if p != LIMB_CAPTION)
 
 
 def _defaults(schema: dict) -> dict:
@@ -66,6 +69,12 @@ def test_every_caption_renders_and_states_the_data_kind(default_text):
         text = _render(p, real)
         assert "synthetic" not in text and "real" in text, p.stem
         assert "Default run" not in text, p.stem
+
+
+def test_limb_caption_states_real_data_and_why_the_tails_stay_synthetic():
+    text = _render(LIMB_CAPTION, _config("config.yaml"))
+    assert text.startswith("**Real data**") and "no public machine-readable table" in text
+    assert "Figure 1.4" in text
 
 
 def test_default_run_numbers_appear_only_for_the_default_config():

@@ -62,7 +62,10 @@ def test_verdicts_follow_the_numbers():
     led = chapter_claims(_methods(), LAYERS, SPARSE, agree, data="synthetic").set_index(
         "claim_id")
     assert led.loc["3.4-subtraction", "verdict"] == "reproduced"
-    assert led.loc["3.4-lsq-cost", "value"] == pytest.approx(500.0)
+    # a 500x cost ratio: reproduced, recorded as "more than 10x" (timings stay out of the ledger)
+    assert led.loc["3.4-lsq-cost", "verdict"] == "reproduced"
+    assert np.isnan(led.loc["3.4-lsq-cost", "value"])
+    assert "more than 10x" in led.loc["3.4-lsq-cost", "evidence"]
     assert led.loc["3.9-appendix-pick", "verdict"] == "explained"
     # the spectral detector alone (the chapter's idea) loses to the trace baseline
     assert led.loc["3.5-spectral-edges", "verdict"] == "contradicted"

@@ -12,6 +12,7 @@ min_version("9.0")
 sys.path.insert(0, os.path.join(IPSW9_ROOT, "src"))
 from ipsw9.config import validate_config  # noqa: E402
 from ipsw9.datasets import default_mirror, load_sources  # noqa: E402
+from ipsw9.jobenv import export_job_environment  # noqa: E402
 from ipsw9.provenance import code_digest  # noqa: E402
 
 CHAPTERS = ["dinosaurs", "footwear", "seismic", "equity", "reservoir"]
@@ -25,8 +26,6 @@ DATASETS_USED = validate_config(
     config, os.path.join(IPSW9_ROOT, "workflow", "schemas"), datasets=DATASETS
 )
 DATA_MIRROR = config["data"]["mirror"] or default_mirror(IPSW9_ROOT)
-if DATA_MIRROR is not None:
-    os.environ["IPSW9_DATA_MIRROR"] = str(DATA_MIRROR)
 
 SCRIPTS = os.path.join(IPSW9_ROOT, "scripts")
 # Every output of a run goes under RESULTS: `results/` for the default run, `results/<run>/` for a
@@ -35,22 +34,15 @@ RESULTS = "results" if config["run"] is None else f"results/{config['run']}"
 LOGS = f"{RESULTS}/logs"
 BENCH = f"{RESULTS}/benchmarks"
 # Jobs run this interpreter and import this workflow's own src/ (so the code fingerprinted by
-# step() is the code that runs).  Both travel as environment variables, not in params: the
-# interpreter's spelling differs between `snakemake` and `python -m snakemake`, and it must not
-# make every job look changed.
-os.environ["IPSW9_PYTHON"] = sys.executable
-_SRC_ROOT = os.path.join(IPSW9_ROOT, "src")
-_PYTHONPATH = [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]
-os.environ["PYTHONPATH"] = os.pathsep.join(
-    [_SRC_ROOT, *(p for p in _PYTHONPATH if p != _SRC_ROOT)]
-)
+# step() is the code that runs); see ipsw9.jobenv for why these are environment variables.
+export_job_environment(os.path.join(IPSW9_ROOT, "src"), DATA_MIRROR)
 
 # Final targets of each chapter, filled by workflow/rules/<chapter>.smk.
 CHAPTER_TARGETS = {}
 
 
 SRC = os.path.join(IPSW9_ROOT, "src", "ipsw9")
-SHARED_CODE = [os.path.join(SRC, f) for f in ("io.py", "cli.py", "plotting.py", "progress.py", "provenance.py", "report.py")]
+SHARED_CODE = [os.path.join(SRC, f) for f in ("io.py", "cli.py", "plotting.py", "jobenv.py", "progress.py", "provenance.py", "report.py")]
 
 
 def step(script):

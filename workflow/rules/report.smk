@@ -21,7 +21,7 @@ for _chapter in LANDED_CHAPTERS:
         input:
             summary=f"{RESULTS}/{_chapter}/summary.json",
             # the chapter's claims ledger, where its rules declare one
-            claims=[t for t in CHAPTER_TARGETS[_chapter] if t.endswith("/claims.parquet")],
+            claims=[t for t in CHAPTER_TARGETS[_chapter] if os.path.basename(t) == "claims.parquet"],
             meta=os.path.join(IPSW9_ROOT, "workflow", "report", "chapters.yaml"),
         output:
             report(
@@ -47,7 +47,7 @@ for _chapter in LANDED_CHAPTERS:
 
 
 CLAIMS_FILES = [t for c in LANDED_CHAPTERS for t in CHAPTER_TARGETS[c]
-                if t.endswith("/claims.parquet")]
+                if os.path.basename(t) == "claims.parquet"]
 
 
 rule claims_ledger:

@@ -75,8 +75,13 @@ def chapter_claims(methods: pd.DataFrame, layers: Mapping[str, Any], sparse: Map
             rows.append(Claim(
                 "3.4-lsq-cost", "3.4",
                 "Least squares over a sum of Gaussians failed because of its computational cost.",
-                f"Time per pixel, least squares / subtraction: {ratio:.0f}x.",
-                "reproduced" if ratio > 10 else "contradicted", data, value=ratio,
+                # The ratio itself is a wall-clock measurement (it differs run to run), so the
+                # ledger records only the side of 10x it falls on; the number is in
+                # peak_methods_timing.parquet, keeping claims.parquet byte-identical across runs.
+                "Time per pixel, least squares / subtraction: "
+                f"{'more' if ratio > 10 else 'less'} than 10x (this run's ratio is in "
+                "peak_methods_timing.parquet).",
+                "reproduced" if ratio > 10 else "contradicted", data,
                 n_trials=int(m.loc["lsq_gaussians", "n_spectra"])))
         if "slices_1d" in m.index:
             fs, fsub = m.loc["slices_1d", "false_peaks_per_spectrum"], sub[

@@ -38,10 +38,16 @@ rule all:
 
 onsuccess:
     # The last line of a run names the report to open (the newest one this run can have built).
-    _reports = [Path(RESULTS, "report.html"), *(Path(RESULTS, c, "report.html") for c in CHAPTERS)]
+    _reports = [
+        Path(RESULTS, "report.html"),
+        *(Path(RESULTS, c, "report.html") for c in CHAPTERS),
+    ]
     _built = sorted((p for p in _reports if p.exists()), key=lambda p: p.stat().st_mtime)
-    _last = (f"ipsw9: done. Report: {_built[-1].resolve()}" if _built else
-             f"ipsw9: done. Results in {Path(RESULTS).resolve()}/ "
-             "(build the report with: snakemake --cores 2 report)")
+    _last = (
+        f"ipsw9: done. Report: {_built[-1].resolve()}"
+        if _built
+        else f"ipsw9: done. Results in {Path(RESULTS).resolve()}/ "
+        "(build the report with: snakemake --cores 2 report)"
+    )
     # Printed at exit, after Snakemake's own closing lines, so it is the run's last line.
     __import__("atexit").register(print, _last)

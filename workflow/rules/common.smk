@@ -42,7 +42,18 @@ CHAPTER_TARGETS = {}
 
 
 SRC = os.path.join(IPSW9_ROOT, "src", "ipsw9")
-SHARED_CODE = [os.path.join(SRC, f) for f in ("io.py", "cli.py", "plotting.py", "jobenv.py", "progress.py", "provenance.py", "report.py")]
+SHARED_CODE = [
+    os.path.join(SRC, f)
+    for f in (
+        "io.py",
+        "cli.py",
+        "plotting.py",
+        "jobenv.py",
+        "progress.py",
+        "provenance.py",
+        "report.py",
+    )
+]
 
 
 def step(script):

@@ -3,7 +3,9 @@
 # downloaded; every file's SHA-256 is checked against data/sources.yaml.
 
 
-for _dataset in sorted({ds.name: ds for ds in DATASETS_USED.values()}.values(), key=lambda ds: ds.name):
+for _dataset in sorted(
+    {ds.name: ds for ds in DATASETS_USED.values()}.values(), key=lambda ds: ds.name
+):
 
     rule:
         """Fetch one public dataset of data/sources.yaml (mirror first, checksum verified)."""
@@ -11,19 +13,19 @@ for _dataset in sorted({ds.name: ds for ds in DATASETS_USED.values()}.values(), 
             f"fetch_{_dataset.name}"
         output:
             [os.path.join(config["data"]["raw_dir"], _dataset.name, f.name) for f in _dataset.files],
+        log:
+            f"{LOGS}/data/fetch_{_dataset.name}.log",
+        benchmark:
+            f"{BENCH}/data/fetch_{_dataset.name}.tsv"
+        retries: 2
+        localrule: True
+        resources:
+            mem_mb=200,
         params:
             run=step("data/fetch.py"),
             dataset=_dataset.name,
             sources=os.path.join(IPSW9_ROOT, "data", "sources.yaml"),
             raw_dir=config["data"]["raw_dir"],
-        log:
-            f"{LOGS}/data/fetch_{_dataset.name}.log",
-        benchmark:
-            f"{BENCH}/data/fetch_{_dataset.name}.tsv"
-        localrule: True
-        retries: 2
-        resources:
-            mem_mb=200,
         shell:
             "{params.run} --sources {params.sources:q} --dataset {params.dataset}"
             " --raw-dir {params.raw_dir:q} > {log} 2>&1"

@@ -3,8 +3,7 @@
 DINO = f"{RESULTS}/dinosaurs"
 DINO_CFG = config["dinosaurs"]
 DINO_SYNTHETIC = DINO_CFG["measurements"] is None
-DINO_INPUT = (f"{DINO}/measurements.parquet" if DINO_SYNTHETIC
-              else DINO_CFG["measurements"])
+DINO_INPUT = f"{DINO}/measurements.parquet" if DINO_SYNTHETIC else DINO_CFG["measurements"]
 DINO_CAT = "1 Dinosaur tails"
 
 
@@ -13,9 +12,6 @@ rule simulate_dinosaurs:
     output:
         table=f"{DINO}/measurements.parquet",
         truth=f"{DINO}/measurements_truth.json",
-    params:
-        run=step("dinosaurs/simulate.py"),
-        cfg=as_json(DINO_CFG["simulate"]),
     log:
         f"{LOGS}/dinosaurs/simulate_dinosaurs.log",
     benchmark:
@@ -23,6 +19,9 @@ rule simulate_dinosaurs:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=step("dinosaurs/simulate.py"),
+        cfg=as_json(DINO_CFG["simulate"]),
     shell:
         "{params.run} --params {params.cfg:q} --out {output.table} --truth {output.truth}"
         " > {log} 2>&1"
@@ -35,9 +34,6 @@ rule validate_dinosaurs:
     output:
         table=f"{DINO}/measurements_valid.parquet",
         dropped=f"{DINO}/dropped_rows.parquet",
-    params:
-        run=reading([DINO_INPUT], step("dinosaurs/validate.py")),
-        cfg=as_json({"drop_bad_rows": DINO_CFG["drop_bad_rows"]}),
     log:
         f"{LOGS}/dinosaurs/validate_dinosaurs.log",
     benchmark:
@@ -45,6 +41,9 @@ rule validate_dinosaurs:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=reading([DINO_INPUT], step("dinosaurs/validate.py")),
+        cfg=as_json({"drop_bad_rows": DINO_CFG["drop_bad_rows"]}),
     shell:
         "{params.run} --params {params.cfg:q} --input {input.table:q} --out {output.table}"
         " --dropped {output.dropped} > {log} 2>&1"
@@ -59,9 +58,6 @@ rule scaling_dinosaurs:
         tests=f"{DINO}/tests.parquet",
         invariants=f"{DINO}/invariants.parquet",
         claims=f"{DINO}/verbal_claims.parquet",
-    params:
-        run=step("dinosaurs/scaling.py"),
-        cfg=as_json(DINO_CFG["scaling"]),
     log:
         f"{LOGS}/dinosaurs/scaling_dinosaurs.log",
     benchmark:
@@ -69,6 +65,9 @@ rule scaling_dinosaurs:
     threads: 1
     resources:
         mem_mb=1000,
+    params:
+        run=step("dinosaurs/scaling.py"),
+        cfg=as_json(DINO_CFG["scaling"]),
     shell:
         "{params.run} --params {params.cfg:q} --table {input.table}"
         " --scaling {output.scaling} --tests {output.tests}"
@@ -85,9 +84,6 @@ rule tail_modes_dinosaurs:
         convergence=f"{DINO}/convergence.parquet",
         synchrony=f"{DINO}/synchrony.parquet",
         simulation=f"{DINO}/tail_simulation.parquet",
-    params:
-        run=step("dinosaurs/tail_modes.py"),
-        cfg=as_json(DINO_CFG["tail"]),
     log:
         f"{LOGS}/dinosaurs/tail_modes_dinosaurs.log",
     benchmark:
@@ -95,6 +91,9 @@ rule tail_modes_dinosaurs:
     threads: 1
     resources:
         mem_mb=1000,
+    params:
+        run=step("dinosaurs/tail_modes.py"),
+        cfg=as_json(DINO_CFG["tail"]),
     shell:
         "{params.run} --params {params.cfg:q} --table {input.table} --modes {output.modes}"
         " --shapes {output.shapes} --convergence {output.convergence}"
@@ -110,20 +109,31 @@ rule figures_dinosaurs:
         shapes=rules.tail_modes_dinosaurs.output.shapes,
         simulation=rules.tail_modes_dinosaurs.output.simulation,
     output:
-        fig_1_4=report(f"{DINO}/figures/fig_1_4.png", caption="../report/dinosaurs/fig_1_4.rst",
-                       category=DINO_CAT),
-        fig_1_5=report(f"{DINO}/figures/fig_1_5.png", caption="../report/dinosaurs/fig_1_5.rst",
-                       category=DINO_CAT),
-        modes=report(f"{DINO}/figures/fig_tail_modes.png",
-                     caption="../report/dinosaurs/fig_tail_modes.rst", category=DINO_CAT),
-        ratio=report(f"{DINO}/figures/fig_frequency_ratio.png",
-                     caption="../report/dinosaurs/fig_frequency_ratio.rst", category=DINO_CAT),
-        sim=report(f"{DINO}/figures/fig_tail_simulation.png",
-                   caption="../report/dinosaurs/fig_tail_simulation.rst", category=DINO_CAT),
-    params:
-        run=step("dinosaurs/figures.py"),
-        cfg=as_json({"synthetic": DINO_SYNTHETIC, "alpha": DINO_CFG["scaling"]["alpha"]}),
-        outdir=lambda wildcards, output: os.path.dirname(output.fig_1_4),
+        fig_1_4=report(
+            f"{DINO}/figures/fig_1_4.png",
+            caption="../report/dinosaurs/fig_1_4.rst",
+            category=DINO_CAT,
+        ),
+        fig_1_5=report(
+            f"{DINO}/figures/fig_1_5.png",
+            caption="../report/dinosaurs/fig_1_5.rst",
+            category=DINO_CAT,
+        ),
+        modes=report(
+            f"{DINO}/figures/fig_tail_modes.png",
+            caption="../report/dinosaurs/fig_tail_modes.rst",
+            category=DINO_CAT,
+        ),
+        ratio=report(
+            f"{DINO}/figures/fig_frequency_ratio.png",
+            caption="../report/dinosaurs/fig_frequency_ratio.rst",
+            category=DINO_CAT,
+        ),
+        sim=report(
+            f"{DINO}/figures/fig_tail_simulation.png",
+            caption="../report/dinosaurs/fig_tail_simulation.rst",
+            category=DINO_CAT,
+        ),
     log:
         f"{LOGS}/dinosaurs/figures_dinosaurs.log",
     benchmark:
@@ -131,6 +141,10 @@ rule figures_dinosaurs:
     threads: 1
     resources:
         mem_mb=1000,
+    params:
+        run=step("dinosaurs/figures.py"),
+        cfg=as_json({"synthetic": DINO_SYNTHETIC, "alpha": DINO_CFG["scaling"]["alpha"]}),
+        outdir=lambda wildcards, output: os.path.dirname(output.fig_1_4),
     shell:
         "{params.run} --params {params.cfg:q} --table {input.table}"
         " --invariants {input.invariants} --modes {input.modes} --shapes {input.shapes}"
@@ -152,15 +166,15 @@ if DINO_CFG["limbs"] is not None:
                 caption="../report/dinosaurs/fig_limb_scaling.rst",
                 category=DINO_CAT,
             ),
-        params:
-            run=step("dinosaurs/limb_scaling.py"),
-            cfg=as_json(DINO_CFG["scaling"]),
         log:
             f"{LOGS}/dinosaurs/limb_scaling_dinosaurs.log",
         benchmark:
             f"{BENCH}/dinosaurs/limb_scaling_dinosaurs.tsv"
         resources:
             mem_mb=500,
+        params:
+            run=step("dinosaurs/limb_scaling.py"),
+            cfg=as_json(DINO_CFG["scaling"]),
         shell:
             "{params.run} --params {params.cfg:q} --limbs {input.limbs:q} --fits {output.fits}"
             " --tests {output.tests} --headline {output.headline} --figure {output.figure}"
@@ -180,13 +194,6 @@ rule summary_dinosaurs:
         limbs=[f"{DINO}/limbs.json", DINO_CFG["limbs"]] if DINO_CFG["limbs"] else [],
     output:
         summary=f"{DINO}/summary.json",
-    params:
-        run=reading([DINO_INPUT], step("dinosaurs/summary.py")),
-        cfg=as_json(DINO_CFG),
-        truth=lambda wildcards, input: f"--truth {input.truth[0]}" if input.truth else "",
-        limbs=lambda wildcards, input: (
-            f"--limbs {input.limbs[0]} --limbs-input {input.limbs[1]}" if input.limbs else ""
-        ),
     log:
         f"{LOGS}/dinosaurs/summary_dinosaurs.log",
     benchmark:
@@ -194,6 +201,13 @@ rule summary_dinosaurs:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=reading([DINO_INPUT], step("dinosaurs/summary.py")),
+        cfg=as_json(DINO_CFG),
+        truth=lambda wildcards, input: f"--truth {input.truth[0]}" if input.truth else "",
+        limbs=lambda wildcards, input: (
+            f"--limbs {input.limbs[0]} --limbs-input {input.limbs[1]}" if input.limbs else ""
+        ),
     shell:
         "{params.run} --params {params.cfg:q} --scaling {input.scaling} --tests {input.tests}"
         " --claims {input.claims} --synchrony {input.synchrony}"
@@ -215,10 +229,6 @@ rule claims_dinosaurs:
     output:
         claims=f"{DINO}/claims.parquet",
         sweep=f"{DINO}/synchrony_sweep.parquet",
-    params:
-        run=step("dinosaurs/claims.py"),
-        cfg=as_json({"tail": DINO_CFG["tail"], "alpha": DINO_CFG["scaling"]["alpha"]}),
-        data="synthetic" if DINO_SYNTHETIC else "real",
     log:
         f"{LOGS}/dinosaurs/claims_dinosaurs.log",
     benchmark:
@@ -226,6 +236,10 @@ rule claims_dinosaurs:
     threads: 1
     resources:
         mem_mb=1000,
+    params:
+        run=step("dinosaurs/claims.py"),
+        cfg=as_json({"tail": DINO_CFG["tail"], "alpha": DINO_CFG["scaling"]["alpha"]}),
+        data="synthetic" if DINO_SYNTHETIC else "real",
     shell:
         "{params.run} --params {params.cfg:q} --table {input.table} --verbal {input.verbal}"
         " --tests {input.tests} --scaling {input.scaling} --invariants {input.invariants}"
@@ -246,8 +260,8 @@ if DINO_CFG["limbs"] is not None:
 
 
 rule dinosaurs:
-    """All of chapter 1."""
-    localrule: True
     input:
         # read when the DAG is built: rules further down append to the list
         lambda wildcards: CHAPTER_TARGETS["dinosaurs"],
+    """All of chapter 1."""
+    localrule: True

@@ -6,11 +6,18 @@ EQ = config["equity"]
 EQ_DIR = f"{RESULTS}/equity"
 _EQ_SOURCES = {k: EQ[k] for k in ("panel", "french_industries", "sp500_returns") if EQ[k]}
 if len(_EQ_SOURCES) > 1:
-    raise ValueError(f"config keys {sorted('equity.' + k for k in _EQ_SOURCES)}: "
-                     "give at most one equity input")
+    raise ValueError(
+        f"config keys {sorted('equity.' + k for k in _EQ_SOURCES)}: "
+        "give at most one equity input"
+    )
 EQ_SYNTHETIC = not _EQ_SOURCES
-EQ_SOURCE = {"panel": "panel", "french_industries": "french",
-             "sp500_returns": "sp500"}[next(iter(_EQ_SOURCES))] if _EQ_SOURCES else "panel"
+EQ_SOURCE = (
+    {"panel": "panel", "french_industries": "french", "sp500_returns": "sp500"}[
+        next(iter(_EQ_SOURCES))
+    ]
+    if _EQ_SOURCES
+    else "panel"
+)
 EQ_INPUT = next(iter(_EQ_SOURCES.values())) if _EQ_SOURCES else f"{EQ_DIR}/simulated/panel.parquet"
 EQ_TRUTH = f"{EQ_DIR}/simulated/truth.json" if EQ_SYNTHETIC else None
 EQ_FIGS = [f"{EQ_DIR}/figures/fig_4_{i}.png" for i in range(1, 9)]
@@ -22,9 +29,6 @@ rule simulate_equity:
         panel=f"{EQ_DIR}/simulated/panel.parquet",
         truth=f"{EQ_DIR}/simulated/truth.parquet",
         meta=f"{EQ_DIR}/simulated/truth.json",
-    params:
-        run=step("equity/simulate.py"),
-        cfg=as_json(EQ["simulate"]),
     log:
         f"{LOGS}/equity/simulate_equity.log",
     benchmark:
@@ -32,6 +36,9 @@ rule simulate_equity:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=step("equity/simulate.py"),
+        cfg=as_json(EQ["simulate"]),
     shell:
         "{params.run} --params {params.cfg:q} --panel {output.panel} --truth {output.truth}"
         " --meta {output.meta} > {log} 2>&1"
@@ -43,11 +50,6 @@ rule prepare_equity:
     output:
         panel=f"{EQ_DIR}/panel.parquet",
         info=f"{EQ_DIR}/panel_info.json",
-    params:
-        run=reading([EQ_INPUT], step("equity/prepare.py")),
-        cfg=as_json({k: EQ[k] for k in ("factors", "french_weighting", "start", "end")}),
-        source=EQ_SOURCE,
-        synthetic="--synthetic" if EQ_SYNTHETIC else "",
     log:
         f"{LOGS}/equity/prepare_equity.log",
     benchmark:
@@ -55,6 +57,11 @@ rule prepare_equity:
     threads: 1
     resources:
         mem_mb=2000,
+    params:
+        run=reading([EQ_INPUT], step("equity/prepare.py")),
+        cfg=as_json({k: EQ[k] for k in ("factors", "french_weighting", "start", "end")}),
+        source=EQ_SOURCE,
+        synthetic="--synthetic" if EQ_SYNTHETIC else "",
     shell:
         "{params.run} --params {params.cfg:q} --source {params.source} --input {input.data:q}"
         " {params.synthetic} --out {output.panel} --info {output.info} > {log} 2>&1"
@@ -70,9 +77,6 @@ rule fit_equity:
         band=f"{EQ_DIR}/band_metrics.parquet",
         slices=f"{EQ_DIR}/objective_slices.parquet",
         info=f"{EQ_DIR}/fit_info.json",
-    params:
-        run=step("equity/fit.py"),
-        cfg=as_json({k: EQ[k] for k in ("winsor", "split", "strategy", "models", "slice_points")}),
     log:
         f"{LOGS}/equity/fit_equity.log",
     benchmark:
@@ -80,6 +84,9 @@ rule fit_equity:
     threads: 1
     resources:
         mem_mb=2000,
+    params:
+        run=step("equity/fit.py"),
+        cfg=as_json({k: EQ[k] for k in ("winsor", "split", "strategy", "models", "slice_points")}),
     shell:
         "{params.run} --params {params.cfg:q} --panel {input.panel} --weights {output.weights}"
         " --returns {output.returns} --metrics {output.metrics}"
@@ -94,10 +101,6 @@ rule monitor_equity:
     output:
         monitor=f"{EQ_DIR}/factor_monitor.parquet",
         info=f"{EQ_DIR}/monitor_info.json",
-    params:
-        run=step("equity/monitor.py"),
-        cfg=as_json({k: EQ[k] for k in ("winsor", "monitor")}),
-        truth=EQ_TRUTH_ARG,
     log:
         f"{LOGS}/equity/monitor_equity.log",
     benchmark:
@@ -105,6 +108,10 @@ rule monitor_equity:
     threads: 1
     resources:
         mem_mb=1000,
+    params:
+        run=step("equity/monitor.py"),
+        cfg=as_json({k: EQ[k] for k in ("winsor", "monitor")}),
+        truth=EQ_TRUTH_ARG,
     shell:
         "{params.run} --params {params.cfg:q} --panel {input.panel} {params.truth}"
         " --out {output.monitor} --info {output.info} > {log} 2>&1"
@@ -115,20 +122,25 @@ rule walk_forward_equity:
         panel=rules.prepare_equity.output.panel,
     output:
         walk_forward=f"{EQ_DIR}/walk_forward/{{model}}.parquet",
-    wildcard_constraints:
-        model="ga|nn|nnls|equal_weight",
-    params:
-        run=step("equity/walk_forward.py"),
-        cfg=lambda wildcards: as_json({
-            "winsor": EQ["winsor"], "adaptive": EQ["adaptive"], "strategy": EQ["strategy"],
-            "models": {wildcards.model: EQ["models"].get(wildcards.model, {})}}),
     log:
         f"{LOGS}/equity/walk_forward_equity_{{model}}.log",
     benchmark:
         f"{BENCH}/equity/walk_forward_equity_{{model}}.tsv"
+    wildcard_constraints:
+        model="ga|nn|nnls|equal_weight",
     threads: 1
     resources:
         mem_mb=1500,
+    params:
+        run=step("equity/walk_forward.py"),
+        cfg=lambda wildcards: as_json(
+            {
+                "winsor": EQ["winsor"],
+                "adaptive": EQ["adaptive"],
+                "strategy": EQ["strategy"],
+                "models": {wildcards.model: EQ["models"].get(wildcards.model, {})},
+            }
+        ),
     shell:
         "{params.run} --params {params.cfg:q} --model {wildcards.model} --panel {input.panel}"
         " --out {output.walk_forward} > {log} 2>&1"
@@ -138,16 +150,14 @@ rule adaptive_equity:
     input:
         panel=rules.prepare_equity.output.panel,
         monitor=rules.monitor_equity.output.monitor,
-        walk_forward=expand(f"{EQ_DIR}/walk_forward/{{model}}.parquet",
-                            model=EQ["adaptive"]["models"]),
+        walk_forward=expand(
+            f"{EQ_DIR}/walk_forward/{{model}}.parquet", model=EQ["adaptive"]["models"]
+        ),
     output:
         walk_forward=f"{EQ_DIR}/walk_forward.parquet",
         selection=f"{EQ_DIR}/rolling_selection.parquet",
         metrics=f"{EQ_DIR}/adaptive_metrics.parquet",
         info=f"{EQ_DIR}/adaptive_info.json",
-    params:
-        run=step("equity/adaptive.py"),
-        cfg=as_json({k: EQ[k] for k in ("winsor", "split", "strategy", "adaptive", "overfit")}),
     log:
         f"{LOGS}/equity/adaptive_equity.log",
     benchmark:
@@ -155,6 +165,9 @@ rule adaptive_equity:
     threads: 1
     resources:
         mem_mb=1000,
+    params:
+        run=step("equity/adaptive.py"),
+        cfg=as_json({k: EQ[k] for k in ("winsor", "split", "strategy", "adaptive", "overfit")}),
     shell:
         "{params.run} --params {params.cfg:q} --panel {input.panel} --monitor {input.monitor}"
         " --walk-forward-in {input.walk_forward} --walk-forward {output.walk_forward}"
@@ -169,9 +182,6 @@ rule overfit_equity:
     output:
         pbo=f"{EQ_DIR}/pbo_cscv.parquet",
         info=f"{EQ_DIR}/overfit_info.json",
-    params:
-        run=step("equity/overfit.py"),
-        cfg=as_json({k: EQ[k] for k in ("winsor", "split", "strategy", "overfit")}),
     log:
         f"{LOGS}/equity/overfit_equity.log",
     benchmark:
@@ -179,6 +189,9 @@ rule overfit_equity:
     threads: 1
     resources:
         mem_mb=3000,
+    params:
+        run=step("equity/overfit.py"),
+        cfg=as_json({k: EQ[k] for k in ("winsor", "split", "strategy", "overfit")}),
     shell:
         "{params.run} --params {params.cfg:q} --panel {input.panel} --weights {input.weights}"
         " --pbo {output.pbo} --info {output.info} > {log} 2>&1"
@@ -207,10 +220,6 @@ rule figures_equity:
         report(EQ_FIGS[5], caption="../report/equity/fig_4_6.rst", category="4 Equity ranking"),
         report(EQ_FIGS[6], caption="../report/equity/fig_4_7.rst", category="4 Equity ranking"),
         report(EQ_FIGS[7], caption="../report/equity/fig_4_8.rst", category="4 Equity ranking"),
-    params:
-        run=step("equity/figures.py"),
-        outdir=lambda wildcards, output: os.path.dirname(output[0]),
-        truth=EQ_TRUTH_ARG,
     log:
         f"{LOGS}/equity/figures_equity.log",
     benchmark:
@@ -218,6 +227,10 @@ rule figures_equity:
     threads: 1
     resources:
         mem_mb=1500,
+    params:
+        run=step("equity/figures.py"),
+        outdir=lambda wildcards, output: os.path.dirname(output[0]),
+        truth=EQ_TRUTH_ARG,
     shell:
         "{params.run} --weights {input.weights} --returns {input.returns}"
         " --metrics {input.metrics} --slices {input.slices} --fit-info {input.fit_info}"
@@ -242,10 +255,6 @@ rule summary_equity:
         truth=EQ_TRUTH or [],
     output:
         summary=f"{EQ_DIR}/summary.json",
-    params:
-        run=reading([EQ_INPUT], step("equity/summary.py")),
-        cfg=as_json(EQ),
-        truth=EQ_TRUTH_ARG,
     log:
         f"{LOGS}/equity/summary_equity.log",
     benchmark:
@@ -253,6 +262,10 @@ rule summary_equity:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=reading([EQ_INPUT], step("equity/summary.py")),
+        cfg=as_json(EQ),
+        truth=EQ_TRUTH_ARG,
     shell:
         "{params.run} --params {params.cfg:q} --metrics {input.metrics}"
         " --band-metrics {input.band} --adaptive-metrics {input.adaptive_metrics}"
@@ -269,9 +282,6 @@ if EQ_SYNTHETIC:
         output:
             trials=f"{EQ_DIR}/cusum_trials.parquet",
             info=f"{EQ_DIR}/cusum_calibration.json",
-        params:
-            run=step("equity/cusum_calibration.py"),
-            cfg=as_json({k: EQ[k] for k in ("winsor", "monitor", "simulate")}),
         log:
             f"{LOGS}/equity/cusum_calibration_equity.log",
         benchmark:
@@ -279,6 +289,9 @@ if EQ_SYNTHETIC:
         threads: 1
         resources:
             mem_mb=1000,
+        params:
+            run=step("equity/cusum_calibration.py"),
+            cfg=as_json({k: EQ[k] for k in ("winsor", "monitor", "simulate")}),
         shell:
             "{params.run} --params {params.cfg:q} --trials {output.trials}"
             " --info {output.info} > {log} 2>&1"
@@ -293,12 +306,6 @@ rule claims_equity:
         calibration=[f"{EQ_DIR}/cusum_calibration.json"] if EQ_SYNTHETIC else [],
     output:
         claims=f"{EQ_DIR}/claims.parquet",
-    params:
-        run=step("equity/claims.py"),
-        data="synthetic" if EQ_SYNTHETIC else "real",
-        source=EQ_SOURCE if not EQ_SYNTHETIC else "synthetic",
-        calibration=lambda wildcards, input: (f"--calibration {input.calibration[0]}"
-                                              if input.calibration else ""),
     log:
         f"{LOGS}/equity/claims_equity.log",
     benchmark:
@@ -306,6 +313,13 @@ rule claims_equity:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=step("equity/claims.py"),
+        data="synthetic" if EQ_SYNTHETIC else "real",
+        source=EQ_SOURCE if not EQ_SYNTHETIC else "synthetic",
+        calibration=lambda wildcards, input: (
+            f"--calibration {input.calibration[0]}" if input.calibration else ""
+        ),
     shell:
         "{params.run} --returns {input.returns} --overfit {input.overfit}"
         " --monitor {input.monitor} {params.calibration} --data {params.data}"
@@ -325,10 +339,10 @@ CHAPTER_TARGETS["equity"] = [
 
 
 rule equity:
-    localrule: True
     input:
         # read when the DAG is built: rules further down append to the list
         lambda wildcards: CHAPTER_TARGETS["equity"],
+    localrule: True
 
 
 rule selection_page_equity:

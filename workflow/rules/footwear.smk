@@ -14,9 +14,6 @@ rule simulate_footwear_path:
     output:
         table=f"{FW_OUT}/human_path.parquet",
         truth=f"{FW_OUT}/human_path_truth.json",
-    params:
-        run=step("footwear/simulate_path.py"),
-        cfg=as_json(FW["path"]),
     log:
         f"{LOGS}/footwear/simulate_footwear_path.log",
     benchmark:
@@ -24,6 +21,9 @@ rule simulate_footwear_path:
     threads: 1
     resources:
         mem_mb=300,
+    params:
+        run=step("footwear/simulate_path.py"),
+        cfg=as_json(FW["path"]),
     shell:
         "{params.run} --params {params.cfg:q} --out {output.table} --truth {output.truth}"
         " > {log} 2>&1"
@@ -32,9 +32,6 @@ rule simulate_footwear_path:
 rule footwear_elastic_block:
     output:
         json=f"{FW_OUT}/elastic_block.json",
-    params:
-        run=step("footwear/elastic_block.py"),
-        cfg=as_json(FW["elastic"]),
     log:
         f"{LOGS}/footwear/footwear_elastic_block.log",
     benchmark:
@@ -42,6 +39,9 @@ rule footwear_elastic_block:
     threads: 1
     resources:
         mem_mb=2500,
+    params:
+        run=step("footwear/elastic_block.py"),
+        cfg=as_json(FW["elastic"]),
     shell:
         "{params.run} --params {params.cfg:q} --out {output.json} > {log} 2>&1"
 
@@ -49,10 +49,6 @@ rule footwear_elastic_block:
 rule footwear_cond_sweep:
     output:
         table=f"{FW_OUT}/cond_sweep.parquet",
-    params:
-        run=step("footwear/cond_sweep.py"),
-        cfg=as_json(FW["sweep"]),
-        elastic=as_json(FW["elastic"]),
     log:
         f"{LOGS}/footwear/footwear_cond_sweep.log",
     benchmark:
@@ -60,6 +56,10 @@ rule footwear_cond_sweep:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=step("footwear/cond_sweep.py"),
+        cfg=as_json(FW["sweep"]),
+        elastic=as_json(FW["elastic"]),
     shell:
         "{params.run} --params {params.cfg:q} --elastic {params.elastic:q}"
         " --out {output.table} > {log} 2>&1"
@@ -71,9 +71,6 @@ rule footwear_stewart:
     output:
         table=f"{FW_OUT}/stewart_paths.parquet",
         json=f"{FW_OUT}/stewart.json",
-    params:
-        run=reading([FW_PATH], step("footwear/stewart_paths.py")),
-        cfg=as_json(FW["stewart"]),
     log:
         f"{LOGS}/footwear/footwear_stewart.log",
     benchmark:
@@ -81,6 +78,9 @@ rule footwear_stewart:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=reading([FW_PATH], step("footwear/stewart_paths.py")),
+        cfg=as_json(FW["stewart"]),
     shell:
         "{params.run} --params {params.cfg:q} --path {input.path:q} --out {output.table}"
         " --json {output.json} > {log} 2>&1"
@@ -92,10 +92,6 @@ rule footwear_force_control:
     output:
         table=f"{FW_OUT}/force_control.parquet",
         json=f"{FW_OUT}/force_control.json",
-    params:
-        run=reading([FW_PATH], step("footwear/force_control.py")),
-        cfg=as_json(FW["force"]),
-        elastic=as_json(FW["elastic"]),
     log:
         f"{LOGS}/footwear/footwear_force_control.log",
     benchmark:
@@ -103,6 +99,10 @@ rule footwear_force_control:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=reading([FW_PATH], step("footwear/force_control.py")),
+        cfg=as_json(FW["force"]),
+        elastic=as_json(FW["elastic"]),
     shell:
         "{params.run} --params {params.cfg:q} --path {input.path:q}"
         " --elastic {params.elastic:q} --out {output.table} --json {output.json} > {log} 2>&1"
@@ -140,11 +140,6 @@ rule footwear_figures:
             )
             for k, v in FW_FIGURES.items()
         },
-    params:
-        run=reading([FW_PATH], step("footwear/figures.py")),
-        knots=as_json(FW["force"]["knots"]),
-        synthetic=FW["path_file"] is None,
-        outdir=lambda wildcards, output: os.path.dirname(output[0]),
     log:
         f"{LOGS}/footwear/footwear_figures.log",
     benchmark:
@@ -152,6 +147,11 @@ rule footwear_figures:
     threads: 1
     resources:
         mem_mb=800,
+    params:
+        run=reading([FW_PATH], step("footwear/figures.py")),
+        knots=as_json(FW["force"]["knots"]),
+        synthetic=FW["path_file"] is None,
+        outdir=lambda wildcards, output: os.path.dirname(output[0]),
     shell:
         "{params.run} --path {input.path:q} --elastic {input.elastic} --sweep {input.sweep}"
         " --stewart {input.stewart} --stewart-json {input.stewart_json}"
@@ -168,9 +168,6 @@ rule footwear_summary:
         force_json=f"{FW_OUT}/force_control.json",
     output:
         json=f"{FW_OUT}/summary.json",
-    params:
-        run=reading([FW_PATH], step("footwear/summary.py")),
-        cfg=as_json(FW),
     log:
         f"{LOGS}/footwear/footwear_summary.log",
     benchmark:
@@ -178,6 +175,9 @@ rule footwear_summary:
     threads: 1
     resources:
         mem_mb=300,
+    params:
+        run=reading([FW_PATH], step("footwear/summary.py")),
+        cfg=as_json(FW),
     shell:
         "{params.run} --config {params.cfg:q} --path {input.path:q} --elastic {input.elastic}"
         " --sweep {input.sweep} --stewart {input.stewart_json} --force {input.force_json}"
@@ -194,9 +194,6 @@ rule claims_footwear:
     output:
         claims=f"{FW_OUT}/claims.parquet",
         gauss_seidel=f"{FW_OUT}/gauss_seidel_readings.parquet",
-    params:
-        run=step("footwear/claims.py"),
-        data="real" if FW["path_file"] else "synthetic",
     log:
         f"{LOGS}/footwear/claims_footwear.log",
     benchmark:
@@ -204,6 +201,9 @@ rule claims_footwear:
     threads: 1
     resources:
         mem_mb=1000,
+    params:
+        run=step("footwear/claims.py"),
+        data="real" if FW["path_file"] else "synthetic",
     shell:
         "{params.run} --elastic {input.elastic} --stewart {input.stewart} --force {input.force}"
         " --force-table {input.force_table} --data {params.data}"
@@ -221,7 +221,7 @@ CHAPTER_TARGETS["footwear"] = [
 
 
 rule footwear:
-    localrule: True
     input:
         # read when the DAG is built: rules further down append to the list
         lambda wildcards: CHAPTER_TARGETS["footwear"],
+    localrule: True

@@ -30,10 +30,6 @@ for _chapter in LANDED_CHAPTERS:
                 category=CHAPTER_META[_chapter]["category"],
                 subcategory="0 Overview",
             ),
-        params:
-            run=step("report/chapter_overview.py"),
-            chapter=_chapter,
-            claims=lambda wildcards, input: f"--claims {input.claims[0]}" if input.claims else "",
         log:
             f"{LOGS}/{_chapter}/overview_{_chapter}.log",
         benchmark:
@@ -41,13 +37,21 @@ for _chapter in LANDED_CHAPTERS:
         threads: 1
         resources:
             mem_mb=200,
+        params:
+            run=step("report/chapter_overview.py"),
+            chapter=_chapter,
+            claims=lambda wildcards, input: f"--claims {input.claims[0]}" if input.claims else "",
         shell:
             "{params.run} --chapter {params.chapter} --summary {input.summary}"
             " --chapters-yaml {input.meta} {params.claims} --out {output} > {log} 2>&1"
 
 
-CLAIMS_FILES = [t for c in LANDED_CHAPTERS for t in CHAPTER_TARGETS[c]
-                if os.path.basename(t) == "claims.parquet"]
+CLAIMS_FILES = [
+    t
+    for c in LANDED_CHAPTERS
+    for t in CHAPTER_TARGETS[c]
+    if os.path.basename(t) == "claims.parquet"
+]
 
 
 rule claims_ledger:
@@ -56,10 +60,11 @@ rule claims_ledger:
         CLAIMS_FILES,
     output:
         table=f"{RESULTS}/claims_ledger.parquet",
-        html=report(f"{RESULTS}/claims_ledger.html", caption="../report/claims_ledger.rst",
-                    category="0 Claims ledger"),
-    params:
-        run=step("report/claims_ledger.py"),
+        html=report(
+            f"{RESULTS}/claims_ledger.html",
+            caption="../report/claims_ledger.rst",
+            category="0 Claims ledger",
+        ),
     log:
         f"{LOGS}/claims_ledger.log",
     benchmark:
@@ -67,6 +72,8 @@ rule claims_ledger:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=step("report/claims_ledger.py"),
     shell:
         "{params.run} --claims {input} --table {output.table} --html {output.html} > {log} 2>&1"
 
@@ -83,9 +90,6 @@ rule pipeline_benchmarks:
             caption="../report/pipeline_timings.rst",
             category="6 Pipeline",
         ),
-    params:
-        run=step("report/collect_benchmarks.py"),
-        bench_dir=lambda wildcards: BENCH,  # read at run time: every benchmark file so far
     log:
         f"{LOGS}/pipeline_benchmarks.log",
     benchmark:
@@ -93,6 +97,9 @@ rule pipeline_benchmarks:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=step("report/collect_benchmarks.py"),
+        bench_dir=lambda wildcards: BENCH,  # read at run time: every benchmark file so far
     shell:
         "{params.run} --bench-dir {params.bench_dir} --out {output.table}"
         " --wall-json {output.wall} --figure {output.figure} > {log} 2>&1"
@@ -107,11 +114,6 @@ rule report:
         [f"{RESULTS}/claims_ledger.html"] if CLAIMS_FILES else [],
     output:
         html=f"{RESULTS}/report.html",
-    params:
-        build=step("report/build_report.py"),
-        snakefile=os.path.join(IPSW9_ROOT, "Snakefile"),
-        targets=[*LANDED_CHAPTERS, "report_items"],
-        config_json=as_json(config),
     log:
         f"{LOGS}/report.log",
     benchmark:
@@ -119,6 +121,11 @@ rule report:
     threads: 1
     resources:
         mem_mb=1000,
+    params:
+        build=step("report/build_report.py"),
+        snakefile=os.path.join(IPSW9_ROOT, "Snakefile"),
+        targets=[*LANDED_CHAPTERS, "report_items"],
+        config_json=as_json(config),
     shell:
         "{params.build} --snakefile {params.snakefile:q}"
         " --config-json {params.config_json:q}"
@@ -146,17 +153,17 @@ for _chapter in LANDED_CHAPTERS:
             f"{RESULTS}/{_chapter}/overview.html",
         output:
             html=f"{RESULTS}/{_chapter}/report.html",
-        params:
-            build=step("report/build_report.py"),
-            snakefile=os.path.join(IPSW9_ROOT, "Snakefile"),
-            targets=[_chapter, f"{RESULTS}/{_chapter}/overview.html"],
-            config_json=as_json(config),
         log:
             f"{LOGS}/{_chapter}/{_chapter}_report.log",
         benchmark:
             f"{BENCH}/{_chapter}/{_chapter}_report.tsv"
         resources:
             mem_mb=1000,
+        params:
+            build=step("report/build_report.py"),
+            snakefile=os.path.join(IPSW9_ROOT, "Snakefile"),
+            targets=[_chapter, f"{RESULTS}/{_chapter}/overview.html"],
+            config_json=as_json(config),
         shell:
             "{params.build} --snakefile {params.snakefile:q}"
             " --config-json {params.config_json:q}"

@@ -19,8 +19,15 @@ if "local_layer" in RES_METHODS and RES_RAW_FILE is not None:
         RES_SKIPPED["local_layer"] = _why
         print(f"reservoir: local_layer skipped: {_why}", file=sys.stderr)
 RES_INPUT_KEYS = [
-    "input_format", "target", "well_column", "time_column", "features", "coordinates",
-    "min_samples_per_well", "on_invalid", "poseidon",
+    "input_format",
+    "target",
+    "well_column",
+    "time_column",
+    "features",
+    "coordinates",
+    "min_samples_per_well",
+    "on_invalid",
+    "poseidon",
 ]
 
 
@@ -32,9 +39,6 @@ rule simulate_reservoir:
         table=f"{RES_DIR}/simulated/attributes.parquet",
         truth_table=f"{RES_DIR}/simulated/truth.parquet",
         truth=f"{RES_DIR}/simulated/truth.json",
-    params:
-        run=step("reservoir/simulate.py"),
-        cfg=as_json(RES["simulate"]),
     log:
         f"{LOGS}/reservoir/simulate_reservoir.log",
     benchmark:
@@ -42,6 +46,9 @@ rule simulate_reservoir:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=step("reservoir/simulate.py"),
+        cfg=as_json(RES["simulate"]),
     shell:
         "{params.run} --params {params.cfg:q} --out {output.table}"
         " --truth-table {output.truth_table} --truth {output.truth} > {log} 2>&1"
@@ -53,10 +60,6 @@ rule prepare_reservoir:
     output:
         dataset=f"{RES_DIR}/dataset.parquet",
         meta=f"{RES_DIR}/dataset.json",
-    params:
-        run=reading([RES_RAW], step("reservoir/prepare.py")),
-        cfg=as_json({k: RES[k] for k in RES_INPUT_KEYS}),
-        synthetic="--synthetic" if RES_SYNTHETIC else "",
     log:
         f"{LOGS}/reservoir/prepare_reservoir.log",
     benchmark:
@@ -64,6 +67,10 @@ rule prepare_reservoir:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=reading([RES_RAW], step("reservoir/prepare.py")),
+        cfg=as_json({k: RES[k] for k in RES_INPUT_KEYS}),
+        synthetic="--synthetic" if RES_SYNTHETIC else "",
     shell:
         "{params.run} --params {params.cfg:q} --input {input.table:q} --out {output.dataset}"
         " --meta {output.meta} {params.synthetic} > {log} 2>&1"
@@ -77,20 +84,18 @@ rule evaluate_reservoir:
         predictions=f"{RES_DIR}/methods/{{method}}_predictions.parquet",
         scores=f"{RES_DIR}/methods/{{method}}_scores.parquet",
         chosen=f"{RES_DIR}/methods/{{method}}_chosen.json",
-    wildcard_constraints:
-        method="mlr|grnn|rbfn|rbfn_exact|gam|spline|local_layer|stepwise",
-    params:
-        run=step("reservoir/evaluate.py"),
-        cfg=lambda wc: as_json(
-            {"tuning": RES["tuning"][wc.method], "criterion": RES["criterion"]}
-        ),
     log:
         f"{LOGS}/reservoir/evaluate_reservoir_{{method}}.log",
     benchmark:
         f"{BENCH}/reservoir/evaluate_reservoir_{{method}}.tsv"
+    wildcard_constraints:
+        method="mlr|grnn|rbfn|rbfn_exact|gam|spline|local_layer|stepwise",
     threads: 1
     resources:
         mem_mb=1000,
+    params:
+        run=step("reservoir/evaluate.py"),
+        cfg=lambda wc: as_json({"tuning": RES["tuning"][wc.method], "criterion": RES["criterion"]}),
     shell:
         "{params.run} --params {params.cfg:q} --method {wildcards.method}"
         " --dataset {input.dataset} --meta {input.meta} --predictions {output.predictions}"
@@ -105,8 +110,6 @@ rule baselines_reservoir:
     output:
         predictions=f"{RES_DIR}/methods/baselines_predictions.parquet",
         scores=f"{RES_DIR}/methods/baselines_scores.parquet",
-    params:
-        run=step("reservoir/baselines.py"),
     log:
         f"{LOGS}/reservoir/baselines_reservoir.log",
     benchmark:
@@ -114,6 +117,8 @@ rule baselines_reservoir:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=step("reservoir/baselines.py"),
     shell:
         "{params.run} --dataset {input.dataset} --meta {input.meta}"
         " --predictions {output.predictions} --scores {output.scores} > {log} 2>&1"
@@ -121,16 +126,17 @@ rule baselines_reservoir:
 
 rule collect_reservoir:
     input:
-        predictions=[*expand(f"{RES_DIR}/methods/{{m}}_predictions.parquet", m=RES_METHODS),
-                     rules.baselines_reservoir.output.predictions],
-        scores=[*expand(f"{RES_DIR}/methods/{{m}}_scores.parquet", m=RES_METHODS),
-                rules.baselines_reservoir.output.scores],
+        predictions=[
+            *expand(f"{RES_DIR}/methods/{{m}}_predictions.parquet", m=RES_METHODS),
+            rules.baselines_reservoir.output.predictions,
+        ],
+        scores=[
+            *expand(f"{RES_DIR}/methods/{{m}}_scores.parquet", m=RES_METHODS),
+            rules.baselines_reservoir.output.scores,
+        ],
     output:
         predictions=f"{RES_DIR}/predictions.parquet",
         scores=f"{RES_DIR}/scores.parquet",
-    params:
-        run=step("reservoir/collect.py"),
-        skipped=as_json(RES_SKIPPED),
     log:
         f"{LOGS}/reservoir/collect_reservoir.log",
     benchmark:
@@ -138,6 +144,9 @@ rule collect_reservoir:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=step("reservoir/collect.py"),
+        skipped=as_json(RES_SKIPPED),
     shell:
         "{params.run} --predictions {input.predictions} --scores {input.scores}"
         " --skipped {params.skipped:q}"
@@ -164,9 +173,7 @@ RES_FIG_OUT = {
     for key, stem in RES_FIG_NAMES.items()
 }
 RES_FIG_IN = {}
-RES_FIG_ARGS = (
-    " --scatter {output.scatter} --logs {output.logs} --correlation {output.correlation}"
-)
+RES_FIG_ARGS = " --scatter {output.scatter} --logs {output.logs} --correlation {output.correlation}"
 if "stepwise" in RES_METHODS:
     RES_FIG_IN["stepwise"] = f"{RES_DIR}/methods/stepwise_chosen.json"
     RES_FIG_ARGS += " --stepwise-chosen {input.stepwise} --curve {output.curve}"
@@ -179,18 +186,13 @@ if "local_layer" in RES_METHODS:
 
 rule figures_reservoir:
     input:
+        **RES_FIG_IN,
         dataset=f"{RES_DIR}/dataset.parquet",
         meta=f"{RES_DIR}/dataset.json",
         predictions=f"{RES_DIR}/predictions.parquet",
         scores=f"{RES_DIR}/scores.parquet",
-        **RES_FIG_IN,
     output:
         **RES_FIG_OUT,
-    params:
-        run=step("reservoir/figures.py"),
-        cfg=as_json(
-            {"tuning": {k: RES["tuning"][k] for k in ("stepwise", "local_layer")}}
-        ),
     log:
         f"{LOGS}/reservoir/figures_reservoir.log",
     benchmark:
@@ -198,6 +200,9 @@ rule figures_reservoir:
     threads: 1
     resources:
         mem_mb=1000,
+    params:
+        run=step("reservoir/figures.py"),
+        cfg=as_json({"tuning": {k: RES["tuning"][k] for k in ("stepwise", "local_layer")}}),
     shell:
         "{params.run} --params {params.cfg:q} --dataset {input.dataset} --meta {input.meta}"
         " --predictions {input.predictions} --scores {input.scores}"
@@ -215,13 +220,6 @@ rule summary_reservoir:
         truth_table=[f"{RES_DIR}/simulated/truth.parquet"] if RES_SYNTHETIC else [],
     output:
         summary=f"{RES_DIR}/summary.json",
-    params:
-        run=reading([RES_RAW], step("reservoir/summary.py")),
-        cfg=as_json(RES),
-        truth=(
-            f"--truth-table {RES_DIR}/simulated/truth.parquet" if RES_SYNTHETIC else ""
-        ),
-        skipped=as_json(RES_SKIPPED),
     log:
         f"{LOGS}/reservoir/summary_reservoir.log",
     benchmark:
@@ -229,6 +227,11 @@ rule summary_reservoir:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=reading([RES_RAW], step("reservoir/summary.py")),
+        cfg=as_json(RES),
+        truth=(f"--truth-table {RES_DIR}/simulated/truth.parquet" if RES_SYNTHETIC else ""),
+        skipped=as_json(RES_SKIPPED),
     shell:
         "{params.run} --params {params.cfg:q} --scores {input.scores} --meta {input.meta}"
         " --dataset {input.dataset} --chosen {input.chosen} {params.truth}"
@@ -248,9 +251,6 @@ rule claims_reservoir:
         claims=f"{RES_DIR}/claims.parquet",
         detrended=f"{RES_DIR}/scores_detrended.parquet",
         size_curve=f"{RES_DIR}/grnn_rbfn_training_size.parquet",
-    params:
-        run=step("reservoir/claims.py"),
-        cfg=as_json(RES["claims"]),
     log:
         f"{LOGS}/reservoir/claims_reservoir.log",
     benchmark:
@@ -258,6 +258,9 @@ rule claims_reservoir:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=step("reservoir/claims.py"),
+        cfg=as_json(RES["claims"]),
     shell:
         "{params.run} --params {params.cfg:q} --scores {input.scores}"
         " --predictions {input.predictions} --dataset {input.dataset}"
@@ -276,10 +279,10 @@ CHAPTER_TARGETS["reservoir"] = [
 
 
 rule reservoir:
-    localrule: True
     input:
         # read when the DAG is built: rules further down append to the list
         lambda wildcards: CHAPTER_TARGETS["reservoir"],
+    localrule: True
 
 
 rule logs_reservoir:

@@ -17,8 +17,10 @@ onstart:
         except _runlock.RunLockHeld as _e:
             raise WorkflowError(f"{_e}. Nothing was run.")
     for _pid in _runlock.kill_leftover_jobs(_here):
-        print(f"ipsw9: ended job process {_pid} orphaned by an earlier, killed run",
-              file=sys.stderr)
+        print(
+            f"ipsw9: ended job process {_pid} orphaned by an earlier, killed run",
+            file=sys.stderr,
+        )
     os.environ[_runlock.RUN_ENV] = _runlock.run_token()
     # results/benchmarks.parquet counts only the jobs of this run (rule pipeline_benchmarks).
     os.environ[_runlock.STARTED_ENV] = repr(__import__("time").time())

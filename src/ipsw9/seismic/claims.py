@@ -150,7 +150,6 @@ def chapter_claims(methods: pd.DataFrame, layers: Mapping[str, Any], sparse: Map
     if sparse:
         err = float(sparse["max_relative_amplitude_difference"])
         red = float(sparse["redundancy_ratio"])
-        speed = float(sparse["speedup_with_interpolation"])
         rows.append(Claim(
             "3.6-band-limited", "3.6",
             "A band-limited, non-redundant S-transform would cut the transform's redundancy "
@@ -158,10 +157,10 @@ def chapter_claims(methods: pd.DataFrame, layers: Mapping[str, Any], sparse: Map
             f"Coarse (band-limited) voices hold {red:.1f}x fewer samples; interpolated back "
             f"to the full grid the amplitude differs by at most {err:.1%} (value) and the "
             f"dominant peak agrees within half a step at "
-            f"{sparse['dominant_agreement_within_half_step']:.1%} of pixels; with the "
-            f"interpolation it runs {speed:.2f}x as fast as the full cube.",
-            # the verdict is on memory and accuracy; the timing is reported, not judged (it
-            # depends on the machine's load)
+            f"{sparse['dominant_agreement_within_half_step']:.1%} of pixels (its speed, a "
+            "wall-clock measurement, is in the sparse step's sparse.json, not in the ledger).",
+            # the verdict is on memory and accuracy; the timing is not judged (it depends on
+            # the machine's load) and stays out of the ledger so that it is byte-identical
             "reproduced" if red > 1 and err < 0.05 else "contradicted", data, value=err))
 
     # ---- 3.2 / 3.7: the pseudosection classifies the geology

@@ -47,7 +47,6 @@ def main(argv: list[str] | None = None) -> int:
             args.metrics, "test", ("turnover",)).items()},
         "adaptive_test_metrics": table(args.adaptive_metrics, "test"),
         "adaptive_common_period_metrics": table(args.adaptive_metrics, "walk_forward"),
-        "ga_fit_seconds": finfo["models"]["ga"]["fit_seconds"],
         "ga_training_excess_return_monthly": finfo["ga_objective_at_optimum"],
         "nn_inputs": finfo["models"]["nn"]["inputs"],
         "selection_counts": ainfo["selection_counts"],

@@ -16,6 +16,8 @@ from ipsw9.plotting import plt, save_figure
 from ipsw9.seismic.peaks import PEAKS_SCHEMA, PEAKSET_FIELDS, PeakSet, gaussian_subtraction
 from ipsw9.seismic.stransform import open_cube
 
+CHUNK_PIXELS = 1 << 18  # pixels per row group written (~100 MB of table in pandas)
+
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
@@ -42,7 +44,7 @@ def main(argv: list[str] | None = None) -> int:
     if rows[0][0] != 0 or rows[-1][1] != ny or any(
             r[1] != s[0] for r, s in itertools.pairwise(rows)):
         raise ValueError(f"row tiles {rows} do not cover the image's {ny} rows once, in order")
-    # Tile by tile into one Parquet file (one row group each): memory of one tile's table.
+    # Tile by tile, chunk by chunk, into one Parquet file: memory of one chunk's table.
     with atomic_path(a.out) as tmp:
         writer = None
         for path, (y0, y1) in zip(a.tiles, rows):
@@ -50,16 +52,18 @@ def main(argv: list[str] | None = None) -> int:
             if arr.shape != (len(PEAKSET_FIELDS), (y1 - y0) * nx, n_peaks):
                 raise ValueError(f"{path}: shape {arr.shape}, expected "
                                  f"{(len(PEAKSET_FIELDS), (y1 - y0) * nx, n_peaks)}")
-            if y1 == y0:
-                continue
-            yy, xx = np.divmod(np.arange(y0 * nx, y1 * nx), nx)
-            df = validate_table(PeakSet(*arr).to_frame(yy, xx), PEAKS_SCHEMA,
-                                source=f"{a.out} (rows {y0}-{y1})")
-            table = pa.Table.from_pandas(df[list(PEAKS_SCHEMA.names)], preserve_index=False)
-            if writer is None:
-                writer = pq.ParquetWriter(tmp, table.schema)
-            writer.write_table(table)
-            del arr, df, table
+            step = max(1, CHUNK_PIXELS // nx) * nx  # whole image rows per row group
+            for p0 in range(0, (y1 - y0) * nx, step):
+                p1 = min((y1 - y0) * nx, p0 + step)
+                yy, xx = np.divmod(np.arange(y0 * nx + p0, y0 * nx + p1), nx)
+                df = validate_table(PeakSet(*arr[:, p0:p1]).to_frame(yy, xx), PEAKS_SCHEMA,
+                                    source=f"{a.out} (rows {yy[0]}-{yy[-1]})")
+                table = pa.Table.from_pandas(df[list(PEAKS_SCHEMA.names)], preserve_index=False)
+                if writer is None:
+                    writer = pq.ParquetWriter(tmp, table.schema)
+                writer.write_table(table)
+                del df, table
+            del arr
         writer.close()
     dt = sum(t["seconds"] for t in tiles)
     write_json({"pixels": ny * nx, "voices": nky * nkx, "seconds": dt,

@@ -37,12 +37,19 @@ Where the time went (pyinstrument on F3 before these changes; the issue's table 
 * sparse_seismic recomputed the whole cube in memory and interpolated with dense matrices; it
   now reads the transform's tiles and interpolates by two taps, in tile jobs.
 
-Measured on 2 shared cores (load average 8-16 from other work during these runs: CPU seconds
-are inflated by contention, ratios within one run are comparable).  F3, whole section, 19
-surrogates: transform 6.5 CPU s; pick_peaks 12.3 s = 1.90x (tiles 1.32x + gather 0.58x); floor
-0.21 s; layers (tiles + gather) 135 s; whole chapter 175 s = 27x; peak-picking tiles 262 MB and
-surrogate tiles 398 MB RSS against memory_mb 256 (the interpreter with numpy, scipy, pandas and
-numba is 160 MB before any data).
+Measured on 2 shared cores (load average 6-16 from other work during these runs: CPU seconds
+are inflated by contention, ratios within one run are comparable), 19 surrogates:
+
+* F3, whole section (463 x 951): transform 6.6 CPU s; pick_peaks 12.1 s = 1.85x (tiles 1.34x +
+  gather 0.51x), floor 0.23 s; layer test (tiles + gather) 145 s; whole chapter 185 s = 28x.
+* Penobscot crossline (1501 x 601): transform 11.6 s; pick_peaks 18.7 s = 1.61x; whole chapter
+  334 s = 29x.  Gathers within their declared mem_mb except pseudosection_seismic (1.5 GB).
+* Synthetic 2048 x 2048 (transform, peaks and sparse steps only): transform 56 s, peak tiles
+  57 s (1.02x), tile jobs 400-550 MB RSS: at this size the transform's fixed memory (the
+  2 x 2-tiled spectrum, 134 MB, the image and FFT work arrays) alone passes memory_mb 256.
+* RSS of the tile jobs against memory_mb 256: transform 169-193 MB, sparse 158-191 MB,
+  peak-picking 263-298 MB and surrogate tiles 398-533 MB (the interpreter with numpy, scipy,
+  pandas and numba is 160 MB before any data).
 """
 
 from __future__ import annotations

@@ -7,9 +7,10 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 from ipsw9.cli import configure_logging, params_arg
-from ipsw9.io import TableSchema, read_table, write_json
+from ipsw9.io import TableSchema, validate_table, write_json
 from ipsw9.plotting import plt, save_figure
 from ipsw9.seismic.peaks import PEAKS_SCHEMA, peaks_from_cube
 from ipsw9.seismic.sparse import redundancy
@@ -49,17 +50,18 @@ def main(argv: list[str] | None = None) -> int:
     d_sparse = np.stack([ps.ky[:, 0], ps.kx[:, 0]]).reshape(2, ny, nx)
     # Only the columns used (validated against their declarations), then rank 0 by pixel.
     cols = ("y", "x", "rank", "ky", "kx")
-    full = read_table(a.peaks, TableSchema(
-        columns=tuple(c for c in PEAKS_SCHEMA.columns if c.name in cols), allow_extra=False,
-        unique=("y", "x", "rank")), columns=cols)
-    first = full[full["rank"] == 0]
+    # Rank 0 only, filtered while reading (a quarter of the table), validated as read_table does.
+    first = validate_table(
+        pd.read_parquet(a.peaks, columns=list(cols), filters=[("rank", "==", 0)]),
+        TableSchema(columns=tuple(c for c in PEAKS_SCHEMA.columns if c.name in cols),
+                    allow_extra=False, unique=("y", "x", "rank")), source=a.peaks)
     if len(first) != ny * nx:
         raise ValueError(f"{a.peaks}: rank 0 holds {len(first)} pixels; expected {ny} x {nx}")
     idx = first["y"].to_numpy() * nx + first["x"].to_numpy()
     d_full = np.empty((2, ny * nx))
     d_full[0, idx], d_full[1, idx] = first["ky"].to_numpy(), first["kx"].to_numpy()
     d_full = d_full.reshape(2, ny, nx)
-    del full, first
+    del first
     step = float(np.diff(ky).min() / ny)
     dk = np.hypot(*(d_full - d_sparse))
     # Peaks at k and at its mirror -k are the same peak (kx = 0 line): compare sign-free.

@@ -23,7 +23,6 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cube", required=True)
     ap.add_argument("--peak-stats", required=True)
     ap.add_argument("--methods", required=True)
-    ap.add_argument("--methods-timing", required=True)
     ap.add_argument("--classes", required=True)
     ap.add_argument("--layers", required=True)
     ap.add_argument("--sparse", required=True)
@@ -32,19 +31,18 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     configure_logging()
     meta, cube = _load(a.meta), _load(a.cube)
-    pk, cl, la, sp = (_load(p) for p in (a.peak_stats, a.classes, a.layers, a.sparse))
+    # peak_stats and classes hold only speeds now, which the headline leaves out (they differ
+    # run to run); the rule still waits for them.
+    la, sp = _load(a.layers), _load(a.sparse)
     methods = pd.read_parquet(a.methods).set_index("method")
-    methods = methods.join(pd.read_parquet(a.methods_timing).set_index("method"))
     headline = {
         "image_shape": meta["shape"], "source": meta["source"],
         "voices": cube["shape"][0] * cube["shape"][1], "n_tiles": len(cube["tiles"]),
         "gamma": cube["gamma"],
-        "peaks_pixels_per_second": pk["pixels_per_second"],
-        "kmeans_pixels_per_second": cl["pixels_per_second"],
         "peak_methods": {
             m: {"dominant_found": float(r["dominant_found"]),
-                "secondary_recall": float(r["secondary_recall"]),
-                "us_per_pixel": float(r["us_per_pixel"])} for m, r in methods.iterrows()},
+                "secondary_recall": float(r["secondary_recall"])}
+            for m, r in methods.iterrows()},
         "subtraction_secondary_recall": float(methods.loc["gaussian_subtraction",
                                                           "secondary_recall"]),
         "boundary_fraction": la["boundary_fraction"],
@@ -53,7 +51,6 @@ def main(argv: list[str] | None = None) -> int:
                                     if "scores_by_features" in la else None),
         "lateral_correlation_z_lag4_wavenumber": la["correlation_z"][0][
             la["lags"].index(4)] if 4 in la["lags"] else None,
-        "sparse_speedup_coarse": sp["speedup_coarse"],
         "sparse_redundancy_ratio": sp["redundancy_ratio"],
         "sparse_dominant_agreement_within_one_step": sp["dominant_agreement_within_one_step"],
     }

@@ -41,6 +41,12 @@ export_job_environment(os.path.join(IPSW9_ROOT, "src"), DATA_MIRROR)
 CHAPTER_TARGETS = {}
 
 
+def chapter_targets(chapter):
+    """Input function of a chapter's target rule: its list, read when the DAG is built (rules
+    further down the chapter's file append pages to it)."""
+    return lambda wildcards: CHAPTER_TARGETS[chapter]
+
+
 SRC = os.path.join(IPSW9_ROOT, "src", "ipsw9")
 SHARED_CODE = [
     os.path.join(SRC, f)

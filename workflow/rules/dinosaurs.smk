@@ -260,8 +260,7 @@ if DINO_CFG["limbs"] is not None:
 
 
 rule dinosaurs:
-    input:
-        # read when the DAG is built: rules further down append to the list
-        lambda wildcards: CHAPTER_TARGETS["dinosaurs"],
     """All of chapter 1."""
+    input:
+        chapter_targets("dinosaurs"),
     localrule: True

@@ -339,9 +339,9 @@ CHAPTER_TARGETS["equity"] = [
 
 
 rule equity:
+    """Chapter 4 target: every output of the equity chapter."""
     input:
-        # read when the DAG is built: rules further down append to the list
-        lambda wildcards: CHAPTER_TARGETS["equity"],
+        chapter_targets("equity"),
     localrule: True
 
 

@@ -221,7 +221,7 @@ CHAPTER_TARGETS["footwear"] = [
 
 
 rule footwear:
+    """Chapter 2 target: every output of the footwear chapter."""
     input:
-        # read when the DAG is built: rules further down append to the list
-        lambda wildcards: CHAPTER_TARGETS["footwear"],
+        chapter_targets("footwear"),
     localrule: True

@@ -279,9 +279,9 @@ CHAPTER_TARGETS["reservoir"] = [
 
 
 rule reservoir:
+    """Chapter 5 target: every output of the reservoir chapter."""
     input:
-        # read when the DAG is built: rules further down append to the list
-        lambda wildcards: CHAPTER_TARGETS["reservoir"],
+        chapter_targets("reservoir"),
     localrule: True
 
 

@@ -20,9 +20,6 @@ rule simulate_seismic:
         layers=f"{SEIS_OUT}/synthetic/truth_layers.npy",
         boundaries=f"{SEIS_OUT}/synthetic/truth_boundaries.npy",
         truth=f"{SEIS_OUT}/synthetic/truth.json",
-    params:
-        run=step("seismic/simulate.py"),
-        cfg=as_json(SEIS["simulate"]),
     log:
         f"{LOGS}/seismic/simulate_seismic.log",
     benchmark:
@@ -30,6 +27,9 @@ rule simulate_seismic:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=step("seismic/simulate.py"),
+        cfg=as_json(SEIS["simulate"]),
     shell:
         "{params.run} --params {params.cfg:q} --image {output.image} --layers {output.layers}"
         " --boundaries {output.boundaries} --truth {output.truth} > {log} 2>&1"
@@ -42,11 +42,6 @@ rule prepare_seismic:
     output:
         image=f"{SEIS_OUT}/image.npy",
         meta=f"{SEIS_OUT}/image.json",
-    params:
-        run=reading([SEIS["image"]], step("seismic/prepare.py")),
-        cfg=as_json({k: SEIS[k] for k in ("crop", "decimate", "sample_interval", "sample_unit",
-                                          "trace_spacing")}),
-        synth="--synthetic" if SEIS_SYNTH else "",
     log:
         f"{LOGS}/seismic/prepare_seismic.log",
     benchmark:
@@ -54,6 +49,15 @@ rule prepare_seismic:
     threads: 1
     resources:
         mem_mb=1000,
+    params:
+        run=reading([SEIS["image"]], step("seismic/prepare.py")),
+        cfg=as_json(
+            {
+                k: SEIS[k]
+                for k in ("crop", "decimate", "sample_interval", "sample_unit", "trace_spacing")
+            }
+        ),
+        synth="--synthetic" if SEIS_SYNTH else "",
     shell:
         "{params.run} --params {params.cfg:q} --image {input.image:q} {params.synth}"
         " --out {output.image} --meta {output.meta} > {log} 2>&1"
@@ -68,9 +72,6 @@ rule stransform_tile:
         amp=f"{SEIS_OUT}/cube/tile_{{tile}}.npy",
         side=f"{SEIS_OUT}/cube/tile_{{tile}}.json",
         phase=[f"{SEIS_OUT}/cube/tile_{{tile}}.phase.npy"] if SEIS["transform"]["phase"] else [],
-    params:
-        run=step("seismic/transform_tile.py"),
-        cfg=as_json(SEIS["transform"]),
     log:
         f"{LOGS}/seismic/stransform_tile_{{tile}}.log",
     benchmark:
@@ -78,6 +79,9 @@ rule stransform_tile:
     threads: 1
     resources:
         mem_mb=int(SEIS["transform"]["memory_mb"] * 1.2),
+    params:
+        run=step("seismic/transform_tile.py"),
+        cfg=as_json(SEIS["transform"]),
     shell:
         "{params.run} --params {params.cfg:q} --image {input.image} --meta {input.meta}"
         " --tile {wildcards.tile} --threads {threads} --out {output.amp} > {log} 2>&1"
@@ -90,8 +94,6 @@ rule gather_cube:
         sides=expand(f"{SEIS_OUT}/cube/tile_{{tile}}.json", tile=SEIS_TILES),
     output:
         cube=f"{SEIS_OUT}/cube/cube.json",
-    params:
-        run=step("seismic/gather.py"),
     log:
         f"{LOGS}/seismic/gather_cube.log",
     benchmark:
@@ -99,6 +101,8 @@ rule gather_cube:
     threads: 1
     resources:
         mem_mb=200,
+    params:
+        run=step("seismic/gather.py"),
     shell:
         "{params.run} --tiles {input.sides} --out {output.cube} > {log} 2>&1"
 
@@ -111,11 +115,6 @@ rule pick_peaks_tile:
     output:
         peaks=temp(f"{SEIS_OUT}/peaks/tile_{{tile}}.npy"),
         stats=f"{SEIS_OUT}/peaks/tile_{{tile}}.json",
-    params:
-        run=step("seismic/peaks_tile.py"),
-        cfg=as_json(SEIS["peaks"]),
-        n_tiles=len(SEIS_TILES),
-        memory_mb=SEIS["transform"]["memory_mb"],
     log:
         f"{LOGS}/seismic/pick_peaks_tile_{{tile}}.log",
     benchmark:
@@ -123,6 +122,11 @@ rule pick_peaks_tile:
     threads: 1
     resources:
         mem_mb=int(SEIS["transform"]["memory_mb"] * 1.2),
+    params:
+        run=step("seismic/peaks_tile.py"),
+        cfg=as_json(SEIS["peaks"]),
+        n_tiles=len(SEIS_TILES),
+        memory_mb=SEIS["transform"]["memory_mb"],
     shell:
         "{params.run} --params {params.cfg:q} --cube {input.cube} --tile {wildcards.tile}"
         " --n-tiles {params.n_tiles} --memory-mb {params.memory_mb} --out {output.peaks}"
@@ -140,15 +144,16 @@ rule pick_peaks:
     output:
         peaks=f"{SEIS_OUT}/peaks.parquet",
         stats=f"{SEIS_OUT}/peaks_stats.json",
-        fig_spectrum=report(f"{SEIS_FIG}/fig_3_2_local_spectrum.png",
-                            caption="../report/seismic/fig_3_2_local_spectrum.rst",
-                            category=SEIS_CAT),
-        fig_subtraction=report(f"{SEIS_FIG}/fig_3_3_subtraction.png",
-                               caption="../report/seismic/fig_3_3_subtraction.rst",
-                               category=SEIS_CAT),
-    params:
-        run=step("seismic/peaks.py"),
-        cfg=as_json(SEIS["peaks"]),
+        fig_spectrum=report(
+            f"{SEIS_FIG}/fig_3_2_local_spectrum.png",
+            caption="../report/seismic/fig_3_2_local_spectrum.rst",
+            category=SEIS_CAT,
+        ),
+        fig_subtraction=report(
+            f"{SEIS_FIG}/fig_3_3_subtraction.png",
+            caption="../report/seismic/fig_3_3_subtraction.rst",
+            category=SEIS_CAT,
+        ),
     log:
         f"{LOGS}/seismic/pick_peaks.log",
     benchmark:
@@ -156,6 +161,9 @@ rule pick_peaks:
     threads: 1
     resources:
         mem_mb=1000,
+    params:
+        run=step("seismic/peaks.py"),
+        cfg=as_json(SEIS["peaks"]),
     shell:
         "{params.run} --params {params.cfg:q} --cube {input.cube} --tiles {input.tiles}"
         " --tile-stats {input.tile_stats} --meta {input.meta}"
@@ -170,14 +178,16 @@ rule compare_peak_methods:
     output:
         table=f"{SEIS_OUT}/peak_methods.parquet",
         timing=f"{SEIS_OUT}/peak_methods_timing.parquet",
-        html=report(f"{SEIS_OUT}/peak_methods.html",
-                    caption="../report/seismic/peak_methods_table.rst", category=SEIS_CAT),
-        fig=report(f"{SEIS_FIG}/fig_peak_methods.png",
-                   caption="../report/seismic/fig_peak_methods.rst", category=SEIS_CAT),
-    params:
-        run=step("seismic/peak_methods.py"),
-        cfg=as_json(SEIS["comparison"]),
-        n_peaks=SEIS["peaks"]["n_peaks"],
+        html=report(
+            f"{SEIS_OUT}/peak_methods.html",
+            caption="../report/seismic/peak_methods_table.rst",
+            category=SEIS_CAT,
+        ),
+        fig=report(
+            f"{SEIS_FIG}/fig_peak_methods.png",
+            caption="../report/seismic/fig_peak_methods.rst",
+            category=SEIS_CAT,
+        ),
     log:
         f"{LOGS}/seismic/compare_peak_methods.log",
     benchmark:
@@ -185,6 +195,10 @@ rule compare_peak_methods:
     threads: 1
     resources:
         mem_mb=1000,
+    params:
+        run=step("seismic/peak_methods.py"),
+        cfg=as_json(SEIS["comparison"]),
+        n_peaks=SEIS["peaks"]["n_peaks"],
     shell:
         "{params.run} --params {params.cfg:q} --cube {input.cube} --n-peaks {params.n_peaks}"
         " --out {output.table} --timing {output.timing} --html {output.html} --fig {output.fig}"
@@ -200,11 +214,11 @@ rule pseudosection_seismic:
     output:
         classes=f"{SEIS_OUT}/classes.npy",
         stats=f"{SEIS_OUT}/classes_stats.json",
-        fig=report(f"{SEIS_FIG}/fig_pseudosection.png",
-                   caption="../report/seismic/fig_pseudosection.rst", category=SEIS_CAT),
-    params:
-        run=step("seismic/pseudosection.py"),
-        cfg=as_json(SEIS["classes"]),
+        fig=report(
+            f"{SEIS_FIG}/fig_pseudosection.png",
+            caption="../report/seismic/fig_pseudosection.rst",
+            category=SEIS_CAT,
+        ),
     log:
         f"{LOGS}/seismic/pseudosection_seismic.log",
     benchmark:
@@ -212,6 +226,9 @@ rule pseudosection_seismic:
     threads: 1
     resources:
         mem_mb=1000,
+    params:
+        run=step("seismic/pseudosection.py"),
+        cfg=as_json(SEIS["classes"]),
     shell:
         "{params.run} --params {params.cfg:q} --image {input.image} --meta {input.meta}"
         " --peaks {input.peaks} --out {output.classes} --stats {output.stats}"
@@ -226,13 +243,6 @@ rule layers_null_tile:
     output:
         maps=temp(f"{SEIS_OUT}/layers_null/tile_{{tile}}.npy"),
         stats=f"{SEIS_OUT}/layers_null/tile_{{tile}}.json",
-    params:
-        run=step("seismic/layers_null.py"),
-        cfg=as_json(SEIS["layers"]),
-        method=SEIS["peaks"]["method"],
-        sig=SEIS["peaks"]["pick_sig"],
-        n_tiles=len(SEIS_TILES),
-        memory_mb=SEIS["transform"]["memory_mb"],
     log:
         f"{LOGS}/seismic/layers_null_tile_{{tile}}.log",
     benchmark:
@@ -240,6 +250,13 @@ rule layers_null_tile:
     threads: 1
     resources:
         mem_mb=int(SEIS["transform"]["memory_mb"] * 1.2),
+    params:
+        run=step("seismic/layers_null.py"),
+        cfg=as_json(SEIS["layers"]),
+        method=SEIS["peaks"]["method"],
+        sig=SEIS["peaks"]["pick_sig"],
+        n_tiles=len(SEIS_TILES),
+        memory_mb=SEIS["transform"]["memory_mb"],
     shell:
         "{params.run} --params {params.cfg:q} --image {input.image} --cube {input.cube}"
         " --tile {wildcards.tile} --n-tiles {params.n_tiles} --method {params.method}"
@@ -257,12 +274,11 @@ rule detect_layers:
     output:
         boundaries=f"{SEIS_OUT}/boundaries.npy",
         stats=f"{SEIS_OUT}/layers.json",
-        fig=report(f"{SEIS_FIG}/fig_layers.png", caption="../report/seismic/fig_layers.rst",
-                   category=SEIS_CAT),
-    params:
-        run=step("seismic/layers.py"),
-        cfg=as_json(SEIS["layers"]),
-        truth=lambda wildcards, input: f"--truth {input.truth}" if input.truth else "",
+        fig=report(
+            f"{SEIS_FIG}/fig_layers.png",
+            caption="../report/seismic/fig_layers.rst",
+            category=SEIS_CAT,
+        ),
     log:
         f"{LOGS}/seismic/detect_layers.log",
     benchmark:
@@ -270,6 +286,10 @@ rule detect_layers:
     threads: 1
     resources:
         mem_mb=2000,
+    params:
+        run=step("seismic/layers.py"),
+        cfg=as_json(SEIS["layers"]),
+        truth=lambda wildcards, input: f"--truth {input.truth}" if input.truth else "",
     shell:
         "{params.run} --params {params.cfg:q} --image {input.image} --peaks {input.peaks}"
         " --nulls {input.nulls} {params.truth}"
@@ -285,9 +305,6 @@ rule sparse_tile:
     output:
         amp=temp(f"{SEIS_OUT}/sparse/tile_{{tile}}.npy"),
         side=temp(f"{SEIS_OUT}/sparse/tile_{{tile}}.json"),
-    params:
-        run=step("seismic/sparse_tile.py"),
-        cfg=as_json(SEIS["sparse"]),
     log:
         f"{LOGS}/seismic/sparse_tile_{{tile}}.log",
     benchmark:
@@ -295,6 +312,9 @@ rule sparse_tile:
     threads: 1
     resources:
         mem_mb=int(SEIS["transform"]["memory_mb"] * 1.2),
+    params:
+        run=step("seismic/sparse_tile.py"),
+        cfg=as_json(SEIS["sparse"]),
     shell:
         "{params.run} --params {params.cfg:q} --image {input.image} --full {input.full}"
         " --out {output.amp} > {log} 2>&1"
@@ -312,12 +332,11 @@ rule sparse_seismic:
     output:
         stats=f"{SEIS_OUT}/sparse.json",
         index=temp(f"{SEIS_OUT}/sparse_cube.json"),
-        fig=report(f"{SEIS_FIG}/fig_sparse.png", caption="../report/seismic/fig_sparse.rst",
-                   category=SEIS_CAT),
-    params:
-        run=step("seismic/sparse.py"),
-        cfg=as_json(SEIS["sparse"]),
-        memory_mb=SEIS["transform"]["memory_mb"],
+        fig=report(
+            f"{SEIS_FIG}/fig_sparse.png",
+            caption="../report/seismic/fig_sparse.rst",
+            category=SEIS_CAT,
+        ),
     log:
         f"{LOGS}/seismic/sparse_seismic.log",
     benchmark:
@@ -325,6 +344,10 @@ rule sparse_seismic:
     threads: 1
     resources:
         mem_mb=2000,
+    params:
+        run=step("seismic/sparse.py"),
+        cfg=as_json(SEIS["sparse"]),
+        memory_mb=SEIS["transform"]["memory_mb"],
     shell:
         "{params.run} --params {params.cfg:q} --image {input.image} --meta {input.meta}"
         " --cube {input.cube} --tiles {input.sides} --peaks {input.peaks}"
@@ -339,15 +362,11 @@ rule summary_seismic:
         cube=f"{SEIS_OUT}/cube/cube.json",
         peaks=f"{SEIS_OUT}/peaks_stats.json",
         methods=f"{SEIS_OUT}/peak_methods.parquet",
-        methods_timing=f"{SEIS_OUT}/peak_methods_timing.parquet",
         classes=f"{SEIS_OUT}/classes_stats.json",
         layers=f"{SEIS_OUT}/layers.json",
         sparse=f"{SEIS_OUT}/sparse.json",
     output:
         summary=f"{SEIS_OUT}/summary.json",
-    params:
-        run=reading([SEIS["image"]], step("seismic/summary.py")),
-        cfg=as_json(SEIS),
     log:
         f"{LOGS}/seismic/summary_seismic.log",
     benchmark:
@@ -355,10 +374,13 @@ rule summary_seismic:
     threads: 1
     resources:
         mem_mb=500,
+    params:
+        run=reading([SEIS["image"]], step("seismic/summary.py")),
+        cfg=as_json(SEIS),
     shell:
         "{params.run} --params {params.cfg:q} --meta {input.meta} --cube {input.cube}"
         " --peak-stats {input.peaks} --methods {input.methods}"
-        " --methods-timing {input.methods_timing} --classes {input.classes}"
+        " --classes {input.classes}"
         " --layers {input.layers} --sparse {input.sparse} --inputs {input.src:q}"
         " --out {output.summary} > {log} 2>&1"
 
@@ -376,10 +398,6 @@ rule claims_seismic:
     output:
         claims=f"{SEIS_OUT}/claims.parquet",
         agreement=f"{SEIS_OUT}/pseudosection_agreement.json",
-    params:
-        run=step("seismic/claims.py"),
-        data="synthetic" if SEIS_SYNTH else "real",
-        units=lambda wildcards, input: f"--units {input.units[0]}" if input.units else "",
     log:
         f"{LOGS}/seismic/claims_seismic.log",
     benchmark:
@@ -387,6 +405,10 @@ rule claims_seismic:
     threads: 1
     resources:
         mem_mb=1000,
+    params:
+        run=step("seismic/claims.py"),
+        data="synthetic" if SEIS_SYNTH else "real",
+        units=lambda wildcards, input: f"--units {input.units[0]}" if input.units else "",
     shell:
         "{params.run} --methods {input.methods} --methods-timing {input.methods_timing}"
         " --layers {input.layers} --sparse {input.sparse}"
@@ -413,10 +435,9 @@ CHAPTER_TARGETS["seismic"] = [
 
 rule seismic:
     """Chapter 3 target: every output of the seismic chapter."""
-    localrule: True
     input:
-        # read when the DAG is built: rules further down append to the list
-        lambda wildcards: CHAPTER_TARGETS["seismic"],
+        chapter_targets("seismic"),
+    localrule: True
 
 
 rule explorer_seismic:

@@ -35,7 +35,7 @@ LOGS = f"{RESULTS}/logs"
 BENCH = f"{RESULTS}/benchmarks"
 # Jobs run this interpreter and import this workflow's own src/ (so the code fingerprinted by
 # step() is the code that runs); see ipsw9.jobenv for why these are environment variables.
-export_job_environment(os.path.join(IPSW9_ROOT, "src"), DATA_MIRROR)
+export_job_environment(os.path.join(IPSW9_ROOT, "src"), DATA_MIRROR, root=IPSW9_ROOT)
 
 # Final targets of each chapter, filled by workflow/rules/<chapter>.smk.
 CHAPTER_TARGETS = {}
@@ -65,8 +65,9 @@ SHARED_CODE = [
 def step(script):
     """Command that runs ``scripts/<script>`` with this workflow's interpreter (for params).
 
-    The interpreter is ``$IPSW9_PYTHON`` (set above), so the command is the same text whichever
-    way Snakemake was started.
+    The interpreter is ``$IPSW9_PYTHON`` and the script lies under ``$IPSW9_ROOT`` (both set by
+    ipsw9.jobenv), so the command is the same text whichever way Snakemake was started and
+    wherever the checkout lives.
 
     It starts with ``IPSW9_CODE=<digest>`` of the script, the chapter's package and the shared
     modules, so a code change alters the rule's params and reruns just that chapter's rules.
@@ -77,7 +78,7 @@ def step(script):
     code = [path, *SHARED_CODE, *(package.rglob("*.py") if package.is_dir() else [])]
     if chapter == "data":
         code.append(os.path.join(SRC, "datasets.py"))
-    return f'IPSW9_CODE={code_digest(code)} "$IPSW9_PYTHON" {path}'
+    return f'IPSW9_CODE={code_digest(code)} "$IPSW9_PYTHON" "$IPSW9_ROOT"/scripts/{script}'
 
 
 def as_json(section):

@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from ipsw9.claims import CLAIMS_SCHEMA
+from ipsw9.claims import write_ledger
 from ipsw9.cli import configure_logging, params_arg
 from ipsw9.dinosaurs import tail as tl
 from ipsw9.dinosaurs.claims import chapter_claims
@@ -55,9 +55,7 @@ def main(argv: list[str] | None = None) -> int:
         read_table(args.scaling, SCALING), read_table(args.invariants, INVARIANTS),
         read_table(args.synchrony, SYNCHRONY), sweep, read_table(args.convergence, CONVERGENCE),
         data=args.data, alpha=float(p.get("alpha", 0.05)))
-    write_table(claims, args.out, CLAIMS_SCHEMA)
-    for r in claims.itertuples():
-        log.info("%s: %s (value %s)", r.claim_id, r.verdict, r.value)
+    write_ledger(claims, args.out, log)
     return 0
 
 

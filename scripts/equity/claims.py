@@ -5,11 +5,11 @@ from __future__ import annotations
 import argparse
 import json
 
-from ipsw9.claims import CLAIMS_SCHEMA
+from ipsw9.claims import write_ledger
 from ipsw9.cli import configure_logging
 from ipsw9.equity.claims import chapter_claims
 from ipsw9.equity.tables import RETURNS
-from ipsw9.io import read_table, write_table
+from ipsw9.io import read_table
 
 
 def _json(path: str | None) -> dict | None:
@@ -33,9 +33,7 @@ def main(argv: list[str] | None = None) -> int:
     claims = chapter_claims(read_table(args.returns, RETURNS), _json(args.overfit),
                             _json(args.monitor), _json(args.calibration), data=args.data,
                             source=args.source)
-    write_table(claims, args.out, CLAIMS_SCHEMA)
-    for r in claims.itertuples():
-        log.info("%s: %s (value %s)", r.claim_id, r.verdict, r.value)
+    write_ledger(claims, args.out, log)
     return 0
 
 

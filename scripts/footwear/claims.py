@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from ipsw9.claims import CLAIMS_SCHEMA
+from ipsw9.claims import write_ledger
 from ipsw9.cli import configure_logging
 from ipsw9.footwear.claims import chapter_claims, gauss_seidel_force_response
 from ipsw9.footwear.tables import FORCE_SCHEMA
@@ -37,9 +37,7 @@ def main(argv: list[str] | None = None) -> int:
              best["sweeps"], 100 * best["rel_distance"], best["cond"])
     claims = chapter_claims(elastic, _json(args.stewart), _json(args.force),
                             read_table(args.force_table, FORCE_SCHEMA), gs, data=args.data)
-    write_table(claims, args.out, CLAIMS_SCHEMA)
-    for r in claims.itertuples():
-        log.info("%s: %s (value %s)", r.claim_id, r.verdict, r.value)
+    write_ledger(claims, args.out, log)
     return 0
 
 

@@ -7,7 +7,7 @@ import json
 
 import pandas as pd
 
-from ipsw9.claims import CLAIMS_SCHEMA
+from ipsw9.claims import write_ledger
 from ipsw9.cli import configure_logging, params_arg
 from ipsw9.io import read_table, write_table
 from ipsw9.reservoir.claims import chapter_claims
@@ -57,9 +57,7 @@ def main(argv: list[str] | None = None) -> int:
     claims = chapter_claims(read_table(args.scores, SCORES_SCHEMA), det, chosen,
                             data="synthetic" if meta.get("synthetic") else "real",
                             size_curve=curve)
-    write_table(claims, args.out, CLAIMS_SCHEMA)
-    for r in claims.itertuples():
-        log.info("%s: %s (value %s)", r.claim_id, r.verdict, r.value)
+    write_ledger(claims, args.out, log)
     return 0
 
 

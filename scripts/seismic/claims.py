@@ -7,9 +7,9 @@ import json
 
 import numpy as np
 
-from ipsw9.claims import CLAIMS_SCHEMA
+from ipsw9.claims import write_ledger
 from ipsw9.cli import configure_logging
-from ipsw9.io import read_table, write_json, write_table
+from ipsw9.io import read_table, write_json
 from ipsw9.seismic.claims import chapter_claims, pseudosection_agreement
 from ipsw9.seismic.peaks import PEAK_METHODS_SCHEMA, PEAK_TIMING_SCHEMA
 
@@ -43,9 +43,7 @@ def main(argv: list[str] | None = None) -> int:
         read_table(args.methods_timing, PEAK_TIMING_SCHEMA), on="method", how="left")
     claims = chapter_claims(methods, _json(args.layers),
                             _json(args.sparse), agreement, data=args.data)
-    write_table(claims, args.out, CLAIMS_SCHEMA)
-    for r in claims.itertuples():
-        log.info("%s: %s (value %s)", r.claim_id, r.verdict, r.value)
+    write_ledger(claims, args.out, log)
     return 0
 
 

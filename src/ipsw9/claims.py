@@ -28,7 +28,7 @@ from typing import Literal
 import numpy as np
 import pandas as pd
 
-from ipsw9.io import Column, TableSchema
+from ipsw9.io import Column, TableSchema, write_table
 
 __all__ = ["CLAIMS_SCHEMA", "DATA_KINDS", "VERDICTS", "Claim", "ledger", "seeded_verdict"]
 
@@ -104,3 +104,10 @@ def seeded_verdict(verdict: Verdict, data: str) -> Verdict:
     if data == "synthetic" and verdict in ("reproduced", "contradicted"):
         return "not_testable"
     return verdict
+
+
+def write_ledger(claims: pd.DataFrame, path: str, log) -> None:
+    """Write a chapter's ``claims.parquet`` (validated) and log each row's verdict."""
+    write_table(claims, path, CLAIMS_SCHEMA)
+    for r in claims.itertuples():
+        log.info("%s: %s (value %s)", r.claim_id, r.verdict, r.value)

@@ -51,6 +51,8 @@ SRC = os.path.join(IPSW9_ROOT, "src", "ipsw9")
 SHARED_CODE = [
     os.path.join(SRC, f)
     for f in (
+        "__init__.py",
+        "claims.py",
         "io.py",
         "cli.py",
         "plotting.py",
@@ -58,6 +60,8 @@ SHARED_CODE = [
         "progress.py",
         "provenance.py",
         "report.py",
+        "runlock.py",
+        "strict_report.py",
     )
 ]
 

@@ -30,9 +30,8 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from statsmodels.stats.proportion import proportion_confint
 
-from ipsw9.seismic.peaks import PeakSet, planted_spectra, score_peaks
+from ipsw9.seismic.peaks import PeakSet, planted_spectra, score_peaks, wilson_interval
 
 __all__ = [
     "full_plane",
@@ -132,8 +131,8 @@ def score_literal(n_spectra: int, ky: np.ndarray, kx: np.ndarray, *, n_peaks: in
     dt = time.perf_counter() - t0
     sc = score_peaks(found, kt, at, gamma=gamma)
     m = n_spectra
-    d_lo, d_hi = proportion_confint(round(sc["dominant_found"] * m), m, method="wilson")
-    s_lo, s_hi = proportion_confint(round(sc["secondary_found"] * m), m, method="wilson")
+    d_lo, d_hi = wilson_interval(sc["dominant_found"], m)
+    s_lo, s_hi = wilson_interval(sc["secondary_found"], m)
     return {"method": "pick_gaus1_literal", "n_spectra": m,
             "dominant_found": sc["dominant_found"],
             "dominant_found_ci_low": d_lo, "dominant_found_ci_high": d_hi,

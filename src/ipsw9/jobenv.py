@@ -6,8 +6,8 @@
 - ``PYTHONPATH``: the workflow's own ``src/`` first, so the code that the rerun digest
   fingerprints is the code that runs (not some other installed copy of ``ipsw9``).
 - ``IPSW9_ROOT``: the workflow's folder; jobs run ``"$IPSW9_ROOT"/scripts/...``, so no rule's
-  command holds this machine's absolute path (moving the checkout reruns nothing, and the
-  report shows no local path in the commands).
+  command holds the checkout's absolute path (moving the checkout does not change the commands,
+  and the report shows no local path in them).
 - ``IPSW9_DATA_MIRROR``: the local dataset mirror the fetch rules copy from (a machine-specific
   path, so it is not a param either).
 """

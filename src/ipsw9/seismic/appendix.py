@@ -31,7 +31,7 @@ import time
 
 import numpy as np
 
-from ipsw9.seismic.peaks import PeakSet, planted_spectra, score_peaks, wilson_interval
+from ipsw9.seismic.peaks import PeakSet, method_row, planted_spectra
 
 __all__ = [
     "full_plane",
@@ -129,19 +129,4 @@ def score_literal(n_spectra: int, ky: np.ndarray, kx: np.ndarray, *, n_peaks: in
     t0 = time.perf_counter()
     found = pick_gaus1_literal(spec, ky, kx, n_peaks)
     dt = time.perf_counter() - t0
-    sc = score_peaks(found, kt, at, gamma=gamma)
-    m = n_spectra
-    d_lo, d_hi = wilson_interval(sc["dominant_found"], m)
-    s_lo, s_hi = wilson_interval(sc["secondary_found"], m)
-    return {"method": "pick_gaus1_literal", "n_spectra": m,
-            "dominant_found": sc["dominant_found"],
-            "dominant_found_ci_low": d_lo, "dominant_found_ci_high": d_hi,
-            "secondary_recall_ci_low": s_lo, "secondary_recall_ci_high": s_hi,
-            "dominant_position_error": sc["dominant_position_error"],
-            "dominant_amplitude_rel_error": sc["dominant_amplitude_rel_error"],
-            "secondary_recall": sc["secondary_found"],
-            "secondary_position_error": sc["secondary_position_error"],
-            "secondary_amplitude_rel_error": sc["secondary_amplitude_rel_error"],
-            "third_recall": sc["third_found"],
-            "false_peaks_per_spectrum": sc["false_peaks_per_spectrum"],
-            "us_per_pixel": 1e6 * dt / m}
+    return method_row("pick_gaus1_literal", found, kt, at, gamma=gamma, seconds=dt)

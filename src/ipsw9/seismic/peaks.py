@@ -619,25 +619,33 @@ def compare_methods(n_spectra: int, ky: np.ndarray, kx: np.ndarray, *, n_peaks: 
         t0 = time.perf_counter()
         found = fn(spec[:m])
         dt = time.perf_counter() - t0
-        sc = score_peaks(found, kt[:m], at[:m], gamma=gamma)
-        # Wilson 95% intervals of the recovery rates (binomial over the planted spectra).
-        d_lo, d_hi = wilson_interval(sc["dominant_found"], m)
-        s_lo, s_hi = wilson_interval(sc["secondary_found"], m)
-        rows.append({
-            "method": name, "n_spectra": m,
-            "dominant_found": sc["dominant_found"],
-            "dominant_found_ci_low": d_lo, "dominant_found_ci_high": d_hi,
-            "secondary_recall_ci_low": s_lo, "secondary_recall_ci_high": s_hi,
-            "dominant_position_error": sc["dominant_position_error"],
-            "dominant_amplitude_rel_error": sc["dominant_amplitude_rel_error"],
-            "secondary_recall": sc["secondary_found"],
-            "secondary_position_error": sc["secondary_position_error"],
-            "secondary_amplitude_rel_error": sc["secondary_amplitude_rel_error"],
-            "third_recall": sc["third_found"],
-            "false_peaks_per_spectrum": sc["false_peaks_per_spectrum"],
-            "us_per_pixel": 1e6 * dt / m,
-        })
+        rows.append(method_row(name, found, kt[:m], at[:m], gamma=gamma, seconds=dt))
     return pd.DataFrame(rows)
+
+
+def method_row(name: str, found: PeakSet, k_true: np.ndarray, a_true: np.ndarray, *,
+               gamma: float, seconds: float) -> dict[str, float | str]:
+    """One ``PEAK_METHODS_SCHEMA`` + ``PEAK_TIMING_SCHEMA`` row: ``found`` scored against the
+    planted peaks (:func:`score_peaks`), with Wilson 95% intervals of the recovery rates
+    (binomial over the ``m`` planted spectra) and the time per pixel."""
+    m = len(a_true)
+    sc = score_peaks(found, k_true, a_true, gamma=gamma)
+    d_lo, d_hi = wilson_interval(sc["dominant_found"], m)
+    s_lo, s_hi = wilson_interval(sc["secondary_found"], m)
+    return {
+        "method": name, "n_spectra": m,
+        "dominant_found": sc["dominant_found"],
+        "dominant_found_ci_low": d_lo, "dominant_found_ci_high": d_hi,
+        "secondary_recall_ci_low": s_lo, "secondary_recall_ci_high": s_hi,
+        "dominant_position_error": sc["dominant_position_error"],
+        "dominant_amplitude_rel_error": sc["dominant_amplitude_rel_error"],
+        "secondary_recall": sc["secondary_found"],
+        "secondary_position_error": sc["secondary_position_error"],
+        "secondary_amplitude_rel_error": sc["secondary_amplitude_rel_error"],
+        "third_recall": sc["third_found"],
+        "false_peaks_per_spectrum": sc["false_peaks_per_spectrum"],
+        "us_per_pixel": 1e6 * seconds / m,
+    }
 
 
 def wilson_interval(rate: float, n: int, alpha: float = 0.05) -> tuple[float, float]:

@@ -20,11 +20,12 @@ include: "workflow/rules/runlock.smk"
 include: "workflow/rules/provenance.smk"
 
 
-# Chapters land one by one; each rule file registers its final targets in CHAPTER_TARGETS.
-for _chapter in CHAPTERS:
-    if Path(IPSW9_ROOT, "workflow", "rules", f"{_chapter}.smk").exists():
-
-        include: f"workflow/rules/{_chapter}.smk"
+# Each chapter's rule file registers its final targets in CHAPTER_TARGETS.
+include: "workflow/rules/dinosaurs.smk"
+include: "workflow/rules/footwear.smk"
+include: "workflow/rules/seismic.smk"
+include: "workflow/rules/equity.smk"
+include: "workflow/rules/reservoir.smk"
 
 
 include: "workflow/rules/report.smk"

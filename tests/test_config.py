@@ -15,7 +15,10 @@ SCHEMAS = ROOT / "workflow" / "schemas"
 
 
 def default_config() -> dict:
-    return yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    """config/config.yaml with the schema's defaults filled in (as the Snakefile does)."""
+    cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    validate_config(cfg, SCHEMAS)
+    return cfg
 
 
 def test_default_and_test_configs_are_valid():
@@ -35,10 +38,7 @@ def test_unknown_top_level_key_is_named():
 
 
 def _chapter_schema_keys(chapter: str) -> dict:
-    path = SCHEMAS / f"{chapter}.schema.yaml"
-    if not path.exists():
-        pytest.skip(f"chapter {chapter} has not landed")
-    return yaml.safe_load(path.read_text())
+    return yaml.safe_load((SCHEMAS / f"{chapter}.schema.yaml").read_text())
 
 
 @pytest.mark.parametrize("chapter", ["dinosaurs", "footwear", "seismic", "equity", "reservoir"])

@@ -6,24 +6,22 @@ import argparse
 import json
 from pathlib import Path
 
-import yaml
-
 from ipsw9.claims import CLAIMS_SCHEMA
-from ipsw9.io import atomic_path, read_table
+from ipsw9.io import atomic_path, read_json, read_table
 from ipsw9.report import overview_html
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--chapter", required=True)
     ap.add_argument("--summary", required=True, type=Path)
-    ap.add_argument("--chapters-yaml", required=True, type=Path)
+    ap.add_argument("--meta", required=True, type=json.loads,
+                    help="the chapter's title and intro (JSON, from workflow/report/chapters.yaml)")
     ap.add_argument("--claims", type=Path, default=None,
                     help="the chapter's claims.parquet (ipsw9.claims.CLAIMS_SCHEMA), if any")
     ap.add_argument("--out", required=True, type=Path)
     args = ap.parse_args(argv)
-    meta = yaml.safe_load(args.chapters_yaml.read_text())[args.chapter]
-    summary = json.loads(args.summary.read_text())
+    meta = args.meta
+    summary = read_json(args.summary)
     claims = read_table(args.claims, CLAIMS_SCHEMA) if args.claims else None
     with atomic_path(args.out) as tmp:
         tmp.write_text(overview_html(meta["title"], meta["intro"], summary, claims))

@@ -542,6 +542,21 @@ def write_json(obj: Any, path: str | os.PathLike[str]) -> Path:
     return p
 
 
+def read_json(path: str | os.PathLike[str]) -> Any:
+    """Read a JSON file (UTF-8); an unreadable or invalid file raises :class:`InputError`
+    naming it and the line and column of the first error."""
+    p = Path(path)
+    try:
+        return json.loads(p.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{p}: not valid JSON at line {exc.lineno}, column {exc.colno}: "
+                         f"{exc.msg}") from None
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{p}: not UTF-8 text (byte {exc.start})") from None
+    except OSError as exc:
+        raise InputError(f"{p}: cannot be read ({_first_line(exc)})") from None
+
+
 def save_npy(array: np.ndarray, path: str | os.PathLike[str]) -> Path:
     """Save an array as ``.npy`` atomically."""
     p = Path(path)

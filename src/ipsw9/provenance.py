@@ -76,6 +76,78 @@ def code_digest(paths: Iterable[str | os.PathLike[str]]) -> str:
     return h.hexdigest()[:16]
 
 
+def import_closure(script: str | os.PathLike[str], src: str | os.PathLike[str]) -> list[Path]:
+    """The files of package ``ipsw9`` under ``src`` that ``script`` imports, transitively.
+
+    Parsed statically (``ast``): every ``import ipsw9.x`` / ``from ipsw9.x import y`` /
+    relative import anywhere in a module (imports inside functions count too), plus the
+    ``__init__.py`` of every package on the way, which Python runs on import.  Imports built
+    at run time (``importlib``) are not seen; the package does not use them.
+
+    Returns the sorted paths, ``script`` itself first.
+    """
+    import ast
+
+    root = Path(src)
+
+    def module_file(name: str) -> Path | None:
+        base = root.joinpath(*name.split("."))
+        if base.with_suffix(".py").is_file():
+            return base.with_suffix(".py")
+        if (base / "__init__.py").is_file():
+            return base / "__init__.py"
+        return None
+
+    def package_of(path: Path) -> str | None:
+        try:
+            rel = path.resolve().relative_to(root.resolve())
+        except ValueError:
+            return None
+        parts = list(rel.with_suffix("").parts)
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+            return ".".join(parts)
+        return ".".join(parts[:-1])
+
+    def imported(path: Path) -> set[str]:
+        names: set[str] = set()
+        tree = ast.parse(path.read_bytes(), filename=str(path))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import):
+                names.update(a.name for a in node.names)
+            elif isinstance(node, ast.ImportFrom):
+                if node.level:
+                    pkg = package_of(path)
+                    if pkg is None:
+                        continue
+                    parts = pkg.split(".")
+                    parts = parts[: len(parts) - node.level + 1]
+                    base = ".".join(parts + ([node.module] if node.module else []))
+                else:
+                    base = node.module or ""
+                names.add(base)
+                # ``from ipsw9.seismic import peaks`` imports the submodule peaks
+                names.update(f"{base}.{a.name}" for a in node.names)
+        return {n for n in names if n == "ipsw9" or n.startswith("ipsw9.")}
+
+    seen: dict[Path, None] = {}
+    todo = [Path(script)]
+    while todo:
+        path = todo.pop()
+        if path in seen:
+            continue
+        seen[path] = None
+        for name in imported(path):
+            parts = name.split(".")
+            # a package's __init__ runs before any of its modules
+            for k in range(1, len(parts) + 1):
+                f = module_file(".".join(parts[:k]))
+                if f is not None and f not in seen:
+                    todo.append(f)
+    first, *rest = seen
+    return [first, *sorted(rest)]
+
+
 def package_versions(names: Iterable[str] = PACKAGES) -> dict[str, str | None]:
     out: dict[str, str | None] = {}
     for n in names:

@@ -1,10 +1,15 @@
 # Shared set-up: config validation (before any job starts), paths and helpers for every chapter.
 
+import functools
 import json
 import os
+import shlex
 import sys
 from pathlib import Path
 
+import yaml
+
+from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version
 
 min_version("9.0")
@@ -13,7 +18,7 @@ sys.path.insert(0, os.path.join(IPSW9_ROOT, "src"))
 from ipsw9.config import validate_config  # noqa: E402
 from ipsw9.datasets import default_mirror, load_sources  # noqa: E402
 from ipsw9.jobenv import export_job_environment  # noqa: E402
-from ipsw9.provenance import code_digest  # noqa: E402
+from ipsw9.provenance import code_digest, import_closure  # noqa: E402
 
 CHAPTERS = ["dinosaurs", "footwear", "seismic", "equity", "reservoir"]
 
@@ -47,42 +52,88 @@ def chapter_targets(chapter):
     return lambda wildcards: CHAPTER_TARGETS[chapter]
 
 
-SRC = os.path.join(IPSW9_ROOT, "src", "ipsw9")
-SHARED_CODE = [
-    os.path.join(SRC, f)
-    for f in (
-        "__init__.py",
-        "claims.py",
-        "io.py",
-        "cli.py",
-        "plotting.py",
-        "jobenv.py",
-        "progress.py",
-        "provenance.py",
-        "report.py",
-        "runlock.py",
-        "strict_report.py",
-    )
-]
+SRC = os.path.join(IPSW9_ROOT, "src")
 
 
-def step(script):
-    """Command that runs ``scripts/<script>`` with this workflow's interpreter (for params).
+@functools.cache
+def _code_of(script):
+    """Digest of ``scripts/<script>`` and its import closure inside ipsw9 (static parse)."""
+    return code_digest(import_closure(os.path.join(SCRIPTS, script), SRC))
+
+
+def _file_flags(files, skip):
+    """``--<key> <path> ...`` for every named entry of a rule's input or output."""
+    flags = []
+    for key, value in files.items():
+        if key in skip:
+            continue
+        paths = [value] if isinstance(value, str) else list(value)
+        if paths:
+            flags.append(f"--{key.replace('_', '-')} " + " ".join(shlex.quote(p) for p in paths))
+    return flags
+
+
+def step(script, skip=()):
+    """``params:`` function giving the command that runs ``scripts/<script>`` on the rule's files.
+
+    The command is ``IPSW9_CODE=<digest> "$IPSW9_PYTHON" "$IPSW9_ROOT"/scripts/<script>``
+    followed by one flag per named input and output of the rule: key ``rdf_table`` gives
+    ``--rdf-table <path>``, a list gives its paths after one flag, an empty list no flag; keys
+    in ``skip`` are left out.  So a script's flags are its rule's keys, written once.
 
     The interpreter is ``$IPSW9_PYTHON`` and the script lies under ``$IPSW9_ROOT`` (both set by
     ipsw9.jobenv), so the command is the same text whichever way Snakemake was started and
-    wherever the checkout lives.
-
-    It starts with ``IPSW9_CODE=<digest>`` of the script, the chapter's package and the shared
-    modules, so a code change alters the rule's params and reruns just that chapter's rules.
+    wherever the checkout lives.  ``<digest>`` covers the script and exactly the ipsw9 modules
+    it imports (ipsw9.provenance.import_closure), so editing code reruns just the rules whose
+    scripts run it.
     """
-    chapter = script.split("/")[0]
-    path = os.path.join(SCRIPTS, script)
-    package = Path(SRC, chapter)
-    code = [path, *SHARED_CODE, *(package.rglob("*.py") if package.is_dir() else [])]
-    if chapter == "data":
-        code.append(os.path.join(SRC, "datasets.py"))
-    return f'IPSW9_CODE={code_digest(code)} "$IPSW9_PYTHON" "$IPSW9_ROOT"/scripts/{script}'
+    command = f'IPSW9_CODE={_code_of(script)} "$IPSW9_PYTHON" "$IPSW9_ROOT"/scripts/{script}'
+
+    def run(wildcards, input, output):
+        return " ".join([command, *_file_flags(input, skip), *_file_flags(output, skip)])
+
+    return run
+
+
+def legacy_step(script):
+    """The command of step() without file flags, for rules not yet converted (goes with #12)."""
+    return f'IPSW9_CODE={_code_of(script)} "$IPSW9_PYTHON" "$IPSW9_ROOT"/scripts/{script}'
+
+
+def log_path(chapter, rule):
+    """The log file of ``rule``: ``<LOGS>/<chapter>/<rule>.log``."""
+    return f"{LOGS}/{chapter}/{rule}.log"
+
+
+def bench_path(chapter, rule):
+    """The benchmark file of ``rule``: ``<BENCH>/<chapter>/<rule>.tsv``."""
+    return f"{BENCH}/{chapter}/{rule}.tsv"
+
+
+# Report categories, figure titles and subcategories: workflow/report/chapters.yaml only.
+with open(os.path.join(IPSW9_ROOT, "workflow", "report", "chapters.yaml")) as _f:
+    REPORT_CHAPTERS = yaml.safe_load(_f)
+
+
+def figure(chapter, stem):
+    """Report entry of figure ``<RESULTS>/<chapter>/figures/<stem>.png``.
+
+    Caption ``workflow/report/<chapter>/<stem>.rst``; category, subcategory and title from
+    ``workflow/report/chapters.yaml`` (``<chapter>: figures: <stem>: {title, subcategory}``).
+    """
+    entry = REPORT_CHAPTERS[chapter].get("figures", {}).get(stem)
+    if entry is None:
+        raise WorkflowError(
+            f"workflow/report/chapters.yaml: no entry {chapter}.figures.{stem} "
+            "(give the figure a title and a subcategory)"
+        )
+    return report(
+        f"{RESULTS}/{chapter}/figures/{stem}.png",
+        caption=os.path.join(IPSW9_ROOT, "workflow", "report", chapter, f"{stem}.rst"),
+        category=REPORT_CHAPTERS[chapter]["category"],
+        subcategory=entry["subcategory"],
+        labels={"figure": entry["title"]},
+    )
 
 
 def as_json(section):

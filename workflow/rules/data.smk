@@ -14,9 +14,9 @@ for _dataset in sorted(
         output:
             [os.path.join(config["data"]["raw_dir"], _dataset.name, f.name) for f in _dataset.files],
         log:
-            f"{LOGS}/data/fetch_{_dataset.name}.log",
+            log_path("data", f"fetch_{_dataset.name}"),
         benchmark:
-            f"{BENCH}/data/fetch_{_dataset.name}.tsv"
+            bench_path("data", f"fetch_{_dataset.name}")
         retries: 2
         localrule: True
         resources:
@@ -24,8 +24,7 @@ for _dataset in sorted(
         params:
             run=step("data/fetch.py"),
             dataset=_dataset.name,
-            sources=os.path.join(IPSW9_ROOT, "data", "sources.yaml"),
             raw_dir=config["data"]["raw_dir"],
         shell:
-            "{params.run} --sources {params.sources:q} --dataset {params.dataset}"
+            '{params.run} --sources "$IPSW9_ROOT"/data/sources.yaml --dataset {params.dataset}'
             " --raw-dir {params.raw_dir:q} > {log} 2>&1"

@@ -20,7 +20,7 @@ rule simulate_dinosaurs:
     resources:
         mem_mb=500,
     params:
-        run=step("dinosaurs/simulate.py"),
+        run=legacy_step("dinosaurs/simulate.py"),
         cfg=as_json(DINO_CFG["simulate"]),
     shell:
         "{params.run} --params {params.cfg:q} --out {output.table} --truth {output.truth}"
@@ -42,7 +42,7 @@ rule validate_dinosaurs:
     resources:
         mem_mb=500,
     params:
-        run=reading([DINO_INPUT], step("dinosaurs/validate.py")),
+        run=reading([DINO_INPUT], legacy_step("dinosaurs/validate.py")),
         cfg=as_json({"drop_bad_rows": DINO_CFG["drop_bad_rows"]}),
     shell:
         "{params.run} --params {params.cfg:q} --input {input.table:q} --out {output.table}"
@@ -66,7 +66,7 @@ rule scaling_dinosaurs:
     resources:
         mem_mb=1000,
     params:
-        run=step("dinosaurs/scaling.py"),
+        run=legacy_step("dinosaurs/scaling.py"),
         cfg=as_json(DINO_CFG["scaling"]),
     shell:
         "{params.run} --params {params.cfg:q} --table {input.table}"
@@ -92,7 +92,7 @@ rule tail_modes_dinosaurs:
     resources:
         mem_mb=1000,
     params:
-        run=step("dinosaurs/tail_modes.py"),
+        run=legacy_step("dinosaurs/tail_modes.py"),
         cfg=as_json(DINO_CFG["tail"]),
     shell:
         "{params.run} --params {params.cfg:q} --table {input.table} --modes {output.modes}"
@@ -142,7 +142,7 @@ rule figures_dinosaurs:
     resources:
         mem_mb=1000,
     params:
-        run=step("dinosaurs/figures.py"),
+        run=legacy_step("dinosaurs/figures.py"),
         cfg=as_json({"synthetic": DINO_SYNTHETIC, "alpha": DINO_CFG["scaling"]["alpha"]}),
         outdir=lambda wildcards, output: os.path.dirname(output.fig_1_4),
     shell:
@@ -173,7 +173,7 @@ if DINO_CFG["limbs"] is not None:
         resources:
             mem_mb=500,
         params:
-            run=step("dinosaurs/limb_scaling.py"),
+            run=legacy_step("dinosaurs/limb_scaling.py"),
             cfg=as_json(DINO_CFG["scaling"]),
         shell:
             "{params.run} --params {params.cfg:q} --limbs {input.limbs:q} --fits {output.fits}"
@@ -202,7 +202,7 @@ rule summary_dinosaurs:
     resources:
         mem_mb=500,
     params:
-        run=reading([DINO_INPUT], step("dinosaurs/summary.py")),
+        run=reading([DINO_INPUT], legacy_step("dinosaurs/summary.py")),
         cfg=as_json(DINO_CFG),
         truth=lambda wildcards, input: f"--truth {input.truth[0]}" if input.truth else "",
         limbs=lambda wildcards, input: (
@@ -237,7 +237,7 @@ rule claims_dinosaurs:
     resources:
         mem_mb=1000,
     params:
-        run=step("dinosaurs/claims.py"),
+        run=legacy_step("dinosaurs/claims.py"),
         cfg=as_json({"tail": DINO_CFG["tail"], "alpha": DINO_CFG["scaling"]["alpha"]}),
         data="synthetic" if DINO_SYNTHETIC else "real",
     shell:

@@ -37,7 +37,7 @@ rule simulate_equity:
     resources:
         mem_mb=500,
     params:
-        run=step("equity/simulate.py"),
+        run=legacy_step("equity/simulate.py"),
         cfg=as_json(EQ["simulate"]),
     shell:
         "{params.run} --params {params.cfg:q} --panel {output.panel} --truth {output.truth}"
@@ -58,7 +58,7 @@ rule prepare_equity:
     resources:
         mem_mb=2000,
     params:
-        run=reading([EQ_INPUT], step("equity/prepare.py")),
+        run=reading([EQ_INPUT], legacy_step("equity/prepare.py")),
         cfg=as_json({k: EQ[k] for k in ("factors", "french_weighting", "start", "end")}),
         source=EQ_SOURCE,
         synthetic="--synthetic" if EQ_SYNTHETIC else "",
@@ -85,7 +85,7 @@ rule fit_equity:
     resources:
         mem_mb=2000,
     params:
-        run=step("equity/fit.py"),
+        run=legacy_step("equity/fit.py"),
         cfg=as_json({k: EQ[k] for k in ("winsor", "split", "strategy", "models", "slice_points")}),
     shell:
         "{params.run} --params {params.cfg:q} --panel {input.panel} --weights {output.weights}"
@@ -109,7 +109,7 @@ rule monitor_equity:
     resources:
         mem_mb=1000,
     params:
-        run=step("equity/monitor.py"),
+        run=legacy_step("equity/monitor.py"),
         cfg=as_json({k: EQ[k] for k in ("winsor", "monitor")}),
         truth=EQ_TRUTH_ARG,
     shell:
@@ -132,7 +132,7 @@ rule walk_forward_equity:
     resources:
         mem_mb=1500,
     params:
-        run=step("equity/walk_forward.py"),
+        run=legacy_step("equity/walk_forward.py"),
         cfg=lambda wildcards: as_json(
             {
                 "winsor": EQ["winsor"],
@@ -166,7 +166,7 @@ rule adaptive_equity:
     resources:
         mem_mb=1000,
     params:
-        run=step("equity/adaptive.py"),
+        run=legacy_step("equity/adaptive.py"),
         cfg=as_json({k: EQ[k] for k in ("winsor", "split", "strategy", "adaptive", "overfit")}),
     shell:
         "{params.run} --params {params.cfg:q} --panel {input.panel} --monitor {input.monitor}"
@@ -190,7 +190,7 @@ rule overfit_equity:
     resources:
         mem_mb=3000,
     params:
-        run=step("equity/overfit.py"),
+        run=legacy_step("equity/overfit.py"),
         cfg=as_json({k: EQ[k] for k in ("winsor", "split", "strategy", "overfit")}),
     shell:
         "{params.run} --params {params.cfg:q} --panel {input.panel} --weights {input.weights}"
@@ -228,7 +228,7 @@ rule figures_equity:
     resources:
         mem_mb=1500,
     params:
-        run=step("equity/figures.py"),
+        run=legacy_step("equity/figures.py"),
         outdir=lambda wildcards, output: os.path.dirname(output[0]),
         truth=EQ_TRUTH_ARG,
     shell:
@@ -263,7 +263,7 @@ rule summary_equity:
     resources:
         mem_mb=500,
     params:
-        run=reading([EQ_INPUT], step("equity/summary.py")),
+        run=reading([EQ_INPUT], legacy_step("equity/summary.py")),
         cfg=as_json(EQ),
         truth=EQ_TRUTH_ARG,
     shell:
@@ -290,7 +290,7 @@ if EQ_SYNTHETIC:
         resources:
             mem_mb=1000,
         params:
-            run=step("equity/cusum_calibration.py"),
+            run=legacy_step("equity/cusum_calibration.py"),
             cfg=as_json({k: EQ[k] for k in ("winsor", "monitor", "simulate")}),
         shell:
             "{params.run} --params {params.cfg:q} --trials {output.trials}"
@@ -314,7 +314,7 @@ rule claims_equity:
     resources:
         mem_mb=500,
     params:
-        run=step("equity/claims.py"),
+        run=legacy_step("equity/claims.py"),
         data="synthetic" if EQ_SYNTHETIC else "real",
         source=EQ_SOURCE if not EQ_SYNTHETIC else "synthetic",
         calibration=lambda wildcards, input: (
@@ -367,8 +367,7 @@ rule selection_page_equity:
     resources:
         mem_mb=500,
     params:
-        run=step("equity/interactive.py"),
-        page_code=code_digest([os.path.join(SRC, "interactive.py")]),
+        run=legacy_step("equity/interactive.py"),
     shell:
         "{params.run} --selection {input.selection} --walk-forward {input.walk_forward}"
         " --info {input.info} --out {output.html} > {log} 2>&1"

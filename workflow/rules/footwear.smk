@@ -22,7 +22,7 @@ rule simulate_footwear_path:
     resources:
         mem_mb=300,
     params:
-        run=step("footwear/simulate_path.py"),
+        run=legacy_step("footwear/simulate_path.py"),
         cfg=as_json(FW["path"]),
     shell:
         "{params.run} --params {params.cfg:q} --out {output.table} --truth {output.truth}"
@@ -40,7 +40,7 @@ rule footwear_elastic_block:
     resources:
         mem_mb=2500,
     params:
-        run=step("footwear/elastic_block.py"),
+        run=legacy_step("footwear/elastic_block.py"),
         cfg=as_json(FW["elastic"]),
     shell:
         "{params.run} --params {params.cfg:q} --out {output.json} > {log} 2>&1"
@@ -57,7 +57,7 @@ rule footwear_cond_sweep:
     resources:
         mem_mb=500,
     params:
-        run=step("footwear/cond_sweep.py"),
+        run=legacy_step("footwear/cond_sweep.py"),
         cfg=as_json(FW["sweep"]),
         elastic=as_json(FW["elastic"]),
     shell:
@@ -79,7 +79,7 @@ rule footwear_stewart:
     resources:
         mem_mb=500,
     params:
-        run=reading([FW_PATH], step("footwear/stewart_paths.py")),
+        run=reading([FW_PATH], legacy_step("footwear/stewart_paths.py")),
         cfg=as_json(FW["stewart"]),
     shell:
         "{params.run} --params {params.cfg:q} --path {input.path:q} --out {output.table}"
@@ -100,7 +100,7 @@ rule footwear_force_control:
     resources:
         mem_mb=500,
     params:
-        run=reading([FW_PATH], step("footwear/force_control.py")),
+        run=reading([FW_PATH], legacy_step("footwear/force_control.py")),
         cfg=as_json(FW["force"]),
         elastic=as_json(FW["elastic"]),
     shell:
@@ -148,7 +148,7 @@ rule footwear_figures:
     resources:
         mem_mb=800,
     params:
-        run=reading([FW_PATH], step("footwear/figures.py")),
+        run=reading([FW_PATH], legacy_step("footwear/figures.py")),
         knots=as_json(FW["force"]["knots"]),
         synthetic=FW["path_file"] is None,
         outdir=lambda wildcards, output: os.path.dirname(output[0]),
@@ -176,7 +176,7 @@ rule footwear_summary:
     resources:
         mem_mb=300,
     params:
-        run=reading([FW_PATH], step("footwear/summary.py")),
+        run=reading([FW_PATH], legacy_step("footwear/summary.py")),
         cfg=as_json(FW),
     shell:
         "{params.run} --config {params.cfg:q} --path {input.path:q} --elastic {input.elastic}"
@@ -202,7 +202,7 @@ rule claims_footwear:
     resources:
         mem_mb=1000,
     params:
-        run=step("footwear/claims.py"),
+        run=legacy_step("footwear/claims.py"),
         data="real" if FW["path_file"] else "synthetic",
     shell:
         "{params.run} --elastic {input.elastic} --stewart {input.stewart} --force {input.force}"

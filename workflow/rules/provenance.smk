@@ -21,7 +21,7 @@ _KNOWN_DIGESTS = {
 
 
 def reading(paths, command):
-    """``command`` (from step()) preceded by the SHA-256 of each user file in ``paths``.
+    """``command`` (step()'s function or a string) preceded by the user files' SHA-256.
 
     Files the workflow writes itself (under RESULTS) are skipped: their content is Snakemake's
     to track, and they are rewritten during a run.
@@ -40,6 +40,11 @@ def reading(paths, command):
         if full.is_relative_to(results):
             continue
         digests[str(full)] = _input_digest(full, _DIGEST_CACHE)
-    if not digests:
-        return command
-    return f"IPSW9_INPUT_SHA256={_shlex.quote(json.dumps(digests, sort_keys=True))} {command}"
+    prefix = (
+        f"IPSW9_INPUT_SHA256={_shlex.quote(json.dumps(digests, sort_keys=True))} "
+        if digests
+        else ""
+    )
+    if callable(command):  # step()'s params function
+        return lambda wildcards, input, output: prefix + command(wildcards, input, output)
+    return prefix + command

@@ -6,13 +6,7 @@
 report: "../report/workflow.rst"
 
 
-LANDED_CHAPTERS = [c for c in CHAPTERS if c in CHAPTER_TARGETS]
-CHAPTER_META = __import__("yaml").safe_load(
-    open(os.path.join(IPSW9_ROOT, "workflow", "report", "chapters.yaml"))
-)
-
-
-for _chapter in LANDED_CHAPTERS:
+for _chapter in CHAPTERS:
 
     rule:
         """A chapter's opening page in the report: what it computes and its headline numbers."""
@@ -22,33 +16,29 @@ for _chapter in LANDED_CHAPTERS:
             summary=f"{RESULTS}/{_chapter}/summary.json",
             # the chapter's claims ledger, where its rules declare one
             claims=[t for t in CHAPTER_TARGETS[_chapter] if os.path.basename(t) == "claims.parquet"],
-            meta=os.path.join(IPSW9_ROOT, "workflow", "report", "chapters.yaml"),
         output:
-            report(
+            out=report(
                 f"{RESULTS}/{_chapter}/overview.html",
                 caption="../report/overview.rst",
-                category=CHAPTER_META[_chapter]["category"],
+                category=REPORT_CHAPTERS[_chapter]["category"],
                 subcategory="0 Overview",
             ),
         log:
-            f"{LOGS}/{_chapter}/overview_{_chapter}.log",
+            log_path(_chapter, f"overview_{_chapter}"),
         benchmark:
-            f"{BENCH}/{_chapter}/overview_{_chapter}.tsv"
-        threads: 1
+            bench_path(_chapter, f"overview_{_chapter}")
         resources:
             mem_mb=200,
         params:
             run=step("report/chapter_overview.py"),
-            chapter=_chapter,
-            claims=lambda wildcards, input: f"--claims {input.claims[0]}" if input.claims else "",
+            meta=as_json({k: REPORT_CHAPTERS[_chapter][k] for k in ("title", "intro")}),
         shell:
-            "{params.run} --chapter {params.chapter} --summary {input.summary}"
-            " --chapters-yaml {input.meta} {params.claims} --out {output} > {log} 2>&1"
+            "{params.run} --meta {params.meta:q} > {log} 2>&1"
 
 
 CLAIMS_FILES = [
     t
-    for c in LANDED_CHAPTERS
+    for c in CHAPTERS
     for t in CHAPTER_TARGETS[c]
     if os.path.basename(t) == "claims.parquet"
 ]
@@ -57,7 +47,7 @@ CLAIMS_FILES = [
 rule claims_ledger:
     """The report's opening page: all chapters' claims ledgers in one filterable table."""
     input:
-        CLAIMS_FILES,
+        claims=CLAIMS_FILES,
     output:
         table=f"{RESULTS}/claims_ledger.parquet",
         html=report(
@@ -66,105 +56,97 @@ rule claims_ledger:
             category="0 Claims ledger",
         ),
     log:
-        f"{LOGS}/claims_ledger.log",
+        log_path("pipeline", "claims_ledger"),
     benchmark:
-        f"{BENCH}/pipeline/claims_ledger.tsv"
-    threads: 1
+        bench_path("pipeline", "claims_ledger")
     resources:
         mem_mb=500,
     params:
         run=step("report/claims_ledger.py"),
     shell:
-        "{params.run} --claims {input} --table {output.table} --html {output.html} > {log} 2>&1"
+        "{params.run} > {log} 2>&1"
 
 
 rule pipeline_benchmarks:
     """Per-rule and whole-run timings of this run, from every rule's benchmark file."""
     input:
-        [t for c in LANDED_CHAPTERS for t in CHAPTER_TARGETS[c]],
+        [t for c in CHAPTERS for t in CHAPTER_TARGETS[c]],
     output:
-        table=f"{RESULTS}/benchmarks.parquet",
-        wall=f"{RESULTS}/pipeline_wall_time.json",
+        out=f"{RESULTS}/benchmarks.parquet",
+        wall_json=f"{RESULTS}/pipeline_wall_time.json",
         figure=report(
             f"{RESULTS}/figures/pipeline_timings.png",
             caption="../report/pipeline_timings.rst",
             category="6 Pipeline",
         ),
     log:
-        f"{LOGS}/pipeline_benchmarks.log",
+        log_path("pipeline", "pipeline_benchmarks"),
     benchmark:
-        f"{BENCH}/pipeline/pipeline_benchmarks.tsv"
-    threads: 1
+        bench_path("pipeline", "pipeline_benchmarks")
     resources:
         mem_mb=500,
     params:
         run=step("report/collect_benchmarks.py"),
         bench_dir=lambda wildcards: BENCH,  # read at run time: every benchmark file so far
     shell:
-        "{params.run} --bench-dir {params.bench_dir} --out {output.table}"
-        " --wall-json {output.wall} --figure {output.figure} > {log} 2>&1"
+        "{params.run} --bench-dir {params.bench_dir} > {log} 2>&1"
 
 
 rule report:
     """Build results/report.html by a nested `snakemake --report` over the same config/targets."""
     input:
-        [t for c in LANDED_CHAPTERS for t in CHAPTER_TARGETS[c]],
-        [f"{RESULTS}/{c}/overview.html" for c in LANDED_CHAPTERS],
-        f"{RESULTS}/benchmarks.parquet",
-        [f"{RESULTS}/claims_ledger.html"] if CLAIMS_FILES else [],
+        chapters=[t for c in CHAPTERS for t in CHAPTER_TARGETS[c]],
+        overviews=[f"{RESULTS}/{c}/overview.html" for c in CHAPTERS],
+        timings=rules.pipeline_benchmarks.output.out,
+        ledger=[rules.claims_ledger.output.html] if CLAIMS_FILES else [],
     output:
         html=f"{RESULTS}/report.html",
     log:
-        f"{LOGS}/report.log",
+        log_path("pipeline", "report"),
     benchmark:
-        f"{BENCH}/report.tsv"
-    threads: 1
+        bench_path("pipeline", "report")
     resources:
         mem_mb=1000,
     params:
-        build=step("report/build_report.py"),
-        snakefile=os.path.join(IPSW9_ROOT, "Snakefile"),
-        targets=[*LANDED_CHAPTERS, "report_items"],
+        build=step("report/build_report.py", skip=("chapters", "overviews", "timings", "ledger")),
+        targets=[*CHAPTERS, "report_items"],
         config_json=as_json(config),
     shell:
-        "{params.build} --snakefile {params.snakefile:q}"
-        " --config-json {params.config_json:q}"
-        " --html {output.html} {params.targets} > {log} 2>&1"
+        '{params.build} --snakefile "$IPSW9_ROOT"/Snakefile --config-json {params.config_json:q}'
+        " {params.targets} > {log} 2>&1"
 
 
 rule report_items:
     """Target of the nested report call: the overview pages, the claims ledger and the timing
     figure."""
     input:
-        [f"{RESULTS}/{c}/overview.html" for c in LANDED_CHAPTERS],
+        [f"{RESULTS}/{c}/overview.html" for c in CHAPTERS],
         f"{RESULTS}/benchmarks.parquet",
         [f"{RESULTS}/claims_ledger.html"] if CLAIMS_FILES else [],
     localrule: True
 
 
-for _chapter in LANDED_CHAPTERS:
+for _chapter in CHAPTERS:
 
     rule:
         """One chapter's own report (its figures and overview), without running the others."""
         name:
             f"{_chapter}_report"
         input:
-            CHAPTER_TARGETS[_chapter],
-            f"{RESULTS}/{_chapter}/overview.html",
+            chapter=CHAPTER_TARGETS[_chapter],
+            overview=f"{RESULTS}/{_chapter}/overview.html",
         output:
             html=f"{RESULTS}/{_chapter}/report.html",
         log:
-            f"{LOGS}/{_chapter}/{_chapter}_report.log",
+            log_path(_chapter, f"{_chapter}_report"),
         benchmark:
-            f"{BENCH}/{_chapter}/{_chapter}_report.tsv"
+            bench_path(_chapter, f"{_chapter}_report")
         resources:
             mem_mb=1000,
         params:
-            build=step("report/build_report.py"),
-            snakefile=os.path.join(IPSW9_ROOT, "Snakefile"),
+            build=step("report/build_report.py", skip=("chapter", "overview")),
             targets=[_chapter, f"{RESULTS}/{_chapter}/overview.html"],
             config_json=as_json(config),
         shell:
-            "{params.build} --snakefile {params.snakefile:q}"
-            " --config-json {params.config_json:q}"
-            " --html {output.html} {params.targets} > {log} 2>&1"
+            '{params.build} --snakefile "$IPSW9_ROOT"/Snakefile --config-json {params.config_json:q}'
+            " {params.targets} > {log} 2>&1"

@@ -47,7 +47,7 @@ rule simulate_reservoir:
     resources:
         mem_mb=500,
     params:
-        run=step("reservoir/simulate.py"),
+        run=legacy_step("reservoir/simulate.py"),
         cfg=as_json(RES["simulate"]),
     shell:
         "{params.run} --params {params.cfg:q} --out {output.table}"
@@ -68,7 +68,7 @@ rule prepare_reservoir:
     resources:
         mem_mb=500,
     params:
-        run=reading([RES_RAW], step("reservoir/prepare.py")),
+        run=reading([RES_RAW], legacy_step("reservoir/prepare.py")),
         cfg=as_json({k: RES[k] for k in RES_INPUT_KEYS}),
         synthetic="--synthetic" if RES_SYNTHETIC else "",
     shell:
@@ -94,7 +94,7 @@ rule evaluate_reservoir:
     resources:
         mem_mb=1000,
     params:
-        run=step("reservoir/evaluate.py"),
+        run=legacy_step("reservoir/evaluate.py"),
         cfg=lambda wc: as_json({"tuning": RES["tuning"][wc.method], "criterion": RES["criterion"]}),
     shell:
         "{params.run} --params {params.cfg:q} --method {wildcards.method}"
@@ -118,7 +118,7 @@ rule baselines_reservoir:
     resources:
         mem_mb=500,
     params:
-        run=step("reservoir/baselines.py"),
+        run=legacy_step("reservoir/baselines.py"),
     shell:
         "{params.run} --dataset {input.dataset} --meta {input.meta}"
         " --predictions {output.predictions} --scores {output.scores} > {log} 2>&1"
@@ -145,7 +145,7 @@ rule collect_reservoir:
     resources:
         mem_mb=500,
     params:
-        run=step("reservoir/collect.py"),
+        run=legacy_step("reservoir/collect.py"),
         skipped=as_json(RES_SKIPPED),
     shell:
         "{params.run} --predictions {input.predictions} --scores {input.scores}"
@@ -201,7 +201,7 @@ rule figures_reservoir:
     resources:
         mem_mb=1000,
     params:
-        run=step("reservoir/figures.py"),
+        run=legacy_step("reservoir/figures.py"),
         cfg=as_json({"tuning": {k: RES["tuning"][k] for k in ("stepwise", "local_layer")}}),
     shell:
         "{params.run} --params {params.cfg:q} --dataset {input.dataset} --meta {input.meta}"
@@ -228,7 +228,7 @@ rule summary_reservoir:
     resources:
         mem_mb=500,
     params:
-        run=reading([RES_RAW], step("reservoir/summary.py")),
+        run=reading([RES_RAW], legacy_step("reservoir/summary.py")),
         cfg=as_json(RES),
         truth=(f"--truth-table {RES_DIR}/simulated/truth.parquet" if RES_SYNTHETIC else ""),
         skipped=as_json(RES_SKIPPED),
@@ -259,7 +259,7 @@ rule claims_reservoir:
     resources:
         mem_mb=500,
     params:
-        run=step("reservoir/claims.py"),
+        run=legacy_step("reservoir/claims.py"),
         cfg=as_json(RES["claims"]),
     shell:
         "{params.run} --params {params.cfg:q} --scores {input.scores}"
@@ -307,8 +307,7 @@ rule logs_reservoir:
     resources:
         mem_mb=500,
     params:
-        run=step("reservoir/interactive.py"),
-        page_code=code_digest([os.path.join(SRC, "interactive.py")]),
+        run=legacy_step("reservoir/interactive.py"),
     shell:
         "{params.run} --predictions {input.predictions} --scores {input.scores}"
         " --meta {input.meta} --out {output.html} > {log} 2>&1"

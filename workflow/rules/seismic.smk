@@ -28,7 +28,7 @@ rule simulate_seismic:
     resources:
         mem_mb=500,
     params:
-        run=step("seismic/simulate.py"),
+        run=legacy_step("seismic/simulate.py"),
         cfg=as_json(SEIS["simulate"]),
     shell:
         "{params.run} --params {params.cfg:q} --image {output.image} --layers {output.layers}"
@@ -50,7 +50,7 @@ rule prepare_seismic:
     resources:
         mem_mb=1000,
     params:
-        run=reading([SEIS["image"]], step("seismic/prepare.py")),
+        run=reading([SEIS["image"]], legacy_step("seismic/prepare.py")),
         cfg=as_json(
             {
                 k: SEIS[k]
@@ -80,7 +80,7 @@ rule stransform_tile:
     resources:
         mem_mb=int(SEIS["transform"]["memory_mb"] * 1.2),
     params:
-        run=step("seismic/transform_tile.py"),
+        run=legacy_step("seismic/transform_tile.py"),
         cfg=as_json(SEIS["transform"]),
     shell:
         "{params.run} --params {params.cfg:q} --image {input.image} --meta {input.meta}"
@@ -102,7 +102,7 @@ rule gather_cube:
     resources:
         mem_mb=200,
     params:
-        run=step("seismic/gather.py"),
+        run=legacy_step("seismic/gather.py"),
     shell:
         "{params.run} --tiles {input.sides} --out {output.cube} > {log} 2>&1"
 
@@ -123,7 +123,7 @@ rule pick_peaks_tile:
     resources:
         mem_mb=int(SEIS["transform"]["memory_mb"] * 1.2),
     params:
-        run=step("seismic/peaks_tile.py"),
+        run=legacy_step("seismic/peaks_tile.py"),
         cfg=as_json(SEIS["peaks"]),
         n_tiles=len(SEIS_TILES),
         memory_mb=SEIS["transform"]["memory_mb"],
@@ -162,7 +162,7 @@ rule pick_peaks:
     resources:
         mem_mb=1000,
     params:
-        run=step("seismic/peaks.py"),
+        run=legacy_step("seismic/peaks.py"),
         cfg=as_json(SEIS["peaks"]),
     shell:
         "{params.run} --params {params.cfg:q} --cube {input.cube} --tiles {input.tiles}"
@@ -196,7 +196,7 @@ rule compare_peak_methods:
     resources:
         mem_mb=1000,
     params:
-        run=step("seismic/peak_methods.py"),
+        run=legacy_step("seismic/peak_methods.py"),
         cfg=as_json(SEIS["comparison"]),
         n_peaks=SEIS["peaks"]["n_peaks"],
     shell:
@@ -227,7 +227,7 @@ rule pseudosection_seismic:
     resources:
         mem_mb=1000,
     params:
-        run=step("seismic/pseudosection.py"),
+        run=legacy_step("seismic/pseudosection.py"),
         cfg=as_json(SEIS["classes"]),
     shell:
         "{params.run} --params {params.cfg:q} --image {input.image} --meta {input.meta}"
@@ -251,7 +251,7 @@ rule layers_null_tile:
     resources:
         mem_mb=int(SEIS["transform"]["memory_mb"] * 1.2),
     params:
-        run=step("seismic/layers_null.py"),
+        run=legacy_step("seismic/layers_null.py"),
         cfg=as_json(SEIS["layers"]),
         method=SEIS["peaks"]["method"],
         sig=SEIS["peaks"]["pick_sig"],
@@ -287,7 +287,7 @@ rule detect_layers:
     resources:
         mem_mb=2000,
     params:
-        run=step("seismic/layers.py"),
+        run=legacy_step("seismic/layers.py"),
         cfg=as_json(SEIS["layers"]),
         truth=lambda wildcards, input: f"--truth {input.truth}" if input.truth else "",
     shell:
@@ -313,7 +313,7 @@ rule sparse_tile:
     resources:
         mem_mb=int(SEIS["transform"]["memory_mb"] * 1.2),
     params:
-        run=step("seismic/sparse_tile.py"),
+        run=legacy_step("seismic/sparse_tile.py"),
         cfg=as_json(SEIS["sparse"]),
     shell:
         "{params.run} --params {params.cfg:q} --image {input.image} --full {input.full}"
@@ -345,7 +345,7 @@ rule sparse_seismic:
     resources:
         mem_mb=2000,
     params:
-        run=step("seismic/sparse.py"),
+        run=legacy_step("seismic/sparse.py"),
         cfg=as_json(SEIS["sparse"]),
         memory_mb=SEIS["transform"]["memory_mb"],
     shell:
@@ -375,7 +375,7 @@ rule summary_seismic:
     resources:
         mem_mb=500,
     params:
-        run=reading([SEIS["image"]], step("seismic/summary.py")),
+        run=reading([SEIS["image"]], legacy_step("seismic/summary.py")),
         cfg=as_json(SEIS),
     shell:
         "{params.run} --params {params.cfg:q} --meta {input.meta} --cube {input.cube}"
@@ -406,7 +406,7 @@ rule claims_seismic:
     resources:
         mem_mb=1000,
     params:
-        run=step("seismic/claims.py"),
+        run=legacy_step("seismic/claims.py"),
         data="synthetic" if SEIS_SYNTH else "real",
         units=lambda wildcards, input: f"--units {input.units[0]}" if input.units else "",
     shell:
@@ -465,8 +465,7 @@ rule explorer_seismic:
     resources:
         mem_mb=1000,
     params:
-        run=step("seismic/explorer.py"),
-        page_code=code_digest([os.path.join(SRC, "interactive.py")]),
+        run=legacy_step("seismic/explorer.py"),
         cfg=as_json(SEIS["explorer"]),
     shell:
         "{params.run} --params {params.cfg:q} --image {input.image} --meta {input.meta}"

@@ -5,7 +5,7 @@
 
 Runs the chapter's Snakemake target (default settings: 41 x 9 voices, 4 tiles, 19 surrogates,
 ``transform.memory_mb`` 256) on each section in its own work folder and prints, per rule
-(tiles summed): CPU seconds, the ratio to the transform's CPU seconds (the ``stransform_tile``
+(tiles summed): CPU seconds, the ratio to the transform's CPU seconds (the ``transform_tile_seismic``
 jobs) and to the one-pass floor, and the largest peak RSS of its jobs against
 ``transform.memory_mb`` (the tile jobs' budget).  CPU and RSS are each job's own
 ``getrusage`` at exit (user + system, ``ru_maxrss``), recorded by a ``sitecustomize`` hook put
@@ -91,14 +91,9 @@ if os.environ.get("IPSW9_RUSAGE_LOG") and sys.argv and sys.argv[0].endswith(".py
         and "/scripts/seismic/" in sys.argv[0]:
     atexit.register(_ipsw9_rusage)
 """
-RULE_OF_SCRIPT = {
-    "simulate": "simulate_seismic", "prepare": "prepare_seismic",
-    "transform_tile": "stransform_tile", "gather": "gather_cube",
-    "peaks_tile": "pick_peaks_tile", "peaks": "pick_peaks",
-    "peak_methods": "compare_peak_methods", "pseudosection": "pseudosection_seismic",
-    "layers_null": "layers_null_tile", "layers": "detect_layers",
-    "sparse_tile": "sparse_tile", "sparse": "sparse_seismic", "summary": "summary_seismic",
-}
+# Rule <step>_seismic runs scripts/seismic/<step>.py (the chapter template); scatter rules:
+TILE_RULES = ("transform_tile_seismic", "peaks_tile_seismic", "layers_null_seismic",
+              "sparse_tile_seismic")
 
 
 def run_chapter(name: str, workdir: Path, cores: int) -> tuple[float, list[str]]:
@@ -133,7 +128,7 @@ def rule_table(log: Path) -> dict[str, dict[str, float]]:
     for line in log.read_text().splitlines():
         rec = json.loads(line)
         stem = Path(rec["argv"][0]).stem
-        rule = RULE_OF_SCRIPT.get(stem, f"{stem}.py")  # a script added later: its own row
+        rule = f"{stem}_seismic"
         r = out[rule]
         r["cpu"] += rec["cpu"]
         r["wall"] += rec["wall"]
@@ -164,7 +159,7 @@ def report(name: str, workdir: Path, wall: float, failed: list[str]) -> None:
     cfg = yaml.safe_load((workdir / "section.yaml").read_text())["seismic"]
     mem = cfg.get("transform", {}).get("memory_mb", 256)
     shape = np.load(res / "seismic" / "image.npy", mmap_mode="r").shape
-    t_tr = table["stransform_tile"]["cpu"]
+    t_tr = table["transform_tile_seismic"]["cpu"]
     print(f"\n## {name}: {shape[0]} x {shape[1]}, wall {wall:.0f} s on the chapter, "
           f"one-pass floor {floor:.2f} CPU s, transform.memory_mb {mem}")
     print("| rule | jobs | CPU s | x transform | x floor | max RSS MB |")
@@ -176,11 +171,11 @@ def report(name: str, workdir: Path, wall: float, failed: list[str]) -> None:
               f"{r['cpu'] / floor:.1f} | {r['rss']:.0f} |")
     if failed:
         print(f"\nFAILED rules (not in the sums): {failed}")
-    peaks = table["pick_peaks_tile"]["cpu"] + table["pick_peaks"]["cpu"]
+    peaks = table["peaks_tile_seismic"]["cpu"] + table["peaks_seismic"]["cpu"]
     total = sum(r["cpu"] for r in table.values())
-    tiles = [r for r in table if r.endswith("_tile")]
+    tiles = [r for r in table if r in TILE_RULES]
     over = [r for r in tiles if table[r]["rss"] > mem]
-    print(f"\npick_peaks (tiles + gather) {peaks:.1f} CPU s = {peaks / t_tr:.2f}x the transform "
+    print(f"\npeaks (tiles + gather) {peaks:.1f} CPU s = {peaks / t_tr:.2f}x the transform "
           f"(goal <= 1.5x), {peaks / floor:.1f}x the floor; whole chapter {total:.1f} CPU s = "
           f"{total / t_tr:.1f}x the transform (goal <= 12x); tile jobs over memory_mb: "
           f"{over or 'none'}")

@@ -31,7 +31,7 @@ img = load_image(sys.argv[1])
 ky, kx = voice_grid(img.shape, 0.25, int(sys.argv[3]), 0.1, int(sys.argv[4]))
 side = write_cube(img, sys.argv[2], ky, kx, memory_mb=float(sys.argv[5]))
 print(json.dumps({"maxrss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
-                  "batch": side["voices_per_batch"], "shape": side["shape"]}))
+                  "batch": side["timing"]["voices_per_batch"], "shape": side["shape"]}))
 """
 
 
@@ -64,7 +64,7 @@ def main(argv: list[str] | None = None) -> int:
         cube = open_cube(cube_path.with_suffix(".json"))
         npix = cube.shape[2] * cube.shape[3]
         t0 = time.perf_counter()
-        ps = peaks_from_cube(cube, 4)
+        ps = peaks_from_cube(cube, 4, method="subtraction", memory_mb=256)
         t_peaks = time.perf_counter() - t0
         t0 = time.perf_counter()
         pseudosection(ps, cube.shape[2:], 6, seed=0)

@@ -20,8 +20,8 @@ default-resources:
 # so each job asks for exactly the cores its rule declares.
 # Per-rule overrides (uncomment), e.g. more cores and memory for the S-transform tiles:
 # set-threads:
-#   stransform_tile: 4
+#   transform_tile_seismic: 4
 # set-resources:
-#   stransform_tile:
+#   transform_tile_seismic:
 #     mem_mb: 8000
 #     runtime: 120

@@ -3,20 +3,14 @@
 from __future__ import annotations
 
 import argparse
-import json
 
 import numpy as np
 
 from ipsw9.claims import write_ledger
 from ipsw9.cli import configure_logging
-from ipsw9.io import read_table, write_json
+from ipsw9.io import read_json, read_table, write_json
 from ipsw9.seismic.claims import chapter_claims, pseudosection_agreement
-from ipsw9.seismic.peaks import PEAK_METHODS_SCHEMA, PEAK_TIMING_SCHEMA
-
-
-def _json(path: str) -> dict:
-    with open(path) as fh:
-        return json.load(fh)
+from ipsw9.seismic.peak_methods import PEAK_METHODS_SCHEMA, PEAK_TIMING_SCHEMA
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -27,23 +21,23 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sparse", required=True)
     ap.add_argument("--image", required=True)
     ap.add_argument("--classes", required=True)
-    ap.add_argument("--units", default=None, help="planted unit labels (.npy), synthetic only")
+    ap.add_argument("--units", nargs="*", default=[], help="planted unit labels (.npy), synthetic")
     ap.add_argument("--data", required=True, choices=["synthetic", "real"])
     ap.add_argument("--agreement", required=True, help="ARI summary (JSON)")
-    ap.add_argument("--out", required=True)
+    ap.add_argument("--claims", required=True)
     args = ap.parse_args(argv)
     log = configure_logging()
     agreement = None
     if args.units:
-        agreement = pseudosection_agreement(np.load(args.classes), np.load(args.units),
+        agreement = pseudosection_agreement(np.load(args.classes), np.load(args.units[0]),
                                             np.load(args.image))
         log.info("ARI: %s", agreement)
     write_json(agreement or {}, args.agreement)
     methods = read_table(args.methods, PEAK_METHODS_SCHEMA).merge(
         read_table(args.methods_timing, PEAK_TIMING_SCHEMA), on="method", how="left")
-    claims = chapter_claims(methods, _json(args.layers),
-                            _json(args.sparse), agreement, data=args.data)
-    write_ledger(claims, args.out, log)
+    claims = chapter_claims(methods, read_json(args.layers), read_json(args.sparse), agreement,
+                            data=args.data)
+    write_ledger(claims, args.claims, log)
     return 0
 
 

@@ -17,11 +17,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--classes", required=True)
     ap.add_argument("--peaks", required=True)
     ap.add_argument("--cube", required=True, help="cube.json (gathered tile index)")
-    ap.add_argument("--out", required=True)
+    ap.add_argument("--html", required=True)
     a = ap.parse_args(argv)
     log = configure_logging()
     data = load_explorer_files(a.image, a.meta, a.classes, a.peaks, a.cube)
-    dec = write_explorer(data, a.out, float(a.params["max_mb"]))
+    dec = write_explorer(data, a.html, float(a.params["max_mb"]))
     log.info("%s Page: %.2f MiB.", dec.describe(), dec.page_bytes / 2**20)
     return 0
 

@@ -2,22 +2,21 @@
 
 Surrogate ``i`` goes to tile ``i mod n_tiles`` and has its own random stream, so the null is the
 same whatever the number of tiles.  Output: ``(n, 6, Ny, Nx)`` float32 (4 peak attributes of
-``attribute_maps``, 2 trace attributes), surrogates in increasing index, and a JSON sidecar.
+``attribute_maps``, 2 trace attributes), surrogates in increasing index, a JSON sidecar (which
+surrogates) and the job's clock.  The peaks are picked as the data's were (``--peak-stats``:
+method and width of the pipeline's pick).
 """
 
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import time
-from pathlib import Path
 
 import numpy as np
 
 from ipsw9.cli import configure_logging, params_arg
-from ipsw9.io import atomic_path, write_json
-from ipsw9.seismic.layers import surrogate_attributes
+from ipsw9.io import read_json, write_json
+from ipsw9.seismic.layers import write_surrogate_maps
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -25,37 +24,28 @@ def main(argv: list[str] | None = None) -> int:
     params_arg(ap)
     ap.add_argument("--image", required=True)
     ap.add_argument("--cube", required=True)
+    ap.add_argument("--peak-stats", required=True, help="peaks_stats.json (how peaks were picked)")
     ap.add_argument("--tile", type=int, required=True)
     ap.add_argument("--n-tiles", type=int, required=True)
-    ap.add_argument("--method", default="subtraction")
-    ap.add_argument("--pick-sig", type=float, default=1.5)
-    ap.add_argument("--memory-mb", type=float, default=256.0)
-    ap.add_argument("--out", required=True)
+    ap.add_argument("--memory-mb", type=float, required=True)
+    ap.add_argument("--maps", required=True)
     ap.add_argument("--stats", required=True)
+    ap.add_argument("--timing", required=True)
     a = ap.parse_args(argv)
     log = configure_logging()
     p = a.params
     img = np.load(a.image).astype(float)
-    cube = json.loads(Path(a.cube).read_text())
-    ky, kx = np.asarray(cube["ky_index"]), np.asarray(cube["kx_index"])
-    mine = list(range(a.tile, p.get("n_surrogates", 19), a.n_tiles))
+    cube = read_json(a.cube)
+    picked = read_json(a.peak_stats)
+    mine = list(range(a.tile, p["n_surrogates"], a.n_tiles))
     t0, c0 = time.perf_counter(), time.process_time()
-    out = Path(a.out)
-    with atomic_path(out) as tmp:
-        mm = np.lib.format.open_memmap(tmp, mode="w+", dtype=np.float32,
-                                       shape=(len(mine), 6, *img.shape))
-        offset = mm.offset
-        del mm  # header on disk; each surrogate goes in by a positioned write
-        with open(tmp, "r+b") as fh:
-            for j, i in enumerate(mine):  # each surrogate is a whole transform + peaks
-                spec, trace = surrogate_attributes(
-                    img, ky, kx, p.get("seed", 2), i, gamma=cube["gamma"], method=a.method,
-                    sig=a.pick_sig, memory_mb=a.memory_mb, workdir=out.parent)
-                block = np.concatenate([spec, trace]).astype(np.float32)
-                os.pwrite(fh.fileno(), memoryview(block).cast("B"), offset + j * block.nbytes)
-                log.info("surrogate %d done", i)
-    write_json({"tile": a.tile, "surrogates": mine, "seconds": time.perf_counter() - t0,
-                "cpu_seconds": time.process_time() - c0}, a.stats)
+    write_surrogate_maps(img, a.maps, np.asarray(cube["ky_index"]), np.asarray(cube["kx_index"]),
+                         mine, seed=p["seed"], gamma=cube["gamma"], method=picked["method"],
+                         sig=picked["pick_sig"], memory_mb=a.memory_mb)
+    write_json({"tile": a.tile, "surrogates": mine}, a.stats)
+    write_json({"seconds": time.perf_counter() - t0, "cpu_seconds": time.process_time() - c0},
+               a.timing)
+    log.info("surrogates %s done", mine)
     return 0
 
 

@@ -1,7 +1,8 @@
 """Scatter: peaks of one row tile of the cube (all voices of those pixels) -> (5, pixels, n) .npy.
 
 Rows of the array: ky, kx, amplitude, sigma, energy_fraction (PeakSet fields); the gather
-writes the table.  No table here keeps the job light (time and memory).
+writes the table.  No table here keeps the job light (time and memory).  The rows picked go to
+``--stats``, the job's clock to ``--timing``.
 """
 
 from __future__ import annotations
@@ -23,26 +24,25 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cube", required=True)
     ap.add_argument("--tile", type=int, required=True)
     ap.add_argument("--n-tiles", type=int, required=True)
-    ap.add_argument("--memory-mb", type=float, default=256.0)
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--stats", required=True)
+    ap.add_argument("--memory-mb", type=float, required=True)
+    ap.add_argument("--peaks", required=True, help="(5, pixels, n_peaks) float64 .npy")
+    ap.add_argument("--stats", required=True, help="rows and pixels of the tile (JSON)")
+    ap.add_argument("--timing", required=True, help="wall and CPU seconds (JSON)")
     a = ap.parse_args(argv)
     log = configure_logging()
     p = a.params
     cube = open_cube(a.cube)
     _, _, ny, nx = cube.shape
     y0, y1 = row_tiles(ny, a.n_tiles)[a.tile]
-    n_peaks = p.get("n_peaks", 4)
     t0, c0 = time.perf_counter(), time.process_time()
     # An eighth of the budget for the block of spectra: the interpreter with numpy, scipy,
     # pandas (ipsw9.io) and numba takes most of it.
-    ps = peaks_from_cube(cube, n_peaks, method=p.get("method", "subtraction"),
-                         gamma=cube.meta["gamma"], sig=p.get("pick_sig", 1.5),
+    ps = peaks_from_cube(cube, p["n_peaks"], method=p["method"], sig=p["pick_sig"],
                          memory_mb=a.memory_mb / 8, rows=(y0, y1))
     dt, cpu = time.perf_counter() - t0, time.process_time() - c0
-    save_npy(np.stack([getattr(ps, f) for f in PEAKSET_FIELDS]), a.out)
-    write_json({"rows": [y0, y1], "pixels": (y1 - y0) * nx, "seconds": dt, "cpu_seconds": cpu},
-               a.stats)
+    save_npy(np.stack([getattr(ps, f) for f in PEAKSET_FIELDS]), a.peaks)
+    write_json({"rows": [y0, y1], "pixels": (y1 - y0) * nx}, a.stats)
+    write_json({"seconds": dt, "cpu_seconds": cpu}, a.timing)
     log.info("tile %d rows %d-%d: %d pixels in %.2f s", a.tile, y0, y1, (y1 - y0) * nx, dt)
     return 0
 

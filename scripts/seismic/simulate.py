@@ -19,9 +19,8 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     log = configure_logging()
     p = a.params
-    sec = simulate_seismic(p.get("shape", [160, 256]), seed=p.get("seed", 0),
-                           snr_db=p.get("snr_db", 10.0), n_units=p.get("n_units", 5),
-                           wavelet_peak=p.get("wavelet_peak", 0.09))
+    sec = simulate_seismic(p["shape"], seed=p["seed"], snr_db=p["snr_db"],
+                           n_units=p["n_units"], wavelet_peak=p["wavelet_peak"])
     save_npy(sec.image.astype("float32"), a.image)
     save_npy(sec.layers, a.layers)
     save_npy(sec.boundaries, a.boundaries)

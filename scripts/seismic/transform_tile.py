@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import json
+from pathlib import Path
 
 import numpy as np
 
 from ipsw9.cli import configure_logging, params_arg
+from ipsw9.io import read_json
 from ipsw9.seismic.stransform import split_voices, voice_grid, write_cube
 
 
@@ -17,25 +18,32 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--image", required=True)
     ap.add_argument("--meta", required=True)
     ap.add_argument("--tile", type=int, required=True)
-    ap.add_argument("--out", required=True, help="tile amplitude .npy (sidecar .json beside it)")
-    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--amp", required=True, help="tile amplitude .npy")
+    ap.add_argument("--side", required=True, help="its sidecar (.json beside it)")
+    ap.add_argument("--phase", nargs="*", default=[], help="tile phase .npy (if phase)")
+    ap.add_argument("--timing", required=True, help="batch size and CPU seconds (JSON)")
+    ap.add_argument("--threads", type=int, required=True)
     a = ap.parse_args(argv)
     log = configure_logging()
     p = a.params
+    amp = Path(a.amp)
+    if Path(a.side) != amp.with_suffix(".json") or (
+            a.phase and Path(a.phase[0]) != amp.with_name(amp.stem + ".phase.npy")):
+        raise ValueError(f"{a.side} / {a.phase}: the cube writes <stem>.json and "
+                         f"<stem>.phase.npy beside {amp}")
     img = np.load(a.image)
-    meta = json.loads(open(a.meta).read())
-    ky, kx = voice_grid(img.shape, p.get("ky_max", 0.25), p.get("n_ky", 41),
-                        p.get("kx_max", 0.1), p.get("n_kx", 9))
-    tiles = split_voices(ky.size, p.get("n_tiles", 4))
+    meta = read_json(a.meta)
+    ky, kx = voice_grid(img.shape, p["ky_max"], p["n_ky"], p["kx_max"], p["n_kx"])
+    tiles = split_voices(ky.size, p["n_tiles"])
     sel = tiles[a.tile]  # empty when there are more tiles than ky voices (gather skips it)
-    side = write_cube(img, a.out, ky[sel], kx, gamma=p.get("gamma", 1.0),
-                      memory_mb=p.get("memory_mb", 256), phase=p.get("phase", False),
-                      sample_interval=meta["sample_interval"], trace_spacing=meta["trace_spacing"],
-                      sample_unit=meta["sample_unit"], workers=a.threads,
+    side = write_cube(img, amp, ky[sel], kx, gamma=p["gamma"], memory_mb=p["memory_mb"],
+                      phase=p["phase"], sample_interval=meta["sample_interval"],
+                      trace_spacing=meta["trace_spacing"], sample_unit=meta["sample_unit"],
+                      workers=a.threads,
                       meta={"image": a.image, "tile": a.tile, "n_tiles": len(tiles)},
-                      y_start=meta.get("y_start", 0.0), x_start=meta.get("x_start", 0.0))
+                      y_start=meta["y_start"], x_start=meta["x_start"], timing_path=a.timing)
     log.info("tile %d: %d x %d voices, batch %d", a.tile, sel.size, kx.size,
-             side["voices_per_batch"])
+             side["timing"]["voices_per_batch"])
     return 0
 
 

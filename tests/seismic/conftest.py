@@ -29,7 +29,30 @@ def explorer_dir(tmp_path_factory):
     ky, kx = voice_grid((ny, nx), 0.25, 9, 0.1, 4)
     (d / "cube").mkdir()
     write_cube(img, d / "cube" / "cube.npy", ky, kx)
-    ps = peaks_from_cube(open_cube(d / "cube" / "cube.json"), n_peaks=3)
+    ps = peaks_from_cube(open_cube(d / "cube" / "cube.json"), 3, method="subtraction",
+                         memory_mb=64)
     frame = ps.to_frame(np.repeat(np.arange(ny), nx), np.tile(np.arange(nx), ny))
     write_table(frame, d / "peaks.parquet", PEAKS_SCHEMA)
     return d
+
+
+@pytest.fixture(scope="session")
+def run_script():
+    """``run_script(chapter, name)``: ``scripts/<chapter>/<name>.py`` imported as a module (its
+    ``main(argv)`` runs the step in-process)."""
+    import importlib.util
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2] / "scripts"
+    cache = {}
+
+    def load(chapter: str, name: str):
+        if (chapter, name) not in cache:
+            path = root / chapter / f"{name}.py"
+            spec = importlib.util.spec_from_file_location(f"{chapter}_{name}_script", path)
+            mod = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(mod)
+            cache[chapter, name] = mod
+        return cache[chapter, name]
+
+    return load

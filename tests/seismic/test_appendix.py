@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from ipsw9.seismic.appendix import full_plane, pick_gaus1_literal, pick_literal, score_literal
-from ipsw9.seismic.peaks import pick_gaus1, planted_spectra
+from ipsw9.seismic.peak_methods import planted_spectra
+from ipsw9.seismic.peaks import pick_gaus1
 
 KY = np.linspace(-0.25, 0.25, 17)
 KX = np.array([0.0, 0.02, 0.05, 0.075, 0.1])
@@ -95,7 +96,7 @@ def test_the_printed_window_is_one_step_off_the_peak():
 
 
 def test_literal_row_scores_like_the_other_methods():
-    row = score_literal(30, KY, KX, seed=1)
+    row = score_literal(30, KY, KX, n_peaks=4, gamma=1.0, seed=1, noise=0.02)
     assert row["method"] == "pick_gaus1_literal" and row["n_spectra"] == 30
     assert 0 <= row["dominant_found_ci_low"] <= row["dominant_found"] <= row[
         "dominant_found_ci_high"] <= 1

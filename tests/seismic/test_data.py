@@ -72,9 +72,9 @@ def test_segy_matches_the_extracted_npy():
 
 
 def test_simulation_is_seeded_and_truth_consistent():
-    a = simulate_seismic((64, 96), seed=3)
-    b = simulate_seismic((64, 96), seed=3)
-    c = simulate_seismic((64, 96), seed=4)
+    a = simulate_seismic((64, 96), seed=3, snr_db=10.0, n_units=5, wavelet_peak=0.09)
+    b = simulate_seismic((64, 96), seed=3, snr_db=10.0, n_units=5, wavelet_peak=0.09)
+    c = simulate_seismic((64, 96), seed=4, snr_db=10.0, n_units=5, wavelet_peak=0.09)
     np.testing.assert_array_equal(a.image, b.image)
     assert not np.array_equal(a.image, c.image)
     np.testing.assert_array_equal(a.boundaries, boundary_mask(a.layers))
@@ -84,8 +84,8 @@ def test_simulation_is_seeded_and_truth_consistent():
 
 
 def test_simulation_snr():
-    clean = simulate_seismic((96, 96), seed=1, snr_db=200)
-    noisy = simulate_seismic((96, 96), seed=1, snr_db=6)
+    clean = simulate_seismic((96, 96), seed=1, snr_db=200, n_units=5, wavelet_peak=0.09)
+    noisy = simulate_seismic((96, 96), seed=1, snr_db=6, n_units=5, wavelet_peak=0.09)
     noise = noisy.image - clean.image
     snr = 10 * np.log10(clean.image.var() / noise.var())
     assert snr == pytest.approx(6, abs=0.3)

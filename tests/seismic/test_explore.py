@@ -267,7 +267,7 @@ def test_explorer_script_writes_a_page_within_the_budget_without_local_paths(exp
         "--params", json.dumps({"max_mb": 1.6}), "--image", str(d / "image.npy"),
         "--meta", str(d / "image.json"), "--classes", str(d / "classes.npy"),
         "--peaks", str(d / "peaks.parquet"), "--cube", str(d / "cube" / "cube.json"),
-        "--out", str(out)]) == 0
+        "--html", str(out)]) == 0
     page = out.read_text()
     assert out.stat().st_size <= 1.6 * 2**20
     assert embedded_data(page)["stride"] > 1

@@ -1,4 +1,4 @@
-"""Peak picking: planted peaks, the appendix's MATLAB pick/gaus1, and the method comparison."""
+"""The pipeline's peak picking: planted peaks, the appendix's MATLAB pick/gaus1, the table."""
 
 from __future__ import annotations
 
@@ -6,21 +6,13 @@ import numpy as np
 import pytest
 
 from ipsw9.io import validate_table
+from ipsw9.seismic.peak_methods import plane_wave_local_spectrum, planted_spectra
 from ipsw9.seismic.peaks import (
-    PEAK_METHODS_SCHEMA,
-    PEAK_TIMING_SCHEMA,
     PEAKS_SCHEMA,
-    compare_methods,
-    derivative_2d,
     dip_degrees,
     gaussian_subtraction,
-    kmeans_peaks,
     peakset_from_frame,
     pick_gaus1,
-    plane_wave_local_spectrum,
-    planted_spectra,
-    score_peaks,
-    slices_1d,
 )
 
 KY = np.linspace(-0.25, 0.25, 51)
@@ -101,22 +93,6 @@ def test_pick_gaus1_matches_its_corrected_loop_reading():
         np.testing.assert_allclose(ps.amplitude[i], ref[:, 2])
 
 
-def test_local_maxima_methods_find_isolated_peaks():
-    spec = _gauss(0.1, 0.04, 1.0, 0.015) + _gauss(-0.15, 0.08, 0.5, 0.015)
-    for fn in (derivative_2d, slices_1d):
-        ps = fn(spec[None], KY, KX, 2)
-        assert ps.ky[0, 0] == pytest.approx(0.1, abs=0.006)
-    km = kmeans_peaks(spec[None], KY, KX, 2)
-    np.testing.assert_allclose(np.sort(km.ky[0]), [-0.15, 0.1], atol=0.01)
-
-
-def test_slices_duplicate_a_single_2d_peak():
-    # One wide 2D peak is a 1D maximum in several kx columns: the chapter's objection.
-    spec = _gauss(0.1, 0.06, 1.0, 0.03)
-    ps = slices_1d(spec[None], KY, KX, 3)
-    assert np.all(np.abs(ps.ky[0] - 0.1) < 0.006)  # three "peaks", all the same ky
-
-
 def test_dip_degrees():
     np.testing.assert_allclose(dip_degrees([0.1, 0.1, -0.1, 0.0], [0.0, 0.1, 0.1, 0.1]),
                                [0.0, -45.0, 45.0, -90.0])
@@ -135,41 +111,3 @@ def test_peaks_table_schema_round_trip():
         validate_table(bad, PEAKS_SCHEMA, "peaks")
 
 
-def test_score_peaks_perfect_and_wrong():
-    _, kt, at = planted_spectra(20, KY, KX, seed=2)
-    from ipsw9.seismic.peaks import PeakSet
-
-    z = np.zeros((20, 3))
-    perfect = PeakSet(kt[:, :, 0], kt[:, :, 1], at, z, z)
-    sc = score_peaks(perfect, kt, at)
-    assert sc["dominant_found"] == sc["secondary_found"] == sc["third_found"] == 1.0
-    assert sc["false_peaks_per_spectrum"] == 0.0
-    wrong = PeakSet(kt[:, :, 0] + 0.2, kt[:, :, 1], at, z, z)
-    assert score_peaks(wrong, kt, at)["dominant_found"] < 0.2
-
-
-def test_comparison_subtraction_beats_the_failed_methods():
-    ky, kx = np.linspace(-0.25, 0.25, 41), np.linspace(0, 0.12, 11)
-    both = compare_methods(150, ky, kx, n_peaks=4, n_lsq=8, seed=3)
-    df = validate_table(both[PEAK_METHODS_SCHEMA.names], PEAK_METHODS_SCHEMA,
-                        "methods").set_index("method")
-    df = df.join(validate_table(both[PEAK_TIMING_SCHEMA.names], PEAK_TIMING_SCHEMA,
-                                "timing").set_index("method"))
-    sub = df.loc["gaussian_subtraction"]
-    assert sub["dominant_found"] >= 0.9
-    for m in ("slices_1d", "derivative_2d"):
-        assert sub["secondary_recall"] > df.loc[m, "secondary_recall"]
-    assert df.loc["lsq_gaussians", "us_per_pixel"] > 10 * sub["us_per_pixel"]
-
-
-def test_wilson_interval_contains_perfect_and_zero_rates():
-    """20/20 gave an upper bound of 0.9999999999999999 < 1.0 and a negative error bar (issue 11)."""
-    from statsmodels.stats.proportion import proportion_confint
-
-    from ipsw9.seismic.peaks import wilson_interval
-
-    for k, n in ((20, 20), (0, 20), (7, 20), (1, 1), (399, 400)):
-        lo, hi = wilson_interval(k / n, n)
-        ref_lo, ref_hi = proportion_confint(k, n, method="wilson")
-        assert 0.0 <= lo <= k / n <= hi <= 1.0
-        assert lo == pytest.approx(ref_lo, abs=1e-12) and hi == pytest.approx(ref_hi, abs=1e-12)

@@ -8,13 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ipsw9.seismic.peaks import (
-    PeakSet,
-    gaussian_subtraction,
-    peaks_from_cube,
-    planted_spectra,
-    row_tiles,
-)
+from ipsw9.seismic.peak_methods import planted_spectra
+from ipsw9.seismic.peaks import PeakSet, gaussian_subtraction, peaks_from_cube, row_tiles
 from ipsw9.seismic.peaks_fast import HAVE_NUMBA, gaussian_subtraction_fast
 from ipsw9.seismic.stransform import open_cube, voice_grid, write_cube
 
@@ -97,12 +92,12 @@ def f3_crop_cube(tmp_path_factory):
 @needs_numba
 def test_fast_equals_numpy_on_f3_crop_and_tiles_concatenate(f3_crop_cube):
     cube = f3_crop_cube
-    ref = peaks_from_cube(cube, 4, engine="numpy")
-    fast = peaks_from_cube(cube, 4, rows_per_block=7)
+    ref = peaks_from_cube(cube, 4, method="subtraction", memory_mb=64, engine="numpy")
+    fast = peaks_from_cube(cube, 4, method="subtraction", memory_mb=64, rows_per_block=7)
     ok = _agree(ref, fast)
     assert ok.mean() >= 0.999, f"{(~ok).sum()} of {ok.size} F3 pixels differ"
     # Row tiles (the scatter jobs) put back together give the whole picture, pixel for pixel.
-    parts = [peaks_from_cube(cube, 4, rows=r) for r in row_tiles(cube.shape[2], 3)]
+    parts = [peaks_from_cube(cube, 4, method="subtraction", memory_mb=64, rows=r) for r in row_tiles(cube.shape[2], 3)]
     for f in FIELDS:
         np.testing.assert_array_equal(np.concatenate([getattr(p, f) for p in parts]),
                                       getattr(fast, f))

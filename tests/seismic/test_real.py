@@ -47,7 +47,7 @@ def test_real_crop_cube_peaks_and_classes(tmp_path, name, section):
     # The cube on disk equals the in-memory transform at a pixel.
     np.testing.assert_allclose(cube.pixel(40, 60), np.abs(stransform2d(img, ky, kx)[:, :, 40, 60]),
                                rtol=1e-4, atol=1e-5 * np.abs(img).max())
-    ps = peaks_from_cube(cube, 3)
+    ps = peaks_from_cube(cube, 3, method="subtraction", memory_mb=64)
     assert ps.amplitude.shape == (img.size, 3)
     assert np.all(np.diff(ps.amplitude, axis=1) <= 1e-6 * ps.amplitude[:, :1])  # ranked
     # Stacked sections: the dominant wavenumber lies in the seismic band, mostly sub-horizontal.

@@ -31,7 +31,7 @@ def test_interpolated_amplitudes_close_and_storage_smaller():
     full = np.abs(stransform2d(img, ky, kx))
     approx = sparse_stransform2d(img, ky, kx)
     assert np.abs(full - approx).max() < 0.1 * full.max()
-    assert redundancy(img.shape, ky, kx)["ratio"] > 2
+    assert redundancy(img.shape, ky, kx, 1.0, n_sd=5.0)["ratio"] > 2
 
 
 def test_interpolation_matrix_rows_sum_to_one_and_reproduce_samples():
@@ -50,7 +50,8 @@ def test_streamed_tile_equals_in_memory_band_limited_voices(tmp_path):
     ky, kx = np.array([-8, -3, 0, 5, 9]), np.array([0, 2, 5])
     write_cube(img, tmp_path / "full.npy", ky, kx, memory_mb=64)
     full = np.load(tmp_path / "full.npy", mmap_mode="r")
-    res = write_sparse_tile(img, tmp_path / "sparse.npy", ky, kx, full)
+    res = write_sparse_tile(img, tmp_path / "sparse.npy", ky, kx, full, 1.0,
+                            n_sd=5.0)
     got = np.load(tmp_path / "sparse.npy")
     want = sparse_stransform2d(img, ky, kx)
     np.testing.assert_allclose(got, want, rtol=1e-4, atol=1e-5 * want.max())

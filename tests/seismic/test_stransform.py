@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ipsw9.seismic.peaks import plane_wave_local_spectrum
+from ipsw9.seismic.peak_methods import plane_wave_local_spectrum
 from ipsw9.seismic.stransform import (
     open_cube,
     split_voices,

@@ -21,6 +21,25 @@ seismic:
     The 2D S-transform (3.1) of a seismic section into a cube of local spectra, spectral peaks by
     Gaussian subtraction and the methods the workshop compared, a classified pseudosection, and
     layer/edge detection tested against a surrogate null.
+  figures:
+    fig_3_2_local_spectrum:
+      title: "Figure 3.2: a local spectrum"
+      subcategory: "3.3 Local spectra"
+    fig_3_3_subtraction:
+      title: "Figure 3.3: Gaussian subtraction"
+      subcategory: "3.4 Spectral peaks"
+    fig_peak_methods:
+      title: "Peak methods on planted spectra"
+      subcategory: "3.4 Spectral peaks"
+    fig_pseudosection:
+      title: "Pseudosection"
+      subcategory: "3.2 Pseudosection"
+    fig_layers:
+      title: "Layer and edge detection"
+      subcategory: "3.5 Edge detection"
+    fig_sparse:
+      title: "Band-limited voices"
+      subcategory: "3.6 Computing the transform"
 equity:
   category: "4 Equity ranking"
   title: "Chapter 4 — Adaptive statistical evaluation tools for equity ranking models"

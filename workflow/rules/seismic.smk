@@ -1,12 +1,23 @@
 # Chapter 3: seismic image analysis using local spectra (S-transform cube, peaks, pseudosection,
-# layers).  The S-transform voices are scattered over n_tiles jobs and gathered into one cube.
+# layers).  The S-transform voices are scattered over n_tiles jobs and gathered into one cube;
+# the peaks, the layer test's surrogates and the band-limited voices scatter over tiles too.
+# Timings go to <output>.timing.json files beside the outputs, so every other output is the
+# same bytes run after run.
 
 SEIS = config["seismic"]
 SEIS_OUT = f"{RESULTS}/seismic"
-SEIS_FIG = f"{SEIS_OUT}/figures"
 SEIS_SYNTH = SEIS["image"] is None
 SEIS_TILES = list(range(SEIS["transform"]["n_tiles"]))
-SEIS_CAT = "3 Seismic local spectra"
+SEIS_RAW = SEIS["image"] if not SEIS_SYNTH else f"{SEIS_OUT}/synthetic/section.npy"
+SEIS_MB = SEIS["transform"]["memory_mb"]
+# Tile jobs: their data buffers are sized to transform.memory_mb; the interpreter with numpy,
+# scipy, pandas and numba adds its own (benchmarks/seismic_chapter.py measures each job's RSS).
+SEIS_TILE_MB = int(SEIS_MB * 1.2)
+
+
+def seis_tiles(pattern):
+    """``pattern`` (with ``{tile}``) for every tile, in tile order."""
+    return expand(pattern, tile=SEIS_TILES)
 
 
 wildcard_constraints:
@@ -21,36 +32,33 @@ rule simulate_seismic:
         boundaries=f"{SEIS_OUT}/synthetic/truth_boundaries.npy",
         truth=f"{SEIS_OUT}/synthetic/truth.json",
     log:
-        f"{LOGS}/seismic/simulate_seismic.log",
+        log_path("seismic", "simulate_seismic"),
     benchmark:
-        f"{BENCH}/seismic/simulate_seismic.tsv"
-    threads: 1
+        bench_path("seismic", "simulate_seismic")
     resources:
         mem_mb=500,
     params:
-        run=legacy_step("seismic/simulate.py"),
+        run=step("seismic/simulate.py"),
         cfg=as_json(SEIS["simulate"]),
     shell:
-        "{params.run} --params {params.cfg:q} --image {output.image} --layers {output.layers}"
-        " --boundaries {output.boundaries} --truth {output.truth} > {log} 2>&1"
+        "{params.run} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule prepare_seismic:
-    """Load (.npy / SEG-Y), crop, decimate and validate the section."""
+    """Load (.npy / SEG-Y / OpendTect ASCII), crop, decimate and validate the section."""
     input:
-        image=SEIS["image"] if not SEIS_SYNTH else f"{SEIS_OUT}/synthetic/section.npy",
+        image=SEIS_RAW,
     output:
-        image=f"{SEIS_OUT}/image.npy",
+        section=f"{SEIS_OUT}/image.npy",
         meta=f"{SEIS_OUT}/image.json",
     log:
-        f"{LOGS}/seismic/prepare_seismic.log",
+        log_path("seismic", "prepare_seismic"),
     benchmark:
-        f"{BENCH}/seismic/prepare_seismic.tsv"
-    threads: 1
+        bench_path("seismic", "prepare_seismic")
     resources:
         mem_mb=1000,
     params:
-        run=reading([SEIS["image"]], legacy_step("seismic/prepare.py")),
+        run=reading([SEIS["image"]], step("seismic/prepare.py")),
         cfg=as_json(
             {
                 k: SEIS[k]
@@ -59,377 +67,377 @@ rule prepare_seismic:
         ),
         synth="--synthetic" if SEIS_SYNTH else "",
     shell:
-        "{params.run} --params {params.cfg:q} --image {input.image:q} {params.synth}"
-        " --out {output.image} --meta {output.meta} > {log} 2>&1"
+        "{params.run} --params {params.cfg:q} {params.synth} > {log} 2>&1"
 
 
-rule stransform_tile:
+rule transform_tile_seismic:
     """Scatter: one tile of ky voices of the S-transform, streamed to a float32 .npy cube."""
     input:
-        image=f"{SEIS_OUT}/image.npy",
-        meta=f"{SEIS_OUT}/image.json",
+        image=rules.prepare_seismic.output.section,
+        meta=rules.prepare_seismic.output.meta,
     output:
         amp=f"{SEIS_OUT}/cube/tile_{{tile}}.npy",
         side=f"{SEIS_OUT}/cube/tile_{{tile}}.json",
+        timing=f"{SEIS_OUT}/cube/tile_{{tile}}.timing.json",
         phase=[f"{SEIS_OUT}/cube/tile_{{tile}}.phase.npy"] if SEIS["transform"]["phase"] else [],
     log:
-        f"{LOGS}/seismic/stransform_tile_{{tile}}.log",
+        log_path("seismic", "transform_tile_seismic_{tile}"),
     benchmark:
-        f"{BENCH}/seismic/stransform_tile_{{tile}}.tsv"
-    threads: 1
+        bench_path("seismic", "transform_tile_seismic_{tile}")
     resources:
-        mem_mb=int(SEIS["transform"]["memory_mb"] * 1.2),
+        mem_mb=SEIS_TILE_MB,
     params:
-        run=legacy_step("seismic/transform_tile.py"),
+        run=step("seismic/transform_tile.py"),
         cfg=as_json(SEIS["transform"]),
     shell:
-        "{params.run} --params {params.cfg:q} --image {input.image} --meta {input.meta}"
-        " --tile {wildcards.tile} --threads {threads} --out {output.amp} > {log} 2>&1"
+        "{params.run} --params {params.cfg:q} --tile {wildcards.tile} --threads {threads}"
+        " > {log} 2>&1"
 
 
-rule gather_cube:
+rule gather_seismic:
     """Gather: index the tiles as one cube (nothing copied)."""
     input:
-        amps=expand(f"{SEIS_OUT}/cube/tile_{{tile}}.npy", tile=SEIS_TILES),
-        sides=expand(f"{SEIS_OUT}/cube/tile_{{tile}}.json", tile=SEIS_TILES),
+        sides=seis_tiles(rules.transform_tile_seismic.output.side),
     output:
         cube=f"{SEIS_OUT}/cube/cube.json",
     log:
-        f"{LOGS}/seismic/gather_cube.log",
+        log_path("seismic", "gather_seismic"),
     benchmark:
-        f"{BENCH}/seismic/gather_cube.tsv"
-    threads: 1
+        bench_path("seismic", "gather_seismic")
     resources:
         mem_mb=200,
     params:
-        run=legacy_step("seismic/gather.py"),
+        run=step("seismic/gather.py"),
     shell:
-        "{params.run} --tiles {input.sides} --out {output.cube} > {log} 2>&1"
+        "{params.run} > {log} 2>&1"
 
 
-rule pick_peaks_tile:
+rule peaks_tile_seismic:
     """Scatter: Gaussian subtraction (or the appendix's pick) at every pixel of one row tile."""
     input:
-        cube=f"{SEIS_OUT}/cube/cube.json",
-        amps=expand(f"{SEIS_OUT}/cube/tile_{{tile}}.npy", tile=SEIS_TILES),
+        cube=rules.gather_seismic.output.cube,
+        amps=seis_tiles(rules.transform_tile_seismic.output.amp),
     output:
         peaks=temp(f"{SEIS_OUT}/peaks/tile_{{tile}}.npy"),
         stats=f"{SEIS_OUT}/peaks/tile_{{tile}}.json",
+        timing=f"{SEIS_OUT}/peaks/tile_{{tile}}.timing.json",
     log:
-        f"{LOGS}/seismic/pick_peaks_tile_{{tile}}.log",
+        log_path("seismic", "peaks_tile_seismic_{tile}"),
     benchmark:
-        f"{BENCH}/seismic/pick_peaks_tile_{{tile}}.tsv"
-    threads: 1
+        bench_path("seismic", "peaks_tile_seismic_{tile}")
     resources:
-        mem_mb=int(SEIS["transform"]["memory_mb"] * 1.2),
+        mem_mb=SEIS_TILE_MB,
     params:
-        run=legacy_step("seismic/peaks_tile.py"),
+        run=step("seismic/peaks_tile.py", skip=("amps",)),
         cfg=as_json(SEIS["peaks"]),
         n_tiles=len(SEIS_TILES),
-        memory_mb=SEIS["transform"]["memory_mb"],
+        memory_mb=SEIS_MB,
     shell:
-        "{params.run} --params {params.cfg:q} --cube {input.cube} --tile {wildcards.tile}"
-        " --n-tiles {params.n_tiles} --memory-mb {params.memory_mb} --out {output.peaks}"
-        " --stats {output.stats} > {log} 2>&1"
+        "{params.run} --params {params.cfg:q} --tile {wildcards.tile}"
+        " --n-tiles {params.n_tiles} --memory-mb {params.memory_mb} > {log} 2>&1"
 
 
-rule pick_peaks:
-    """Gather the row tiles' peaks -> peaks.parquet; Figures 3.2 and 3.3."""
+rule peaks_seismic:
+    """Gather the row tiles' peaks -> peaks.parquet; the example pixel of Figures 3.2 and 3.3."""
     input:
-        cube=f"{SEIS_OUT}/cube/cube.json",
-        amps=expand(f"{SEIS_OUT}/cube/tile_{{tile}}.npy", tile=SEIS_TILES),
-        tiles=expand(f"{SEIS_OUT}/peaks/tile_{{tile}}.npy", tile=SEIS_TILES),
-        tile_stats=expand(f"{SEIS_OUT}/peaks/tile_{{tile}}.json", tile=SEIS_TILES),
-        meta=f"{SEIS_OUT}/image.json",
+        cube=rules.gather_seismic.output.cube,
+        amps=seis_tiles(rules.transform_tile_seismic.output.amp),
+        tiles=seis_tiles(rules.peaks_tile_seismic.output.peaks),
+        tile_stats=seis_tiles(rules.peaks_tile_seismic.output.stats),
+        tile_timings=seis_tiles(rules.peaks_tile_seismic.output.timing),
     output:
         peaks=f"{SEIS_OUT}/peaks.parquet",
         stats=f"{SEIS_OUT}/peaks_stats.json",
-        fig_spectrum=report(
-            f"{SEIS_FIG}/fig_3_2_local_spectrum.png",
-            caption="../report/seismic/fig_3_2_local_spectrum.rst",
-            category=SEIS_CAT,
-        ),
-        fig_subtraction=report(
-            f"{SEIS_FIG}/fig_3_3_subtraction.png",
-            caption="../report/seismic/fig_3_3_subtraction.rst",
-            category=SEIS_CAT,
-        ),
+        timing=f"{SEIS_OUT}/peaks.timing.json",
+        example=f"{SEIS_OUT}/peaks_example.json",
     log:
-        f"{LOGS}/seismic/pick_peaks.log",
+        log_path("seismic", "peaks_seismic"),
     benchmark:
-        f"{BENCH}/seismic/pick_peaks.tsv"
-    threads: 1
+        bench_path("seismic", "peaks_seismic")
     resources:
         mem_mb=1000,
     params:
-        run=legacy_step("seismic/peaks.py"),
+        run=step("seismic/peaks.py", skip=("amps",)),
         cfg=as_json(SEIS["peaks"]),
     shell:
-        "{params.run} --params {params.cfg:q} --cube {input.cube} --tiles {input.tiles}"
-        " --tile-stats {input.tile_stats} --meta {input.meta}"
-        " --out {output.peaks} --stats {output.stats} --fig-spectrum {output.fig_spectrum}"
-        " --fig-subtraction {output.fig_subtraction} > {log} 2>&1"
+        "{params.run} --params {params.cfg:q} > {log} 2>&1"
 
 
-rule compare_peak_methods:
+rule peak_methods_seismic:
     """Section 3.4's comparison of peak methods on planted spectra (same voice grid)."""
     input:
-        cube=f"{SEIS_OUT}/cube/cube.json",
+        cube=rules.gather_seismic.output.cube,
     output:
         table=f"{SEIS_OUT}/peak_methods.parquet",
         timing=f"{SEIS_OUT}/peak_methods_timing.parquet",
         html=report(
             f"{SEIS_OUT}/peak_methods.html",
             caption="../report/seismic/peak_methods_table.rst",
-            category=SEIS_CAT,
-        ),
-        fig=report(
-            f"{SEIS_FIG}/fig_peak_methods.png",
-            caption="../report/seismic/fig_peak_methods.rst",
-            category=SEIS_CAT,
+            category=REPORT_CHAPTERS["seismic"]["category"],
         ),
     log:
-        f"{LOGS}/seismic/compare_peak_methods.log",
+        log_path("seismic", "peak_methods_seismic"),
     benchmark:
-        f"{BENCH}/seismic/compare_peak_methods.tsv"
-    threads: 1
+        bench_path("seismic", "peak_methods_seismic")
     resources:
         mem_mb=1000,
     params:
-        run=legacy_step("seismic/peak_methods.py"),
+        run=step("seismic/peak_methods.py"),
         cfg=as_json(SEIS["comparison"]),
         n_peaks=SEIS["peaks"]["n_peaks"],
     shell:
-        "{params.run} --params {params.cfg:q} --cube {input.cube} --n-peaks {params.n_peaks}"
-        " --out {output.table} --timing {output.timing} --html {output.html} --fig {output.fig}"
-        " > {log} 2>&1"
+        "{params.run} --params {params.cfg:q} --n-peaks {params.n_peaks} > {log} 2>&1"
 
 
 rule pseudosection_seismic:
     """k-means classes of every pixel from its peak features."""
     input:
-        image=f"{SEIS_OUT}/image.npy",
-        meta=f"{SEIS_OUT}/image.json",
-        peaks=f"{SEIS_OUT}/peaks.parquet",
+        meta=rules.prepare_seismic.output.meta,
+        peaks=rules.peaks_seismic.output.peaks,
     output:
         classes=f"{SEIS_OUT}/classes.npy",
         stats=f"{SEIS_OUT}/classes_stats.json",
-        fig=report(
-            f"{SEIS_FIG}/fig_pseudosection.png",
-            caption="../report/seismic/fig_pseudosection.rst",
-            category=SEIS_CAT,
-        ),
+        timing=f"{SEIS_OUT}/classes.timing.json",
     log:
-        f"{LOGS}/seismic/pseudosection_seismic.log",
+        log_path("seismic", "pseudosection_seismic"),
     benchmark:
-        f"{BENCH}/seismic/pseudosection_seismic.tsv"
-    threads: 1
-    resources:
-        mem_mb=1000,
-    params:
-        run=legacy_step("seismic/pseudosection.py"),
-        cfg=as_json(SEIS["classes"]),
-    shell:
-        "{params.run} --params {params.cfg:q} --image {input.image} --meta {input.meta}"
-        " --peaks {input.peaks} --out {output.classes} --stats {output.stats}"
-        " --fig {output.fig} > {log} 2>&1"
-
-
-rule layers_null_tile:
-    """Scatter: phase-randomised surrogates i = tile, tile + n_tiles, ... (transform + peaks each)."""
-    input:
-        image=f"{SEIS_OUT}/image.npy",
-        cube=f"{SEIS_OUT}/cube/cube.json",
-    output:
-        maps=temp(f"{SEIS_OUT}/layers_null/tile_{{tile}}.npy"),
-        stats=f"{SEIS_OUT}/layers_null/tile_{{tile}}.json",
-    log:
-        f"{LOGS}/seismic/layers_null_tile_{{tile}}.log",
-    benchmark:
-        f"{BENCH}/seismic/layers_null_tile_{{tile}}.tsv"
-    threads: 1
-    resources:
-        mem_mb=int(SEIS["transform"]["memory_mb"] * 1.2),
-    params:
-        run=legacy_step("seismic/layers_null.py"),
-        cfg=as_json(SEIS["layers"]),
-        method=SEIS["peaks"]["method"],
-        sig=SEIS["peaks"]["pick_sig"],
-        n_tiles=len(SEIS_TILES),
-        memory_mb=SEIS["transform"]["memory_mb"],
-    shell:
-        "{params.run} --params {params.cfg:q} --image {input.image} --cube {input.cube}"
-        " --tile {wildcards.tile} --n-tiles {params.n_tiles} --method {params.method}"
-        " --pick-sig {params.sig} --memory-mb {params.memory_mb} --out {output.maps}"
-        " --stats {output.stats} > {log} 2>&1"
-
-
-rule detect_layers:
-    """Gather: edge/layer detection against the surrogates; scored on synthetic truth."""
-    input:
-        image=f"{SEIS_OUT}/image.npy",
-        peaks=f"{SEIS_OUT}/peaks.parquet",
-        nulls=expand(f"{SEIS_OUT}/layers_null/tile_{{tile}}.npy", tile=SEIS_TILES),
-        truth=[f"{SEIS_OUT}/synthetic/truth_boundaries.npy"] if SEIS_SYNTH else [],
-    output:
-        boundaries=f"{SEIS_OUT}/boundaries.npy",
-        stats=f"{SEIS_OUT}/layers.json",
-        fig=report(
-            f"{SEIS_FIG}/fig_layers.png",
-            caption="../report/seismic/fig_layers.rst",
-            category=SEIS_CAT,
-        ),
-    log:
-        f"{LOGS}/seismic/detect_layers.log",
-    benchmark:
-        f"{BENCH}/seismic/detect_layers.tsv"
-    threads: 1
+        bench_path("seismic", "pseudosection_seismic")
     resources:
         mem_mb=2000,
     params:
-        run=legacy_step("seismic/layers.py"),
-        cfg=as_json(SEIS["layers"]),
-        truth=lambda wildcards, input: f"--truth {input.truth}" if input.truth else "",
+        run=step("seismic/pseudosection.py"),
+        cfg=as_json(SEIS["classes"]),
     shell:
-        "{params.run} --params {params.cfg:q} --image {input.image} --peaks {input.peaks}"
-        " --nulls {input.nulls} {params.truth}"
-        " --out {output.boundaries} --stats {output.stats} --fig {output.fig} > {log} 2>&1"
+        "{params.run} --params {params.cfg:q} > {log} 2>&1"
 
 
-rule sparse_tile:
+rule layers_null_seismic:
+    """Scatter: phase-randomised surrogates i = tile, tile + n_tiles, ... (transform + peaks each)."""
+    input:
+        image=rules.prepare_seismic.output.section,
+        cube=rules.gather_seismic.output.cube,
+        peak_stats=rules.peaks_seismic.output.stats,
+    output:
+        maps=temp(f"{SEIS_OUT}/layers_null/tile_{{tile}}.npy"),
+        stats=f"{SEIS_OUT}/layers_null/tile_{{tile}}.json",
+        timing=f"{SEIS_OUT}/layers_null/tile_{{tile}}.timing.json",
+    log:
+        log_path("seismic", "layers_null_seismic_{tile}"),
+    benchmark:
+        bench_path("seismic", "layers_null_seismic_{tile}")
+    resources:
+        mem_mb=SEIS_TILE_MB,
+    params:
+        run=step("seismic/layers_null.py"),
+        cfg=as_json(SEIS["layers"]),
+        n_tiles=len(SEIS_TILES),
+        memory_mb=SEIS_MB,
+    shell:
+        "{params.run} --params {params.cfg:q} --tile {wildcards.tile}"
+        " --n-tiles {params.n_tiles} --memory-mb {params.memory_mb} > {log} 2>&1"
+
+
+rule layers_seismic:
+    """Gather: edge/layer detection against the surrogates; scored on synthetic truth."""
+    input:
+        image=rules.prepare_seismic.output.section,
+        peaks=rules.peaks_seismic.output.peaks,
+        nulls=seis_tiles(rules.layers_null_seismic.output.maps),
+        truth=[rules.simulate_seismic.output.boundaries] if SEIS_SYNTH else [],
+    output:
+        boundaries=f"{SEIS_OUT}/boundaries.npy",
+        stats=f"{SEIS_OUT}/layers.json",
+        contrast=f"{SEIS_OUT}/layers_contrast.npy",
+    log:
+        log_path("seismic", "layers_seismic"),
+    benchmark:
+        bench_path("seismic", "layers_seismic")
+    resources:
+        mem_mb=2000,
+    params:
+        run=step("seismic/layers.py"),
+        cfg=as_json(SEIS["layers"]),
+    shell:
+        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+
+
+rule sparse_tile_seismic:
     """Scatter, issue 3: band-limited voices of one ky tile beside the transform's tile."""
     input:
-        image=f"{SEIS_OUT}/image.npy",
-        full=f"{SEIS_OUT}/cube/tile_{{tile}}.json",
-        amp=f"{SEIS_OUT}/cube/tile_{{tile}}.npy",
+        image=rules.prepare_seismic.output.section,
+        full_side=rules.transform_tile_seismic.output.side,
+        full_amp=rules.transform_tile_seismic.output.amp,
     output:
         amp=temp(f"{SEIS_OUT}/sparse/tile_{{tile}}.npy"),
         side=temp(f"{SEIS_OUT}/sparse/tile_{{tile}}.json"),
+        timing=f"{SEIS_OUT}/sparse/tile_{{tile}}.timing.json",
     log:
-        f"{LOGS}/seismic/sparse_tile_{{tile}}.log",
+        log_path("seismic", "sparse_tile_seismic_{tile}"),
     benchmark:
-        f"{BENCH}/seismic/sparse_tile_{{tile}}.tsv"
-    threads: 1
+        bench_path("seismic", "sparse_tile_seismic_{tile}")
     resources:
-        mem_mb=int(SEIS["transform"]["memory_mb"] * 1.2),
+        mem_mb=SEIS_TILE_MB,
     params:
-        run=legacy_step("seismic/sparse_tile.py"),
+        run=step("seismic/sparse_tile.py"),
         cfg=as_json(SEIS["sparse"]),
     shell:
-        "{params.run} --params {params.cfg:q} --image {input.image} --full {input.full}"
-        " --out {output.amp} > {log} 2>&1"
+        "{params.run} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule sparse_seismic:
     """Gather, issue 3: band-limited (non-redundant) voices vs the full cube."""
     input:
-        image=f"{SEIS_OUT}/image.npy",
-        meta=f"{SEIS_OUT}/image.json",
-        cube=f"{SEIS_OUT}/cube/cube.json",
-        peaks=f"{SEIS_OUT}/peaks.parquet",
-        amps=expand(f"{SEIS_OUT}/sparse/tile_{{tile}}.npy", tile=SEIS_TILES),
-        sides=expand(f"{SEIS_OUT}/sparse/tile_{{tile}}.json", tile=SEIS_TILES),
+        meta=rules.prepare_seismic.output.meta,
+        peaks=rules.peaks_seismic.output.peaks,
+        amps=seis_tiles(rules.sparse_tile_seismic.output.amp),
+        sides=seis_tiles(rules.sparse_tile_seismic.output.side),
+        timings=seis_tiles(rules.sparse_tile_seismic.output.timing),
+        full_timings=seis_tiles(rules.transform_tile_seismic.output.timing),
     output:
         stats=f"{SEIS_OUT}/sparse.json",
+        timing=f"{SEIS_OUT}/sparse.timing.json",
         index=temp(f"{SEIS_OUT}/sparse_cube.json"),
-        fig=report(
-            f"{SEIS_FIG}/fig_sparse.png",
-            caption="../report/seismic/fig_sparse.rst",
-            category=SEIS_CAT,
-        ),
+        dominant=f"{SEIS_OUT}/sparse_dominant.npy",
     log:
-        f"{LOGS}/seismic/sparse_seismic.log",
+        log_path("seismic", "sparse_seismic"),
     benchmark:
-        f"{BENCH}/seismic/sparse_seismic.tsv"
-    threads: 1
+        bench_path("seismic", "sparse_seismic")
     resources:
         mem_mb=2000,
     params:
-        run=legacy_step("seismic/sparse.py"),
+        run=step("seismic/sparse.py", skip=("amps",)),
         cfg=as_json(SEIS["sparse"]),
-        memory_mb=SEIS["transform"]["memory_mb"],
+        memory_mb=SEIS_MB,
     shell:
-        "{params.run} --params {params.cfg:q} --image {input.image} --meta {input.meta}"
-        " --cube {input.cube} --tiles {input.sides} --peaks {input.peaks}"
-        " --memory-mb {params.memory_mb} --out {output.stats} --fig {output.fig} > {log} 2>&1"
+        "{params.run} --params {params.cfg:q} --memory-mb {params.memory_mb} > {log} 2>&1"
+
+
+rule figures_seismic:
+    """The chapter's figures (3.2, 3.3 and the issues') from the compute steps' outputs."""
+    input:
+        image=rules.prepare_seismic.output.section,
+        meta=rules.prepare_seismic.output.meta,
+        example=rules.peaks_seismic.output.example,
+        methods=rules.peak_methods_seismic.output.table,
+        methods_timing=rules.peak_methods_seismic.output.timing,
+        peaks=rules.peaks_seismic.output.peaks,
+        classes=rules.pseudosection_seismic.output.classes,
+        layers=rules.layers_seismic.output.stats,
+        contrast=rules.layers_seismic.output.contrast,
+        boundaries=rules.layers_seismic.output.boundaries,
+        truth=[rules.simulate_seismic.output.boundaries] if SEIS_SYNTH else [],
+        dominant=rules.sparse_seismic.output.dominant,
+        sparse=rules.sparse_seismic.output.stats,
+        sparse_timing=rules.sparse_seismic.output.timing,
+    output:
+        fig_spectrum=figure("seismic", "fig_3_2_local_spectrum"),
+        fig_subtraction=figure("seismic", "fig_3_3_subtraction"),
+        fig_methods=figure("seismic", "fig_peak_methods"),
+        fig_pseudosection=figure("seismic", "fig_pseudosection"),
+        fig_layers=figure("seismic", "fig_layers"),
+        fig_sparse=figure("seismic", "fig_sparse"),
+    log:
+        log_path("seismic", "figures_seismic"),
+    benchmark:
+        bench_path("seismic", "figures_seismic")
+    resources:
+        mem_mb=1500,
+    params:
+        run=step("seismic/figures.py"),
+    shell:
+        "{params.run} > {log} 2>&1"
 
 
 rule summary_seismic:
     """results/seismic/summary.json with provenance."""
     input:
-        src=SEIS["image"] if not SEIS_SYNTH else f"{SEIS_OUT}/synthetic/section.npy",
-        meta=f"{SEIS_OUT}/image.json",
-        cube=f"{SEIS_OUT}/cube/cube.json",
-        peaks=f"{SEIS_OUT}/peaks_stats.json",
-        methods=f"{SEIS_OUT}/peak_methods.parquet",
-        classes=f"{SEIS_OUT}/classes_stats.json",
-        layers=f"{SEIS_OUT}/layers.json",
-        sparse=f"{SEIS_OUT}/sparse.json",
+        inputs=SEIS_RAW,
+        meta=rules.prepare_seismic.output.meta,
+        cube=rules.gather_seismic.output.cube,
+        methods=rules.peak_methods_seismic.output.table,
+        layers=rules.layers_seismic.output.stats,
+        sparse=rules.sparse_seismic.output.stats,
     output:
         summary=f"{SEIS_OUT}/summary.json",
     log:
-        f"{LOGS}/seismic/summary_seismic.log",
+        log_path("seismic", "summary_seismic"),
     benchmark:
-        f"{BENCH}/seismic/summary_seismic.tsv"
-    threads: 1
+        bench_path("seismic", "summary_seismic")
     resources:
         mem_mb=500,
     params:
-        run=reading([SEIS["image"]], legacy_step("seismic/summary.py")),
+        run=reading([SEIS["image"]], step("seismic/summary.py")),
         cfg=as_json(SEIS),
     shell:
-        "{params.run} --params {params.cfg:q} --meta {input.meta} --cube {input.cube}"
-        " --peak-stats {input.peaks} --methods {input.methods}"
-        " --classes {input.classes}"
-        " --layers {input.layers} --sparse {input.sparse} --inputs {input.src:q}"
-        " --out {output.summary} > {log} 2>&1"
+        "{params.run} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule claims_seismic:
     """Chapter 3's claims ledger; the pseudosection's adjusted Rand index on planted units."""
     input:
-        methods=f"{SEIS_OUT}/peak_methods.parquet",
-        methods_timing=f"{SEIS_OUT}/peak_methods_timing.parquet",
-        layers=f"{SEIS_OUT}/layers.json",
-        sparse=f"{SEIS_OUT}/sparse.json",
-        image=f"{SEIS_OUT}/image.npy",
-        classes=f"{SEIS_OUT}/classes.npy",
-        units=[f"{SEIS_OUT}/synthetic/truth_layers.npy"] if SEIS_SYNTH else [],
+        methods=rules.peak_methods_seismic.output.table,
+        methods_timing=rules.peak_methods_seismic.output.timing,
+        layers=rules.layers_seismic.output.stats,
+        sparse=rules.sparse_seismic.output.stats,
+        image=rules.prepare_seismic.output.section,
+        classes=rules.pseudosection_seismic.output.classes,
+        units=[rules.simulate_seismic.output.layers] if SEIS_SYNTH else [],
     output:
         claims=f"{SEIS_OUT}/claims.parquet",
         agreement=f"{SEIS_OUT}/pseudosection_agreement.json",
     log:
-        f"{LOGS}/seismic/claims_seismic.log",
+        log_path("seismic", "claims_seismic"),
     benchmark:
-        f"{BENCH}/seismic/claims_seismic.tsv"
-    threads: 1
+        bench_path("seismic", "claims_seismic")
     resources:
         mem_mb=1000,
     params:
-        run=legacy_step("seismic/claims.py"),
+        run=step("seismic/claims.py"),
         data="synthetic" if SEIS_SYNTH else "real",
-        units=lambda wildcards, input: f"--units {input.units[0]}" if input.units else "",
     shell:
-        "{params.run} --methods {input.methods} --methods-timing {input.methods_timing}"
-        " --layers {input.layers} --sparse {input.sparse}"
-        " --image {input.image} --classes {input.classes} {params.units} --data {params.data}"
-        " --agreement {output.agreement} --out {output.claims} > {log} 2>&1"
+        "{params.run} --data {params.data} > {log} 2>&1"
+
+
+rule explorer_seismic:
+    """Issue 17: self-contained local-spectrum explorer (cube decimated to seismic.explorer.max_mb)."""
+    input:
+        image=rules.prepare_seismic.output.section,
+        meta=rules.prepare_seismic.output.meta,
+        classes=rules.pseudosection_seismic.output.classes,
+        peaks=rules.peaks_seismic.output.peaks,
+        cube=rules.gather_seismic.output.cube,
+        amps=seis_tiles(rules.transform_tile_seismic.output.amp),
+    output:
+        html=report(
+            f"{SEIS_OUT}/explorer.html",
+            caption="../report/seismic/explorer.rst",
+            category=REPORT_CHAPTERS["seismic"]["category"],
+            subcategory="Interactive",
+            labels={"name": "Local-spectrum explorer"},
+        ),
+    log:
+        log_path("seismic", "explorer_seismic"),
+    benchmark:
+        bench_path("seismic", "explorer_seismic")
+    resources:
+        mem_mb=1000,
+    params:
+        run=step("seismic/explorer.py", skip=("amps",)),
+        cfg=as_json(SEIS["explorer"]),
+    shell:
+        "{params.run} --params {params.cfg:q} > {log} 2>&1"
 
 
 CHAPTER_TARGETS["seismic"] = [
-    f"{SEIS_OUT}/claims.parquet",
-    f"{SEIS_OUT}/summary.json",
-    f"{SEIS_OUT}/peaks.parquet",
-    f"{SEIS_OUT}/peak_methods.parquet",
-    f"{SEIS_OUT}/peak_methods.html",
-    f"{SEIS_OUT}/classes.npy",
-    f"{SEIS_OUT}/boundaries.npy",
-    f"{SEIS_FIG}/fig_3_2_local_spectrum.png",
-    f"{SEIS_FIG}/fig_3_3_subtraction.png",
-    f"{SEIS_FIG}/fig_peak_methods.png",
-    f"{SEIS_FIG}/fig_pseudosection.png",
-    f"{SEIS_FIG}/fig_layers.png",
-    f"{SEIS_FIG}/fig_sparse.png",
+    rules.claims_seismic.output.claims,
+    rules.summary_seismic.output.summary,
+    rules.peaks_seismic.output.peaks,
+    rules.peak_methods_seismic.output.table,
+    rules.peak_methods_seismic.output.html,
+    rules.pseudosection_seismic.output.classes,
+    rules.layers_seismic.output.boundaries,
+    *rules.figures_seismic.output,
+    rules.explorer_seismic.output.html,
 ]
 
 
@@ -438,39 +446,3 @@ rule seismic:
     input:
         chapter_targets("seismic"),
     localrule: True
-
-
-rule explorer_seismic:
-    """Issue 17: self-contained local-spectrum explorer (cube decimated to seismic.explorer.max_mb)."""
-    input:
-        image=f"{SEIS_OUT}/image.npy",
-        meta=f"{SEIS_OUT}/image.json",
-        classes=f"{SEIS_OUT}/classes.npy",
-        peaks=f"{SEIS_OUT}/peaks.parquet",
-        cube=f"{SEIS_OUT}/cube/cube.json",
-        amps=expand(f"{SEIS_OUT}/cube/tile_{{tile}}.npy", tile=SEIS_TILES),
-    output:
-        html=report(
-            f"{SEIS_OUT}/explorer.html",
-            caption="../report/seismic/explorer.rst",
-            category=SEIS_CAT,
-            subcategory="Interactive",
-            labels={"name": "Local-spectrum explorer"},
-        ),
-    log:
-        f"{LOGS}/seismic/explorer_seismic.log",
-    benchmark:
-        f"{BENCH}/seismic/explorer_seismic.tsv"
-    threads: 1
-    resources:
-        mem_mb=1000,
-    params:
-        run=legacy_step("seismic/explorer.py"),
-        cfg=as_json(SEIS["explorer"]),
-    shell:
-        "{params.run} --params {params.cfg:q} --image {input.image} --meta {input.meta}"
-        " --classes {input.classes} --peaks {input.peaks} --cube {input.cube}"
-        " --out {output.html} > {log} 2>&1"
-
-
-CHAPTER_TARGETS["seismic"].append(f"{SEIS_OUT}/explorer.html")

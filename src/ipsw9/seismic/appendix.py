@@ -31,7 +31,8 @@ import time
 
 import numpy as np
 
-from ipsw9.seismic.peaks import PeakSet, method_row, planted_spectra
+from ipsw9.seismic.peak_methods import method_row, planted_spectra
+from ipsw9.seismic.peaks import PeakSet
 
 __all__ = [
     "full_plane",
@@ -121,10 +122,10 @@ def pick_gaus1_literal(spectra: np.ndarray, ky: np.ndarray, kx: np.ndarray,
     return PeakSet(py, px, pmax, np.full(py.shape, np.nan), np.zeros(py.shape))
 
 
-def score_literal(n_spectra: int, ky: np.ndarray, kx: np.ndarray, *, n_peaks: int = 4,
-                  gamma: float = 1.0, seed: int = 0, noise: float = 0.02) -> dict[str, float]:
+def score_literal(n_spectra: int, ky: np.ndarray, kx: np.ndarray, *, n_peaks: int,
+                  gamma: float, seed: int, noise: float) -> dict[str, float]:
     """One ``PEAK_METHODS_SCHEMA`` row for ``pick_gaus1_literal`` on the same planted spectra
-    as :func:`ipsw9.seismic.peaks.compare_methods` (same generator, seed and scoring)."""
+    as :func:`ipsw9.seismic.peak_methods.compare_methods` (same generator, seed and scoring)."""
     spec, kt, at = planted_spectra(n_spectra, ky, kx, gamma=gamma, seed=seed, noise=noise)
     t0 = time.perf_counter()
     found = pick_gaus1_literal(spec, ky, kx, n_peaks)

@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import pandas as pd
 from sklearn.base import BaseEstimator, ClusterMixin
 from sklearn.cluster import KMeans
 
@@ -100,8 +101,26 @@ class PseudosectionResult:
     inertia: float
     n_iter: int
 
+    @property
+    def n_classes(self) -> int:
+        return int(self.centres.shape[0])
 
-def pseudosection(peaks: PeakSet, shape: tuple[int, int], n_classes: int = 6, *, seed: int = 0,
+    def stats(self) -> dict[str, object]:
+        """The step's ``classes_stats.json``: counts and mean dominant |k| per class."""
+        return {"n_classes": self.n_classes, "inertia": self.inertia,
+                "class_counts": np.bincount(self.classes.ravel(),
+                                            minlength=self.n_classes).tolist(),
+                "class_mean_wavenumber_cps": self.centres[:, 0].tolist()}
+
+    def summary_frame(self) -> pd.DataFrame:
+        """One row per class: pixel count and centre in feature units (``FEATURE_NAMES``)."""
+        df = pd.DataFrame(self.centres, columns=list(FEATURE_NAMES)[: self.centres.shape[1]])
+        df.insert(0, "pixels", np.bincount(self.classes.ravel(), minlength=self.n_classes))
+        df.insert(0, "class", np.arange(self.n_classes))
+        return df
+
+
+def pseudosection(peaks: PeakSet, shape: tuple[int, int], n_classes: int, *, seed: int,
                   n_init: int = 4) -> PseudosectionResult:
     """k-means classes of every pixel from its peak features (pixels in row-major order)."""
     if peaks.ky.shape[0] != shape[0] * shape[1]:

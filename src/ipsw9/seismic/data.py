@@ -21,8 +21,10 @@ __all__ = [
     "SyntheticSection",
     "boundary_mask",
     "load_image",
+    "prepare_section",
     "read_opendtect_ascii",
     "ricker",
+    "section_kind",
     "segy_sample_interval",
     "simulate_seismic",
     "validate_image",
@@ -221,6 +223,12 @@ def segy_sample_interval(path: str | os.PathLike[str]) -> float | None:
     return dt_us * 1e-6 if dt_us > 0 else None
 
 
+def section_kind(synthetic: bool) -> str:
+    """The data-kind label of every seismic figure title and caption: ``"synthetic section"``
+    (the seeded generator, planted truth known) or ``"real section"``."""
+    return "synthetic section" if synthetic else "real section"
+
+
 def ricker(n: int, peak: float) -> np.ndarray:
     """Ricker wavelet of ``n`` samples (centred) with peak frequency ``peak`` in cycles/sample.
 
@@ -256,8 +264,8 @@ def boundary_mask(layers: np.ndarray) -> np.ndarray:
     return b
 
 
-def simulate_seismic(shape: Sequence[int] = (160, 256), *, seed: int = 0, snr_db: float = 10.0,
-                     n_units: int = 5, wavelet_peak: float = 0.09,
+def simulate_seismic(shape: Sequence[int], *, seed: int, snr_db: float, n_units: int,
+                     wavelet_peak: float,
                      periods: Sequence[float] | None = None, anticline_height: float = 0.08,
                      fault_throw: float = 0.06, fault_dip_deg: float = 60.0) -> SyntheticSection:
     """Seeded layered section: anticline, reef mound, normal fault and channel (issue 5's model).
@@ -350,3 +358,37 @@ def simulate_seismic(shape: Sequence[int] = (160, 256), *, seed: int = 0, snr_db
     }
     return SyntheticSection(image=image, layers=layers, boundaries=boundary_mask(layers),
                             truth=truth)
+
+
+def prepare_section(path: str | os.PathLike[str], *, crop: Sequence[int] | None,
+                    decimate: Sequence[int], sample_interval: float, sample_unit: str,
+                    trace_spacing: float, synthetic: bool
+                    ) -> tuple[np.ndarray, dict[str, Any], list[str]]:
+    """The chapter's section: :func:`load_image` (crop, then decimate), as float32, with its
+    metadata (``image.json``: axes after decimation, where the crop starts on the file's axes,
+    the SEG-Y header's sample interval) and any warnings (a header that disagrees with the
+    configured ``sample_interval``: the configured value is used)."""
+    path = str(path)
+    img = load_image(path, crop=crop, decimate=decimate)
+    warnings = []
+    header_dt = None
+    if path.lower().endswith((".sgy", ".segy")):
+        header_dt = segy_sample_interval(path)
+        if header_dt is not None and sample_unit == "s" and abs(header_dt - sample_interval) > 1e-9:
+            warnings.append(f"{path}: SEG-Y header says sample interval {header_dt:g} s, config "
+                            f"says {sample_interval:g} s; using the config value")
+    dec = list(decimate)
+    meta = {
+        "source": path, "synthetic": bool(synthetic), "shape": list(img.shape),
+        "crop": None if crop is None else list(crop), "decimate": dec,
+        "sample_interval": sample_interval * dec[0], "segy_header_sample_interval": header_dt,
+        "sample_unit": sample_unit,
+        "trace_spacing": trace_spacing * dec[1],
+        # Where the (cropped) section starts on the file's axes: figures label time/depth and
+        # distance from here, not from 0 (a crop starting at row 100 of 4 ms data starts at
+        # 0.4 s).
+        "y_start": (crop[0] if crop else 0) * sample_interval,
+        "x_start": (crop[2] if crop else 0) * trace_spacing,
+        "rms": float(img.std()),
+    }
+    return img.astype("float32"), meta, warnings

@@ -19,11 +19,12 @@ from __future__ import annotations
 
 import os
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 from scipy import ndimage
 
 from ipsw9.io import TableSchema, read_table
@@ -43,19 +44,23 @@ EDGE_ATTRIBUTES = (0, 2, 3)
 __all__ = [
     "EDGE_ATTRIBUTES",
     "EdgeResult",
+    "LayerTest",
     "attribute_maps",
     "boundary_scores",
     "contrast_map",
     "correlation_test",
     "detect_boundaries",
+    "layer_test",
     "local_peaks",
     "neighbour_correlation",
     "peak_attributes_from_table",
     "phase_surrogate",
     "robust_scale",
     "surrogate_attributes",
+    "surrogate_maps",
     "surrogate_rng",
     "trace_attributes",
+    "write_surrogate_maps",
 ]
 
 
@@ -83,8 +88,8 @@ def surrogate_rng(seed: int, index: int) -> np.random.Generator:
 
 
 def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed: int,
-                         index: int, *, gamma: float = 1.0, method: str = "subtraction",
-                         sig: float = 1.5, memory_mb: float = 256.0,
+                         index: int, *, gamma: float, method: str, sig: float,
+                         memory_mb: float,
                          workdir: str | os.PathLike[str] | None = None
                          ) -> tuple[np.ndarray, np.ndarray]:
     """Raw attribute maps of phase-randomised surrogate ``index``: ``(4, Ny, Nx)`` peak
@@ -101,7 +106,7 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
         path = Path(d) / "cube.npy"
         write_cube(sur, path, ky, kx, gamma=gamma, memory_mb=memory_mb)
         cube = open_cube(path.with_suffix(".json"))
-        ps = peaks_from_cube(cube, 2, method=method, gamma=gamma, sig=sig,
+        ps = peaks_from_cube(cube, 2, method=method, sig=sig,
                              memory_mb=memory_mb / 8, second_amplitude_only=True)
         del cube
     return attribute_maps(ps, sur.shape), trace_attributes(sur)
@@ -355,3 +360,177 @@ def boundary_scores(detected: np.ndarray, truth: np.ndarray, tolerance: float = 
     f1 = 2 * precision * recall / (precision + recall) if precision + recall > 0 else 0.0
     return {"precision": precision, "recall": recall, "f1": f1, "n_detected": int(nd),
             "n_true": int(nt)}
+
+
+SURROGATE_FIELDS = 6  # rows of a surrogate's maps: 4 peak attributes, 2 trace attributes
+
+
+def write_surrogate_maps(image: np.ndarray, path: str | os.PathLike[str], ky: np.ndarray,
+                         kx: np.ndarray, indices: Sequence[int], *, seed: int, gamma: float,
+                         method: str, sig: float, memory_mb: float) -> None:
+    """The layer test's null for surrogates ``indices``: ``(len(indices), 6, Ny, Nx)`` float32
+    ``.npy`` at ``path`` (:func:`surrogate_attributes`' 4 peak and 2 trace attributes), each
+    surrogate written by a positioned write as soon as it is done (memory of one surrogate).
+
+    Surrogate ``i`` has its own random stream (:func:`surrogate_rng`), so the null is the same
+    however the indices are split over jobs.
+    """
+    from ipsw9.io import atomic_path
+
+    img = np.asarray(image, dtype=float)
+    out = Path(path)
+    with atomic_path(out) as tmp:
+        mm = np.lib.format.open_memmap(tmp, mode="w+", dtype=np.float32,
+                                       shape=(len(indices), SURROGATE_FIELDS, *img.shape))
+        offset = mm.offset
+        del mm  # header on disk; each surrogate goes in by a positioned write
+        with open(tmp, "r+b") as fh:
+            for j, i in enumerate(indices):  # each surrogate is a whole transform + peaks
+                spec, trace = surrogate_attributes(
+                    img, ky, kx, seed, i, gamma=gamma, method=method, sig=sig,
+                    memory_mb=memory_mb, workdir=out.parent)
+                block = np.concatenate([spec, trace]).astype(np.float32)
+                os.pwrite(fh.fileno(), memoryview(block).cast("B"), offset + j * block.nbytes)
+
+
+def surrogate_maps(paths: Iterable[str | os.PathLike[str]]) -> Iterator[np.ndarray]:
+    """Every surrogate's ``(6, Ny, Nx)`` maps from the files of :func:`write_surrogate_maps`,
+    in file order, one at a time (memory maps: one surrogate in memory)."""
+    for path in paths:
+        maps = np.load(path, mmap_mode="r")
+        if maps.ndim != 4 or maps.shape[1] != SURROGATE_FIELDS:
+            raise ValueError(f"{path}: shape {maps.shape}, expected (n, {SURROGATE_FIELDS}, "
+                             "Ny, Nx)")
+        for m in maps:
+            yield np.asarray(m, dtype=float)
+        del maps
+
+
+ATTRIBUTE_NAMES = ("wavenumber_1", "dip_deg_1", "log_amplitude_1", "amplitude_ratio_2_1")
+TRACE_ATTRIBUTE_NAMES = ("log_envelope", "instantaneous_frequency")
+FEATURE_SETS = ("spectral", "trace", "combined")
+
+
+@dataclass
+class LayerTest:
+    """Result of :func:`layer_test`.
+
+    ``edges`` one :class:`EdgeResult` per feature set (``FEATURE_SETS``); ``features`` the set
+    whose boundaries are the step's output; ``correlation`` (4, L) the data's neighbour
+    correlations and ``correlation_null`` the :func:`correlation_test` of them; ``scores`` per
+    feature set against planted truth (or None); ``settings`` the test's parameters.
+    """
+
+    edges: dict[str, EdgeResult]
+    features: str
+    lags: list[int]
+    correlation: np.ndarray
+    correlation_null: dict[str, np.ndarray]
+    n_surrogates: int
+    scores: dict[str, dict[str, float]] | None
+    settings: dict[str, object]
+
+    @property
+    def boundaries(self) -> np.ndarray:
+        return self.edges[self.features].boundaries
+
+    @property
+    def contrast(self) -> np.ndarray:
+        return self.edges[self.features].contrast
+
+    def stats(self) -> dict[str, object]:
+        """The step's ``layers.json``."""
+        main = self.edges[self.features]
+        t = self.correlation_null
+        out: dict[str, object] = {
+            "n_surrogates": self.n_surrogates,
+            **{k: v for k, v in self.settings.items() if k != "tolerance"},
+            "features": self.features,
+            "edge_attributes": {"spectral": [ATTRIBUTE_NAMES[i] for i in EDGE_ATTRIBUTES],
+                                "trace": list(TRACE_ATTRIBUTE_NAMES)},
+            "boundary_fraction": float(main.boundaries.mean()),
+            "null_contrast_q95": main.null_q95,
+            "data_contrast_q95": float(np.nanquantile(main.contrast, 0.95)),
+            "lags": self.lags, "attributes": list(ATTRIBUTE_NAMES),
+            "correlation": self.correlation.tolist(),
+            "correlation_null_mean": t["null_mean"].tolist(),
+            "correlation_null_sd": t["null_sd"].tolist(), "correlation_z": t["z"].tolist(),
+            "correlation_pvalue": t["pvalue"].tolist(),
+        }
+        if self.scores is not None:
+            out["scores_by_features"] = self.scores
+            out["scores"] = self.scores[self.features]
+            out["scores_tolerance_px"] = self.settings["tolerance"]
+        return out
+
+    def summary_frame(self) -> pd.DataFrame:
+        """One row per feature set: boundary fraction, the null's 95% contrast and, with
+        truth, precision/recall/F1."""
+        rows = []
+        for k, e in self.edges.items():
+            row = {"features": k, "boundary_fraction": float(e.boundaries.mean()),
+                   "null_contrast_q95": e.null_q95, "n_null": e.n_null}
+            if self.scores is not None:
+                row.update({m: self.scores[k][m] for m in ("precision", "recall", "f1")})
+            rows.append(row)
+        return pd.DataFrame(rows)
+
+
+def layer_test(image: np.ndarray, peak_attributes: np.ndarray,
+               surrogates: Iterable[np.ndarray], *, half_window: int, lateral: int,
+               lags: Sequence[int], alpha: float, correction: str, features: str,
+               truth: np.ndarray | None = None, tolerance: float) -> LayerTest:
+    """Section 3.5's test: edges and lateral correlation of the data against surrogates.
+
+    ``peak_attributes`` (4, Ny, Nx) are the data's :func:`attribute_maps` (e.g. from
+    :func:`peak_attributes_from_table`); ``surrogates`` yields each surrogate's ``(6, Ny, Nx)``
+    raw maps (:func:`surrogate_maps`).  Three detectors on the same test: the local-spectrum
+    peak attributes (``EDGE_ATTRIBUTES``), plain trace attributes (the baseline) and both; each
+    standardised with the *data's* robust centre and scale, contrasts by :func:`contrast_map`,
+    boundaries by :func:`detect_boundaries`; correlations at ``lags`` (those shorter than the
+    image's width) by :func:`neighbour_correlation` and :func:`correlation_test`.  With
+    ``truth`` every feature set is scored by :func:`boundary_scores` (``margin`` the window).
+    """
+    img = np.asarray(image, dtype=float)
+    if features not in FEATURE_SETS:
+        raise ValueError(f"features must be one of {FEATURE_SETS}, got {features!r}")
+    w, lat = int(half_window), int(lateral)
+    lags = [int(lag) for lag in lags if lag < img.shape[1]]
+    centre, scale = robust_scale(peak_attributes)
+    feats = (peak_attributes - centre) / scale
+    corr = neighbour_correlation(feats, lags)
+    trace_raw = trace_attributes(img)
+    tc, ts = robust_scale(trace_raw)
+    sel = list(EDGE_ATTRIBUTES)
+
+    def edge_features(spec_std: np.ndarray, trace: np.ndarray) -> dict[str, np.ndarray]:
+        t = (trace - tc) / ts
+        return {"spectral": spec_std[sel], "trace": t,
+                "combined": np.concatenate([spec_std[sel], t])}
+
+    parts = {k: contrast_map(v, w, lat, return_parts=True)
+             for k, v in edge_features(feats, trace_raw).items()}
+    nulls: dict[str, list[np.ndarray]] = {k: [] for k in FEATURE_SETS}
+    null_corr = []
+    for m in surrogates:
+        sf = (m[:4] - centre) / scale
+        null_corr.append(neighbour_correlation(sf, lags))
+        for k, v in edge_features(sf, m[4:]).items():
+            nulls[k].append(contrast_map(v, w, lat))
+    if not null_corr:
+        raise ValueError("no surrogates: the layer test needs at least one")
+    edges = {}
+    for k, (e, d_v, d_h) in parts.items():
+        edges[k] = detect_boundaries(
+            e, nulls[k], alpha=alpha, half_window=w,
+            vertical=np.nan_to_num(d_v, nan=-1) >= np.nan_to_num(d_h, nan=-1),
+            correction=correction)
+    scores = None
+    if truth is not None:
+        scores = {k: boundary_scores(v.boundaries, truth, tolerance, margin=w)
+                  for k, v in edges.items()}
+    return LayerTest(edges=edges, features=features, lags=lags, correlation=corr,
+                     correlation_null=correlation_test(corr, null_corr),
+                     n_surrogates=len(null_corr), scores=scores,
+                     settings={"half_window": w, "alpha": alpha, "lateral": lat,
+                               "correction": correction, "tolerance": tolerance})

@@ -28,8 +28,8 @@ import scipy.fft as sfft
 from ipsw9.io import atomic_path
 from ipsw9.seismic.stransform import window
 
-__all__ = ["coarse_size", "interpolate_voice", "interpolation_matrix", "redundancy",
-           "sparse_stransform2d", "write_sparse_tile"]
+__all__ = ["band_limited_speed", "coarse_size", "dominant_comparison", "interpolate_voice",
+           "interpolation_matrix", "redundancy", "sparse_stransform2d", "write_sparse_tile"]
 
 
 def coarse_size(n: int, nu: float, gamma: float = 1.0, n_sd: float = 5.0) -> int:
@@ -112,8 +112,8 @@ def sparse_stransform2d(image: np.ndarray, ky: Sequence[int], kx: Sequence[int],
 
 
 def write_sparse_tile(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int],
-                      kx: Sequence[int], full_amplitude: np.ndarray, gamma: float = 1.0, *,
-                      n_sd: float = 5.0) -> dict[str, Any]:
+                      kx: Sequence[int], full_amplitude: np.ndarray, gamma: float, *,
+                      n_sd: float) -> dict[str, Any]:
     """One tile of band-limited voices, interpolated and streamed to a float32 ``.npy`` cube
     ``(len(ky), len(kx), Ny, Nx)`` (the transform's tile layout), voice by voice.
 
@@ -154,8 +154,8 @@ def write_sparse_tile(image: np.ndarray, path: str | os.PathLike[str], ky: Seque
             "max_abs_difference": max_diff, "max_amplitude": max_amp}
 
 
-def redundancy(shape: Sequence[int], ky: Sequence[int], kx: Sequence[int], gamma: float = 1.0,
-               n_sd: float = 5.0) -> dict[str, float]:
+def redundancy(shape: Sequence[int], ky: Sequence[int], kx: Sequence[int], gamma: float, *,
+               n_sd: float) -> dict[str, float]:
     """Complex samples stored by the full cube and by the band-limited voices, and their ratio."""
     ny, nx = (int(v) for v in shape)
     full = len(ky) * len(kx) * ny * nx
@@ -166,3 +166,58 @@ def redundancy(shape: Sequence[int], ky: Sequence[int], kx: Sequence[int], gamma
             sparse += coarse_size(ny, nu, gamma, n_sd) * coarse_size(nx, nu, gamma, n_sd)
     return {"full_samples": float(full), "sparse_samples": float(sparse),
             "ratio": full / max(sparse, 1), "image_samples": float(ny * nx)}
+
+
+def dominant_comparison(sparse_cube, first_full: np.ndarray, *, gamma: float, n_sd: float,
+                        memory_mb: float, tiles: Sequence[dict[str, Any]]
+                        ) -> tuple[dict[str, float], np.ndarray]:
+    """The band-limited cube's dominant peak against the full cube's, pixel by pixel.
+
+    ``sparse_cube`` is the gathered band-limited tiles (an
+    :class:`~ipsw9.seismic.stransform.STCube`); ``first_full`` (2, Ny, Nx) the full cube's
+    rank-0 ``ky, kx`` (cycles/sample, from ``peaks.parquet``); ``tiles`` the band-limited
+    tiles' ``band_limited`` records (largest difference and amplitude).  The dominant peak of the
+    band-limited voices is the first pick of Gaussian subtraction, as rank 0 of the full cube's
+    peaks.  Peaks at ``k`` and at its mirror ``-k`` are the same peak (``kx = 0`` line): the
+    distance is sign-free.  Returns the agreement statistics and the array ``(5, Ny, Nx)``: full
+    ``ky, kx``, band-limited ``ky, kx`` and their distance (cycles/sample).
+    """
+    from ipsw9.seismic.peaks import peaks_from_cube
+
+    ny, nx = sparse_cube.shape[2:]
+    ps = peaks_from_cube(sparse_cube, 1, method="subtraction", memory_mb=memory_mb)
+    d_sparse = np.stack([ps.ky[:, 0], ps.kx[:, 0]]).reshape(2, ny, nx)
+    d_full = np.asarray(first_full, dtype=float)
+    ky = np.asarray(sparse_cube.meta["ky_index"])
+    kx = np.asarray(sparse_cube.meta["kx_index"])
+    step = float(np.diff(ky).min() / ny)
+    dk = np.hypot(*(d_full - d_sparse))
+    dk = np.minimum(dk, np.hypot(d_full[0] + d_sparse[0], d_full[1] - d_sparse[1]))
+    red = redundancy((ny, nx), ky, kx, gamma, n_sd=n_sd)
+    rel = max(b["max_abs_difference"] for b in tiles) / max(b["max_amplitude"] for b in tiles)
+    stats = {
+        "n_sd": n_sd,
+        **{f"redundancy_{k}": v for k, v in red.items()},
+        "max_relative_amplitude_difference": rel,
+        "dominant_agreement_within_half_step": float((dk <= 0.5 * step).mean()),
+        "dominant_agreement_within_one_step": float((dk <= step + 1e-12).mean()),
+        "median_dominant_difference_cps": float(np.median(dk)),
+        "ky_step_cps": step,
+    }
+    return stats, np.concatenate([d_full, d_sparse, dk[None]])
+
+
+def band_limited_speed(full_timings: Sequence[dict[str, Any]],
+                       band_timings: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """CPU seconds (summed over tiles) of the transform's compute (no disk writes, from its
+    tiles' timing files) against the band-limited voices' coarse FFTs (+ interpolation), and
+    the speed-ups."""
+    t_full = sum(t["cpu_seconds_compute"] for t in full_timings)
+    t_coarse = sum(t["cpu_seconds_coarse"] for t in band_timings)
+    t_interp = t_coarse + sum(t["cpu_seconds_interpolation"] for t in band_timings)
+    return {"seconds_full": t_full, "seconds_coarse": t_coarse,
+            "seconds_coarse_plus_interpolation": t_interp,
+            "seconds_are": "CPU seconds summed over the tiles: the transform's compute (no disk "
+                           "writes) vs the band-limited voices' coarse FFTs (+ interpolation)",
+            "speedup_coarse": t_full / max(t_coarse, 1e-9),
+            "speedup_with_interpolation": t_full / max(t_interp, 1e-9)}

@@ -335,7 +335,8 @@ def write_cube(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int
                phase: bool = False, sample_interval: float = 1.0, trace_spacing: float = 1.0,
                sample_unit: str = "s", precision: str = "single", workers: int = 1,
                meta: Mapping[str, Any] | None = None, y_start: float = 0.0,
-               x_start: float = 0.0) -> dict[str, Any]:
+               x_start: float = 0.0, timing_path: str | os.PathLike[str] | None = None
+               ) -> dict[str, Any]:
     """Stream the S-transform amplitude (and phase) of ``image`` to a float32 ``.npy`` cube.
 
     Files (all written atomically): ``path`` (amplitude, shape ``(len(ky), len(kx), Ny, Nx)``,
@@ -346,6 +347,10 @@ def write_cube(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int
     batches are written with ``file.write`` at their offsets (no growing memory map in RSS).
 
     ``kx`` should be ``>= 0`` (the half plane; ``S[-k] = conj(S[k])`` gives the rest).
+
+    The sidecar holds no timing, so it is byte-identical between runs: the batch size and CPU
+    seconds of the compute and of the writes go to ``timing_path`` (JSON) when given, and are
+    returned under ``"timing"`` beside the sidecar's keys.
     """
     img = _check_image(image)
     kyi = np.asarray(ky, dtype=np.int64).ravel() if len(ky) == 0 else _as_index(ky, "ky")
@@ -414,13 +419,14 @@ def write_cube(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int
         "y_axis": {"start": float(y_start), "step": sample_interval, "unit": sample_unit},
         "x_axis": {"start": float(x_start), "step": trace_spacing, "unit": "m"},
         "memory_mb": memory_mb,
-        "voices_per_batch": batch,
-        "cpu_seconds_compute": t_compute,
-        "cpu_seconds_write": t_write,
         "provenance": dict(meta or {}),
     }
     write_json(sidecar, side_path)
-    return sidecar
+    timing = {"voices_per_batch": batch, "cpu_seconds_compute": t_compute,
+              "cpu_seconds_write": t_write}
+    if timing_path is not None:
+        write_json(timing, timing_path)
+    return {**sidecar, "timing": timing}
 
 
 def write_tile_index(tile_sidecars: Sequence[str | os.PathLike[str]],

@@ -1,0 +1,207 @@
+"""The chapter's scripts run in-process through ``main(argv)`` on a small synthetic section, in
+the rules' order and with the rules' flags: what each step writes, that the steps agree with the
+library they wrap, and that every output but the timing files is the same bytes on a rerun."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from ipsw9.config import validate_config
+from ipsw9.seismic.layers import surrogate_attributes
+from ipsw9.seismic.peaks import peaks_from_cube
+from ipsw9.seismic.stransform import open_cube
+
+ROOT = Path(__file__).resolve().parents[2]
+N_TILES = 2
+OVERRIDES = {
+    "simulate": {"shape": [40, 64], "seed": 1},
+    "transform": {"n_ky": 17, "n_kx": 5, "n_tiles": N_TILES, "memory_mb": 64},
+    "comparison": {"n_spectra": 40, "n_lsq": 2},
+    "layers": {"n_surrogates": 3, "half_window": 3, "lateral": 4, "lags": [1, 2, 4]},
+}
+
+
+def _params() -> dict:
+    cfg = {"seismic": json.loads(json.dumps(OVERRIDES))}
+    validate_config(cfg, ROOT / "workflow" / "schemas")  # fills the schema's defaults
+    return cfg["seismic"]
+
+
+def _run(run_script, name: str, params: dict | None, **files) -> None:
+    argv = [] if params is None else ["--params", json.dumps(params)]
+    for key, value in files.items():
+        if isinstance(value, list):
+            if value:
+                argv += [f"--{key.replace('_', '-')}", *map(str, value)]
+        elif value is True:
+            argv.append(f"--{key.replace('_', '-')}")
+        else:
+            argv += [f"--{key.replace('_', '-')}", str(value)]
+    assert run_script("seismic", name).main(argv) == 0
+
+
+def _chapter(run_script, d: Path, p: dict, *, draw: bool = True) -> None:
+    """Every step of workflow/rules/seismic.smk, flags as step() gives them (``draw``: the
+    figures and the explorer page too).  The claims step gets no planted units: their
+    trace-attribute k-means baseline is tested in test_claims.py and costs seconds here."""
+    syn, cube, peaks, nul, sp, fig = (d / s for s in ("synthetic", "cube", "peaks", "layers_null",
+                                                      "sparse", "figures"))
+    for folder in (syn, cube, peaks, nul, sp, fig):
+        folder.mkdir(parents=True, exist_ok=True)
+    _run(run_script, "simulate", p["simulate"], image=syn / "section.npy",
+         layers=syn / "truth_layers.npy", boundaries=syn / "truth_boundaries.npy",
+         truth=syn / "truth.json")
+    _run(run_script, "prepare", {k: p[k] for k in ("crop", "decimate", "sample_interval",
+                                                  "sample_unit", "trace_spacing")},
+         image=syn / "section.npy", synthetic=True, section=d / "image.npy", meta=d / "image.json")
+    tiles = range(N_TILES)
+    for t in tiles:
+        _run(run_script, "transform_tile", p["transform"], image=d / "image.npy",
+             meta=d / "image.json", tile=t, threads=1, amp=cube / f"tile_{t}.npy",
+             side=cube / f"tile_{t}.json", timing=cube / f"tile_{t}.timing.json")
+    _run(run_script, "gather", None, sides=[cube / f"tile_{t}.json" for t in tiles],
+         cube=cube / "cube.json")
+    for t in tiles:
+        _run(run_script, "peaks_tile", p["peaks"], cube=cube / "cube.json", tile=t,
+             n_tiles=N_TILES, memory_mb=64, peaks=peaks / f"tile_{t}.npy",
+             stats=peaks / f"tile_{t}.json", timing=peaks / f"tile_{t}.timing.json")
+    _run(run_script, "peaks", p["peaks"], cube=cube / "cube.json",
+         tiles=[peaks / f"tile_{t}.npy" for t in tiles],
+         tile_stats=[peaks / f"tile_{t}.json" for t in tiles],
+         tile_timings=[peaks / f"tile_{t}.timing.json" for t in tiles],
+         peaks=d / "peaks.parquet", stats=d / "peaks_stats.json", timing=d / "peaks.timing.json",
+         example=d / "peaks_example.json")
+    _run(run_script, "peak_methods", p["comparison"], cube=cube / "cube.json",
+         n_peaks=p["peaks"]["n_peaks"], table=d / "peak_methods.parquet",
+         timing=d / "peak_methods_timing.parquet", html=d / "peak_methods.html")
+    _run(run_script, "pseudosection", p["classes"], meta=d / "image.json",
+         peaks=d / "peaks.parquet", classes=d / "classes.npy", stats=d / "classes_stats.json",
+         timing=d / "classes.timing.json")
+    for t in tiles:
+        _run(run_script, "layers_null", p["layers"], image=d / "image.npy",
+             cube=cube / "cube.json", peak_stats=d / "peaks_stats.json", tile=t,
+             n_tiles=N_TILES, memory_mb=64, maps=nul / f"tile_{t}.npy",
+             stats=nul / f"tile_{t}.json", timing=nul / f"tile_{t}.timing.json")
+    _run(run_script, "layers", p["layers"], image=d / "image.npy", peaks=d / "peaks.parquet",
+         nulls=[nul / f"tile_{t}.npy" for t in tiles], truth=[syn / "truth_boundaries.npy"],
+         boundaries=d / "boundaries.npy", stats=d / "layers.json",
+         contrast=d / "layers_contrast.npy")
+    for t in tiles:
+        _run(run_script, "sparse_tile", p["sparse"], image=d / "image.npy",
+             full_side=cube / f"tile_{t}.json", full_amp=cube / f"tile_{t}.npy",
+             amp=sp / f"tile_{t}.npy", side=sp / f"tile_{t}.json",
+             timing=sp / f"tile_{t}.timing.json")
+    _run(run_script, "sparse", p["sparse"], meta=d / "image.json", peaks=d / "peaks.parquet",
+         sides=[sp / f"tile_{t}.json" for t in tiles],
+         timings=[sp / f"tile_{t}.timing.json" for t in tiles],
+         full_timings=[cube / f"tile_{t}.timing.json" for t in tiles], memory_mb=64,
+         stats=d / "sparse.json", timing=d / "sparse.timing.json", index=d / "sparse_cube.json",
+         dominant=d / "sparse_dominant.npy")
+    if draw:
+        _draw(run_script, d)
+    _run(run_script, "summary", p, inputs=[syn / "section.npy"], meta=d / "image.json",
+         cube=cube / "cube.json", methods=d / "peak_methods.parquet", layers=d / "layers.json",
+         sparse=d / "sparse.json", summary=d / "summary.json")
+    _run(run_script, "claims", None, methods=d / "peak_methods.parquet",
+         methods_timing=d / "peak_methods_timing.parquet", layers=d / "layers.json",
+         sparse=d / "sparse.json", image=d / "image.npy", classes=d / "classes.npy",
+         units=[], data="synthetic", claims=d / "claims.parquet",
+         agreement=d / "pseudosection_agreement.json")
+
+
+def _draw(run_script, d: Path) -> None:
+    syn, fig, cube = d / "synthetic", d / "figures", d / "cube"
+    _run(run_script, "figures", None, image=d / "image.npy", meta=d / "image.json",
+         example=d / "peaks_example.json", methods=d / "peak_methods.parquet",
+         methods_timing=d / "peak_methods_timing.parquet", peaks=d / "peaks.parquet",
+         classes=d / "classes.npy", layers=d / "layers.json",
+         contrast=d / "layers_contrast.npy", boundaries=d / "boundaries.npy",
+         truth=[syn / "truth_boundaries.npy"], dominant=d / "sparse_dominant.npy",
+         sparse=d / "sparse.json", sparse_timing=d / "sparse.timing.json",
+         **{f"fig_{k}": fig / f"{k}.png" for k in ("spectrum", "subtraction", "methods",
+                                                   "pseudosection", "layers", "sparse")})
+    _run(run_script, "explorer", {"max_mb": 2.0}, image=d / "image.npy", meta=d / "image.json",
+         classes=d / "classes.npy", peaks=d / "peaks.parquet", cube=cube / "cube.json",
+         html=d / "explorer.html")
+
+
+TIMING_KEYS = ("seconds", "cpu_seconds", "pixels_per_second", "voices_per_batch", "speedup",
+               "us_per_pixel")
+
+
+def _step_outputs(d: Path) -> dict[str, bytes]:
+    """Every table, array and JSON of the run except the timing files (and the pictures and
+    pages, whose encoders are not the pipeline's)."""
+    return {str(f.relative_to(d)): f.read_bytes() for f in sorted(d.rglob("*"))
+            if f.suffix in (".parquet", ".npy", ".json") and ".timing." not in f.name
+            and not f.name.endswith("_timing.parquet")}
+
+
+@pytest.fixture(scope="module")
+def chapter_dir(tmp_path_factory, run_script):
+    d = tmp_path_factory.mktemp("seismic_scripts")
+    _chapter(run_script, d, _params())
+    return d
+
+
+def test_every_step_writes_its_outputs_and_figures(chapter_dir):
+    d = chapter_dir
+    for png in ("spectrum", "subtraction", "methods", "pseudosection", "layers", "sparse"):
+        assert (d / "figures" / f"{png}.png").stat().st_size > 5000
+    summary = json.loads((d / "summary.json").read_text())
+    assert summary["headline"]["image_shape"] == [40, 64] and summary["data"] == "synthetic"
+    layers = json.loads((d / "layers.json").read_text())
+    assert layers["n_surrogates"] == 3 and layers["half_window"] == 3  # the params, not defaults
+    assert len(pd.read_parquet(d / "claims.parquet")) > 0
+
+
+def test_timings_are_only_in_timing_files(chapter_dir):
+    """Issue 13, item 10: no clock in any step output; each timing file holds its clock."""
+    for name, data in _step_outputs(chapter_dir).items():
+        if name.endswith(".json"):
+            text = data.decode()
+            assert not any(f'"{k}' in text for k in TIMING_KEYS), name
+        if name.endswith(".parquet"):
+            cols = pd.read_parquet(chapter_dir / name).columns
+            assert not any(k in c for c in cols for k in TIMING_KEYS), name
+    d = chapter_dir
+    assert json.loads((d / "peaks.timing.json").read_text())["pixels_per_second"] > 0
+    assert json.loads((d / "cube" / "tile_0.timing.json").read_text())["voices_per_batch"] >= 1
+    assert "speedup_coarse" in json.loads((d / "sparse.timing.json").read_text())
+    assert set(pd.read_parquet(d / "peak_methods_timing.parquet").columns) == {"method",
+                                                                              "us_per_pixel"}
+
+
+def test_rerun_gives_the_same_bytes(chapter_dir, run_script):
+    """Issue 13, item 10: the chapter run again in the same place writes every step output
+    (Parquet, arrays, JSON) byte for byte as before."""
+    first = _step_outputs(chapter_dir)
+    assert sum(n.endswith(".parquet") for n in first) >= 3
+    _chapter(run_script, chapter_dir, _params(), draw=False)
+    second = _step_outputs(chapter_dir)
+    assert first.keys() == second.keys()
+    assert [n for n in first if first[n] != second[n]] == []
+
+
+def test_peaks_step_equals_the_library_and_the_null_uses_the_picked_method(chapter_dir):
+    d = chapter_dir
+    cube = open_cube(d / "cube" / "cube.json")
+    direct = peaks_from_cube(cube, 4, method="subtraction", memory_mb=64)
+    table = pd.read_parquet(d / "peaks.parquet").sort_values(["y", "x", "rank"])
+    np.testing.assert_allclose(table["ky"].to_numpy().reshape(-1, 4), direct.ky)
+    np.testing.assert_allclose(table["amplitude"].to_numpy().reshape(-1, 4), direct.amplitude)
+    # Surrogate 1 went to tile 1 (1 mod 2) and is what the library gives for it.
+    maps = np.load(d / "layers_null" / "tile_1.npy")
+    assert json.loads((d / "layers_null" / "tile_1.json").read_text())["surrogates"] == [1]
+    img = np.load(d / "image.npy").astype(float)
+    meta = cube.meta
+    spec, trace = surrogate_attributes(img, np.asarray(meta["ky_index"]),
+                                       np.asarray(meta["kx_index"]), 2, 1, gamma=1.0,
+                                       method="subtraction", sig=1.5, memory_mb=64,
+                                       workdir=d)
+    np.testing.assert_allclose(maps[0], np.concatenate([spec, trace]).astype(np.float32))

@@ -17,6 +17,7 @@ import numpy as np
 from ipsw9.cli import configure_logging, params_arg
 from ipsw9.io import read_json, write_json
 from ipsw9.seismic.layers import write_surrogate_maps
+from ipsw9.seismic.stransform import open_cube
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -35,7 +36,7 @@ def main(argv: list[str] | None = None) -> int:
     log = configure_logging()
     p = a.params
     img = np.load(a.image).astype(float)
-    cube = read_json(a.cube)
+    cube = open_cube(a.cube).meta
     picked = read_json(a.peak_stats)
     mine = list(range(a.tile, p["n_surrogates"], a.n_tiles))
     t0, c0 = time.perf_counter(), time.process_time()

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import argparse
 
-import numpy as np
 import pandas as pd
 
 from ipsw9.cli import configure_logging, params_arg
-from ipsw9.io import atomic_path, read_json, write_table
+from ipsw9.io import atomic_path, write_table
 from ipsw9.seismic.appendix import score_literal
 from ipsw9.seismic.peak_methods import PEAK_METHODS_SCHEMA, PEAK_TIMING_SCHEMA, compare_methods
+from ipsw9.seismic.stransform import open_cube
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -24,10 +24,9 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     log = configure_logging()
     p = a.params
-    cube = read_json(a.cube)
-    ky = np.asarray(cube["ky_cycles_per_sample"])
-    kx = np.asarray(cube["kx_cycles_per_sample"])
-    common = {"n_peaks": a.n_peaks, "gamma": cube["gamma"], "seed": p["seed"],
+    cube = open_cube(a.cube)
+    ky, kx = cube.ky_cps, cube.kx_cps
+    common = {"n_peaks": a.n_peaks, "gamma": cube.meta["gamma"], "seed": p["seed"],
               "noise": p["noise"]}
     df = compare_methods(p["n_spectra"], ky, kx, n_lsq=p["n_lsq"], **common)
     # the appendix's MATLAB as printed, beside the corrected pick_gaus1 (same planted spectra)

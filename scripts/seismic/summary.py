@@ -10,6 +10,7 @@ from ipsw9.cli import configure_logging, params_arg
 from ipsw9.io import read_json
 from ipsw9.provenance import write_summary
 from ipsw9.seismic.claims import chapter_headline
+from ipsw9.seismic.stransform import open_cube
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -25,7 +26,7 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     configure_logging()
     meta = read_json(a.meta)
-    headline = chapter_headline(meta, read_json(a.cube), pd.read_parquet(a.methods),
+    headline = chapter_headline(meta, open_cube(a.cube).meta, pd.read_parquet(a.methods),
                                 read_json(a.layers), read_json(a.sparse))
     write_summary(a.summary, headline, chapter="seismic", inputs=a.inputs, config=a.params,
                   synthetic=bool(meta["synthetic"]))

@@ -41,6 +41,7 @@ import numpy as np
 import pandas as pd
 
 from ipsw9.interactive import b64_float32, page_html, script_json
+from ipsw9.io import read_json
 from ipsw9.seismic.stransform import STCube, open_cube
 
 __all__ = [
@@ -200,7 +201,7 @@ def load_explorer_files(image: _Path, meta: _Path, classes: _Path, peaks: _Path,
     cols = ["y", "x", "rank", "ky", "kx", "amplitude"]
     return ExplorerData(
         section=np.load(image), classes=np.load(classes), cube=open_cube(cube),
-        peaks=pd.read_parquet(peaks, columns=cols), meta=json.loads(Path(meta).read_text()))
+        peaks=pd.read_parquet(peaks, columns=cols), meta=read_json(meta))
 
 
 def load_explorer(seismic_dir: _Path) -> ExplorerData:

@@ -25,7 +25,6 @@ chapter's issue 3 (section 3.6) about position grids that change with the waveve
 from __future__ import annotations
 
 import contextlib
-import json
 import os
 import resource
 import time
@@ -38,7 +37,7 @@ from typing import Any
 import numpy as np
 import scipy.fft as sfft
 
-from ipsw9.io import atomic_path, write_json
+from ipsw9.io import atomic_path, read_json, write_json
 
 __all__ = [
     "STCube",
@@ -438,7 +437,7 @@ def write_tile_index(tile_sidecars: Sequence[str | os.PathLike[str]],
     disjoint and ascending; tiles are referenced relative to the index (nothing is copied).
     """
     path = Path(path)
-    docs = [(Path(p), json.loads(Path(p).read_text())) for p in tile_sidecars]
+    docs = [(Path(p), read_json(p)) for p in tile_sidecars]
     docs = [(p, d) for p, d in docs if d.get("shape", [1])[0] > 0]  # surplus empty tiles
     if not docs:
         raise ValueError("no non-empty tiles to gather")
@@ -540,7 +539,7 @@ class STCube:
 def open_cube(path: str | os.PathLike[str]) -> STCube:
     """Open a cube by its sidecar ``.json`` (one tile) or gathered tile index ``.json``."""
     path = Path(path)
-    meta = json.loads(path.read_text())
+    meta = read_json(path)
     fmt = meta.get("format")
     if fmt == CUBE_FORMAT:
         sidecars = [path]
@@ -550,7 +549,7 @@ def open_cube(path: str | os.PathLike[str]) -> STCube:
         raise ValueError(f"{path}: not an S-transform cube ({fmt!r})")
     amps, phases = [], []
     for sc in sidecars:
-        d = json.loads(Path(sc).read_text())
+        d = read_json(sc)
         amps.append(np.load(Path(sc).parent / d["amplitude"], mmap_mode="r"))
         if d.get("phase"):
             phases.append(np.load(Path(sc).parent / d["phase"], mmap_mode="r"))

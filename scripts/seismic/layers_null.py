@@ -42,7 +42,8 @@ def main(argv: list[str] | None = None) -> int:
     t0, c0 = time.perf_counter(), time.process_time()
     write_surrogate_maps(img, a.maps, np.asarray(cube["ky_index"]), np.asarray(cube["kx_index"]),
                          mine, seed=p["seed"], gamma=cube["gamma"], method=picked["method"],
-                         sig=picked["pick_sig"], memory_mb=a.memory_mb)
+                         sig=picked["pick_sig"], memory_mb=a.memory_mb,
+                         voices=p["surrogate_voices"], n_sd=p["surrogate_n_sd"])
     write_json({"tile": a.tile, "surrogates": mine}, a.stats)
     write_json({"seconds": time.perf_counter() - t0, "cpu_seconds": time.process_time() - c0},
                a.timing)

@@ -120,7 +120,7 @@ def test_surrogate_path_equals_the_full_treatment(tmp_path):
     img = np.cumsum(rng.standard_normal((48, 64)), axis=0) + np.sin(np.arange(64) / 3)
     ky, kx = np.unique(np.round(np.linspace(-12, 12, 13))).astype(int), np.arange(0, 7, 2)
     spec, trace = surrogate_attributes(img, ky, kx, 5, 2, gamma=1.0, method="subtraction",
-                                       sig=1.5, memory_mb=64, workdir=tmp_path)
+                                       sig=1.5, memory_mb=64, voices="full", workdir=tmp_path)
     sur = phase_surrogate(img, surrogate_rng(5, 2))
     ref = attribute_maps(local_peaks(sur, ky, kx, n_peaks=2), img.shape)
     # Dip on the kx = 0 line: +-0 either way; the rest to float32 rounding.

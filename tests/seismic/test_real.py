@@ -75,3 +75,37 @@ def test_f3_layers_more_continuous_than_surrogate_and_edges_found(section):
     e = contrast_map(feats[sel], 4, 8)
     res = detect_boundaries(e, [contrast_map(sur[sel], 4, 8)], alpha=0.05, half_window=4)
     assert 0 < res.boundaries.mean() < 0.2
+
+
+def test_band_limited_surrogates_give_the_full_null_on_f3(real_dataset, tmp_path):
+    """Issue 15: the layer test's null from band-limited surrogate voices (no cube, a tenth of
+    the FFTs) agrees with the null from each surrogate's full transform, on a crop of real F3:
+    same pooled contrast quantile, same boundaries, same correlation null and p-values."""
+    from ipsw9.seismic.layers import layer_test, surrogate_attributes
+
+    img = load_image(real_dataset("f3_inline362"), crop=[150, 246, 300, 428])
+    ky, kx = voice_grid(img.shape, 0.25, 25, 0.1, 7)
+    write_cube(img, tmp_path / "c.npy", ky, kx, memory_mb=64)
+    data = attribute_maps(peaks_from_cube(open_cube(tmp_path / "c.json"), 4,
+                                          method="subtraction", memory_mb=64), img.shape)
+    kw = {"half_window": 4, "lateral": 8, "lags": [1, 2, 4, 8], "alpha": 0.05,
+          "correction": "none", "features": "combined", "tolerance": 4.0}
+    n = 6
+    res = {}
+    for voices in ("full", "band_limited"):
+        maps = (np.concatenate(surrogate_attributes(
+            img, ky, kx, 2, i, gamma=1.0, method="subtraction", sig=1.5, memory_mb=64,
+            voices=voices, n_sd=5.0, workdir=tmp_path)) for i in range(n))
+        res[voices] = layer_test(img, data, maps, **kw)
+    full, band = res["full"], res["band_limited"]
+    for k in ("spectral", "combined"):
+        e1, e2 = full.edges[k], band.edges[k]
+        assert e2.null_q95 == pytest.approx(e1.null_q95, rel=0.03)
+        jaccard = (e1.boundaries & e2.boundaries).sum() / max((e1.boundaries | e2.boundaries).sum(), 1)
+        assert jaccard > 0.9, (k, jaccard)
+    fc, bc = full.correlation_null, band.correlation_null
+    # The correlation null: its mean moves by less than a third of its spread and the data's
+    # z-scores by less than 0.3 (the Monte-Carlo p-values, counts among 6, can move by a count
+    # or two where the data sit inside the null).
+    assert np.all(np.abs(bc["null_mean"] - fc["null_mean"]) <= 0.35 * fc["null_sd"])
+    np.testing.assert_allclose(bc["z"], fc["z"], atol=0.3)

@@ -203,5 +203,6 @@ def test_peaks_step_equals_the_library_and_the_null_uses_the_picked_method(chapt
     spec, trace = surrogate_attributes(img, np.asarray(meta["ky_index"]),
                                        np.asarray(meta["kx_index"]), 2, 1, gamma=1.0,
                                        method="subtraction", sig=1.5, memory_mb=64,
+                                       voices="band_limited", n_sd=5.0,
                                        workdir=d)
     np.testing.assert_allclose(maps[0], np.concatenate([spec, trace]).astype(np.float32))

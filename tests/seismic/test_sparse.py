@@ -57,3 +57,28 @@ def test_streamed_tile_equals_in_memory_band_limited_voices(tmp_path):
     np.testing.assert_allclose(got, want, rtol=1e-4, atol=1e-5 * want.max())
     assert res["max_abs_difference"] == np.float32(np.abs(np.asarray(full) - got).max())
     assert res["max_amplitude"] == np.asarray(full).max()
+
+
+def test_band_limited_voices_read_like_a_cube_and_equal_the_interpolated_transform():
+    from ipsw9.seismic.sparse import BandLimitedVoices, _columns_abs, _columns_abs_numpy
+
+    rng = np.random.default_rng(4)
+    img = np.cumsum(rng.standard_normal((50, 72)), axis=0)
+    ky, kx = np.arange(-12, 13, 3), np.arange(0, 9, 4)
+    bl = BandLimitedVoices(img, ky, kx, 1.0, n_sd=5.0)
+    want = sparse_stransform2d(img, ky, kx, n_sd=5.0)
+    assert bl.shape == want.shape
+    # By row blocks of any size, into a reused buffer, as the peak picker reads a cube.
+    buf = np.empty(want.size, np.float32)
+    got = np.concatenate([bl.rows(y0, min(50, y0 + 7), out=buf).copy()
+                          for y0 in range(0, 50, 7)], axis=2)
+    np.testing.assert_allclose(got, want, rtol=1e-5, atol=1e-6 * want.max())
+    assert bl.nbytes < 8 * want.size / 2  # the coarse voices: fewer complex samples than pixels
+    # The compiled amplitude pass against its numpy reference.
+    part = (rng.standard_normal((5, 9)) + 1j * rng.standard_normal((5, 9))).astype(np.complex64)
+    b0, b1 = rng.integers(0, 9, 30), rng.integers(0, 9, 30)
+    fx = rng.uniform(0, 1, 30).astype(np.float32)
+    a, b = np.empty((5, 30), np.float32), np.empty((5, 30), np.float32)
+    _columns_abs(part, b0, b1, fx, a)
+    _columns_abs_numpy(part, b0, b1, fx, b)
+    np.testing.assert_allclose(a, b, rtol=1e-6)

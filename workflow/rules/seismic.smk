@@ -212,7 +212,7 @@ rule pseudosection_seismic:
 
 
 rule layers_null_seismic:
-    """Scatter: phase-randomised surrogates i = tile, tile + n_tiles, ... (transform + peaks each)."""
+    """Scatter: phase-randomised surrogates i = tile, tile + n_tiles, ..., their peak attributes."""
     input:
         image=rules.prepare_seismic.output.section,
         cube=rules.gather_seismic.output.cube,

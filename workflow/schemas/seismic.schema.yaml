@@ -106,6 +106,20 @@ properties:
         minimum: 1
         maximum: 1000
         default: 19
+      surrogate_voices:
+        description: >
+          local spectra of the surrogates: "band_limited" (section 3.6's band-limited voices on
+          their coarse grids, interpolated while picked; no cube written, about half the cost)
+          or "full" (the data's transform, each surrogate's cube on disk)
+        type: string
+        enum: ["band_limited", "full"]
+        default: "band_limited"
+      surrogate_n_sd:
+        description: window standard deviations kept by the band-limited surrogate voices
+        type: number
+        exclusiveMinimum: 0
+        maximum: 20
+        default: 5.0
       half_window: {type: integer, minimum: 1, maximum: 1000, default: 6}
       lateral: {type: integer, minimum: 0, maximum: 1600, default: 16}
       correction: {type: string, enum: ["none", "bh"], default: "none"}

@@ -89,19 +89,38 @@ def surrogate_rng(seed: int, index: int) -> np.random.Generator:
 
 def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed: int,
                          index: int, *, gamma: float, method: str, sig: float,
-                         memory_mb: float,
+                         memory_mb: float, voices: str, n_sd: float | None = None,
                          workdir: str | os.PathLike[str] | None = None
                          ) -> tuple[np.ndarray, np.ndarray]:
     """Raw attribute maps of phase-randomised surrogate ``index``: ``(4, Ny, Nx)`` peak
     attributes (:func:`attribute_maps`) and ``(2, Ny, Nx)`` trace attributes.
 
-    Same treatment as the data, in bounded memory: the surrogate's cube is streamed to a
-    temporary file (``workdir``) by :func:`~ipsw9.seismic.stransform.write_cube` and picked in
-    row blocks.  Only what the attributes use is picked: the first peak in full and the second
-    peak's height (for Gaussian subtraction, ``second_amplitude_only``: the same heights as the
-    full pick, exactly).
+    Only what the attributes use is picked: the first peak in full and the second peak's
+    height (for Gaussian subtraction, ``second_amplitude_only``: the same heights as the full
+    pick, exactly).  The surrogate's local spectra come from
+
+    * ``voices="full"``: the same transform as the data, its cube streamed to a temporary file
+      (``workdir``) by :func:`~ipsw9.seismic.stransform.write_cube` and picked in row blocks;
+    * ``voices="band_limited"``: its band-limited voices (``n_sd`` window SDs, section 3.6's
+      non-redundant transform, :class:`~ipsw9.seismic.sparse.BandLimitedVoices`) held on
+      their coarse grids and interpolated block by block as they are picked: no cube is
+      written, and the voices cost a tenth of the transform's FFTs.  The amplitudes differ
+      from the transform's by the interpolation (a few per cent at the voices' edges); the
+      layer test's null made this way agrees with the full one (tests/seismic/test_layers.py
+      and benchmarks/seismic_chapter.py compare them on F3).
     """
     sur = phase_surrogate(np.asarray(image, dtype=float), surrogate_rng(seed, index))
+    if voices == "band_limited":
+        from ipsw9.seismic.sparse import BandLimitedVoices
+
+        if n_sd is None:
+            raise ValueError("band-limited surrogate voices need their n_sd")
+        bl = BandLimitedVoices(sur, ky, kx, gamma, n_sd=n_sd)
+        ps = peaks_from_cube(bl, 2, method=method, sig=sig, memory_mb=memory_mb / 8,
+                             second_amplitude_only=True)
+        return attribute_maps(ps, sur.shape), trace_attributes(sur)
+    if voices != "full":
+        raise ValueError(f"voices must be 'full' or 'band_limited', got {voices!r}")
     with tempfile.TemporaryDirectory(dir=workdir, prefix="surrogate_") as d:
         path = Path(d) / "cube.npy"
         write_cube(sur, path, ky, kx, gamma=gamma, memory_mb=memory_mb)
@@ -367,13 +386,14 @@ SURROGATE_FIELDS = 6  # rows of a surrogate's maps: 4 peak attributes, 2 trace a
 
 def write_surrogate_maps(image: np.ndarray, path: str | os.PathLike[str], ky: np.ndarray,
                          kx: np.ndarray, indices: Sequence[int], *, seed: int, gamma: float,
-                         method: str, sig: float, memory_mb: float) -> None:
+                         method: str, sig: float, memory_mb: float, voices: str,
+                         n_sd: float | None = None) -> None:
     """The layer test's null for surrogates ``indices``: ``(len(indices), 6, Ny, Nx)`` float32
     ``.npy`` at ``path`` (:func:`surrogate_attributes`' 4 peak and 2 trace attributes), each
     surrogate written by a positioned write as soon as it is done (memory of one surrogate).
 
     Surrogate ``i`` has its own random stream (:func:`surrogate_rng`), so the null is the same
-    however the indices are split over jobs.
+    however the indices are split over jobs; ``voices``/``n_sd`` as there.
     """
     from ipsw9.io import atomic_path
 
@@ -388,7 +408,7 @@ def write_surrogate_maps(image: np.ndarray, path: str | os.PathLike[str], ky: np
             for j, i in enumerate(indices):  # each surrogate is a whole transform + peaks
                 spec, trace = surrogate_attributes(
                     img, ky, kx, seed, i, gamma=gamma, method=method, sig=sig,
-                    memory_mb=memory_mb, workdir=out.parent)
+                    memory_mb=memory_mb, voices=voices, n_sd=n_sd, workdir=out.parent)
                 block = np.concatenate([spec, trace]).astype(np.float32)
                 os.pwrite(fh.fileno(), memoryview(block).cast("B"), offset + j * block.nbytes)
 

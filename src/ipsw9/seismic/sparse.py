@@ -15,6 +15,7 @@ cube (section 3.6's "100 million data points" for 100 x 100); :func:`redundancy`
 
 from __future__ import annotations
 
+import math
 import os
 import time
 from collections.abc import Sequence
@@ -28,7 +29,7 @@ import scipy.fft as sfft
 from ipsw9.io import atomic_path
 from ipsw9.seismic.stransform import window
 
-__all__ = ["band_limited_speed", "coarse_size", "dominant_comparison", "interpolate_voice",
+__all__ = ["BandLimitedVoices", "band_limited_speed", "coarse_size", "dominant_comparison", "interpolate_voice",
            "interpolation_matrix", "redundancy", "sparse_stransform2d", "write_sparse_tile"]
 
 
@@ -221,3 +222,82 @@ def band_limited_speed(full_timings: Sequence[dict[str, Any]],
                            "writes) vs the band-limited voices' coarse FFTs (+ interpolation)",
             "speedup_coarse": t_full / max(t_coarse, 1e-9),
             "speedup_with_interpolation": t_full / max(t_interp, 1e-9)}
+
+
+class BandLimitedVoices:
+    """The band-limited voices of an image held on their coarse grids, read like a cube.
+
+    Each voice ``(ky[i], kx[j])`` is kept as its complex coarse samples (:func:`_coarse_voice`,
+    ``n_sd`` standard deviations of its window: the non-redundant representation of section
+    3.6, :func:`redundancy` times smaller than the cube); :meth:`rows` interpolates a block of
+    image rows of every voice to the full grid (two taps per axis, as
+    :func:`interpolate_voice`) and returns the amplitudes ``(nky, nkx, rows, Nx)`` float32.
+    It has the attributes :func:`~ipsw9.seismic.peaks.peaks_from_cube` reads of an
+    :class:`~ipsw9.seismic.stransform.STCube` (``shape``, ``rows``, ``ky_cps``, ``kx_cps``,
+    ``meta["gamma"]``), so the peaks of a field are picked without its cube ever being written:
+    the layer test's surrogates (:func:`~ipsw9.seismic.layers.surrogate_attributes`).
+    """
+
+    def __init__(self, image: np.ndarray, ky: Sequence[int], kx: Sequence[int], gamma: float,
+                 *, n_sd: float) -> None:
+        img = np.asarray(image, dtype=float)
+        self.image_shape = img.shape
+        ny, nx = img.shape
+        spec = sfft.fft2(img)
+        self.ky_index = np.asarray(ky, dtype=np.int64)
+        self.kx_index = np.asarray(kx, dtype=np.int64)
+        self.coarse = [[_coarse_voice(spec, int(a), int(b), gamma, n_sd).astype(np.complex64)
+                        for b in self.kx_index] for a in self.ky_index]
+        self.ky_cps = self.ky_index / ny
+        self.kx_cps = self.kx_index / nx
+        self.meta = {"gamma": gamma, "n_sd": n_sd, "ky_index": self.ky_index.tolist(),
+                     "kx_index": self.kx_index.tolist()}
+
+    @property
+    def shape(self) -> tuple[int, int, int, int]:
+        return (self.ky_index.size, self.kx_index.size, *self.image_shape)
+
+    @property
+    def nbytes(self) -> int:
+        return sum(c.nbytes for row in self.coarse for c in row)
+
+    def rows(self, y0: int, y1: int, out: np.ndarray | None = None) -> np.ndarray:
+        """Amplitudes of image rows ``[y0, y1)`` of every voice, ``(nky, nkx, y1 - y0, Nx)``
+        float32 (in ``out``'s memory when given, as ``STCube.rows``)."""
+        ny, nx = self.image_shape
+        nky, nkx = len(self.coarse), len(self.coarse[0]) if self.coarse else 0
+        r = y1 - y0
+        n = nky * nkx * r * nx
+        block = (np.empty(n, np.float32) if out is None else out.reshape(-1)[:n]).reshape(
+            nky, nkx, r, nx)
+        for i, row in enumerate(self.coarse):
+            for j, c in enumerate(row):  # a voice per iteration, each over the block's pixels
+                a0, a1, fy = (t[y0:y1] for t in _taps(ny, c.shape[0]))
+                b0, b1, fx = _taps(nx, c.shape[1])
+                part = c[a0] * (1 - fy)[:, None] + c[a1] * fy[:, None]  # (r, Mx)
+                _columns_abs(part, b0, b1, fx, block[i, j])
+        return block
+
+
+def _columns_abs_numpy(part: np.ndarray, b0: np.ndarray, b1: np.ndarray, fx: np.ndarray,
+                       out: np.ndarray) -> None:
+    """``out = |part[:, b0] (1 - fx) + part[:, b1] fx|``: the second interpolation pass and the
+    amplitude (the reference for the compiled one)."""
+    np.abs(part[:, b0] * (1 - fx)[None, :] + part[:, b1] * fx[None, :], out=out)
+
+
+def _columns_abs_kernel(part, b0, b1, fx, out):  # pragma: no cover - compiled
+    r, n = out.shape
+    for y in range(r):
+        for x in range(n):
+            w = fx[x]
+            v = part[y, b0[x]] * (1 - w) + part[y, b1[x]] * w
+            out[y, x] = math.sqrt(v.real * v.real + v.imag * v.imag)
+
+
+try:  # one pass instead of five full-size temporaries; numpy where numba is missing
+    import numba
+
+    _columns_abs = numba.njit(cache=True, nogil=True)(_columns_abs_kernel)
+except ImportError:  # pragma: no cover
+    _columns_abs = _columns_abs_numpy

@@ -153,3 +153,17 @@ def test_attributes_from_the_table_equal_attribute_maps(tmp_path):
     write_table(frame.iloc[3:], tmp_path / "q.parquet", PEAKS_SCHEMA)
     with pytest.raises(ValueError, match="pixels"):
         peak_attributes_from_table(tmp_path / "q.parquet", (ny, nx))
+
+
+def test_band_limited_surrogates_on_disk_equal_those_in_memory(tmp_path):
+    # Over the budget the coarse voices go to a temporary cube: same attributes.
+    rng = np.random.default_rng(6)
+    img = np.cumsum(rng.standard_normal((40, 48)), axis=0)
+    ky, kx = np.arange(-10, 11, 2), np.arange(0, 7, 2)
+    kw = {"gamma": 1.0, "method": "subtraction", "sig": 1.5, "voices": "band_limited",
+          "n_sd": 5.0, "workdir": tmp_path}
+    mem = surrogate_attributes(img, ky, kx, 3, 1, memory_mb=64, **kw)
+    disk = surrogate_attributes(img, ky, kx, 3, 1, memory_mb=0.01, **kw)
+    for a, b in zip(mem, disk):
+        np.testing.assert_allclose(a, b, rtol=1e-5, atol=1e-6)
+    assert not list(tmp_path.iterdir())

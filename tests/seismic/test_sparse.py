@@ -82,3 +82,17 @@ def test_band_limited_voices_read_like_a_cube_and_equal_the_interpolated_transfo
     _columns_abs(part, b0, b1, fx, a)
     _columns_abs_numpy(part, b0, b1, fx, b)
     np.testing.assert_allclose(a, b, rtol=1e-6)
+
+
+def test_band_limited_cube_on_disk_equals_the_voices_in_memory(tmp_path):
+    from ipsw9.seismic.sparse import BandLimitedVoices, band_limited_cube
+
+    rng = np.random.default_rng(5)
+    img = np.cumsum(rng.standard_normal((40, 56)), axis=0)
+    ky, kx = np.arange(-9, 10, 3), np.arange(0, 7, 3)
+    disk = band_limited_cube(img, tmp_path / "b.npy", ky, kx, 1.0, n_sd=5.0)
+    mem = BandLimitedVoices(img, ky, kx, 1.0, n_sd=5.0)
+    assert disk.shape == mem.shape
+    np.testing.assert_allclose(disk.rows(5, 30), mem.rows(5, 30), rtol=1e-5,
+                               atol=1e-6 * float(mem.rows(0, 40).max()))
+    np.testing.assert_array_equal(disk.ky_cps, mem.ky_cps)

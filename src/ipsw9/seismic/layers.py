@@ -111,13 +111,23 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
     """
     sur = phase_surrogate(np.asarray(image, dtype=float), surrogate_rng(seed, index))
     if voices == "band_limited":
-        from ipsw9.seismic.sparse import BandLimitedVoices
+        from ipsw9.seismic.sparse import BandLimitedVoices, band_limited_cube, redundancy
 
         if n_sd is None:
             raise ValueError("band-limited surrogate voices need their n_sd")
-        bl = BandLimitedVoices(sur, ky, kx, gamma, n_sd=n_sd)
-        ps = peaks_from_cube(bl, 2, method=method, sig=sig, memory_mb=memory_mb / 8,
-                             second_amplitude_only=True)
+        # The coarse voices in memory when they take at most half the budget; else the
+        # same amplitudes streamed to a temporary cube (large sections: 2048 x 2048).
+        coarse_bytes = 8 * redundancy(sur.shape, ky, kx, gamma, n_sd=n_sd)["sparse_samples"]
+        if coarse_bytes <= memory_mb * 2**19:
+            bl = BandLimitedVoices(sur, ky, kx, gamma, n_sd=n_sd)
+            ps = peaks_from_cube(bl, 2, method=method, sig=sig, memory_mb=memory_mb / 8,
+                                 second_amplitude_only=True)
+        else:
+            with tempfile.TemporaryDirectory(dir=workdir, prefix="surrogate_") as d:
+                cube = band_limited_cube(sur, Path(d) / "cube.npy", ky, kx, gamma, n_sd=n_sd)
+                ps = peaks_from_cube(cube, 2, method=method, sig=sig, memory_mb=memory_mb / 8,
+                                     second_amplitude_only=True)
+                del cube
         return attribute_maps(ps, sur.shape), trace_attributes(sur)
     if voices != "full":
         raise ValueError(f"voices must be 'full' or 'band_limited', got {voices!r}")

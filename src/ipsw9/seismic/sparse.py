@@ -29,7 +29,7 @@ import scipy.fft as sfft
 from ipsw9.io import atomic_path
 from ipsw9.seismic.stransform import window
 
-__all__ = ["BandLimitedVoices", "band_limited_speed", "coarse_size", "dominant_comparison", "interpolate_voice",
+__all__ = ["BandLimitedVoices", "band_limited_cube", "band_limited_speed", "coarse_size", "dominant_comparison", "interpolate_voice",
            "interpolation_matrix", "redundancy", "sparse_stransform2d", "write_sparse_tile"]
 
 
@@ -301,3 +301,31 @@ try:  # one pass instead of five full-size temporaries; numpy where numba is mis
     _columns_abs = numba.njit(cache=True, nogil=True)(_columns_abs_kernel)
 except ImportError:  # pragma: no cover
     _columns_abs = _columns_abs_numpy
+
+
+def band_limited_cube(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int],
+                      kx: Sequence[int], gamma: float, *, n_sd: float):
+    """The band-limited voices interpolated to the full grid and streamed to a float32 ``.npy``
+    at ``path`` voice by voice (memory ``O(Ny Nx)``), returned as an
+    :class:`~ipsw9.seismic.stransform.STCube` over that file: the same amplitudes as
+    :class:`BandLimitedVoices`, for fields whose coarse voices do not fit in memory."""
+    from ipsw9.seismic.stransform import STCube
+
+    img = np.asarray(image, dtype=float)
+    ny, nx = img.shape
+    ky, kx = np.asarray(ky, dtype=np.int64), np.asarray(kx, dtype=np.int64)
+    spec = sfft.fft2(img)
+    path = Path(path)
+    mm = np.lib.format.open_memmap(path, mode="w+", dtype=np.float32,
+                                   shape=(ky.size, kx.size, ny, nx))
+    offset = mm.offset
+    del mm  # header on disk; voices go in by positioned writes (not in RSS)
+    with open(path, "r+b") as fh:
+        for i, a in enumerate(ky):
+            for j, b in enumerate(kx):  # one voice at a time
+                amp = np.ascontiguousarray(interpolate_voice(
+                    _coarse_voice(spec, int(a), int(b), gamma, n_sd), (ny, nx)), np.float32)
+                os.pwrite(fh.fileno(), memoryview(amp).cast("B"),
+                          offset + 4 * ny * nx * (i * kx.size + j))
+    return STCube(meta={"gamma": gamma, "n_sd": n_sd}, amps=[np.load(path, mmap_mode="r")],
+                  phases=None, ky_cps=ky / ny, kx_cps=kx / nx)

@@ -35,9 +35,21 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import scipy.fft as sfft
 
 from ipsw9.io import atomic_path, read_json, write_json
+
+
+class _SciPyFFT:
+    """``scipy.fft``, imported on first use: jobs that only read a cube (the peak tiles, the
+    gathers, the explorer) then skip its import (with scipy.special, ~0.4 CPU s per job)."""
+
+    def __getattr__(self, name: str) -> Any:
+        import scipy.fft
+
+        return getattr(scipy.fft, name)
+
+
+sfft = _SciPyFFT()
 
 __all__ = [
     "STCube",

@@ -167,3 +167,16 @@ def test_band_limited_surrogates_on_disk_equal_those_in_memory(tmp_path):
     for a, b in zip(mem, disk):
         np.testing.assert_allclose(a, b, rtol=1e-5, atol=1e-6)
     assert not list(tmp_path.iterdir())
+
+
+def test_combined_contrast_is_the_attribute_weighted_rms_of_its_parts():
+    # layer_test derives the combined feature set's D_v, D_h from the spectral and trace sets'.
+    rng = np.random.default_rng(0)
+    a, b = rng.standard_normal((3, 40, 60)), rng.standard_normal((2, 40, 60))
+    e, d_v, d_h = contrast_map(np.concatenate([a, b]), 4, 8, return_parts=True)
+    _, a_v, a_h = contrast_map(a, 4, 8, return_parts=True)
+    _, b_v, b_h = contrast_map(b, 4, 8, return_parts=True)
+    for got, x, y in ((d_v, a_v, b_v), (d_h, a_h, b_h)):
+        np.testing.assert_allclose(np.sqrt((3 * x**2 + 2 * y**2) / 5), got, rtol=1e-12)
+    np.testing.assert_allclose(np.fmax(np.sqrt((3 * a_v**2 + 2 * b_v**2) / 5),
+                                       np.sqrt((3 * a_h**2 + 2 * b_h**2) / 5)), e, rtol=1e-12)

@@ -533,20 +533,26 @@ def layer_test(image: np.ndarray, peak_attributes: np.ndarray,
     tc, ts = robust_scale(trace_raw)
     sel = list(EDGE_ATTRIBUTES)
 
-    def edge_features(spec_std: np.ndarray, trace: np.ndarray) -> dict[str, np.ndarray]:
-        t = (trace - tc) / ts
-        return {"spectral": spec_std[sel], "trace": t,
-                "combined": np.concatenate([spec_std[sel], t])}
+    def contrasts(spec_std: np.ndarray, trace: np.ndarray
+                  ) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        # Three detectors on the same test: the spectral attributes, the trace attributes and
+        # both.  D_v, D_h are root-mean-squares over attributes, so the combined set's are the
+        # attribute-weighted means of the other two's squares: no third pass of box means.
+        spec = contrast_map(spec_std[sel], w, lat, return_parts=True)
+        tr = contrast_map((trace - tc) / ts, w, lat, return_parts=True)
+        fs, ft = len(sel), trace.shape[0]
+        d_v, d_h = (np.sqrt((fs * a**2 + ft * b**2) / (fs + ft))
+                    for a, b in ((spec[1], tr[1]), (spec[2], tr[2])))
+        return {"spectral": spec, "trace": tr, "combined": (np.fmax(d_v, d_h), d_v, d_h)}
 
-    parts = {k: contrast_map(v, w, lat, return_parts=True)
-             for k, v in edge_features(feats, trace_raw).items()}
+    parts = contrasts(feats, trace_raw)
     nulls: dict[str, list[np.ndarray]] = {k: [] for k in FEATURE_SETS}
     null_corr = []
     for m in surrogates:
         sf = (m[:4] - centre) / scale
         null_corr.append(neighbour_correlation(sf, lags))
-        for k, v in edge_features(sf, m[4:]).items():
-            nulls[k].append(contrast_map(v, w, lat))
+        for k, v in contrasts(sf, m[4:]).items():
+            nulls[k].append(v[0])
     if not null_corr:
         raise ValueError("no surrogates: the layer test needs at least one")
     edges = {}

@@ -11,8 +11,12 @@ SEIS_TILES = list(range(SEIS["transform"]["n_tiles"]))
 SEIS_RAW = SEIS["image"] if not SEIS_SYNTH else f"{SEIS_OUT}/synthetic/section.npy"
 SEIS_MB = SEIS["transform"]["memory_mb"]
 # Tile jobs: their data buffers are sized to transform.memory_mb; the interpreter with numpy,
-# scipy, pandas and numba adds its own (benchmarks/seismic_chapter.py measures each job's RSS).
+# pandas and numba adds its own.  Peak RSS measured by benchmarks/seismic_chapter.py on the
+# whole F3 section at memory_mb 256: transform 170 MB, band-limited 215, peak tiles 258 (all
+# within 1.2 memory_mb); surrogate tiles 483: their band-limited voices may take half of
+# memory_mb in memory (beyond it they go to a temporary cube), on top of what a peak tile holds.
 SEIS_TILE_MB = int(SEIS_MB * 1.2)
+SEIS_NULL_MB = SEIS_TILE_MB + int(SEIS_MB)
 
 
 def seis_tiles(pattern):
@@ -226,7 +230,7 @@ rule layers_null_seismic:
     benchmark:
         bench_path("seismic", "layers_null_seismic_{tile}")
     resources:
-        mem_mb=SEIS_TILE_MB,
+        mem_mb=SEIS_NULL_MB,
     params:
         run=step("seismic/layers_null.py"),
         cfg=as_json(SEIS["layers"]),
@@ -420,7 +424,7 @@ rule explorer_seismic:
     benchmark:
         bench_path("seismic", "explorer_seismic")
     resources:
-        mem_mb=1000,
+        mem_mb=1500,
     params:
         run=step("seismic/explorer.py", skip=("amps",)),
         cfg=as_json(SEIS["explorer"]),

@@ -86,8 +86,9 @@ def interpolate_voice(coarse: np.ndarray, shape: Sequence[int]) -> np.ndarray:
     a0, a1, fy = _taps(ny, c.shape[0])
     b0, b1, fx = _taps(nx, c.shape[1])
     rows = c[a0] * (1 - fy)[:, None] + c[a1] * fy[:, None]  # (Ny, Mx)
-    full = rows[:, b0] * (1 - fx)[None, :] + rows[:, b1] * fx[None, :]
-    return np.abs(full)
+    out = np.empty((ny, nx), dtype=np.float32)
+    _columns_abs(rows, b0, b1, fx, out)
+    return out
 
 
 def sparse_stransform2d(image: np.ndarray, ky: Sequence[int], kx: Sequence[int],

@@ -14,12 +14,12 @@ import yaml
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _run(workdir: Path, *configfiles: Path) -> None:
+def _run(workdir: Path, *configfiles: Path, extra: tuple[str, ...] = ()) -> None:
     cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
-           str(workdir), "--cores", "2", "seismic"]
+           str(workdir), "--cores", "2", *extra, "seismic"]
     for c in configfiles:
         cmd += ["--configfile", str(c)]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=240)
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
 
 
@@ -38,6 +38,12 @@ def test_chapter_on_test_config(tmp_path):
                 "fig_pseudosection", "fig_layers", "fig_sparse"):
         assert (res / "figures" / f"{fig}.png").stat().st_size > 1000
     assert not list(res.rglob(".*.tmp*"))  # atomic writes left nothing half-written
+    # Issue 13, item 10: every table is the same bytes when the whole chapter runs again
+    # (timings live in *.timing.json and peak_methods_timing.parquet only).
+    tables = {f: f.read_bytes() for f in res.rglob("*.parquet") if "timing" not in f.name}
+    assert len(tables) >= 3
+    _run(tmp_path, ROOT / "config" / "test.yaml", extra=("--forceall",))
+    assert [f.name for f, b in tables.items() if f.read_bytes() != b] == []
 
 
 @pytest.mark.slow

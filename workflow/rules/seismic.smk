@@ -8,6 +8,7 @@ SEIS = config["seismic"]
 SEIS_OUT = f"{RESULTS}/seismic"
 SEIS_SYNTH = SEIS["image"] is None
 SEIS_TILES = list(range(SEIS["transform"]["n_tiles"]))
+SEIS_PEAK_TILES = list(range(SEIS["peaks"]["n_tiles"]))
 SEIS_RAW = SEIS["image"] if not SEIS_SYNTH else f"{SEIS_OUT}/synthetic/section.npy"
 SEIS_MB = SEIS["transform"]["memory_mb"]
 # Tile jobs: their data buffers are sized to transform.memory_mb; the interpreter with numpy,
@@ -19,9 +20,9 @@ SEIS_TILE_MB = int(SEIS_MB * 1.2)
 SEIS_NULL_MB = SEIS_TILE_MB + int(SEIS_MB)
 
 
-def seis_tiles(pattern):
+def seis_tiles(pattern, tiles=SEIS_TILES):
     """``pattern`` (with ``{tile}``) for every tile, in tile order."""
-    return expand(pattern, tile=SEIS_TILES)
+    return expand(pattern, tile=tiles)
 
 
 wildcard_constraints:
@@ -134,7 +135,7 @@ rule peaks_tile_seismic:
     params:
         run=step("seismic/peaks_tile.py", skip=("amps",)),
         cfg=as_json(SEIS["peaks"]),
-        n_tiles=len(SEIS_TILES),
+        n_tiles=len(SEIS_PEAK_TILES),
         memory_mb=SEIS_MB,
     shell:
         "{params.run} --params {params.cfg:q} --tile {wildcards.tile}"
@@ -146,9 +147,9 @@ rule peaks_seismic:
     input:
         cube=rules.gather_seismic.output.cube,
         amps=seis_tiles(rules.transform_tile_seismic.output.amp),
-        tiles=seis_tiles(rules.peaks_tile_seismic.output.peaks),
-        tile_stats=seis_tiles(rules.peaks_tile_seismic.output.stats),
-        tile_timings=seis_tiles(rules.peaks_tile_seismic.output.timing),
+        tiles=seis_tiles(rules.peaks_tile_seismic.output.peaks, SEIS_PEAK_TILES),
+        tile_stats=seis_tiles(rules.peaks_tile_seismic.output.stats, SEIS_PEAK_TILES),
+        tile_timings=seis_tiles(rules.peaks_tile_seismic.output.timing, SEIS_PEAK_TILES),
     output:
         peaks=f"{SEIS_OUT}/peaks.parquet",
         stats=f"{SEIS_OUT}/peaks_stats.json",

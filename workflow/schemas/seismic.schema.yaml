@@ -77,6 +77,14 @@ properties:
       n_peaks: {type: integer, minimum: 2, maximum: 10, default: 4}
       method: {type: string, enum: ["subtraction", "pick"], default: "subtraction"}
       pick_sig: {type: number, exclusiveMinimum: 0, default: 1.5}
+      n_tiles:
+        description: >
+          row tiles picked by separate jobs; each job holds one block of rows in memory
+          (transform.memory_mb), so fewer, bigger jobs cost only fewer interpreter start-ups
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 2
   comparison:
     type: object
     additionalProperties: false

@@ -18,38 +18,50 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
-Where the time went (pyinstrument on F3 before these changes; the issue's table had pick_peaks
-37.5 s = 5.2x, detect_layers with 6 surrogates 142 s, sparse_seismic 41.7 s, transform 7.2 s):
+Where the time went (pyinstrument on F3; the issue's table had pick_peaks 37.5 s = 5.2x,
+detect_layers with 6 surrogates 142 s, sparse_seismic 41.7 s, transform 7.2 s):
 
-* pick_peaks: the numpy Gaussian subtraction spent 73 us/pixel on ``(pixels, voices, widths)``
-  temporaries and small batched matmuls; the compiled kernel (``peaks_fast``) keeps one
-  spectrum in cache and runs the width search SIMD over ky: 11 us/pixel (benchmarks/
-  seismic_peaks.py), peaks equal to float32 rounding.  What is left above the kernel is five
-  interpreter start-ups (numpy, scipy, pandas, numba: ~0.8 CPU s each) and the gather's table
-  (frame 0.5 s, validation 0.45 s, Parquet 0.55 s) and two figures.
-* the cube writer lost 90% of its time to first-touch page faults of a fresh output array per
-  batch (300 MB/s on this VM): one reused buffer, capped batches, ``pwrite``.
-* detect_layers: each surrogate is a whole transform + pick; the transform is at its FFT floor,
-  so 19 surrogates cost ~19 transforms (6.5 CPU s each on F3 here: transform to a temporary
-  cube, first peak + the second's height, read back).  This is most of the chapter and why
-  the whole chapter stays near 27x the transform: the 12x goal needs a surrogate path cheaper
-  than a transform (not done; see the issue's report).
-* sparse_seismic recomputed the whole cube in memory and interpolated with dense matrices; it
-  now reads the transform's tiles and interpolates by two taps, in tile jobs.
+* peaks: the numpy Gaussian subtraction spent 73 us/pixel on ``(pixels, voices, widths)``
+  temporaries; the compiled kernel (``peaks_fast``) takes 11 us/pixel (benchmarks/
+  seismic_peaks.py), peaks equal to float32 rounding.  Above the kernel: interpreter start-ups
+  (numpy, pandas, numba ~0.65 CPU s each; scipy.fft, 0.25 s more, is now imported only by jobs
+  that transform) and the gather's table.  The figures left the gather (figures_seismic), and
+  the row tiles are ``peaks.n_tiles`` (default 2) jobs apart from the transform's voice tiles:
+  a row tile reads every voice tile, so picking inside a transform job cannot work.
+* the layer test: each surrogate was a whole transform to a temporary cube plus a pick (7.4
+  CPU s on F3).  Now its local spectra are its band-limited voices (``layers.surrogate_voices:
+  band_limited``, section 3.6's non-redundant transform: coarse FFTs cost a tenth of the
+  transform's) held on their coarse grids and interpolated block by block while picked, no cube
+  written: 4.4 CPU s (one F3 surrogate, parts timed by process_time, same order as a
+  pyinstrument profile: pick kernel 2.2 s, coarse voices 0.3 s, interpolation 0.8 s,
+  surrogate and trace attributes ~0.4 s).  The null agrees with the full-transform null (tests/seismic/test_real.py
+  on an F3 crop, 6 surrogates each way: contrast 95% quantile within 3%, boundaries Jaccard
+  > 0.9, correlation z-scores within 0.3; on a 128 x 192 F3 crop, 8 surrogates: q95 0.852 vs
+  0.846, boundaries Jaccard 0.98, identical Monte-Carlo p-values).  The pick is now most of a
+  surrogate and is exact (the same kernel as the data's), which is why the chapter stays above
+  12x.  The gather derives the combined detector's contrasts from the spectral and trace ones
+  (exact: both are RMS over attributes).
+* the cube writer lost 90% of its time to first-touch page faults (one reused buffer,
+  ``pwrite``); sparse_seismic reads the transform's tiles and interpolates by two taps in tile
+  jobs (the amplitude pass compiled).
 
-Measured on 2 shared cores (load average 6-16 from other work during these runs: CPU seconds
-are inflated by contention, ratios within one run are comparable), 19 surrogates:
+Measured on 2 shared cores (load average 5-9 from other sessions: CPU seconds are inflated by
+contention, ratios within one run are comparable), 19 surrogates, memory_mb 256:
 
-* F3, whole section (463 x 951): transform 6.6 CPU s; pick_peaks 12.1 s = 1.85x (tiles 1.34x +
-  gather 0.51x), floor 0.23 s; layer test (tiles + gather) 145 s; whole chapter 185 s = 28x.
-* Penobscot crossline (1501 x 601): transform 11.6 s; pick_peaks 18.7 s = 1.61x; whole chapter
-  334 s = 29x.  Gathers within their declared mem_mb except pseudosection_seismic (1.5 GB).
-* Synthetic 2048 x 2048 (transform, peaks and sparse steps only): transform 56 s, peak tiles
-  57 s (1.02x), tile jobs 400-550 MB RSS: at this size the transform's fixed memory (the
-  2 x 2-tiled spectrum, 134 MB, the image and FFT work arrays) alone passes memory_mb 256.
-* RSS of the tile jobs against memory_mb 256: transform 169-193 MB, sparse 158-191 MB,
-  peak-picking 263-298 MB and surrogate tiles 398-533 MB (the interpreter with numpy, scipy,
-  pandas and numba is 160 MB before any data).
+* F3, whole section (463 x 951), two runs: transform 8.0 / 8.9 CPU s; peaks (4 tiles + gather)
+  12.4 s = 1.56x / 1.39x (tiles 1.25x, gather 0.30x), floor 0.36 / 0.24 s; layer test 81 s
+  (surrogate tiles 69.3 s = 8.7x, gather 11.9 s = 1.5x); figures 7.4 s (0.93x); whole chapter
+  131.7 s = 16.5x / 135.4 s = 15.2x the transform (was 185 s = 28x; goal 12x not reached).
+* Synthetic 2048 x 2048 (end to end): transform 61.5 CPU s (4 tiles, 453 MB RSS each), peak
+  tiles 60.2 s (544 MB), peaks gather 15.1 s, band-limited tiles 36.7 s, sparse gather 25.7 s,
+  surrogates 47 CPU s each (465.8 s for 10 of 19; coarse voices of 790 MB go to a temporary
+  6.2 GB cube), pseudosection 41.3 s at 5.7 GB RSS and explorer 8.0 GB RSS (they read the
+  whole peaks table / cube slices in memory).
+* RSS against memory_mb 256 (declared ``mem_mb`` = base + bytes per pixel, fitted through F3
+  and 2048 x 2048 in workflow/rules/seismic.smk): transform 169 / 453 MB, band-limited 250 /
+  446, peak tiles 258 / 544, surrogate tiles 483 / 1357 (F3 / 2048^2).  The voice buffers stay
+  within memory_mb; the per-pixel outputs (peaks, attribute maps, the interpreter's ~150 MB)
+  do not fit 256 MB at 2048^2, so the declarations grow with the section instead.
 """
 
 from __future__ import annotations

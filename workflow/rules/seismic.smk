@@ -11,13 +11,32 @@ SEIS_TILES = list(range(SEIS["transform"]["n_tiles"]))
 SEIS_PEAK_TILES = list(range(SEIS["peaks"]["n_tiles"]))
 SEIS_RAW = SEIS["image"] if not SEIS_SYNTH else f"{SEIS_OUT}/synthetic/section.npy"
 SEIS_MB = SEIS["transform"]["memory_mb"]
-# Tile jobs: their data buffers are sized to transform.memory_mb; the interpreter with numpy,
-# pandas and numba adds its own.  Peak RSS measured by benchmarks/seismic_chapter.py on the
-# whole F3 section at memory_mb 256: transform 170 MB, band-limited 215, peak tiles 258 (all
-# within 1.2 memory_mb); surrogate tiles 483: their band-limited voices may take half of
-# memory_mb in memory (beyond it they go to a temporary cube), on top of what a peak tile holds.
+# Memory declared from measurement (benchmarks/seismic_chapter.py: each job's peak RSS on the
+# whole F3 section, 463 x 951, and the 2048 x 2048 synthetic, memory_mb 256): a base plus a
+# cost per pixel of the section, fitted through both sizes with ~15% to spare.  The tile jobs'
+# voice buffers stay within transform.memory_mb; what grows with the section is the per-pixel
+# output (peaks, attribute maps) and the interpreter's numpy/pandas/numba (~150 MB) is fixed.
 SEIS_TILE_MB = int(SEIS_MB * 1.2)
+# Surrogate tiles: their band-limited voices may also take half of memory_mb in memory.
 SEIS_NULL_MB = SEIS_TILE_MB + int(SEIS_MB)
+
+
+def seis_mem(base_mb, bytes_per_pixel):
+    """``resources: mem_mb`` function: ``base_mb`` + ``bytes_per_pixel`` x the pixels of the
+    prepared section (read from the job's ``image``, ``meta`` or ``cube`` input when it runs)."""
+
+    def mem_mb(wildcards, input):
+        if "image" in input.keys():
+            import numpy as np
+
+            shape = np.load(input.image, mmap_mode="r").shape
+        elif "meta" in input.keys():
+            shape = json.loads(Path(input.meta).read_text())["shape"]
+        else:
+            shape = json.loads(Path(input.cube).read_text())["image_shape"]
+        return int(base_mb + bytes_per_pixel * shape[0] * shape[1] / 2**20)
+
+    return mem_mb
 
 
 def seis_tiles(pattern, tiles=SEIS_TILES):
@@ -90,7 +109,7 @@ rule transform_tile_seismic:
     benchmark:
         bench_path("seismic", "transform_tile_seismic_{tile}")
     resources:
-        mem_mb=SEIS_TILE_MB,
+        mem_mb=seis_mem(SEIS_TILE_MB, 80),
     params:
         run=step("seismic/transform_tile.py"),
         cfg=as_json(SEIS["transform"]),
@@ -131,7 +150,7 @@ rule peaks_tile_seismic:
     benchmark:
         bench_path("seismic", "peaks_tile_seismic_{tile}")
     resources:
-        mem_mb=SEIS_TILE_MB,
+        mem_mb=seis_mem(SEIS_TILE_MB, 80),
     params:
         run=step("seismic/peaks_tile.py", skip=("amps",)),
         cfg=as_json(SEIS["peaks"]),
@@ -208,7 +227,7 @@ rule pseudosection_seismic:
     benchmark:
         bench_path("seismic", "pseudosection_seismic")
     resources:
-        mem_mb=2000,
+        mem_mb=seis_mem(400, 1400),
     params:
         run=step("seismic/pseudosection.py"),
         cfg=as_json(SEIS["classes"]),
@@ -231,7 +250,7 @@ rule layers_null_seismic:
     benchmark:
         bench_path("seismic", "layers_null_seismic_{tile}")
     resources:
-        mem_mb=SEIS_NULL_MB,
+        mem_mb=seis_mem(SEIS_NULL_MB, 240),
     params:
         run=step("seismic/layers_null.py"),
         cfg=as_json(SEIS["layers"]),
@@ -258,7 +277,7 @@ rule layers_seismic:
     benchmark:
         bench_path("seismic", "layers_seismic")
     resources:
-        mem_mb=2000,
+        mem_mb=seis_mem(700, 900),
     params:
         run=step("seismic/layers.py"),
         cfg=as_json(SEIS["layers"]),
@@ -281,7 +300,7 @@ rule sparse_tile_seismic:
     benchmark:
         bench_path("seismic", "sparse_tile_seismic_{tile}")
     resources:
-        mem_mb=SEIS_TILE_MB,
+        mem_mb=seis_mem(SEIS_TILE_MB, 80),
     params:
         run=step("seismic/sparse_tile.py"),
         cfg=as_json(SEIS["sparse"]),
@@ -308,7 +327,7 @@ rule sparse_seismic:
     benchmark:
         bench_path("seismic", "sparse_seismic")
     resources:
-        mem_mb=2000,
+        mem_mb=seis_mem(400, 200),
     params:
         run=step("seismic/sparse.py", skip=("amps",)),
         cfg=as_json(SEIS["sparse"]),
@@ -346,7 +365,7 @@ rule figures_seismic:
     benchmark:
         bench_path("seismic", "figures_seismic")
     resources:
-        mem_mb=1500,
+        mem_mb=seis_mem(400, 600),
     params:
         run=step("seismic/figures.py"),
     shell:
@@ -425,7 +444,7 @@ rule explorer_seismic:
     benchmark:
         bench_path("seismic", "explorer_seismic")
     resources:
-        mem_mb=1500,
+        mem_mb=seis_mem(400, 2000),
     params:
         run=step("seismic/explorer.py", skip=("amps",)),
         cfg=as_json(SEIS["explorer"]),

@@ -8,7 +8,7 @@ import pytest
 
 from ipsw9.claims import CLAIMS_SCHEMA, Claim, ledger, seeded_verdict
 from ipsw9.io import read_table, validate_table, write_table
-from ipsw9.report import overview_html
+from ipsw9.overview import overview_html
 
 
 def _rows():
@@ -58,7 +58,7 @@ def test_overview_shows_the_claims_escaped():
     assert "a &lt;claim&gt;" in page and "we computed &amp; found" in page
     assert '<tr class="verdict-open">' in page
     # a missing value is a blank cell, not "nan"
-    assert "nan" not in page.split("Claims ledger")[1]
+    assert "nan" not in page.split("Claims ledger")[1].split("</table>")[0]
 
 
 def _script(name):
@@ -75,7 +75,7 @@ def _script(name):
 def test_ledger_page_gathers_every_chapter_and_overview_shows_its_rows(tmp_path):
     import json
 
-    from ipsw9.report import ledger_html
+    from ipsw9.overview import ledger_html
 
     paths = []
     for chapter in ("dinosaurs", "seismic"):
@@ -92,10 +92,11 @@ def test_ledger_page_gathers_every_chapter_and_overview_shows_its_rows(tmp_path)
     assert "dinosaurs/c1" in text and "a &lt;claim&gt;" in text and 'id="f-verdict"' in text
     assert ledger_html(led).count('<tr class="verdict-') == 4
     # the chapter overview script takes the ledger as an option
-    summary, meta, out = tmp_path / "s.json", tmp_path / "m.yaml", tmp_path / "o.html"
+    summary, out = tmp_path / "s.json", tmp_path / "o.html"
     summary.write_text(json.dumps({"headline": {"x": 1.0}, "data": "synthetic"}))
-    meta.write_text("dinosaurs: {title: T, intro: I, category: C}\n")
-    assert _script("chapter_overview")(["--chapter", "dinosaurs", "--summary", str(summary),
-                                        "--chapters-yaml", str(meta), "--claims", paths[0],
-                                        "--out", str(out)]) == 0
+    headline = json.dumps([{"label": "x", "key": "x", "unit": "", "proceedings": None,
+                            "claim": "c1"}])
+    assert _script("chapter_overview")(["--meta", '{"title": "T", "intro": "I"}',
+                                        "--summary", str(summary), "--headline", headline,
+                                        "--claims", paths[0], "--out", str(out)]) == 0
     assert "Claims ledger" in out.read_text()

@@ -274,12 +274,12 @@ def test_8_a_file_replaced_mid_run_stops_the_job_and_the_summary(tmp_path, monke
     import json
 
     from ipsw9.dinosaurs.data import MEASUREMENTS
-    from ipsw9.io import INPUT_DIGESTS_ENV, InputError, read_table
+    from ipsw9.io import INPUT_DIGESTS_ENV, InputError, digest_key, read_table
     from ipsw9.provenance import sha256_file, write_summary
 
     data, _ = _user_measurements(tmp_path / "wd")
     recorded = sha256_file(data)  # as hashed when the DAG was built
-    monkeypatch.setenv(INPUT_DIGESTS_ENV, json.dumps({str(data.resolve()): recorded}))
+    monkeypatch.setenv(INPUT_DIGESTS_ENV, json.dumps({digest_key(data): recorded}))
     read_table(data, MEASUREMENTS)  # unchanged: reads
     summary = tmp_path / "summary.json"
     write_summary(summary, {"n": 1}, chapter="dinosaurs", inputs=[data], synthetic=False)

@@ -20,7 +20,6 @@ ROOT = Path(__file__).resolve().parents[1]
 TEST_CONFIG = ROOT / "config" / "test.yaml"
 SCHEDULED = ROOT / "scripts" / "scheduled_run.sh"
 CHAPTERS = ["dinosaurs", "footwear", "seismic", "equity", "reservoir"]
-LANDED = [c for c in CHAPTERS if (ROOT / "workflow" / "rules" / f"{c}.smk").exists()]
 RULE_RE = re.compile(r"^\s*(?:local)?rule (\w+):", re.MULTILINE)
 
 
@@ -77,7 +76,7 @@ MEASURED_SPEED = re.compile(r"(_seconds|pixels_per_second|us_per_pixel|speedup\w
 
 def _tables(workdir: Path) -> dict[str, pd.DataFrame]:
     out = {}
-    for chapter in LANDED:
+    for chapter in CHAPTERS:
         for f in sorted((workdir / "results" / chapter).rglob("*.parquet")):
             t = pd.read_parquet(f)
             out[str(f.relative_to(workdir))] = t[[c for c in t.columns
@@ -96,12 +95,12 @@ def _without_speeds(obj):
 def _headlines(workdir: Path) -> dict[str, dict]:
     return {c: _without_speeds(
         json.loads((workdir / "results" / c / "summary.json").read_text())["headline"])
-        for c in LANDED}
+        for c in CHAPTERS}
 
 
 def _assert_same_results(a: Path, b: Path) -> None:
     # Byte for byte, except the tables that still carry a wall-clock column (issue 13, item 10).
-    for chapter in LANDED:
+    for chapter in CHAPTERS:
         for fa in sorted((a / "results" / chapter).rglob("*.parquet")):
             fb = b / fa.relative_to(a)
             if fa.read_bytes() != fb.read_bytes():
@@ -118,8 +117,6 @@ def _assert_same_results(a: Path, b: Path) -> None:
 def test_scheduled_run_reruns_only_the_changed_chapter(test_run, tmp_path):
     """A user's input file (the dinosaur measurements as CSV) changes between two scheduled runs:
     only the dinosaur rules, the chapter's overview and the report run again."""
-    if "dinosaurs" not in LANDED:
-        pytest.skip("dinosaurs chapter has not landed")
     # Work on a copy (times preserved) so the session's reference run stays as it was.
     wd = tmp_path / "scheduled"
     shutil.copytree(test_run, wd, symlinks=True)
@@ -154,7 +151,7 @@ def test_scheduled_run_reruns_only_the_changed_chapter(test_run, tmp_path):
 
 @pytest.mark.slow
 def test_interrupted_run_leaves_nothing_half_written_and_is_repaired(test_run, tmp_path):
-    chapter = LANDED[0]
+    chapter = CHAPTERS[0]
     wd = tmp_path / "interrupted"
     cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
            str(wd), "--configfile", str(TEST_CONFIG), "--cores", "1", chapter]
@@ -199,7 +196,7 @@ def test_cluster_generic_run_equals_local_run(smk, test_run, tmp_path):
         "--seconds-between-status-checks", "1")
     assert (wd / ".snakemake" / "local-cluster").is_dir(), "jobs did not go through the executor"
     _assert_same_results(test_run, wd)
-    for c in LANDED:
+    for c in CHAPTERS:
         a = json.loads((test_run / "results" / c / "summary.json").read_text())["provenance"]
         b = json.loads((wd / "results" / c / "summary.json").read_text())["provenance"]
         assert a["inputs"].values() and list(a["inputs"].values()) == list(b["inputs"].values())

@@ -6,7 +6,8 @@ import os
 
 import pytest
 
-from ipsw9.report import collect_benchmarks, overview_html
+from ipsw9.overview import estimate_of, format_estimate, headline_table, overview_html
+from ipsw9.timings import collect_benchmarks
 
 HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
 
@@ -34,17 +35,69 @@ def test_empty_benchmark_dir(tmp_path):
     assert table.empty and wall == 0.0
 
 
-def test_overview_escapes_and_flattens_headline():
-    page = overview_html("T <1>", "intro & more", {
-        "data": "synthetic",
-        "headline": {"biped": {"slope": 1.23456, "ci": [1.1, 1.4]}, "note": "<b>x</b>"},
-        "provenance": {"git_commit": "abc"},
-    })
+SUMMARY = {
+    "data": "synthetic",
+    "headline": {"biped": {"slope": {"estimate": 1.23456, "ci_low": 1.1, "ci_high": 1.4, "n": 12}},
+                 "cond": {"value": 23.29, "n": 16}, "r": 0.8, "note": "<b>x</b>"},
+    "provenance": {"git_commit": "abc", "inputs": {"data/raw/x.csv": "0123456789abcdef0123"}},
+}
+ENTRIES = [
+    {"label": "slope <SMA>", "key": "biped.slope", "unit": "log-log slope",
+     "proceedings": "about 1 (Fig. 1.4)", "claim": "C1"},
+    {"label": "condition number", "key": "cond", "unit": "dimensionless",
+     "proceedings": "147.7", "claim": None},
+    {"label": "r", "key": "r", "unit": "", "proceedings": None, "claim": "C2"},
+]
+
+
+def _claims():
+    import pandas as pd
+    return pd.DataFrame({"claim_id": ["C1", "C2"], "verdict": ["reproduced", "contradicted"]})
+
+
+def test_estimates_are_read_from_numbers_and_estimate_mappings():
+    assert estimate_of(0.5) == (0.5, None, None)
+    assert estimate_of({"estimate": 1.0, "ci_low": 0.5, "ci_high": 2.0}) == (1.0, 0.5, 2.0)
+    assert estimate_of({"value": 3, "n": 4}) == (3.0, None, None)
+    assert estimate_of({"lo": 1, "hi": 2}) == (None, 1.0, 2.0)
+    assert estimate_of("text") is None and estimate_of(True) is None and estimate_of([1]) is None
+    assert format_estimate(1.23456, 1.1, 1.4) == "1.23 [1.1, 1.4]"
+    assert format_estimate(0.5) == "0.5" and format_estimate(None, 1, 2) == "[1, 2]"
+    assert format_estimate(float("nan"), 0.1, None) == "n/a [0.1, n/a]"
+
+
+def test_headline_table_takes_numbers_from_the_summary_and_verdicts_from_the_ledger():
+    t = headline_table(SUMMARY["headline"], ENTRIES, _claims())
+    assert t["estimate"].tolist() == [1.23456, 23.29, 0.8]
+    assert t.loc[0, ["ci_low", "ci_high"]].tolist() == [1.1, 1.4]
+    assert t["verdict"].tolist() == ["reproduced", "", "contradicted"]
+    with pytest.raises(KeyError, match=r"biped\.nope"):
+        headline_table(SUMMARY["headline"], [{**ENTRIES[0], "key": "biped.nope.x"}], _claims())
+    with pytest.raises(KeyError, match="no claim 'C9'"):
+        headline_table(SUMMARY["headline"], [{**ENTRIES[0], "claim": "C9"}], _claims())
+    with pytest.raises(ValueError, match="neither a number"):
+        headline_table(SUMMARY["headline"], [{**ENTRIES[0], "key": "note"}], _claims())
+
+
+def test_overview_page_is_a_referees_table_escaped_with_the_summary_downloadable():
+    import base64
+    import json
+    import re
+
+    page = overview_html("T <1>", "intro & more", SUMMARY, _claims().assign(
+        section="1", statement="s", evidence="e", value=1.0, ci_low=None, ci_high=None,
+        robustness=None, n_trials=1, data="synthetic"), headline=ENTRIES)
     assert "T &lt;1&gt;" in page and "intro &amp; more" in page
-    assert "<code>biped.slope</code></td><td>1.235" in page
-    assert "[1.1, 1.4]" in page
-    assert "&lt;b&gt;x&lt;/b&gt;" in page
-    assert "synthetic" in page
+    assert "slope &lt;SMA&gt;" in page
+    assert '<td class="num">1.23 [1.1, 1.4]</td><td>log-log slope</td><td>about 1 (Fig. 1.4)' in page
+    assert '<tr class="verdict-contradicted"><td>r</td>' in page
+    # every summary number, an estimate and its interval in one cell, nested keys readable
+    assert "<td>biped › slope</td><td>1.235 [1.1, 1.4]</td>" in page
+    assert "<td>biped › slope › n</td><td>12</td>" in page
+    assert "&lt;b&gt;x&lt;/b&gt;" in page and "<b>x</b>" not in page
+    assert "<code>data/raw/x.csv</code>" in page
+    blob = re.search(r'href="data:application/json;base64,([^"]+)"', page).group(1)
+    assert json.loads(base64.b64decode(blob)) == SUMMARY
 
 
 def test_10_benchmarks_hold_only_this_runs_jobs(tmp_path):

@@ -21,7 +21,6 @@ from ipsw9.config import validate_config
 ROOT = Path(__file__).resolve().parents[1]
 TEST_CONFIG = ROOT / "config" / "test.yaml"
 CHAPTERS = ["dinosaurs", "footwear", "seismic", "equity", "reservoir"]
-LANDED = [c for c in CHAPTERS if (ROOT / "workflow" / "rules" / f"{c}.smk").exists()]
 PIPELINE_RULES = {"report", "all", "pipeline_benchmarks", "claims_ledger"}
 RULE_RE = re.compile(r"^\s*(?:local)?rule (\w+):", re.MULTILINE)
 
@@ -37,8 +36,7 @@ def planned_jobs(proc: subprocess.CompletedProcess) -> list[str]:
 
 @pytest.mark.slow
 def test_pipeline_completes_and_every_summary_parses(test_run):
-    assert LANDED, "no chapter has landed"
-    for chapter in LANDED:
+    for chapter in CHAPTERS:
         summary = json.loads((test_run / "results" / chapter / "summary.json").read_text())
         assert summary["chapter"] == chapter
         assert summary["headline"], f"{chapter}: empty headline"
@@ -51,6 +49,34 @@ def test_pipeline_completes_and_every_summary_parses(test_run):
     # Every step logs and benchmarks under results/.
     assert any((test_run / "results" / "logs").rglob("*.log"))
     assert any((test_run / "results" / "benchmarks").rglob("*.tsv"))
+
+
+def _report_texts(text: str, depth: int = 0):
+    """The report's text and, recursively, every text page embedded in it as a data: URL."""
+    import base64
+
+    yield text
+    if depth < 3:
+        for m in re.finditer(r"data:(?:text/[a-z]+|application/json|image/svg\+xml)[^,\"]*?"
+                             r";base64,([A-Za-z0-9+/=]+)", text):
+            yield from _report_texts(base64.b64decode(m.group(1)).decode("utf-8", "replace"),
+                                     depth + 1)
+
+
+def test_report_holds_no_local_absolute_path(test_run):
+    """No path of this machine (working directory, checkout, home, temp folders) in any page of
+    the report, embedded pages included: commands name "$IPSW9_ROOT", inputs are relative to the
+    working directory."""
+    import tempfile
+
+    texts = list(_report_texts((test_run / "results" / "report.html").read_text()))
+    assert len(texts) > 10  # the overview pages, the ledger, the explorers
+    local = {str(test_run), str(test_run.resolve()), str(ROOT), str(Path.home()) + "/",
+             tempfile.gettempdir() + "/"}
+    pattern = re.compile(r"(?<![A-Za-z0-9+])/(?:home|root|tmp|work|Users)/[^\s\"'<]*")
+    for text in texts:
+        assert not [p for p in local if p in text], [p for p in local if p in text]
+        assert not pattern.findall(text), pattern.findall(text)[:5]
 
 
 @pytest.mark.slow
@@ -103,7 +129,7 @@ def test_named_run_writes_under_its_own_folder(smk, tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("chapter", LANDED)
+@pytest.mark.parametrize("chapter", CHAPTERS)
 def test_changed_input_reruns_only_that_chapter(smk, test_run, chapter):
     summary = smk(test_run, "--configfile", str(TEST_CONFIG), "--summary").stdout
     rows = [line.split("\t") for line in summary.splitlines()[1:] if "\t" in line]
@@ -148,7 +174,7 @@ def _first_seed_path(section: dict, prefix: tuple[str, ...] = ()) -> tuple[str, 
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("chapter", LANDED)
+@pytest.mark.parametrize("chapter", CHAPTERS)
 def test_changed_config_value_reruns_only_that_chapter(smk, test_run, chapter, tmp_path):
     merged = _deep_merge(yaml.safe_load((ROOT / "config" / "config.yaml").read_text()),
                          yaml.safe_load(TEST_CONFIG.read_text()))
@@ -180,8 +206,6 @@ def test_changed_config_value_reruns_only_that_chapter(smk, test_run, chapter, t
     ],
 )
 def test_bad_config_stops_before_any_job(smk, tmp_path, override, expected):
-    if "dinosaurs" not in LANDED and "dinosaurs" in override:
-        pytest.skip("dinosaurs chapter has not landed")
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(override))
     proc = smk(tmp_path / "wd", "--configfile", str(bad), "-n", check=False)

@@ -9,7 +9,7 @@ import pandas as pd
 
 from ipsw9.claims import CLAIMS_SCHEMA
 from ipsw9.io import Column, TableSchema, atomic_path, read_table, write_table
-from ipsw9.report import ledger_html
+from ipsw9.overview import ledger_html
 
 LEDGER_SCHEMA = TableSchema(columns=(Column("chapter", "str"), *CLAIMS_SCHEMA.columns),
                             allow_extra=False, unique=("chapter", "claim_id"))

@@ -12,9 +12,9 @@ import numpy as np
 from ipsw9.cli import configure_logging
 from ipsw9.io import write_json, write_table
 from ipsw9.plotting import plt, save_figure
-from ipsw9.report import BENCHMARK_SCHEMA, collect_benchmarks
+from ipsw9.timings import BENCHMARK_SCHEMA, collect_benchmarks
 
-log = logging.getLogger("ipsw9.report")
+log = logging.getLogger("ipsw9.timings")
 
 
 def main(argv: list[str] | None = None) -> int:

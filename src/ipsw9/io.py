@@ -42,6 +42,7 @@ __all__ = [
     "binary_format",
     "check_input_digest",
     "date_order_problem",
+    "digest_key",
     "expected_digest",
     "read_csv_checked",
     "read_parquet_checked",
@@ -309,9 +310,20 @@ def binary_format(head: bytes) -> str | None:
     return None
 
 
-#: Environment variable holding ``{absolute path: SHA-256}`` of the user files a job reads, as
-#: hashed when the run's DAG was built (``reading()`` in ``workflow/rules/provenance.smk``).
+#: Environment variable holding ``{digest_key(path): SHA-256}`` of the user files a job reads,
+#: as hashed when the run's DAG was built (``reading()`` in ``workflow/rules/provenance.smk``).
 INPUT_DIGESTS_ENV = "IPSW9_INPUT_SHA256"
+
+
+def digest_key(path: str | os.PathLike[str]) -> str:
+    """How :data:`INPUT_DIGESTS_ENV` names a file: its resolved path relative to the working
+    directory when it lies inside it (so no local absolute path reaches the job's command or
+    the report), else its resolved absolute path."""
+    full = Path(path).resolve()
+    try:
+        return full.relative_to(Path.cwd().resolve()).as_posix()
+    except ValueError:
+        return str(full)
 
 
 def expected_digest(path: str | os.PathLike[str]) -> str | None:
@@ -319,7 +331,7 @@ def expected_digest(path: str | os.PathLike[str]) -> str | None:
     text = os.environ.get(INPUT_DIGESTS_ENV)
     if not text:
         return None
-    return json.loads(text).get(str(Path(path).resolve()))
+    return json.loads(text).get(digest_key(path))
 
 
 def check_input_digest(path: str | os.PathLike[str], data: bytes | None = None) -> str:

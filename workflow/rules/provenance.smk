@@ -8,13 +8,14 @@
 
 import shlex as _shlex
 
+from ipsw9.io import digest_key as _digest_key  # noqa: E402
 from ipsw9.provenance import input_digest as _input_digest  # noqa: E402
 
 _DIGEST_CACHE = os.path.join(".snakemake", "ipsw9-input-sha256.json")
 # Files of public datasets (data/sources.yaml) have a published SHA-256, which their fetch rule
 # verifies: use it, so the command is the same before and after the file is fetched.
 _KNOWN_DIGESTS = {
-    str(Path(config["data"]["raw_dir"], ds.name, f.name).resolve()): f.sha256
+    _digest_key(Path(config["data"]["raw_dir"], ds.name, f.name)): f.sha256
     for ds in DATASETS_USED.values()
     for f in ds.files
 }
@@ -31,15 +32,15 @@ def reading(paths, command):
     for p in paths:
         if not p:
             continue
-        full = Path(p).resolve()
-        if str(full) in _KNOWN_DIGESTS:
-            digests[str(full)] = _KNOWN_DIGESTS[str(full)]
+        full, key = Path(p).resolve(), _digest_key(p)
+        if key in _KNOWN_DIGESTS:
+            digests[key] = _KNOWN_DIGESTS[key]
             continue
         if not full.is_file():
             continue
         if full.is_relative_to(results):
             continue
-        digests[str(full)] = _input_digest(full, _DIGEST_CACHE)
+        digests[key] = _input_digest(full, _DIGEST_CACHE)
     prefix = (
         f"IPSW9_INPUT_SHA256={_shlex.quote(json.dumps(digests, sort_keys=True))} "
         if digests

@@ -6,6 +6,11 @@
 report: "../report/workflow.rst"
 
 
+# The numbers each overview opens with: label, summary key, unit, the proceedings' value, claim.
+with open(os.path.join(IPSW9_ROOT, "workflow", "report", "headline.yaml")) as _f:
+    HEADLINE = yaml.safe_load(_f)
+
+
 for _chapter in CHAPTERS:
 
     rule:
@@ -32,8 +37,9 @@ for _chapter in CHAPTERS:
         params:
             run=step("report/chapter_overview.py"),
             meta=as_json({k: REPORT_CHAPTERS[_chapter][k] for k in ("title", "intro")}),
+            headline=as_json(HEADLINE[_chapter]),
         shell:
-            "{params.run} --meta {params.meta:q} > {log} 2>&1"
+            "{params.run} --meta {params.meta:q} --headline {params.headline:q} > {log} 2>&1"
 
 
 CLAIMS_FILES = [

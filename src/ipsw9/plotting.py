@@ -22,12 +22,19 @@ plt.rcParams.update({
 })
 
 
+#: Metadata that would make reruns differ (software version, date), stripped per format.
+_NO_METADATA = {"png": {"Software": None}, "svg": {"Date": None, "Creator": None}}
+
+
 def save_figure(fig: matplotlib.figure.Figure, path: str | os.PathLike[str]) -> Path:
-    """Save ``fig`` atomically; PNG metadata stripped so reruns give identical bytes."""
+    """Save ``fig`` atomically, and for a ``.png`` path also its vector twin ``.svg`` beside it
+    (the report offers both: PNG to look at, SVG to zoom and reuse).  Metadata that would
+    change between reruns is stripped, so reruns give identical bytes."""
     p = Path(path)
     fmt = p.suffix.lstrip(".") or "png"
-    with atomic_path(p) as tmp:
-        fig.savefig(tmp, format=fmt, bbox_inches="tight",
-                    metadata={"Software": None} if fmt == "png" else None)
+    targets = [(p, fmt)] + ([(p.with_suffix(".svg"), "svg")] if fmt == "png" else [])
+    for target, kind in targets:
+        with atomic_path(target) as tmp:
+            fig.savefig(tmp, format=kind, bbox_inches="tight", metadata=_NO_METADATA.get(kind))
     plt.close(fig)
     return p

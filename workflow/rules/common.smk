@@ -136,6 +136,29 @@ def figure(chapter, stem):
     )
 
 
+def vector_figures(chapter, stems):
+    """Report entries of the SVG twins that ipsw9.plotting.save_figure writes beside each PNG of
+    figure(chapter, stem), in the chapter's subcategory "Vector figures (SVG)".
+
+    Declare them as one output key of the figures rule and leave that key out of the script's
+    flags: ``svg=vector_figures(...)`` with ``step(..., skip=("svg",))``.
+    """
+    entries = []
+    for stem in stems:
+        figure(chapter, stem)  # the same title check
+        title = REPORT_CHAPTERS[chapter]["figures"][stem]["title"]
+        entries.append(
+            report(
+                f"{RESULTS}/{chapter}/figures/{stem}.svg",
+                caption=os.path.join(IPSW9_ROOT, "workflow", "report", chapter, f"{stem}.rst"),
+                category=REPORT_CHAPTERS[chapter]["category"],
+                subcategory="Vector figures (SVG)",
+                labels={"figure": f"{title} (SVG)"},
+            )
+        )
+    return entries
+
+
 def as_json(section):
     """A config section as one JSON string for a script's ``--params`` (quoted with :q)."""
     return json.dumps(section, sort_keys=True)

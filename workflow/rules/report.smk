@@ -27,6 +27,7 @@ for _chapter in CHAPTERS:
                 caption="../report/overview.rst",
                 category=REPORT_CHAPTERS[_chapter]["category"],
                 subcategory="0 Overview",
+                labels={"figure": "Overview: headline numbers, claims, inputs"},
             ),
         log:
             log_path(_chapter, f"overview_{_chapter}"),
@@ -60,6 +61,7 @@ rule claims_ledger:
             f"{RESULTS}/claims_ledger.html",
             caption="../report/claims_ledger.rst",
             category="0 Claims ledger",
+            labels={"page": "Every claim of the proceedings and its verdict"},
         ),
     log:
         log_path("pipeline", "claims_ledger"),
@@ -84,7 +86,9 @@ rule pipeline_benchmarks:
             f"{RESULTS}/figures/pipeline_timings.png",
             caption="../report/pipeline_timings.rst",
             category="6 Pipeline",
+            labels={"figure": "Time per rule and chapter of this run"},
         ),
+        svg=f"{RESULTS}/figures/pipeline_timings.svg",
     log:
         log_path("pipeline", "pipeline_benchmarks"),
     benchmark:
@@ -92,7 +96,7 @@ rule pipeline_benchmarks:
     resources:
         mem_mb=500,
     params:
-        run=step("report/collect_benchmarks.py"),
+        run=step("report/collect_benchmarks.py", skip=("svg",)),
         bench_dir=lambda wildcards: BENCH,  # read at run time: every benchmark file so far
     shell:
         "{params.run} --bench-dir {params.bench_dir} > {log} 2>&1"

@@ -143,20 +143,19 @@ def vector_figures(chapter, stems):
     Declare them as one output key of the figures rule and leave that key out of the script's
     flags: ``svg=vector_figures(...)`` with ``step(..., skip=("svg",))``.
     """
-    entries = []
-    for stem in stems:
-        figure(chapter, stem)  # the same title check
-        title = REPORT_CHAPTERS[chapter]["figures"][stem]["title"]
-        entries.append(
-            report(
-                f"{RESULTS}/{chapter}/figures/{stem}.svg",
-                caption=os.path.join(IPSW9_ROOT, "workflow", "report", chapter, f"{stem}.rst"),
-                category=REPORT_CHAPTERS[chapter]["category"],
-                subcategory="Vector figures (SVG)",
-                labels={"figure": f"{title} (SVG)"},
-            )
-        )
-    return entries
+    return [_vector_figure(chapter, stem) for stem in stems]
+
+
+def _vector_figure(chapter, stem):
+    figure(chapter, stem)  # the same check that the figure has a title
+    title = REPORT_CHAPTERS[chapter]["figures"][stem]["title"]
+    return report(
+        f"{RESULTS}/{chapter}/figures/{stem}.svg",
+        caption=os.path.join(IPSW9_ROOT, "workflow", "report", chapter, f"{stem}.rst"),
+        category=REPORT_CHAPTERS[chapter]["category"],
+        subcategory="Vector figures (SVG)",
+        labels={"figure": f"{title} (SVG)"},
+    )
 
 
 def as_json(section):

@@ -44,10 +44,7 @@ for _chapter in CHAPTERS:
 
 
 CLAIMS_FILES = [
-    t
-    for c in CHAPTERS
-    for t in CHAPTER_TARGETS[c]
-    if os.path.basename(t) == "claims.parquet"
+    t for c in CHAPTERS for t in CHAPTER_TARGETS[c] if os.path.basename(t) == "claims.parquet"
 ]
 
 

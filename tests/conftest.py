@@ -31,6 +31,26 @@ def test_run(tmp_path_factory) -> Path:
     return workdir
 
 
+def script_main(script: str):
+    """``main`` of ``scripts/<script>`` (e.g. ``"seismic/peaks.py"``), imported from its file."""
+    import importlib.util
+
+    path = ROOT / "scripts" / script
+    spec = importlib.util.spec_from_file_location("script_" + script.replace("/", "_")[:-3], path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.main
+
+
+@pytest.fixture(scope="session")
+def run_script():
+    """``run_script("seismic/peaks.py", *argv)``: run a script's ``main(argv)`` in this
+    process (argv items may be paths) and return its exit code."""
+    def run(script: str, *argv) -> int:
+        return script_main(script)([str(a) for a in argv])
+    return run
+
+
 @pytest.fixture(scope="session")
 def smk():
     """``smk(workdir, *args, check=True)``: run snakemake on this repository's Snakefile."""

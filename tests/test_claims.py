@@ -61,18 +61,7 @@ def test_overview_shows_the_claims_escaped():
     assert "nan" not in page.split("Claims ledger")[1].split("</table>")[0]
 
 
-def _script(name):
-    import importlib.util
-    from pathlib import Path
-
-    path = Path(__file__).resolve().parents[1] / "scripts" / "report" / f"{name}.py"
-    spec = importlib.util.spec_from_file_location(f"report_{name}", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod.main
-
-
-def test_ledger_page_gathers_every_chapter_and_overview_shows_its_rows(tmp_path):
+def test_ledger_page_gathers_every_chapter_and_overview_shows_its_rows(tmp_path, run_script):
     import json
 
     from ipsw9.overview import ledger_html
@@ -84,8 +73,8 @@ def test_ledger_page_gathers_every_chapter_and_overview_shows_its_rows(tmp_path)
         write_table(ledger(_rows()), p, CLAIMS_SCHEMA)
         paths.append(str(p))
     table, page = tmp_path / "ledger.parquet", tmp_path / "ledger.html"
-    assert _script("claims_ledger")(["--claims", *paths, "--table", str(table),
-                                     "--html", str(page)]) == 0
+    assert run_script("report/claims_ledger.py", "--claims", *paths, "--table", table,
+                      "--html", page) == 0
     led = read_table(table)
     assert sorted(set(led["chapter"])) == ["dinosaurs", "seismic"] and len(led) == 4
     text = page.read_text()
@@ -96,7 +85,7 @@ def test_ledger_page_gathers_every_chapter_and_overview_shows_its_rows(tmp_path)
     summary.write_text(json.dumps({"headline": {"x": 1.0}, "data": "synthetic"}))
     headline = json.dumps([{"label": "x", "key": "x", "unit": "", "proceedings": None,
                             "claim": "c1"}])
-    assert _script("chapter_overview")(["--meta", '{"title": "T", "intro": "I"}',
-                                        "--summary", str(summary), "--headline", headline,
-                                        "--claims", paths[0], "--out", str(out)]) == 0
+    assert run_script("report/chapter_overview.py", "--meta", '{"title": "T", "intro": "I"}',
+                      "--summary", summary, "--headline", headline, "--claims", paths[0],
+                      "--out", out) == 0
     assert "Claims ledger" in out.read_text()

@@ -110,3 +110,15 @@ def test_10_benchmarks_hold_only_this_runs_jobs(tmp_path):
     assert table["rule"].tolist() == ["scaling"]
     assert wall == pytest.approx(23.0)
     assert collect_benchmarks(tmp_path)[1] == pytest.approx(923.0)  # without: the misleading span
+
+
+def test_table_page_is_an_escaped_html_table():
+    import pandas as pd
+
+    from ipsw9.overview import table_page
+
+    page = table_page(pd.DataFrame({"method": ["<a>", "b"], "F1": [0.123456, float("nan")]}),
+                      "Peak methods & more")
+    assert "<th>method</th><th>F1</th>" in page and "Peak methods &amp; more" in page
+    assert "<tr><td>&lt;a&gt;</td><td>0.1235</td></tr>" in page
+    assert "<tr><td>b</td><td></td></tr>" in page

@@ -221,6 +221,31 @@ summary.json</a> (headline numbers, configuration and provenance).</p>
 """
 
 
+def table_page(table: pd.DataFrame, title: str, note: str = "", digits: int = 4) -> str:
+    """A table as a self-contained HTML page for the report (instead of a picture of a table):
+    every cell escaped, floats to ``digits`` significant figures, missing values blank."""
+    def cell(v: Any) -> str:
+        if v is None or v is pd.NA or (isinstance(v, float) and not np.isfinite(v)):
+            return ""
+        if isinstance(v, float | np.floating):
+            return f"{float(v):.{digits}g}"
+        return str(v)
+
+    e = html.escape
+    head = "".join(f"<th>{e(str(c))}</th>" for c in table.columns)
+    body = "\n".join("<tr>" + "".join(f"<td>{e(cell(v))}</td>" for v in row) + "</tr>"
+                     for row in table.itertuples(index=False))
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{e(title)}</title>
+<style>body{{font-family:sans-serif;margin:1em}}table{{border-collapse:collapse}}
+td,th{{border:1px solid #ccc;padding:2px 6px;font-size:90%;vertical-align:top}}</style></head>
+<body><h3>{e(title)}</h3>{f"<p>{e(note)}</p>" if note else ""}
+<table><tr>{head}</tr>
+{body}
+</table></body></html>
+"""
+
+
 def ledger_html(claims: pd.DataFrame) -> str:
     """The claims of every chapter (``chapter`` + :data:`ipsw9.claims.CLAIMS_SCHEMA` columns)
     as one self-contained page, filterable by chapter, verdict, data kind and free text.

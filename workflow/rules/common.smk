@@ -115,8 +115,9 @@ with open(os.path.join(IPSW9_ROOT, "workflow", "report", "chapters.yaml")) as _f
     REPORT_CHAPTERS = yaml.safe_load(_f)
 
 
-def figure(chapter, stem):
-    """Report entry of figure ``<RESULTS>/<chapter>/figures/<stem>.png``.
+def figure(chapter, stem, ext="png"):
+    """Report entry of figure ``<RESULTS>/<chapter>/figures/<stem>.<ext>`` (``ext="html"`` for
+    a table page written by ipsw9.overview.table_page).
 
     Caption ``workflow/report/<chapter>/<stem>.rst``; category, subcategory and title from
     ``workflow/report/chapters.yaml`` (``<chapter>: figures: <stem>: {title, subcategory}``).
@@ -128,7 +129,7 @@ def figure(chapter, stem):
             "(give the figure a title and a subcategory)"
         )
     return report(
-        f"{RESULTS}/{chapter}/figures/{stem}.png",
+        f"{RESULTS}/{chapter}/figures/{stem}.{ext}",
         caption=os.path.join(IPSW9_ROOT, "workflow", "report", chapter, f"{stem}.rst"),
         category=REPORT_CHAPTERS[chapter]["category"],
         subcategory=entry["subcategory"],

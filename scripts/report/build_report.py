@@ -3,7 +3,9 @@
 Captions are rendered strictly (any docutils warning fails the build) and safely (no raw HTML,
 no file inclusion): see :mod:`ipsw9.strict_report`.
 
-The nested call gets exactly the configuration of the running workflow (passed as JSON) and the landed chapters as targets, so it reports the jobs of this run.
+The nested call gets exactly the configuration of the running workflow (passed as JSON) and
+the chapters as targets, so it reports the jobs of this run.  The page is then given frames
+that show HTML entries of any size (:mod:`ipsw9.report_viewer`).
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from pathlib import Path
 import yaml
 
 from ipsw9.io import atomic_path
+from ipsw9.report_viewer import frames_from_blobs
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -39,6 +42,7 @@ def main(argv: list[str] | None = None) -> int:
         # Snakemake's report code emits an unawaited-coroutine RuntimeWarning per job; silence it.
         env = {**os.environ, "PYTHONWARNINGS": "ignore::RuntimeWarning"}
         subprocess.run(run, check=True, env=env)
+        tmp.write_text(frames_from_blobs(tmp.read_text(encoding="utf-8")), encoding="utf-8")
     return 0
 
 

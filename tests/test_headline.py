@@ -53,18 +53,16 @@ def test_every_chapter_has_six_to_twelve_complete_entries():
 
 @pytest.mark.parametrize("chapter", CHAPTERS)
 def test_keys_resolve_to_numbers_and_claims_exist(test_run, chapter):
+    """Through the renderer itself (ipsw9.overview.headline_table), which raises on a missing
+    key or claim; every estimate is a finite number inside its interval."""
+    from ipsw9.overview import headline_table
+
     results = test_run / "results" / chapter
     summary = read_json(results / "summary.json")["headline"]
-    claim_ids = set(pd.read_parquet(results / "claims.parquet")["claim_id"])
-    for e in _headline()[chapter]:
-        node = _resolve(summary, e["key"])
-        if isinstance(node, dict):
-            assert {"estimate", "ci_low", "ci_high"} <= set(node), (chapter, e["key"], node)
-            assert _is_number(node["estimate"]), (chapter, e["key"], node)
-            lo, hi = node["ci_low"], node["ci_high"]
-            if lo is not None and hi is not None:  # a reported interval holds its estimate
-                assert lo <= node["estimate"] <= hi, (chapter, e["key"], node)
-        else:
-            assert _is_number(node), (chapter, e["key"], node)
-        if e["claim"] is not None:
-            assert e["claim"] in claim_ids, (chapter, e["claim"])
+    claims = pd.read_parquet(results / "claims.parquet")
+    table = headline_table(summary, _headline()[chapter], claims)
+    assert len(table) == len(_headline()[chapter])
+    for row in table.itertuples():
+        assert _is_number(row.estimate), (chapter, row.quantity)
+        if pd.notna(row.ci_low) and pd.notna(row.ci_high):
+            assert row.ci_low <= row.estimate <= row.ci_high, (chapter, row.quantity)

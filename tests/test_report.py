@@ -38,7 +38,9 @@ def test_empty_benchmark_dir(tmp_path):
 SUMMARY = {
     "data": "synthetic",
     "headline": {"biped": {"slope": {"estimate": 1.23456, "ci_low": 1.1, "ci_high": 1.4, "n": 12}},
-                 "cond": {"value": 23.29, "n": 16}, "r": 0.8, "note": "<b>x</b>"},
+                 "cond": {"value": 23.29, "n": 16}, "r": 0.8, "note": "<b>x</b>",
+                 "ir": 0.2, "ir_low": -0.1, "ir_high": 0.5,
+                 "well": {"mean": 0.6, "ci95_lower": 0.5, "ci95_upper": 0.7}},
     "provenance": {"git_commit": "abc", "inputs": {"data/raw/x.csv": "0123456789abcdef0123"}},
 }
 ENTRIES = [
@@ -71,6 +73,14 @@ def test_headline_table_takes_numbers_from_the_summary_and_verdicts_from_the_led
     assert t["estimate"].tolist() == [1.23456, 23.29, 0.8]
     assert t.loc[0, ["ci_low", "ci_high"]].tolist() == [1.1, 1.4]
     assert t["verdict"].tolist() == ["reproduced", "", "contradicted"]
+    more = [{**ENTRIES[2], "key": "ir", "claim": None}, {**ENTRIES[2], "key": "well", "claim": None}]
+    t2 = headline_table(SUMMARY["headline"], more, _claims())
+    assert t2[["estimate", "ci_low", "ci_high"]].values.tolist() == [[0.2, -0.1, 0.5],
+                                                                    [0.6, 0.5, 0.7]]
+    # on real data a number scored against a planted truth does not exist: its row says so
+    real = headline_table(SUMMARY["headline"], [{**ENTRIES[0], "key": "truth.x"}], _claims(),
+                          data="real")
+    assert real["unit"].tolist() == ["not computed on these data"]
     with pytest.raises(KeyError, match=r"biped\.nope"):
         headline_table(SUMMARY["headline"], [{**ENTRIES[0], "key": "biped.nope.x"}], _claims())
     with pytest.raises(KeyError, match="no claim 'C9'"):

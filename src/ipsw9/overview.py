@@ -63,7 +63,9 @@ def claims_html(claims: pd.DataFrame) -> str:
 
 #: Keys of a summary node that hold its point estimate and its 95 % interval.
 ESTIMATE_KEYS = ("estimate", "value", "mean")
-CI_KEYS = (("ci_low", "ci_high"), ("lo", "hi"), ("low", "high"))
+CI_KEYS = (("ci_low", "ci_high"), ("ci95_lower", "ci95_upper"), ("lo", "hi"), ("low", "high"))
+#: Suffixes of sibling keys that hold a number's interval (``information_ratio_low``, ...).
+CI_SIBLINGS = (("_low", "_high"), ("_ci_low", "_ci_high"), ("_lo", "_hi"))
 
 
 def _number(v: Any) -> float | None:
@@ -111,22 +113,52 @@ def format_estimate(est: float | None, lo: float | None = None, hi: float | None
     return f"{g(est)} {ci}".strip()
 
 
+def _with_sibling_interval(headline: Mapping[str, Any], key: str,
+                           got: tuple[float | None, float | None, float | None]
+                           ) -> tuple[float | None, float | None, float | None]:
+    """A bare number's interval from its siblings ``<name>_low``/``<name>_high`` (or the other
+    :data:`CI_SIBLINGS`), when the summary keeps it that way."""
+    if got[1] is not None or got[2] is not None:
+        return got
+    *parent, name = key.split(".")
+    node = resolve(headline, ".".join(parent)) if parent else headline
+    for lo, hi in CI_SIBLINGS:
+        if f"{name}{lo}" in node and f"{name}{hi}" in node:
+            return got[0], _number(node[f"{name}{lo}"]), _number(node[f"{name}{hi}"])
+    return got
+
+
 def headline_table(headline: Mapping[str, Any], entries: Iterable[Mapping[str, Any]],
-                   claims: pd.DataFrame | None = None) -> pd.DataFrame:
+                   claims: pd.DataFrame | None = None, *, data: str = "synthetic"
+                   ) -> pd.DataFrame:
     """One row per entry of ``workflow/report/headline.yaml`` for a chapter.
 
     Columns ``quantity, estimate, ci_low, ci_high, unit, proceedings, verdict, claim_id``: the
-    numbers come from the summary's ``headline`` at the entry's ``key``; the verdict from the
-    claims ledger's row ``claim`` (blank when the entry names none).  A key the summary lacks,
-    or a claim the ledger lacks, raises (the overview must not silently drop a number).
+    numbers come from the summary's ``headline`` at the entry's ``key`` (the interval from the
+    node's :data:`CI_KEYS` or the number's :data:`CI_SIBLINGS`); the verdict from the claims
+    ledger's row ``claim`` (blank when the entry names none).  A key the summary lacks, or a
+    claim the ledger lacks, raises (the overview must not silently drop a number), except on
+    ``data="real"``, where numbers scored against a planted truth do not exist: their row says
+    so.
     """
     verdicts = ({} if claims is None else
                 dict(zip(claims["claim_id"].astype(str), claims["verdict"].astype(str))))
     rows = []
     for e in entries:
-        got = estimate_of(resolve(headline, e["key"]))
+        try:
+            node = resolve(headline, e["key"])
+        except KeyError:
+            if data != "real":
+                raise
+            rows.append({"quantity": e["label"], "estimate": None, "ci_low": None,
+                         "ci_high": None, "unit": "not computed on these data",
+                         "proceedings": e.get("proceedings") or "", "verdict": "",
+                         "claim_id": ""})
+            continue
+        got = estimate_of(node)
         if got is None:
             raise ValueError(f"headline {e['key']!r} is neither a number nor an estimate")
+        got = _with_sibling_interval(headline, e["key"], got)
         claim = e.get("claim")
         if claim is not None and claims is not None and str(claim) not in verdicts:
             raise KeyError(f"headline {e['key']!r}: no claim {claim!r} in the claims ledger")
@@ -192,7 +224,7 @@ def overview_html(title: str, intro: str, summary: Mapping[str, Any],
     (:func:`claims_html`), the inputs, and every summary number (collapsed), with the
     summary as a JSON download."""
     numbers = summary.get("headline", {})
-    table = headline_table(numbers, headline, claims)
+    table = headline_table(numbers, headline, claims, data=str(summary.get("data")))
     rows = "\n".join(f"<tr><td>{html.escape(k)}</td><td>{html.escape(v)}</td></tr>"
                       for k, v in _summary_rows(numbers))
     data = summary.get("data", "unknown")

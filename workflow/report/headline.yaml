@@ -254,27 +254,27 @@ equity:
 
 reservoir:
   - label: "Multilinear regression: mean per-well r, nested leave-one-well-out"
-    key: methods.mlr.nested.correlation.mean
+    key: methods.mlr.nested.correlation
     unit: Pearson r
     proceedings: "0.5857 (mean over 12 wells, section 5.4.4)"
     claim: 5-published-mlr
   - label: "GRNN: mean per-well r, nested leave-one-well-out"
-    key: methods.grnn.nested.correlation.mean
+    key: methods.grnn.nested.correlation
     unit: Pearson r
     proceedings: "0.633 (mean over 12 wells, section 5.3.3)"
     claim: 5-published-grnn
   - label: "RBFN, exact interpolation (5.8): mean per-well r, nested leave-one-well-out"
-    key: methods.rbfn_exact.nested.correlation.mean
+    key: methods.rbfn_exact.nested.correlation
     unit: Pearson r
     proceedings: null
     claim: eq-5.8-rbfn-exact
   - label: "GAM: mean per-well r, nested leave-one-well-out"
-    key: methods.gam.nested.correlation.mean
+    key: methods.gam.nested.correlation
     unit: Pearson r
     proceedings: "0.5860 (mean over 12 wells, section 5.4.4)"
     claim: 5-published-gam
   - label: "Spline method: mean per-well r, nested leave-one-well-out"
-    key: methods.spline.nested.correlation.mean
+    key: methods.spline.nested.correlation
     unit: Pearson r
     proceedings: "0.631 (mean over 12 wells, section 5.5.3)"
     claim: 5-published-spline
@@ -294,7 +294,7 @@ reservoir:
     proceedings: "the spline method “seemed to offer the best results” (section 5.6)"
     claim: 5.6-spline-best
   - label: "Local (per depth plane) estimation: mean per-well r, nested leave-one-well-out"
-    key: methods.local_layer.nested.correlation.mean
+    key: methods.local_layer.nested.correlation
     unit: Pearson r
     proceedings: "“consistent with the best of the earlier spline fit results” (section 5.6, Figure 5.16)"
     claim: null

@@ -104,6 +104,46 @@ def test_console_script_and_python_m_plan_the_same_jobs(test_run):
     assert "Nothing to be done" in proc.stdout + proc.stderr, planned_jobs(proc)
 
 
+def _checkout_copy(dest: Path) -> Path:
+    """The tracked files of this checkout (as they are now) copied to ``dest``."""
+    import shutil
+
+    listed = subprocess.run(["git", "ls-files", "-z"], cwd=ROOT, capture_output=True,
+                            check=True).stdout.decode().split("\0")
+    for rel in filter(None, listed):
+        if (ROOT / rel).is_file():
+            (dest / rel).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(ROOT / rel, dest / rel)
+    return dest
+
+
+@pytest.mark.slow
+def test_editing_code_reruns_exactly_the_rules_whose_scripts_import_it(test_run, tmp_path):
+    """Rule 5 of CONTRIBUTING: the rerun digest is a script's import closure.  In a copy of the
+    checkout, editing the reservoir's drawing code reruns its figures (and the report), not the
+    leave-one-well-out evaluations; editing nothing reruns nothing."""
+    import sys
+
+    copy = _checkout_copy(tmp_path / "checkout")
+
+    def planned() -> list[str]:
+        proc = subprocess.run([sys.executable, "-m", "snakemake", "-n", "-s",
+                               str(copy / "Snakefile"), "--directory", str(test_run),
+                               "--configfile", str(TEST_CONFIG)],
+                              capture_output=True, text=True, timeout=300)
+        assert proc.returncode == 0, proc.stderr[-3000:]
+        return planned_jobs(proc)
+
+    assert planned() == []  # the moved checkout runs the same code: nothing to do
+    figures = copy / "src" / "ipsw9" / "reservoir" / "figures.py"
+    figures.write_text(figures.read_text() + "\n# a comment changes the digest\n")
+    jobs = set(planned())
+    assert "figures_reservoir" in jobs, jobs
+    assert not [j for j in jobs if "evaluate" in j or "simulate" in j], jobs
+    assert not [j for j in jobs if j.endswith(("_dinosaurs", "_footwear", "_seismic",
+                                               "_equity"))], jobs
+
+
 def test_workflow_usable_as_a_module(tmp_path):
     """Another Snakefile imports ipsw9 as a Snakemake module: schemas, datasets and scripts are
     found relative to this workflow, not the importer."""

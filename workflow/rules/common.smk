@@ -73,31 +73,35 @@ def _file_flags(files, skip):
     return flags
 
 
-def step(script, skip=()):
-    """``params:`` function giving the command that runs ``scripts/<script>`` on the rule's files.
+def step(script):
+    """``params:`` value: the command that runs ``scripts/<script>``, without its file flags.
 
-    The command is ``IPSW9_CODE=<digest> "$IPSW9_PYTHON" "$IPSW9_ROOT"/scripts/<script>``
-    followed by one flag per named input and output of the rule: key ``rdf_table`` gives
-    ``--rdf-table <path>``, a list gives its paths after one flag, an empty list no flag; keys
-    in ``skip`` are left out.  So a script's flags are its rule's keys, written once.
-
-    The interpreter is ``$IPSW9_PYTHON`` and the script lies under ``$IPSW9_ROOT`` (both set by
-    ipsw9.jobenv), so the command is the same text whichever way Snakemake was started and
-    wherever the checkout lives.  ``<digest>`` covers the script and exactly the ipsw9 modules
-    it imports (ipsw9.provenance.import_closure), so editing code reruns just the rules whose
-    scripts run it.
+    ``IPSW9_CODE=<digest> "$IPSW9_PYTHON" "$IPSW9_ROOT"/scripts/<script>``: the interpreter is
+    ``$IPSW9_PYTHON`` and the script lies under ``$IPSW9_ROOT`` (both set by ipsw9.jobenv), so
+    the command is the same text whichever way Snakemake was started and wherever the checkout
+    lives.  ``<digest>`` covers the script and exactly the ipsw9 modules it imports
+    (ipsw9.provenance.import_closure), so editing code reruns just the rules whose scripts run
+    it.  It is a plain string on purpose: Snakemake leaves params computed from a rule's
+    input/output ("derived", as files() is) out of its params rerun trigger.
     """
-    command = f'IPSW9_CODE={_code_of(script)} "$IPSW9_PYTHON" "$IPSW9_ROOT"/scripts/{script}'
-
-    def run(wildcards, input, output):
-        return " ".join([command, *_file_flags(input, skip), *_file_flags(output, skip)])
-
-    return run
-
-
-def legacy_step(script):
-    """The command of step() without file flags, for rules not yet converted (goes with #12)."""
     return f'IPSW9_CODE={_code_of(script)} "$IPSW9_PYTHON" "$IPSW9_ROOT"/scripts/{script}'
+
+
+legacy_step = step  # rules not yet in the chapter template (goes with #12's merge)
+
+
+def files(skip=()):
+    """``params:`` function giving one flag per named input and output of the rule.
+
+    Key ``rdf_table`` gives ``--rdf-table <path>``, a list gives its paths after one flag, an
+    empty list no flag; keys in ``skip`` are left out.  So a script's file flags are its rule's
+    keys, written once: ``shell: "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"``.
+    """
+
+    def flags(wildcards, input, output):
+        return " ".join([*_file_flags(input, skip), *_file_flags(output, skip)])
+
+    return flags
 
 
 def log_path(chapter, rule):
@@ -142,7 +146,7 @@ def vector_figures(chapter, stems):
     figure(chapter, stem), in the chapter's subcategory "Vector figures (SVG)".
 
     Declare them as one output key of the figures rule and leave that key out of the script's
-    flags: ``svg=vector_figures(...)`` with ``step(..., skip=("svg",))``.
+    flags: ``svg=vector_figures(...)`` with ``files(skip=("svg",))``.
     """
     return [_vector_figure(chapter, stem) for stem in stems]
 

@@ -23,8 +23,9 @@ for _dataset in sorted(
             mem_mb=200,
         params:
             run=step("data/fetch.py"),
+            files=files(),
             dataset=_dataset.name,
             raw_dir=config["data"]["raw_dir"],
         shell:
-            '{params.run} --sources "$IPSW9_ROOT"/data/sources.yaml --dataset {params.dataset}'
+            '{params.run} {params.files} --sources "$IPSW9_ROOT"/data/sources.yaml --dataset {params.dataset}'
             " --raw-dir {params.raw_dir:q} > {log} 2>&1"

@@ -22,7 +22,8 @@ _KNOWN_DIGESTS = {
 
 
 def reading(paths, command):
-    """``command`` (step()'s function or a string) preceded by the user files' SHA-256.
+    """``command`` (from step()) preceded by the user files' SHA-256 (a plain params string,
+    so a content change reruns the rule through Snakemake's params trigger).
 
     Files the workflow writes itself (under RESULTS) are skipped: their content is Snakemake's
     to track, and they are rewritten during a run.
@@ -46,6 +47,4 @@ def reading(paths, command):
         if digests
         else ""
     )
-    if callable(command):  # step()'s params function
-        return lambda wildcards, input, output: prefix + command(wildcards, input, output)
     return prefix + command

@@ -37,10 +37,11 @@ for _chapter in CHAPTERS:
             mem_mb=200,
         params:
             run=step("report/chapter_overview.py"),
+            files=files(),
             meta=as_json({k: REPORT_CHAPTERS[_chapter][k] for k in ("title", "intro")}),
             headline=as_json(HEADLINE[_chapter]),
         shell:
-            "{params.run} --meta {params.meta:q} --headline {params.headline:q} > {log} 2>&1"
+            "{params.run} {params.files} --meta {params.meta:q} --headline {params.headline:q} > {log} 2>&1"
 
 
 CLAIMS_FILES = [
@@ -68,8 +69,9 @@ rule claims_ledger:
         mem_mb=500,
     params:
         run=step("report/claims_ledger.py"),
+        files=files(),
     shell:
-        "{params.run} > {log} 2>&1"
+        "{params.run} {params.files} > {log} 2>&1"
 
 
 rule pipeline_benchmarks:
@@ -93,10 +95,11 @@ rule pipeline_benchmarks:
     resources:
         mem_mb=500,
     params:
-        run=step("report/collect_benchmarks.py", skip=("svg",)),
+        run=step("report/collect_benchmarks.py"),
+        files=files(skip=("svg",)),
         bench_dir=lambda wildcards: BENCH,  # read at run time: every benchmark file so far
     shell:
-        "{params.run} --bench-dir {params.bench_dir} > {log} 2>&1"
+        "{params.run} {params.files} --bench-dir {params.bench_dir} > {log} 2>&1"
 
 
 rule report:
@@ -115,11 +118,12 @@ rule report:
     resources:
         mem_mb=1000,
     params:
-        build=step("report/build_report.py", skip=("chapters", "overviews", "timings", "ledger")),
+        build=step("report/build_report.py"),
+        files=files(skip=("chapters", "overviews", "timings", "ledger")),
         targets=[*CHAPTERS, "report_items"],
         config_json=as_json(config),
     shell:
-        '{params.build} --snakefile "$IPSW9_ROOT"/Snakefile --config-json {params.config_json:q}'
+        '{params.build} {params.files} --snakefile "$IPSW9_ROOT"/Snakefile --config-json {params.config_json:q}'
         " {params.targets} > {log} 2>&1"
 
 
@@ -151,9 +155,10 @@ for _chapter in CHAPTERS:
         resources:
             mem_mb=1000,
         params:
-            build=step("report/build_report.py", skip=("chapter", "overview")),
+            build=step("report/build_report.py"),
+            files=files(skip=("chapter", "overview")),
             targets=[_chapter, f"{RESULTS}/{_chapter}/overview.html"],
             config_json=as_json(config),
         shell:
-            '{params.build} --snakefile "$IPSW9_ROOT"/Snakefile --config-json {params.config_json:q}'
+            '{params.build} {params.files} --snakefile "$IPSW9_ROOT"/Snakefile --config-json {params.config_json:q}'
             " {params.targets} > {log} 2>&1"

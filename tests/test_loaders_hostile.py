@@ -129,7 +129,8 @@ def load_reservoir(p: Path):  # as scripts/reservoir/prepare.py does
 LOADERS: dict[str, tuple[str, Callable[[Path], None], Callable[[Path], object]]] = {
     "dinosaurs": ("measurements.csv", write_dinosaurs, lambda p: read_table(p, MEASUREMENTS)),
     "footwear": ("path.csv", write_path, read_path),
-    "french": ("49_Industry_Portfolios.CSV", write_french, industry_panel),
+    "french": ("49_Industry_Portfolios.CSV", write_french,
+               lambda p: industry_panel(p, weighting="value")),
     "sp500": ("sp500_rets.csv", write_sp500, sp500_panel),
     "panel": ("panel.csv", write_panel, load_panel),
     "poseidon": ("wells.csv", write_poseidon, load_poseidon),

@@ -24,16 +24,19 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--returns", required=True)
     ap.add_argument("--overfit", required=True)
     ap.add_argument("--monitor", required=True)
-    ap.add_argument("--calibration", default=None)
+    ap.add_argument("--panel-info", required=True, help="prepare_equity's panel_info.json")
+    ap.add_argument("--calibration", nargs="*", default=[],
+                    help="cusum_calibration.json (synthetic data only)")
     ap.add_argument("--data", required=True, choices=["synthetic", "real"])
-    ap.add_argument("--source", default="synthetic")
-    ap.add_argument("--out", required=True)
+    ap.add_argument("--source", required=True)
+    ap.add_argument("--claims", required=True)
     args = ap.parse_args(argv)
     log = configure_logging()
     claims = chapter_claims(read_table(args.returns, RETURNS), _json(args.overfit),
-                            _json(args.monitor), _json(args.calibration), data=args.data,
-                            source=args.source)
-    write_ledger(claims, args.out, log)
+                            _json(args.monitor),
+                            _json(args.calibration[0]) if args.calibration else None,
+                            _json(args.panel_info), data=args.data, source=args.source)
+    write_ledger(claims, args.claims, log)
     return 0
 
 

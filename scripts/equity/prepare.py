@@ -12,7 +12,7 @@ import numpy as np
 
 from ipsw9.cli import configure_logging, params_arg
 from ipsw9.equity.french import industry_panel, sp500_panel
-from ipsw9.equity.panel import load_panel, panel_to_frame, restrict
+from ipsw9.equity.panel import delisting_months, load_panel, panel_to_frame, restrict
 from ipsw9.io import write_json, write_table
 
 
@@ -28,14 +28,12 @@ def main(argv: list[str] | None = None) -> int:
     log = configure_logging()
     p = args.params
     if args.source == "panel":
-        panel = load_panel(args.input, p.get("factors"))
+        panel = restrict(load_panel(args.input, p["factors"]), p["start"], p["end"])
     elif args.source == "french":
-        panel = industry_panel(args.input, weighting=p.get("french_weighting", "value"),
-                               start=p.get("start"), end=p.get("end"))
+        panel = industry_panel(args.input, weighting=p["french_weighting"], start=p["start"],
+                               end=p["end"])
     else:
-        panel = sp500_panel(args.input, start=p.get("start"), end=p.get("end"))
-    if args.source == "panel":
-        panel = restrict(panel, p.get("start"), p.get("end"))
+        panel = sp500_panel(args.input, start=p["start"], end=p["end"])
     write_table(panel_to_frame(panel), args.out)
     T, N, K = panel.shape
     info = {"source": args.source, "input": args.input, "synthetic": bool(args.synthetic),
@@ -43,7 +41,10 @@ def main(argv: list[str] | None = None) -> int:
             "factors": list(panel.factor_names),
             "first_month": str(panel.dates[0])[:10], "last_month": str(panel.dates[-1])[:10],
             "missing_returns": float(np.isnan(panel.returns).mean()),
-            "missing_factor_values": float(np.isnan(panel.factors).mean())}
+            "missing_factor_values": float(np.isnan(panel.factors).mean()),
+            # Stocks that leave the panel before it ends (held to their last return); 0 for
+            # a survivor universe such as the S&P 500 file.
+            "n_delisted": int(delisting_months(panel.returns, panel.factors).sum())}
     write_json(info, args.info)
     log.info("panel %s: %d months x %d assets x %d factors", args.source, T, N, K)
     return 0

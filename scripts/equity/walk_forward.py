@@ -11,7 +11,7 @@ import pandas as pd
 from ipsw9.cli import configure_logging, params_arg
 from ipsw9.equity.adaptive import walk_forward
 from ipsw9.equity.backtest import run_backtest
-from ipsw9.equity.models import make_model
+from ipsw9.equity.models import MODELS, make_model
 from ipsw9.equity.panel import design, load_panel
 from ipsw9.equity.tables import WALK_FORWARD
 from ipsw9.io import write_table
@@ -20,7 +20,7 @@ from ipsw9.io import write_table
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     params_arg(parser)
-    parser.add_argument("--model", required=True, choices=("ga", "nn", "nnls", "equal_weight"))
+    parser.add_argument("--model", required=True, choices=MODELS)
     parser.add_argument("--panel", required=True)
     parser.add_argument("--out", required=True, help="walk_forward/<model>.parquet")
     args = parser.parse_args(argv)
@@ -37,8 +37,8 @@ def main(argv: list[str] | None = None) -> int:
     # Equal weights need no estimation: one stream, not two identical ones.
     for kind in (("rolling",) if name == "equal_weight" else ("rolling", "expanding")):
         t0 = time.perf_counter()
-        S, _ = walk_forward(make_model(name, p["models"].get(name)), d.X, d.R, d.valid,
-                            window=L, expanding=kind == "expanding",
+        model = make_model(name, p["models"][name], quantile=st["quantile"])
+        S, _ = walk_forward(model, d.X, d.R, d.valid, window=L, expanding=kind == "expanding",
                             refit_every=int(ap["refit_every"]), warm_start=warm)
         res = run_backtest(S[L:], d.R[L:], d.valid[L:], quantile=st["quantile"],
                            cost_bps=st["cost_bps"])

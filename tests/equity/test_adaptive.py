@@ -14,10 +14,10 @@ from ipsw9.equity.adaptive import (
     trailing_measure,
     walk_forward,
 )
-from ipsw9.equity.models import GeneticRanker, NeuralRanker, NNLSRanker
+from ipsw9.equity.models import NNLSRanker
 
 
-def test_walk_forward_decisions_ignore_the_future(synthetic):
+def test_walk_forward_decisions_ignore_the_future(synthetic, ranker):
     """Changing every return and factor after row m must not change any score up to row m."""
     d = synthetic[4].slice(slice(0, 96))
     m = 90
@@ -25,22 +25,25 @@ def test_walk_forward_decisions_ignore_the_future(synthetic):
     rng = np.random.default_rng(0)
     X2[m + 1:] = rng.normal(size=X2[m + 1:].shape)
     R2[m:] = rng.normal(size=R2[m:].shape)     # returns of row m are realised after decision m
-    for model, warm in ((NNLSRanker(), None), (GeneticRanker(generations=3), {"generations": 2}),
-                        (NeuralRanker(iterations=20), {"iterations": 5})):
-        a, _ = walk_forward(model, d.X, d.R, d.valid, window=40, start=86, warm_start=warm)
-        b, _ = walk_forward(model, X2, R2, d.valid, window=40, start=86, warm_start=warm)
+    for model, warm in ((NNLSRanker(), None), (ranker("ga", generations=3), {"generations": 2}),
+                        (ranker("nn", iterations=20), {"iterations": 5})):
+        a, _ = walk_forward(model, d.X, d.R, d.valid, window=40, start=86, warm_start=warm,
+                            refit_every=1)
+        b, _ = walk_forward(model, X2, R2, d.valid, window=40, start=86, warm_start=warm,
+                            refit_every=1)
         np.testing.assert_array_equal(a[: m + 1], b[: m + 1])
         assert not np.allclose(a[m + 2:], b[m + 2:])
 
 
 def test_walk_forward_rolling_window_equals_a_direct_fit(synthetic):
     d = synthetic[4]
-    S, W = walk_forward(NNLSRanker(), d.X, d.R, d.valid, window=48, start=100)
+    S, W = walk_forward(NNLSRanker(), d.X, d.R, d.valid, window=48, start=100, refit_every=1)
     direct = NNLSRanker().fit(d.X[52:100], d.R[52:100], d.valid[52:100])
     np.testing.assert_allclose(W[100], direct.weights_)
     np.testing.assert_allclose(S[100], direct.predict(d.X[100:101])[0])
     assert np.isnan(S[:100]).all()
-    Se, _ = walk_forward(NNLSRanker(), d.X, d.R, d.valid, window=48, expanding=True, start=100)
+    Se, _ = walk_forward(NNLSRanker(), d.X, d.R, d.valid, window=48, expanding=True, start=100,
+                         refit_every=1)
     full = NNLSRanker().fit(d.X[:100], d.R[:100], d.valid[:100])
     np.testing.assert_allclose(Se[100], full.predict(d.X[100:101])[0])
 
@@ -80,7 +83,8 @@ def test_rolling_ic_tstat_matches_direct_computation():
 def test_cusum_detects_the_planted_start_and_stop_well_inside_24_months(synthetic):
     _, _, meta, panel, d = synthetic
     names = list(panel.factor_names)
-    mon = factor_monitor(d.X, d.R, d.valid, detector="cusum", shift=0.1, threshold=8.0)
+    mon = factor_monitor(d.X, d.R, d.valid, detector="cusum", shift=0.1, threshold=8.0,
+                         window=24)
     on, off = names.index(meta["switch_on_factor"]), names.index(meta["switch_off_factor"])
     start = detection_delays(mon, on, meta["switch_on_row"], "start")
     stop = detection_delays(mon, off, meta["switch_off_row"], "stop")
@@ -108,7 +112,8 @@ def test_cusum_false_alarm_rate_on_pure_noise_matches_its_design():
     X = rng.normal(size=(M, N, K))
     R = rng.normal(size=(M, N))
     valid = np.ones((M, N), bool)
-    mon = factor_monitor(X, R, valid, shift=1.0 / np.sqrt(N - 1), threshold=5.0)
+    mon = factor_monitor(X, R, valid, shift=1.0 / np.sqrt(N - 1), threshold=5.0,
+                         detector="cusum", window=24)
     rate = mon.added.sum() / (M * K)
     assert 1 / 1500 < rate < 1 / 200
 
@@ -119,7 +124,8 @@ def test_page_hinkley_detects_a_clean_start_and_monitor_scores_use_last_month(sy
     X = rng.normal(size=(M, N, 2))
     R = rng.normal(size=(M, N))
     R[60:] += 0.5 * X[60:, :, 0]                  # factor 0 starts working at row 60
-    mon = factor_monitor(X, R, np.ones((M, N), bool), detector="page_hinkley", threshold=8.0)
+    mon = factor_monitor(X, R, np.ones((M, N), bool), detector="page_hinkley", threshold=8.0,
+                         shift=0.1, window=24)
     delay = detection_delays(mon, 0, 60, "start")
     assert delay is not None and delay <= 6
     S = monitor_scores(X, mon)
@@ -127,4 +133,5 @@ def test_page_hinkley_detects_a_clean_start_and_monitor_scores_use_last_month(sy
     np.testing.assert_allclose(S[first + 1], X[first + 1, :, 0] * mon.sign[first, 0])
     assert np.all(S[first] == 0) or mon.active[first - 1].any()
     with pytest.raises(ValueError, match="unknown detector"):
-        factor_monitor(X, R, np.ones((M, N), bool), detector="ewma")
+        factor_monitor(X, R, np.ones((M, N), bool), detector="ewma", shift=0.1, threshold=8.0,
+                       window=24)

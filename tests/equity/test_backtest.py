@@ -104,6 +104,6 @@ def test_band_rule_keeps_holdings_until_they_fall_below_the_40th_percentile():
     S = np.cumsum(rng.normal(size=(60, 50)), axis=0)
     R = rng.normal(0, 0.05, (60, 50))
     v = np.ones((60, 50), bool)
-    band = run_backtest(S, R, v, strategy="band")
-    top = run_backtest(S, R, v, strategy="top_quantile")
+    band = run_backtest(S, R, v, strategy="band", quantile=0.2, sell_below=0.4, cost_bps=0.0)
+    top = run_backtest(S, R, v, strategy="top_quantile", quantile=0.2, cost_bps=0.0)
     assert band.turnover[1:].mean() < top.turnover[1:].mean()

@@ -20,7 +20,7 @@ from ipsw9.equity.french import (
     sp500_panel,
 )
 from ipsw9.equity.metrics import performance
-from ipsw9.equity.models import GeneticRanker, NeuralRanker, NNLSRanker
+from ipsw9.equity.models import NNLSRanker
 from ipsw9.equity.panel import design
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -66,7 +66,7 @@ def test_characteristics_are_point_in_time():
 
 def test_industry_panel_lags_book_to_market_to_july(data_dir):
     path = data_dir / "30_Industry_Portfolios.CSV"
-    p = industry_panel(path, start="2000-01", end="2001-12")
+    p = industry_panel(path, weighting="value", start="2000-01", end="2001-12")
     t = read_french_tables(path)
     bm = t["Sum of BE / Sum of ME"]
     k = p.factor_names.index("value_bm")
@@ -81,19 +81,21 @@ def test_industry_panel_lags_book_to_market_to_july(data_dir):
         t["Average Value Weighted Returns -- Monthly"].loc["2001-07-31"].iloc[0] / 100)
 
 
-def test_real_industry_panel_end_to_end(data_dir):
-    p = industry_panel(data_dir / "49_Industry_Portfolios.CSV", start="1990-01", end="2004-12")
+def test_real_industry_panel_end_to_end(data_dir, ranker):
+    p = industry_panel(data_dir / "49_Industry_Portfolios.CSV", weighting="value",
+                       start="1990-01", end="2004-12")
     assert p.shape == (180, 49, 6)
-    d = design(p)
+    d = design(p, winsor=3.0)
     tr, te = d.slice(slice(0, 143)), d.slice(slice(143, None))
-    for model in (NNLSRanker(), GeneticRanker(generations=50), NeuralRanker(iterations=200)):
+    for model in (NNLSRanker(), ranker("ga", generations=50), ranker("nn", iterations=200)):
         model.fit(tr.X, tr.R, tr.valid)
-        res = run_backtest(model.predict(te.X), te.R, te.valid, cost_bps=10)
+        res = run_backtest(model.predict(te.X), te.R, te.valid, quantile=0.2, cost_bps=10)
         perf = performance(res.portfolio, res.index, spread=res.spread, ic=res.ic,
                            turnover=res.turnover)
         assert all(np.isfinite(v) for v in perf.values())
         assert 0 <= perf["hit_ratio"] <= 1 and abs(perf["annual_return"]) < 1
-    mon = factor_monitor(d.X, d.R, d.valid)
+    mon = factor_monitor(d.X, d.R, d.valid, detector="cusum", shift=0.1, threshold=8.0,
+                         window=24)
     assert mon.ic.shape == (179, 6) and np.isfinite(mon.ic[40:]).all()
 
 

@@ -9,9 +9,8 @@ from sklearn.base import clone
 
 from ipsw9.equity.backtest import top_quantile_excess
 from ipsw9.equity.models import (
+    MODELS,
     EqualWeightRanker,
-    GeneticRanker,
-    NeuralRanker,
     NNLSRanker,
     make_model,
 )
@@ -50,35 +49,35 @@ def synthetic_premia(meta: dict, rows: int) -> np.ndarray:
     return lam
 
 
-def test_ga_fitness_is_its_reported_objective_and_beats_random_search(train):
+def test_ga_fitness_is_its_reported_objective_and_beats_random_search(train, ranker):
     _, tr = train
-    ga = GeneticRanker(generations=100, seed=3).fit(tr.X, tr.R, tr.valid)
+    ga = ranker("ga", generations=100, seed=3).fit(tr.X, tr.R, tr.valid)
     assert ga.fitness_ == pytest.approx(
-        top_quantile_excess(tr.X, tr.R, tr.valid, ga.weights_[None])[0])
+        top_quantile_excess(tr.X, tr.R, tr.valid, ga.weights_[None], 0.2)[0])
     assert np.all(np.diff(ga.history_) >= -1e-15)          # elitism: best never lost
     # Random search with the GA's budget (100 generations x 30 individuals).
     rng = np.random.default_rng(0)
     best_random = top_quantile_excess(tr.X, tr.R, tr.valid,
-                                      rng.uniform(-1, 1, (3000, tr.X.shape[-1]))).max()
+                                      rng.uniform(-1, 1, (3000, tr.X.shape[-1])), 0.2).max()
     assert ga.fitness_ > best_random
-    a = GeneticRanker(generations=10, seed=4).fit(tr.X, tr.R, tr.valid)
-    b = GeneticRanker(generations=10, seed=4).fit(tr.X, tr.R, tr.valid)
+    a = ranker("ga", generations=10, seed=4).fit(tr.X, tr.R, tr.valid)
+    b = ranker("ga", generations=10, seed=4).fit(tr.X, tr.R, tr.valid)
     np.testing.assert_array_equal(a.weights_, b.weights_)
 
 
-def test_ga_puts_positive_weight_on_the_planted_factors(train):
+def test_ga_puts_positive_weight_on_the_planted_factors(train, ranker):
     meta, tr = train
-    ga = GeneticRanker(generations=150, seed=1).fit(tr.X, tr.R, tr.valid)
+    ga = ranker("ga", generations=150, seed=1).fit(tr.X, tr.R, tr.valid)
     names = list(tr.factor_names)
     decaying = [names.index(f) for f, r in meta["roles"].items() if r == "decaying"]
     noise = [names.index(f) for f, r in meta["roles"].items() if r == "noise"]
     assert np.mean(ga.weights_[decaying]) > np.mean(np.abs(ga.weights_[noise]))
 
 
-def test_nn_gradient_matches_finite_differences():
+def test_nn_gradient_matches_finite_differences(ranker):
     rng = np.random.default_rng(5)
     x, y = rng.normal(size=(50, 3)), rng.normal(size=50)
-    nn = NeuralRanker(hidden=2)
+    nn = ranker("nn", hidden=2)
     params = (rng.normal(size=(3, 2)), rng.normal(size=2), rng.normal(size=2), np.array(0.3))
     _, grads = nn.loss_and_grad(x, y, params)
     eps = 1e-6
@@ -93,9 +92,9 @@ def test_nn_gradient_matches_finite_differences():
             assert g.reshape(-1)[j] == pytest.approx(num / (2 * eps), rel=1e-4, abs=1e-8)
 
 
-def test_nn_selects_planted_inputs_and_its_training_loss_falls(train):
+def test_nn_selects_planted_inputs_and_its_training_loss_falls(train, ranker):
     meta, tr = train
-    nn = NeuralRanker(seed=2).fit(tr.X, tr.R, tr.valid)
+    nn = ranker("nn", seed=2).fit(tr.X, tr.R, tr.valid)
     chosen = {tr.factor_names[i] for i in nn.inputs_}
     decaying = {f for f, r in meta["roles"].items() if r == "decaying"}
     assert decaying <= chosen and len(chosen) == 6
@@ -103,14 +102,44 @@ def test_nn_selects_planted_inputs_and_its_training_loss_falls(train):
     assert nn.predict(tr.X).shape == tr.R.shape
 
 
-def test_estimators_follow_the_sklearn_protocol(train):
+def test_estimators_follow_the_sklearn_protocol(train, ranker):
     _, tr = train
-    for name in ("ga", "nn", "nnls", "equal_weight"):
-        m = make_model(name, {"generations": 2} if name == "ga" else None)
+    for name in MODELS:
+        m = ranker(name, **({"generations": 2} if name == "ga" else {}))
         c = clone(m)
         assert c.get_params() == m.get_params()
         c.fit(tr.X[:20], tr.R[:20], tr.valid[:20])
         assert c.weights_.shape == (tr.X.shape[-1],)
     np.testing.assert_allclose(EqualWeightRanker().fit(tr.X).weights_, 1 / tr.X.shape[-1])
     with pytest.raises(ValueError, match="unknown model"):
-        make_model("svm")
+        make_model("svm", {}, quantile=0.2)
+
+
+def test_rank_nnls_is_bounded_least_squares_on_each_months_return_ranks(train):
+    """Second method: scipy's rankdata month by month and a bounded least-squares solver."""
+    from scipy.stats import rankdata
+
+    from ipsw9.equity.models import RankNNLSRanker
+
+    meta, tr = train
+    m = RankNNLSRanker().fit(tr.X, tr.R, tr.valid)
+    rho = np.zeros_like(tr.R)
+    for t in range(tr.R.shape[0]):
+        v = tr.valid[t]
+        n = v.sum()
+        rho[t, v] = (rankdata(tr.R[t, v]) - (n + 1) / 2) / np.sqrt((n**2 - 1) / 12)
+    ref = lsq_linear(tr.X[tr.valid], rho[tr.valid], bounds=(0, np.inf), tol=1e-12).x
+    np.testing.assert_allclose(m.weights_, ref, atol=1e-7)
+    assert (m.weights_ >= 0).all()
+    # ranks ignore the size of a return: one huge outlier moves CLS but barely the rank fit
+    R2 = tr.R.copy()
+    i, j = np.argwhere(tr.valid)[0]
+    R2[i, j] = 9.0
+    cls = np.abs(NNLSRanker().fit(tr.X, R2, tr.valid).weights_
+                 - NNLSRanker().fit(tr.X, tr.R, tr.valid).weights_).max()
+    rank = np.abs(RankNNLSRanker().fit(tr.X, R2, tr.valid).weights_ - m.weights_).max()
+    assert rank < cls / 10
+    # the planted decaying factors carry weight
+    names = list(train[1].factor_names)
+    decaying = [names.index(f) for f, r in meta["roles"].items() if r == "decaying"]
+    assert (m.weights_[decaying] > 0).all()

@@ -52,8 +52,8 @@ def test_spa_rejects_for_a_real_edge_and_not_for_noise():
     noise = bench[:, None] + rng.normal(0, 0.02, (T, 20))
     good = noise.copy()
     good[:, 3] += 0.015
-    p_noise = spa_tests(bench, noise, reps=500, seed=1)
-    p_good = spa_tests(bench, good, reps=500, seed=1)
+    p_noise = spa_tests(bench, noise, block_size=6, reps=500, seed=1)
+    p_good = spa_tests(bench, good, block_size=6, reps=500, seed=1)
     assert p_good["spa_pvalue"] < 0.01 and p_good["reality_check_pvalue"] < 0.05
     assert p_noise["spa_pvalue"] > 0.1
     assert p_noise["spa_pvalue_lower"] <= p_noise["spa_pvalue"] <= p_noise["spa_pvalue_upper"]

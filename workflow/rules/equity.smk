@@ -77,6 +77,7 @@ rule fit_equity:
         band=f"{EQ_DIR}/band_metrics.parquet",
         slices=f"{EQ_DIR}/objective_slices.parquet",
         info=f"{EQ_DIR}/fit_info.json",
+        timing=f"{EQ_DIR}/timing/fit_equity.json",
     log:
         f"{LOGS}/equity/fit_equity.log",
     benchmark:
@@ -91,7 +92,7 @@ rule fit_equity:
         "{params.run} --params {params.cfg:q} --panel {input.panel} --weights {output.weights}"
         " --returns {output.returns} --metrics {output.metrics}"
         " --band-metrics {output.band} --slices {output.slices} --fit-info {output.info}"
-        " > {log} 2>&1"
+        " --timing {output.timing} > {log} 2>&1"
 
 
 rule monitor_equity:
@@ -127,7 +128,7 @@ rule walk_forward_equity:
     benchmark:
         f"{BENCH}/equity/walk_forward_equity_{{model}}.tsv"
     wildcard_constraints:
-        model="ga|nn|nnls|equal_weight",
+        model="ga|nn|nnls|nnls_rank|equal_weight",
     threads: 1
     resources:
         mem_mb=1500,
@@ -138,7 +139,7 @@ rule walk_forward_equity:
                 "winsor": EQ["winsor"],
                 "adaptive": EQ["adaptive"],
                 "strategy": EQ["strategy"],
-                "models": {wildcards.model: EQ["models"].get(wildcards.model, {})},
+                "models": {wildcards.model: EQ["models"][wildcards.model]},
             }
         ),
     shell:
@@ -229,15 +230,16 @@ rule figures_equity:
         mem_mb=1500,
     params:
         run=step("equity/figures.py"),
-        outdir=lambda wildcards, output: os.path.dirname(output[0]),
-        truth=EQ_TRUTH_ARG,
+        truth=f"--truth {EQ_TRUTH}" if EQ_SYNTHETIC else "",
     shell:
         "{params.run} --weights {input.weights} --returns {input.returns}"
         " --metrics {input.metrics} --slices {input.slices} --fit-info {input.fit_info}"
         " --monitor {input.monitor} --monitor-info {input.monitor_info}"
         " --walk-forward {input.walk_forward} --pbo {input.pbo}"
         " --overfit-info {input.overfit_info} --panel-info {input.panel_info} {params.truth}"
-        " --outdir {params.outdir} > {log} 2>&1"
+        " --fig-4-1 {output[0]} --fig-4-2 {output[1]} --fig-4-3 {output[2]}"
+        " --fig-4-4 {output[3]} --fig-4-5 {output[4]} --fig-4-6 {output[5]}"
+        " --fig-4-7 {output[6]} --fig-4-8 {output[7]} > {log} 2>&1"
 
 
 rule summary_equity:
@@ -303,6 +305,7 @@ rule claims_equity:
         returns=rules.fit_equity.output.returns,
         overfit=rules.overfit_equity.output.info,
         monitor=rules.monitor_equity.output.info,
+        panel_info=rules.prepare_equity.output.info,
         calibration=[f"{EQ_DIR}/cusum_calibration.json"] if EQ_SYNTHETIC else [],
     output:
         claims=f"{EQ_DIR}/claims.parquet",
@@ -322,8 +325,8 @@ rule claims_equity:
         ),
     shell:
         "{params.run} --returns {input.returns} --overfit {input.overfit}"
-        " --monitor {input.monitor} {params.calibration} --data {params.data}"
-        " --source {params.source} --out {output.claims} > {log} 2>&1"
+        " --monitor {input.monitor} --panel-info {input.panel_info} {params.calibration}"
+        " --data {params.data} --source {params.source} --claims {output.claims} > {log} 2>&1"
 
 
 CHAPTER_TARGETS["equity"] = [

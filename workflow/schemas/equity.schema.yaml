@@ -108,6 +108,23 @@ properties:
           iterations: {type: integer, minimum: 1, maximum: 100000, default: 1000}
           learning_rate: {type: number, exclusiveMinimum: 0, default: 0.1}
           seed: {type: integer, minimum: 0, maximum: 4294967295, default: 1}
+      nnls:
+        description: constrained least squares on returns (section 4.3.4); no settings
+        type: object
+        additionalProperties: false
+        default: {}
+      nnls_rank:
+        description: >
+          constrained least squares on cross-sectional return ranks (the footnote of section
+          4.3.4); no settings
+        type: object
+        additionalProperties: false
+        default: {}
+      equal_weight:
+        description: every factor weighted alike (the baseline); no settings
+        type: object
+        additionalProperties: false
+        default: {}
   slice_points:
     description: points per coordinate slice of the GA objective (Figure 4.2)
     type: integer
@@ -145,7 +162,7 @@ properties:
     properties:
       models:
         type: array
-        items: {enum: [ga, nn, nnls, equal_weight]}
+        items: {enum: [ga, nn, nnls, nnls_rank, equal_weight]}
         default: [ga, nn, nnls, equal_weight]
       window: {description: rolling window and first expanding window (months),
                type: integer, minimum: 6, maximum: 6000, default: 60}

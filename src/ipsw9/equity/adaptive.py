@@ -42,10 +42,10 @@ def walk_forward(
     R: np.ndarray,
     valid: np.ndarray,
     *,
-    window: int = 60,
+    window: int,
     expanding: bool = False,
     start: int | None = None,
-    refit_every: int = 1,
+    refit_every: int,
     warm_start: dict | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Scores of a model refitted at each month on the preceding ``window`` rows.
@@ -114,8 +114,8 @@ def trailing_measure(excess: np.ndarray, lookback: int, measure: str = "informat
 
 
 def rolling_selection(
-    candidate_returns: np.ndarray, index_returns: np.ndarray, *, lookback: int = 12,
-    measure: str = "information_ratio",
+    candidate_returns: np.ndarray, index_returns: np.ndarray, *, lookback: int,
+    measure: str,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Each month trade the candidate with the best trailing measure (section 4.2, challenge 2).
 
@@ -185,8 +185,8 @@ class MonitorResult:
 
 
 def factor_monitor(
-    X: np.ndarray, R: np.ndarray, valid: np.ndarray, *, detector: str = "cusum",
-    shift: float = 0.1, threshold: float = 5.0, window: int = 24,
+    X: np.ndarray, R: np.ndarray, valid: np.ndarray, *, detector: str,
+    shift: float, threshold: float, window: int,
     initially_active: np.ndarray | None = None,
 ) -> MonitorResult:
     """Sequential detection of factors starting or stopping to predict returns.

@@ -26,6 +26,7 @@ import numpy as np
 __all__ = [
     "BacktestResult",
     "band_weights",
+    "coordinate_slices",
     "index_returns",
     "rank_positions",
     "run_backtest",
@@ -75,7 +76,7 @@ def _k(valid: np.ndarray, q: float) -> np.ndarray:
 
 
 def top_quantile_weights(
-    S: np.ndarray, valid: np.ndarray, quantile: float = 0.2, *, bottom: bool = False
+    S: np.ndarray, valid: np.ndarray, quantile: float, *, bottom: bool = False
 ) -> np.ndarray:
     """Equal weights on the top (or bottom) ``quantile`` of valid stocks each month.
 
@@ -106,7 +107,7 @@ def index_returns(R: np.ndarray, valid: np.ndarray) -> np.ndarray:
 
 
 def band_weights(
-    S: np.ndarray, valid: np.ndarray, buy_top: float = 0.2, sell_below: float = 0.4
+    S: np.ndarray, valid: np.ndarray, buy_top: float, sell_below: float
 ) -> np.ndarray:
     """The client's band rule (section 4.2): sell holdings whose rank falls below the
     ``sell_below`` percentile, reinvest the proceeds in the best-ranked unheld stocks of the
@@ -188,7 +189,7 @@ def spearman_ic(S: np.ndarray, R: np.ndarray, valid: np.ndarray) -> np.ndarray:
 
 
 def top_quantile_excess(
-    X: np.ndarray, R: np.ndarray, valid: np.ndarray, W: np.ndarray, quantile: float = 0.2,
+    X: np.ndarray, R: np.ndarray, valid: np.ndarray, W: np.ndarray, quantile: float,
     *, block: int = 1 << 20,
 ) -> np.ndarray:
     """Mean monthly excess return of the top quantile over the index for each candidate.
@@ -207,6 +208,24 @@ def top_quantile_excess(
         w = top_quantile_weights(scores(X[sl], W2), valid[sl], quantile)
         total += ((w * R[sl]).sum(-1) - idx[sl]).sum(-1)
     return total / M
+
+
+def coordinate_slices(
+    X: np.ndarray, R: np.ndarray, valid: np.ndarray, w0: np.ndarray, grid: np.ndarray,
+    quantile: float,
+) -> np.ndarray:
+    """The GA objective along each coordinate direction through ``w0`` (Figure 4.2).
+
+    Entry ``[j, p]`` is :func:`top_quantile_excess` of ``w0`` with component ``j`` replaced by
+    ``grid[p]``; all ``K * P`` candidates are scored in one vectorised backtest.
+    ``X`` (M, N, K), ``R``/``valid`` (M, N), ``w0`` (K,), ``grid`` (P,); returns (K, P).
+    """
+    w0 = np.asarray(w0, dtype=float)
+    grid = np.asarray(grid, dtype=float)
+    K, P = w0.size, grid.size
+    W = np.tile(w0, (K * P, 1))
+    W[np.arange(K * P), np.repeat(np.arange(K), P)] = np.tile(grid, K)
+    return top_quantile_excess(X, R, valid, W, quantile).reshape(K, P)
 
 
 @dataclass(frozen=True)
@@ -238,9 +257,9 @@ def run_backtest(
     valid: np.ndarray,
     *,
     strategy: str = "top_quantile",
-    quantile: float = 0.2,
-    sell_below: float = 0.4,
-    cost_bps: float = 0.0,
+    quantile: float,
+    sell_below: float | None = None,
+    cost_bps: float,
 ) -> BacktestResult:
     """Backtest scores ``S`` (C, M, N) or (M, N) on next-month returns ``R`` (M, N).
 
@@ -252,6 +271,8 @@ def run_backtest(
     if strategy == "top_quantile":
         w = top_quantile_weights(S3, valid, quantile)
     elif strategy == "band":
+        if sell_below is None:
+            raise ValueError("the band strategy needs sell_below")
         w = band_weights(S3, valid, quantile, sell_below)
     else:
         raise ValueError(f"unknown strategy {strategy!r} (top_quantile or band)")

@@ -24,8 +24,8 @@ __all__ = ["calibrate_threshold", "monitor_trials"]
 
 
 def monitor_trials(seeds: Sequence[int], simulate: Mapping[str, Any],
-                   thresholds: Sequence[float], *, shift: float = 0.1, window: int = 24,
-                   winsor: float | None = 3.0, detector: str = "cusum") -> pd.DataFrame:
+                   thresholds: Sequence[float], *, shift: float, window: int,
+                   winsor: float | None, detector: str) -> pd.DataFrame:
     """One row per (seed, threshold): ``false_alarms`` (noise-factor adds), ``n_noise``,
     ``n_months``, ``start_delay`` / ``stop_delay`` (months, NaN if never detected)."""
     rows = []

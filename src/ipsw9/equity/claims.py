@@ -1,7 +1,7 @@
 """Chapter 4's claims ledger (see :mod:`ipsw9.claims`), built from the chapter's outputs.
 
 Reads the static backtest's monthly returns, the overfitting controls (DSR, PBO, SPA), the
-monitor's detection summary and, on synthetic data, the CUSUM calibration over fresh seeds
+monitor's detection summary, the panel's description (delistings) and, on synthetic data, the CUSUM calibration over fresh seeds
 (:mod:`ipsw9.equity.calibration`).  Genus' sample data are not public, so the chapter's own
 figures cannot be checked; on the seeded generator (planted premia) a "model beats the index"
 verdict says only that the planted signal is found, so it is ``not_testable``.
@@ -35,13 +35,17 @@ def _ir(e: np.ndarray) -> tuple[float, float, float]:
 
 
 def chapter_claims(returns: pd.DataFrame, overfit: Mapping[str, Any],
-                   monitor: Mapping[str, Any], calibration: Mapping[str, Any] | None, *,
-                   data: str, source: str = "synthetic") -> pd.DataFrame:
-    """The ledger rows of chapter 4 (sections 4.2-4.5, Figures 4.4-4.5, further work)."""
+                   monitor: Mapping[str, Any], calibration: Mapping[str, Any] | None,
+                   panel_info: Mapping[str, Any], *, data: str, source: str) -> pd.DataFrame:
+    """The ledger rows of chapter 4 (sections 4.2-4.5, Figures 4.4-4.5, further work).
+
+    ``panel_info`` is ``prepare_equity``'s description of the panel (its source, size and
+    number of delistings).
+    """
     rows: list[Claim] = []
     models = [m for m in ("ga", "nn", "nnls") if m in set(returns["model"])]
     label = {"ga": "genetic optimisation", "nn": "neural network",
-             "nnls": "constrained least squares"}
+             "nnls": "constrained least squares"}  # nnls_rank has its own row below
 
     # ---- 4.4 / Figures 4.4-4.5: each model against the index over the test months
     for m in models:
@@ -132,21 +136,50 @@ def chapter_claims(returns: pd.DataFrame, overfit: Mapping[str, Any],
             "measured.", "not_testable", data, n_trials=0))
 
     # ---- survivorship: the universe the backtest can hold
+    n_del = int(panel_info["n_delisted"])
+    survivors = panel_info["source"] == "sp500" and data == "real"
     rows.append(Claim(
         "4.3-universe", "4.3",
         "The backtest ranks and trades the universe of stocks month by month.",
-        "A stock is holdable in a month only if its next-month return is observed; the S&P "
-        "500 panel contains survivors only, so real-data results hold for a survivor universe"
-        + (" (this run: " + source + ")." if data == "real" else " (this run: synthetic)."),
-        "conditional", data, n_trials=0))
+        "A stock is holdable for a month only if it is listed when the portfolio is formed: "
+        "its next-month return is observed, or it delists that month and is held to its last "
+        f"return (at its last price). This panel ({source}, {panel_info['n_assets']} assets, "
+        f"{panel_info['n_months']} months) has {n_del} delisting(s)"
+        + ("; the S&P 500 file holds only the 200 stocks that survived to its end, so its "
+           "results hold for a survivor universe and overstate what a real-time investor "
+           "could earn." if survivors else
+           ("; none leave the panel early, so the results hold for a universe without "
+            "delistings." if n_del == 0 else ", each held to its last return.")),
+        "conditional", data, value=float(n_del), n_trials=int(panel_info["n_assets"])))
 
-    # ---- further work the chapter lists
-    rows.append(Claim(
-        "4.5-alternative-objectives", "4.5",
-        "Further work: alternative objective functions for the constrained least squares "
-        "(e.g. rank-based).",
-        "Not computed: the constrained least squares minimises the squared return error of "
-        "section 4.3.4 only.", "open", data, n_trials=0))
+    # ---- further work: the footnote's rank-based objective for the constrained least squares
+    if {"nnls", "nnls_rank"} <= set(returns["model"]):
+        e = excess_over(returns, "nnls_rank", "nnls")
+        ir, lo, hi = _ir(e)
+        ic = returns[returns["period"] == "test"].groupby("model")["ic"].mean()
+        better = lo > 0
+        rows.append(Claim(
+            "4.5-alternative-objectives", "4.3.4 (footnote), 4.5",
+            "Further work: other objectives for the constrained least squares, e.g. the "
+            "ranking of the stock returns, could improve it.",
+            "Constrained least squares on cross-sectional return ranks (w >= 0, the same "
+            "constraints) against the chapter's squared-return objective, top quintile over "
+            f"the {e.size} test months: information ratio of the monthly difference {ir:.2f}, "
+            f"95 % interval [{lo:.2f}, {hi:.2f}] "
+            + ("above 0: the rank objective is better" if better else
+               "below 0: the rank objective is worse" if hi < 0 else
+               "contains 0: no improvement shown")
+            + f"; mean test Spearman IC {ic['nnls_rank']:.3f} vs {ic['nnls']:.3f}. "
+            "Value: information ratio of the difference.",
+            seeded_verdict("reproduced" if better else "contradicted", data), data,
+            value=ir, ci_low=lo, ci_high=hi, n_trials=e.size))
+    else:
+        rows.append(Claim(
+            "4.5-alternative-objectives", "4.3.4 (footnote), 4.5",
+            "Further work: other objectives for the constrained least squares, e.g. the "
+            "ranking of the stock returns, could improve it.",
+            "The rank-based constrained least squares (nnls_rank) was not run.", "open", data,
+            n_trials=0))
     return ledger(rows)
 
 

@@ -190,7 +190,7 @@ def _to_panel(dates: pd.DatetimeIndex, assets: list[str], returns: np.ndarray,
                  returns=returns, factors=np.stack([chars[k] for k in names], axis=-1))
 
 
-def industry_panel(path: str | Path, *, weighting: str = "value", start: str | None = None,
+def industry_panel(path: str | Path, *, weighting: str, start: str | None = None,
                    end: str | None = None) -> Panel:
     """Industry portfolios as a stock panel with point-in-time characteristics.
 

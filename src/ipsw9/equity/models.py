@@ -3,7 +3,10 @@
 Every model is fitted on aligned training arrays (:class:`ipsw9.equity.panel.Design`):
 ``fit(X, R, valid)`` with ``X`` (M, N, K) standardised factors of month t, ``R`` (M, N) returns of
 month t+1 and ``valid`` (M, N); ``predict(X)`` returns (M, N) ranking scores.  Names used in
-every output: ``ga``, ``nn``, ``nnls``, ``equal_weight``.
+every output: ``ga``, ``nn``, ``nnls``, ``nnls_rank``, ``equal_weight``.
+
+Hyperparameters that the config schema (``workflow/schemas/equity.schema.yaml``) sets have no
+default here: the schema is the one place a default is written.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ from threadpoolctl import threadpool_limits
 from ipsw9.equity.backtest import scores, top_quantile_excess
 
 __all__ = ["MODELS", "EqualWeightRanker", "GeneticRanker", "NNLSRanker", "NeuralRanker",
-           "make_model"]
+           "RankNNLSRanker", "cross_sectional_ranks", "make_model"]
 
 
 class _LinearRanker(BaseEstimator):
@@ -55,6 +58,42 @@ class NNLSRanker(_LinearRanker):
         return self
 
 
+def cross_sectional_ranks(R: np.ndarray, valid: np.ndarray) -> np.ndarray:
+    """Each month's returns as centred, unit-variance ranks across the valid stocks, (M, N).
+
+    ``(rank - (n + 1) / 2) / sqrt((n^2 - 1) / 12)`` with average ranks for ties, ``n`` the
+    month's number of valid stocks; 0 where not valid (or ``n < 2``).  Every month then weighs
+    alike whatever its dispersion, and one extreme return counts as one rank.
+    """
+    from scipy.stats import rankdata
+
+    big = np.finfo(float).max
+    r = rankdata(np.where(valid, R, big), axis=-1)  # invalid stocks rank last, ignored below
+    n = valid.sum(axis=-1, keepdims=True).astype(float)
+    sd = np.sqrt(np.maximum(n**2 - 1.0, 0.0) / 12.0)
+    z = (r - (n + 1.0) / 2.0) / np.where(sd > 0, sd, 1.0)
+    return np.where(valid & (n >= 2), z, 0.0)
+
+
+class RankNNLSRanker(_LinearRanker):
+    """Constrained least squares on cross-sectional ranks: the chapter's suggested alternative
+    objective (footnote 1 of section 4.3.4, "the ranking of the stock returns could be used").
+
+    Minimises ``sum_t sum_i (S_i(t; w) - rho_i(t+1))^2`` subject to ``w >= 0``, where
+    ``rho(t+1)`` are next month's returns as centred unit-variance cross-sectional ranks
+    (:func:`cross_sectional_ranks`).  With per-month standardised factors this is, up to a
+    scale, maximising the pooled Spearman-type covariance of the score with the return ranks
+    under the same sign constraints as :class:`NNLSRanker`; outliers and volatile months no
+    longer dominate the fit.
+    """
+
+    def fit(self, X: np.ndarray, R: np.ndarray, valid: np.ndarray) -> RankNNLSRanker:
+        rho = cross_sectional_ranks(R, valid)
+        A = X[valid]
+        self.weights_, self.residual_norm_ = nnls(A, rho[valid], maxiter=50 * A.shape[1])
+        return self
+
+
 class GeneticRanker(_LinearRanker):
     """Genetic optimisation of linear weights (section 4.3.2, Figures 4.1-4.2).
 
@@ -65,9 +104,9 @@ class GeneticRanker(_LinearRanker):
     the best ``elite`` individuals are carried over unchanged.  The whole population is scored
     in one vectorised backtest.
 
-    Parameters
+    Parameters (keyword only; the schema's ``models.ga`` and ``strategy.quantile`` set them)
     ----------
-    population, generations, mutation_prob : 30, 1000, 0.01 as in the chapter.
+    population, generations, mutation_prob : 30, 1000, 0.01 in the chapter.
     bounds : (low, high) range of each weight.
     quantile : share of stocks bought.
     elite : number of best individuals copied into the next generation.
@@ -81,10 +120,9 @@ class GeneticRanker(_LinearRanker):
     history_ : (generations,) best fitness per generation.
     """
 
-    def __init__(self, population: int = 30, generations: int = 1000,
-                 mutation_prob: float = 0.01, bounds: tuple[float, float] = (-1.0, 1.0),
-                 quantile: float = 0.2, elite: int = 1, init: np.ndarray | None = None,
-                 seed: int = 0) -> None:
+    def __init__(self, *, population: int, generations: int, mutation_prob: float,
+                 bounds: tuple[float, float], quantile: float, seed: int, elite: int = 1,
+                 init: np.ndarray | None = None) -> None:
         self.population = population
         self.generations = generations
         self.mutation_prob = mutation_prob
@@ -155,11 +193,12 @@ class NeuralRanker(BaseEstimator):
     scaled to unit variance (``init = (inputs, params)`` continues from an earlier fit with the
     same inputs, for walk-forward warm starts): the output layer is linear, so an affine change of the target maps
     optima onto optima and leaves the ranking unchanged, while the unit scale makes the chapter's
-    learning rate 0.1 meaningful.
+    learning rate 0.1 meaningful.  The hyperparameters are keyword only, set by the schema's
+    ``models.nn`` (6 inputs, 2 hidden nodes, 1000 iterations, rate 0.1 in the chapter).
     """
 
-    def __init__(self, n_inputs: int = 6, hidden: int = 2, iterations: int = 1000,
-                 learning_rate: float = 0.1, init: tuple | None = None, seed: int = 0) -> None:
+    def __init__(self, *, n_inputs: int, hidden: int, iterations: int, learning_rate: float,
+                 seed: int, init: tuple | None = None) -> None:
         self.init = init
         self.n_inputs = n_inputs
         self.hidden = hidden
@@ -248,14 +287,17 @@ class NeuralRanker(BaseEstimator):
         return w
 
 
-MODELS = ("ga", "nn", "nnls", "equal_weight")
+MODELS = ("ga", "nn", "nnls", "nnls_rank", "equal_weight")
+_CLASSES = {"ga": GeneticRanker, "nn": NeuralRanker, "nnls": NNLSRanker,
+            "nnls_rank": RankNNLSRanker, "equal_weight": EqualWeightRanker}
 
 
-def make_model(name: str, params: dict | None = None) -> BaseEstimator:
-    """Model by its output name with the chapter's parameters (overridable by ``params``)."""
-    params = dict(params or {})
-    cls = {"ga": GeneticRanker, "nn": NeuralRanker, "nnls": NNLSRanker,
-           "equal_weight": EqualWeightRanker}.get(name)
-    if cls is None:
+def make_model(name: str, params: dict, *, quantile: float) -> BaseEstimator:
+    """Model by its output name from its config section ``models.<name>`` (``params``) and the
+    strategy's ``quantile`` (the share bought, which the GA's fitness uses)."""
+    if name not in _CLASSES:
         raise ValueError(f"unknown model {name!r} (one of {MODELS})")
-    return cls(**params)
+    params = dict(params)
+    if name == "ga":
+        params["quantile"] = quantile
+    return _CLASSES[name](**params)

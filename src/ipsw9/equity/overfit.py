@@ -70,7 +70,7 @@ class PBOResult:
     n_blocks: int
 
 
-def pbo_cscv(returns: np.ndarray, n_blocks: int = 16, *, batch: int = 2048) -> PBOResult:
+def pbo_cscv(returns: np.ndarray, n_blocks: int, *, batch: int = 2048) -> PBOResult:
     """Probability of backtest overfitting by combinatorially symmetric cross-validation.
 
     The T months are cut into ``n_blocks`` contiguous blocks; for each of the
@@ -124,8 +124,8 @@ def pbo_cscv(returns: np.ndarray, n_blocks: int = 16, *, batch: int = 2048) -> P
 
 
 def spa_tests(
-    benchmark_returns: np.ndarray, candidate_returns: np.ndarray, *, block_size: int = 6,
-    reps: int = 1000, seed: int = 0,
+    benchmark_returns: np.ndarray, candidate_returns: np.ndarray, *, block_size: int,
+    reps: int, seed: int,
 ) -> dict[str, float]:
     """Hansen's SPA and White's reality check: does any candidate beat the benchmark?
 

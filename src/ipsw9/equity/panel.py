@@ -10,8 +10,17 @@ A *panel* is a long table with one row per (month, stock): ``date`` (month end),
 :func:`design` builds the aligned arrays once (``X[s] = f(t_s)``, ``R[s] = R(t_{s+1})``), so no
 later step can pair a factor with a contemporaneous or earlier return by mistake.
 
+Holdable stocks and delistings
+    * a stock is holdable for month ``t+1`` only if its return of ``t+1`` is observed (a missing
+      ``return`` drops the stock from that month, portfolio and index alike) -- with one
+      exception, so that the backtest does not know in advance which stocks will vanish:
+    * a stock *delists* when the panel has no row for it (neither a return nor a factor value)
+      after its last return, before the panel ends.  In the month after its last return it is
+      held to that last return: it stays holdable (it was listed when the portfolio was
+      formed) and earns 0 that month (the position is worth its last price, the proceeds sit
+      in cash); afterwards it is gone.  A panel of survivors (the S&P 500 file) has none.
+
 Missing values
-    * a missing ``return`` drops the stock from that month (portfolio and index alike);
     * a missing factor value is set to the cross-sectional mean of that factor in that month
       (0 after the per-month standardisation), i.e. the stock is neutral on that factor.  This
       uses only month-``t`` information, so it cannot leak the future.
@@ -31,6 +40,7 @@ from ipsw9.io import Column, InputError, TableSchema, read_table, validate_table
 __all__ = [
     "Design",
     "Panel",
+    "delisting_months",
     "design",
     "load_panel",
     "panel_from_frame",
@@ -127,9 +137,7 @@ class Design:
         return self.X.shape[0]
 
 
-def standardize_cross_section(
-    factors: np.ndarray, winsor: float | None = 3.0
-) -> np.ndarray:
+def standardize_cross_section(factors: np.ndarray, winsor: float | None) -> np.ndarray:
     """Per-month z-scores of each factor across stocks, missing values set to 0 (neutral).
 
     Parameters
@@ -154,12 +162,35 @@ def standardize_cross_section(
     return z
 
 
-def design(panel: Panel, *, winsor: float | None = 3.0) -> Design:
+def delisting_months(returns: np.ndarray, factors: np.ndarray) -> np.ndarray:
+    """(T, N) bool: True in the month after a delisted stock's last return.
+
+    A stock delists when, after its last observed return in month ``L < T - 1``, the panel
+    holds nothing for it (no return, no factor value) in any later month.  ``returns`` (T, N),
+    ``factors`` (T, N, K), NaN = missing.
+    """
+    T, N = returns.shape
+    seen_ret = np.isfinite(returns)
+    seen_any = seen_ret | (np.isfinite(factors).any(axis=-1) if factors.size else False)
+    rows = np.arange(T)[:, None]
+    last_ret = np.where(seen_ret, rows, -1).max(axis=0)        # (N,), -1 = never
+    last_any = np.where(seen_any, rows, -1).max(axis=0)
+    gone = (last_ret >= 0) & (last_ret < T - 1) & (last_any == last_ret)
+    out = np.zeros((T, N), dtype=bool)
+    out[last_ret[gone] + 1, np.flatnonzero(gone)] = True
+    return out
+
+
+def design(panel: Panel, *, winsor: float | None) -> Design:
     """Align factors of month ``t`` with returns of month ``t+1`` (the chapter's ranking set-up).
 
     ``S_i(t; w) = sum_j w_j f_{i,j}(t)`` (section 4.3.1) is formed from ``X[s]`` and judged by
     ``R[s]``, the next month's returns, so every consumer of a :class:`Design` is free of
     look-ahead by construction.
+
+    A stock is holdable (``valid``) where its next return is observed, and in the month after
+    a delisting (:func:`delisting_months`), where it is held at its last price (``R = 0``);
+    see the module docstring.
 
     Returns
     -------
@@ -169,10 +200,11 @@ def design(panel: Panel, *, winsor: float | None = 3.0) -> Design:
         raise ValueError("a panel needs at least two months to pair factors with next returns")
     z = standardize_cross_section(panel.factors, winsor)
     r_next = panel.returns[1:]
-    valid = np.isfinite(r_next)
+    observed = np.isfinite(r_next)
+    valid = observed | delisting_months(panel.returns, panel.factors)[1:]
     return Design(
         X=z[:-1],
-        R=np.where(valid, r_next, 0.0),
+        R=np.where(observed, r_next, 0.0),
         valid=valid,
         dates=panel.dates[1:],
         factor_dates=panel.dates[:-1],
@@ -297,18 +329,18 @@ def panel_to_frame(panel: Panel) -> pd.DataFrame:
 # --------------------------------------------------------------------------------------------
 
 def simulate_equity(
-    n_assets: int = 60,
-    n_factors: int = 34,
-    n_months: int = 149,
     *,
-    seed: int = 20050516,
+    n_assets: int,
+    n_factors: int,
+    n_months: int,
+    seed: int,
+    n_decaying: int,
+    premium: float,
+    half_life: float,
+    switch_on: int,
+    switch_off: int,
+    idio_vol: float,
     n_industries: int = 6,
-    n_decaying: int = 3,
-    premium: float = 0.012,
-    half_life: float = 60.0,
-    switch_on: int = 100,
-    switch_off: int = 60,
-    idio_vol: float = 0.08,
     market_mean: float = 0.008,
     market_vol: float = 0.045,
     industry_vol: float = 0.03,
@@ -317,6 +349,9 @@ def simulate_equity(
     start: str = "1992-12-31",
 ) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
     """A synthetic Genus-like universe with known factor premia.
+
+    The parameters without a default are the config section ``equity.simulate`` (the schema
+    holds their defaults: 60 stocks, 34 factors, 149 forecast months like Genus' sample).
 
     Model (forecast row ``s = 0..n_months-1`` pairs factors of month ``t_s`` with returns of
     ``t_{s+1}``; the panel therefore has ``n_months + 1`` month ends)::

@@ -39,7 +39,7 @@ def main(argv: list[str] | None = None) -> int:
     params_arg(parser)
     parser.add_argument("--panel", required=True)
     parser.add_argument("--monitor", required=True, help="factor_monitor.parquet")
-    parser.add_argument("--walk-forward-in", nargs="+", required=True,
+    parser.add_argument("--streams", nargs="+", required=True,
                         help="walk_forward/<model>.parquet of each model")
     parser.add_argument("--walk-forward", required=True, help="all streams (Parquet)")
     parser.add_argument("--selection", required=True)
@@ -56,7 +56,7 @@ def main(argv: list[str] | None = None) -> int:
     dates = pd.DatetimeIndex(d.dates)
 
     streams: dict[str, np.ndarray] = {}
-    for path in args.walk_forward_in:
+    for path in args.streams:
         wf = read_table(path, WALK_FORWARD)
         for name, g in wf.groupby("strategy", sort=False):
             r = pd.Series(g["portfolio"].to_numpy(), index=pd.DatetimeIndex(g["date"]))

@@ -3,20 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import json
 
 from ipsw9.claims import write_ledger
 from ipsw9.cli import configure_logging
 from ipsw9.equity.claims import chapter_claims
 from ipsw9.equity.tables import RETURNS
-from ipsw9.io import read_table
-
-
-def _json(path: str | None) -> dict | None:
-    if not path:
-        return None
-    with open(path) as fh:
-        return json.load(fh)
+from ipsw9.io import read_json, read_table
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -32,10 +24,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--claims", required=True)
     args = ap.parse_args(argv)
     log = configure_logging()
-    claims = chapter_claims(read_table(args.returns, RETURNS), _json(args.overfit),
-                            _json(args.monitor),
-                            _json(args.calibration[0]) if args.calibration else None,
-                            _json(args.panel_info), data=args.data, source=args.source)
+    claims = chapter_claims(read_table(args.returns, RETURNS), read_json(args.overfit),
+                            read_json(args.monitor),
+                            read_json(args.calibration[0]) if args.calibration else None,
+                            read_json(args.panel_info), data=args.data, source=args.source)
     write_ledger(claims, args.claims, log)
     return 0
 

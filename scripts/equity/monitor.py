@@ -4,7 +4,6 @@ synthetic panel, detection delays of the planted changes against the 24-month de
 from __future__ import annotations
 
 import argparse
-import json
 
 import numpy as np
 import pandas as pd
@@ -13,7 +12,7 @@ from ipsw9.cli import configure_logging, params_arg
 from ipsw9.equity.adaptive import detection_delays, factor_monitor
 from ipsw9.equity.panel import design, load_panel
 from ipsw9.equity.tables import FACTOR_MONITOR
-from ipsw9.io import write_json, write_table
+from ipsw9.io import read_json, write_json, write_table
 
 
 def evaluate(mon, names: list[str], meta: dict, t_crit: float, oos_delay: int) -> dict:
@@ -45,8 +44,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     params_arg(parser)
     parser.add_argument("--panel", required=True)
-    parser.add_argument("--truth-meta", default=None, help="generator truth (JSON), if synthetic")
-    parser.add_argument("--out", required=True, help="factor_monitor.parquet")
+    parser.add_argument("--truth", default=None, help="generator truth (JSON), if synthetic")
+    parser.add_argument("--monitor", required=True, help="factor_monitor.parquet")
     parser.add_argument("--info", required=True, help="detection summary (JSON)")
     args = parser.parse_args(argv)
     log = configure_logging()
@@ -71,13 +70,12 @@ def main(argv: list[str] | None = None) -> int:
                   "adds": {n: int(c) for n, c in zip(names, mon.added.sum(0))},
                   "drops": {n: int(c) for n, c in zip(names, mon.dropped.sum(0))},
                   "active_at_end": [n for n, a in zip(names, mon.active[-1]) if a]}
-    if args.truth_meta:
-        with open(args.truth_meta) as fh:
-            meta = json.load(fh)
+    if args.truth:
+        meta = read_json(args.truth)
         info["planted"] = {det: evaluate(r, names, meta, mp["t_crit"], mp["oos_delay"])
                            for det, r in results.items()}
         log.info("planted changes: %s", info["planted"])
-    write_table(table, args.out, FACTOR_MONITOR)
+    write_table(table, args.monitor, FACTOR_MONITOR)
     write_json(info, args.info)
     return 0
 

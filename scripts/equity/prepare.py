@@ -20,23 +20,23 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     params_arg(parser)
     parser.add_argument("--source", choices=("panel", "french", "sp500"), required=True)
-    parser.add_argument("--input", required=True, help="the input file")
+    parser.add_argument("--data", required=True, help="the input file")
     parser.add_argument("--synthetic", action="store_true", help="input is the generator's")
-    parser.add_argument("--out", required=True, help="output long panel (Parquet)")
+    parser.add_argument("--panel", required=True, help="output long panel (Parquet)")
     parser.add_argument("--info", required=True, help="output description (JSON)")
     args = parser.parse_args(argv)
     log = configure_logging()
     p = args.params
     if args.source == "panel":
-        panel = restrict(load_panel(args.input, p["factors"]), p["start"], p["end"])
+        panel = restrict(load_panel(args.data, p["factors"]), p["start"], p["end"])
     elif args.source == "french":
-        panel = industry_panel(args.input, weighting=p["french_weighting"], start=p["start"],
+        panel = industry_panel(args.data, weighting=p["french_weighting"], start=p["start"],
                                end=p["end"])
     else:
-        panel = sp500_panel(args.input, start=p["start"], end=p["end"])
-    write_table(panel_to_frame(panel), args.out)
+        panel = sp500_panel(args.data, start=p["start"], end=p["end"])
+    write_table(panel_to_frame(panel), args.panel)
     T, N, K = panel.shape
-    info = {"source": args.source, "input": args.input, "synthetic": bool(args.synthetic),
+    info = {"source": args.source, "input": args.data, "synthetic": bool(args.synthetic),
             "n_months": T, "n_assets": N, "n_factors": K,
             "factors": list(panel.factor_names),
             "first_month": str(panel.dates[0])[:10], "last_month": str(panel.dates[-1])[:10],

@@ -22,7 +22,7 @@ def main(argv: list[str] | None = None) -> int:
     params_arg(parser)
     parser.add_argument("--model", required=True, choices=MODELS)
     parser.add_argument("--panel", required=True)
-    parser.add_argument("--out", required=True, help="walk_forward/<model>.parquet")
+    parser.add_argument("--walk-forward", required=True, help="walk_forward/<model>.parquet")
     args = parser.parse_args(argv)
     log = configure_logging()
     p, name = args.params, args.model
@@ -47,7 +47,7 @@ def main(argv: list[str] | None = None) -> int:
                                     "portfolio": res.portfolio, "index": res.index,
                                     "excess": res.excess}))
         log.info("walk-forward %s: %d refits in %.1f s", label, M - L, time.perf_counter() - t0)
-    write_table(pd.concat(frames, ignore_index=True), args.out, WALK_FORWARD)
+    write_table(pd.concat(frames, ignore_index=True), args.walk_forward, WALK_FORWARD)
     return 0
 
 

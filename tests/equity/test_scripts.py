@@ -45,16 +45,16 @@ def test_simulate_prepare_monitor_chain(tmp_path, eq):
     truth = read_table(out / "t.parquet", TRUTH)
     assert len(truth) == 60 * 8
     assert script("prepare").main(["--params", prep_params(eq), "--source", "panel",
-                                   "--input", str(out / "p.parquet"),
-                                   "--synthetic", "--out", str(tmp_path / "panel.parquet"),
+                                   "--data", str(out / "p.parquet"),
+                                   "--synthetic", "--panel", str(tmp_path / "panel.parquet"),
                                    "--info", str(tmp_path / "info.json")]) == 0
     info = json.loads((tmp_path / "info.json").read_text())
     assert (info["n_months"], info["n_assets"], info["n_factors"]) == (61, 30, 8)
     assert info["n_delisted"] == 0
     params = {"winsor": 3.0, "monitor": {**eq["monitor"], "window": 12}}
     assert script("monitor").main(["--params", json.dumps(params), "--panel",
-                                   str(tmp_path / "panel.parquet"), "--truth-meta",
-                                   str(out / "m.json"), "--out", str(tmp_path / "fm.parquet"),
+                                   str(tmp_path / "panel.parquet"), "--truth",
+                                   str(out / "m.json"), "--monitor", str(tmp_path / "fm.parquet"),
                                    "--info", str(tmp_path / "mi.json")]) == 0
     fm = read_table(tmp_path / "fm.parquet", FACTOR_MONITOR)
     assert len(fm) == 60 * 8
@@ -68,8 +68,8 @@ def test_bad_input_names_the_cell_and_writes_nothing(tmp_path, eq):
                   "return": [0.01, "oops"], "f1": [1.0, 2.0]}).to_csv(bad, index=False)
     out = tmp_path / "results" / "panel.parquet"
     with pytest.raises(ValueError, match=r"bad.csv: column 'return', row 2"):
-        script("prepare").main(["--params", prep_params(eq), "--source", "panel", "--input",
-                                str(bad), "--out", str(out),
+        script("prepare").main(["--params", prep_params(eq), "--source", "panel", "--data",
+                                str(bad), "--panel", str(out),
                                 "--info", str(tmp_path / "results" / "info.json")])
     assert not out.exists() and not (tmp_path / "results" / "info.json").exists()
 
@@ -152,9 +152,9 @@ def test_fit_keeps_wall_clock_times_out_of_its_outputs(tmp_path, eq):
 
 def test_claims_script_rows_from_the_panel_description(tmp_path, eq):
     out = simulated(tmp_path, eq)
-    script("prepare").main(["--params", prep_params(eq), "--source", "panel", "--input",
+    script("prepare").main(["--params", prep_params(eq), "--source", "panel", "--data",
                             str(out / "p.parquet"), "--synthetic",
-                            "--out", str(tmp_path / "panel.parquet"),
+                            "--panel", str(tmp_path / "panel.parquet"),
                             "--info", str(tmp_path / "info.json")])
     f = _fit(eq, tmp_path / "panel.parquet", tmp_path / "fit")
     overfit = {"deflated_sharpe_ratio": 0.5, "pbo": 0.2, "train_spa": {"spa_pvalue": 0.1},

@@ -28,6 +28,23 @@ equity:
     Factor ranking models (genetic algorithm, neural network, constrained least squares) with
     top-quintile backtests (Figures 4.1-4.5), and the client's question: walk-forward
     re-estimation, rolling-window model selection, factor monitoring and overfitting controls.
+  figures:
+    fig_4_1: {title: "Figure 4.1: factor weights of the genetic algorithm",
+              subcategory: "1 Static split (Figures 4.1-4.5)"}
+    fig_4_2: {title: "Figure 4.2: slices of the GA objective through its optimum",
+              subcategory: "1 Static split (Figures 4.1-4.5)"}
+    fig_4_3: {title: "Figure 4.3: factor weights of the constrained least squares",
+              subcategory: "1 Static split (Figures 4.1-4.5)"}
+    fig_4_4: {title: "Figure 4.4: test-period returns of the ranking models",
+              subcategory: "1 Static split (Figures 4.1-4.5)"}
+    fig_4_5: {title: "Figure 4.5: test-period performance measures per model",
+              subcategory: "1 Static split (Figures 4.1-4.5)"}
+    fig_4_6: {title: "Figure 4.6: factor monitor (rolling IC and CUSUM alarms)",
+              subcategory: "2 Adaptive evaluation (Figures 4.6-4.8)"}
+    fig_4_7: {title: "Figure 4.7: walk-forward refits and rolling model selection",
+              subcategory: "2 Adaptive evaluation (Figures 4.6-4.8)"}
+    fig_4_8: {title: "Figure 4.8: probability of backtest overfitting (CSCV)",
+              subcategory: "2 Adaptive evaluation (Figures 4.6-4.8)"}
 reservoir:
   category: "5 Reservoir prediction"
   title: "Chapter 5 — Seismic prediction of reservoir parameters"

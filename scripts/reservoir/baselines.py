@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import json
 
 from ipsw9.cli import configure_logging
-from ipsw9.io import write_table
+from ipsw9.io import read_json, write_table
 from ipsw9.reservoir.evaluation import single_attribute_baselines
 from ipsw9.reservoir.tables import PREDICTIONS_SCHEMA, SCORES_SCHEMA, read_dataset
 
@@ -19,9 +18,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scores", required=True)
     args = ap.parse_args(argv)
     log = configure_logging()
-    with open(args.meta) as fh:
-        meta = json.load(fh)
-    res = single_attribute_baselines(read_dataset(args.dataset, meta))
+    res = single_attribute_baselines(read_dataset(args.dataset, read_json(args.meta)))
     nested = res.scores[res.scores["protocol"] == "nested"]
     for m, r in nested.groupby("method")["correlation"].mean().items():
         log.info("%s: mean per-well correlation %.3f", m, r)

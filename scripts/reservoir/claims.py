@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import json
 
 import pandas as pd
 
 from ipsw9.claims import write_ledger
 from ipsw9.cli import configure_logging, params_arg
-from ipsw9.io import read_table, write_table
+from ipsw9.io import read_json, read_table, write_table
 from ipsw9.reservoir.claims import chapter_claims
 from ipsw9.reservoir.evaluation import detrended_scores, training_size_curve
 from ipsw9.reservoir.tables import (
@@ -31,33 +30,28 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--meta", required=True)
     ap.add_argument("--chosen", nargs="*", default=[])
     ap.add_argument("--detrended", required=True)
-    ap.add_argument("--out", required=True)
+    ap.add_argument("--claims", required=True)
     args = ap.parse_args(argv)
     log = configure_logging()
-    with open(args.meta) as fh:
-        meta = json.load(fh)
-    chosen = {}
-    for path in args.chosen:
-        with open(path) as fh:
-            c = json.load(fh)
-        chosen[c["method"]] = c
+    meta = read_json(args.meta)
+    chosen = {c["method"]: c for c in map(read_json, args.chosen)}
     det = detrended_scores(read_table(args.predictions, PREDICTIONS_SCHEMA))
     write_table(det, args.detrended, DETRENDED_SCHEMA)
     curve = None
     if {"grnn", "rbfn_exact"} <= set(chosen):
         p = args.params
         curve = training_size_curve(
-            read_dataset(args.dataset, meta), [int(n) for n in p.get("training_sizes", [20])],
+            read_dataset(args.dataset, meta), [int(n) for n in p["training_sizes"]],
             grnn_sigma=chosen["grnn"]["chapter"]["best"]["sigma"],
             rbf_sigma=float(chosen["rbfn_exact"]["chapter"]["best"]["sigma"]),
-            seeds=tuple(range(int(p.get("size_seeds", 1)))))
+            seeds=tuple(range(int(p["size_seeds"]))))
     write_table(curve if curve is not None else
                 pd.DataFrame(columns=SIZE_CURVE_SCHEMA.names), args.size_curve,
                 SIZE_CURVE_SCHEMA)
     claims = chapter_claims(read_table(args.scores, SCORES_SCHEMA), det, chosen,
-                            data="synthetic" if meta.get("synthetic") else "real",
+                            data="synthetic" if meta["synthetic"] else "real",
                             size_curve=curve)
-    write_ledger(claims, args.out, log)
+    write_ledger(claims, args.claims, log)
     return 0
 
 

@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import json
 import time
 
 from threadpoolctl import threadpool_limits
 
 from ipsw9.cli import configure_logging, params_arg
-from ipsw9.io import write_json, write_table
+from ipsw9.io import read_json, write_json, write_table
 from ipsw9.reservoir.data import Dataset
 from ipsw9.reservoir.evaluation import evaluate_method
 from ipsw9.reservoir.tables import PREDICTIONS_SCHEMA, SCORES_SCHEMA, read_dataset
@@ -28,13 +27,11 @@ def main(argv: list[str] | None = None) -> int:
                     help="BLAS threads (the rule's threads; oversubscribed BLAS is 20x slower)")
     args = ap.parse_args(argv)
     log = configure_logging()
-    with open(args.meta) as fh:
-        meta = json.load(fh)
-    ds: Dataset = read_dataset(args.dataset, meta)
+    ds: Dataset = read_dataset(args.dataset, read_json(args.meta))
     t0 = time.perf_counter()
     with threadpool_limits(limits=args.threads):
-        res = evaluate_method(ds, args.method, args.params.get("tuning", {}),
-                              args.params.get("criterion", "correlation"))
+        res = evaluate_method(ds, args.method, args.params["tuning"],
+                              args.params["criterion"])
     elapsed = time.perf_counter() - t0
     means = res.scores.groupby("protocol")["correlation"].mean().to_dict()
     log.info("%s: mean per-well correlation nested %.3f, chapter %.3f (%.1f s)", args.method,

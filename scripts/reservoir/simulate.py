@@ -17,7 +17,7 @@ from ipsw9.reservoir.tables import TRUTH_SCHEMA
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     params_arg(ap)
-    ap.add_argument("--out", required=True, help="attribute table (.parquet)")
+    ap.add_argument("--table", required=True, help="attribute table (.parquet)")
     ap.add_argument("--truth-table", required=True, help="per-sample truth (.parquet)")
     ap.add_argument("--truth", required=True, help="planted parameters (.json)")
     args = ap.parse_args(argv)
@@ -28,7 +28,7 @@ def main(argv: list[str] | None = None) -> int:
     data, truth_table, truth = simulate_reservoir(**p)
     log.info("simulated %d wells, %d samples, attributes %s", data["well"].nunique(), len(data),
              truth["attributes"])
-    write_table(data, args.out)
+    write_table(data, args.table)
     write_table(truth_table, args.truth_table, TRUTH_SCHEMA)
     write_json(truth, args.truth)
     return 0

@@ -29,3 +29,27 @@ def _one_blas_thread():
 
     with threadpool_limits(1):
         yield
+
+
+def reservoir_defaults() -> dict:
+    """The chapter's config section as the schema fills it (the one place defaults live)."""
+    from ipsw9.config import _validate, load_schema
+
+    cfg: dict = {}
+    _validate(cfg, load_schema(Path(__file__).resolve().parents[2] / "workflow" / "schemas"
+                               / "reservoir.schema.yaml"), "reservoir")
+    return cfg
+
+
+@pytest.fixture(scope="session")
+def res() -> dict:
+    """``reservoir_defaults()`` once per session (treat as read-only)."""
+    return reservoir_defaults()
+
+
+@pytest.fixture(scope="session")
+def simulate(res):
+    """``simulate(**overrides)``: the seeded generator with the schema's settings."""
+    from ipsw9.reservoir.data import simulate_reservoir
+
+    return lambda **kw: simulate_reservoir(**{**res["simulate"], **kw})

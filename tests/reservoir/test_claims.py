@@ -29,7 +29,7 @@ def _dataset(small_wells):
 
 def test_rbfn_exact_interpolates_the_training_targets(small_wells):
     X, y, _ = small_wells
-    nested, _ = make_searches("rbfn_exact", {"sigma": [2.0]})
+    nested, _ = make_searches("rbfn_exact", {"sigma": [2.0]}, "correlation")
     assert nested.estimator.ridge == 0.0
     est = nested.estimator.set_params(sigma=2.0).fit(X[:40], y[:40])
     np.testing.assert_allclose(est.predict(X[:40]), y[:40], atol=1e-6)

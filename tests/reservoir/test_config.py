@@ -14,7 +14,7 @@ SCHEMAS = ROOT / "workflow" / "schemas"
 
 
 def _section(name: str) -> dict:
-    return yaml.safe_load((ROOT / "config" / name).read_text())["reservoir"] or {}
+    return (yaml.safe_load((ROOT / "config" / name).read_text()) or {}).get("reservoir") or {}
 
 
 @pytest.mark.parametrize("name", ["config.yaml", "test.yaml"])

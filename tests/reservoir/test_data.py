@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -17,18 +19,18 @@ from ipsw9.reservoir.data import (
 
 
 @pytest.fixture(scope="module")
-def sim():
-    return simulate_reservoir()
+def sim(simulate):
+    return simulate()
 
 
-def test_generator_shape_and_determinism(sim):
+def test_generator_shape_and_determinism(sim, simulate):
     data, _, truth = sim
     assert data["well"].nunique() == 12
     assert len(data) == 855
     assert sum(w["n"] for w in truth["wells"].values()) == 855
-    again = simulate_reservoir()[0]
+    again = simulate()[0]
     pd.testing.assert_frame_equal(data, again)
-    assert not data.equals(simulate_reservoir(seed=1)[0])
+    assert not data.equals(simulate(seed=1)[0])
     assert set(truth["attributes"]) <= set(data.columns)
     assert 4 <= len(truth["attributes"]) <= 7
 
@@ -65,7 +67,12 @@ def test_gardner_and_inversion_round_trip():
 
 
 def _table():
-    data, _, _ = simulate_reservoir(n_wells=4, n_samples=120)
+    from ipsw9.config import _validate, load_schema
+
+    cfg: dict = {}
+    _validate(cfg, load_schema(Path(__file__).resolve().parents[2] / "workflow" / "schemas"
+                               / "reservoir.schema.yaml"), "reservoir")
+    data, _, _ = simulate_reservoir(**{**cfg["simulate"], "n_wells": 4, "n_samples": 120})
     return data
 
 

@@ -88,7 +88,7 @@ def test_logs_page_script(tmp_path):
     out = tmp_path / "logs.html"
     assert mod.main(["--predictions", str(tmp_path / "p.parquet"), "--scores",
                      str(tmp_path / "s.parquet"), "--meta", str(tmp_path / "dataset.json"),
-                     "--out", str(out)]) == 0
+                     "--html", str(out)]) == 0
     page = unpack_page(out.read_text())
     assert embedded_data(page)["target_label"].startswith("porosity")
     assert "on the input wells" in page and str(tmp_path) not in page

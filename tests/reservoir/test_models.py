@@ -7,6 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from sklearn.linear_model import Ridge
+from sklearn.utils.estimator_checks import parametrize_with_checks
 
 from ipsw9.reservoir.models import (
     GAM,
@@ -257,3 +258,38 @@ def test_spline_interpolates_for_any_alpha_in_0_2(seed, alpha, n):
     y = rng.normal(size=n)
     est = SplineInterpolant(alpha=alpha).fit(X, y)
     np.testing.assert_allclose(est.predict(X), y, atol=1e-6 * max(1.0, np.abs(y).max()))
+
+
+# The local depth-layer estimator reads X as (x_m, y_m, time_ms): checks that fit it on
+# generic data of another width cannot apply to it (its own tests below cover fit/predict).
+_LOCAL_LAYER_NEEDS_3_COLUMNS = "X must be (x_m, y_m, time_ms): 3 columns"
+_LOCAL_LAYER_CHECKS = (
+    "check_estimators_overwrite_params", "check_estimators_fit_returns_self",
+    "check_readonly_memmap_input", "check_n_features_in_after_fitting",
+    "check_positive_only_tag_during_fit", "check_estimators_dtypes", "check_dtype_object",
+    "check_regressors_train", "check_regressor_data_not_an_array",
+    "check_regressors_no_decision_function", "check_regressors_int", "check_fit2d_1sample",
+    "check_fit2d_1feature", "check_fit_idempotent", "check_fit_check_is_fitted",
+    "check_n_features_in",
+)
+
+
+def _expected_failures(est):
+    if isinstance(est, LocalLayerEstimator):
+        return dict.fromkeys(_LOCAL_LAYER_CHECKS, _LOCAL_LAYER_NEEDS_3_COLUMNS)
+    return {}
+
+
+@parametrize_with_checks(
+    [MultilinearRegression(), GRNN(), RBFNetwork(), SplineInterpolant(),
+     StepwiseRegression(), GAM(lam=1.0, n_splines=5), LocalLayerEstimator()],
+    expected_failed_checks=_expected_failures,
+)
+def test_scikit_learn_estimator_checks(estimator, check):
+    """Every estimator of the catalogue is a scikit-learn regressor (is_regressor, clone,
+    input validation, n_features_in_, pickling, ...)."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        check(estimator)

@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from ipsw9.config import _validate, load_schema
 from ipsw9.io import read_table
 from ipsw9.reservoir.tables import PREDICTIONS_SCHEMA, SCORES_SCHEMA
 
@@ -23,19 +24,22 @@ def _script(name):
     return mod.main
 
 
-PREP = {"input_format": "table", "target": "velocity", "well_column": "well",
-        "time_column": "time_ms", "features": None, "coordinates": ["x_m", "y_m"],
-        "min_samples_per_well": 10, "on_invalid": "error"}
-TUNING = {"mlr": {"prewhitening": [0.0, 0.01]}, "grnn": {"sigma": [1.0], "factors": [2.0]},
+RES: dict = {}
+_validate(RES, load_schema(SCRIPTS.parents[1] / "workflow" / "schemas" / "reservoir.schema.yaml"),
+          "reservoir")  # the schema's defaults
+PREP = {k: RES[k] for k in ("input_format", "target", "well_column", "time_column", "features",
+                            "coordinates", "min_samples_per_well", "on_invalid", "poseidon")}
+_SMALL = {"mlr": {"prewhitening": [0.0, 0.01]}, "grnn": {"sigma": [1.0], "factors": [2.0]},
           "spline": {"alpha": [1.0]}, "stepwise": {"operator_length": 3},
           "gam": {"lam": [10.0, 1000.0], "n_splines": 8},
           "rbfn": {"sigma": [1.0], "ridge": [1.0]},
           "local_layer": {"alpha": [1.0]}}
+TUNING = {m: {**RES["tuning"][m], **_SMALL.get(m, {})} for m in RES["tuning"]}
 
 
 def _run_chain(tmp, raw, prep, methods, synthetic, truth_table=None):
     meta, dataset = tmp / "dataset.json", tmp / "dataset.parquet"
-    argv = ["--params", json.dumps(prep), "--input", str(raw), "--out", str(dataset),
+    argv = ["--params", json.dumps(prep), "--table", str(raw), "--dataset", str(dataset),
             "--meta", str(meta)]
     assert _script("prepare")(argv + (["--synthetic"] if synthetic else [])) == 0
     for m in methods:
@@ -45,19 +49,27 @@ def _run_chain(tmp, raw, prep, methods, synthetic, truth_table=None):
             "--predictions", str(tmp / f"{m}_p.parquet"), "--scores", str(tmp / f"{m}_s.parquet"),
             "--chosen", str(tmp / f"{m}_c.json")]) == 0
     assert _script("collect")([
-        "--predictions", *[str(tmp / f"{m}_p.parquet") for m in methods],
-        "--scores", *[str(tmp / f"{m}_s.parquet") for m in methods],
-        "--out-predictions", str(tmp / "predictions.parquet"),
-        "--out-scores", str(tmp / "scores.parquet")]) == 0
+        "--method-predictions", *[str(tmp / f"{m}_p.parquet") for m in methods],
+        "--method-scores", *[str(tmp / f"{m}_s.parquet") for m in methods],
+        "--predictions", str(tmp / "predictions.parquet"),
+        "--scores", str(tmp / "scores.parquet")]) == 0
     figs = ["--scatter", str(tmp / "a.png"), "--logs", str(tmp / "b.png"),
             "--correlation", str(tmp / "c.png")]
     if "stepwise" in methods:
         figs += ["--stepwise-chosen", str(tmp / "stepwise_c.json"), "--curve", str(tmp / "d.png")]
     if "local_layer" in methods:
-        figs += ["--local-chosen", str(tmp / "local_layer_c.json"), "--plane",
-                 str(tmp / "e.png"), "--local-log", str(tmp / "f.png")]
+        plane = {k: tmp / f"plane_{k}.{'json' if k == 'info' else 'parquet'}"
+                 for k in ("wells", "grid", "layer_values", "info")}
+        assert _script("local_plane")([
+            "--params", json.dumps({"tuning": TUNING["local_layer"]}), "--dataset",
+            str(dataset), "--meta", str(meta), "--scores", str(tmp / "local_layer_s.parquet"),
+            "--chosen", str(tmp / "local_layer_c.json"),
+            *[a for k, v in plane.items() for a in (f"--{k.replace('_', '-')}", str(v))]]) == 0
+        figs += [*[a for k, v in plane.items() for a in (f"--plane-{k.replace('_', '-')}",
+                                                          str(v))],
+                 "--plane", str(tmp / "e.png"), "--local-log", str(tmp / "f.png")]
     assert _script("figures")([
-        "--params", json.dumps({"tuning": TUNING}), "--dataset", str(dataset),
+        "--dataset", str(dataset),
         "--meta", str(meta), "--predictions", str(tmp / "predictions.parquet"),
         "--scores", str(tmp / "scores.parquet"), *figs]) == 0
     extra = ["--truth-table", str(truth_table)] if truth_table else []
@@ -65,13 +77,14 @@ def _run_chain(tmp, raw, prep, methods, synthetic, truth_table=None):
         "--params", json.dumps(prep), "--scores", str(tmp / "scores.parquet"),
         "--meta", str(meta), "--dataset", str(dataset),
         "--chosen", *[str(tmp / f"{m}_c.json") for m in methods], *extra,
-        "--inputs", str(raw), "--out", str(tmp / "summary.json")]) == 0
+        "--data", str(raw), "--summary", str(tmp / "summary.json")]) == 0
     return json.loads((tmp / "summary.json").read_text())
 
 
 def test_synthetic_chain(tmp_path):
-    sim = {"n_wells": 4, "n_samples": 140, "seed": 5}
-    assert _script("simulate")(["--params", json.dumps(sim), "--out", str(tmp_path / "raw.parquet"),
+    sim = {**RES["simulate"], "n_wells": 4, "n_samples": 140, "seed": 5}
+    assert _script("simulate")(["--params", json.dumps(sim), "--table",
+                                str(tmp_path / "raw.parquet"),
                                 "--truth-table", str(tmp_path / "truth.parquet"),
                                 "--truth", str(tmp_path / "truth.json")]) == 0
     methods = ["mlr", "local_layer", "stepwise"]
@@ -85,27 +98,30 @@ def test_synthetic_chain(tmp_path):
     assert np.isfinite(preds["predicted"]).all()
     for f in "abcdef":
         assert (tmp_path / f"{f}.png").stat().st_size > 10_000
+    # the figure step refits nothing: its curves and plane are the upstream outputs
+    chosen = json.loads((tmp_path / "stepwise_c.json").read_text())["chapter"]
+    assert set(chosen["curves"]) == {"operator length 3", "operator length 1"}
+    assert chosen["curves"]["operator length 3"]["order"] == chosen["order"]
+    info = json.loads((tmp_path / "plane_info.json").read_text())
+    nested = json.loads((tmp_path / "local_layer_c.json").read_text())["nested"]
+    assert info["alpha"] == nested[info["held_out"]]["alpha"]
+    assert len(read_table(tmp_path / "plane_grid.parquet")) == 80 * 80
 
 
-def test_bad_input_fails_cleanly_and_leaves_nothing(tmp_path):
-    from ipsw9.reservoir.data import simulate_reservoir
-
-    raw = simulate_reservoir(n_wells=4, n_samples=120)[0]
+def test_bad_input_fails_cleanly_and_leaves_nothing(tmp_path, simulate):
+    raw = simulate(n_wells=4, n_samples=120)[0]
     raw.loc[3, "impedance"] = np.nan
     p = tmp_path / "in.csv"
     raw.to_csv(p, index=False)
     with pytest.raises(ValueError, match=r"in\.csv: column 'impedance', row 4"):
-        _script("prepare")(["--params", json.dumps(PREP), "--input", str(p),
-                            "--out", str(tmp_path / "out" / "dataset.parquet"),
+        _script("prepare")(["--params", json.dumps(PREP), "--table", str(p),
+                            "--dataset", str(tmp_path / "out" / "dataset.parquet"),
                             "--meta", str(tmp_path / "out" / "dataset.json")])
     assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
 
 
 def test_poseidon_end_to_end(tmp_path, poseidon_path):
-    prep = {**PREP, "input_format": "poseidon", "coordinates": None,
-            "poseidon": {"resample_ms": 4.0, "target": "vp",
-                         "attributes": ["integrated_near", "integrated_mid", "integrated_far",
-                                        "envelope_mid", "bg_vel"]}}
+    prep = {**PREP, "input_format": "poseidon", "coordinates": None}
     methods = ["mlr", "grnn", "rbfn", "gam", "spline", "stepwise"]
     summary = _run_chain(tmp_path, poseidon_path, prep, methods, False)
     assert summary["data"] == "real"

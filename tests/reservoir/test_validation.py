@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 from sklearn.base import BaseEstimator, RegressorMixin
 
-from ipsw9.reservoir.data import prepare_dataset, simulate_reservoir
+from ipsw9.reservoir.data import prepare_dataset
 from ipsw9.reservoir.evaluation import METHODS, evaluate_method
 from ipsw9.reservoir.models import MultilinearRegression
 from ipsw9.reservoir.validation import WellSearch, leave_one_well_out, per_well_scores
@@ -81,8 +81,8 @@ def test_lowo_never_fits_on_the_held_out_well():
 
 
 @pytest.fixture(scope="module")
-def tiny_dataset():
-    data, _, _ = simulate_reservoir(seed=3, n_wells=4, n_samples=120)
+def tiny_dataset(simulate):
+    data, _, _ = simulate(seed=3, n_wells=4, n_samples=120)
     return prepare_dataset(data, source="sim", target="velocity")
 
 
@@ -99,16 +99,17 @@ SMALL = {
 
 
 @pytest.mark.parametrize("method", METHODS)
-def test_no_leakage_of_held_out_target(tiny_dataset, method):
+def test_no_leakage_of_held_out_target(tiny_dataset, method, res):
     """Changing the held-out well's log must not change its nested-LOWO prediction."""
     ds = tiny_dataset
-    base = evaluate_method(ds, method, SMALL[method]).predictions
+    tuning = {**res["tuning"][method], **SMALL[method]}
+    base = evaluate_method(ds, method, tuning, "correlation").predictions
     target_well = ds.table["well"].iloc[0]
     sel = (ds.table["well"] == target_well).to_numpy()
     table = ds.table.copy()
     table.loc[sel, "target"] = table.loc[sel, "target"].to_numpy()[::-1] * 1.7 - 500.0
     ds2 = type(ds)(table, ds.features, ds.target_name)
-    pert = evaluate_method(ds2, method, SMALL[method]).predictions
+    pert = evaluate_method(ds2, method, tuning, "correlation").predictions
     b = base[(base["protocol"] == "nested") & (base["well"] == target_well)]["predicted"]
     p = pert[(pert["protocol"] == "nested") & (pert["well"] == target_well)]["predicted"]
     np.testing.assert_allclose(p.to_numpy(), b.to_numpy(), rtol=1e-9, atol=1e-9)

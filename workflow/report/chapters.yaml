@@ -53,3 +53,16 @@ reservoir:
     network (exact interpolation, and with a ridge: kernel ridge regression),
     GAM, spline interpolation, a local layer estimator and stepwise attribute selection, each scored
     by leave-one-well-out cross-validation with hyperparameters tuned inside the training wells.
+  figures:
+    fig_5_9_attribute_scatter: {title: "Figure 5.9: target against each attribute",
+                                subcategory: "1 Data"}
+    fig_5_5_best_worst_logs: {title: "Figures 5.5-5.13: best and worst well of each method",
+                              subcategory: "2 Leave-one-well-out predictions"}
+    fig_correlation_by_well: {title: "Per-well correlation of every method, ours vs the proceedings",
+                              subcategory: "2 Leave-one-well-out predictions"}
+    fig_validation_curve: {title: "Stepwise attribute selection: validation-error curve",
+                           subcategory: "3 Attribute selection and the local estimator"}
+    fig_5_14_local_layer_plane: {title: "Figures 5.14-5.15: local depth-layer estimator in the plane",
+                                 subcategory: "3 Attribute selection and the local estimator"}
+    fig_5_16_local_layer_log: {title: "Figure 5.16: local depth-layer estimator, held-out log",
+                               subcategory: "3 Attribute selection and the local estimator"}

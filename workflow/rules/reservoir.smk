@@ -35,246 +35,270 @@ RES_RAW = RES["attributes"] if not RES_SYNTHETIC else f"{RES_DIR}/simulated/attr
 
 
 rule simulate_reservoir:
+    """Seeded wells with planted layered velocity and seismic attributes (section `simulate`)."""
     output:
         table=f"{RES_DIR}/simulated/attributes.parquet",
         truth_table=f"{RES_DIR}/simulated/truth.parquet",
         truth=f"{RES_DIR}/simulated/truth.json",
     log:
-        f"{LOGS}/reservoir/simulate_reservoir.log",
+        log_path("reservoir", "simulate_reservoir"),
     benchmark:
-        f"{BENCH}/reservoir/simulate_reservoir.tsv"
-    threads: 1
+        bench_path("reservoir", "simulate_reservoir")
     resources:
         mem_mb=500,
     params:
-        run=legacy_step("reservoir/simulate.py"),
+        run=step("reservoir/simulate.py"),
         cfg=as_json(RES["simulate"]),
     shell:
-        "{params.run} --params {params.cfg:q} --out {output.table}"
-        " --truth-table {output.truth_table} --truth {output.truth} > {log} 2>&1"
+        "{params.run} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule prepare_reservoir:
+    """Validate the attribute table (or load the Poseidon wells) into the dataset."""
     input:
         table=RES_RAW,
     output:
         dataset=f"{RES_DIR}/dataset.parquet",
         meta=f"{RES_DIR}/dataset.json",
     log:
-        f"{LOGS}/reservoir/prepare_reservoir.log",
+        log_path("reservoir", "prepare_reservoir"),
     benchmark:
-        f"{BENCH}/reservoir/prepare_reservoir.tsv"
-    threads: 1
+        bench_path("reservoir", "prepare_reservoir")
     resources:
         mem_mb=500,
     params:
-        run=reading([RES_RAW], legacy_step("reservoir/prepare.py")),
+        run=reading([RES_RAW], step("reservoir/prepare.py")),
         cfg=as_json({k: RES[k] for k in RES_INPUT_KEYS}),
         synthetic="--synthetic" if RES_SYNTHETIC else "",
     shell:
-        "{params.run} --params {params.cfg:q} --input {input.table:q} --out {output.dataset}"
-        " --meta {output.meta} {params.synthetic} > {log} 2>&1"
+        "{params.run} --params {params.cfg:q} {params.synthetic} > {log} 2>&1"
 
 
 rule evaluate_reservoir:
+    """Leave-one-well-out of one method under the nested and the chapter's tuning."""
     input:
-        dataset=f"{RES_DIR}/dataset.parquet",
-        meta=f"{RES_DIR}/dataset.json",
+        dataset=rules.prepare_reservoir.output.dataset,
+        meta=rules.prepare_reservoir.output.meta,
     output:
         predictions=f"{RES_DIR}/methods/{{method}}_predictions.parquet",
         scores=f"{RES_DIR}/methods/{{method}}_scores.parquet",
         chosen=f"{RES_DIR}/methods/{{method}}_chosen.json",
     log:
-        f"{LOGS}/reservoir/evaluate_reservoir_{{method}}.log",
+        log_path("reservoir", "evaluate_reservoir_{method}"),
     benchmark:
-        f"{BENCH}/reservoir/evaluate_reservoir_{{method}}.tsv"
+        bench_path("reservoir", "evaluate_reservoir_{method}")
     wildcard_constraints:
         method="mlr|grnn|rbfn|rbfn_exact|gam|spline|local_layer|stepwise",
-    threads: 1
     resources:
         mem_mb=1000,
     params:
-        run=legacy_step("reservoir/evaluate.py"),
+        run=step("reservoir/evaluate.py"),
         cfg=lambda wc: as_json({"tuning": RES["tuning"][wc.method], "criterion": RES["criterion"]}),
     shell:
-        "{params.run} --params {params.cfg:q} --method {wildcards.method}"
-        " --dataset {input.dataset} --meta {input.meta} --predictions {output.predictions}"
-        " --scores {output.scores} --chosen {output.chosen} --threads {threads} > {log} 2>&1"
+        "{params.run} --params {params.cfg:q} --method {wildcards.method} --threads {threads}"
+        " > {log} 2>&1"
 
 
 rule baselines_reservoir:
     """Leave-one-well-out of a least-squares line on each attribute alone (baseline:<name>)."""
     input:
-        dataset=f"{RES_DIR}/dataset.parquet",
-        meta=f"{RES_DIR}/dataset.json",
+        dataset=rules.prepare_reservoir.output.dataset,
+        meta=rules.prepare_reservoir.output.meta,
     output:
         predictions=f"{RES_DIR}/methods/baselines_predictions.parquet",
         scores=f"{RES_DIR}/methods/baselines_scores.parquet",
     log:
-        f"{LOGS}/reservoir/baselines_reservoir.log",
+        log_path("reservoir", "baselines_reservoir"),
     benchmark:
-        f"{BENCH}/reservoir/baselines_reservoir.tsv"
-    threads: 1
+        bench_path("reservoir", "baselines_reservoir")
     resources:
         mem_mb=500,
     params:
-        run=legacy_step("reservoir/baselines.py"),
+        run=step("reservoir/baselines.py"),
     shell:
-        "{params.run} --dataset {input.dataset} --meta {input.meta}"
-        " --predictions {output.predictions} --scores {output.scores} > {log} 2>&1"
+        "{params.run} > {log} 2>&1"
 
 
 rule collect_reservoir:
+    """Gather every method's predictions and scores into two tables."""
     input:
-        predictions=[
-            *expand(f"{RES_DIR}/methods/{{m}}_predictions.parquet", m=RES_METHODS),
+        method_predictions=[
+            *expand(rules.evaluate_reservoir.output.predictions, method=RES_METHODS),
             rules.baselines_reservoir.output.predictions,
         ],
-        scores=[
-            *expand(f"{RES_DIR}/methods/{{m}}_scores.parquet", m=RES_METHODS),
+        method_scores=[
+            *expand(rules.evaluate_reservoir.output.scores, method=RES_METHODS),
             rules.baselines_reservoir.output.scores,
         ],
     output:
         predictions=f"{RES_DIR}/predictions.parquet",
         scores=f"{RES_DIR}/scores.parquet",
     log:
-        f"{LOGS}/reservoir/collect_reservoir.log",
+        log_path("reservoir", "collect_reservoir"),
     benchmark:
-        f"{BENCH}/reservoir/collect_reservoir.tsv"
-    threads: 1
+        bench_path("reservoir", "collect_reservoir")
     resources:
         mem_mb=500,
     params:
-        run=legacy_step("reservoir/collect.py"),
+        run=step("reservoir/collect.py"),
         skipped=as_json(RES_SKIPPED),
     shell:
-        "{params.run} --predictions {input.predictions} --scores {input.scores}"
-        " --skipped {params.skipped:q}"
-        " --out-predictions {output.predictions} --out-scores {output.scores} > {log} 2>&1"
+        "{params.run} --skipped {params.skipped:q} > {log} 2>&1"
 
 
-# Figures (name -> file stem); the stepwise and local ones only when those methods run.
+RES_CHOSEN = expand(rules.evaluate_reservoir.output.chosen, method=RES_METHODS)
+
+
+if "local_layer" in RES_METHODS:
+
+    rule local_plane_reservoir:
+        """Figures 5.14-5.16's data: the local layer estimator without the central well."""
+        input:
+            dataset=rules.prepare_reservoir.output.dataset,
+            meta=rules.prepare_reservoir.output.meta,
+            scores=expand(rules.evaluate_reservoir.output.scores, method="local_layer"),
+            chosen=expand(rules.evaluate_reservoir.output.chosen, method="local_layer"),
+        output:
+            wells=f"{RES_DIR}/local_plane/wells.parquet",
+            grid=f"{RES_DIR}/local_plane/grid.parquet",
+            layer_values=f"{RES_DIR}/local_plane/layer_values.parquet",
+            info=f"{RES_DIR}/local_plane/info.json",
+        log:
+            log_path("reservoir", "local_plane_reservoir"),
+        benchmark:
+            bench_path("reservoir", "local_plane_reservoir")
+        resources:
+            mem_mb=500,
+        params:
+            run=step("reservoir/local_plane.py"),
+            cfg=as_json({"tuning": RES["tuning"]["local_layer"]}),
+        shell:
+            "{params.run} --params {params.cfg:q} > {log} 2>&1"
+
+
+# Figures (output key -> file stem); the stepwise and local ones only when those methods run.
 RES_FIG_NAMES = {
     "scatter": "fig_5_9_attribute_scatter",
     "logs": "fig_5_5_best_worst_logs",
     "correlation": "fig_correlation_by_well",
 }
+RES_FIG_IN = {}
 if "stepwise" in RES_METHODS:
     RES_FIG_NAMES["curve"] = "fig_validation_curve"
+    RES_FIG_IN["stepwise_chosen"] = expand(
+        rules.evaluate_reservoir.output.chosen, method="stepwise"
+    )
 if "local_layer" in RES_METHODS:
     RES_FIG_NAMES["plane"] = "fig_5_14_local_layer_plane"
     RES_FIG_NAMES["local_log"] = "fig_5_16_local_layer_log"
-RES_FIG_OUT = {
-    key: report(
-        f"{RES_DIR}/figures/{stem}.png",
-        caption=f"../report/reservoir/{stem}.rst",
-        category="5 Reservoir prediction",
-    )
-    for key, stem in RES_FIG_NAMES.items()
-}
-RES_FIG_IN = {}
-RES_FIG_ARGS = " --scatter {output.scatter} --logs {output.logs} --correlation {output.correlation}"
-if "stepwise" in RES_METHODS:
-    RES_FIG_IN["stepwise"] = f"{RES_DIR}/methods/stepwise_chosen.json"
-    RES_FIG_ARGS += " --stepwise-chosen {input.stepwise} --curve {output.curve}"
-if "local_layer" in RES_METHODS:
-    RES_FIG_IN["local"] = f"{RES_DIR}/methods/local_layer_chosen.json"
-    RES_FIG_ARGS += (
-        " --local-chosen {input.local} --plane {output.plane} --local-log {output.local_log}"
-    )
+    RES_FIG_IN.update({f"plane_{k}": v for k, v in rules.local_plane_reservoir.output.items()})
 
 
 rule figures_reservoir:
+    """Figures 5.5-5.16 drawn from the chapter's outputs (no model is refitted)."""
     input:
         **RES_FIG_IN,
-        dataset=f"{RES_DIR}/dataset.parquet",
-        meta=f"{RES_DIR}/dataset.json",
-        predictions=f"{RES_DIR}/predictions.parquet",
-        scores=f"{RES_DIR}/scores.parquet",
+        dataset=rules.prepare_reservoir.output.dataset,
+        meta=rules.prepare_reservoir.output.meta,
+        predictions=rules.collect_reservoir.output.predictions,
+        scores=rules.collect_reservoir.output.scores,
     output:
-        **RES_FIG_OUT,
+        **{key: figure("reservoir", stem) for key, stem in RES_FIG_NAMES.items()},
     log:
-        f"{LOGS}/reservoir/figures_reservoir.log",
+        log_path("reservoir", "figures_reservoir"),
     benchmark:
-        f"{BENCH}/reservoir/figures_reservoir.tsv"
-    threads: 1
+        bench_path("reservoir", "figures_reservoir")
     resources:
         mem_mb=1000,
     params:
-        run=legacy_step("reservoir/figures.py"),
-        cfg=as_json({"tuning": {k: RES["tuning"][k] for k in ("stepwise", "local_layer")}}),
+        run=step("reservoir/figures.py"),
     shell:
-        "{params.run} --params {params.cfg:q} --dataset {input.dataset} --meta {input.meta}"
-        " --predictions {input.predictions} --scores {input.scores}"
-        + RES_FIG_ARGS
-        + " > {log} 2>&1"
+        "{params.run} > {log} 2>&1"
 
 
 rule summary_reservoir:
+    """The chapter's headline numbers with provenance (summary.json)."""
     input:
-        scores=f"{RES_DIR}/scores.parquet",
-        meta=f"{RES_DIR}/dataset.json",
-        dataset=f"{RES_DIR}/dataset.parquet",
-        chosen=expand(f"{RES_DIR}/methods/{{m}}_chosen.json", m=RES_METHODS),
-        raw=RES_RAW,
-        truth_table=[f"{RES_DIR}/simulated/truth.parquet"] if RES_SYNTHETIC else [],
+        scores=rules.collect_reservoir.output.scores,
+        meta=rules.prepare_reservoir.output.meta,
+        dataset=rules.prepare_reservoir.output.dataset,
+        chosen=RES_CHOSEN,
+        data=RES_RAW,
+        truth_table=[rules.simulate_reservoir.output.truth_table] if RES_SYNTHETIC else [],
     output:
         summary=f"{RES_DIR}/summary.json",
     log:
-        f"{LOGS}/reservoir/summary_reservoir.log",
+        log_path("reservoir", "summary_reservoir"),
     benchmark:
-        f"{BENCH}/reservoir/summary_reservoir.tsv"
-    threads: 1
+        bench_path("reservoir", "summary_reservoir")
     resources:
         mem_mb=500,
     params:
-        run=reading([RES_RAW], legacy_step("reservoir/summary.py")),
+        run=reading([RES_RAW], step("reservoir/summary.py")),
         cfg=as_json(RES),
-        truth=(f"--truth-table {RES_DIR}/simulated/truth.parquet" if RES_SYNTHETIC else ""),
         skipped=as_json(RES_SKIPPED),
     shell:
-        "{params.run} --params {params.cfg:q} --scores {input.scores} --meta {input.meta}"
-        " --dataset {input.dataset} --chosen {input.chosen} {params.truth}"
-        " --skipped {params.skipped:q}"
-        " --inputs {input.raw:q} --out {output.summary} > {log} 2>&1"
+        "{params.run} --params {params.cfg:q} --skipped {params.skipped:q} > {log} 2>&1"
 
 
 rule claims_reservoir:
     """Chapter 5's claims ledger from its scores, with per-well detrended scores."""
     input:
-        scores=f"{RES_DIR}/scores.parquet",
-        predictions=f"{RES_DIR}/predictions.parquet",
-        meta=f"{RES_DIR}/dataset.json",
-        dataset=f"{RES_DIR}/dataset.parquet",
-        chosen=expand(f"{RES_DIR}/methods/{{m}}_chosen.json", m=RES_METHODS),
+        scores=rules.collect_reservoir.output.scores,
+        predictions=rules.collect_reservoir.output.predictions,
+        meta=rules.prepare_reservoir.output.meta,
+        dataset=rules.prepare_reservoir.output.dataset,
+        chosen=RES_CHOSEN,
     output:
         claims=f"{RES_DIR}/claims.parquet",
         detrended=f"{RES_DIR}/scores_detrended.parquet",
         size_curve=f"{RES_DIR}/grnn_rbfn_training_size.parquet",
     log:
-        f"{LOGS}/reservoir/claims_reservoir.log",
+        log_path("reservoir", "claims_reservoir"),
     benchmark:
-        f"{BENCH}/reservoir/claims_reservoir.tsv"
-    threads: 1
+        bench_path("reservoir", "claims_reservoir")
     resources:
         mem_mb=500,
     params:
-        run=legacy_step("reservoir/claims.py"),
+        run=step("reservoir/claims.py"),
         cfg=as_json(RES["claims"]),
     shell:
-        "{params.run} --params {params.cfg:q} --scores {input.scores}"
-        " --predictions {input.predictions} --dataset {input.dataset}"
-        " --meta {input.meta} --chosen {input.chosen} --detrended {output.detrended}"
-        " --size-curve {output.size_curve}"
-        " --out {output.claims} > {log} 2>&1"
+        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+
+
+rule logs_reservoir:
+    """Issue 17: self-contained interactive per-well logs (true vs prediction by well and method)."""
+    input:
+        predictions=rules.collect_reservoir.output.predictions,
+        scores=rules.collect_reservoir.output.scores,
+        meta=rules.prepare_reservoir.output.meta,
+    output:
+        html=report(
+            f"{RES_DIR}/logs.html",
+            caption="../report/reservoir/logs.rst",
+            category=REPORT_CHAPTERS["reservoir"]["category"],
+            subcategory="Interactive",
+            labels={"name": "Per-well logs (interactive)"},
+        ),
+    log:
+        log_path("reservoir", "logs_reservoir"),
+    benchmark:
+        bench_path("reservoir", "logs_reservoir")
+    resources:
+        mem_mb=500,
+    params:
+        run=step("reservoir/interactive.py"),
+    shell:
+        "{params.run} > {log} 2>&1"
 
 
 CHAPTER_TARGETS["reservoir"] = [
-    f"{RES_DIR}/claims.parquet",
-    f"{RES_DIR}/predictions.parquet",
-    f"{RES_DIR}/scores.parquet",
-    f"{RES_DIR}/summary.json",
-    *[f"{RES_DIR}/figures/{stem}.png" for stem in RES_FIG_NAMES.values()],
+    rules.claims_reservoir.output.claims,
+    rules.collect_reservoir.output.predictions,
+    rules.collect_reservoir.output.scores,
+    rules.summary_reservoir.output.summary,
+    *(rules.figures_reservoir.output[key] for key in RES_FIG_NAMES),
+    rules.logs_reservoir.output.html,
 ]
 
 
@@ -283,34 +307,3 @@ rule reservoir:
     input:
         chapter_targets("reservoir"),
     localrule: True
-
-
-rule logs_reservoir:
-    """Issue 17: self-contained interactive per-well logs (true vs prediction by well and method)."""
-    input:
-        predictions=f"{RES_DIR}/predictions.parquet",
-        scores=f"{RES_DIR}/scores.parquet",
-        meta=f"{RES_DIR}/dataset.json",
-    output:
-        html=report(
-            f"{RES_DIR}/logs.html",
-            caption="../report/reservoir/logs.rst",
-            category="5 Reservoir prediction",
-            subcategory="Interactive",
-            labels={"name": "Per-well logs (interactive)"},
-        ),
-    log:
-        f"{LOGS}/reservoir/logs_reservoir.log",
-    benchmark:
-        f"{BENCH}/reservoir/logs_reservoir.tsv"
-    threads: 1
-    resources:
-        mem_mb=500,
-    params:
-        run=legacy_step("reservoir/interactive.py"),
-    shell:
-        "{params.run} --predictions {input.predictions} --scores {input.scores}"
-        " --meta {input.meta} --out {output.html} > {log} 2>&1"
-
-
-CHAPTER_TARGETS["reservoir"].append(f"{RES_DIR}/logs.html")

@@ -271,23 +271,26 @@ def _mostly_numeric(col: pd.Series) -> bool:
 
 
 def simulate_reservoir(
-    seed: int = 20050516,
-    n_wells: int = 12,
-    n_samples: int = 855,
-    dt_ms: float = 2.0,
-    peak_hz: float = 25.0,
-    noise: float = 0.5,
-    attributes: Sequence[str] = ("impedance", "envelope", "inst_frequency", "cos_inst_phase",
-                                 "integrated_trace", "amplitude"),
-    n_layers: int = 120,
-    layer_contrast_m_s: float = 250.0,
-    spikes_per_100ms: float = 5.0,
+    *,
+    seed: int,
+    n_wells: int,
+    n_samples: int,
+    dt_ms: float,
+    peak_hz: float,
+    noise: float,
+    attributes: Sequence[str],
+    n_layers: int,
+    layer_contrast_m_s: float,
+    spikes_per_100ms: float,
+    roughness_m_s: float,
     spike_velocity: tuple[float, float] = (700.0, 1500.0),
     extent_m: float = 5000.0,
     zone_top_ms: float = 1000.0,
-    roughness_m_s: float = 100.0,
 ) -> tuple[pd.DataFrame, pd.DataFrame, dict[str, Any]]:
     """Simulate the chapter's data set: ``n_wells`` wells, ``n_samples`` samples in all.
+
+    The parameters without a default are the config section ``reservoir.simulate`` (its
+    defaults, 12 wells and 855 samples like the chapter's data, are in the schema).
 
     Implements the model in the module docstring.  ``layer_contrast_m_s`` is the standard deviation
     (m/s) of the layer velocity contrasts; ``noise`` the ratio of the noise rms to the trace rms.

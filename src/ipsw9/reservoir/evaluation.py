@@ -36,28 +36,15 @@ from ipsw9.reservoir.models import (
 )
 from ipsw9.reservoir.validation import WellSearch, leave_one_well_out, per_well_scores
 
-__all__ = ["BASELINE_PREFIX", "DEFAULT_TUNING", "METHODS", "MethodResult", "design_matrix",
-           "detrended_scores", "evaluate_method", "is_method_name", "make_searches",
-           "single_attribute_baselines", "training_size_curve"]
+__all__ = ["BASELINE_PREFIX", "METHODS", "LocalPlane", "MethodResult", "design_matrix",
+           "detrended_scores", "evaluate_method", "is_method_name", "local_layer_plane",
+           "make_searches", "single_attribute_baselines", "training_size_curve"]
 
 METHODS = ("mlr", "grnn", "rbfn", "rbfn_exact", "gam", "spline", "local_layer", "stepwise")
 BASELINE_PREFIX = "baseline:"
 
 # Published averages of per-well LOWO correlation in the chapter (12 wells, other data).
 PUBLISHED_MEAN_CORRELATION = {"mlr": 0.5857, "gam": 0.5860, "grnn": 0.633, "spline": 0.631}
-
-DEFAULT_TUNING: dict[str, dict[str, Any]] = {
-    "mlr": {"prewhitening": [0.0, 0.001, 0.01, 0.1, 1.0]},
-    "grnn": {"sigma": [0.25, 0.5, 1.0, 2.0], "factors": [0.5, 2.0, 8.0], "n_sweeps": 1},
-    "rbfn": {"sigma": [0.5, 1.0, 2.0], "ridge": [0.01, 1.0]},
-    "rbfn_exact": {"sigma": [0.5, 1.0, 2.0]},
-    "gam": {"lam": [0.01, 0.1, 1.0, 10.0, 100.0, 1000.0], "n_splines": 10, "inner": "gcv"},
-    "spline": {"alpha": [0.15, 0.5, 1.0], "beta": [0.0, 1.0], "prewhitening": 0.0},
-    "local_layer": {"alpha": [0.5, 1.0, 1.5], "layer_ms": 4.0, "min_wells": 3,
-                    "plane_min_wells": 5},
-    "stepwise": {"operator_length": 3, "prewhitening": 0.01, "max_attributes": None},
-}
-
 
 def design_matrix(dataset: Dataset, method: str) -> np.ndarray:
     """``X`` for a method: the attributes ``(N, M)``; for ``local_layer`` ``(x_m, y_m, time_ms)``."""
@@ -68,10 +55,14 @@ def design_matrix(dataset: Dataset, method: str) -> np.ndarray:
     return dataset.X
 
 
-def make_searches(method: str, tuning: Mapping[str, Any], criterion: str = "correlation"
+def make_searches(method: str, tuning: Mapping[str, Any], criterion: str
                   ) -> tuple[Any, Any]:
-    """``(nested_estimator, chapter_search)`` for a method from its tuning section."""
-    t = {**DEFAULT_TUNING[method], **(tuning or {})}
+    """``(nested_estimator, chapter_search)`` for a method from its tuning section.
+
+    ``tuning`` is the complete section ``reservoir.tuning.<method>`` (the schema fills its
+    defaults; nothing is defaulted here) and ``criterion`` the config's ``criterion``.
+    """
+    t = tuning
     if method == "mlr":
         search = WellSearch(MultilinearRegression(), {"prewhitening": t["prewhitening"]},
                             criterion=criterion)
@@ -88,7 +79,7 @@ def make_searches(method: str, tuning: Mapping[str, Any], criterion: str = "corr
         search = WellSearch(RBFNetwork(ridge=0.0), {"sigma": t["sigma"]}, criterion=criterion)
         return search, clone_search(search)
     if method == "gam":
-        if t.get("inner", "gcv") == "lowo":  # inner LOWO over the λ grid (slower, ~50x fits)
+        if t["inner"] == "lowo":  # inner LOWO over the λ grid (slower, ~50x fits)
             nested = WellSearch(GAM(n_splines=t["n_splines"]), {"lam": t["lam"]},
                                 criterion=criterion)
         else:  # pygam's GCV grid search on the training wells
@@ -129,32 +120,55 @@ class MethodResult:
     scores: pd.DataFrame
     params: dict[str, Any]
 
+    def summary_frame(self) -> pd.DataFrame:
+        """Mean per-well scores of each (method, protocol), with the number of wells."""
+        g = self.scores.groupby(["method", "protocol"], sort=True)
+        out = g[["correlation", "l2_error_sigma", "l1_error_sigma"]].mean()
+        return out.assign(n_wells=g["well"].nunique())
 
-def evaluate_method(dataset: Dataset, method: str, tuning: Mapping[str, Any] | None = None,
-                    criterion: str = "correlation") -> MethodResult:
-    """Run ``method`` under the nested and chapter protocols on ``dataset``."""
+
+def _stepwise_curve(est: Any, features: list[str]) -> dict[str, Any]:
+    return {"order": [features[i] for i in est.order_],
+            "training_error": est.training_error_.tolist(),
+            "validation_error": est.validation_error_.tolist()}
+
+
+def evaluate_method(dataset: Dataset, method: str, tuning: Mapping[str, Any],
+                    criterion: str) -> MethodResult:
+    """Run ``method`` under the nested and chapter protocols on ``dataset``.
+
+    ``tuning``: the method's complete config section; ``criterion``: the config's.  For
+    ``stepwise`` the chosen parameters also hold the all-wells validation curves of the
+    configured operator length and of length 1 (Figure: validation-error curve), so the figure
+    step draws them without refitting.
+    """
     X = design_matrix(dataset, method)
     y = dataset.y
     wells = dataset.wells
-    sigma = float(np.std(y, ddof=1))
-    nested_est, chapter_est = make_searches(method, tuning or {}, criterion)
-    nested = leave_one_well_out(nested_est, X, y, wells, sigma=sigma)
+    target_std = float(np.std(y, ddof=1))
+    nested_est, chapter_est = make_searches(method, tuning, criterion)
+    nested = leave_one_well_out(nested_est, X, y, wells, target_std=target_std)
     if method == "stepwise":
         # EMERGE: order and number of attributes from the validation curve over all wells.
         full = chapter_est.fit(X, y, wells=wells)
         n_best = int(full.n_selected_)
         fixed = StepwiseRegression(**{**chapter_est.get_params(), "n_attributes": n_best})
-        chapter_pred = leave_one_well_out(fixed, X, y, wells, sigma=sigma).predictions
-        chapter_params: dict[str, Any] = {
-            "n_attributes": n_best, "order": [dataset.features[i] for i in full.order_],
-            "training_error": full.training_error_.tolist(),
-            "validation_error": full.validation_error_.tolist()}
+        chapter_pred = leave_one_well_out(fixed, X, y, wells,
+                                          target_std=target_std).predictions
+        features = list(dataset.features)
+        chapter_params: dict[str, Any] = {"n_attributes": n_best, **_stepwise_curve(full, features)}
+        L = int(tuning["operator_length"])
+        curves = {f"operator length {L}": _stepwise_curve(full, features)}
+        if L != 1:
+            one = StepwiseRegression(**{**chapter_est.get_params(), "operator_length": 1})
+            curves["operator length 1"] = _stepwise_curve(one.fit(X, y, wells=wells), features)
+        chapter_params["curves"] = curves
     else:
         chapter_est.fit(X, y, wells)
         chapter_pred = chapter_est.cv_predictions_
         chapter_params = {"best": chapter_est.best_params_,
                           "candidates": chapter_est.cv_results_.to_dict(orient="records")}
-    chapter_scores = per_well_scores(y, chapter_pred, wells, sigma)
+    chapter_scores = per_well_scores(y, chapter_pred, wells, target_std)
     preds, scores = [], []
     for protocol, pred, sc in (("nested", nested.predictions, nested.scores),
                                ("chapter", chapter_pred, chapter_scores)):
@@ -185,11 +199,11 @@ def single_attribute_baselines(dataset: Dataset) -> MethodResult:
     well as every seismic method, which shows how much of their score is the velocity trend.
     """
     y, wells = dataset.y, dataset.wells
-    sigma = float(np.std(y, ddof=1))
+    target_std = float(np.std(y, ddof=1))
     preds, scores = [], []
     for j, name in enumerate(dataset.features):
         res = leave_one_well_out(MultilinearRegression(), dataset.X[:, [j]], y, wells,
-                                 sigma=sigma)
+                                 target_std=target_std)
         method = f"{BASELINE_PREFIX}{name}"
         for protocol in ("nested", "chapter"):
             preds.append(pd.DataFrame({
@@ -272,3 +286,69 @@ def training_size_curve(dataset: Dataset, sizes: list[int], *, grnn_sigma: Any,
                                  "seed": int(seed), "well": str(well),
                                  "correlation": float(sc["correlation"].iloc[0])})
     return pd.DataFrame(rows)
+
+
+@dataclass
+class LocalPlane:
+    """Figures 5.14-5.16 of the local depth-layer estimator for one held-out well.
+
+    ``wells``: ``well, x_m, y_m, role`` (``held_out`` or ``training``); ``grid``: the fitted
+    layer spline on a regular grid, long form ``x_m, y_m, value``; ``layer_values``: the
+    training wells' mean target in that layer (``well, x_m, y_m, value``); ``held_out``, the
+    plane's ``time_ms``, the ``alpha`` used (the nested choice for that well) and the held-out
+    well's correlation under the nested protocol.
+    """
+
+    wells: pd.DataFrame
+    grid: pd.DataFrame
+    layer_values: pd.DataFrame
+    held_out: str
+    time_ms: float
+    alpha: float
+    correlation: float
+
+    def summary_frame(self) -> pd.DataFrame:
+        """One row: the held-out well, plane time, alpha, correlation and grid size."""
+        return pd.DataFrame([{"held_out": self.held_out, "time_ms": self.time_ms,
+                              "alpha": self.alpha, "correlation": self.correlation,
+                              "n_grid": len(self.grid)}])
+
+
+
+def local_layer_plane(dataset: Dataset, chosen: Mapping[str, Any], scores: pd.DataFrame,
+                      tuning: Mapping[str, Any], n_grid: int = 80) -> LocalPlane:
+    """Refit the local depth-layer estimator for the well nearest the field's centre (held
+    out, Figure 5.14) with its nested ``alpha`` and evaluate its layer spline at the median
+    time of that well on an ``n_grid`` x ``n_grid`` grid spanning the wells plus 5 % (5.15).
+
+    ``chosen``: the method's chosen hyperparameters (``evaluate_method(...).params``);
+    ``scores``: its per-well scores; ``tuning``: ``reservoir.tuning.local_layer``.
+    """
+    t = dataset.table
+    wxy = t.groupby("well", sort=True)[["x_m", "y_m"]].first().reset_index()
+    xy = wxy[["x_m", "y_m"]].to_numpy()
+    held = str(wxy["well"].iloc[int(np.argmin(np.hypot(*(xy - xy.mean(axis=0)).T)))])
+    nested = chosen["nested"]
+    alpha = float(nested[held]["alpha"] if held in nested else chosen["chapter"]["best"]["alpha"])
+    X = design_matrix(dataset, "local_layer")
+    train = dataset.wells != held
+    est = LocalLayerEstimator(layer_ms=tuning["layer_ms"], alpha=alpha,
+                              min_wells=tuning["min_wells"],
+                              plane_min_wells=tuning["plane_min_wells"]).fit(X[train],
+                                                                             dataset.y[train])
+    t_plane = float(np.median(t.loc[~train, "time_ms"]))
+    pad = 0.05 * np.ptp(xy, axis=0)
+    gx = np.linspace(xy[:, 0].min() - pad[0], xy[:, 0].max() + pad[0], n_grid)
+    gy = np.linspace(xy[:, 1].min() - pad[1], xy[:, 1].max() + pad[1], n_grid)
+    surf = est.surface(t_plane, gx, gy)
+    xx, yy = np.meshgrid(gx, gy)
+    layer = tuning["layer_ms"]
+    in_layer = np.floor(t["time_ms"] / layer) == np.floor(t_plane / layer)
+    vals = (t[in_layer & train].groupby("well")[["x_m", "y_m", "target"]].mean()
+            .rename(columns={"target": "value"}).reset_index())
+    sc = scores[(scores["method"] == "local_layer") & (scores["protocol"] == "nested")]
+    r = float(sc.loc[sc["well"] == held, "correlation"].iloc[0])
+    wells = wxy.assign(role=np.where(wxy["well"] == held, "held_out", "training"))
+    return LocalPlane(wells, pd.DataFrame({"x_m": xx.ravel(), "y_m": yy.ravel(),
+                                           "value": surf.ravel()}),
+                      vals, held, t_plane, alpha, r)

@@ -13,7 +13,7 @@ from matplotlib.ticker import MaxNLocator
 from ipsw9.reservoir.evaluation import METHODS, PUBLISHED_MEAN_CORRELATION
 
 __all__ = ["attribute_scatter", "best_worst_logs", "correlation_by_well", "local_layer_figure",
-           "local_layer_log", "validation_curve"]
+           "local_layer_figure_from_tables", "local_layer_log", "validation_curve"]
 
 _COLORS = dict(zip(METHODS, plt.get_cmap("tab10").colors))
 
@@ -190,6 +190,18 @@ def local_layer_figure(wells_xy: pd.DataFrame, held_out: str, grid_x: np.ndarray
     fig.suptitle(f"Local depth-layer estimator, {_tag(synthetic)}")
     fig.tight_layout()
     return fig
+
+
+def local_layer_figure_from_tables(wells: pd.DataFrame, grid: pd.DataFrame,
+                                   layer_values: pd.DataFrame, held_out: str, time_ms: float,
+                                   target: str, synthetic: bool) -> plt.Figure:
+    """:func:`local_layer_figure` from the tables of ``local_plane_reservoir``: ``wells``
+    (``well, x_m, y_m``), the long ``grid`` (``x_m, y_m, value``) and the layer values."""
+    gx = np.unique(grid["x_m"].to_numpy(float))
+    gy = np.unique(grid["y_m"].to_numpy(float))
+    surface = grid.sort_values(["y_m", "x_m"])["value"].to_numpy(float).reshape(gy.size, gx.size)
+    return local_layer_figure(wells[["well", "x_m", "y_m"]], held_out, gx, gy, surface,
+                              layer_values, time_ms, target, synthetic)
 
 
 def local_layer_log(pred: pd.DataFrame, well: str, r: float, target: str,

@@ -30,7 +30,7 @@ from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 from scipy.spatial.distance import cdist
 from sklearn.base import BaseEstimator, RegressorMixin
-from sklearn.utils.validation import check_is_fitted
+from sklearn.utils.validation import check_array, check_is_fitted, validate_data
 
 __all__ = [
     "GAM",
@@ -45,24 +45,15 @@ __all__ = [
 ]
 
 
-def _as_2d(X: Any) -> np.ndarray:
-    X = np.asarray(X, dtype=float)
-    if X.ndim == 1:
-        X = X[:, None]
-    if X.ndim != 2:
-        raise ValueError(f"X must be 2-D (samples, attributes), got shape {X.shape}")
-    if not np.isfinite(X).all():
-        raise ValueError("X contains non-finite values")
-    return X
+def _fit_data(est: BaseEstimator, X: Any, y: Any) -> tuple[np.ndarray, np.ndarray]:
+    """``(X, y)`` checked by scikit-learn (2-D finite float ``X``, numeric ``y`` of the same
+    length); records ``n_features_in_`` (and ``feature_names_in_`` for a DataFrame)."""
+    return validate_data(est, X, y, dtype=np.float64, y_numeric=True)
 
 
-def _as_1d(y: Any, n: int) -> np.ndarray:
-    y = np.asarray(y, dtype=float).ravel()
-    if y.shape[0] != n:
-        raise ValueError(f"y has {y.shape[0]} samples, X has {n}")
-    if not np.isfinite(y).all():
-        raise ValueError("y contains non-finite values")
-    return y
+def _query_data(est: BaseEstimator, X: Any) -> np.ndarray:
+    """``X`` checked against the fitted attributes (count and names)."""
+    return validate_data(est, X, dtype=np.float64, reset=False)
 
 
 def chunk_rows(n_train: int, memory_mb: float, itemsize: int = 8, buffers: int = 2) -> int:
@@ -77,6 +68,7 @@ class _Standardised(RegressorMixin, BaseEstimator):
     standardize: bool = True
 
     def _fit_scale(self, X: np.ndarray) -> np.ndarray:
+        """Standardise the (already validated) training attributes, remembering the scale."""
         if self.standardize:
             self.x_mean_ = X.mean(axis=0)
             sd = X.std(axis=0)
@@ -84,15 +76,11 @@ class _Standardised(RegressorMixin, BaseEstimator):
         else:
             self.x_mean_ = np.zeros(X.shape[1])
             self.x_scale_ = np.ones(X.shape[1])
-        self.n_features_in_ = X.shape[1]
         return (X - self.x_mean_) / self.x_scale_
 
     def _scale(self, X: Any) -> np.ndarray:
         check_is_fitted(self, "x_mean_")
-        X = _as_2d(X)
-        if X.shape[1] != self.n_features_in_:
-            raise ValueError(f"X has {X.shape[1]} attributes, fitted with {self.n_features_in_}")
-        return (X - self.x_mean_) / self.x_scale_
+        return (_query_data(self, X) - self.x_mean_) / self.x_scale_
 
 
 class MultilinearRegression(_Standardised):
@@ -122,8 +110,7 @@ class MultilinearRegression(_Standardised):
         self.standardize = standardize
 
     def fit(self, X: Any, y: Any) -> MultilinearRegression:
-        X = _as_2d(X)
-        y = _as_1d(y, X.shape[0])
+        X, y = _fit_data(self, X, y)
         Xs = self._fit_scale(X)
         n, m = Xs.shape
         A = np.column_stack([np.ones(n), Xs])
@@ -201,8 +188,7 @@ class GRNN(_Standardised):
         self.dtype = dtype
 
     def fit(self, X: Any, y: Any) -> GRNN:
-        X = _as_2d(X)
-        self.y_ = _as_1d(y, X.shape[0])
+        X, self.y_ = _fit_data(self, X, y)
         Xs = self._fit_scale(X)
         sigma = np.broadcast_to(np.asarray(self.sigma, dtype=float), (X.shape[1],)).copy()
         if not (sigma > 0).all():
@@ -270,8 +256,7 @@ class RBFNetwork(_Standardised):
         self.memory_mb = memory_mb
 
     def fit(self, X: Any, y: Any) -> RBFNetwork:
-        X = _as_2d(X)
-        y = _as_1d(y, X.shape[0])
+        X, y = _fit_data(self, X, y)
         if not self.sigma > 0:
             raise ValueError(f"sigma must be > 0, got {self.sigma}")
         Xs = self._fit_scale(X)
@@ -354,8 +339,7 @@ class SplineInterpolant(_Standardised):
         return d**self.alpha + self.beta
 
     def fit(self, X: Any, y: Any) -> SplineInterpolant:
-        X = _as_2d(X)
-        y = _as_1d(y, X.shape[0])
+        X, y = _fit_data(self, X, y)
         if not self.alpha > 0:
             raise ValueError(f"alpha must be > 0, got {self.alpha}")
         Xs = self._fit_scale(X)
@@ -419,10 +403,9 @@ class LocalLayerEstimator(RegressorMixin, BaseEstimator):
         self.plane_min_wells = plane_min_wells
 
     def fit(self, X: Any, y: Any) -> LocalLayerEstimator:
-        X = _as_2d(X)
+        X, y = _fit_data(self, X, y)
         if X.shape[1] != 3:
             raise ValueError("LocalLayerEstimator needs X = (x_m, y_m, time_ms)")
-        y = _as_1d(y, X.shape[0])
         if not self.alpha > 0:
             raise ValueError(f"alpha must be > 0, got {self.alpha}")
         layer = np.floor(X[:, 2] / self.layer_ms).astype(np.int64)
@@ -459,7 +442,6 @@ class LocalLayerEstimator(RegressorMixin, BaseEstimator):
         self.layers_ = lay_ids[ok]
         self.well_xy_ = well_xy
         self.present_ = present
-        self.n_features_in_ = 3
         return self
 
     def _nearest_layer(self, layer: np.ndarray) -> np.ndarray:
@@ -478,7 +460,7 @@ class LocalLayerEstimator(RegressorMixin, BaseEstimator):
 
     def predict(self, X: Any) -> np.ndarray:
         check_is_fitted(self, "weights_")
-        X = _as_2d(X)
+        X = _query_data(self, X)
         idx = self._nearest_layer(np.floor(X[:, 2] / self.layer_ms).astype(np.int64))
         return self._predict_xy(X[:, :2] / 1000.0, idx)
 
@@ -510,8 +492,7 @@ class GAM(_Standardised):
     def fit(self, X: Any, y: Any) -> GAM:
         from pygam import LinearGAM, s
 
-        X = _as_2d(X)
-        y = _as_1d(y, X.shape[0])
+        X, y = _fit_data(self, X, y)
         Xs = self._fit_scale(X)
         terms = s(0, n_splines=self.n_splines)
         for j in range(1, Xs.shape[1]):
@@ -547,7 +528,7 @@ def lagged_attributes(X: np.ndarray, wells: np.ndarray | None, operator_length: 
     ``(N, M, L)`` with lags ``-(L//2) ... L//2``, the edge sample repeated at each well's ends
     (lags never reach into another well).
     """
-    X = _as_2d(X)
+    X = check_array(X, dtype=np.float64)
     n = X.shape[0]
     L = int(operator_length)
     if L < 1 or L % 2 == 0:
@@ -577,7 +558,7 @@ class StepwiseRegression(_Standardised):
     training rms error of the multilinear fit (5.4) given the attributes already chosen.  The
     validation error of the first ``k`` attributes is the rms of leave-one-well-out predictions
     over the fitted wells; the number of attributes is the minimiser of that curve unless
-    ``n_attributes`` is given.  ``fit``/``predict`` take ``wells`` so lags stay inside wells.
+    ``n_attributes`` is given (without ``wells``, and so without a curve: all ``max_attributes``).  ``fit``/``predict`` take ``wells`` so lags stay inside wells.
 
     Attributes
     ----------
@@ -601,8 +582,7 @@ class StepwiseRegression(_Standardised):
         return MultilinearRegression(self.prewhitening, standardize=False)
 
     def fit(self, X: Any, y: Any, wells: Any = None) -> StepwiseRegression:
-        X = _as_2d(X)
-        y = _as_1d(y, X.shape[0])
+        X, y = _fit_data(self, X, y)
         Xs = self._fit_scale(X)
         Z = lagged_attributes(Xs, wells, self.operator_length)
         m = Xs.shape[1]
@@ -638,8 +618,8 @@ class StepwiseRegression(_Standardised):
             self.n_selected_ = int(min(self.n_attributes, k_max))
         elif self.validation_error_ is not None:
             self.n_selected_ = int(np.argmin(self.validation_error_)) + 1
-        else:
-            raise ValueError("give wells (for the validation curve) or n_attributes")
+        else:  # no wells, no validation curve: every attribute selected
+            self.n_selected_ = k_max
         self.model_ = self._mlr().fit(self._design(Z, order[: self.n_selected_]), y)
         return self
 

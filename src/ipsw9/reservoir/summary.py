@@ -20,6 +20,19 @@ def _mean_ci(v: np.ndarray, alpha: float = 0.05) -> dict[str, float]:
     return {"mean": m, "ci95_lower": m - half, "ci95_upper": m + half}
 
 
+def resolution_ceiling(dataset: pd.DataFrame, truth_table: pd.DataFrame) -> dict[str, Any]:
+    """Mean per-well correlation of the target with the velocity a noise-free band-limited
+    inversion recovers (synthetic data only): what no seismic method can much exceed."""
+    m = dataset.merge(truth_table, on=["well", "time_ms"], how="inner")
+    r = m.groupby("well").apply(
+        lambda g: np.corrcoef(g["target"], g["velocity_bandlimited"])[0, 1],
+        include_groups=False)
+    return {"resolution_ceiling_mean_correlation": float(r.mean()),
+            "note": "per-well correlation of the target with the velocity a noise-free "
+                    "band-limited inversion recovers: no method using the seismic can "
+                    "expect much more"}
+
+
 def headline(scores: pd.DataFrame, meta: Mapping[str, Any], chosen: Mapping[str, Any],
              truth: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """Per method and protocol: mean per-well correlation (95% t-interval over wells), mean l2

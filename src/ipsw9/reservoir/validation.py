@@ -51,19 +51,20 @@ def _predict(est: Any, X: np.ndarray, wells: np.ndarray) -> np.ndarray:
 
 
 def per_well_scores(
-    y: np.ndarray, pred: np.ndarray, wells: np.ndarray, sigma: float | None = None
+    y: np.ndarray, pred: np.ndarray, wells: np.ndarray, target_std: float | None = None
 ) -> pd.DataFrame:
     """Per-well ``n, correlation, l2_error_sigma, l1_error_sigma`` (vectorised by bincount).
 
     ``l2_error_sigma = sqrt(mean((p - t)^2)) / σ`` and ``l1_error_sigma = mean|p - t| / σ`` with
-    ``σ`` the sample standard deviation of the true target over all wells (§5.5.3); the
-    correlation is Pearson's r within the well (NaN if either series is constant).
+    ``σ = target_std`` the sample standard deviation of the true target over all wells
+    (§5.5.3; computed from ``y`` when None); the correlation is Pearson's r within the well
+    (NaN if either series is constant).
     """
     y = np.asarray(y, float)
     pred = np.asarray(pred, float)
     codes, names = pd.factorize(np.asarray(wells), sort=True)
     k = len(names)
-    sigma = float(np.std(y, ddof=1)) if sigma is None else float(sigma)
+    target_std = float(np.std(y, ddof=1)) if target_std is None else float(target_std)
     n = np.bincount(codes, minlength=k).astype(float)
     my = np.bincount(codes, y, k) / n
     mp = np.bincount(codes, pred, k) / n
@@ -78,8 +79,8 @@ def per_well_scores(
     err = pred - y
     return pd.DataFrame({
         "well": names.astype(object), "n": n.astype(np.int64), "correlation": r,
-        "l2_error_sigma": np.sqrt(np.bincount(codes, err**2, k) / n) / sigma,
-        "l1_error_sigma": np.bincount(codes, np.abs(err), k) / n / sigma,
+        "l2_error_sigma": np.sqrt(np.bincount(codes, err**2, k) / n) / target_std,
+        "l1_error_sigma": np.bincount(codes, np.abs(err), k) / n / target_std,
     })
 
 
@@ -96,7 +97,7 @@ class LOWOResult:
     predictions: np.ndarray
     fold_params: dict[str, dict[str, Any]] = field(default_factory=dict)
 
-    def summary(self, alpha: float = 0.05) -> pd.DataFrame:
+    def summary_frame(self, alpha: float = 0.05) -> pd.DataFrame:
         """Mean over wells of each score with a t-interval across wells (wells = replicates)."""
         rows = {}
         for col in ("correlation", "l2_error_sigma", "l1_error_sigma"):
@@ -110,14 +111,14 @@ class LOWOResult:
 
 
 def leave_one_well_out(
-    estimator: Any, X: Any, y: Any, wells: Any, *, sigma: float | None = None
+    estimator: Any, X: Any, y: Any, wells: Any, *, target_std: float | None = None
 ) -> LOWOResult:
     """Leave each well out in turn, fit a clone on the others, predict the held-out well.
 
     ``X`` ``(N, M)``, ``y`` ``(N,)``, ``wells`` ``(N,)``.  The held-out well's rows are never
     passed to ``fit``; estimators whose ``fit``/``predict`` accept ``wells`` (stepwise selection,
-    :class:`WellSearch`) get the training/held-out well labels.  ``sigma`` for the error scores
-    defaults to the standard deviation of ``y`` over all wells, as in the chapter.
+    :class:`WellSearch`) get the training/held-out well labels.  ``target_std`` for the error
+    scores defaults to the standard deviation of ``y`` over all wells, as in the chapter.
     """
     X = np.asarray(X, float)
     y = np.asarray(y, float)
@@ -138,7 +139,7 @@ def leave_one_well_out(
         elif hasattr(est, "n_selected_"):
             fold_params[str(well)] = {"n_attributes": int(est.n_selected_),
                                       "order": est.order_[: est.n_selected_].tolist()}
-    return LOWOResult(per_well_scores(y, pred, wells, sigma), pred, fold_params)
+    return LOWOResult(per_well_scores(y, pred, wells, target_std), pred, fold_params)
 
 
 def _score(scores: pd.DataFrame, criterion: str) -> float:
@@ -196,14 +197,14 @@ class WellSearch(RegressorMixin, BaseEstimator):
         X = np.asarray(X, float)
         y = np.asarray(y, float)
         wells = np.asarray(wells, dtype=object)
-        sigma = float(np.std(y, ddof=1))
+        target_std = float(np.std(y, ddof=1))
         rows: list[dict[str, Any]] = []
         best: tuple[float, dict[str, Any], np.ndarray] | None = None
 
         def evaluate(params: dict[str, Any]) -> float:
             nonlocal best
             est = clone(self.estimator).set_params(**params)
-            res = leave_one_well_out(est, X, y, wells, sigma=sigma)
+            res = leave_one_well_out(est, X, y, wells, target_std=target_std)
             s = _score(res.scores, self.criterion)
             rows.append({**{k: _plain(v) for k, v in params.items()}, "score": s,
                          "correlation": float(res.scores["correlation"].mean()),

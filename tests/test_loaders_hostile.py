@@ -123,7 +123,9 @@ def write_ascii(p: Path) -> None:  # OpendTect ASCII export: inline crossline sa
 
 
 def load_reservoir(p: Path):  # as scripts/reservoir/prepare.py does
-    return prepare_dataset(read_table(p), source=str(p), target="velocity", coordinates=None)
+    return prepare_dataset(read_table(p), source=str(p), target="velocity", well_column="well",
+                           time_column="time_ms", features=None, coordinates=None,
+                           min_samples_per_well=10, drop_bad_rows=False)
 
 
 LOADERS: dict[str, tuple[str, Callable[[Path], None], Callable[[Path], object]]] = {
@@ -133,7 +135,11 @@ LOADERS: dict[str, tuple[str, Callable[[Path], None], Callable[[Path], object]]]
                lambda p: industry_panel(p, weighting="value")),
     "sp500": ("sp500_rets.csv", write_sp500, sp500_panel),
     "panel": ("panel.csv", write_panel, load_panel),
-    "poseidon": ("wells.csv", write_poseidon, load_poseidon),
+    "poseidon": ("wells.csv", write_poseidon,
+                 lambda p: load_poseidon(p, resample_ms=4.0, target="vp",
+                                         attributes=["integrated_near", "integrated_mid",
+                                                     "integrated_far", "envelope_mid",
+                                                     "bg_vel"])),
     "reservoir": ("attributes.csv", write_reservoir, load_reservoir),
     "seismic_npy": ("section.npy", write_npy, load_image),
     "seismic_segy": ("section.sgy", write_segy, load_image),

@@ -1,6 +1,6 @@
 """Validate the reservoir input table (or load the Poseidon wells) into the dataset table.
 
-Errors name the file, row and column; with ``on_invalid: drop`` bad rows, short wells and
+Errors name the file, row and column; with ``drop_bad_rows: true`` bad rows, short wells and
 constant attributes are dropped and listed in the dataset's JSON description.
 """
 
@@ -37,7 +37,7 @@ def main(argv: list[str] | None = None) -> int:
                          time_column=time_col, features=features,
                          coordinates=p["coordinates"] or None,
                          min_samples_per_well=p["min_samples_per_well"],
-                         on_invalid=p["on_invalid"])
+                         drop_bad_rows=p["drop_bad_rows"])
     log.info("dataset: %d wells, %d samples, target %s, attributes %s",
              ds.table["well"].nunique(), len(ds.table), target, ds.features)
     write_table(ds.table, args.dataset, dataset_schema(ds.features, ds.has_coordinates))

@@ -45,7 +45,7 @@ def test_poseidon_config_validates(monkeypatch):
     ({"methods": ["mlr", "svm"]}, "reservoir.methods.1"),
     ({"tuning": {"grnn": {"sigmas": [1.0]}}}, "reservoir.tuning.grnn.sigmas"),
     ({"attributes": "/no/such/file.csv"}, "reservoir.attributes"),
-    ({"on_invalid": "ignore"}, "reservoir.on_invalid"),
+    ({"drop_bad_rows": "yes"}, "reservoir.drop_bad_rows"),
 ])
 def test_bad_values_name_the_key(section, key):
     with pytest.raises(ConfigError, match=key.replace(".", r"\.")):

@@ -78,7 +78,7 @@ def _table():
 
 def test_prepare_normalises_and_sorts():
     raw = _table().sample(frac=1.0, random_state=0)
-    ds = prepare_dataset(raw, source="t.csv", target="velocity")
+    ds = _prepare(raw, source="t.csv", target="velocity")
     assert list(ds.table.columns[:5]) == ["well", "time_ms", "target", "x_m", "y_m"]
     assert ds.features == ["impedance", "envelope", "inst_frequency", "cos_inst_phase",
                            "integrated_trace", "amplitude"]
@@ -90,34 +90,34 @@ def test_prepare_errors_name_file_row_and_column():
     bad = raw.copy()
     bad.loc[5, "envelope"] = np.inf
     with pytest.raises(ValueError, match=r"t\.csv: column 'envelope', row 6"):
-        prepare_dataset(bad, source="t.csv", target="velocity")
+        _prepare(bad, source="t.csv", target="velocity")
     bad = raw.copy()
     bad.loc[7, "velocity"] = np.nan
     with pytest.raises(ValueError, match=r"column 'velocity', row 8: missing"):
-        prepare_dataset(bad, source="t.csv", target="velocity")
+        _prepare(bad, source="t.csv", target="velocity")
     with pytest.raises(ValueError, match="column 'vp', header"):
-        prepare_dataset(raw, source="t.csv", target="vp")
+        _prepare(raw, source="t.csv", target="vp")
     const = raw.assign(amplitude=1.0)
     with pytest.raises(ValueError, match=r"column 'amplitude'.*constant"):
-        prepare_dataset(const, source="t.csv", target="velocity")
+        _prepare(const, source="t.csv", target="velocity")
     short = raw[~((raw["well"] == "W02") & (raw.index % 2 == 0))]
     with pytest.raises(ValueError, match=r"well 'W02' has .* fewer than"):
-        prepare_dataset(short, source="t.csv", target="velocity", min_samples_per_well=20)
+        _prepare(short, source="t.csv", target="velocity", min_samples_per_well=20)
     dup = pd.concat([raw, raw.iloc[[3]]])
     with pytest.raises(ValueError, match="duplicated key"):
-        prepare_dataset(dup, source="t.csv", target="velocity")
+        _prepare(dup, source="t.csv", target="velocity")
     text = raw.astype({"envelope": object})
     text.loc[2, "envelope"] = "n/a"
     with pytest.raises(ValueError, match=r"column 'envelope', row 3: expected a number"):
-        prepare_dataset(text, source="t.csv", target="velocity",
+        _prepare(text, source="t.csv", target="velocity",
                         features=["impedance", "envelope"])
     # Without a features list, a numeric column with one typo is still validated (not dropped).
     with pytest.raises(ValueError, match=r"column 'envelope', row 3: expected a number"):
-        prepare_dataset(text, source="t.csv", target="velocity")
+        _prepare(text, source="t.csv", target="velocity")
     moved = raw.copy()
     moved.loc[4, "x_m"] = moved.loc[4, "x_m"] + 10.0
     with pytest.raises(ValueError, match=r"column 'x_m', row 5: well 'W01'"):
-        prepare_dataset(moved, source="t.csv", target="velocity")
+        _prepare(moved, source="t.csv", target="velocity")
 
 
 def test_prepare_drop_mode_logs_and_drops(caplog):
@@ -126,7 +126,7 @@ def test_prepare_drop_mode_logs_and_drops(caplog):
     raw.loc[9, "velocity"] = np.nan
     raw["dead"] = 0.0
     with caplog.at_level("WARNING"):
-        ds = prepare_dataset(raw, source="t.csv", target="velocity", on_invalid="drop",
+        ds = _prepare(raw, source="t.csv", target="velocity", drop_bad_rows=True,
                              min_samples_per_well=5)
     assert ds.dropped["rows"] == [6, 10]
     assert ds.dropped["features"] == ["dead"]
@@ -136,7 +136,7 @@ def test_prepare_drop_mode_logs_and_drops(caplog):
 
 def test_poseidon_loader_resamples_to_4_ms(poseidon_path):
     raw = pd.read_csv(poseidon_path)
-    t = load_poseidon(poseidon_path)
+    t = load_poseidon(poseidon_path, **_DEFAULTS["poseidon"])
     assert set(t["well"]) == set(raw["well_id"])
     # 0.5 ms -> 4 ms: about 8 times fewer samples per well, and a 4 ms step.
     n_raw = raw.groupby("well_id").size()
@@ -147,7 +147,7 @@ def test_poseidon_loader_resamples_to_4_ms(poseidon_path):
     # Block averages preserve each well's mean log.
     np.testing.assert_allclose(t.groupby("well")["vp"].mean(),
                                raw.groupby("well_id")["vp"].mean(), rtol=5e-3)
-    ds = prepare_dataset(t, source=str(poseidon_path), target="vp", coordinates=None)
+    ds = _prepare(t, source=str(poseidon_path), target="vp", coordinates=None)
     assert ds.features == ["integrated_near", "integrated_mid", "integrated_far",
                            "envelope_mid", "bg_vel"]
     assert not ds.has_coordinates
@@ -163,7 +163,7 @@ def test_poseidon_bad_file_names_row_and_column(tmp_path, poseidon_path):
     p = tmp_path / "bad.csv"
     raw.to_csv(p, index=False)
     with pytest.raises(ValueError, match=r"bad\.csv: column 'vp', row 11"):
-        load_poseidon(p)
+        load_poseidon(p, **_DEFAULTS["poseidon"])
 
 
 def test_local_layer_skip_reason_from_header_only(tmp_path):
@@ -178,3 +178,22 @@ def test_local_layer_skip_reason_from_header_only(tmp_path):
     assert "wells.csv" in why and "x_m, y_m" in why and "reservoir.coordinates" in why
     assert coordinate_columns_missing(with_xy, "table", ["x_m", "y_m"]) is None
     assert "no well coordinates" in coordinate_columns_missing(with_xy, "poseidon", ["x_m", "y_m"])
+
+
+def _prepare(raw, **kw):
+    """prepare_dataset with the schema's settings for every keyword not given."""
+    keys = ("well_column", "time_column", "features", "coordinates", "min_samples_per_well",
+            "drop_bad_rows")
+    return prepare_dataset(raw, **{**{k: _DEFAULTS[k] for k in keys}, **kw})
+
+
+def _schema_defaults() -> dict:
+    from ipsw9.config import _validate, load_schema
+
+    cfg: dict = {}
+    _validate(cfg, load_schema(Path(__file__).resolve().parents[2] / "workflow" / "schemas"
+                               / "reservoir.schema.yaml"), "reservoir")
+    return cfg
+
+
+_DEFAULTS = _schema_defaults()

@@ -28,7 +28,7 @@ RES: dict = {}
 _validate(RES, load_schema(SCRIPTS.parents[1] / "workflow" / "schemas" / "reservoir.schema.yaml"),
           "reservoir")  # the schema's defaults
 PREP = {k: RES[k] for k in ("input_format", "target", "well_column", "time_column", "features",
-                            "coordinates", "min_samples_per_well", "on_invalid", "poseidon")}
+                            "coordinates", "min_samples_per_well", "drop_bad_rows", "poseidon")}
 _SMALL = {"mlr": {"prewhitening": [0.0, 0.01]}, "grnn": {"sigma": [1.0], "factors": [2.0]},
           "spline": {"alpha": [1.0]}, "stepwise": {"operator_length": 3},
           "gam": {"lam": [10.0, 1000.0], "n_splines": 8},

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -83,7 +85,7 @@ def test_lowo_never_fits_on_the_held_out_well():
 @pytest.fixture(scope="module")
 def tiny_dataset(simulate):
     data, _, _ = simulate(seed=3, n_wells=4, n_samples=120)
-    return prepare_dataset(data, source="sim", target="velocity")
+    return _prepare(data, source="sim", target="velocity")
 
 
 SMALL = {
@@ -191,3 +193,22 @@ def test_lowo_standardises_and_scores_with_training_wells_only(small_wells):
         if w == "A":
             leaky = Ridge(alpha=pw * (~te).sum()).fit(leaky_scaler.transform(X[~te]), y[~te])
             assert not np.allclose(leaky.predict(leaky_scaler.transform(X[te])), p, rtol=1e-6)
+
+
+def _prepare(raw, **kw):
+    """prepare_dataset with the schema's settings for every keyword not given."""
+    keys = ("well_column", "time_column", "features", "coordinates", "min_samples_per_well",
+            "drop_bad_rows")
+    return prepare_dataset(raw, **{**{k: _DEFAULTS[k] for k in keys}, **kw})
+
+
+def _schema_defaults() -> dict:
+    from ipsw9.config import _validate, load_schema
+
+    cfg: dict = {}
+    _validate(cfg, load_schema(Path(__file__).resolve().parents[2] / "workflow" / "schemas"
+                               / "reservoir.schema.yaml"), "reservoir")
+    return cfg
+
+
+_DEFAULTS = _schema_defaults()

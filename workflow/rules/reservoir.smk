@@ -26,7 +26,7 @@ RES_INPUT_KEYS = [
     "features",
     "coordinates",
     "min_samples_per_well",
-    "on_invalid",
+    "drop_bad_rows",
     "poseidon",
 ]
 

@@ -48,10 +48,12 @@ properties:
     minimum: 2
     maximum: 100000
     default: 10
-  on_invalid:
-    description: error = stop naming file/row/column; drop = drop bad rows, short wells, constant attributes (logged)
-    enum: [error, drop]
-    default: error
+  drop_bad_rows:
+    description: >
+      false = stop at the first bad value naming file, row and column; true = drop bad rows,
+      short wells and constant attributes (logged, listed in dataset.json)
+    type: boolean
+    default: false
   poseidon:
     type: object
     additionalProperties: false

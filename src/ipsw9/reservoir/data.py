@@ -121,12 +121,12 @@ def prepare_dataset(
     *,
     source: str,
     target: str,
-    well_column: str = "well",
-    time_column: str = "time_ms",
-    features: Sequence[str] | None = None,
-    coordinates: Sequence[str] | None = ("x_m", "y_m"),
-    min_samples_per_well: int = 10,
-    on_invalid: str = "error",
+    well_column: str,
+    time_column: str,
+    features: Sequence[str] | None,
+    coordinates: Sequence[str] | None,
+    min_samples_per_well: int,
+    drop_bad_rows: bool,
 ) -> Dataset:
     """Validate a user table and normalise it into a :class:`Dataset`.
 
@@ -139,18 +139,20 @@ def prepare_dataset(
     features : attribute columns; ``None`` = every other numeric column (a text column whose
         cells are mostly numbers counts as numeric, so its bad cells are reported by row).
     coordinates : optional ``(x, y)`` columns of the well position (m); used if present.
-    min_samples_per_well : wells with fewer samples are an error or dropped (``on_invalid``).
-    on_invalid : ``"error"``: any missing/non-finite value, short well or constant attribute
-        raises ``ValueError`` naming file, row and column; ``"drop"``: such rows, wells and
-        attributes are dropped and logged.
+    min_samples_per_well : wells with fewer samples are an error or dropped
+        (``drop_bad_rows``).
+    drop_bad_rows : ``False``: any missing/non-finite value, short well or constant attribute
+        raises ``ValueError`` naming file, row and column; ``True``: such rows, wells and
+        attributes are dropped and logged (the option's name in every chapter).
+
+    Every keyword but ``source`` and ``target`` is a key of the config section ``reservoir``
+    (its default is in the schema).
 
     Raises
     ------
     ValueError
         naming the file, column and (1-based data) row of the first offending value.
     """
-    if on_invalid not in ("error", "drop"):
-        raise ValueError(f"on_invalid must be 'error' or 'drop', got {on_invalid!r}")
     for name, what in ((well_column, "well"), (time_column, "time"), (target, "target")):
         if name not in raw.columns:
             raise ValueError(f"{source}: column '{name}', header: required {what} column missing"
@@ -185,7 +187,7 @@ def prepare_dataset(
     df = raw[[well_column, time_column, target, *coord_cols, *features]].reset_index(drop=True)
     df[well_column] = df[well_column].map(lambda v: v if pd.isna(v) else str(v))
     numeric = [time_column, target, *coord_cols, *features]
-    nullable = on_invalid == "drop"
+    nullable = bool(drop_bad_rows)
     if nullable:
         # io rejects inf outright; in drop mode inf is treated as missing and dropped below.
         for c in numeric:
@@ -215,7 +217,7 @@ def prepare_dataset(
     counts = df.groupby(well_column, sort=True).size()
     short = counts[counts < min_samples_per_well]
     if len(short):
-        if on_invalid == "error":
+        if not drop_bad_rows:
             w = short.index[0]
             row = int(np.flatnonzero((df[well_column] == w).to_numpy())[0]) + 1
             raise ValueError(f"{source}: column '{well_column}', row {row}: well {w!r} has "
@@ -228,7 +230,7 @@ def prepare_dataset(
     std = df[features].std(ddof=0).to_numpy()
     const = [f for f, s in zip(features, std) if not s > 0]
     if const:
-        if on_invalid == "error":
+        if not drop_bad_rows:
             raise ValueError(f"{source}: column '{const[0]}', row 1: attribute is constant "
                              "over all samples (it carries no information)")
         log.warning("%s: dropping constant attribute(s) %s", source, const)
@@ -442,10 +444,9 @@ POSEIDON_ATTRIBUTES = (
 def load_poseidon(
     path: str | Path,
     *,
-    resample_ms: float = 4.0,
-    attributes: Sequence[str] = ("integrated_near", "integrated_mid", "integrated_far",
-                                 "envelope_mid", "bg_vel"),
-    target: str = "vp",
+    resample_ms: float,
+    attributes: Sequence[str],
+    target: str,
 ) -> pd.DataFrame:
     """Read the Poseidon (GeoML 2021) well table and derive attributes at the seismic 4 ms.
 

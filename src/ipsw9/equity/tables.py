@@ -9,7 +9,7 @@ from ipsw9.equity.models import MODELS
 from ipsw9.io import Column, TableSchema
 
 __all__ = [
-    "FACTOR_MONITOR", "METRICS_TABLE", "RETURNS", "ROLLING_SELECTION", "SLICES", "TRUTH",
+    "FACTOR_MONITOR", "METRICS_TABLE", "PBO_TABLE", "RETURNS", "ROLLING_SELECTION", "SLICES", "TRUTH",
     "WALK_FORWARD", "WEIGHTS", "split_rows",
 ]
 
@@ -96,6 +96,11 @@ def split_rows(n_rows: int, train_months: int | None, test_months: int) -> tuple
     if test0 - train0 < 2:
         raise ValueError("the training period needs at least 2 months")
     return slice(train0, test0), slice(test0, n_rows)
+
+#: CSCV logits of the overfitting controls (pbo_cscv.parquet).
+PBO_TABLE = TableSchema((Column("split", "int"), Column("logit", "float"),
+                         Column("is_best", "int"), Column("oos_sharpe", "float")),
+                        allow_extra=False)
 
 CUSUM_TRIALS = TableSchema(columns=(
     Column("role", "str", allowed=frozenset({"calibration", "evaluation"})),

@@ -171,3 +171,23 @@ def test_claims_script_rows_from_the_panel_description(tmp_path, eq):
     assert led.loc["4.3-universe", "value"] == 0
     assert led.loc["4.5-alternative-objectives", "verdict"] in ("not_testable", "open")
     assert led.loc["4.5-alternative-objectives", "n_trials"] == 12
+
+
+def test_static_fit_summary_frame_matches_the_metrics_table(eq, synthetic):
+    from ipsw9.equity.models import MODELS
+    from ipsw9.equity.static import fit_static
+
+    d = synthetic[4].slice(slice(0, 70))
+    models = {**eq["models"], "ga": {**eq["models"]["ga"], "generations": 5},
+              "nn": {**eq["models"]["nn"], "iterations": 20}}
+    fit = fit_static(d, split={"train_months": 50, "test_months": 20}, strategy=eq["strategy"],
+                     models=models, slice_points=5)
+    s = fit.summary_frame()
+    assert list(s.index) == list(MODELS)
+    m = fit.metrics
+    for model in MODELS:
+        row = m[(m["model"] == model) & (m["period"] == "test") & (m["metric"] == "hit_ratio")]
+        assert s.loc[model, "hit_ratio"] == row["value"].iloc[0]
+        # hit ratio: share of the 20 test months the portfolio beat the index
+        r = fit.returns[(fit.returns["model"] == model) & (fit.returns["period"] == "test")]
+        assert s.loc[model, "hit_ratio"] == pytest.approx((r["excess"] > 0).mean())

@@ -212,3 +212,14 @@ def _schema_defaults() -> dict:
 
 
 _DEFAULTS = _schema_defaults()
+
+
+def test_method_result_summary_frame_is_the_mean_over_wells(tiny_dataset, res):
+    r = evaluate_method(tiny_dataset, "mlr", {**res["tuning"]["mlr"], **SMALL["mlr"]},
+                        "correlation")
+    s = r.summary_frame()
+    for protocol in ("nested", "chapter"):
+        sc = r.scores[r.scores["protocol"] == protocol]
+        assert s.loc[("mlr", protocol), "correlation"] == pytest.approx(
+            np.mean(sc["correlation"].to_numpy()))
+        assert s.loc[("mlr", protocol), "n_wells"] == 4

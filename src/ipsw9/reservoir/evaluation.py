@@ -256,7 +256,7 @@ def detrended_scores(predictions: pd.DataFrame) -> pd.DataFrame:
 
 
 def training_size_curve(dataset: Dataset, sizes: list[int], *, grnn_sigma: Any,
-                        rbf_sigma: float, seeds: tuple[int, ...] = (0, 1, 2)) -> pd.DataFrame:
+                        rbf_sigma: float, seeds: tuple[int, ...]) -> pd.DataFrame:
     """GRNN (5.9) against the exactly interpolating RBFN (5.7)-(5.8) as training points shrink.
 
     Section 5.3.2: "the two methods give similar results for large numbers of training points,

@@ -115,8 +115,9 @@ with open(os.path.join(IPSW9_ROOT, "workflow", "report", "chapters.yaml")) as _f
     REPORT_CHAPTERS = yaml.safe_load(_f)
 
 
-def figure(chapter, stem):
-    """Report entry of figure ``<RESULTS>/<chapter>/figures/<stem>.png``.
+def figure(chapter, stem, ext="png"):
+    """Report entry of figure ``<RESULTS>/<chapter>/figures/<stem>.<ext>`` (``ext="html"`` for
+    a table page written by ipsw9.overview.table_page).
 
     Caption ``workflow/report/<chapter>/<stem>.rst``; category, subcategory and title from
     ``workflow/report/chapters.yaml`` (``<chapter>: figures: <stem>: {title, subcategory}``).
@@ -128,11 +129,33 @@ def figure(chapter, stem):
             "(give the figure a title and a subcategory)"
         )
     return report(
-        f"{RESULTS}/{chapter}/figures/{stem}.png",
+        f"{RESULTS}/{chapter}/figures/{stem}.{ext}",
         caption=os.path.join(IPSW9_ROOT, "workflow", "report", chapter, f"{stem}.rst"),
         category=REPORT_CHAPTERS[chapter]["category"],
         subcategory=entry["subcategory"],
         labels={"figure": entry["title"]},
+    )
+
+
+def vector_figures(chapter, stems):
+    """Report entries of the SVG twins that ipsw9.plotting.save_figure writes beside each PNG of
+    figure(chapter, stem), in the chapter's subcategory "Vector figures (SVG)".
+
+    Declare them as one output key of the figures rule and leave that key out of the script's
+    flags: ``svg=vector_figures(...)`` with ``step(..., skip=("svg",))``.
+    """
+    return [_vector_figure(chapter, stem) for stem in stems]
+
+
+def _vector_figure(chapter, stem):
+    figure(chapter, stem)  # the same check that the figure has a title
+    title = REPORT_CHAPTERS[chapter]["figures"][stem]["title"]
+    return report(
+        f"{RESULTS}/{chapter}/figures/{stem}.svg",
+        caption=os.path.join(IPSW9_ROOT, "workflow", "report", chapter, f"{stem}.rst"),
+        category=REPORT_CHAPTERS[chapter]["category"],
+        subcategory="Vector figures (SVG)",
+        labels={"figure": f"{title} (SVG)"},
     )
 
 

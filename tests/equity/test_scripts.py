@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 from pathlib import Path
 
@@ -12,21 +11,13 @@ import pytest
 from ipsw9.equity.tables import FACTOR_MONITOR, TRUTH
 from ipsw9.io import read_table
 
-SCRIPTS = Path(__file__).resolve().parents[2] / "scripts" / "equity"
 SIM = {"n_assets": 30, "n_factors": 8, "n_months": 60, "switch_on": 30, "switch_off": 20}
 
 
-def script(name: str):
-    spec = importlib.util.spec_from_file_location(f"equity_{name}", SCRIPTS / f"{name}.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-def simulated(tmp_path: Path, eq: dict) -> Path:
+def simulated(tmp_path: Path, eq: dict, run_script) -> Path:
     """A small generator panel under ``tmp_path/sim`` (p.parquet, t.parquet, m.json)."""
     out = tmp_path / "sim"
-    assert script("simulate").main([
+    assert run_script("equity/simulate.py", *[
         "--params", json.dumps({**eq["simulate"], **SIM}), "--panel", str(out / "p.parquet"),
         "--truth", str(out / "t.parquet"), "--meta", str(out / "m.json")]) == 0
     return out
@@ -36,15 +27,15 @@ def prep_params(eq: dict) -> str:
     return json.dumps({k: eq[k] for k in ("factors", "french_weighting", "start", "end")})
 
 
-def test_simulate_prepare_monitor_chain(tmp_path, eq):
+def test_simulate_prepare_monitor_chain(tmp_path, eq, run_script):
     sim = {**eq["simulate"], **SIM}
     out = tmp_path / "sim"
-    assert script("simulate").main(["--params", json.dumps(sim), "--panel", str(out / "p.parquet"),
+    assert run_script("equity/simulate.py", *["--params", json.dumps(sim), "--panel", str(out / "p.parquet"),
                                     "--truth", str(out / "t.parquet"),
                                     "--meta", str(out / "m.json")]) == 0
     truth = read_table(out / "t.parquet", TRUTH)
     assert len(truth) == 60 * 8
-    assert script("prepare").main(["--params", prep_params(eq), "--source", "panel",
+    assert run_script("equity/prepare.py", *["--params", prep_params(eq), "--source", "panel",
                                    "--data", str(out / "p.parquet"),
                                    "--synthetic", "--panel", str(tmp_path / "panel.parquet"),
                                    "--info", str(tmp_path / "info.json")]) == 0
@@ -52,7 +43,7 @@ def test_simulate_prepare_monitor_chain(tmp_path, eq):
     assert (info["n_months"], info["n_assets"], info["n_factors"]) == (61, 30, 8)
     assert info["n_delisted"] == 0
     params = {"winsor": 3.0, "monitor": {**eq["monitor"], "window": 12}}
-    assert script("monitor").main(["--params", json.dumps(params), "--panel",
+    assert run_script("equity/monitor.py", *["--params", json.dumps(params), "--panel",
                                    str(tmp_path / "panel.parquet"), "--truth",
                                    str(out / "m.json"), "--monitor", str(tmp_path / "fm.parquet"),
                                    "--info", str(tmp_path / "mi.json")]) == 0
@@ -62,19 +53,19 @@ def test_simulate_prepare_monitor_chain(tmp_path, eq):
     assert planted["out_of_sample_delay_months"] == 24
 
 
-def test_bad_input_names_the_cell_and_writes_nothing(tmp_path, eq):
+def test_bad_input_names_the_cell_and_writes_nothing(tmp_path, eq, run_script):
     bad = tmp_path / "bad.csv"
     pd.DataFrame({"date": ["2000-01-31", "2000-02-29"], "asset": ["A", "A"],
                   "return": [0.01, "oops"], "f1": [1.0, 2.0]}).to_csv(bad, index=False)
     out = tmp_path / "results" / "panel.parquet"
     with pytest.raises(ValueError, match=r"bad.csv: column 'return', row 2"):
-        script("prepare").main(["--params", prep_params(eq), "--source", "panel", "--data",
+        run_script("equity/prepare.py", *["--params", prep_params(eq), "--source", "panel", "--data",
                                 str(bad), "--panel", str(out),
                                 "--info", str(tmp_path / "results" / "info.json")])
     assert not out.exists() and not (tmp_path / "results" / "info.json").exists()
 
 
-def test_overfit_candidates_exclude_models_fitted_on_the_training_months(tmp_path, eq):
+def test_overfit_candidates_exclude_models_fitted_on_the_training_months(tmp_path, eq, run_script):
     """CSCV/DSR need candidates whose returns do not depend on the data being split: a model
     fitted on all training months would be "out of sample" on none of the CSCV halves."""
     import numpy as np
@@ -84,7 +75,7 @@ def test_overfit_candidates_exclude_models_fitted_on_the_training_months(tmp_pat
     from ipsw9.equity.tables import WEIGHTS, split_rows
     from ipsw9.io import write_table
 
-    out = simulated(tmp_path, eq)
+    out = simulated(tmp_path, eq, run_script)
     d = design(load_panel(out / "p.parquet"), winsor=3.0)
     tr, _ = split_rows(d.n_months, 40, 12)
     w_fit = NNLSRanker().fit(d.X[tr], d.R[tr], d.valid[tr]).weights_ * 1e3  # in-sample optimum
@@ -95,7 +86,7 @@ def test_overfit_candidates_exclude_models_fitted_on_the_training_months(tmp_pat
               "strategy": eq["strategy"],
               "overfit": {"seed": 3, "n_candidates": 30, "pbo_blocks": 4, "spa_reps": 50,
                           "block_size": 3}}
-    assert script("overfit").main(["--params", json.dumps(params), "--panel",
+    assert run_script("equity/overfit.py", *["--params", json.dumps(params), "--panel",
                                    str(out / "p.parquet"), "--weights", str(tmp_path / "w.parquet"),
                                    "--pbo", str(tmp_path / "pbo.parquet"),
                                    "--info", str(tmp_path / "oi.json")]) == 0
@@ -107,7 +98,7 @@ def test_overfit_candidates_exclude_models_fitted_on_the_training_months(tmp_pat
     assert np.isfinite(info["fitted_models_information_ratio"]["nnls"]["train"])
 
 
-def _fit(eq: dict, panel: Path, out: Path) -> dict[str, Path]:
+def _fit(eq: dict, panel: Path, out: Path, run_script) -> dict[str, Path]:
     paths = {k: out / f"{k}.{'json' if k in ('fit_info', 'timing') else 'parquet'}"
              for k in ("weights", "returns", "metrics", "band_metrics", "slices", "fit_info",
                        "timing")}
@@ -118,11 +109,11 @@ def _fit(eq: dict, panel: Path, out: Path) -> dict[str, Path]:
     argv = ["--params", json.dumps(params), "--panel", str(panel)]
     for k, v in paths.items():
         argv += [f"--{k.replace('_', '-')}", str(v)]
-    assert script("fit").main(argv) == 0
+    assert run_script("equity/fit.py", *argv) == 0
     return paths
 
 
-def test_fit_keeps_wall_clock_times_out_of_its_outputs(tmp_path, eq):
+def test_fit_keeps_wall_clock_times_out_of_its_outputs(tmp_path, eq, run_script):
     """Issue 13 item 10: every fit output but the timing file is byte-identical run to run."""
     import re
 
@@ -131,9 +122,9 @@ def test_fit_keeps_wall_clock_times_out_of_its_outputs(tmp_path, eq):
     from ipsw9.equity.models import MODELS
     from ipsw9.equity.tables import SLICES, WEIGHTS
 
-    out = simulated(tmp_path, eq)
-    a = _fit(eq, out / "p.parquet", tmp_path / "a")
-    b = _fit(eq, out / "p.parquet", tmp_path / "b")
+    out = simulated(tmp_path, eq, run_script)
+    a = _fit(eq, out / "p.parquet", tmp_path / "a", run_script)
+    b = _fit(eq, out / "p.parquet", tmp_path / "b", run_script)
     for k in a:
         if k != "timing":
             assert a[k].read_bytes() == b[k].read_bytes(), k
@@ -150,19 +141,19 @@ def test_fit_keeps_wall_clock_times_out_of_its_outputs(tmp_path, eq):
     np.testing.assert_allclose(sorted(set(sl["weight"])), np.linspace(lo, hi, eq["slice_points"]))
 
 
-def test_claims_script_rows_from_the_panel_description(tmp_path, eq):
-    out = simulated(tmp_path, eq)
-    script("prepare").main(["--params", prep_params(eq), "--source", "panel", "--data",
+def test_claims_script_rows_from_the_panel_description(tmp_path, eq, run_script):
+    out = simulated(tmp_path, eq, run_script)
+    run_script("equity/prepare.py", *["--params", prep_params(eq), "--source", "panel", "--data",
                             str(out / "p.parquet"), "--synthetic",
                             "--panel", str(tmp_path / "panel.parquet"),
                             "--info", str(tmp_path / "info.json")])
-    f = _fit(eq, tmp_path / "panel.parquet", tmp_path / "fit")
+    f = _fit(eq, tmp_path / "panel.parquet", tmp_path / "fit", run_script)
     overfit = {"deflated_sharpe_ratio": 0.5, "pbo": 0.2, "train_spa": {"spa_pvalue": 0.1},
                "best_train_information_ratio": 1.0, "best_test_information_ratio": 0.1,
                "n_candidates": 10}
     (tmp_path / "o.json").write_text(json.dumps(overfit))
     (tmp_path / "m.json").write_text(json.dumps({"detector": "cusum"}))
-    assert script("claims").main([
+    assert run_script("equity/claims.py", *[
         "--returns", str(f["returns"]), "--overfit", str(tmp_path / "o.json"),
         "--monitor", str(tmp_path / "m.json"), "--panel-info", str(tmp_path / "info.json"),
         "--data", "synthetic", "--source", "synthetic",

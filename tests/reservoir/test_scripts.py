@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 from pathlib import Path
 
@@ -15,13 +14,6 @@ from ipsw9.io import read_table
 from ipsw9.reservoir.tables import PREDICTIONS_SCHEMA, SCORES_SCHEMA
 
 SCRIPTS = Path(__file__).resolve().parents[2] / "scripts" / "reservoir"
-
-
-def _script(name):
-    spec = importlib.util.spec_from_file_location(f"reservoir_{name}", SCRIPTS / f"{name}.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod.main
 
 
 RES: dict = {}
@@ -37,18 +29,18 @@ _SMALL = {"mlr": {"prewhitening": [0.0, 0.01]}, "grnn": {"sigma": [1.0], "factor
 TUNING = {m: {**RES["tuning"][m], **_SMALL.get(m, {})} for m in RES["tuning"]}
 
 
-def _run_chain(tmp, raw, prep, methods, synthetic, truth_table=None):
+def _run_chain(run_script, tmp, raw, prep, methods, synthetic, truth_table=None):
     meta, dataset = tmp / "dataset.json", tmp / "dataset.parquet"
     argv = ["--params", json.dumps(prep), "--table", str(raw), "--dataset", str(dataset),
             "--meta", str(meta)]
-    assert _script("prepare")(argv + (["--synthetic"] if synthetic else [])) == 0
+    assert run_script("reservoir/prepare.py", *argv + (["--synthetic"] if synthetic else [])) == 0
     for m in methods:
-        assert _script("evaluate")([
+        assert run_script("reservoir/evaluate.py", *[
             "--params", json.dumps({"tuning": TUNING[m], "criterion": "correlation"}),
             "--method", m, "--dataset", str(dataset), "--meta", str(meta),
             "--predictions", str(tmp / f"{m}_p.parquet"), "--scores", str(tmp / f"{m}_s.parquet"),
             "--chosen", str(tmp / f"{m}_c.json")]) == 0
-    assert _script("collect")([
+    assert run_script("reservoir/collect.py", *[
         "--method-predictions", *[str(tmp / f"{m}_p.parquet") for m in methods],
         "--method-scores", *[str(tmp / f"{m}_s.parquet") for m in methods],
         "--predictions", str(tmp / "predictions.parquet"),
@@ -60,7 +52,7 @@ def _run_chain(tmp, raw, prep, methods, synthetic, truth_table=None):
     if "local_layer" in methods:
         plane = {k: tmp / f"plane_{k}.{'json' if k == 'info' else 'parquet'}"
                  for k in ("wells", "grid", "layer_values", "info")}
-        assert _script("local_plane")([
+        assert run_script("reservoir/local_plane.py", *[
             "--params", json.dumps({"tuning": TUNING["local_layer"]}), "--dataset",
             str(dataset), "--meta", str(meta), "--scores", str(tmp / "local_layer_s.parquet"),
             "--chosen", str(tmp / "local_layer_c.json"),
@@ -68,12 +60,12 @@ def _run_chain(tmp, raw, prep, methods, synthetic, truth_table=None):
         figs += [*[a for k, v in plane.items() for a in (f"--plane-{k.replace('_', '-')}",
                                                           str(v))],
                  "--plane", str(tmp / "e.png"), "--local-log", str(tmp / "f.png")]
-    assert _script("figures")([
+    assert run_script("reservoir/figures.py", *[
         "--dataset", str(dataset),
         "--meta", str(meta), "--predictions", str(tmp / "predictions.parquet"),
         "--scores", str(tmp / "scores.parquet"), *figs]) == 0
     extra = ["--truth-table", str(truth_table)] if truth_table else []
-    assert _script("summary")([
+    assert run_script("reservoir/summary.py", *[
         "--params", json.dumps(prep), "--scores", str(tmp / "scores.parquet"),
         "--meta", str(meta), "--dataset", str(dataset),
         "--chosen", *[str(tmp / f"{m}_c.json") for m in methods], *extra,
@@ -81,14 +73,14 @@ def _run_chain(tmp, raw, prep, methods, synthetic, truth_table=None):
     return json.loads((tmp / "summary.json").read_text())
 
 
-def test_synthetic_chain(tmp_path):
+def test_synthetic_chain(tmp_path, run_script):
     sim = {**RES["simulate"], "n_wells": 4, "n_samples": 140, "seed": 5}
-    assert _script("simulate")(["--params", json.dumps(sim), "--table",
+    assert run_script("reservoir/simulate.py", *["--params", json.dumps(sim), "--table",
                                 str(tmp_path / "raw.parquet"),
                                 "--truth-table", str(tmp_path / "truth.parquet"),
                                 "--truth", str(tmp_path / "truth.json")]) == 0
     methods = ["mlr", "local_layer", "stepwise"]
-    summary = _run_chain(tmp_path, tmp_path / "raw.parquet", PREP, methods, True,
+    summary = _run_chain(run_script, tmp_path, tmp_path / "raw.parquet", PREP, methods, True,
                          tmp_path / "truth.parquet")
     assert summary["data"] == "synthetic"
     assert set(summary["headline"]["methods"]) == set(methods)
@@ -108,22 +100,22 @@ def test_synthetic_chain(tmp_path):
     assert len(read_table(tmp_path / "plane_grid.parquet")) == 80 * 80
 
 
-def test_bad_input_fails_cleanly_and_leaves_nothing(tmp_path, simulate):
+def test_bad_input_fails_cleanly_and_leaves_nothing(tmp_path, simulate, run_script):
     raw = simulate(n_wells=4, n_samples=120)[0]
     raw.loc[3, "impedance"] = np.nan
     p = tmp_path / "in.csv"
     raw.to_csv(p, index=False)
     with pytest.raises(ValueError, match=r"in\.csv: column 'impedance', row 4"):
-        _script("prepare")(["--params", json.dumps(PREP), "--table", str(p),
+        run_script("reservoir/prepare.py", *["--params", json.dumps(PREP), "--table", str(p),
                             "--dataset", str(tmp_path / "out" / "dataset.parquet"),
                             "--meta", str(tmp_path / "out" / "dataset.json")])
     assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
 
 
-def test_poseidon_end_to_end(tmp_path, poseidon_path):
+def test_poseidon_end_to_end(tmp_path, poseidon_path, run_script):
     prep = {**PREP, "input_format": "poseidon", "coordinates": None}
     methods = ["mlr", "grnn", "rbfn", "gam", "spline", "stepwise"]
-    summary = _run_chain(tmp_path, poseidon_path, prep, methods, False)
+    summary = _run_chain(run_script, tmp_path, poseidon_path, prep, methods, False)
     assert summary["data"] == "real"
     head = summary["headline"]
     assert head["data"]["n_wells"] == 6

@@ -120,7 +120,7 @@ def test_selection_page_script(tmp_path):
     out = tmp_path / "selection.html"
     assert mod.main(["--selection", str(tmp_path / "sel.parquet"), "--walk-forward",
                      str(tmp_path / "wf.parquet"), "--info", str(tmp_path / "info.json"),
-                     "--out", str(out)]) == 0
+                     "--html", str(out)]) == 0
     d = embedded_data(out.read_text())
     assert d["measure"] == "mean_excess" and d["lookback"] == LOOKBACK
     assert str(tmp_path) not in out.read_text()

@@ -28,6 +28,23 @@ equity:
     Factor ranking models (genetic algorithm, neural network, constrained least squares) with
     top-quintile backtests (Figures 4.1-4.5), and the client's question: walk-forward
     re-estimation, rolling-window model selection, factor monitoring and overfitting controls.
+  figures:
+    fig_4_1: {title: "Figure 4.1: factor weights of the genetic algorithm",
+              subcategory: "1 Static split (Figures 4.1-4.5)"}
+    fig_4_2: {title: "Figure 4.2: slices of the GA objective through its optimum",
+              subcategory: "1 Static split (Figures 4.1-4.5)"}
+    fig_4_3: {title: "Figure 4.3: factor weights of the constrained least squares",
+              subcategory: "1 Static split (Figures 4.1-4.5)"}
+    fig_4_4: {title: "Figure 4.4: test-period returns of the ranking models",
+              subcategory: "1 Static split (Figures 4.1-4.5)"}
+    fig_4_5: {title: "Figure 4.5: test-period performance measures per model",
+              subcategory: "1 Static split (Figures 4.1-4.5)"}
+    fig_4_6: {title: "Figure 4.6: factor monitor (rolling IC and CUSUM alarms)",
+              subcategory: "2 Adaptive evaluation (Figures 4.6-4.8)"}
+    fig_4_7: {title: "Figure 4.7: walk-forward refits and rolling model selection",
+              subcategory: "2 Adaptive evaluation (Figures 4.6-4.8)"}
+    fig_4_8: {title: "Figure 4.8: probability of backtest overfitting (CSCV)",
+              subcategory: "2 Adaptive evaluation (Figures 4.6-4.8)"}
 reservoir:
   category: "5 Reservoir prediction"
   title: "Chapter 5 — Seismic prediction of reservoir parameters"
@@ -36,3 +53,16 @@ reservoir:
     network (exact interpolation, and with a ridge: kernel ridge regression),
     GAM, spline interpolation, a local layer estimator and stepwise attribute selection, each scored
     by leave-one-well-out cross-validation with hyperparameters tuned inside the training wells.
+  figures:
+    fig_5_9_attribute_scatter: {title: "Figure 5.9: target against each attribute",
+                                subcategory: "1 Data"}
+    fig_5_5_best_worst_logs: {title: "Figures 5.5-5.13: best and worst well of each method",
+                              subcategory: "2 Leave-one-well-out predictions"}
+    fig_correlation_by_well: {title: "Per-well correlation of every method, ours vs the proceedings",
+                              subcategory: "2 Leave-one-well-out predictions"}
+    fig_validation_curve: {title: "Stepwise attribute selection: validation-error curve",
+                           subcategory: "3 Attribute selection and the local estimator"}
+    fig_5_14_local_layer_plane: {title: "Figures 5.14-5.15: local depth-layer estimator in the plane",
+                                 subcategory: "3 Attribute selection and the local estimator"}
+    fig_5_16_local_layer_log: {title: "Figure 5.16: local depth-layer estimator, held-out log",
+                               subcategory: "3 Attribute selection and the local estimator"}

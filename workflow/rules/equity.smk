@@ -37,9 +37,10 @@ rule simulate_equity:
         mem_mb=500,
     params:
         run=step("equity/simulate.py"),
+        files=files(),
         cfg=as_json(EQ["simulate"]),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule prepare_equity:
@@ -57,11 +58,12 @@ rule prepare_equity:
         mem_mb=2000,
     params:
         run=reading([EQ_INPUT], step("equity/prepare.py")),
+        files=files(),
         cfg=as_json({k: EQ[k] for k in ("factors", "french_weighting", "start", "end")}),
         source=EQ_SOURCE,
         synthetic="--synthetic" if EQ_SYNTHETIC else "",
     shell:
-        "{params.run} --params {params.cfg:q} --source {params.source} {params.synthetic}"
+        "{params.run} {params.files} --params {params.cfg:q} --source {params.source} {params.synthetic}"
         " > {log} 2>&1"
 
 
@@ -85,9 +87,10 @@ rule fit_equity:
         mem_mb=2000,
     params:
         run=step("equity/fit.py"),
+        files=files(),
         cfg=as_json({k: EQ[k] for k in ("winsor", "split", "strategy", "models", "slice_points")}),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule monitor_equity:
@@ -106,9 +109,10 @@ rule monitor_equity:
         mem_mb=1000,
     params:
         run=step("equity/monitor.py"),
+        files=files(),
         cfg=as_json({k: EQ[k] for k in ("winsor", "monitor")}),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule walk_forward_equity:
@@ -127,6 +131,7 @@ rule walk_forward_equity:
         mem_mb=1500,
     params:
         run=step("equity/walk_forward.py"),
+        files=files(),
         cfg=lambda wildcards: as_json(
             {
                 "winsor": EQ["winsor"],
@@ -136,7 +141,7 @@ rule walk_forward_equity:
             }
         ),
     shell:
-        "{params.run} --params {params.cfg:q} --model {wildcards.model} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} --model {wildcards.model} > {log} 2>&1"
 
 
 rule adaptive_equity:
@@ -160,9 +165,10 @@ rule adaptive_equity:
         mem_mb=1000,
     params:
         run=step("equity/adaptive.py"),
+        files=files(),
         cfg=as_json({k: EQ[k] for k in ("winsor", "split", "strategy", "adaptive", "overfit")}),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule overfit_equity:
@@ -181,9 +187,10 @@ rule overfit_equity:
         mem_mb=3000,
     params:
         run=step("equity/overfit.py"),
+        files=files(),
         cfg=as_json({k: EQ[k] for k in ("winsor", "split", "strategy", "overfit")}),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule figures_equity:
@@ -218,8 +225,9 @@ rule figures_equity:
         mem_mb=1500,
     params:
         run=step("equity/figures.py"),
+        files=files(),
     shell:
-        "{params.run} > {log} 2>&1"
+        "{params.run} {params.files} > {log} 2>&1"
 
 
 rule summary_equity:
@@ -246,9 +254,10 @@ rule summary_equity:
         mem_mb=500,
     params:
         run=reading([EQ_INPUT], step("equity/summary.py")),
+        files=files(),
         cfg=as_json(EQ),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 if EQ_SYNTHETIC:
@@ -266,9 +275,10 @@ if EQ_SYNTHETIC:
             mem_mb=1000,
         params:
             run=step("equity/cusum_calibration.py"),
+            files=files(),
             cfg=as_json({k: EQ[k] for k in ("winsor", "monitor", "simulate")}),
         shell:
-            "{params.run} --params {params.cfg:q} > {log} 2>&1"
+            "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule claims_equity:
@@ -289,10 +299,11 @@ rule claims_equity:
         mem_mb=500,
     params:
         run=step("equity/claims.py"),
+        files=files(),
         data="synthetic" if EQ_SYNTHETIC else "real",
         source=EQ_SOURCE if not EQ_SYNTHETIC else "synthetic",
     shell:
-        "{params.run} --data {params.data} --source {params.source} > {log} 2>&1"
+        "{params.run} {params.files} --data {params.data} --source {params.source} > {log} 2>&1"
 
 
 rule selection_page_equity:
@@ -317,8 +328,9 @@ rule selection_page_equity:
         mem_mb=500,
     params:
         run=step("equity/interactive.py"),
+        files=files(),
     shell:
-        "{params.run} > {log} 2>&1"
+        "{params.run} {params.files} > {log} 2>&1"
 
 
 CHAPTER_TARGETS["equity"] = [

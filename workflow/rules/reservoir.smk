@@ -48,9 +48,10 @@ rule simulate_reservoir:
         mem_mb=500,
     params:
         run=step("reservoir/simulate.py"),
+        files=files(),
         cfg=as_json(RES["simulate"]),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule prepare_reservoir:
@@ -68,10 +69,11 @@ rule prepare_reservoir:
         mem_mb=500,
     params:
         run=reading([RES_RAW], step("reservoir/prepare.py")),
+        files=files(),
         cfg=as_json({k: RES[k] for k in RES_INPUT_KEYS}),
         synthetic="--synthetic" if RES_SYNTHETIC else "",
     shell:
-        "{params.run} --params {params.cfg:q} {params.synthetic} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} {params.synthetic} > {log} 2>&1"
 
 
 rule evaluate_reservoir:
@@ -93,9 +95,10 @@ rule evaluate_reservoir:
         mem_mb=1000,
     params:
         run=step("reservoir/evaluate.py"),
+        files=files(),
         cfg=lambda wc: as_json({"tuning": RES["tuning"][wc.method], "criterion": RES["criterion"]}),
     shell:
-        "{params.run} --params {params.cfg:q} --method {wildcards.method} --threads {threads}"
+        "{params.run} {params.files} --params {params.cfg:q} --method {wildcards.method} --threads {threads}"
         " > {log} 2>&1"
 
 
@@ -115,8 +118,9 @@ rule baselines_reservoir:
         mem_mb=500,
     params:
         run=step("reservoir/baselines.py"),
+        files=files(),
     shell:
-        "{params.run} > {log} 2>&1"
+        "{params.run} {params.files} > {log} 2>&1"
 
 
 rule collect_reservoir:
@@ -141,9 +145,10 @@ rule collect_reservoir:
         mem_mb=500,
     params:
         run=step("reservoir/collect.py"),
+        files=files(),
         skipped=as_json(RES_SKIPPED),
     shell:
-        "{params.run} --skipped {params.skipped:q} > {log} 2>&1"
+        "{params.run} {params.files} --skipped {params.skipped:q} > {log} 2>&1"
 
 
 RES_CHOSEN = expand(rules.evaluate_reservoir.output.chosen, method=RES_METHODS)
@@ -171,9 +176,10 @@ if "local_layer" in RES_METHODS:
             mem_mb=500,
         params:
             run=step("reservoir/local_plane.py"),
+            files=files(),
             cfg=as_json({"tuning": RES["tuning"]["local_layer"]}),
         shell:
-            "{params.run} --params {params.cfg:q} > {log} 2>&1"
+            "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 # Figures (output key -> file stem); the stepwise and local ones only when those methods run.
@@ -212,8 +218,9 @@ rule figures_reservoir:
         mem_mb=1000,
     params:
         run=step("reservoir/figures.py"),
+        files=files(),
     shell:
-        "{params.run} > {log} 2>&1"
+        "{params.run} {params.files} > {log} 2>&1"
 
 
 rule summary_reservoir:
@@ -235,10 +242,11 @@ rule summary_reservoir:
         mem_mb=500,
     params:
         run=reading([RES_RAW], step("reservoir/summary.py")),
+        files=files(),
         cfg=as_json(RES),
         skipped=as_json(RES_SKIPPED),
     shell:
-        "{params.run} --params {params.cfg:q} --skipped {params.skipped:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} --skipped {params.skipped:q} > {log} 2>&1"
 
 
 rule claims_reservoir:
@@ -261,9 +269,10 @@ rule claims_reservoir:
         mem_mb=500,
     params:
         run=step("reservoir/claims.py"),
+        files=files(),
         cfg=as_json(RES["claims"]),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule logs_reservoir:
@@ -288,8 +297,9 @@ rule logs_reservoir:
         mem_mb=500,
     params:
         run=step("reservoir/interactive.py"),
+        files=files(),
     shell:
-        "{params.run} > {log} 2>&1"
+        "{params.run} {params.files} > {log} 2>&1"
 
 
 CHAPTER_TARGETS["reservoir"] = [

@@ -18,7 +18,7 @@ import time
 import numpy as np
 from scipy import stats
 
-from ipsw9.dinosaurs import scaling as sc
+from ipsw9.dinosaurs import lines as ln
 from ipsw9.dinosaurs import tail as tl
 
 
@@ -36,7 +36,7 @@ def bootstrap_loop(x, y, n_boot, rng):
     slopes = np.empty(n_boot)
     for b in range(n_boot):  # the reference the vectorised version replaces
         i = rng.integers(0, n, n)
-        slopes[b] = sc.fit_line(x[i], y[i], "sma").slope
+        slopes[b] = ln.fit_line(x[i], y[i], "sma").slope
     return slopes
 
 
@@ -45,10 +45,10 @@ def main() -> None:
     n, n_boot = 40, 4000
     x = rng.normal(size=n)
     y = 0.9 * x + rng.normal(scale=0.4, size=n)
-    t_vec = best_of(lambda: sc.bootstrap_line(x, y, "sma", n_boot=n_boot, random_state=1))
+    t_vec = best_of(lambda: ln.bootstrap_line(x, y, "sma", n_boot=n_boot, random_state=1))
     t_loop = best_of(lambda: bootstrap_loop(x, y, n_boot, np.random.default_rng(1)), 1)
     t_scipy = best_of(lambda: stats.bootstrap(
-        (x, y), lambda a, b, axis=-1: sc._line(a, b, "sma")[0], paired=True, vectorized=True,
+        (x, y), lambda a, b, axis=-1: ln._line(a, b, "sma")[0], paired=True, vectorized=True,
         n_resamples=n_boot, method="BCa", random_state=2))
     print(f"BCa bootstrap, n = {n}, B = {n_boot}:")
     print(f"  vectorised {t_vec * 1e3:8.1f} ms | python loop {t_loop * 1e3:8.1f} ms "
@@ -83,7 +83,7 @@ def main() -> None:
     base = None
     for method in ("BDF", "LSODA", "Radau", "RK45", "DOP853"):
         t0 = time.perf_counter()
-        res = tl.simulate_driven(tail, drive, n_periods=8, method=method)
+        res = tl.simulate_driven(tail, drive, damping_ratio=0.05, n_periods=8, method=method)
         dt = time.perf_counter() - t0
         base = base or dt
         print(f"  {method:6s} {dt:6.2f} s ({dt / base:5.2f}x BDF)  nfev {res.nfev:7d}  "

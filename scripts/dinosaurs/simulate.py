@@ -12,17 +12,17 @@ from ipsw9.io import write_json, write_table
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     params_arg(parser)
-    parser.add_argument("--out", required=True, help="measurements table (.parquet)")
+    parser.add_argument("--table", required=True, help="measurements table (.parquet)")
     parser.add_argument("--truth", required=True, help="planted truth (.json)")
     args = parser.parse_args(argv)
     log = configure_logging()
     p = args.params
     table, truth = simulate_measurements(
-        {"biped": p.get("n_biped", 20), "quadruped": p.get("n_quadruped", 20)},
-        seed=p.get("seed", 2005), models=group_models(p.get("models")))
-    write_table(table, args.out, MEASUREMENTS)
+        {"biped": p["n_biped"], "quadruped": p["n_quadruped"]}, seed=p["seed"],
+        models=group_models(p["models"]))
+    write_table(table, args.table, MEASUREMENTS)
     write_json(truth, args.truth)
-    log.info("wrote %d synthetic taxa to %s (truth in %s)", len(table), args.out, args.truth)
+    log.info("wrote %d synthetic taxa to %s (truth in %s)", len(table), args.table, args.truth)
     return 0
 
 

@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import json
 
 import numpy as np
 
 from ipsw9.cli import configure_logging, params_arg
 from ipsw9.dinosaurs.tables import CLAIMS, CONVERGENCE, SCALING, SYNCHRONY, TESTS
-from ipsw9.io import read_table
+from ipsw9.io import read_json, read_table
 from ipsw9.provenance import write_summary
 
 
@@ -44,17 +43,18 @@ def truth_check(scaling, truth: dict) -> dict:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     params_arg(parser)
-    for name in ("scaling", "tests", "claims", "synchrony", "convergence", "out"):
+    for name in ("scaling", "tests", "verbal", "synchrony", "convergence", "summary"):
         parser.add_argument(f"--{name}", required=True)
     parser.add_argument("--truth", default=None, help="truth JSON of the generator, if used")
-    parser.add_argument("--inputs", nargs="*", default=[], help="input files to fingerprint")
+    parser.add_argument("--inputs", nargs="+", required=True,
+                        help="the measurement table (fingerprinted)")
     parser.add_argument("--limbs", default=None, help="limbs.json of the real-limb-data fit")
     parser.add_argument("--limbs-input", default=None, help="the limb table behind --limbs")
     args = parser.parse_args(argv)
     log = configure_logging()
     scaling = read_table(args.scaling, SCALING)
     tests = read_table(args.tests, TESTS)
-    claims = read_table(args.claims, CLAIMS)
+    claims = read_table(args.verbal, CLAIMS)
     sync = read_table(args.synchrony, SYNCHRONY)
     conv = read_table(args.convergence, CONVERGENCE)
     nmax = int(conv["n_blocks"].max())
@@ -80,19 +80,17 @@ def main(argv: list[str] | None = None) -> int:
     }
     synthetic = args.truth is not None
     if synthetic:
-        with open(args.truth) as fh:
-            headline["planted_truth_inside_95ci"] = truth_check(scaling, json.load(fh))
+        headline["planted_truth_inside_95ci"] = truth_check(scaling, read_json(args.truth))
     inputs = list(args.inputs)
     if args.limbs:
-        with open(args.limbs) as fh:
-            headline["limbs_real_data"] = {
-                "data": "real", "what": "body mass on femoral circumference by gait "
-                "(MASSTIMATE, Campione & Evans 2020); the tail analyses above use the "
-                f"{'synthetic' if synthetic else 'given'} measurements", **json.load(fh)}
+        headline["limbs_real_data"] = {
+            "data": "real", "what": "body mass on femoral circumference by gait "
+            "(MASSTIMATE, Campione & Evans 2020); the tail analyses above use the "
+            f"{'synthetic' if synthetic else 'given'} measurements", **read_json(args.limbs)}
         inputs.append(args.limbs_input)
-    write_summary(args.out, headline, chapter="dinosaurs", inputs=inputs,
+    write_summary(args.summary, headline, chapter="dinosaurs", inputs=inputs,
                   config=args.params, synthetic=synthetic)
-    log.info("wrote %s (%s data); p-values: %s", args.out,
+    log.info("wrote %s (%s data); p-values: %s", args.summary,
              "synthetic" if synthetic else "real",
              {f"{r.group}/{r.test}": float(np.round(r.p_value, 4)) for r in tests.itertuples()})
     return 0

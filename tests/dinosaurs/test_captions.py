@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 import yaml
 
+from ipsw9.dinosaurs import lines as ln
 from ipsw9.dinosaurs import scaling as sc
 from ipsw9.dinosaurs import tail as tl
 from ipsw9.dinosaurs.data import simulate_measurements
@@ -44,7 +45,9 @@ def _config(*files: str) -> dict:
     schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "dinosaurs.schema.yaml").read_text())
     cfg = _defaults(schema)
     for f in files:
-        cfg = _merge(cfg, yaml.safe_load((ROOT / "config" / f).read_text())["dinosaurs"])
+        # a config file holds only what differs from the schema: maybe no dinosaurs section
+        cfg = _merge(cfg, (yaml.safe_load((ROOT / "config" / f).read_text()) or {}).get(
+            "dinosaurs", {}))
     return {"dinosaurs": cfg}
 
 
@@ -90,10 +93,10 @@ def test_default_run_numbers_in_the_captions_are_current(default_text):
                                      seed=sim["seed"])
     for g, sub in table.groupby("group"):
         lx, ly = np.log10(sub.leg_length_m.to_numpy()), np.log10(sub.tail_length_m.to_numpy())
-        f = sc.fit_line(lx, ly, "sma")
+        f = ln.fit_line(lx, ly, "sma")
         assert f"{f.slope:.2f} [{f.slope_ci[0]:.2f}, {f.slope_ci[1]:.2f}]" in \
             default_text["fig_1_4"].replace("\n", " "), g
-        ex = sc.optimal_exponents(sub.tail_length_m, sub.leg_length_m, sub.tail_radius_m)
+        ex = sc.optimal_exponents(sub.tail_length_m, sub.leg_length_m, sub.tail_radius_m, alpha=0.05)
         ci = ex.conf_int()
         for k in range(2):
             assert f"{ex.params[k]:.2f} [{ci[k, 0]:.2f}, {ci[k, 1]:.2f}]" in \
@@ -108,7 +111,7 @@ def test_default_run_numbers_in_the_captions_are_current(default_text):
                               rotary_inertia=tail["rotary_inertia"])
     modes, _ = tl.taxon_modes(table, template, n_blocks=tail["n_blocks"],
                               n_modes=tail["n_modes"])
-    sync = tl.synchrony_tests(modes).set_index(["group", "statistic"])
+    sync = tl.synchrony_tests(modes, band=0.2).set_index(["group", "statistic"])
     text = default_text["fig_frequency_ratio"].replace("\n", " ")
     for g in ("biped", "quadruped"):
         r = sync.loc[(g, "geomean_ratio_mode1")]

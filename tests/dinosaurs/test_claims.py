@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from ipsw9.dinosaurs import scaling as sc
+from ipsw9.dinosaurs import lines as ln
 from ipsw9.dinosaurs import tail as tl
 from ipsw9.dinosaurs.claims import swapped_factor
 
@@ -21,7 +21,7 @@ def test_common_slope_statistic_uses_smatr_weights():
     # independent: profile the (n-1)-weighted likelihood on a fine grid for the common slope,
     # then weigh each group's log ratio by n_i - 2.5 as smatr's slope.com does
     x, y, g = _pair(9, 4)
-    res = sc.common_slope_test(x, y, g, "sma")
+    res = ln.common_slope_test(x, y, g, "sma")
     parts = [(x[g == k], y[g == k]) for k in ("a", "b")]
     mom = np.array([[np.var(u, ddof=1), np.var(w, ddof=1), np.cov(u, w)[0, 1]]
                     for u, w in parts])
@@ -49,7 +49,7 @@ def test_common_slope_statistic_uses_smatr_weights():
 def test_common_slope_test_holds_its_size_tightly(n):
     # 2000 null simulations: the rejection rate's standard error is 0.5 %; with n - 1
     # weights the rate at n = 8 was 8.4 %
-    rejections = np.mean([sc.common_slope_test(*_pair(n, 10_000 * n + s), "sma").p_value < 0.05
+    rejections = np.mean([ln.common_slope_test(*_pair(n, 10_000 * n + s), "sma").p_value < 0.05
                           for s in range(2000)])
     assert 0.035 <= rejections <= 0.065
 
@@ -70,13 +70,13 @@ def _table(n=6):
 
 def test_sweep_at_the_default_hip_is_the_chapters_modes():
     table, template = _table(), tl.TaperedTail(length=1.0, base_radius=1.0)
-    sw = tl.synchrony_sweep(table, template, [1.0], [template.column_fraction], n_blocks=16)
+    sw = tl.synchrony_sweep(table, template, [1.0], [template.column_fraction], n_blocks=16, band=0.2)
     modes, _ = tl.taxon_modes(table, template, n_blocks=16, n_modes=1)
     ref = np.exp(np.log(modes["ratio"]).groupby(modes["group"]).mean())
     got = sw.set_index("group")["geomean_ratio"]
     np.testing.assert_allclose(got[ref.index], ref, rtol=1e-10)
     # EI ~ c^4 while mass does not depend on c: frequencies scale as c^2
-    sw2 = tl.synchrony_sweep(table, template, [1.0], [0.5], n_blocks=16)
+    sw2 = tl.synchrony_sweep(table, template, [1.0], [0.5], n_blocks=16, band=0.2)
     np.testing.assert_allclose(sw2["geomean_ratio"] / sw["geomean_ratio"], (0.5 / 0.35) ** 2,
                                rtol=1e-9)
 
@@ -87,7 +87,7 @@ def test_hinged_hip_gives_the_pinned_free_beam():
     table = _table(2)
     uniform = tl.TaperedTail(length=1.0, base_radius=1.0, tip_fraction=1.0,
                              rotary_inertia=False)
-    sw = tl.synchrony_sweep(table, uniform, [1.0, 0.0], [0.35], n_blocks=120)
+    sw = tl.synchrony_sweep(table, uniform, [1.0, 0.0], [0.35], n_blocks=120, band=0.2)
     r = sw.pivot_table(index="group", columns="hip_factor", values="geomean_ratio")
     np.testing.assert_allclose(r[0.0] / r[1.0], (3.9266 / 1.8751) ** 2, rtol=0.01)
 
@@ -101,3 +101,31 @@ def test_synchrony_crossings_interpolate_where_the_ratio_is_one():
                           "geomean_ratio": np.where(h > 0, np.sqrt(np.maximum(h, 1e-300) / 1e-3),
                                                     5.0)})
     np.testing.assert_allclose(synchrony_crossings(sweep), [1e-3], rtol=1e-12)
+
+
+def _shapes(nodes_of_mode):
+    s = (np.arange(20) + 0.5) / 20
+    rows = [pd.DataFrame({"taxon": "t", "group": "biped", "mode": k, "s_over_length": s,
+                          "deflection": np.cos(np.pi * (nodes_of_mode(k) + 0.5) * s)})
+            for k in (1, 2, 3)]
+    return pd.concat(rows, ignore_index=True)
+
+
+def test_mode_shape_verdict_follows_the_node_count():
+    from ipsw9.dinosaurs.claims import mode_shape_claim
+
+    # cos(pi (m + 1/2) s) has m sign changes on (0, 1): a cantilever's k - 1 nodes
+    good = mode_shape_claim(_shapes(lambda k: k - 1), "synthetic")
+    assert (good.verdict, good.value) == ("reproduced", 1.0)
+    bad = mode_shape_claim(_shapes(lambda k: 0), "synthetic")  # modes 2, 3 without nodes
+    assert bad.verdict == "contradicted" and bad.value == pytest.approx(1 / 3)
+
+
+def test_the_block_model_modes_have_k_minus_1_nodes():
+    # tapered tails of the default material: the oscillation property of the chain
+    table = _table(3)
+    template = tl.TaperedTail(length=1.0, base_radius=1.0)
+    _, shapes = tl.taxon_modes(table, template, n_blocks=40, n_modes=4)
+    long = tl.mode_shape_table(table, shapes, list(table.index))
+    nodes = tl.mode_nodes(long)
+    assert (nodes["nodes"] == nodes["mode"] - 1).all()

@@ -46,7 +46,7 @@ def test_reader_one_row_per_taxon_and_si_units(tmp_path):
 
 def test_ols_slope_matches_scipy_and_recovers_planted(tmp_path):
     taxa = read_masstimate(_planted(tmp_path, n=200, slope=2.75, seed=3))
-    fits, tests = limb_scaling(taxa, n_boot=0)
+    fits, tests = limb_scaling(taxa, alpha=0.05, n_boot=0, random_state=None)
     for g, d in [*taxa.groupby("group"), ("pooled", taxa)]:
         ref = stats.linregress(np.log10(d["femur_circumference_mm"]), np.log10(d["body_mass_kg"]))
         row = fits[(fits.group == g) & (fits.fit == "ols_mass_on_femur")
@@ -71,7 +71,7 @@ def test_bad_gait_names_file_row_and_column(tmp_path):
 def test_real_masstimate_one_law_near_published(real_dataset):
     taxa = read_masstimate(real_dataset("masstimate_limbs"))
     assert len(taxa) == 133
-    fits, tests = limb_scaling(taxa, n_boot=0)
+    fits, tests = limb_scaling(taxa, alpha=0.05, n_boot=0, random_state=None)
     head = limb_headline(fits, tests)
     for g in ("biped", "quadruped", "pooled"):
         assert head[g]["ols_mass_on_femur"]["contains_published"]

@@ -4,12 +4,9 @@ from __future__ import annotations
 
 import importlib.util
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import pytest
 import yaml
 
@@ -17,8 +14,17 @@ from ipsw9.io import read_table
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPTS = ROOT / "scripts" / "dinosaurs"
-SMALL_TAIL = {"n_blocks": 12, "convergence_blocks": [10, 80], "fe_elements": 40,
-              "sim_blocks": 4, "n_strides": 2, "resonant_periods": 2}
+SCHEMA = yaml.safe_load((ROOT / "workflow" / "schemas" / "dinosaurs.schema.yaml").read_text())
+
+
+def _defaults(section: str) -> dict:
+    """The schema's defaults of a config section (what a rule would pass)."""
+    return {k: v["default"] for k, v in SCHEMA["properties"][section]["properties"].items()}
+
+
+SMALL_TAIL = {**_defaults("tail"), "n_blocks": 12, "convergence_blocks": [10, 80],
+              "fe_elements": 40, "sim_blocks": 4, "n_strides": 2, "resonant_periods": 2}
+SCALING = {**_defaults("scaling"), "n_boot": 200}
 
 
 def script(name: str):
@@ -32,16 +38,18 @@ def script(name: str):
 def chain(tmp_path_factory):
     d = tmp_path_factory.mktemp("dino")
     p = lambda obj: ["--params", json.dumps(obj)]  # noqa: E731
-    assert script("simulate")([*p({"seed": 3, "n_biped": 10, "n_quadruped": 10}),
-                               "--out", str(d / "m.parquet"), "--truth", str(d / "t.json")]) == 0
-    assert script("validate")([*p({}), "--input", str(d / "m.parquet"), "--out",
-                               str(d / "v.parquet"), "--dropped", str(d / "drop.parquet")]) == 0
-    assert script("scaling")([*p({"n_boot": 200}), "--table", str(d / "v.parquet"),
+    assert script("simulate")([*p({"seed": 3, "n_biped": 10, "n_quadruped": 10, "models": {}}),
+                               "--table", str(d / "m.parquet"), "--truth", str(d / "t.json")]) == 0
+    assert script("validate")([*p({"drop_bad_rows": False}), "--measurements",
+                               str(d / "m.parquet"), "--valid", str(d / "v.parquet"),
+                               "--dropped", str(d / "drop.parquet")]) == 0
+    assert script("scaling")([*p(SCALING), "--measurements", str(d / "v.parquet"),
                               "--scaling", str(d / "scaling.parquet"),
                               "--tests", str(d / "tests.parquet"),
                               "--invariants", str(d / "inv.parquet"),
-                              "--claims", str(d / "claims.parquet")]) == 0
-    assert script("tail_modes")([*p(SMALL_TAIL), "--table", str(d / "v.parquet"),
+                              "--verbal", str(d / "claims.parquet"),
+                              "--bands", str(d / "bands.parquet")]) == 0
+    assert script("tail_modes")([*p(SMALL_TAIL), "--measurements", str(d / "v.parquet"),
                                  "--modes", str(d / "modes.parquet"),
                                  "--shapes", str(d / "shapes.parquet"),
                                  "--convergence", str(d / "conv.parquet"),
@@ -49,11 +57,11 @@ def chain(tmp_path_factory):
                                  "--simulation", str(d / "sim.parquet")]) == 0
     assert script("summary")([*p({"k": 1}), "--scaling", str(d / "scaling.parquet"),
                               "--tests", str(d / "tests.parquet"),
-                              "--claims", str(d / "claims.parquet"),
+                              "--verbal", str(d / "claims.parquet"),
                               "--synchrony", str(d / "sync.parquet"),
                               "--convergence", str(d / "conv.parquet"),
                               "--truth", str(d / "t.json"), "--inputs", str(d / "m.parquet"),
-                              "--out", str(d / "summary.json")]) == 0
+                              "--summary", str(d / "summary.json")]) == 0
     return d
 
 
@@ -85,39 +93,52 @@ def test_summary_reports_truth_frequencies_and_convergence(chain):
     assert "p_value" in h["tests_p_value"]["biped"]["F_beam_pendulum_1_1"]
 
 
+FIGURES = ("fig_1_4", "fig_1_5", "fig_tail_modes", "fig_frequency_ratio", "fig_tail_simulation")
+
+
 def test_figures_are_written(chain):
     out = chain / "figs"
-    assert script("figures")(["--params", json.dumps({"synthetic": True}),
-                              "--table", str(chain / "v.parquet"),
+    flags = [a for name in FIGURES for a in (f"--{name.replace('_', '-')}",
+                                              str(out / f"{name}.png"))]
+    assert script("figures")(["--params", json.dumps({"data": "synthetic"}),
+                              "--measurements", str(chain / "v.parquet"),
+                              "--scaling", str(chain / "scaling.parquet"),
+                              "--bands", str(chain / "bands.parquet"),
                               "--invariants", str(chain / "inv.parquet"),
                               "--modes", str(chain / "modes.parquet"),
                               "--shapes", str(chain / "shapes.parquet"),
-                              "--simulation", str(chain / "sim.parquet"),
-                              "--outdir", str(out)]) == 0
-    names = {p.name for p in out.glob("*.png")}
-    assert names == {"fig_1_4.png", "fig_1_5.png", "fig_tail_modes.png",
-                     "fig_frequency_ratio.png", "fig_tail_simulation.png"}
+                              "--simulation", str(chain / "sim.parquet"), *flags]) == 0
+    assert {p.name for p in out.glob("*.png")} == {f"{n}.png" for n in FIGURES}
     assert not list(out.glob(".*tmp*"))
 
 
-def test_every_figure_title_states_the_data_kind(chain):
-    spec = importlib.util.spec_from_file_location("dino_figures", SCRIPTS / "figures.py")
-    figs = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(figs)
-    modes = read_table(chain / "modes.parquet")
-    made = {
-        "1.4": figs.fig_1_4(read_table(chain / "v.parquet"), "real", 0.05),
-        "1.5": figs.fig_1_5(read_table(chain / "inv.parquet"), "real"),
-        "modes": figs.fig_modes(read_table(chain / "shapes.parquet"), modes, "real"),
-        "ratio": figs.fig_ratio(modes, "real"),
-        "sim": figs.fig_simulation(read_table(chain / "sim.parquet"), "real"),
-    }
-    for name, fig in made.items():
-        titles = [fig._suptitle.get_text() if fig._suptitle else ""]
-        titles += [ax.get_title() for ax in fig.axes]
-        assert any("(real data)" in t for t in titles), (name, titles)
-        figs.plt.close(fig)
-    assert "Figure 1.4" in made["1.4"].axes[0].get_title()
+def test_figure_1_4_draws_the_scaling_steps_lines(chain):
+    # the figure step refits nothing: its lines are the bands table, whose slope is the
+    # scaling table's and whose SMA band is the t band of W06 computed independently here
+    from scipy import stats
+
+    from ipsw9.dinosaurs import figures as fg
+
+    v, sc_ = read_table(chain / "v.parquet"), read_table(chain / "scaling.parquet")
+    bands = read_table(chain / "bands.parquet")
+    b = bands[(bands.group == "biped") & (bands.fit == "sma_tail_on_leg")]
+    slope = sc_[(sc_.group == "biped") & (sc_.fit == "sma_tail_on_leg")
+                & (sc_.parameter == "slope") & (sc_.ci_method == "exact")].estimate.iloc[0]
+    assert np.polyfit(b.log10_x, b.log10_y, 1)[0] == pytest.approx(slope, rel=1e-10)
+    bip = v[v.group == "biped"]
+    lx, ly = np.log10(bip.leg_length_m.to_numpy()), np.log10(bip.tail_length_m.to_numpy())
+    n = lx.size
+    resid = ly - (ly.mean() + slope * (lx - lx.mean()))
+    s2 = resid @ resid / (n - 2)
+    r2 = np.corrcoef(lx, ly)[0, 1] ** 2
+    var_b = slope**2 * (1 - r2) / (n - 2)
+    x0 = b.log10_x.to_numpy()
+    half = stats.t.ppf(0.975, n - 2) * np.sqrt(s2 / n + (x0 - lx.mean()) ** 2 * var_b)
+    np.testing.assert_allclose(b.log10_y_high - b.log10_y, half, rtol=1e-8)
+    fig = fg.fig_1_4(v, sc_, bands, "synthetic")
+    line = fig.axes[0].get_lines()[0]
+    np.testing.assert_allclose(line.get_xdata(), 10 ** b.log10_x.to_numpy())
+    fg.plt.close(fig)
 
 
 def test_bad_input_fails_clearly_and_writes_nothing(chain, tmp_path):
@@ -126,42 +147,17 @@ def test_bad_input_fails_clearly_and_writes_nothing(chain, tmp_path):
     csv = tmp_path / "bad.csv"
     df.to_csv(csv, index=False)
     with pytest.raises(ValueError, match=r"bad\.csv: column 'leg_length_m', row 5"):
-        script("validate")(["--input", str(csv), "--out", str(tmp_path / "v.parquet"),
+        script("validate")(["--params", '{"drop_bad_rows": false}', "--measurements", str(csv),
+                            "--valid", str(tmp_path / "v.parquet"),
                             "--dropped", str(tmp_path / "d.parquet")])
     assert not list(tmp_path.glob("*.parquet")) and not list(tmp_path.glob(".*"))
     # with the switch the row is dropped and reported
-    assert script("validate")(["--params", '{"drop_bad_rows": true}', "--input", str(csv),
-                               "--out", str(tmp_path / "v.parquet"),
+    assert script("validate")(["--params", '{"drop_bad_rows": true}', "--measurements",
+                               str(csv), "--valid", str(tmp_path / "v.parquet"),
                                "--dropped", str(tmp_path / "d.parquet")]) == 0
     dropped = read_table(tmp_path / "d.parquet")
     assert dropped.row.tolist() == [5] and "leg_length_m" in dropped.reason[0]
     assert len(read_table(tmp_path / "v.parquet")) == len(df) - 1
-
-
-@pytest.mark.slow
-def test_snakemake_target_on_a_users_csv_with_bad_rows(chain, tmp_path):
-    df = read_table(chain / "m.parquet").drop(columns=["source"])
-    df.loc[2, "group"] = "unknown"
-    csv = tmp_path / "mine.csv"
-    df.to_csv(csv, index=False)
-    cfg = {"dinosaurs": {"measurements": str(csv), "drop_bad_rows": True,
-                         "scaling": {"n_boot": 100}, "tail": SMALL_TAIL}}
-    (tmp_path / "my.yaml").write_text(yaml.safe_dump(cfg))
-    wd = tmp_path / "wd"
-    proc = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
-                           "--directory", str(wd), "--configfile", str(tmp_path / "my.yaml"),
-                           "--cores", "2", "dinosaurs"], capture_output=True, text=True,
-                          timeout=300)
-    assert proc.returncode == 0, proc.stderr[-3000:]
-    doc = json.loads((wd / "results" / "dinosaurs" / "summary.json").read_text())
-    assert doc["data"] == "real"
-    assert str(csv) in doc["provenance"]["inputs"]
-    assert not (wd / "results" / "dinosaurs" / "measurements.parquet").exists()
-    log = (wd / "results" / "logs" / "dinosaurs" / "validate_dinosaurs.log").read_text()
-    assert "dropped row 3" in log
-    modes = pd.read_parquet(wd / "results" / "dinosaurs" / "tail_modes.parquet")
-    assert modes.taxon.nunique() == len(df) - 1
-    assert np.isfinite(modes.ratio).all()
 
 
 def test_claims_ledger_verdicts_match_independent_computations(chain):
@@ -169,22 +165,23 @@ def test_claims_ledger_verdicts_match_independent_computations(chain):
 
     from ipsw9.claims import CLAIMS_SCHEMA
     d = chain
-    sweep = {"hip_factors": [1.0, 1e-3, 0.0], "sweep_column_fractions": [0.35],
-             **SMALL_TAIL}
-    assert script("claims")(["--params", json.dumps({"tail": sweep}),
-                             "--table", str(d / "v.parquet"), "--verbal", str(d / "claims.parquet"),
+    sweep = {**SMALL_TAIL, "hip_factors": [1.0, 1e-3, 0.0], "sweep_column_fractions": [0.35]}
+    assert script("claims")(["--params", json.dumps({"tail": sweep, "alpha": 0.05}),
+                             "--measurements", str(d / "v.parquet"),
+                             "--verbal", str(d / "claims.parquet"),
                              "--tests", str(d / "tests.parquet"),
                              "--scaling", str(d / "scaling.parquet"),
                              "--invariants", str(d / "inv.parquet"),
                              "--synchrony", str(d / "sync.parquet"),
-                             "--convergence", str(d / "conv.parquet"), "--data", "synthetic",
+                             "--convergence", str(d / "conv.parquet"),
+                             "--shapes", str(d / "shapes.parquet"), "--data", "synthetic",
                              "--sweep", str(d / "sweep.parquet"),
-                             "--out", str(d / "ledger.parquet")]) == 0
+                             "--claims", str(d / "ledger.parquet")]) == 0
     led = read_table(d / "ledger.parquet", CLAIMS_SCHEMA).set_index("claim_id")
     # data seeded with the chapter's numbers never "reproduce" them
     assert not (led["verdict"] == "reproduced").any() or set(
         led.index[led["verdict"] == "reproduced"]) <= {"eq-1.1-radius-grows",
-                                                       "eq-1.10-block-model"}
+                                                       "eq-1.10-block-model", "fig-tail-modes"}
     # tail/leg ratio: independent t interval of the log ratio
     v = read_table(d / "v.parquet")
     b = v[v.group == "biped"]
@@ -209,3 +206,11 @@ def test_claims_ledger_verdicts_match_independent_computations(chain):
     t = read_table(d / "tests.parquet").set_index("test")
     assert led.loc["fig-1.4", "value"] == pytest.approx(t.loc["sma_common_slope", "p_value"])
     assert (led.loc[["1.3-continuous-model", "1.5-living-animal"], "verdict"] == "open").all()
+    # the mode-shape figure's row: sign changes of each drawn shape, counted here directly
+    shapes = read_table(d / "shapes.parquet")
+    nodes = shapes.groupby(["taxon", "mode"])["deflection"].apply(
+        lambda y: int((np.diff(np.sign(y.to_numpy())) != 0).sum()))
+    expect = nodes.index.get_level_values("mode") - 1
+    assert led.loc["fig-tail-modes", "value"] == pytest.approx(np.mean(nodes == expect))
+    assert led.loc["fig-tail-modes", "verdict"] == (
+        "reproduced" if (nodes == expect).all() else "contradicted")

@@ -138,7 +138,7 @@ def test_taxon_modes_and_synchrony_table():
     single = tl.block_modes(tl.TaperedTail(length=5.0, base_radius=0.2).blocks(20), 1)[0][0]
     assert first.loc["c", "frequency_hz"] == pytest.approx(single / (2 * np.pi))
     assert first.loc["c", "leg_frequency_hz"] == pytest.approx(np.sqrt(tl.G / 2.0) / (2 * np.pi))
-    sync = tl.synchrony_tests(modes).set_index(["group", "statistic"])
+    sync = tl.synchrony_tests(modes, band=0.2).set_index(["group", "statistic"])
     geo = np.exp(np.log(first.loc[["a", "b"], "ratio"]).mean())
     assert sync.loc[("biped", "geomean_ratio_mode1"), "estimate"] == pytest.approx(geo)
     assert ("all", "welch_log_ratio_biped_vs_quadruped") in sync.index

@@ -7,6 +7,25 @@ dinosaurs:
     the beam/pendulum invariant (1.1) against the variance-minimising exponents (1.2, Figure 1.5),
     tests of the two mechanisms, and the discrete block model of the tail (1.11) that the workshop
     stopped before simulating: its natural frequencies against the leg-pendulum frequency.
+  figures:
+    fig_1_4:
+      title: "1.4 tail length on leg length, OLS and SMA lines"
+      subcategory: "Scaling laws (1.2)"
+    fig_1_5:
+      title: "1.5 invariant (1.1) against the optimal expression (1.2)"
+      subcategory: "Scaling laws (1.2)"
+    fig_limb_scaling:
+      title: "real limb data: body mass on femur circumference"
+      subcategory: "Scaling laws (1.2)"
+    fig_tail_modes:
+      title: "natural modes of the block model (1.11)"
+      subcategory: "Block model of the tail (1.4)"
+    fig_frequency_ratio:
+      title: "tail frequencies over the leg pendulum"
+      subcategory: "Block model of the tail (1.4)"
+    fig_tail_simulation:
+      title: "tail driven by the hip (nonlinear)"
+      subcategory: "Block model of the tail (1.4)"
 footwear:
   category: "2 Footwear robot"
   title: "Chapter 2 — Force control for the automated footwear testing system"
@@ -14,6 +33,34 @@ footwear:
     The elastic-block feasibility study (Navier equations 2.2-2.3, force response matrix 2.5-2.7
     and its conditioning), Stewart platform paths from three origins (Figures 2.2-2.3), and closed-loop
     force control with a stick/slip contact model and spline path parametrisation (2.5).
+  figures:
+    fig_2_2:
+      title: "2.2 platform origins"
+      subcategory: "Stewart platform (2.3)"
+    fig_2_3:
+      title: "2.3 platform path, kinks and origins"
+      subcategory: "Stewart platform (2.3)"
+    fig_2_4:
+      title: "2.4 elastic block, three bottom cases"
+      subcategory: "Elastic block (2.4)"
+    fig_2_5:
+      title: "2.5 forces barely follow the bottom conditions"
+      subcategory: "Elastic block (2.4)"
+    fig_2_4_convergence:
+      title: "2.4 grid convergence and FE check"
+      subcategory: "Elastic block (2.4)"
+    fig_2_4_cond_sweep:
+      title: "2.4 conditioning against Poisson's ratio"
+      subcategory: "Elastic block (2.4)"
+    fig_2_6_2_7:
+      title: "2.6/2.7 spline parametrisation of the path"
+      subcategory: "Force control (2.2, 2.5)"
+    fig_2_2_force_control:
+      title: "2.2/2.5 force control on the simulated robot"
+      subcategory: "Force control (2.2, 2.5)"
+    fig_2_verdict:
+      title: "what reproduced and what did not"
+      subcategory: "Verdict"
 seismic:
   category: "3 Seismic local spectra"
   title: "Chapter 3 — Seismic image analysis using local spectra"

@@ -14,8 +14,9 @@ import pandas as pd
 
 from ipsw9.claims import Claim, ledger, seeded_verdict
 from ipsw9.dinosaurs.scaling import BEAM_PENDULUM, PUBLISHED_EXPONENTS
+from ipsw9.dinosaurs.tail import mode_nodes
 
-__all__ = ["chapter_claims", "swapped_factor", "synchrony_crossings"]
+__all__ = ["chapter_claims", "mode_shape_claim", "swapped_factor", "synchrony_crossings"]
 
 #: the factors the chapter states for "doubling the tail" (section 1.2): halved, one-eighth.
 STATED_FACTORS = {"biped": 0.5, "quadruped": 1 / 8}
@@ -49,7 +50,7 @@ def _stat(sync: pd.DataFrame, group: str, name: str) -> pd.Series | None:
 def chapter_claims(verbal: pd.DataFrame, tests: pd.DataFrame, scaling: pd.DataFrame,
                    invariants: pd.DataFrame,
                    synchrony: pd.DataFrame, sweep: pd.DataFrame, convergence: pd.DataFrame,
-                   *, data: str, alpha: float = 0.05) -> pd.DataFrame:
+                   shapes: pd.DataFrame, *, data: str, alpha: float) -> pd.DataFrame:
     """The ledger rows of chapter 1 (sections 1.2-1.5, Figures 1.4-1.5, open questions).
 
     Parameters
@@ -61,6 +62,8 @@ def chapter_claims(verbal: pd.DataFrame, tests: pd.DataFrame, scaling: pd.DataFr
     synchrony : :func:`ipsw9.dinosaurs.tail.synchrony_tests` (+ requirements) table.
     sweep : :func:`ipsw9.dinosaurs.tail.synchrony_sweep` table.
     convergence : block model against beta_n^2 / the FE beam.
+    shapes : mode shapes of the representative taxa
+        (:func:`ipsw9.dinosaurs.tail.mode_shape_table`, the tail-modes figure's data).
     data : ``synthetic`` or ``real``.
     """
     rows: list[Claim] = []
@@ -189,6 +192,9 @@ def chapter_claims(verbal: pd.DataFrame, tests: pd.DataFrame, scaling: pd.DataFr
         "reproduced" if worst < 0.01 else "contradicted", data, value=worst,
         n_trials=len(convergence)))
 
+    # ---- the tail-modes figure: cantilever modes (mode k has k - 1 interior nodes)
+    rows.append(mode_shape_claim(shapes, data))
+
     # ---- 1.2 / 1.5: tails tuned for balance, not locomotion (depends on the hip condition)
     rows.append(_synchrony_claim(synchrony, sweep, data))
 
@@ -206,6 +212,30 @@ def chapter_claims(verbal: pd.DataFrame, tests: pd.DataFrame, scaling: pd.DataFr
         "is in the data to compare with.",
         "open", data, n_trials=0))
     return ledger(rows)
+
+
+def mode_shape_claim(shapes: pd.DataFrame, data: str) -> Claim:
+    """Row ``fig-tail-modes``: the block model's modes are a cantilever's (section 1.4).
+
+    Value: the share of the drawn (taxon, mode) shapes whose interior node count is
+    ``mode - 1`` (:func:`ipsw9.dinosaurs.tail.mode_nodes`); ``reproduced`` when all are,
+    ``contradicted`` otherwise.  A property of the model, so synthetic data decide it too.
+    """
+    nodes = mode_nodes(shapes)
+    ok = nodes["nodes"] == nodes["mode"] - 1
+    share = float(ok.mean())
+    bad = nodes[~ok]
+    detail = ("every shape has mode - 1 nodes" if ok.all() else
+              "; ".join(f"{r.taxon} mode {r.mode}: {r.nodes} nodes" for r in bad.itertuples()))
+    return Claim(
+        "fig-tail-modes", "1.4",
+        "The discrete block model behaves as the Euler-Bernoulli beam it discretises: its "
+        "natural modes are those of a beam clamped at the hip and free at the tip.",
+        f"Interior nodes of the {len(nodes)} drawn mode shapes "
+        f"({nodes['taxon'].nunique()} taxa, modes 1-{int(nodes['mode'].max())}) against the "
+        f"cantilever's k - 1: {detail}.  Value is the share that match.",
+        "reproduced" if ok.all() else "contradicted", data, value=share,
+        n_trials=len(nodes))
 
 
 def _synchrony_claim(synchrony: pd.DataFrame, sweep: pd.DataFrame, data: str) -> Claim:

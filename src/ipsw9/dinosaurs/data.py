@@ -73,6 +73,10 @@ MEASUREMENTS = TableSchema(
     unique=("taxon",),
 )
 
+#: Rows dropped by :func:`clean_measurements` (1-based data row, taxon, reasons).
+DROPPED = TableSchema(columns=(Column("row", "int"), Column("taxon", "str", nullable=True),
+                               Column("reason", "str")), allow_extra=False)
+
 log = logging.getLogger("ipsw9.dinosaurs")
 
 

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from ipsw9.dinosaurs.scaling import fit_groups
+from ipsw9.dinosaurs.lines import fit_groups
 from ipsw9.io import Column, TableSchema, read_table
 
 #: Campione & Evans (2012, BMC Biology 10:60): body mass ~ circumference^2.749 in quadrupeds.
@@ -70,8 +70,8 @@ def read_masstimate(path: str | os.PathLike[str]) -> pd.DataFrame:
     }).sort_values(["taxon", "group"], ignore_index=True)
 
 
-def limb_scaling(taxa: pd.DataFrame, *, alpha: float = 0.05, n_boot: int = 2000,
-                 random_state: int | None = 0) -> tuple[pd.DataFrame, pd.DataFrame]:
+def limb_scaling(taxa: pd.DataFrame, *, alpha: float, n_boot: int,
+                 random_state: int | None) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Log-log OLS and SMA lines of body mass on femoral circumference per gait and pooled.
 
     Parameters
@@ -80,7 +80,7 @@ def limb_scaling(taxa: pd.DataFrame, *, alpha: float = 0.05, n_boot: int = 2000,
 
     Returns
     -------
-    (fits, tests) as :func:`ipsw9.dinosaurs.scaling.fit_groups` (``fit`` =
+    (fits, tests) as :func:`ipsw9.dinosaurs.lines.fit_groups` (``fit`` =
     ``<ols|sma>_mass_on_femur``; group ``pooled``: both gaits in one line; group ``all``: the
     between-gait tests), the tests adding
     ``<method>_slope_eq_published`` (slope = 2.749) beside isometry (slope = 3) and the
@@ -94,9 +94,11 @@ def limb_scaling(taxa: pd.DataFrame, *, alpha: float = 0.05, n_boot: int = 2000,
                         n_boot=n_boot, random_state=random_state, isometry=3.0,
                         name="mass_on_femur")
     _, pub = fit_groups(taxa, "femur_circumference_mm", "body_mass_kg", "group", alpha=alpha,
-                        n_boot=0, isometry=PUBLISHED_SLOPE, name="mass_on_femur")
+                        n_boot=0, random_state=None, isometry=PUBLISHED_SLOPE,
+                        name="mass_on_femur")
     _, pub_all = fit_groups(pooled, "femur_circumference_mm", "body_mass_kg", "group",
-                            alpha=alpha, n_boot=0, isometry=PUBLISHED_SLOPE, name="mass_on_femur")
+                            alpha=alpha, n_boot=0, random_state=None,
+                            isometry=PUBLISHED_SLOPE, name="mass_on_femur")
     published = pd.concat([pub, pub_all], ignore_index=True)
     published = published[published["test"].str.contains("isometry")].assign(
         test=lambda d: d["test"].str.replace(r"isometry_slope_eq_.*", "slope_eq_published",

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 from ipsw9.io import Column, TableSchema
 
-_num = {"kind": "float"}
-
 SCALING = TableSchema(columns=(
     Column("group", "str"), Column("fit", "str"), Column("parameter", "str"),
     Column("estimate", "float"), Column("ci_low", "float", nullable=True),
@@ -59,7 +57,8 @@ SIMULATION = TableSchema(columns=(
     Column("taxon", "str"), Column("group", "str"),
     Column("case", "str", allowed=frozenset({"stride_small", "stride_large", "resonant_small",
                                            "resonant_large"})),
-    Column("drive_hz", "float"), Column("t_s", "float"), Column("t_over_period", "float"), Column("hip_yaw_rad", "float"),
+    Column("drive_hz", "float"), Column("t_s", "float"), Column("t_over_period", "float"),
+    Column("hip_yaw_rad", "float"),
     Column("tip_y_m", "float"), Column("tip_y_linear_m", "float"),
 ), allow_extra=False)
 
@@ -69,3 +68,8 @@ SWEEP = TableSchema(columns=(
     Column("column_fraction", "float"), Column("geomean_ratio", "float"), Column("n", "int"),
     Column("asynchronous", "bool"),
 ), allow_extra=False, unique=("group", "hip_factor", "column_fraction"))
+
+BANDS = TableSchema(columns=(
+    Column("group", "str"), Column("fit", "str"), Column("log10_x", "float"),
+    Column("log10_y", "float"), Column("log10_y_low", "float"), Column("log10_y_high", "float"),
+), allow_extra=False)

@@ -39,6 +39,8 @@ same EI(s), rho A(s); it shares nothing with the block discretisation.
 
 from __future__ import annotations
 
+import logging
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -66,6 +68,8 @@ __all__ = [
 ]
 
 G = 9.80665  # m / s^2
+
+log = logging.getLogger(__name__)
 #: First roots of cos(beta) cosh(beta) = -1 (uniform clamped-free beam), as usually tabulated.
 CANTILEVER_BETA = (1.87510, 4.69409, 7.85476)
 
@@ -314,7 +318,7 @@ def _rayleigh_coefficient(tail: BlockTail, damping_ratio: float) -> float:
     return 2.0 * damping_ratio / omega1
 
 
-def simulate_driven(tail: BlockTail, drive: HipDrive, *, damping_ratio: float = 0.05,
+def simulate_driven(tail: BlockTail, drive: HipDrive, *, damping_ratio: float,
                     n_periods: float = 8.0, samples_per_period: int = 40,
                     phi0: np.ndarray | None = None, rtol: float = 1e-7, atol: float = 1e-10,
                     method: str = "BDF") -> DriveResult:
@@ -382,8 +386,7 @@ def chain_energy(tail: BlockTail, phi: np.ndarray, dphi: np.ndarray) -> np.ndarr
     return kin + pot
 
 
-def linear_tip_response(tail: BlockTail, drive: HipDrive, damping_ratio: float = 0.05
-                        ) -> complex:
+def linear_tip_response(tail: BlockTail, drive: HipDrive, damping_ratio: float) -> complex:
     """Complex steady tip displacement [m] of the linearised chain under ``drive``.
 
     Solves ``(K - omega^2 M + i omega c K) Phi = kappa_0 (1 + i omega c) Theta e_0
@@ -403,8 +406,8 @@ def linear_tip_response(tail: BlockTail, drive: HipDrive, damping_ratio: float =
 # ---------------------------------------------------------------------- taxa and synchrony
 
 
-def taxon_modes(table: pd.DataFrame, template: TaperedTail, *, n_blocks: int = 40,
-                n_modes: int = 3, g: float = G) -> tuple[pd.DataFrame, np.ndarray]:
+def taxon_modes(table: pd.DataFrame, template: TaperedTail, *, n_blocks: int,
+                n_modes: int, g: float = G) -> tuple[pd.DataFrame, np.ndarray]:
     """Tail natural frequencies of every taxon against its leg-pendulum frequency.
 
     Each tail is the truncated cone of ``template``'s material with the taxon's
@@ -432,7 +435,7 @@ def taxon_modes(table: pd.DataFrame, template: TaperedTail, *, n_blocks: int = 4
     return out, shapes
 
 
-def synchrony_tests(modes: pd.DataFrame, alpha: float = 0.05, band: float = 0.2
+def synchrony_tests(modes: pd.DataFrame, *, band: float, alpha: float = 0.05
                     ) -> pd.DataFrame:
     """Per group: geometric mean of f_tail,1 / f_leg with a t interval, the share of taxa with
     some tail mode within ``band`` (relative) of the leg frequency, and a Welch t test of
@@ -500,8 +503,8 @@ def synchrony_requirements(modes: pd.DataFrame, template: TaperedTail) -> pd.Dat
 
 
 def synchrony_sweep(table: pd.DataFrame, template: TaperedTail, hip_factors: list[float],
-                    column_fractions: list[float], *, n_blocks: int = 40, g: float = G,
-                    band: float = 0.2) -> pd.DataFrame:
+                    column_fractions: list[float], *, n_blocks: int, band: float,
+                    g: float = G) -> pd.DataFrame:
     """Tail / leg frequency ratio over the hip boundary condition and the bone-column fraction.
 
     Section 1.3.1 leaves the base condition open ("clamped, hinged, or simply supported").  The
@@ -536,4 +539,143 @@ def synchrony_sweep(table: pd.DataFrame, template: TaperedTail, hip_factors: lis
                 rows.append({"group": grp, "hip_factor": float(h), "column_fraction": float(c),
                              "geomean_ratio": r, "n": int((groups == grp).sum()),
                              "asynchronous": bool(abs(np.log(r)) > np.log1p(band))})
+    return pd.DataFrame(rows)
+
+
+# ------------------------------------------------------------- the chapter's computations
+
+
+def tail_material(p: Mapping[str, object]) -> TaperedTail:
+    """The unit tail (L = R_0 = 1) of the ``tail`` config section's material keys.
+
+    Keys (schema ``dinosaurs.tail``): ``tip_fraction, density_kg_m3, e_bone_pa,
+    e_collagen_pa, joint_fraction, column_fraction, rotary_inertia``.
+    """
+    return TaperedTail(
+        length=1.0, base_radius=1.0, tip_fraction=float(p["tip_fraction"]),
+        density=float(p["density_kg_m3"]), e_bone=float(p["e_bone_pa"]),
+        e_collagen=float(p["e_collagen_pa"]), joint_fraction=float(p["joint_fraction"]),
+        column_fraction=float(p["column_fraction"]), rotary_inertia=bool(p["rotary_inertia"]))
+
+
+def convergence_table(template: TaperedTail, ns: Sequence[int], *, n_modes: int,
+                      fe_elements: int) -> pd.DataFrame:
+    """Block-model frequencies against two references, per block count in ``ns``.
+
+    ``uniform``: a uniform Euler-Bernoulli cantilever (no rotary inertia), reference
+    ``beta_n^2`` of ``cos(b) cosh(b) = -1``; ``tapered``: ``template``'s material on a slender
+    tapered tail (R_0 / L = 0.05) against the Hermite finite-element beam of
+    :func:`fe_beam_modes` with ``fe_elements`` elements.  Frequencies are made dimensionless
+    by ``sqrt(EI_0 / (rho A_0))`` (L = 1).
+
+    Returns ``case, n_blocks, mode, block_value, reference_value, reference,
+    relative_error``.
+    """
+    rows = []
+    beta2 = cantilever_beta(n_modes) ** 2
+    uniform = TaperedTail(length=1.0, base_radius=1.0, tip_fraction=1.0,
+                          rotary_inertia=False)
+    scale = np.sqrt(uniform.bending_stiffness(0.0) / uniform.mass_per_length(0.0))
+    tapered = replace(template, length=1.0, base_radius=0.05)
+    fe = fe_beam_modes(tapered, fe_elements, n_modes)
+    fe_scale = np.sqrt(tapered.bending_stiffness(0.0) / tapered.mass_per_length(0.0))
+    for n in ns:
+        om_u = block_modes(uniform.blocks(int(n)), n_modes)[0] / scale
+        om_t = block_modes(tapered.blocks(int(n)), n_modes)[0] / fe_scale
+        for k in range(n_modes):
+            rows.append({"case": "uniform", "n_blocks": int(n), "mode": k + 1,
+                         "block_value": om_u[k], "reference_value": beta2[k],
+                         "reference": "beta_n^2, cos(b)cosh(b) = -1"})
+            rows.append({"case": "tapered", "n_blocks": int(n), "mode": k + 1,
+                         "block_value": om_t[k], "reference_value": fe[k] / fe_scale,
+                         "reference": f"Hermite FE beam, {fe_elements} elements"})
+    out = pd.DataFrame(rows)
+    out["relative_error"] = out["block_value"] / out["reference_value"] - 1
+    return out
+
+
+def representative_taxa(table: pd.DataFrame) -> list[object]:
+    """Index labels of one taxon per group: leg length nearest the group's median (log)."""
+    reps = []
+    for _, sub in table.groupby("group", sort=True):
+        leg = sub["leg_length_m"].to_numpy(dtype=float)
+        reps.append(sub.index[np.argmin(np.abs(np.log(leg / np.median(leg))))])
+    return reps
+
+
+def mode_shape_table(table: pd.DataFrame, shapes: np.ndarray, reps: Sequence[object]
+                     ) -> pd.DataFrame:
+    """Long table of the mode shapes (T, N, n_modes) of :func:`taxon_modes` for the taxa
+    ``reps`` (index labels of ``table``): ``taxon, group, mode, s_over_length, deflection``
+    at the block centres."""
+    n_blocks, n_modes = shapes.shape[1:]
+    s_centres = (np.arange(n_blocks) + 0.5) / n_blocks
+    return pd.concat([pd.DataFrame({"taxon": table.loc[i, "taxon"], "group": table.loc[i, "group"],
+                                    "mode": k + 1, "s_over_length": s_centres,
+                                    "deflection": shapes[table.index.get_loc(i), :, k]})
+                      for i in reps for k in range(n_modes)], ignore_index=True)
+
+
+def drive_cases(table: pd.DataFrame, template: TaperedTail, reps: Sequence[object], *,
+                sim_blocks: int, damping_ratio: float, n_strides: float,
+                resonant_periods: float, yaw_amplitude_rad: float,
+                resonant_yaw_amplitude_rad: float) -> pd.DataFrame:
+    """The hip-driven tail of each representative taxon in four cases (nonlinear, solve_ivp).
+
+    ``stride_small`` / ``stride_large``: driven at the leg-pendulum (stride) frequency with
+    yaw 1e-3 rad (which traces the linear response, transient included) and
+    ``yaw_amplitude_rad`` over ``n_strides`` periods (BDF); ``resonant_small`` /
+    ``resonant_large``: at the tail's own first frequency with 1e-4 rad and
+    ``resonant_yaw_amplitude_rad`` over ``resonant_periods`` (DOP853: see
+    :func:`simulate_driven`), where the linear theory fails.  Each tail has ``sim_blocks``
+    blocks of ``template``'s material and the taxon's length and base radius.
+
+    Returns ``taxon, group, case, drive_hz, t_s, t_over_period, hip_yaw_rad, tip_y_m,
+    tip_y_linear_m`` (the last: the linear steady state of :func:`linear_tip_response`).
+    """
+    sims = []
+    for i in reps:
+        row = table.loc[i]
+        tail = replace(template, length=float(row["tail_length_m"]),
+                       base_radius=float(row["tail_radius_m"])).blocks(sim_blocks)
+        f_leg = float(leg_pendulum_frequency(row["leg_length_m"]))
+        f_tail = float(block_modes(tail, 1)[0][0] / (2 * np.pi))
+        cases = (("stride_small", f_leg, 1e-3, "BDF", n_strides),
+                 ("stride_large", f_leg, yaw_amplitude_rad, "BDF", n_strides),
+                 ("resonant_small", f_tail, 1e-4, "DOP853", resonant_periods),
+                 ("resonant_large", f_tail, resonant_yaw_amplitude_rad, "DOP853",
+                  resonant_periods))
+        for label, f_drive, amp, method, periods in cases:
+            drive = HipDrive(frequency_hz=f_drive, yaw_amplitude=amp)
+            res = simulate_driven(tail, drive, damping_ratio=damping_ratio, method=method,
+                                  n_periods=periods)
+            lin = linear_tip_response(tail, drive, damping_ratio)
+            om = 2 * np.pi * f_drive
+            sims.append(pd.DataFrame({
+                "taxon": row["taxon"], "group": row["group"], "case": label,
+                "drive_hz": f_drive, "t_s": res.t, "t_over_period": res.t * f_drive,
+                "hip_yaw_rad": res.hip_yaw, "tip_y_m": res.tip_y,
+                "tip_y_linear_m": np.imag(lin * np.exp(1j * om * res.t)),
+            }))
+            log.info("%s (%s) %s: driven at %.3g Hz, yaw %.3g rad: steady tip amplitude %.4g m "
+                     "(linear %.4g m), %d RHS evaluations", row["taxon"], row["group"], label,
+                     f_drive, amp, res.steady_amplitude(1, f_drive), abs(lin), res.nfev)
+    return pd.concat(sims, ignore_index=True)
+
+
+def mode_nodes(shapes: pd.DataFrame, rel_tol: float = 1e-6) -> pd.DataFrame:
+    """Interior nodes (sign changes along the tail) of each mode shape of
+    :func:`mode_shape_table`: ``taxon, group, mode, nodes``.  Deflections below ``rel_tol``
+    of the shape's largest are skipped (a node that falls on a block centre counts once).
+
+    A clamped-free Euler-Bernoulli beam -- tapered or not, a Sturm-Liouville problem -- has
+    exactly ``k - 1`` interior nodes in its k-th mode; so does a discrete chain of positive
+    masses and springs (a Jacobi-matrix oscillation property).
+    """
+    rows = []
+    for (taxon, group, mode), part in shapes.groupby(["taxon", "group", "mode"], sort=True):
+        d = part.sort_values("s_over_length")["deflection"].to_numpy()
+        d = d[np.abs(d) > rel_tol * np.abs(d).max()]
+        rows.append({"taxon": taxon, "group": group, "mode": int(mode),
+                     "nodes": int(np.sum(np.sign(d[1:]) != np.sign(d[:-1])))})
     return pd.DataFrame(rows)

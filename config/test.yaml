@@ -7,8 +7,9 @@ dinosaurs:
          n_strides: 4, resonant_periods: 4}
 
 footwear:
-  path: {samples: 41}
-  elastic: {n: 16, convergence_grids: [16, 32, 64], fe_grids: [16, 32], readings_n: 16}
+  simulate: {samples: 41}
+  elastic: {n: 16, convergence_grids: [16, 32, 64], fe_grids: [16, 32], readings_n: 16,
+            incompressible_n: 16, locking_check_n: 16}
   sweep: {count: 5, n: 16}
   stewart: {waypoints: 6, steps_per_segment: 8, inverse_check_poses: 50,
             waypoint_sweep: [6, 11, 21]}

@@ -17,9 +17,9 @@ from ipsw9.io import write_table
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     params_arg(ap)
-    ap.add_argument("--elastic", required=True, help="the elastic section of the config (JSON)",
-                    type=json.loads)
-    ap.add_argument("--out", required=True)
+    ap.add_argument("--elastic", required=True, type=json.loads,
+                    help="the elastic section of the config (JSON): mu and the amplitudes")
+    ap.add_argument("--table", required=True, help="cond_sweep.parquet")
     args = ap.parse_args(argv)
     log = configure_logging()
     p, e = args.params, args.elastic
@@ -27,15 +27,15 @@ def main(argv: list[str] | None = None) -> int:
     if p["nu_max"] > 0.45:
         log.warning("nu_max %.3f > 0.45: the FD scheme is far from grid-converged near "
                     "incompressibility and overstates cond(A) there (at nu = 0.499: 287 at "
-                    "n = 32, 52 at n = 256); the bilinear finite elements (23 at n = 32) are no "
-                    "reference there either: fully integrated Q1 elements lock volumetrically "
-                    "as nu -> 0.5", p["nu_max"])
+                    "n = 32, 52 at n = 256); fully integrated bilinear elements lock there; the "
+                    "locking-free (B-bar) values are in elastic_block.json 'incompressible'",
+                    p["nu_max"])
     sw = poisson_sweep(nu, p["n"], e["mu"], e["a"], e["b"], e["c"])
     df = pd.DataFrame({"nu": sw["nu"], "lam": sw["lam"], "mu": np.full(len(nu), e["mu"]),
                        "mu_over_lam": np.where(np.isfinite(sw["mu_over_lam"]),
                                                sw["mu_over_lam"], np.nan),
                        "cond": sw["cond"]})
-    write_table(df, args.out, SWEEP_SCHEMA)
+    write_table(df, args.table, SWEEP_SCHEMA)
     log.info("cond from %.2f to %.2f over nu in [%.2f, %.2f]", df["cond"].min(),
              df["cond"].max(), nu[0], nu[-1])
     return 0

@@ -3,32 +3,29 @@
 from __future__ import annotations
 
 import argparse
-import json
-from pathlib import Path
 
 import numpy as np
 
-from ipsw9.cli import configure_logging
+from ipsw9.cli import configure_logging, params_arg
+from ipsw9.footwear.tables import SWEEP_SCHEMA
 from ipsw9.footwear.verdict import verdicts
-from ipsw9.io import read_table
+from ipsw9.io import read_json, read_table
 from ipsw9.provenance import write_summary
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--config", required=True, type=json.loads)
+    params_arg(ap)
     ap.add_argument("--path", required=True)
     ap.add_argument("--elastic", required=True)
     ap.add_argument("--sweep", required=True)
     ap.add_argument("--stewart", required=True)
     ap.add_argument("--force", required=True)
-    ap.add_argument("--out", required=True)
+    ap.add_argument("--summary", required=True)
     args = ap.parse_args(argv)
     log = configure_logging()
-    el = json.loads(Path(args.elastic).read_text())
-    st = json.loads(Path(args.stewart).read_text())
-    fc = json.loads(Path(args.force).read_text())
-    sw = read_table(args.sweep)
+    el, st, fc = (read_json(p) for p in (args.elastic, args.stewart, args.force))
+    sw = read_table(args.sweep, SWEEP_SCHEMA)
     gc = el["grid_convergence"]
     headline = {
         "cond_A_fd": {"n": el["standard"]["n"], "value": el["standard"]["cond"]},
@@ -54,9 +51,9 @@ def main(argv: list[str] | None = None) -> int:
         } for case, res in fc["cases"].items()},
         "verdicts": verdicts(el, st, fc),
     }
-    write_summary(args.out, headline, chapter="footwear", inputs=[args.path],
-                  config=args.config, synthetic=args.config.get("path_file") is None)
-    log.info("summary written: %s", args.out)
+    write_summary(args.summary, headline, chapter="footwear", inputs=[args.path],
+                  config=args.params, synthetic=args.params["path_file"] is None)
+    log.info("summary written: %s", args.summary)
     return 0
 
 

@@ -50,11 +50,16 @@ def _inputs(iterations, friction_irr, dn, dt):
                                                    "lame": "printed", "sign": 1.0}]},
           "figure_2_5": {"relative_force_change": 0.01, "relative_bc_change": 0.5}}
     st = {"max_origin_difference_mm": 0.001, "waypoints": 11, "max_kink_deg": 5.0,
-          "waypoint_density": []}
+          "waypoint_density": [], "origins": [[0, 0], [0.05, 0], [0, 0.05]],
+          "fk_ik_max_error": 1e-15, "waypoint_density_exponent": -2.0}
     newton = [{"converged": True, "iterations": k} for k in iterations]
     case = {"probes": [{"irreversibility_max_percent": 1.0, "cond": 50.0}], "newton": newton,
             "optimisers": {}}
-    fc = {"cases": {"slip": case, "no_slip": {**case, "probes": [
+    fc = {"n_params": 34, "spline_reproduction_max_error": {"x": 0.01, "z": 0.2},
+          "path_range": {"x": 8.0, "z": 60.0},
+          "spline": {"locality": {"variable": 2, "knot": 14, "moved": 3.0, "max_change": 3.0,
+                                  "share_near": 0.97, "other_variables_change": 0.0}},
+          "cases": {"slip": case, "no_slip": {**case, "probes": [
         {"irreversibility_max_percent": 0.0, "cond": 40.0}]}},
           "friction_sweep": [{"friction": f, "max_irreversibility_percent": v}
                              for f, v in friction_irr]}
@@ -88,3 +93,85 @@ def test_verdicts_follow_the_model_outcomes():
     assert led.loc["2.1-slip-mismatch", "verdict"] == "contradicted"
     assert led.loc["2.6-closed-loop", "verdict"] == "reproduced"
     assert led.loc["2.6-resurface", "verdict"] == "reproduced"
+
+
+def _figure_rows(**changes):
+    from ipsw9.footwear.claims import figure_claims
+
+    _, st, fc, _ = _inputs([3], [(0.1, 1.0)], 0.0, 0.0)
+    for key, value in changes.items():
+        where, name = key.split("__")
+        if where == "locality":
+            fc["spline"]["locality"][name] = value
+        elif where == "st":
+            st[name] = value
+        else:
+            fc[where][name] = value
+    return {c.claim_id: c for c in figure_claims(st, fc, data="real")}
+
+
+def test_figure_2_2_verdict_follows_the_origin_difference():
+    assert _figure_rows()["fig-2.2"].verdict == "reproduced"    # 1e-3 mm >> 1e-9 mm round-off
+    # origins that change nothing beyond round-off: the figure's claim fails
+    assert _figure_rows(st__max_origin_difference_mm=1e-10)["fig-2.2"].verdict == "contradicted"
+
+
+def test_figure_2_6_verdict_follows_the_reproduction_error():
+    row = _figure_rows()["fig-2.6"]
+    assert row.verdict == "reproduced" and row.value == pytest.approx(0.2 / 60.0)
+    bad = _figure_rows(spline_reproduction_max_error__x=1.0)["fig-2.6"]  # 12.5 % of 8 mm
+    assert bad.verdict == "contradicted" and bad.value == pytest.approx(1 / 8)
+    from ipsw9.footwear.claims import figure_claims
+
+    _, st, fc, _ = _inputs([3], [(0.1, 1.0)], 0.0, 0.0)
+    synthetic = {c.claim_id: c for c in figure_claims(st, fc, data="synthetic")}
+    assert synthetic["fig-2.6"].verdict == "not_testable"  # not the chapter's human data
+
+
+def test_figure_2_7_verdict_follows_the_locality():
+    assert _figure_rows()["fig-2.7"].verdict == "reproduced"
+    assert _figure_rows(locality__share_near=0.6)["fig-2.7"].verdict == "contradicted"
+    assert _figure_rows(locality__other_variables_change=0.1)["fig-2.7"].verdict == \
+        "contradicted"
+
+
+def test_spline_locality_of_the_default_parametrisation():
+    # independent: a not-a-knot cubic spline through the z knots with one value moved, its
+    # change computed directly
+    from scipy.interpolate import CubicSpline
+
+    from ipsw9.footwear.path import DEFAULT_KNOTS, SplinePath, heel_toe_path, spline_locality
+
+    sp = SplinePath.with_counts(DEFAULT_KNOTS)
+    s = np.linspace(0, 1, 101)
+    p = sp.fit(s, heel_toe_path(s))
+    loc = spline_locality(sp, p)
+    k = sp.knots[2]
+    bump = np.zeros(len(k))
+    bump[len(k) // 2] = 3.0
+    t = np.linspace(0, 1, 400)
+    d = CubicSpline(k, bump)(t)
+    near = (t >= k[len(k) // 2 - 2]) & (t <= k[len(k) // 2 + 2])
+    assert loc["share_near"] == pytest.approx((d[near] ** 2).sum() / (d**2).sum())
+    assert loc["max_change"] == pytest.approx(np.abs(d).max())
+    assert loc["other_variables_change"] == 0.0
+    assert loc["share_near"] > 0.9
+
+
+def _inc(cond_bbar, error_bbar=(0.001, 0.001)):
+    return {"nu": [0.3, 0.4999], "lam": [1.0, 2500.0], "n": 16, "check_n": 16,
+            "cond_q1": [22.8, 18.2], "cond_bbar": list(cond_bbar), "error_q1": [0.002, 0.9],
+            "error_bbar": list(error_bbar)}
+
+
+def test_incompressible_verdict_follows_the_locking_free_values():
+    from ipsw9.footwear.claims import incompressible_claim
+
+    row = incompressible_claim(_inc([22.8, 25.8]), data="synthetic")
+    assert row.verdict == "contradicted"          # factor 1.13: barely depends on nu
+    assert (row.value, row.ci_low, row.ci_high) == (25.8, 22.8, 25.8)
+    assert "18.2" in row.evidence                 # the locked value is shown beside
+    assert incompressible_claim(_inc([22.8, 60.0]), data="synthetic").verdict == "reproduced"
+    # a B-bar that fails its closed-form check decides nothing
+    assert incompressible_claim(_inc([22.8, 25.8], (0.001, 0.2)),
+                                data="synthetic").verdict == "open"

@@ -162,3 +162,75 @@ def test_chapter_condition_number_is_not_reproduced_by_two_independent_solvers()
     assert 20 < cond_fe < 26
     assert abs(fe[1, 0]) > 10 * abs(CHAPTER_A[1, 0])
     assert cond_fe < CHAPTER_COND / 5
+
+
+# -- the incompressible limit: B-bar (selective reduced integration) against full Q1 --------
+def _lam(nu, mu=0.5):
+    return float(lame_from_poisson(np.array(nu), mu))
+
+
+def test_bbar_does_not_lock_on_the_divergence_free_closed_form():
+    from ipsw9.footwear.elastic_block import fe_locking_error
+
+    err = {(el, nu): fe_locking_error(16, _lam(nu), 0.5, el)
+           for el in ("q1", "bbar") for nu in (0.3, 0.4999)}
+    assert err[("q1", 0.4999)] > 0.5                       # locked: the field barely moves
+    assert err[("q1", 0.4999)] > 100 * err[("q1", 0.3)]
+    assert err[("bbar", 0.4999)] < 0.01
+    assert err[("bbar", 0.4999)] == pytest.approx(err[("bbar", 0.3)], rel=0.05)  # lam-free
+    # and converges at second order, whatever the Poisson's ratio
+    fine = fe_locking_error(32, _lam(0.4999), 0.5, "bbar")
+    assert 3.0 < err[("bbar", 0.4999)] / fine < 5.0
+
+
+def test_the_closed_form_is_a_solution_of_the_navier_equations():
+    # independent of the FE code, by finite differences: the field is divergence free (so the
+    # lam terms of (2.2)-(2.3) vanish for any lam) and mu lap(u) + f = 0
+    from ipsw9.footwear.elastic_block import divergence_free_solution
+
+    h, mu = 1e-3, 0.5
+    rng = np.random.default_rng(0)
+    for x0, y0 in rng.uniform(0.05, 0.95, (5, 2)):
+        def field(x, y):
+            return np.array(divergence_free_solution(x, y, mu)[:2])
+        div = ((field(x0 + h, y0) - field(x0 - h, y0))[0]
+               + (field(x0, y0 + h) - field(x0, y0 - h))[1]) / (2 * h)
+        lap = (field(x0 + h, y0) + field(x0 - h, y0) + field(x0, y0 + h) + field(x0, y0 - h)
+               - 4 * field(x0, y0)) / h**2
+        f = np.array(divergence_free_solution(x0, y0, mu)[2:])
+        assert abs(div) < 1e-4
+        np.testing.assert_allclose(mu * lap + f, 0.0, atol=1e-3)
+
+
+@pytest.mark.parametrize("element", ["q1", "bbar"])
+def test_both_elements_pass_the_patch_test_near_incompressibility(element):
+    # a linear displacement on the boundary gives the same linear field inside, exactly
+    import scipy.sparse.linalg as spla
+
+    from ipsw9.footwear.elastic_block import fe_stiffness
+
+    n, lam = 6, _lam(0.4999)
+    K = fe_stiffness(n, lam, 0.5, element)
+    X, Y = np.meshgrid(np.linspace(0, 1, n + 1), np.linspace(0, 1, n + 1))
+    x, y = X.ravel(), Y.ravel()
+    exact = np.empty(2 * x.size)
+    exact[0::2], exact[1::2] = 0.01 + 0.2 * x - 0.1 * y, -0.03 + 0.05 * x + 0.3 * y
+    edge = np.repeat((x == 0) | (x == 1) | (y == 0) | (y == 1), 2)
+    free = np.flatnonzero(~edge)
+    u = exact.copy()
+    u[free] = spla.spsolve(K[free][:, free].tocsc(),
+                           -(K[free][:, np.flatnonzero(edge)] @ exact[edge]))
+    np.testing.assert_allclose(u, exact, atol=1e-9)
+
+
+def test_bbar_equals_q1_without_a_volumetric_part_and_its_cond_converges_as_nu_to_half():
+    A_q1, _ = fe_force_response_matrix(12, 0.0, 0.5, element="q1")
+    A_bb, _ = fe_force_response_matrix(12, 0.0, 0.5, element="bbar")
+    np.testing.assert_allclose(A_bb, A_q1, rtol=1e-12)
+    from ipsw9.footwear.elastic_block import incompressible_study
+
+    coarse = incompressible_study([0.4999], 16, 0.5, 0.5, 0.5, 0.5, check_n=8)
+    fine = incompressible_study([0.4999], 48, 0.5, 0.5, 0.5, 0.5, check_n=8)
+    # B-bar's cond is grid-converged to a few per cent; the locked Q1 value is far off it
+    assert coarse["cond_bbar"][0] == pytest.approx(fine["cond_bbar"][0], rel=0.05)
+    assert abs(coarse["cond_q1"][0] / fine["cond_bbar"][0] - 1) > 0.15

@@ -26,14 +26,16 @@ def _script(name: str):
 
 
 PATH_PARAMS = {"duration_s": 0.25, "samples": 21, "amplitude": 1.0, "heel_toe_length": 0.2}
-ELASTIC = {"n": 8, "lam": 1.0, "mu": 0.5, "a": 0.5, "b": 0.5, "c": 0.5}
+ELASTIC = {"n": 8, "lam": 1.0, "mu": 0.5, "a": 0.5, "b": 0.5, "c": 0.5,
+           "convergence_grids": [8, 16, 32], "fe_grids": [8, 16], "readings_n": 8,
+           "incompressible_nu": [0.3, 0.4999], "incompressible_n": 8, "locking_check_n": 8}
 
 
 @pytest.fixture()
 def human_path(tmp_path: Path) -> Path:
     out = tmp_path / "path.parquet"
-    assert _script("simulate_path").main(["--params", json.dumps(PATH_PARAMS), "--out",
-                                          str(out), "--truth", str(tmp_path / "truth.json")]) == 0
+    assert _script("simulate").main(["--params", json.dumps(PATH_PARAMS), "--table",
+                                     str(out), "--truth", str(tmp_path / "truth.json")]) == 0
     return out
 
 
@@ -71,7 +73,7 @@ def test_stewart_step_outputs(tmp_path: Path, human_path: Path):
               "waypoint_sweep": [5, 9]}
     out, js = tmp_path / "st.parquet", tmp_path / "st.json"
     assert _script("stewart_paths").main(["--params", json.dumps(params), "--path",
-                                          str(human_path), "--out", str(out),
+                                          str(human_path), "--table", str(out),
                                           "--json", str(js)]) == 0
     df = read_table(out, STEWART_SCHEMA)
     assert set(df["origin"]) == {"central", "origin_1", "origin_2"}
@@ -89,14 +91,16 @@ def test_force_step_outputs_and_leaves_nothing_on_bad_input(tmp_path: Path, huma
               "max_runs": 20, "optimisers": ["nelder-mead"], "error_levels": [0.1],
               "seed": 0, "friction_sweep": [0.1, 1.0]}
     out, js = tmp_path / "fc.parquet", tmp_path / "fc.json"
-    args = ["--params", json.dumps(params), "--elastic", json.dumps(ELASTIC),
-            "--out", str(out), "--json", str(js)]
+    elastic = tmp_path / "elastic_block.json"
+    elastic.write_text(json.dumps({"shear_to_compression_stiffness": 0.2}))
+    args = ["--params", json.dumps(params), "--elastic", str(elastic),
+            "--table", str(out), "--json", str(js)]
     assert _script("force_control").main([*args, "--path", str(human_path)]) == 0
     df = read_table(out, FORCE_SCHEMA)
     assert set(df["study"]) == {"run", "probe", "newton", "optimiser", "friction_sweep"}
     doc = json.loads(js.read_text())
     assert doc["cases"]["no_slip"]["probes"][0]["irreversibility_max_percent"] == 0.0
-    assert 0.1 < doc["shear_ratio_from_elastic_block"] < 0.3
+    assert doc["shear_ratio_from_elastic_block"] == 0.2  # read from the elastic block's output
     sweep = doc["friction_sweep"]
     assert sweep[0]["mean_slipping_fraction"] >= sweep[1]["mean_slipping_fraction"]
     bad = pd.read_parquet(human_path)
@@ -105,6 +109,26 @@ def test_force_step_outputs_and_leaves_nothing_on_bad_input(tmp_path: Path, huma
     bad.to_parquet(f)
     out2 = tmp_path / "fc2.parquet"
     with pytest.raises(ValueError, match="column 'x'"):
-        _script("force_control").main([*args[:-4], "--out", str(out2), "--json",
+        _script("force_control").main([*args[:-4], "--table", str(out2), "--json",
                                        str(tmp_path / "fc2.json"), "--path", str(f)])
     assert not out2.exists() and not list(tmp_path.glob(".fc2*"))
+
+
+def test_elastic_block_output_is_byte_identical_and_timings_go_apart(tmp_path: Path):
+    # issue #13 item 10: elastic_block.json carries no wall-clock time, so two runs write the
+    # same bytes; the seconds live in the timing file
+    outs = []
+    for k in range(2):
+        js, tm = tmp_path / f"e{k}.json", tmp_path / f"t{k}.json"
+        assert _script("elastic_block").main(["--params", json.dumps(ELASTIC), "--json",
+                                              str(js), "--timing", str(tm)]) == 0
+        outs.append(js.read_bytes())
+        timing = json.loads(tm.read_text())
+        assert timing["seconds_total"] > 0
+        assert len(timing["grid_convergence"]["seconds"]) == 3
+    assert outs[0] == outs[1]
+    assert b"seconds" not in outs[0]
+    doc = json.loads(outs[0])
+    assert doc["parameters"] == ELASTIC
+    inc = doc["incompressible"]
+    assert inc["nu"] == [0.3, 0.4999] and len(inc["cond_bbar"]) == 2

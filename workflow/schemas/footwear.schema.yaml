@@ -15,7 +15,8 @@ properties:
     type: ["string", "null"]
     default: null
     x-input-file: true
-  path:
+  simulate:
+    description: the seeded generator of the synthetic heel-toe path (rule simulate_footwear)
     type: object
     additionalProperties: false
     default: {}
@@ -46,6 +47,18 @@ properties:
         minItems: 1
         default: [50, 100, 200]
       readings_n: {type: integer, minimum: 4, maximum: 5000, default: 50}
+      incompressible_nu:
+        description: >
+          Poisson's ratios (plane strain, < 0.5) at which cond(A) is computed by bilinear finite
+          elements fully integrated (they lock volumetrically as nu -> 0.5) and with B-bar
+          (selective reduced integration, locking free)
+        type: array
+        items: {type: number, minimum: -0.99, exclusiveMaximum: 0.5}
+        minItems: 1
+        maxItems: 50
+        default: [0.3, 0.45, 0.49, 0.499, 0.4999]
+      incompressible_n: {type: integer, minimum: 2, maximum: 1000, default: 50, description: FE elements per side of the incompressible study}
+      locking_check_n: {type: integer, minimum: 2, maximum: 1000, default: 32, description: FE elements per side of the closed-form locking check}
   sweep:
     type: object
     additionalProperties: false

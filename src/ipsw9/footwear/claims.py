@@ -24,7 +24,7 @@ import pandas as pd
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from ipsw9.claims import Claim, ledger
+from ipsw9.claims import Claim, ledger, seeded_verdict
 from ipsw9.footwear.elastic_block import (
     CHAPTER_A,
     CHAPTER_COND,
@@ -35,8 +35,20 @@ from ipsw9.footwear.elastic_block import (
 )
 from ipsw9.footwear.verdict import verdicts
 
-__all__ = ["CHAPTER_GRID", "chapter_claims", "equilibrated_cond", "gauss_seidel_force_response",
-           "reference_point_conditioning"]
+__all__ = ["CHAPTER_GRID", "LOCAL_SHARE", "LOCKING_FREE_ERROR", "REPRODUCTION_TOLERANCE",
+           "chapter_claims", "equilibrated_cond", "figure_claims", "gauss_seidel_force_response",
+           "incompressible_claim", "reference_point_conditioning"]
+
+#: Figure 2.6: "reproduced reasonably well" = spline error below this share of each variable's
+#: range over the contact.
+REPRODUCTION_TOLERANCE = 0.05
+#: Figure 2.7: a change of one control point counts as local when this share of it (squared
+#: 2-norm over time) falls within the two knot intervals either side of the point.
+LOCAL_SHARE = 0.9
+#: a locking-free element keeps the closed-form check's error below this at every nu.
+LOCKING_FREE_ERROR = 0.01
+#: cond(A) "depends on the material" when it changes by more than this factor over nu.
+MATERIAL_FACTOR = 1.5
 
 #: the chapter's "50 x 50 grid" (intervals per side)
 CHAPTER_GRID = 50
@@ -211,6 +223,10 @@ def chapter_claims(elastic: Mapping[str, Any], stewart: Mapping[str, Any],
             "reproduced" if falls else "contradicted", data, value=float(irr[-1]),
             n_trials=len(sweep)))
 
+    rows += figure_claims(stewart, force, data=data)
+    if "incompressible" in elastic:
+        rows.append(incompressible_claim(elastic["incompressible"], data=data))
+
     # ---- what the chapter leaves open
     rows.append(Claim(
         "2.6-path-conditioning", "2.5, 2.6",
@@ -219,3 +235,92 @@ def chapter_claims(elastic: Mapping[str, Any], stewart: Mapping[str, Any],
         "of the AFTS's 34-parameter map is not measured: it needs the machine.",
         "open", data, n_trials=0))
     return ledger(rows)
+
+
+def figure_claims(stewart: Mapping[str, Any], force: Mapping[str, Any], *, data: str
+                  ) -> list[Claim]:
+    """Rows of Figures 2.2, 2.6 and 2.7 from the Stewart and force-control documents.
+
+    ``fig-2.2``: the three origins of Figure 2.2 give different executed trajectories --
+    ``reproduced`` when the largest difference between origins exceeds a thousand times the
+    kinematics' round-off (the forward/inverse kinematics' largest error), ``contradicted``
+    otherwise.  ``fig-2.6``: 34 control points reproduce the position curves -- spline error
+    below :data:`REPRODUCTION_TOLERANCE` of every variable's range (``not_testable`` on the
+    synthetic path).  ``fig-2.7``: moving one control point changes the path locally -- at
+    least :data:`LOCAL_SHARE` of the change within two knot intervals of it and no other
+    variable moved (a property of the parametrisation, decided on any path).
+    """
+    rows = []
+    md = float(stewart["max_origin_difference_mm"])
+    floor = 1e3 * float(stewart["fk_ik_max_error"]) * 1e3  # m -> mm
+    slope = stewart.get("waypoint_density_exponent")
+    dens = (f"; it scales as (waypoints - 1)^{slope:.2f}, an effect of moving the legs "
+            "linearly between waypoints" if slope is not None else "")
+    rows.append(Claim(
+        "fig-2.2", "2.3",
+        "The platform follows a different trajectory depending on the origin of its "
+        "coordinate system (Figure 2.2's three origins).",
+        f"The same waypoints executed from the {len(stewart['origins'])} origins: executed paths "
+        f"differ by up to {md:.2g} mm at {stewart['waypoints']} waypoints, against a "
+        f"kinematics round-off of {floor / 1e3:.1g} mm{dens}.",
+        "reproduced" if md > floor else "contradicted", data, value=md,
+        n_trials=len(stewart["origins"]) - 1))
+
+    err, rng = force["spline_reproduction_max_error"], force["path_range"]
+    rel = {k: float(err[k]) / float(rng[k]) if float(rng[k]) > 0 else 0.0 for k in err}
+    worst = max(rel, key=rel.get)
+    ok = all(v < REPRODUCTION_TOLERANCE for v in rel.values())
+    rows.append(Claim(
+        "fig-2.6", "2.5",
+        f"The six position variables of a heel-toe contact are reproduced reasonably well by "
+        f"cubic splines through {force['n_params']} points.",
+        f"Spline through {force['n_params']} control points against the {data} path: largest "
+        f"error {100 * rel[worst]:.2g}% of the variable's range ({worst}); rule: below "
+        f"{100 * REPRODUCTION_TOLERANCE:g}% for every variable.",
+        seeded_verdict("reproduced" if ok else "contradicted", data), data,
+        value=rel[worst], n_trials=len(rel)))
+
+    loc = force["spline"]["locality"]
+    unit = "mm" if loc["variable"] < 3 else "deg"
+    local = loc["share_near"] >= LOCAL_SHARE and loc["other_variables_change"] == 0.0
+    rows.append(Claim(
+        "fig-2.7", "2.5",
+        "Varying one control point varies the path (Figure 2.7): the path parameters act "
+        "locally and independently.",
+        f"Moving the middle {['x', 'y', 'z', 'roll', 'pitch', 'yaw'][loc['variable']]} point "
+        f"by {loc['moved']:g} {unit} changes the path by up to {loc['max_change']:.2g} {unit}, "
+        f"{100 * loc['share_near']:.1f}% of the change within two knot intervals of it; other "
+        f"variables move {loc['other_variables_change']:.1g} (value: the share).",
+        "reproduced" if local else "contradicted", data, value=float(loc["share_near"])))
+    return rows
+
+
+def incompressible_claim(inc: Mapping[str, Any], *, data: str) -> Claim:
+    """Row ``2.4-incompressible``: does cond(A) depend on the unknown material, up to an
+    incompressible sole?  From :func:`ipsw9.footwear.elastic_block.incompressible_study`.
+
+    The locking-free (B-bar) values decide: ``reproduced`` when they change by more than
+    ``MATERIAL_FACTOR`` over the Poisson's ratios studied, ``contradicted`` when not; ``open``
+    when B-bar fails its closed-form check (no trustworthy value).  The locked Q1 values are
+    shown beside them.  Value: B-bar cond at the largest nu; interval: B-bar's range.
+    """
+    nu = np.asarray(inc["nu"], float)
+    bbar, q1 = np.asarray(inc["cond_bbar"], float), np.asarray(inc["cond_q1"], float)
+    eb, eq = np.asarray(inc["error_bbar"], float), np.asarray(inc["error_q1"], float)
+    k = int(np.argmax(nu))
+    verified = bool(np.all(eb < LOCKING_FREE_ERROR))
+    spread = float(bbar.max() / bbar.min())
+    verdict = ("open" if not verified else
+               "reproduced" if spread > MATERIAL_FACTOR else "contradicted")
+    pairs = ", ".join(f"nu {v:g}: {b:.1f} vs {q:.1f}" for v, b, q in zip(nu, bbar, q1))
+    return Claim(
+        "2.4-incompressible", "2.4",
+        "The results depend on the shoe's unknown Lamé constants; the nearly incompressible "
+        "sole (nu -> 0.5) is where the fully integrated bilinear element cited before locks.",
+        f"cond(A) by locking-free B-bar vs locked Q1 elements ({inc['n']} x {inc['n']}): "
+        f"{pairs}.  B-bar verified on a divergence-free closed-form solution "
+        f"({inc['check_n']} x {inc['check_n']}): error at most {100 * eb.max():.2g}% at every "
+        f"nu, Q1 {100 * eq[k]:.2g}% at nu = {nu[k]:g}; B-bar cond changes by a factor "
+        f"{spread:.2f} (rule: > {MATERIAL_FACTOR:g} = depends on the material).",
+        verdict, data, value=float(bbar[k]), ci_low=float(bbar.min()),
+        ci_high=float(bbar.max()), n_trials=len(nu))

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import itertools
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
 
@@ -356,17 +357,29 @@ def grid_convergence(ns: list[int], lam: float = 1.0, mu: float = 0.5, a: float 
 
 
 # -- independent check: bilinear finite elements --------------------------------------------
-def _q1_element_stiffness(lam: float, mu: float) -> np.ndarray:
-    """8x8 plane-strain Q1 stiffness of a square element (2x2 Gauss; independent of its size).
+Element = Literal["q1", "bbar"]
+ELEMENTS = ("q1", "bbar")
 
-    Local node order (0,0), (1,0), (1,1), (0,1); dofs ``(u, v)`` interleaved.
+
+def _q1_element_stiffness(lam: float, mu: float, element: Element = "q1") -> np.ndarray:
+    """8x8 plane-strain stiffness of a square bilinear element (independent of its size).
+
+    Local node order (0,0), (1,0), (1,1), (0,1); dofs ``(u, v)`` interleaved.  The material
+    matrix splits as ``D = lam m m^T + mu diag(2, 2, 1)`` (``m = (1, 1, 0)``): ``element="q1"``
+    integrates both parts with 2x2 Gauss points (full integration, which locks volumetrically as
+    ``nu -> 1/2``: the element cannot deform at constant volume except in a few modes);
+    ``"bbar"`` integrates the volumetric ``lam`` part at the centroid only (selective reduced
+    integration, identical for a parallelogram to the B-bar element with the element-mean
+    dilatation of Hughes 1980, i.e. the mixed Q1/P0 element), which does not lock.
     """
-    D = np.array([[lam + 2 * mu, lam, 0.0], [lam, lam + 2 * mu, 0.0], [0.0, 0.0, mu]])
+    if element not in ELEMENTS:
+        raise ValueError(f"element must be one of {ELEMENTS}, got {element!r}")
+    D_dev = mu * np.diag([2.0, 2.0, 1.0])
+    D_vol = lam * np.outer([1.0, 1.0, 0.0], [1.0, 1.0, 0.0])
     xi_n = np.array([-1.0, 1.0, 1.0, -1.0])
     eta_n = np.array([-1.0, -1.0, 1.0, 1.0])
-    g = 1.0 / np.sqrt(3.0)
-    Ke = np.zeros((8, 8))
-    for xi, eta in itertools.product((-g, g), (-g, g)):
+
+    def strain(xi: float, eta: float) -> np.ndarray:
         # derivatives w.r.t. physical x, y for an element of side h: dN/dx = dN/dxi * 2/h;
         # with the Jacobian determinant h^2/4 the h cancels, so use h = 2 (reference square).
         dNx = 0.25 * xi_n * (1 + eta * eta_n)
@@ -374,29 +387,53 @@ def _q1_element_stiffness(lam: float, mu: float) -> np.ndarray:
         B = np.zeros((3, 8))
         B[0, 0::2], B[1, 1::2] = dNx, dNy
         B[2, 0::2], B[2, 1::2] = dNy, dNx
-        Ke += B.T @ D @ B
+        return B
+
+    g = 1.0 / np.sqrt(3.0)
+    Ke = np.zeros((8, 8))
+    for xi, eta in itertools.product((-g, g), (-g, g)):
+        B = strain(xi, eta)
+        Ke += B.T @ (D_dev + (D_vol if element == "q1" else 0.0)) @ B
+    if element == "bbar":
+        B0 = strain(0.0, 0.0)
+        Ke += 4.0 * B0.T @ D_vol @ B0  # one point, weight = area of the reference square
     return Ke
 
 
-def fe_force_response_matrix(n: int = 50, lam: float = 1.0, mu: float = 0.5, a: float = 0.5,
-                             b: float = 0.5, c: float = 0.5) -> tuple[np.ndarray, float]:
-    """Same ``A`` as :func:`force_response_matrix` by bilinear finite elements on ``n x n``
-    squares, with the top forces as nodal reactions ``R = (K U)_top`` (no derivative of the
-    solution is taken, so this check shares no discretisation with the FD scheme).
-
-    Side tractions vanish naturally (standard condition only).  Returns ``(A, cond)``.
-    """
-    n1 = n + 1
-    Ke = _q1_element_stiffness(lam, mu)
+def _element_dofs(n: int) -> np.ndarray:
+    """(n^2, 8) global dofs of each square element, local node order of the element matrix."""
     ei, ej = np.meshgrid(np.arange(n), np.arange(n))
     ei, ej = ei.ravel(), ej.ravel()
     nodes = np.stack([_node(n, ei, ej), _node(n, ei + 1, ej), _node(n, ei + 1, ej + 1),
                       _node(n, ei, ej + 1)], axis=1)              # (ne, 4)
-    dofs = np.stack([2 * nodes, 2 * nodes + 1], axis=2).reshape(-1, 8)  # (ne, 8)
+    return np.stack([2 * nodes, 2 * nodes + 1], axis=2).reshape(-1, 8)  # (ne, 8)
+
+
+def fe_stiffness(n: int, lam: float, mu: float, element: Element = "q1") -> sp.csr_matrix:
+    """Assembled stiffness of the unit block on ``n x n`` square elements, ``(2 (n+1)^2,)^2``
+    (dofs interleaved per node ``k = j (n+1) + i`` as in :class:`NavierFD`)."""
+    n1 = n + 1
+    Ke = _q1_element_stiffness(lam, mu, element)
+    dofs = _element_dofs(n)
     r = np.repeat(dofs, 8, axis=1).ravel()
     cidx = np.tile(dofs, (1, 8)).ravel()
-    K = sp.coo_matrix((np.tile(Ke.ravel(), len(dofs)), (r, cidx)),
-                      shape=(2 * n1 * n1,) * 2).tocsr()
+    return sp.coo_matrix((np.tile(Ke.ravel(), len(dofs)), (r, cidx)),
+                         shape=(2 * n1 * n1,) * 2).tocsr()
+
+
+def fe_force_response_matrix(n: int = 50, lam: float = 1.0, mu: float = 0.5, a: float = 0.5,
+                             b: float = 0.5, c: float = 0.5, *, element: Element = "q1"
+                             ) -> tuple[np.ndarray, float]:
+    """Same ``A`` as :func:`force_response_matrix` by bilinear finite elements on ``n x n``
+    squares, with the top forces as nodal reactions ``R = (K U)_top`` (no derivative of the
+    solution is taken, so this check shares no discretisation with the FD scheme).
+
+    ``element``: ``"q1"`` full integration (locks as ``nu -> 1/2``) or ``"bbar"`` (locking
+    free; see :func:`_q1_element_stiffness`).  Side tractions vanish naturally (standard
+    condition only).  Returns ``(A, cond)``.
+    """
+    n1 = n + 1
+    K = fe_stiffness(n, lam, mu, element)
     x = np.linspace(0.0, 1.0, n1)
     i = np.arange(n1)
     bot, top = _node(n, i, np.zeros_like(i)), _node(n, i, np.full_like(i, n))
@@ -416,6 +453,81 @@ def fe_force_response_matrix(n: int = 50, lam: float = 1.0, mu: float = 0.5, a: 
     Rx, Ry = R[:n1], R[n1:]
     A = np.vstack([Ry.sum(axis=0), Rx.sum(axis=0), x @ Ry])
     return A, cond2(A)
+
+
+def divergence_free_solution(x: np.ndarray, y: np.ndarray, mu: float
+                             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A closed-form solution of the Navier equations (2.2)-(2.3) for any ``lam``.
+
+    Stream function ``psi = sin^2(pi x) sin^2(pi y)``: ``u = psi_y``, ``v = -psi_x`` vanish on
+    the whole boundary of the unit square and ``div (u, v) = 0``, so the body force that makes it
+    a solution, ``f = -mu lap(u, v)``, does not depend on ``lam``: the same field solves the
+    problem at every Poisson's ratio up to incompressibility -- the standard test of volumetric
+    locking.  Returns ``(u, v, f_x, f_y)`` at the points ``(x, y)``.
+    """
+    pi = np.pi
+    u = pi * np.sin(pi * x) ** 2 * np.sin(2 * pi * y)
+    v = -pi * np.sin(2 * pi * x) * np.sin(pi * y) ** 2
+    fx = -2 * mu * pi**3 * np.sin(2 * pi * y) * (2 * np.cos(2 * pi * x) - 1)
+    fy = 2 * mu * pi**3 * np.sin(2 * pi * x) * (2 * np.cos(2 * pi * y) - 1)
+    return u, v, fx, fy
+
+
+def fe_locking_error(n: int, lam: float, mu: float, element: Element) -> float:
+    """Relative nodal error ``max |U_h - U| / max |U|`` of the bilinear element on ``n x n``
+    squares for :func:`divergence_free_solution` (clamped boundary, consistent body load by
+    3x3 Gauss quadrature).  Locking shows as an error that grows with ``lam / mu`` at fixed
+    ``n``; a locking-free element keeps an ``O(h^2)`` error independent of ``lam``."""
+    n1, h = n + 1, 1.0 / n
+    K = fe_stiffness(n, lam, mu, element)
+    gx, gw = np.polynomial.legendre.leggauss(3)
+    XI, ETA = np.meshgrid(gx, gx)
+    W = np.outer(gw, gw).ravel()
+    xi, eta = XI.ravel(), ETA.ravel()
+    N = 0.25 * np.stack([(1 - xi) * (1 - eta), (1 + xi) * (1 - eta), (1 + xi) * (1 + eta),
+                         (1 - xi) * (1 + eta)], axis=1)               # (9, 4)
+    ei, ej = np.meshgrid(np.arange(n), np.arange(n))
+    xg = (ei.ravel()[:, None] + (xi[None, :] + 1) / 2) * h            # (ne, 9)
+    yg = (ej.ravel()[:, None] + (eta[None, :] + 1) / 2) * h
+    _, _, fx, fy = divergence_free_solution(xg, yg, mu)
+    jac = h * h / 4
+    load = np.zeros(2 * n1 * n1)
+    dofs = _element_dofs(n)
+    np.add.at(load, dofs[:, 0::2], (fx * W) @ N * jac)
+    np.add.at(load, dofs[:, 1::2], (fy * W) @ N * jac)
+    X, Y = np.meshgrid(np.linspace(0, 1, n1), np.linspace(0, 1, n1))
+    ue, ve, _, _ = divergence_free_solution(X.ravel(), Y.ravel(), mu)
+    exact = np.empty(2 * n1 * n1)
+    exact[0::2], exact[1::2] = ue, ve
+    boundary = (X.ravel() == 0) | (X.ravel() == 1) | (Y.ravel() == 0) | (Y.ravel() == 1)
+    fixed = np.flatnonzero(np.repeat(boundary, 2))
+    free = np.setdiff1d(np.arange(2 * n1 * n1), fixed)
+    U = np.zeros_like(exact)
+    U[free] = spla.spsolve(K[free][:, free].tocsc(), load[free])
+    return float(np.abs(U - exact).max() / np.abs(exact).max())
+
+
+def incompressible_study(nus: Sequence[float], n: int, mu: float, a: float, b: float,
+                         c: float, *, check_n: int) -> dict[str, object]:
+    """``cond(A)`` of the bilinear FE block as the shoe becomes incompressible (``nu -> 1/2``),
+    fully integrated (locks) beside B-bar (locking free), on ``n x n`` elements at fixed ``mu``;
+    with the locking check of :func:`fe_locking_error` on ``check_n x check_n`` elements at
+    the same Poisson's ratios.
+
+    Returns ``{"nu", "lam", "n", "cond_q1", "cond_bbar", "A_q1", "A_bbar", "check_n",
+    "error_q1", "error_bbar"}`` (lists over ``nus``).
+    """
+    nus = [float(v) for v in nus]
+    lam = lame_from_poisson(np.asarray(nus), mu)
+    out: dict[str, list] = {k: [] for k in ("cond_q1", "cond_bbar", "A_q1", "A_bbar",
+                                             "error_q1", "error_bbar")}
+    for lv in lam:
+        for el in ELEMENTS:
+            A, cnd = fe_force_response_matrix(n, float(lv), mu, a, b, c, element=el)
+            out[f"A_{el}"].append(A)
+            out[f"cond_{el}"].append(cnd)
+            out[f"error_{el}"].append(fe_locking_error(check_n, float(lv), mu, el))
+    return {"nu": nus, "lam": lam.tolist(), "n": int(n), "check_n": int(check_n), **out}
 
 
 # -- conditioning against the unknown shoe parameters ----------------------------------------
@@ -478,3 +590,131 @@ def chapter_readings(n: int = 50, lam: float = 1.0, mu: float = 0.5, a: float = 
                             "cond": cond2(A), "A": A})
     out.sort(key=lambda r: r["rel_distance"])  # type: ignore[arg-type,return-value]
     return out
+
+
+# -- Figure 2.5 and Figure 2.4's fields -------------------------------------------------------
+def figure_2_5_paths(A_unit: np.ndarray, q0: np.ndarray, count: int = 41) -> dict[str, object]:
+    """Figure 2.5: two families of bottom conditions whose forces barely differ.
+
+    ``A_unit`` is ``A`` per unit amplitude (columns divided by ``q0 = (c, a, b)``).  Along
+    ``s in [0, 1]`` one family keeps ``q0``; the other moves by ``s`` times the right singular
+    vector of ``A_unit`` with the smallest singular value (sign: largest component positive),
+    scaled so the change in the bottom condition is half of ``|q0|`` at ``s = 1``.  Returns the
+    two families (``q_base``, ``q_varied`` (count, 3)), their forces (``F_base``, ``F_varied``),
+    the relative changes at ``s = 1`` and the direction and singular values.
+    """
+    _, sv, Vt = np.linalg.svd(A_unit)
+    v = Vt[-1] * np.sign(Vt[-1][np.argmax(np.abs(Vt[-1]))])
+    s = np.linspace(0.0, 1.0, count)
+    step = 0.5 * np.linalg.norm(q0)
+    q1 = np.tile(q0, (count, 1))
+    q2 = q0 + np.outer(s * step, v)
+    F1, F2 = q1 @ A_unit.T, q2 @ A_unit.T
+    dq = np.linalg.norm(q2 - q1, axis=1)
+    dF = np.linalg.norm(F2 - F1, axis=1)
+    return {"s": s, "q_base": q1, "q_varied": q2, "F_base": F1, "F_varied": F2,
+            "relative_bc_change": float(dq[-1] / np.linalg.norm(q0)),
+            "relative_force_change": float(dF[-1] / np.linalg.norm(F1[-1])),
+            "direction_cab": v, "singular_values_unit": sv}
+
+
+def block_fields(lam: float, mu: float, a: float, b: float, c: float, n: int = 20
+                 ) -> dict[str, object]:
+    """Coarse displacement fields of the three cases (Figure 2.4), ``u[j][i]``, ``v[j][i]``."""
+    sols = NavierFD(n, lam, mu).solve_cases(a, b, c)
+    return {"n": n, "cases": list(CASES), "u": [s.u for s in sols], "v": [s.v for s in sols]}
+
+
+# -- the chapter's study ------------------------------------------------------------------------
+def elastic_block_study(*, n: int, lam: float, mu: float, a: float, b: float, c: float,
+                        convergence_grids: Sequence[int], fe_grids: Sequence[int],
+                        readings_n: int, incompressible_nu: Sequence[float],
+                        incompressible_n: int, locking_check_n: int) -> tuple[dict[str, object], dict[str, object]]:
+    """Section 2.4 end to end (the keys of the ``footwear.elastic`` config section).
+
+    ``A`` and ``cond(A)`` by finite differences on the chapter's grid (standard and literal
+    side condition), the grid study with Richardson extrapolation, bilinear finite elements
+    (reactions; reciprocity), every reading of the printed ``A``, Figure 2.5's construction,
+    Figure 2.4's fields, the shoe's stiffness ratio for the force-control model (finest FE
+    grid) and the incompressible limit (:func:`incompressible_study` on ``incompressible_n``
+    elements a side, locking check on ``locking_check_n``).
+
+    Returns ``(doc, timing)``: ``doc`` is deterministic (the same bytes every run);
+    ``timing`` holds the wall-clock seconds (grid study per grid, and the total).
+    """
+    t0 = time.perf_counter()
+    A, cond = force_response_matrix(n, lam, mu, a, b, c)
+    A_lit, cond_lit = force_response_matrix(n, lam, mu, a, b, c, side="literal")
+    conv = grid_convergence(list(convergence_grids), lam, mu, a, b, c)
+    fe = {}
+    for k in fe_grids:
+        Af, cf = fe_force_response_matrix(k, lam, mu, a, b, c)
+        K = reciprocity_matrix(Af)
+        fe[str(k)] = {"A": Af, "cond": cf, "reciprocity_defect": float(np.abs(K - K.T).max())}
+    fine_n = max(fe_grids)
+    fe_fine = fe[str(fine_n)]["A"]
+    readings = chapter_readings(readings_n, lam, mu, a, b, c)
+    by_cond = sorted(readings, key=lambda r: abs(np.log(r["cond"] / CHAPTER_COND)))
+    K_rich = reciprocity_matrix(conv.richardson)
+    K_fine = reciprocity_matrix(fe_fine)
+    amp = np.array([c, a, b])
+    doc = {
+        "parameters": {"n": n, "lam": lam, "mu": mu, "a": a, "b": b, "c": c,
+                       "convergence_grids": list(convergence_grids), "fe_grids": list(fe_grids),
+                       "readings_n": readings_n, "incompressible_nu": list(incompressible_nu),
+                       "incompressible_n": incompressible_n, "locking_check_n": locking_check_n},
+        "rows": list(FORCES), "columns": list(CASES),
+        "chapter": {"A": CHAPTER_A, "cond_printed": CHAPTER_COND,
+                    "cond_of_printed_A": cond2(CHAPTER_A)},
+        "standard": {"n": n, "A": A, "cond": cond},
+        "literal_side_condition": {"n": n, "A": A_lit, "cond": cond_lit},
+        "grid_convergence": {
+            "n": conv.ns, "A": conv.A, "cond": conv.cond,
+            "observed_order": conv.order, "richardson_A": conv.richardson,
+            "richardson_cond": conv.richardson_cond,
+            "finest_grid_error_estimate": conv.error_estimate,
+            "observed_order_spread": conv.order_spread,
+        },
+        "finite_elements": fe,
+        "chapter_vs_richardson": {
+            "ratio": CHAPTER_A / np.where(np.abs(conv.richardson) > 1e-9, conv.richardson,
+                                          np.nan),
+            "rel_distance": float(np.linalg.norm(conv.richardson - CHAPTER_A)
+                                  / np.linalg.norm(CHAPTER_A)),
+            "rel_distance_best_sign": float(min(
+                np.linalg.norm(sg * conv.richardson - CHAPTER_A) for sg in (1, -1))
+                / np.linalg.norm(CHAPTER_A)),
+        },
+        "fd_richardson_vs_fe_max_rel_diff": float(
+            np.max(np.abs(conv.richardson - fe_fine)[np.abs(fe_fine) > 0.05]
+                   / np.abs(fe_fine)[np.abs(fe_fine) > 0.05])),
+        "checks": {
+            "mirror_F_x_compression": float(A[1, 1]),
+            "mirror_F_y_shear": float(A[0, 0]),
+            "mirror_M_minus_half_F_y_compression": float(A[2, 1] - A[0, 1] / 2),
+            "reciprocity_defect_fd_n": float(np.abs(reciprocity_matrix(A)
+                                                    - reciprocity_matrix(A).T).max()),
+            "reciprocity_defect_fd_richardson": float(np.abs(K_rich - K_rich.T).max()),
+            "shear_force_over_mu_c": float(-conv.richardson[1, 0] / (mu * c)),
+            "compression_force_bounds": [4 * mu * (lam + mu) / (lam + 2 * mu) * a,
+                                         (lam + 2 * mu) * a],
+            "compression_force": float(-conv.richardson[0, 1]),
+            "chapter_compression_force": float(CHAPTER_A[0, 1]),
+        },
+        # k_t / k_n of the force-control sole: shear over compression stiffness of the block
+        # (finest FE grid), read by the force-control step
+        "shear_to_compression_stiffness": float(K_fine[0, 0] / K_fine[1, 1] * (a / c)),
+        "shear_to_compression_stiffness_grid": fine_n,
+        "readings": {
+            "count": len(readings),
+            "closest_A": readings[:8],
+            "closest_cond": by_cond[:5],
+        },
+        "figure_2_5": figure_2_5_paths(conv.richardson / amp[None, :], amp),
+        "figure_2_4_fields": block_fields(lam, mu, a, b, c),
+        "incompressible": incompressible_study(incompressible_nu, incompressible_n, mu, a, b,
+                                               c, check_n=locking_check_n),
+    }
+    timing = {"grid_convergence": {"n": conv.ns, "seconds": conv.seconds},
+              "seconds_total": time.perf_counter() - t0}
+    return doc, timing

@@ -18,13 +18,19 @@ The load cell reports ``(F_x, F_y, F_z, M_x, M_y, M_z)`` on the foot (N, N m) ab
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import logging
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+import pandas as pd
+from scipy.interpolate import CubicSpline
 from scipy.optimize import minimize
 
-from ipsw9.footwear.stewart import rotation
+from ipsw9.footwear.path import UNIT_SCALE, SplinePath, spline_locality
+from ipsw9.footwear.stewart import POSE, rotation
+
+log = logging.getLogger(__name__)
 
 FORCE = ("F_x", "F_y", "F_z", "M_x", "M_y", "M_z")
 
@@ -290,3 +296,158 @@ def optimise_path(counter: RunCounter, p0: np.ndarray, method: str, max_runs: in
     else:
         raise ValueError(f"unknown method {method!r} (use 'nelder-mead' or 'powell')")
     return np.asarray(res.x)
+
+
+def _rows(study: str, case: str, label: str, quantity: str, values: np.ndarray) -> pd.DataFrame:
+    v = np.atleast_1d(np.asarray(values, dtype=float)).ravel()
+    return pd.DataFrame({"study": study, "case": case, "label": label,
+                         "index": np.arange(len(v)), "quantity": quantity, "value": v})
+
+
+def force_control_study(human: pd.DataFrame, *, shear_ratio: float, friction: float,
+                        k_normal: float, nx: int, ny: int, samples: int,
+                        probe_points: Sequence[float], probe_step_mm: float,
+                        friction_sweep: Sequence[float], newton_offset: Sequence[float],
+                        newton_tol: float, newton_max_iter: int, knots: Sequence[int],
+                        start_sigma: float, max_runs: int, optimisers: Sequence[str],
+                        error_levels: Sequence[float], seed: int
+                        ) -> tuple[pd.DataFrame, dict[str, object]]:
+    """Sections 2.2 and 2.5 on the simulated robot, with and without slip.
+
+    ``human``: the movement path (``t`` and the six pose columns), resampled to ``samples``
+    steps of the contact phase.  Per case (``slip`` at ``friction``; ``no_slip``): the load
+    cell along the path; at each of ``probe_points`` the Jacobian (2.1) probed with
+    ``probe_step_mm`` moves and its irreversibility, and Broyden / full Newton force control
+    from a pose offset by ``newton_offset`` (mm, deg); the spline path of ``knots`` control
+    points per variable fitted to the path and each of ``optimisers`` driving a seeded start
+    (``start_sigma``) to the path's forces within ``max_runs`` runs.  Then the friction sweep
+    (the chapter's resurfacing remedy) and the spline's locality (Figure 2.7).  The sole's
+    ``k_t / k_n`` is ``shear_ratio`` (the elastic block's, section 2.4).
+
+    Returns ``(table, doc)``: the long table of :data:`ipsw9.footwear.tables.FORCE_SCHEMA`
+    and the JSON document of the step.
+    """
+    P = {"friction": friction, "k_normal": k_normal, "nx": nx, "ny": ny, "samples": samples,
+         "probe_points": list(probe_points), "probe_step_mm": probe_step_mm,
+         "friction_sweep": list(friction_sweep), "newton_offset": list(newton_offset),
+         "newton_tol": newton_tol, "newton_max_iter": newton_max_iter, "knots": list(knots),
+         "start_sigma": start_sigma, "max_runs": max_runs, "optimisers": list(optimisers),
+         "error_levels": list(error_levels), "seed": seed}
+    ratio = float(shear_ratio)
+    t = human["t"].to_numpy()
+    s = np.linspace(0.0, 1.0, int(P["samples"]))
+    path = CubicSpline((t - t[0]) / (t[-1] - t[0]), human[list(POSE)].to_numpy(), axis=0)(s)
+    spline = SplinePath.with_counts(tuple(P["knots"]))
+    truth = spline.fit(s, path)
+    rng = np.random.default_rng(P["seed"])
+    p0 = truth + rng.normal(0.0, P["start_sigma"], truth.size)
+    offset = np.asarray(P["newton_offset"], dtype=float) * UNIT_SCALE
+
+    frames: list[pd.DataFrame] = []
+    doc: dict[str, object] = {"shear_ratio_from_elastic_block": ratio, "parameters": P,
+                              "n_params": spline.n_params,
+                              "spline_reproduction_max_error": dict(zip(
+                                  POSE, np.abs(spline.evaluate(truth, s) - path).max(axis=0)
+                                  / UNIT_SCALE)),
+                              "path_range": dict(zip(POSE, np.ptp(path, axis=0) / UNIT_SCALE)),
+                              "cases": {}}
+    for case, friction in (("slip", float(P["friction"])), ("no_slip", np.inf)):
+        def model(friction: float = friction) -> SoleContact:
+            return SoleContact(nx=P["nx"], ny=P["ny"], k_normal=P["k_normal"],
+                               shear_ratio=ratio, friction=friction)
+
+        m = model()
+        F_ref = m.run(path)
+        for j, f in enumerate(FORCE):
+            frames.append(_rows("run", case, "human_path", f, F_ref[:, j]))
+        res: dict[str, object] = {"friction": friction, "peak_F_z": float(F_ref[:, 2].max())}
+
+        probes, newtons = [], []
+        for frac in P["probe_points"]:
+            k = round(frac * (len(s) - 1))
+            label = f"s={frac:g}"
+            m.reset()
+            for q in path[: k + 1]:
+                m.step(q)
+            slipping = float(m.slipping.sum() / max(m.in_contact.sum(), 1))
+            pr = probe_jacobian(m, path[k], P["probe_step_mm"] * 1e-3)
+            irr = pr.irreversibility()
+            frames += [_rows("probe", case, label, "singular_value", pr.singular_values),
+                       _rows("probe", case, label, "irreversibility_max_by_variable",
+                             np.nanmax(np.nan_to_num(irr, nan=0.0), axis=1))]
+            probes.append({"s": frac, "cond": pr.cond, "slipping_fraction": slipping,
+                           "singular_values_N_per_mm": pr.singular_values / 1e3,
+                           "irreversibility_max_percent": float(np.nanmax(irr) * 100)})
+            # Newton/Broyden: arrive at a perturbed pose along the path, drive to the forces
+            # the human path gives there
+            start = path[k] + offset
+            rec: dict[str, object] = {"s": frac}
+            for broyden in (True, False):
+                m.reset()
+                for q in path[:k]:
+                    m.step(q)
+                m.move(path[k - 1], start, 4)
+                nr = newton_force_control(m, start, F_ref[k], tol=P["newton_tol"],
+                                          max_iter=P["newton_max_iter"], broyden=broyden)
+                if broyden:
+                    frames.append(_rows("newton", case, label, "relative_residual",
+                                        nr.rel_residual))
+                    rec |= {"converged": nr.converged, "iterations": len(nr.rel_residual) - 1,
+                            "moves": nr.moves,
+                            "final_relative_residual": float(nr.rel_residual[-1]),
+                            "pose_error_mm_deg": (nr.poses[-1] - path[k]) / UNIT_SCALE}
+                else:
+                    rec["full_newton"] = {"converged": nr.converged,
+                                          "iterations": len(nr.rel_residual) - 1,
+                                          "moves": nr.moves,
+                                          "final_relative_residual": float(nr.rel_residual[-1])}
+            newtons.append(rec)
+        res["probes"], res["newton"] = probes, newtons
+
+        m = model()
+        target = m.run(spline.evaluate(truth, s))
+        opt = {}
+        for method in P["optimisers"]:
+            counter = RunCounter(m, lambda q: spline.evaluate(q, s), target)
+            optimise_path(counter, p0, method, int(P["max_runs"]), scale=P["start_sigma"])
+            best = np.minimum.accumulate(np.asarray(counter.history))
+            frames.append(_rows("optimiser", case, method, "best_relative_error", best))
+            opt[method] = {"runs": len(counter.history), "start_error": counter.history[0],
+                           "best_error": float(best[-1]),
+                           "runs_to": {f"{lv:g}": counter.runs_to(lv)
+                                       for lv in P["error_levels"]}}
+            log.info("%s %s: %d runs, error %.3g -> %.3g, runs to levels %s", case, method,
+                     len(counter.history), counter.history[0], best[-1],
+                     opt[method]["runs_to"])
+        res["optimisers"] = opt
+        doc["cases"][case] = res  # type: ignore[index]
+
+    # the chapter's remedy, a new platform surface: irreversibility and conditioning against
+    # the friction coefficient, probed at the same path points
+    sweep = []
+    for mu_f in P["friction_sweep"]:
+        m = SoleContact(nx=P["nx"], ny=P["ny"], k_normal=P["k_normal"], shear_ratio=ratio,
+                        friction=float(mu_f))
+        irr, conds, slips = [], [], []
+        for frac in P["probe_points"]:
+            k = round(frac * (len(s) - 1))
+            m.reset()
+            for q in path[: k + 1]:
+                m.step(q)
+            slips.append(float(m.slipping.sum() / max(m.in_contact.sum(), 1)))
+            pr = probe_jacobian(m, path[k], P["probe_step_mm"] * 1e-3)
+            irr.append(float(np.nanmax(pr.irreversibility()) * 100))
+            conds.append(pr.cond)
+        sweep.append({"friction": float(mu_f), "max_irreversibility_percent": max(irr),
+                      "max_cond": max(conds), "mean_slipping_fraction": float(np.mean(slips))})
+        for q_name, val in (("max_irreversibility_percent", max(irr)),
+                            ("max_cond", max(conds)),
+                            ("mean_slipping_fraction", float(np.mean(slips)))):
+            frames.append(_rows("friction_sweep", "slip", f"mu={mu_f:g}", q_name,
+                                np.array([val])))
+    doc["friction_sweep"] = sweep
+    log.info("friction sweep: %s", sweep)
+
+    doc["spline"] = {"knots": [k.tolist() for k in spline.knots], "control_points": truth,
+                     "locality": spline_locality(spline, truth)}
+    return pd.concat(frames, ignore_index=True), doc

@@ -102,3 +102,31 @@ class SplinePath:
 
     def labels(self) -> list[str]:
         return [f"{POSE[j]}_{i}" for j, k in enumerate(self.knots) for i in range(len(k))]
+
+
+def spline_locality(spline: SplinePath, params: np.ndarray, variable: int = 2,
+                    moved: float = 3.0, points: int = 400) -> dict[str, float | int]:
+    """How local a change of one control point is (Figure 2.7): move the middle control point
+    of ``variable`` (0-5; default z) by ``moved`` scaled units (mm or degrees) and measure the
+    change of the spline path over ``points`` times in [0, 1].
+
+    Returns ``knot`` (the parameter's index in ``params``), ``moved``, ``max_change`` (scaled
+    units), ``share_near`` -- the share of the change's squared 2-norm over the time grid that
+    falls within the two knot intervals either side of the moved point -- and
+    ``other_variables_change`` (max change of the other five variables; 0 for independent
+    splines).
+    """
+    knots = spline.knots[variable]
+    mid = len(knots) // 2
+    index = int(sum(len(k) for k in spline.knots[:variable]) + mid)
+    varied = np.asarray(params, dtype=float).copy()
+    varied[index] += moved
+    s = np.linspace(0.0, 1.0, points)
+    d = (spline.evaluate(varied, s) - spline.evaluate(params, s)) / UNIT_SCALE
+    lo, hi = knots[max(mid - 2, 0)], knots[min(mid + 2, len(knots) - 1)]
+    near = (s >= lo) & (s <= hi)
+    dz = d[:, variable]
+    return {"variable": int(variable), "knot": index, "moved": float(moved),
+            "max_change": float(np.abs(dz).max()),
+            "share_near": float((dz[near] ** 2).sum() / (dz**2).sum()),
+            "other_variables_change": float(np.abs(np.delete(d, variable, axis=1)).max())}

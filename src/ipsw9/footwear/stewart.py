@@ -16,11 +16,17 @@ waypoints, where all actuators start and stop together (linear in leg-length spa
 
 from __future__ import annotations
 
+import logging
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
 
 import numpy as np
+import pandas as pd
+from scipy.interpolate import CubicSpline
 
 POSE = ("x", "y", "z", "roll", "pitch", "yaw")
+
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -227,3 +233,89 @@ def origin_study(waypoints: np.ndarray, origins: list[tuple[float, float]],
     legs = np.stack([L for _, _, L in out])
     return {"s": out[0][0], "paths": paths, "legs": legs,
             "max_diff": np.max(np.abs(paths - paths[:1]), axis=1)}
+
+
+def stewart_study(human: pd.DataFrame, *, geometry: Mapping[str, float],
+                  origins: Sequence[Sequence[float]], waypoints: int, steps_per_segment: int,
+                  waypoint_sweep: Sequence[int], inverse_check_poses: int, seed: int
+                  ) -> tuple[pd.DataFrame, dict[str, object]]:
+    """Section 2.3: the movement path ``human`` executed through ``waypoints`` waypoints with
+    legs linear in between (``steps_per_segment`` steps), from each platform origin.
+
+    Returns ``(table, doc)``: per origin and step the executed and intended pose and the leg
+    lengths (:data:`ipsw9.footwear.tables.STEWART_SCHEMA`), and the JSON document: origin
+    differences, kinks at waypoints, rate jumps, the origin effect against ``waypoint_sweep``
+    and an exact-inverse check over ``inverse_check_poses`` seeded random poses.
+    """
+    p = {"geometry": dict(geometry), "origins": [list(o) for o in origins],
+         "waypoints": waypoints, "steps_per_segment": steps_per_segment,
+         "waypoint_sweep": list(waypoint_sweep), "inverse_check_poses": inverse_check_poses,
+         "seed": seed}
+    geom = StewartGeometry(**p["geometry"])
+    t = human["t"].to_numpy()
+    smooth = CubicSpline(t, human[list(POSE)].to_numpy(), axis=0)
+    tw = np.linspace(t[0], t[-1], int(p["waypoints"]))
+    W = smooth(tw)
+    steps = int(p["steps_per_segment"])
+    origins = [tuple(o) for o in p["origins"]]
+    res = origin_study(W, origins, geom, steps)
+    s = res["s"]
+    tt = np.interp(s, np.arange(len(tw)), tw)
+    intended = smooth(tt)
+
+    frames = []
+    for k, o in enumerate(origins):
+        name = "central" if k == 0 else f"origin_{k}"
+        d = {"origin": name, "origin_x": o[0], "origin_y": o[1], "t": tt, "s": s}
+        d |= {v: res["paths"][k][:, j] for j, v in enumerate(POSE)}
+        d |= {f"{v}_intended": intended[:, j] for j, v in enumerate(POSE)}
+        d |= {f"L{i + 1}": res["legs"][k][:, i] for i in range(6)}
+        frames.append(pd.DataFrame(d))
+
+    # exact-inverse check over random reachable poses
+    rng = np.random.default_rng(p["seed"])
+    q = np.zeros((int(p["inverse_check_poses"]), 6))
+    q[:, :3] = rng.uniform(-0.05, 0.05, (len(q), 3))
+    q[:, 3:] = np.deg2rad(rng.uniform(-15, 15, (len(q), 3)))
+    sp = StewartPlatform(geom, origins[0])
+    c = sp.centre_pose(q)
+    fk_err = float(np.abs(sp.forward_kinematics(sp.inverse_kinematics(c)) - c).max())
+
+    dev = np.abs(res["paths"] - intended[None])           # executed vs smooth intended
+    scale = np.array([1e3, 1e3, 1e3, 180 / np.pi, 180 / np.pi, 180 / np.pi])
+    kinks = np.stack([kink_angles(s, res["paths"][k], steps, scale)
+                      for k in range(len(origins))])
+    jumps = velocity_jumps(tt, res["paths"][0], steps) * scale
+    # how the origin effect shrinks as waypoints get denser (segment length squared)
+    density = []
+    for nw in p["waypoint_sweep"]:
+        r = origin_study(smooth(np.linspace(t[0], t[-1], int(nw))), origins, geom, steps)
+        density.append({"waypoints": int(nw),
+                        "max_origin_difference_mm": float(r["max_diff"][1:, :3].max() * 1e3),
+                        "max_origin_difference_deg": float(
+                            np.rad2deg(r["max_diff"][1:, 3:].max()))})
+    log.info("origin difference against waypoint count: %s", density)
+    dens_slope = float(np.polyfit(np.log([d["waypoints"] - 1 for d in density]),
+                                  np.log([d["max_origin_difference_mm"] for d in density]), 1)[0]
+                       ) if len(density) >= 2 else None
+    doc = {
+        "geometry": geom.to_dict(), "origins": origins, "waypoints": len(tw),
+        "steps_per_segment": steps,
+        "max_origin_difference": {v: float(res["max_diff"][1:, j].max() * scale[j])
+                                  for j, v in enumerate(POSE)},
+        "max_origin_difference_mm": float(res["max_diff"][1:, :3].max() * 1e3),
+        "max_origin_difference_deg": float(np.rad2deg(res["max_diff"][1:, 3:].max())),
+        "chapter_bound_mm": 0.002,
+        "max_deviation_from_intended": {v: float(dev[:, :, j].max() * scale[j])
+                                        for j, v in enumerate(POSE)},
+        "max_kink_deg": float(np.rad2deg(kinks.max())),
+        "median_kink_deg": float(np.rad2deg(np.median(kinks))),
+        "kink_space": "tangent angle in (x, y, z [mm], roll, pitch, yaw [deg])",
+        "max_rate_jump": {v: float(jumps[:, j].max()) for j, v in enumerate(POSE)},
+        "rate_jump_units": "mm/s for x, y, z; deg/s for the angles",
+        "waypoint_density": density,
+        "waypoint_density_exponent": dens_slope,
+        "units": "mm for x, y, z; degrees for roll, pitch, yaw",
+        "fk_ik_max_error": fk_err, "fk_ik_poses": len(q),
+    }
+    return pd.concat(frames, ignore_index=True), doc

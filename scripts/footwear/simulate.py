@@ -21,7 +21,7 @@ from ipsw9.io import write_json, write_table
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     params_arg(ap)
-    ap.add_argument("--out", required=True)
+    ap.add_argument("--table", required=True, help="human_path.parquet")
     ap.add_argument("--truth", required=True)
     args = ap.parse_args(argv)
     log = configure_logging()
@@ -29,7 +29,7 @@ def main(argv: list[str] | None = None) -> int:
     s = np.linspace(0.0, 1.0, int(p["samples"]))
     q = heel_toe_path(s, p["heel_toe_length"], p["amplitude"])
     df = pd.DataFrame({"t": s * p["duration_s"], **{k: q[:, j] for j, k in enumerate(POSE)}})
-    write_table(df, args.out, PATH_SCHEMA)
+    write_table(df, args.table, PATH_SCHEMA)
     write_json({"model": "ipsw9.footwear.path.heel_toe_path (documented in its module)",
                 "parameters": p, "units": {"t": "s", "x,y,z": "m", "angles": "rad"}},
                args.truth)

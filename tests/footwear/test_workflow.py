@@ -60,7 +60,7 @@ def test_bad_user_path_stops_with_file_row_and_column(tmp_path: Path):
     proc = _snakemake(tmp_path / "wd", str(cfg), "--cores", "1", "--keep-going",
                       "results/footwear/stewart_paths.parquet")
     assert proc.returncode != 0
-    log = (tmp_path / "wd" / "results" / "logs" / "footwear" / "footwear_stewart.log").read_text()
+    log = (tmp_path / "wd" / "results" / "logs" / "footwear" / "stewart_paths_footwear.log").read_text()
     assert "bad.csv: column 'roll', row 5" in log
     assert not (tmp_path / "wd" / "results" / "footwear" / "stewart_paths.parquet").exists()
     cfg.write_text("footwear:\n  path_file: /nonexistent/path.csv\n")

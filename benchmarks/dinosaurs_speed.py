@@ -14,12 +14,26 @@ solve_ivp methods take most of it).
 from __future__ import annotations
 
 import time
+from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
+import yaml
 from scipy import stats
 
 from ipsw9.dinosaurs import lines as ln
 from ipsw9.dinosaurs import tail as tl
+
+# the material of the default config (the schema's defaults: written once, there)
+_SCHEMA = yaml.safe_load((Path(__file__).resolve().parents[1] / "workflow" / "schemas"
+                          / "dinosaurs.schema.yaml").read_text())
+MATERIAL = tl.tail_material({k: v["default"] for k, v in
+                             _SCHEMA["properties"]["tail"]["properties"].items()})
+
+
+def tail_of(*args, **kw):
+    """``TaperedTail`` of the default material with ``length``, ``base_radius`` and overrides."""
+    return replace(MATERIAL, **dict(zip(("length", "base_radius"), args)), **kw)
 
 
 def best_of(fn, repeat: int = 3) -> float:
@@ -58,7 +72,7 @@ def main() -> None:
     n_taxa, n_blocks = 400, 40
     lengths = 10 ** rng.uniform(-0.5, 1.2, n_taxa)
     radii = 0.05 * lengths ** 1.1
-    many = tl.TaperedTail(length=lengths, base_radius=radii)
+    many = tail_of(length=lengths, base_radius=radii)
     blocks = many.blocks(n_blocks)
     k_all, m_all = blocks.stiffness_matrix(), blocks.mass_matrix()
 
@@ -76,7 +90,7 @@ def main() -> None:
           f"per tail) {t_ours * 1e3:7.1f} ms | numpy batched full eigh {t_numpy * 1e3:7.1f} ms "
           f"({t_numpy / t_ours:4.1f}x); max rel. difference of omega^2 {err:.1e}")
 
-    tail = tl.TaperedTail(length=3.0, base_radius=0.15).blocks(10)
+    tail = tail_of(length=3.0, base_radius=0.15).blocks(10)
     drive = tl.HipDrive(frequency_hz=float(tl.leg_pendulum_frequency(1.5)), yaw_amplitude=0.2)
     print("driven tail, 10 blocks, 8 strides, damping 0.05 (solve_ivp method: time, RHS calls, "
           "steady tip amplitude):")

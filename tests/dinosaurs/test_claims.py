@@ -2,14 +2,29 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 from scipy import stats
 
 from ipsw9.dinosaurs import lines as ln
 from ipsw9.dinosaurs import tail as tl
 from ipsw9.dinosaurs.claims import swapped_factor
+
+# the material of the default config (the schema's defaults: written once, there)
+_SCHEMA = yaml.safe_load((Path(__file__).resolve().parents[2] / "workflow" / "schemas"
+                          / "dinosaurs.schema.yaml").read_text())
+MATERIAL = tl.tail_material({k: v["default"] for k, v in
+                             _SCHEMA["properties"]["tail"]["properties"].items()})
+
+
+def tail_of(*args, **kw):
+    """``TaperedTail`` of the default material with ``length``, ``base_radius`` and overrides."""
+    return replace(MATERIAL, **dict(zip(("length", "base_radius"), args)), **kw)
 
 
 def _pair(n, seed, r=0.7):
@@ -69,7 +84,7 @@ def _table(n=6):
 
 
 def test_sweep_at_the_default_hip_is_the_chapters_modes():
-    table, template = _table(), tl.TaperedTail(length=1.0, base_radius=1.0)
+    table, template = _table(), tail_of(length=1.0, base_radius=1.0)
     sw = tl.synchrony_sweep(table, template, [1.0], [template.column_fraction], n_blocks=16, band=0.2)
     modes, _ = tl.taxon_modes(table, template, n_blocks=16, n_modes=1)
     ref = np.exp(np.log(modes["ratio"]).groupby(modes["group"]).mean())
@@ -85,7 +100,7 @@ def test_hinged_hip_gives_the_pinned_free_beam():
     # uniform Euler-Bernoulli beam: first flexible mode of pinned-free (beta L = 3.9266)
     # over the clamped-free first mode (1.8751), squared
     table = _table(2)
-    uniform = tl.TaperedTail(length=1.0, base_radius=1.0, tip_fraction=1.0,
+    uniform = tail_of(length=1.0, base_radius=1.0, tip_fraction=1.0,
                              rotary_inertia=False)
     sw = tl.synchrony_sweep(table, uniform, [1.0, 0.0], [0.35], n_blocks=120, band=0.2)
     r = sw.pivot_table(index="group", columns="hip_factor", values="geomean_ratio")
@@ -124,7 +139,7 @@ def test_mode_shape_verdict_follows_the_node_count():
 def test_the_block_model_modes_have_k_minus_1_nodes():
     # tapered tails of the default material: the oscillation property of the chain
     table = _table(3)
-    template = tl.TaperedTail(length=1.0, base_radius=1.0)
+    template = tail_of(length=1.0, base_radius=1.0)
     _, shapes = tl.taxon_modes(table, template, n_blocks=40, n_modes=4)
     long = tl.mode_shape_table(table, shapes, list(table.index))
     nodes = tl.mode_nodes(long)

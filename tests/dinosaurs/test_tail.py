@@ -2,16 +2,31 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 from scipy import linalg
 
 from ipsw9.dinosaurs import tail as tl
 
+# the material of the default config (the schema's defaults: written once, there)
+_SCHEMA = yaml.safe_load((Path(__file__).resolve().parents[2] / "workflow" / "schemas"
+                          / "dinosaurs.schema.yaml").read_text())
+MATERIAL = tl.tail_material({k: v["default"] for k, v in
+                             _SCHEMA["properties"]["tail"]["properties"].items()})
+
+
+def tail_of(*args, **kw):
+    """``TaperedTail`` of the default material with ``length``, ``base_radius`` and overrides."""
+    return replace(MATERIAL, **dict(zip(("length", "base_radius"), args)), **kw)
+
 
 def uniform(rotary: bool = False) -> tl.TaperedTail:
-    return tl.TaperedTail(length=1.0, base_radius=1.0, tip_fraction=1.0, rotary_inertia=rotary)
+    return tail_of(length=1.0, base_radius=1.0, tip_fraction=1.0, rotary_inertia=rotary)
 
 
 def omega_scale(t: tl.TaperedTail) -> float:
@@ -42,7 +57,7 @@ def test_fe_beam_reproduces_the_analytic_cantilever():
 
 @pytest.mark.parametrize("rotary", [False, True])
 def test_tapered_block_model_agrees_with_the_independent_fe_beam(rotary):
-    t = tl.TaperedTail(length=4.0, base_radius=0.3, tip_fraction=0.1, rotary_inertia=rotary)
+    t = tail_of(length=4.0, base_radius=0.3, tip_fraction=0.1, rotary_inertia=rotary)
     fe = tl.fe_beam_modes(t, 200, 4)
     block = tl.block_modes(t.blocks(160), 4)[0]
     np.testing.assert_allclose(block, fe, rtol=5e-3)
@@ -69,10 +84,10 @@ def test_single_block_is_a_torsion_pendulum():
 
 def test_batched_modes_equal_one_by_one_and_are_mass_orthogonal():
     lengths, radii = np.array([0.5, 3.0, 9.0]), np.array([0.02, 0.2, 0.4])
-    many = tl.TaperedTail(length=lengths, base_radius=radii)
+    many = tail_of(length=lengths, base_radius=radii)
     om, shapes = tl.block_modes(many.blocks(30), 3)
     for k in range(3):
-        one = tl.TaperedTail(length=lengths[k], base_radius=radii[k]).blocks(30)
+        one = tail_of(length=lengths[k], base_radius=radii[k]).blocks(30)
         om1, sh1 = tl.block_modes(one, 3)
         np.testing.assert_allclose(om[k], om1, rtol=1e-9)
         np.testing.assert_allclose(shapes[k], sh1, rtol=1e-6, atol=1e-9)
@@ -86,7 +101,7 @@ def test_batched_modes_equal_one_by_one_and_are_mass_orthogonal():
 def test_frequency_follows_the_dimensional_analysis_of_section_1_2():
     # T_tail ~ (rho/E)^(1/2) L^2 / R exactly when the epsilon term of (1.8e) is dropped
     def om(length, radius, rotary=False):
-        tail = tl.TaperedTail(length=length, base_radius=radius, rotary_inertia=rotary)
+        tail = tail_of(length=length, base_radius=radius, rotary_inertia=rotary)
         return tl.block_modes(tail.blocks(40), 2)[0]
 
     np.testing.assert_allclose(om(4.0, 0.1) / om(2.0, 0.1), 0.25, rtol=1e-9)
@@ -98,7 +113,7 @@ def test_frequency_follows_the_dimensional_analysis_of_section_1_2():
 
 
 def test_free_nonlinear_vibration_conserves_energy():
-    b = tl.TaperedTail(length=1.0, base_radius=0.05).blocks(6)
+    b = tail_of(length=1.0, base_radius=0.05).blocks(6)
     phi0 = np.linspace(0.05, 0.5, 6)  # large angles: the nonlinear terms matter
     res = tl.simulate_driven(b, tl.HipDrive(frequency_hz=5.0, yaw_amplitude=0.0),
                              damping_ratio=0.0, n_periods=3, phi0=phi0, rtol=1e-10,
@@ -109,7 +124,7 @@ def test_free_nonlinear_vibration_conserves_energy():
 
 
 def test_small_drive_reaches_the_linear_steady_state():
-    b = tl.TaperedTail(length=2.0, base_radius=0.12).blocks(8)
+    b = tail_of(length=2.0, base_radius=0.12).blocks(8)
     f1 = tl.block_modes(b, 1)[0][0] / (2 * np.pi)
     drive = tl.HipDrive(frequency_hz=0.7 * f1, yaw_amplitude=1e-4, sway_amplitude=1e-4)
     res = tl.simulate_driven(b, drive, damping_ratio=0.2, n_periods=30, samples_per_period=80)
@@ -118,7 +133,7 @@ def test_small_drive_reaches_the_linear_steady_state():
 
 
 def test_large_drive_near_resonance_departs_from_linear_theory():
-    b = tl.TaperedTail(length=2.0, base_radius=0.12).blocks(6)
+    b = tail_of(length=2.0, base_radius=0.12).blocks(6)
     f1 = tl.block_modes(b, 1)[0][0] / (2 * np.pi)
     drive = tl.HipDrive(frequency_hz=f1, yaw_amplitude=0.3)
     res = tl.simulate_driven(b, drive, damping_ratio=0.05, n_periods=15, method="DOP853")
@@ -132,10 +147,10 @@ def test_taxon_modes_and_synchrony_table():
     table = pd.DataFrame({"taxon": ["a", "b", "c", "d"], "group": ["biped"] * 2 + ["quadruped"] * 2,
                           "tail_length_m": [1.0, 2.0, 5.0, 8.0], "leg_length_m": [0.5, 1.0, 2.0, 3.0],
                           "tail_radius_m": [0.05, 0.1, 0.2, 0.3]})
-    modes, shapes = tl.taxon_modes(table, tl.TaperedTail(1.0, 1.0), n_blocks=20, n_modes=2)
+    modes, shapes = tl.taxon_modes(table, tail_of(1.0, 1.0), n_blocks=20, n_modes=2)
     assert shapes.shape == (4, 20, 2)
     first = modes[modes["mode"] == 1].set_index("taxon")
-    single = tl.block_modes(tl.TaperedTail(length=5.0, base_radius=0.2).blocks(20), 1)[0][0]
+    single = tl.block_modes(tail_of(length=5.0, base_radius=0.2).blocks(20), 1)[0][0]
     assert first.loc["c", "frequency_hz"] == pytest.approx(single / (2 * np.pi))
     assert first.loc["c", "leg_frequency_hz"] == pytest.approx(np.sqrt(tl.G / 2.0) / (2 * np.pi))
     sync = tl.synchrony_tests(modes, band=0.2).set_index(["group", "statistic"])
@@ -148,10 +163,9 @@ def test_synchrony_requirements_make_the_first_mode_beat_with_the_legs():
     table = pd.DataFrame({"taxon": ["a", "b", "c"], "group": ["biped"] * 3,
                           "tail_length_m": [1.0, 2.0, 4.0], "leg_length_m": [0.5, 1.0, 2.0],
                           "tail_radius_m": [0.05, 0.1, 0.25]})
-    template = tl.TaperedTail(1.0, 1.0)
+    template = tail_of(1.0, 1.0)
     modes, _ = tl.taxon_modes(table, template, n_blocks=16, n_modes=1)
     req = tl.synchrony_requirements(modes, template).set_index("statistic")["estimate"]
-    from dataclasses import replace
 
     for changed in (replace(template, column_fraction=req["column_fraction_for_synchrony"]),
                     replace(template, e_bone=req["e_effective_pa_for_synchrony"],

@@ -176,17 +176,20 @@ class TaperedTail:
     e_bone, e_collagen : Young's moduli [Pa]; joint_fraction : collagen share of the spacing.
     column_fraction : radius of the load-bearing vertebral column / R(s).
     rotary_inertia : include rho I of the section (the (1.11e) term; the Rayleigh beam).
+
+    The material has no defaults here: its values are the ``dinosaurs.tail`` config section's
+    (schema defaults), see :func:`tail_material`.
     """
 
     length: np.ndarray | float
     base_radius: np.ndarray | float
-    tip_fraction: float = 0.1
-    density: float = 1050.0
-    e_bone: float = 20e9
-    e_collagen: float = 1e9
-    joint_fraction: float = 0.1
-    column_fraction: float = 0.35
-    rotary_inertia: bool = True
+    tip_fraction: float
+    density: float
+    e_bone: float
+    e_collagen: float
+    joint_fraction: float
+    column_fraction: float
+    rotary_inertia: bool
 
     @property
     def e_effective(self) -> float:
@@ -573,8 +576,9 @@ def convergence_table(template: TaperedTail, ns: Sequence[int], *, n_modes: int,
     """
     rows = []
     beta2 = cantilever_beta(n_modes) ** 2
-    uniform = TaperedTail(length=1.0, base_radius=1.0, tip_fraction=1.0,
-                          rotary_inertia=False)
+    # frequencies in units of sqrt(EI_0 / rho A_0) do not depend on the material
+    uniform = replace(template, length=1.0, base_radius=1.0, tip_fraction=1.0,
+                      rotary_inertia=False)
     scale = np.sqrt(uniform.bending_stiffness(0.0) / uniform.mass_per_length(0.0))
     tapered = replace(template, length=1.0, base_radius=0.05)
     fe = fe_beam_modes(tapered, fe_elements, n_modes)

@@ -7,6 +7,7 @@ import argparse
 import numpy as np
 
 from ipsw9.cli import configure_logging, params_arg
+from ipsw9.dinosaurs.scaling import planted_truth_check
 from ipsw9.dinosaurs.tables import CLAIMS, CONVERGENCE, SCALING, SYNCHRONY, TESTS
 from ipsw9.io import read_json, read_table
 from ipsw9.provenance import write_summary
@@ -19,24 +20,6 @@ def _records(df, key_cols, value_cols):
         for k in key_cols[:-1]:
             d = d.setdefault(str(r[k]), {})
         d[str(r[key_cols[-1]])] = {c: r[c] for c in value_cols}
-    return out
-
-
-def truth_check(scaling, truth: dict) -> dict:
-    """Whether each planted value lies inside the reported 95% interval."""
-    out = {}
-    for g, t in truth["groups"].items():
-        planted = {("optimal_exponents", "a", "t"): t["a"], ("optimal_exponents", "b", "t"):
-                   t["b"], ("optimal_exponents", "log_const", "t"): t["log_const"],
-                   ("ols_tail_on_leg", "slope", "t"): t["tail_on_leg"]["ols_slope"],
-                   ("sma_tail_on_leg", "slope", "exact"): t["tail_on_leg"]["sma_slope"]}
-        for (fit, par, how), value in planted.items():
-            row = scaling[(scaling["group"] == g) & (scaling["fit"] == fit)
-                          & (scaling["parameter"] == par) & (scaling["ci_method"] == how)]
-            if len(row):
-                lo, hi = float(row["ci_low"].iloc[0]), float(row["ci_high"].iloc[0])
-                out.setdefault(g, {})[f"{fit}.{par}"] = {
-                    "planted": value, "ci": [lo, hi], "inside": bool(lo <= value <= hi)}
     return out
 
 
@@ -80,7 +63,7 @@ def main(argv: list[str] | None = None) -> int:
     }
     synthetic = args.truth is not None
     if synthetic:
-        headline["planted_truth_inside_95ci"] = truth_check(scaling, read_json(args.truth))
+        headline["planted_truth_inside_95ci"] = planted_truth_check(scaling, read_json(args.truth))
     inputs = list(args.inputs)
     if args.limbs:
         headline["limbs_real_data"] = {

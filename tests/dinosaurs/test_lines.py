@@ -240,3 +240,14 @@ def test_line_fitter_is_a_regressor_and_fits_as_fit_line():
                                ln.LineFitter().fit(x[:, None], y).predict(x[:, None]))
     with pytest.raises(ValueError, match="not a column"):
         ln.LineFitter(feature=2).fit(two, y)
+
+
+def test_results_objects_have_summary_frames():
+    x, y = bivariate(20, 1.1, 7)
+    f = ln.fit_line(x, y, "sma")
+    sf = f.summary_frame()
+    np.testing.assert_allclose(sf[["ci_low", "ci_high"]].to_numpy(), f.conf_int())
+    assert sf.loc["slope", "estimate"] == f.slope
+    t = ln.slope_test(x, y, 1.0, "sma")
+    row = t.summary_frame().loc[t.test]
+    assert (row["statistic"], row["p_value"]) == (t.statistic, t.p_value)

@@ -94,3 +94,14 @@ def test_verbal_claims_against_the_chapters_exponents():
     assert not claims.loc[(dbl, "quadruped"), "published_agrees"]
     # (1.1): at fixed leg R ~ L_tail^2, so doubling the tail quadruples the radius
     assert claims.loc[("under (1.1) " + dbl, "all"), "implied_by_published"] == pytest.approx(4)
+
+
+def test_scaling_study_summary_frame_is_its_exponent_rows():
+    table, _ = simulate_measurements({"biped": 12, "quadruped": 12}, seed=4)
+    res = sc.scaling_study(table, alpha=0.05, n_boot=0, boot_seed=0)
+    sf = res.summary_frame()
+    for g in ("biped", "quadruped"):
+        f = res.exponents[g]
+        np.testing.assert_allclose(sf.loc[g].loc[list(f.names), "estimate"], f.params)
+        np.testing.assert_allclose(sf.loc[g].loc[list(f.names), ["ci_low", "ci_high"]],
+                                   f.conf_int())

@@ -234,3 +234,10 @@ def test_bbar_equals_q1_without_a_volumetric_part_and_its_cond_converges_as_nu_t
     # B-bar's cond is grid-converged to a few per cent; the locked Q1 value is far off it
     assert coarse["cond_bbar"][0] == pytest.approx(fine["cond_bbar"][0], rel=0.05)
     assert abs(coarse["cond_q1"][0] / fine["cond_bbar"][0] - 1) > 0.15
+
+
+def test_convergence_summary_frame_holds_the_richardson_estimate():
+    res = grid_convergence([8, 16, 32])
+    sf = res.summary_frame()
+    np.testing.assert_allclose(sf["richardson"].to_numpy().reshape(3, 3), res.richardson)
+    assert sf.loc[("F_y", "compression"), "A_finest"] == res.A[-1][0, 1]

@@ -20,6 +20,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -296,3 +297,22 @@ def scaling_study(table: pd.DataFrame, *, alpha: float, n_boot: int, boot_seed: 
         bands=line_bands(table, "leg_length_m", "tail_length_m", "group", alpha=alpha,
                          name="tail_on_leg"),
         exponents=exps)
+
+
+def planted_truth_check(scaling: pd.DataFrame, truth: Mapping[str, Any]) -> dict:
+    """Whether each planted value of the generator's ``truth`` (a, b, log_const of (1.2), the
+    population tail-on-leg slopes) lies inside the interval ``scaling`` reports for it."""
+    out = {}
+    for g, t in truth["groups"].items():
+        planted = {("optimal_exponents", "a", "t"): t["a"], ("optimal_exponents", "b", "t"):
+                   t["b"], ("optimal_exponents", "log_const", "t"): t["log_const"],
+                   ("ols_tail_on_leg", "slope", "t"): t["tail_on_leg"]["ols_slope"],
+                   ("sma_tail_on_leg", "slope", "exact"): t["tail_on_leg"]["sma_slope"]}
+        for (fit, par, how), value in planted.items():
+            row = scaling[(scaling["group"] == g) & (scaling["fit"] == fit)
+                          & (scaling["parameter"] == par) & (scaling["ci_method"] == how)]
+            if len(row):
+                lo, hi = float(row["ci_low"].iloc[0]), float(row["ci_high"].iloc[0])
+                out.setdefault(g, {})[f"{fit}.{par}"] = {
+                    "planted": value, "ci": [lo, hi], "inside": bool(lo <= value <= hi)}
+    return out

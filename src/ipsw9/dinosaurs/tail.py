@@ -309,6 +309,13 @@ class DriveResult:
     nfev: int
     solver: str
 
+    def summary_frame(self) -> pd.DataFrame:
+        """One row: ``samples, t_end_s, max_tip_y_m, max_abs_phi_rad, nfev, solver``."""
+        return pd.DataFrame({"samples": [self.t.size], "t_end_s": [float(self.t[-1])],
+                             "max_tip_y_m": [float(np.abs(self.tip_y).max())],
+                             "max_abs_phi_rad": [float(np.abs(self.phi).max())],
+                             "nfev": [self.nfev], "solver": [self.solver]})
+
     def steady_amplitude(self, periods: float, frequency_hz: float) -> float:
         """Half peak-to-peak tip displacement over the last ``periods`` drive periods [m]."""
         keep = self.t >= self.t[-1] - periods / frequency_hz

@@ -38,6 +38,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
+import pandas as pd
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
@@ -308,6 +309,14 @@ class ConvergenceResult:
     order: np.ndarray    # (3, 3)
     richardson: np.ndarray  # (3, 3)
     seconds: list[float]
+
+    def summary_frame(self) -> pd.DataFrame:
+        """One row per force and case: ``force, case, A_finest, richardson, order,
+        error_estimate`` (index ``(force, case)``)."""
+        idx = pd.MultiIndex.from_product([FORCES, CASES], names=["force", "case"])
+        return pd.DataFrame({"A_finest": self.A[-1].ravel(), "richardson": self.richardson.ravel(),
+                             "order": self.order.ravel(),
+                             "error_estimate": self.error_estimate.ravel()}, index=idx)
 
     @property
     def richardson_cond(self) -> float:

@@ -171,6 +171,14 @@ class JacobianProbe:
     singular_values: np.ndarray  # (6,) of the scaled Jacobian, N/m
     cond: float
 
+    def summary_frame(self) -> pd.DataFrame:
+        """One row per singular value of the scaled Jacobian (N/m), with ``cond`` and the
+        largest irreversibility (relative) of the six excursions."""
+        irr = self.irreversibility()
+        return pd.DataFrame({"singular_value": self.singular_values, "cond": self.cond,
+                             "max_irreversibility": float(np.nanmax(np.nan_to_num(irr)))},
+                            index=pd.RangeIndex(len(self.singular_values), name="k"))
+
     def irreversibility(self, floor: float = 0.05) -> np.ndarray:
         """``|F_back - F0| / |F0|`` per excursion and component, ``(6, 6)``; components smaller
         than ``floor`` times their group's norm (forces or moments) are not rated (NaN)."""
@@ -207,6 +215,11 @@ class NewtonResult:
     rel_residual: np.ndarray   # (k+1,) ||F_target - F|| / ||F_target|| (moments / lever)
     moves: int                 # platform moves used (probes included)
     converged: bool
+
+    def summary_frame(self) -> pd.DataFrame:
+        """One row per iterate: ``relative_residual`` (index ``iteration``)."""
+        return pd.DataFrame({"relative_residual": self.rel_residual},
+                            index=pd.RangeIndex(len(self.rel_residual), name="iteration"))
 
 
 def newton_force_control(model: SoleContact, pose0: np.ndarray, target: np.ndarray, *,

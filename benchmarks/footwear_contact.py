@@ -19,6 +19,9 @@ from ipsw9.footwear.force_control import SoleContact, _moment
 from ipsw9.footwear.path import heel_toe_path
 from ipsw9.footwear.stewart import StewartPlatform, rotation
 
+# the heel-toe model's parameters (those of the default config)
+PATH = {"heel_toe_length": 0.2, "amplitude": 1.0}
+
 
 def loop_run(m: SoleContact, path: np.ndarray) -> np.ndarray:
     """Reference: the same model, one sole point at a time."""
@@ -65,7 +68,7 @@ def timed(f, *a, repeat: int = 3) -> tuple[float, object]:
 
 def main() -> None:
     s = np.linspace(0, 1, 41)
-    path = heel_toe_path(s)
+    path = heel_toe_path(s, **PATH)
     m = SoleContact(friction=0.3)
     try:
         from pyinstrument import Profiler
@@ -103,7 +106,7 @@ def main() -> None:
           f"{td / reps * 1e6:.1f} us, ratio {tc / td:.1f}, max diff {np.abs(a - b).max():.1e}")
 
     sp = StewartPlatform(origin=(0.05, 0.0))
-    q = np.repeat(heel_toe_path(np.linspace(0, 1, 400)), 1, axis=0)
+    q = np.repeat(heel_toe_path(np.linspace(0, 1, 400), **PATH), 1, axis=0)
     c = sp.centre_pose(q)
     L = sp.inverse_kinematics(c)
     tb, qb = timed(sp.forward_kinematics, L)

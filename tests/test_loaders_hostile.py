@@ -317,7 +317,8 @@ def test_6_a_bad_user_file_ends_a_script_with_one_line_not_a_traceback(tmp_path)
     p = valid_file(tmp_path, "dinosaurs")
     p.write_text(p.read_text().replace("biped", "biped,extra", 1))
     proc = subprocess.run([sys.executable, str(root / "scripts" / "dinosaurs" / "validate.py"),
-                           "--input", str(p), "--out", str(tmp_path / "o.parquet"),
+                           "--params", '{"drop_bad_rows": false}', "--measurements", str(p),
+                           "--valid", str(tmp_path / "o.parquet"),
                            "--dropped", str(tmp_path / "d.parquet")],
                           capture_output=True, text=True, timeout=60,
                           env={"PYTHONPATH": str(root / "src"), "PATH": "/usr/bin:/bin"})

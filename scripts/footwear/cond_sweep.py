@@ -30,7 +30,7 @@ def main(argv: list[str] | None = None) -> int:
                     "n = 32, 52 at n = 256); fully integrated bilinear elements lock there; the "
                     "locking-free (B-bar) values are in elastic_block.json 'incompressible'",
                     p["nu_max"])
-    sw = poisson_sweep(nu, p["n"], e["mu"], e["a"], e["b"], e["c"])
+    sw = poisson_sweep(nu, n=p["n"], mu=e["mu"], a=e["a"], b=e["b"], c=e["c"])
     df = pd.DataFrame({"nu": sw["nu"], "lam": sw["lam"], "mu": np.full(len(nu), e["mu"]),
                        "mu_over_lam": np.where(np.isfinite(sw["mu_over_lam"]),
                                                sw["mu_over_lam"], np.nan),

@@ -27,7 +27,7 @@ def main(argv: list[str] | None = None) -> int:
     log = configure_logging()
     p = args.params
     s = np.linspace(0.0, 1.0, int(p["samples"]))
-    q = heel_toe_path(s, p["heel_toe_length"], p["amplitude"])
+    q = heel_toe_path(s, heel_toe_length=p["heel_toe_length"], amplitude=p["amplitude"])
     df = pd.DataFrame({"t": s * p["duration_s"], **{k: q[:, j] for j, k in enumerate(POSE)}})
     write_table(df, args.table, PATH_SCHEMA)
     write_json({"model": "ipsw9.footwear.path.heel_toe_path (documented in its module)",

@@ -34,7 +34,7 @@ def test_generator_is_reproducible_and_labelled_synthetic():
     assert truth["synthetic"] is True and a["source"].str.startswith("synthetic").all()
     assert truth["groups"]["biped"]["a"] == DEFAULT_MODELS["biped"].a
     assert (a.groupby("group").size() == pd.Series({"biped": 8, "quadruped": 6})).all()
-    read_back = clean_measurements(a)[0]
+    read_back = clean_measurements(a, drop_bad_rows=False)[0]
     assert len(read_back) == 14
 
 
@@ -54,7 +54,7 @@ def test_bad_csv_row_names_file_row_and_column(tmp_path, table):
     path = tmp_path / "m.csv"
     bad.to_csv(path, index=False)
     with pytest.raises(ValueError, match=re.escape(f"{path}: column 'tail_radius_m', row 3")):
-        clean_measurements(read_table(path), source=str(path))
+        clean_measurements(read_table(path), source=str(path), drop_bad_rows=False)
 
 
 @pytest.mark.parametrize(("column", "value", "what"), [
@@ -66,7 +66,7 @@ def test_each_kind_of_bad_row_is_an_error(table, column, value, what):
     bad = table.astype({column: object})
     bad.loc[4, column] = value
     with pytest.raises(ValueError, match=rf"column '{column}', row 5: .*{what}"):
-        clean_measurements(bad, source="x.csv")
+        clean_measurements(bad, source="x.csv", drop_bad_rows=False)
 
 
 def test_drop_bad_rows_drops_logs_and_reports_them(table, caplog):
@@ -97,16 +97,16 @@ def test_bad_rows_lists_every_problem_of_a_row(table):
 
 def test_too_few_rows_in_a_group_is_an_error(table):
     with pytest.raises(ValueError, match="fewer than 4 rows of group 'quadruped'"):
-        clean_measurements(table.iloc[:7], source="x.csv")
+        clean_measurements(table.iloc[:7], source="x.csv", drop_bad_rows=False)
 
 
 def test_missing_column_and_duplicate_taxon(table):
     with pytest.raises(ValueError, match="column 'tail_radius_m', header"):
-        clean_measurements(table.drop(columns="tail_radius_m"))
+        clean_measurements(table.drop(columns="tail_radius_m"), drop_bad_rows=False)
     dup = table.copy()
     dup.loc[3, "taxon"] = dup.loc[0, "taxon"]
     with pytest.raises(ValueError, match="duplicated key"):
-        clean_measurements(dup)
+        clean_measurements(dup, drop_bad_rows=False)
 
 
 def test_schema_accepts_parquet_round_trip(tmp_path, table):

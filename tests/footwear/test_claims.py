@@ -142,9 +142,10 @@ def test_spline_locality_of_the_default_parametrisation():
 
     from ipsw9.footwear.path import DEFAULT_KNOTS, SplinePath, heel_toe_path, spline_locality
 
+
     sp = SplinePath.with_counts(DEFAULT_KNOTS)
     s = np.linspace(0, 1, 101)
-    p = sp.fit(s, heel_toe_path(s))
+    p = sp.fit(s, heel_toe_path(s, heel_toe_length=0.2, amplitude=1.0))
     loc = spline_locality(sp, p)
     k = sp.knots[2]
     bump = np.zeros(len(k))

@@ -123,7 +123,7 @@ def test_condition_number_depends_only_on_poisson_ratio():
     _, c1 = force_response_matrix(16, lam=1.0, mu=0.5)
     _, c2 = force_response_matrix(16, lam=3.0, mu=1.5)
     assert c1 == pytest.approx(c2, rel=1e-10)
-    sw = poisson_sweep(np.array([0.1, 1 / 3]), n=16)
+    sw = poisson_sweep(np.array([0.1, 1 / 3]), n=16, mu=0.5, a=0.5, b=0.5, c=0.5)
     assert sw["lam"][1] == pytest.approx(1.0)       # nu = 1/3 with mu = 1/2 is the chapter's
     assert sw["cond"][1] == pytest.approx(force_response_matrix(16)[1])
     with pytest.raises(ValueError):

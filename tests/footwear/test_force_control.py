@@ -14,6 +14,9 @@ from ipsw9.footwear.force_control import (
 )
 from ipsw9.footwear.path import DEFAULT_KNOTS, SplinePath, heel_toe_path
 
+# the heel-toe model's parameters (those of the default config)
+PATH = {"heel_toe_length": 0.2, "amplitude": 1.0}
+
 
 def _flat(z: float, x: float = 0.0, y: float = 0.0) -> np.ndarray:
     return np.array([x, y, z, 0.0, 0.0, 0.0])
@@ -112,7 +115,7 @@ def test_runs_to_counts_the_first_run_at_a_level():
 def test_gradient_free_optimisers_reduce_the_force_error():
     s = np.linspace(0, 1, 21)
     sp = SplinePath.with_counts((3, 3, 4, 3, 4, 3))
-    truth = sp.fit(s, heel_toe_path(s))
+    truth = sp.fit(s, heel_toe_path(s, **PATH))
     m = SoleContact(friction=np.inf)
     target = m.run(sp.evaluate(truth, s))
     p0 = truth + np.random.default_rng(0).normal(0, 1.0, truth.size)

@@ -15,6 +15,9 @@ from ipsw9.footwear.stewart import (
     rotation_derivatives,
 )
 
+# the heel-toe model's parameters (those of the default config)
+PATH = {"heel_toe_length": 0.2, "amplitude": 1.0}
+
 
 def _random_poses(rng: np.random.Generator, m: int) -> np.ndarray:
     q = np.zeros((m, 6))
@@ -73,7 +76,7 @@ def test_neutral_pose_has_equal_legs_by_symmetry():
 
 def test_waypoint_motion_is_linear_in_leg_space_and_hits_the_waypoints():
     sp = StewartPlatform(origin=(0.05, 0.0))
-    W = heel_toe_path(np.linspace(0, 1, 6))
+    W = heel_toe_path(np.linspace(0, 1, 6), **PATH)
     s, path, legs = sp.execute_waypoints(W, steps=10)
     assert len(s) == 5 * 10 + 1
     np.testing.assert_allclose(path[::10], W, atol=1e-11)
@@ -97,7 +100,7 @@ def test_pure_translation_parallel_to_legs_pattern_gives_no_kink():
 
 
 def test_origins_agree_at_waypoints_and_differ_slightly_between():
-    W = heel_toe_path(np.linspace(0, 1, 11))
+    W = heel_toe_path(np.linspace(0, 1, 11), **PATH)
     res = origin_study(W, [(0, 0), (0.05, 0), (0, 0.05)], StewartGeometry(), steps=10)
     p = res["paths"]
     np.testing.assert_allclose(p[:, ::10] - p[:1, ::10], 0, atol=1e-11)

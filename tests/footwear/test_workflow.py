@@ -25,7 +25,7 @@ def _snakemake(wd: Path, *extra: str) -> subprocess.CompletedProcess:
 
 def _write_path(f: Path, amplitude: float = 0.8) -> None:
     s = np.linspace(0, 1, 31)
-    q = heel_toe_path(s, amplitude=amplitude)
+    q = heel_toe_path(s, heel_toe_length=0.2, amplitude=amplitude)
     pd.DataFrame({"t": 0.3 * s, **{k: q[:, j] for j, k in enumerate(POSE)}}).to_csv(f, index=False)
 
 

@@ -121,7 +121,7 @@ def bad_rows(df: pd.DataFrame) -> pd.DataFrame:
 
 
 def clean_measurements(
-    df: pd.DataFrame, *, source: str = "<table>", drop_bad_rows: bool = False
+    df: pd.DataFrame, *, drop_bad_rows: bool, source: str = "<table>"
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Validate a measurement table; optionally drop (and log) the bad rows first.
 

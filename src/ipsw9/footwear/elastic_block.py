@@ -548,8 +548,8 @@ def lame_from_poisson(nu: np.ndarray, mu: float) -> np.ndarray:
     return 2.0 * mu * nu / (1.0 - 2.0 * nu)
 
 
-def poisson_sweep(nu: np.ndarray, n: int = 50, mu: float = 0.5, a: float = 0.5, b: float = 0.5,
-                  c: float = 0.5) -> dict[str, np.ndarray]:
+def poisson_sweep(nu: np.ndarray, *, n: int, mu: float, a: float, b: float, c: float
+                  ) -> dict[str, np.ndarray]:
     """``cond(A)`` against Poisson's ratio (and ``mu / lam``) at fixed ``mu``.
 
     ``A`` scales linearly with the modulus at fixed ``nu``, so ``cond(A)`` depends on the

@@ -15,7 +15,8 @@ the documented model is
   ``y = 2 mm sin^2(pi s)``, roll (eversion) ``alpha = 4 deg sin^2(pi s)``, yaw
   ``gamma = 1.5 deg (1 - cos(pi s)) / 2``.
 
-All amplitudes are scaled by ``amplitude`` (default 1).
+All amplitudes are scaled by ``amplitude`` (the ``footwear.simulate`` config section gives
+both parameters).
 """
 
 from __future__ import annotations
@@ -31,8 +32,7 @@ from ipsw9.footwear.stewart import POSE
 DEFAULT_KNOTS = (6, 5, 7, 5, 6, 5)
 
 
-def heel_toe_path(s: np.ndarray, heel_toe_length: float = 0.20,
-                  amplitude: float = 1.0) -> np.ndarray:
+def heel_toe_path(s: np.ndarray, *, heel_toe_length: float, amplitude: float) -> np.ndarray:
     """Contact poses ``(len(s), 6)`` (m, rad) of the documented heel-toe model above."""
     s = np.asarray(s, dtype=float)
     dh = amplitude * (0.06 * s * (1 - s) ** 2 - 0.05 * s**3)

@@ -15,17 +15,20 @@ from ipsw9.footwear.claims import (
 )
 from ipsw9.footwear.elastic_block import CHAPTER_A, CHAPTER_COND, cond2, force_response_matrix
 
+#: the chapter's Lamé constants and bottom amplitudes (section 2.4)
+CHAPTER = {"lam": 1.0, "mu": 0.5, "a": 0.5, "b": 0.5, "c": 0.5}
+
 
 def test_gauss_seidel_converges_to_the_direct_solve():
     # on a small grid many sweeps reach the sparse-LU answer: the reading is of the same system
-    gs = gauss_seidel_force_response(n=8, sweeps=[5000])
+    gs = gauss_seidel_force_response(n=8, sweeps=[5000], **CHAPTER)
     _, c = force_response_matrix(8)
     assert gs["residual"].iloc[0] < 1e-10
     assert gs["cond"].iloc[0] == pytest.approx(c, rel=1e-6)
 
 
 def test_about_600_sweeps_on_the_chapters_grid_give_the_printed_A():
-    gs = gauss_seidel_force_response(sweeps=range(400, 801, 20))
+    gs = gauss_seidel_force_response(sweeps=range(400, 801, 20), **CHAPTER)
     best = gs.loc[gs["rel_distance"].idxmin()]
     assert 500 <= best["sweeps"] <= 700
     assert best["rel_distance"] < 0.06

@@ -132,3 +132,31 @@ def test_elastic_block_output_is_byte_identical_and_timings_go_apart(tmp_path: P
     assert doc["parameters"] == ELASTIC
     inc = doc["incompressible"]
     assert inc["nu"] == [0.3, 0.4999] and len(inc["cond_bbar"]) == 2
+
+
+def test_stewart_and_force_steps_write_the_same_bytes_twice(tmp_path: Path, human_path: Path):
+    # issue #13 item 10: no timing or other run-to-run noise in the chapter's outputs
+    params = {"geometry": {}, "origins": [[0, 0], [0.05, 0]], "waypoints": 4,
+              "steps_per_segment": 4, "inverse_check_poses": 5, "seed": 1,
+              "waypoint_sweep": [4, 7]}
+    force = {"friction": 0.3, "k_normal": 2e5, "nx": 3, "ny": 2, "samples": 11,
+             "probe_points": [0.5], "probe_step_mm": 0.1,
+             "newton_offset": [1, -1, 0.5, 0.3, -0.3, 0.3], "newton_tol": 1e-3,
+             "newton_max_iter": 3, "knots": [2, 2, 3, 2, 3, 2], "start_sigma": 1.0,
+             "max_runs": 12, "optimisers": ["powell"], "error_levels": [0.1], "seed": 0,
+             "friction_sweep": [0.3]}
+    elastic = tmp_path / "elastic_block.json"
+    elastic.write_text(json.dumps({"shear_to_compression_stiffness": 0.2}))
+    written = []
+    for k in range(2):
+        outs = [tmp_path / f"{name}{k}" for name in ("st.parquet", "st.json", "fc.parquet",
+                                                     "fc.json")]
+        assert _script("stewart_paths").main(["--params", json.dumps(params), "--path",
+                                              str(human_path), "--table", str(outs[0]),
+                                              "--json", str(outs[1])]) == 0
+        assert _script("force_control").main(["--params", json.dumps(force), "--path",
+                                              str(human_path), "--elastic", str(elastic),
+                                              "--table", str(outs[2]),
+                                              "--json", str(outs[3])]) == 0
+        written.append([p.read_bytes() for p in outs])
+    assert written[0] == written[1]

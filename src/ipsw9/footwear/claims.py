@@ -60,9 +60,9 @@ def _distance(A: np.ndarray) -> float:
                  / np.linalg.norm(CHAPTER_A))
 
 
-def gauss_seidel_force_response(n: int = CHAPTER_GRID, lam: float = 1.0, mu: float = 0.5,
-                                sweeps: Sequence[int] = tuple(range(50, 2001, 10)),
-                                a: float = 0.5, b: float = 0.5, c: float = 0.5
+def gauss_seidel_force_response(*, lam: float, mu: float, a: float, b: float, c: float,
+                                n: int = CHAPTER_GRID,
+                                sweeps: Sequence[int] = tuple(range(50, 2001, 10))
                                 ) -> pd.DataFrame:
     """``A`` after k Gauss-Seidel sweeps of the finite-difference system, for each k.
 

@@ -155,7 +155,7 @@ def test_spline_locality_of_the_default_parametrisation():
     bump[len(k) // 2] = 3.0
     t = np.linspace(0, 1, 400)
     d = CubicSpline(k, bump)(t)
-    near = (t >= k[len(k) // 2 - 2]) & (t <= k[len(k) // 2 + 2])
+    near = (t >= k[len(k) // 2 - 1]) & (t <= k[len(k) // 2 + 1])
     assert loc["share_near"] == pytest.approx((d[near] ** 2).sum() / (d**2).sum())
     assert loc["max_change"] == pytest.approx(np.abs(d).max())
     assert loc["other_variables_change"] == 0.0

@@ -43,7 +43,7 @@ __all__ = ["CHAPTER_GRID", "LOCAL_SHARE", "LOCKING_FREE_ERROR", "REPRODUCTION_TO
 #: range over the contact.
 REPRODUCTION_TOLERANCE = 0.05
 #: Figure 2.7: a change of one control point counts as local when this share of it (squared
-#: 2-norm over time) falls within the two knot intervals either side of the point.
+#: 2-norm over time) falls within the two knot intervals next to it (one either side).
 LOCAL_SHARE = 0.9
 #: a locking-free element keeps the closed-form check's error below this at every nu.
 LOCKING_FREE_ERROR = 0.01
@@ -247,7 +247,7 @@ def figure_claims(stewart: Mapping[str, Any], force: Mapping[str, Any], *, data:
     otherwise.  ``fig-2.6``: 34 control points reproduce the position curves -- spline error
     below :data:`REPRODUCTION_TOLERANCE` of every variable's range (``not_testable`` on the
     synthetic path).  ``fig-2.7``: moving one control point changes the path locally -- at
-    least :data:`LOCAL_SHARE` of the change within two knot intervals of it and no other
+    least :data:`LOCAL_SHARE` of the change within the two knot intervals next to it and no other
     variable moved (a property of the parametrisation, decided on any path).
     """
     rows = []
@@ -289,8 +289,8 @@ def figure_claims(stewart: Mapping[str, Any], force: Mapping[str, Any], *, data:
         "locally and independently.",
         f"Moving the middle {['x', 'y', 'z', 'roll', 'pitch', 'yaw'][loc['variable']]} point "
         f"by {loc['moved']:g} {unit} changes the path by up to {loc['max_change']:.2g} {unit}, "
-        f"{100 * loc['share_near']:.1f}% of the change within two knot intervals of it; other "
-        f"variables move {loc['other_variables_change']:.1g} (value: the share).",
+        f"{100 * loc['share_near']:.1f}% of the change within the two knot intervals next to it; "
+        f"other variables move {loc['other_variables_change']:.1g} (value: the share).",
         "reproduced" if local else "contradicted", data, value=float(loc["share_near"])))
     return rows
 

@@ -175,8 +175,8 @@ def fig_2_6_2_7(path: pd.DataFrame, spline_doc: dict, data: str) -> Figure:
         ax[j, 1].plot(sp.knots[j], parts[j], "o", mfc="none")
     err = np.abs(sp.evaluate(p, s) - q).max(axis=0) / UNIT_SCALE
     ax[0, 0].set_title(f"Fig. 2.6: {sp.n_params} control points in all")
-    ax[0, 1].set_title(f"Fig. 2.7: {100 * loc['share_near']:.0f}% of the change within two "
-                       "knot intervals")
+    ax[0, 1].set_title(f"Fig. 2.7: {100 * loc['share_near']:.0f}% of the change between the "
+                       "neighbouring knots")
     ax[0, 0].legend(fontsize=7)
     ax[2, 1].legend(fontsize=7)
     ax[2, 0].set_xlabel("contact phase t/T")

@@ -112,7 +112,7 @@ def spline_locality(spline: SplinePath, params: np.ndarray, variable: int = 2,
 
     Returns ``knot`` (the parameter's index in ``params``), ``moved``, ``max_change`` (scaled
     units), ``share_near`` -- the share of the change's squared 2-norm over the time grid that
-    falls within the two knot intervals either side of the moved point -- and
+    falls within the two knot intervals next to the moved point (one either side) -- and
     ``other_variables_change`` (max change of the other five variables; 0 for independent
     splines).
     """
@@ -123,7 +123,7 @@ def spline_locality(spline: SplinePath, params: np.ndarray, variable: int = 2,
     varied[index] += moved
     s = np.linspace(0.0, 1.0, points)
     d = (spline.evaluate(varied, s) - spline.evaluate(params, s)) / UNIT_SCALE
-    lo, hi = knots[max(mid - 2, 0)], knots[min(mid + 2, len(knots) - 1)]
+    lo, hi = knots[max(mid - 1, 0)], knots[min(mid + 1, len(knots) - 1)]
     near = (s >= lo) & (s <= hi)
     dz = d[:, variable]
     return {"variable": int(variable), "knot": index, "moved": float(moved),

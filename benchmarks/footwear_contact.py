@@ -17,10 +17,16 @@ import numpy as np
 
 from ipsw9.footwear.force_control import SoleContact, _moment
 from ipsw9.footwear.path import heel_toe_path
-from ipsw9.footwear.stewart import StewartPlatform, rotation
+from ipsw9.footwear.stewart import StewartGeometry, StewartPlatform, rotation
 
 # the heel-toe model's parameters (those of the default config)
 PATH = {"heel_toe_length": 0.2, "amplitude": 1.0}
+
+#: the platform of the default config (footwear.stewart.geometry)
+GEOM = StewartGeometry(base_radius=0.40, platform_radius=0.25, base_half_angle_deg=12.0,
+                       platform_half_angle_deg=8.0, neutral_height=0.55)
+#: the sole of the default config (footwear.force)
+SOLE = {"nx": 10, "ny": 4, "k_normal": 2.0e5}
 
 
 def loop_run(m: SoleContact, path: np.ndarray) -> np.ndarray:
@@ -69,7 +75,7 @@ def timed(f, *a, repeat: int = 3) -> tuple[float, object]:
 def main() -> None:
     s = np.linspace(0, 1, 41)
     path = heel_toe_path(s, **PATH)
-    m = SoleContact(friction=0.3)
+    m = SoleContact(**SOLE, friction=0.3)
     try:
         from pyinstrument import Profiler
 
@@ -85,7 +91,7 @@ def main() -> None:
     print(f"{'sole points':>11} {'numpy run s':>11} {'loop run s':>10} {'loop/numpy':>10} "
           f"{'max|dF| N':>9}")
     for nx, ny in ((10, 4), (20, 8), (40, 12)):
-        mm = SoleContact(nx=nx, ny=ny, friction=0.3)
+        mm = SoleContact(nx=nx, ny=ny, k_normal=SOLE["k_normal"], friction=0.3)
         tv, Fv = timed(mm.run, path)
         tl, Fl = timed(loop_run, mm, path, repeat=1)
         print(f"{nx * ny:11d} {tv:11.4f} {tl:10.4f} {tl / tv:10.1f} "
@@ -105,7 +111,7 @@ def main() -> None:
     print(f"moment of 40 point forces: np.cross+sum {tc / reps * 1e6:.1f} us, dot products "
           f"{td / reps * 1e6:.1f} us, ratio {tc / td:.1f}, max diff {np.abs(a - b).max():.1e}")
 
-    sp = StewartPlatform(origin=(0.05, 0.0))
+    sp = StewartPlatform(GEOM, origin=(0.05, 0.0))
     q = np.repeat(heel_toe_path(np.linspace(0, 1, 400), **PATH), 1, axis=0)
     c = sp.centre_pose(q)
     L = sp.inverse_kinematics(c)

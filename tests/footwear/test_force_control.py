@@ -16,6 +16,8 @@ from ipsw9.footwear.path import DEFAULT_KNOTS, SplinePath, heel_toe_path
 
 # the heel-toe model's parameters (those of the default config)
 PATH = {"heel_toe_length": 0.2, "amplitude": 1.0}
+#: the sole of the default config (footwear.force)
+SOLE = {"nx": 10, "ny": 4, "k_normal": 2.0e5}
 
 
 def _flat(z: float, x: float = 0.0, y: float = 0.0) -> np.ndarray:
@@ -23,7 +25,7 @@ def _flat(z: float, x: float = 0.0, y: float = 0.0) -> np.ndarray:
 
 
 def test_uniform_compression_gives_the_total_stiffness_and_no_moment():
-    m = SoleContact()
+    m = SoleContact(**SOLE)
     F = m.step(_flat(0.004))
     assert F[2] == pytest.approx(m.k_normal * 0.004)
     # sole centroid lies under the load cell: no moment from a uniform pressure
@@ -31,7 +33,7 @@ def test_uniform_compression_gives_the_total_stiffness_and_no_moment():
 
 
 def test_stick_then_gross_sliding_follows_coulomb():
-    m = SoleContact(friction=0.3)
+    m = SoleContact(**SOLE, friction=0.3)
     m.step(_flat(0.004))
     dx = 1e-4                                    # small: every point sticks
     F = m.step(_flat(0.004, x=dx))
@@ -50,7 +52,7 @@ def test_no_slip_contact_is_path_independent_and_slip_is_not():
     home = _flat(0.006)
     out = []
     for friction in (np.inf, 0.3):
-        m = SoleContact(friction=friction)
+        m = SoleContact(**SOLE, friction=friction)
         F0 = m.step(home)
         for q in wander:
             m.step(q)
@@ -60,7 +62,7 @@ def test_no_slip_contact_is_path_independent_and_slip_is_not():
 
 
 def test_probe_jacobian_equals_contact_stiffness_without_slip():
-    m = SoleContact(friction=np.inf)
+    m = SoleContact(**SOLE, friction=np.inf)
     m.step(_flat(0.004))
     pr = probe_jacobian(m, _flat(0.004))
     assert pr.J[2, 2] == pytest.approx(m.k_normal, rel=1e-9)
@@ -69,13 +71,13 @@ def test_probe_jacobian_equals_contact_stiffness_without_slip():
 
 
 def test_gross_sliding_makes_the_jacobian_singular():
-    m = SoleContact(friction=0.3)
+    m = SoleContact(**SOLE, friction=0.3)
     m.step(_flat(0.004))
     pose = _flat(0.004, x=0.05)
     m.step(pose)                                   # sliding in +x
     pr = probe_jacobian(m, pose)
     assert abs(pr.J[0, 0]) < 1e-6 * m.k_normal    # pushing further in x changes nothing
-    ref = SoleContact(friction=np.inf)
+    ref = SoleContact(**SOLE, friction=np.inf)
     ref.step(_flat(0.004))
     assert pr.cond > 10 * probe_jacobian(ref, _flat(0.004)).cond
     assert np.nanmax(pr.irreversibility()) > 0.01
@@ -83,11 +85,11 @@ def test_gross_sliding_makes_the_jacobian_singular():
 
 def test_newton_reaches_a_planted_pose_without_slip():
     # the sole sticks where it landed, so the planted target is read from the same state
-    m = SoleContact(friction=np.inf)
+    m = SoleContact(**SOLE, friction=np.inf)
     truth = np.array([1e-3, -5e-4, 0.005, 0.01, -0.01, 0.005])
     start = truth + np.array([1e-3, 1e-3, -5e-4, 5e-3, 5e-3, -5e-3])
     m.step(start)
-    twin = SoleContact(friction=np.inf)
+    twin = SoleContact(**SOLE, friction=np.inf)
     twin.set_state(m.get_state())
     target = twin.step(truth)
     res = newton_force_control(m, start, target, tol=1e-8)
@@ -105,7 +107,7 @@ def test_spline_path_has_34_parameters_and_reproduces_cubics():
 
 
 def test_runs_to_counts_the_first_run_at_a_level():
-    c = RunCounter(SoleContact(), lambda p: p, np.ones((2, 6)))
+    c = RunCounter(SoleContact(**SOLE), lambda p: p, np.ones((2, 6)))
     c.history = [0.5, 0.3, 0.4, 0.05, 0.01]
     assert c.runs_to(0.3) == 2
     assert c.runs_to(0.05) == 4
@@ -116,7 +118,7 @@ def test_gradient_free_optimisers_reduce_the_force_error():
     s = np.linspace(0, 1, 21)
     sp = SplinePath.with_counts((3, 3, 4, 3, 4, 3))
     truth = sp.fit(s, heel_toe_path(s, **PATH))
-    m = SoleContact(friction=np.inf)
+    m = SoleContact(**SOLE, friction=np.inf)
     target = m.run(sp.evaluate(truth, s))
     p0 = truth + np.random.default_rng(0).normal(0, 1.0, truth.size)
     for method in ("nelder-mead", "powell"):

@@ -25,6 +25,8 @@ def _script(name: str):
     return mod
 
 
+GEOMETRY = {"base_radius": 0.40, "platform_radius": 0.25, "base_half_angle_deg": 12.0,
+            "platform_half_angle_deg": 8.0, "neutral_height": 0.55}
 PATH_PARAMS = {"duration_s": 0.25, "samples": 21, "amplitude": 1.0, "heel_toe_length": 0.2}
 ELASTIC = {"n": 8, "lam": 1.0, "mu": 0.5, "a": 0.5, "b": 0.5, "c": 0.5,
            "convergence_grids": [8, 16, 32], "fe_grids": [8, 16], "readings_n": 8,
@@ -68,7 +70,7 @@ def test_bad_path_files_name_file_row_and_column(tmp_path: Path, human_path: Pat
 
 
 def test_stewart_step_outputs(tmp_path: Path, human_path: Path):
-    params = {"geometry": {}, "origins": [[0, 0], [0.05, 0], [0, 0.05]], "waypoints": 5,
+    params = {"geometry": GEOMETRY, "origins": [[0, 0], [0.05, 0], [0, 0.05]], "waypoints": 5,
               "steps_per_segment": 6, "inverse_check_poses": 20, "seed": 1,
               "waypoint_sweep": [5, 9]}
     out, js = tmp_path / "st.parquet", tmp_path / "st.json"
@@ -136,7 +138,7 @@ def test_elastic_block_output_is_byte_identical_and_timings_go_apart(tmp_path: P
 
 def test_stewart_and_force_steps_write_the_same_bytes_twice(tmp_path: Path, human_path: Path):
     # issue #13 item 10: no timing or other run-to-run noise in the chapter's outputs
-    params = {"geometry": {}, "origins": [[0, 0], [0.05, 0]], "waypoints": 4,
+    params = {"geometry": GEOMETRY, "origins": [[0, 0], [0.05, 0]], "waypoints": 4,
               "steps_per_segment": 4, "inverse_check_poses": 5, "seed": 1,
               "waypoint_sweep": [4, 7]}
     force = {"friction": 0.3, "k_normal": 2e5, "nx": 3, "ny": 2, "samples": 11,

@@ -18,6 +18,10 @@ from ipsw9.footwear.stewart import (
 # the heel-toe model's parameters (those of the default config)
 PATH = {"heel_toe_length": 0.2, "amplitude": 1.0}
 
+#: the platform of the default config (footwear.stewart.geometry)
+GEOM = StewartGeometry(base_radius=0.40, platform_radius=0.25, base_half_angle_deg=12.0,
+                       platform_half_angle_deg=8.0, neutral_height=0.55)
+
 
 def _random_poses(rng: np.random.Generator, m: int) -> np.ndarray:
     q = np.zeros((m, 6))
@@ -50,7 +54,7 @@ def test_rotation_derivatives_match_central_differences():
 
 @pytest.mark.parametrize("origin", [(0.0, 0.0), (0.05, 0.0), (0.0, 0.05)])
 def test_forward_and_inverse_kinematics_are_exact_inverses(origin):
-    sp = StewartPlatform(origin=origin)
+    sp = StewartPlatform(GEOM, origin=origin)
     q = _random_poses(np.random.default_rng(7), 400)
     centre = sp.centre_pose(q)
     L = sp.inverse_kinematics(centre)
@@ -60,7 +64,7 @@ def test_forward_and_inverse_kinematics_are_exact_inverses(origin):
 
 
 def test_analytic_jacobian_matches_finite_differences():
-    sp = StewartPlatform()
+    sp = StewartPlatform(GEOM)
     c = sp.centre_pose(_random_poses(np.random.default_rng(3), 5))
     eps = 1e-7
     num = np.stack([(sp.inverse_kinematics(c + eps * e) - sp.inverse_kinematics(c - eps * e))
@@ -69,13 +73,13 @@ def test_analytic_jacobian_matches_finite_differences():
 
 
 def test_neutral_pose_has_equal_legs_by_symmetry():
-    sp = StewartPlatform()
+    sp = StewartPlatform(GEOM)
     L = sp.inverse_kinematics(sp.centre_pose(np.zeros(6)))
     np.testing.assert_allclose(L, L[0], rtol=1e-14)
 
 
 def test_waypoint_motion_is_linear_in_leg_space_and_hits_the_waypoints():
-    sp = StewartPlatform(origin=(0.05, 0.0))
+    sp = StewartPlatform(GEOM, origin=(0.05, 0.0))
     W = heel_toe_path(np.linspace(0, 1, 6), **PATH)
     s, path, legs = sp.execute_waypoints(W, steps=10)
     assert len(s) == 5 * 10 + 1
@@ -91,7 +95,7 @@ def test_waypoint_motion_is_linear_in_leg_space_and_hits_the_waypoints():
 def test_pure_translation_parallel_to_legs_pattern_gives_no_kink():
     # a pure vertical translation of a symmetric platform scales every leg the same way: the
     # executed path stays on the straight line (no kinks)
-    sp = StewartPlatform()
+    sp = StewartPlatform(GEOM)
     W = np.zeros((4, 6))
     W[:, 2] = [0.0, 0.01, 0.02, 0.03]
     s, path, _ = sp.execute_waypoints(W, steps=8)
@@ -101,7 +105,7 @@ def test_pure_translation_parallel_to_legs_pattern_gives_no_kink():
 
 def test_origins_agree_at_waypoints_and_differ_slightly_between():
     W = heel_toe_path(np.linspace(0, 1, 11), **PATH)
-    res = origin_study(W, [(0, 0), (0.05, 0), (0, 0.05)], StewartGeometry(), steps=10)
+    res = origin_study(W, [(0, 0), (0.05, 0), (0, 0.05)], GEOM, steps=10)
     p = res["paths"]
     np.testing.assert_allclose(p[:, ::10] - p[:1, ::10], 0, atol=1e-11)
     assert res["max_diff"][1:].max() > 1e-9          # paths differ between waypoints ...

@@ -43,7 +43,7 @@ def _moment(arm: np.ndarray, f: np.ndarray) -> np.ndarray:
     return np.array([ay @ fz - az @ fy, az @ fx - ax @ fz, ax @ fy - ay @ fx])
 
 
-@dataclass
+@dataclass(kw_only=True)
 class SoleContact:
     """Brush model of the sole on the platform with Coulomb stick/slip (module docstring).
 
@@ -51,8 +51,9 @@ class SoleContact:
     ----------
     length, width : sole size (m); ``heel_offset`` is how far the sole extends behind the
         heel contact point.
-    nx, ny : contact points along and across the sole.
-    k_normal : total normal stiffness of the sole (N/m), shared equally by the points.
+    nx, ny : contact points along and across the sole (``footwear.force`` config).
+    k_normal : total normal stiffness of the sole (N/m), shared equally by the points
+        (``footwear.force`` config).
     shear_ratio : ``k_t / k_n`` (from the elastic block).
     friction : Coulomb coefficient ``mu_f``; ``inf`` means no slip.
     load_cell : load-cell centre in the foot frame (m).
@@ -61,9 +62,9 @@ class SoleContact:
     length: float = 0.26
     width: float = 0.09
     heel_offset: float = 0.03
-    nx: int = 10
-    ny: int = 4
-    k_normal: float = 2.0e5
+    nx: int
+    ny: int
+    k_normal: float
     shear_ratio: float = 0.215
     friction: float = 0.6
     load_cell: tuple[float, float, float] = (0.10, 0.0, 0.12)

@@ -35,14 +35,15 @@ class StewartGeometry:
 
     Base joints sit at ``120 k +- base_half_angle`` on ``base_radius``; platform joints at
     ``120 k + 60 -+ platform_half_angle`` on ``platform_radius`` (m, degrees).  ``neutral_height``
-    is the height of the platform centre above the base at the neutral pose.
+    is the height of the platform centre above the base at the neutral pose.  No defaults: the
+    values are the ``footwear.stewart.geometry`` config section's.
     """
 
-    base_radius: float = 0.40
-    platform_radius: float = 0.25
-    base_half_angle_deg: float = 12.0
-    platform_half_angle_deg: float = 8.0
-    neutral_height: float = 0.55
+    base_radius: float
+    platform_radius: float
+    base_half_angle_deg: float
+    platform_half_angle_deg: float
+    neutral_height: float
 
     def joints(self) -> tuple[np.ndarray, np.ndarray]:
         """Base joints ``b`` and platform joints ``p`` (platform frame), each ``(6, 3)`` m."""
@@ -106,9 +107,9 @@ class StewartPlatform:
     origin : platform-local offset ``o = (o_x, o_y)`` of the platform coordinate system (m).
     """
 
-    def __init__(self, geometry: StewartGeometry | None = None,
+    def __init__(self, geometry: StewartGeometry,
                  origin: tuple[float, float] = (0.0, 0.0)) -> None:
-        self.geometry = geometry or StewartGeometry()
+        self.geometry = geometry
         self.b, self.p = self.geometry.joints()
         self.origin = np.array([origin[0], origin[1], 0.0])
         self.contact_point = np.array([0.0, 0.0, self.geometry.neutral_height])
@@ -220,7 +221,7 @@ def velocity_jumps(t: np.ndarray, path: np.ndarray, steps: int) -> np.ndarray:
 
 
 def origin_study(waypoints: np.ndarray, origins: list[tuple[float, float]],
-                 geometry: StewartGeometry | None = None, steps: int = 20
+                 geometry: StewartGeometry, steps: int = 20
                  ) -> dict[str, np.ndarray]:
     """Execute the same contact-pose waypoints from several platform origins (Figure 2.2).
 

@@ -172,3 +172,13 @@ def test_synchrony_requirements_make_the_first_mode_beat_with_the_legs():
                             e_collagen=req["e_effective_pa_for_synchrony"])):
         again, _ = tl.taxon_modes(table, changed, n_blocks=16, n_modes=1)
         assert np.exp(np.log(again["ratio"]).mean()) == pytest.approx(1.0, rel=1e-9)
+
+
+def test_representative_taxon_has_the_median_leg_of_its_group():
+    legs = {"biped": [0.5, 1.0, 4.0], "quadruped": [1.0, 2.0, 3.0, 10.0]}
+    table = pd.DataFrame({"taxon": [f"t{i}" for i in range(7)],
+                          "group": ["biped"] * 3 + ["quadruped"] * 4,
+                          "leg_length_m": legs["biped"] + legs["quadruped"]})
+    reps = tl.representative_taxa(table)
+    # biped median 1.0; quadruped median 2.5: 3.0 is nearer in log (0.18) than 2.0 (0.22)
+    assert table.loc[reps, "leg_length_m"].tolist() == [1.0, 3.0]

@@ -9,4 +9,6 @@
 * :mod:`~ipsw9.footwear.force_control` -- sections 2.2 and 2.5: sole contact with Coulomb
   stick/slip, Jacobian (2.1), closed-loop control and gradient-free path optimisation.
 * :mod:`~ipsw9.footwear.verdict` -- what of the chapter reproduced.
+* :mod:`~ipsw9.footwear.claims` -- the chapter's claims ledger.
+* :mod:`~ipsw9.footwear.figures` -- the figures, drawn from the compute steps' outputs.
 """

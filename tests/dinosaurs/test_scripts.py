@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 from pathlib import Path
 
@@ -13,7 +12,6 @@ import yaml
 from ipsw9.io import read_table
 
 ROOT = Path(__file__).resolve().parents[2]
-SCRIPTS = ROOT / "scripts" / "dinosaurs"
 SCHEMA = yaml.safe_load((ROOT / "workflow" / "schemas" / "dinosaurs.schema.yaml").read_text())
 
 
@@ -27,35 +25,28 @@ SMALL_TAIL = {**_defaults("tail"), "n_blocks": 12, "convergence_blocks": [10, 80
 SCALING = {**_defaults("scaling"), "n_boot": 200}
 
 
-def script(name: str):
-    spec = importlib.util.spec_from_file_location(f"dino_{name}", SCRIPTS / f"{name}.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod.main
-
-
 @pytest.fixture(scope="module")
-def chain(tmp_path_factory):
+def chain(tmp_path_factory, run_script):
     d = tmp_path_factory.mktemp("dino")
     p = lambda obj: ["--params", json.dumps(obj)]  # noqa: E731
-    assert script("simulate")([*p({"seed": 3, "n_biped": 10, "n_quadruped": 10, "models": {}}),
+    assert run_script("dinosaurs/simulate.py", *[*p({"seed": 3, "n_biped": 10, "n_quadruped": 10, "models": {}}),
                                "--table", str(d / "m.parquet"), "--truth", str(d / "t.json")]) == 0
-    assert script("validate")([*p({"drop_bad_rows": False}), "--measurements",
+    assert run_script("dinosaurs/validate.py", *[*p({"drop_bad_rows": False}), "--measurements",
                                str(d / "m.parquet"), "--valid", str(d / "v.parquet"),
                                "--dropped", str(d / "drop.parquet")]) == 0
-    assert script("scaling")([*p(SCALING), "--measurements", str(d / "v.parquet"),
+    assert run_script("dinosaurs/scaling.py", *[*p(SCALING), "--measurements", str(d / "v.parquet"),
                               "--scaling", str(d / "scaling.parquet"),
                               "--tests", str(d / "tests.parquet"),
                               "--invariants", str(d / "inv.parquet"),
                               "--verbal", str(d / "claims.parquet"),
                               "--bands", str(d / "bands.parquet")]) == 0
-    assert script("tail_modes")([*p(SMALL_TAIL), "--measurements", str(d / "v.parquet"),
+    assert run_script("dinosaurs/tail_modes.py", *[*p(SMALL_TAIL), "--measurements", str(d / "v.parquet"),
                                  "--modes", str(d / "modes.parquet"),
                                  "--shapes", str(d / "shapes.parquet"),
                                  "--convergence", str(d / "conv.parquet"),
                                  "--synchrony", str(d / "sync.parquet"),
                                  "--simulation", str(d / "sim.parquet")]) == 0
-    assert script("summary")([*p({"k": 1}), "--scaling", str(d / "scaling.parquet"),
+    assert run_script("dinosaurs/summary.py", *[*p({"k": 1}), "--scaling", str(d / "scaling.parquet"),
                               "--tests", str(d / "tests.parquet"),
                               "--verbal", str(d / "claims.parquet"),
                               "--synchrony", str(d / "sync.parquet"),
@@ -96,11 +87,11 @@ def test_summary_reports_truth_frequencies_and_convergence(chain):
 FIGURES = ("fig_1_4", "fig_1_5", "fig_tail_modes", "fig_frequency_ratio", "fig_tail_simulation")
 
 
-def test_figures_are_written(chain):
+def test_figures_are_written(chain, run_script):
     out = chain / "figs"
     flags = [a for name in FIGURES for a in (f"--{name.replace('_', '-')}",
                                               str(out / f"{name}.png"))]
-    assert script("figures")(["--params", json.dumps({"data": "synthetic"}),
+    assert run_script("dinosaurs/figures.py", *["--params", json.dumps({"data": "synthetic"}),
                               "--measurements", str(chain / "v.parquet"),
                               "--scaling", str(chain / "scaling.parquet"),
                               "--bands", str(chain / "bands.parquet"),
@@ -141,18 +132,18 @@ def test_figure_1_4_draws_the_scaling_steps_lines(chain):
     fg.plt.close(fig)
 
 
-def test_bad_input_fails_clearly_and_writes_nothing(chain, tmp_path):
+def test_bad_input_fails_clearly_and_writes_nothing(chain, tmp_path, run_script):
     df = read_table(chain / "m.parquet")
     df.loc[4, "leg_length_m"] = -2.0
     csv = tmp_path / "bad.csv"
     df.to_csv(csv, index=False)
     with pytest.raises(ValueError, match=r"bad\.csv: column 'leg_length_m', row 5"):
-        script("validate")(["--params", '{"drop_bad_rows": false}', "--measurements", str(csv),
+        run_script("dinosaurs/validate.py", *["--params", '{"drop_bad_rows": false}', "--measurements", str(csv),
                             "--valid", str(tmp_path / "v.parquet"),
                             "--dropped", str(tmp_path / "d.parquet")])
     assert not list(tmp_path.glob("*.parquet")) and not list(tmp_path.glob(".*"))
     # with the switch the row is dropped and reported
-    assert script("validate")(["--params", '{"drop_bad_rows": true}', "--measurements",
+    assert run_script("dinosaurs/validate.py", *["--params", '{"drop_bad_rows": true}', "--measurements",
                                str(csv), "--valid", str(tmp_path / "v.parquet"),
                                "--dropped", str(tmp_path / "d.parquet")]) == 0
     dropped = read_table(tmp_path / "d.parquet")
@@ -160,13 +151,13 @@ def test_bad_input_fails_clearly_and_writes_nothing(chain, tmp_path):
     assert len(read_table(tmp_path / "v.parquet")) == len(df) - 1
 
 
-def test_claims_ledger_verdicts_match_independent_computations(chain):
+def test_claims_ledger_verdicts_match_independent_computations(chain, run_script):
     from scipy import stats
 
     from ipsw9.claims import CLAIMS_SCHEMA
     d = chain
     sweep = {**SMALL_TAIL, "hip_factors": [1.0, 1e-3, 0.0], "sweep_column_fractions": [0.35]}
-    assert script("claims")(["--params", json.dumps({"tail": sweep, "alpha": 0.05}),
+    assert run_script("dinosaurs/claims.py", *["--params", json.dumps({"tail": sweep, "alpha": 0.05}),
                              "--measurements", str(d / "v.parquet"),
                              "--verbal", str(d / "claims.parquet"),
                              "--tests", str(d / "tests.parquet"),

@@ -3,9 +3,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -14,13 +11,12 @@ import yaml
 
 from ipsw9.dinosaurs.data import simulate_measurements
 
-ROOT = Path(__file__).resolve().parents[2]
 SMALL_TAIL = {"n_blocks": 12, "convergence_blocks": [10, 80], "fe_elements": 40,
               "sim_blocks": 4, "n_strides": 2, "resonant_periods": 2}
 
 
 @pytest.mark.slow
-def test_snakemake_target_on_a_users_csv_with_bad_rows(tmp_path):
+def test_snakemake_target_on_a_users_csv_with_bad_rows(tmp_path, smk):
     df, _ = simulate_measurements({"biped": 10, "quadruped": 10}, seed=3)
     df = df.drop(columns=["source"])
     df.loc[2, "group"] = "unknown"
@@ -30,11 +26,7 @@ def test_snakemake_target_on_a_users_csv_with_bad_rows(tmp_path):
                          "scaling": {"n_boot": 100}, "tail": SMALL_TAIL}}
     (tmp_path / "my.yaml").write_text(yaml.safe_dump(cfg))
     wd = tmp_path / "wd"
-    proc = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
-                           "--directory", str(wd), "--configfile", str(tmp_path / "my.yaml"),
-                           "--cores", "2", "dinosaurs"], capture_output=True, text=True,
-                          timeout=300)
-    assert proc.returncode == 0, proc.stderr[-3000:]
+    smk(wd, "--configfile", str(tmp_path / "my.yaml"), "--cores", "2", "dinosaurs")
     doc = json.loads((wd / "results" / "dinosaurs" / "summary.json").read_text())
     assert doc["data"] == "real"
     assert str(csv) in doc["provenance"]["inputs"]

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 from pathlib import Path
 
@@ -14,17 +13,6 @@ from ipsw9.footwear.stewart import POSE
 from ipsw9.footwear.tables import FORCE_SCHEMA, STEWART_SCHEMA, read_path
 from ipsw9.io import read_table
 
-SCRIPTS = Path(__file__).resolve().parents[2] / "scripts" / "footwear"
-
-
-def _script(name: str):
-    spec = importlib.util.spec_from_file_location(f"fw_{name}", SCRIPTS / f"{name}.py")
-    mod = importlib.util.module_from_spec(spec)
-    assert spec.loader is not None
-    spec.loader.exec_module(mod)
-    return mod
-
-
 GEOMETRY = {"base_radius": 0.40, "platform_radius": 0.25, "base_half_angle_deg": 12.0,
             "platform_half_angle_deg": 8.0, "neutral_height": 0.55}
 PATH_PARAMS = {"duration_s": 0.25, "samples": 21, "amplitude": 1.0, "heel_toe_length": 0.2}
@@ -34,9 +22,9 @@ ELASTIC = {"n": 8, "lam": 1.0, "mu": 0.5, "a": 0.5, "b": 0.5, "c": 0.5,
 
 
 @pytest.fixture()
-def human_path(tmp_path: Path) -> Path:
+def human_path(tmp_path: Path, run_script) -> Path:
     out = tmp_path / "path.parquet"
-    assert _script("simulate").main(["--params", json.dumps(PATH_PARAMS), "--table",
+    assert run_script("footwear/simulate.py", *["--params", json.dumps(PATH_PARAMS), "--table",
                                      str(out), "--truth", str(tmp_path / "truth.json")]) == 0
     return out
 
@@ -69,12 +57,12 @@ def test_bad_path_files_name_file_row_and_column(tmp_path: Path, human_path: Pat
         read_path(tmp_path / "no_yaw.csv")
 
 
-def test_stewart_step_outputs(tmp_path: Path, human_path: Path):
+def test_stewart_step_outputs(tmp_path: Path, human_path: Path, run_script):
     params = {"geometry": GEOMETRY, "origins": [[0, 0], [0.05, 0], [0, 0.05]], "waypoints": 5,
               "steps_per_segment": 6, "inverse_check_poses": 20, "seed": 1,
               "waypoint_sweep": [5, 9]}
     out, js = tmp_path / "st.parquet", tmp_path / "st.json"
-    assert _script("stewart_paths").main(["--params", json.dumps(params), "--path",
+    assert run_script("footwear/stewart_paths.py", *["--params", json.dumps(params), "--path",
                                           str(human_path), "--table", str(out),
                                           "--json", str(js)]) == 0
     df = read_table(out, STEWART_SCHEMA)
@@ -85,7 +73,8 @@ def test_stewart_step_outputs(tmp_path: Path, human_path: Path):
     assert d[1] < d[0]                                   # denser waypoints, smaller effect
 
 
-def test_force_step_outputs_and_leaves_nothing_on_bad_input(tmp_path: Path, human_path: Path):
+def test_force_step_outputs_and_leaves_nothing_on_bad_input(tmp_path: Path, human_path: Path,
+                                                             run_script):
     params = {"friction": 0.3, "k_normal": 2e5, "nx": 4, "ny": 2, "samples": 15,
               "probe_points": [0.5], "probe_step_mm": 0.1,
               "newton_offset": [1, -1, 0.5, 0.3, -0.3, 0.3], "newton_tol": 1e-3,
@@ -97,7 +86,7 @@ def test_force_step_outputs_and_leaves_nothing_on_bad_input(tmp_path: Path, huma
     elastic.write_text(json.dumps({"shear_to_compression_stiffness": 0.2}))
     args = ["--params", json.dumps(params), "--elastic", str(elastic),
             "--table", str(out), "--json", str(js)]
-    assert _script("force_control").main([*args, "--path", str(human_path)]) == 0
+    assert run_script("footwear/force_control.py", *[*args, "--path", str(human_path)]) == 0
     df = read_table(out, FORCE_SCHEMA)
     assert set(df["study"]) == {"run", "probe", "newton", "optimiser", "friction_sweep"}
     doc = json.loads(js.read_text())
@@ -111,18 +100,18 @@ def test_force_step_outputs_and_leaves_nothing_on_bad_input(tmp_path: Path, huma
     bad.to_parquet(f)
     out2 = tmp_path / "fc2.parquet"
     with pytest.raises(ValueError, match="column 'x'"):
-        _script("force_control").main([*args[:-4], "--table", str(out2), "--json",
+        run_script("footwear/force_control.py", *[*args[:-4], "--table", str(out2), "--json",
                                        str(tmp_path / "fc2.json"), "--path", str(f)])
     assert not out2.exists() and not list(tmp_path.glob(".fc2*"))
 
 
-def test_elastic_block_output_is_byte_identical_and_timings_go_apart(tmp_path: Path):
+def test_elastic_block_output_is_byte_identical_and_timings_go_apart(tmp_path: Path, run_script):
     # issue #13 item 10: elastic_block.json carries no wall-clock time, so two runs write the
     # same bytes; the seconds live in the timing file
     outs = []
     for k in range(2):
         js, tm = tmp_path / f"e{k}.json", tmp_path / f"t{k}.json"
-        assert _script("elastic_block").main(["--params", json.dumps(ELASTIC), "--json",
+        assert run_script("footwear/elastic_block.py", *["--params", json.dumps(ELASTIC), "--json",
                                               str(js), "--timing", str(tm)]) == 0
         outs.append(js.read_bytes())
         timing = json.loads(tm.read_text())
@@ -136,7 +125,8 @@ def test_elastic_block_output_is_byte_identical_and_timings_go_apart(tmp_path: P
     assert inc["nu"] == [0.3, 0.4999] and len(inc["cond_bbar"]) == 2
 
 
-def test_stewart_and_force_steps_write_the_same_bytes_twice(tmp_path: Path, human_path: Path):
+def test_stewart_and_force_steps_write_the_same_bytes_twice(tmp_path: Path, human_path: Path,
+                                                            run_script):
     # issue #13 item 10: no timing or other run-to-run noise in the chapter's outputs
     params = {"geometry": GEOMETRY, "origins": [[0, 0], [0.05, 0]], "waypoints": 4,
               "steps_per_segment": 4, "inverse_check_poses": 5, "seed": 1,
@@ -153,10 +143,10 @@ def test_stewart_and_force_steps_write_the_same_bytes_twice(tmp_path: Path, huma
     for k in range(2):
         outs = [tmp_path / f"{name}{k}" for name in ("st.parquet", "st.json", "fc.parquet",
                                                      "fc.json")]
-        assert _script("stewart_paths").main(["--params", json.dumps(params), "--path",
+        assert run_script("footwear/stewart_paths.py", *["--params", json.dumps(params), "--path",
                                               str(human_path), "--table", str(outs[0]),
                                               "--json", str(outs[1])]) == 0
-        assert _script("force_control").main(["--params", json.dumps(force), "--path",
+        assert run_script("footwear/force_control.py", *["--params", json.dumps(force), "--path",
                                               str(human_path), "--elastic", str(elastic),
                                               "--table", str(outs[2]),
                                               "--json", str(outs[3])]) == 0

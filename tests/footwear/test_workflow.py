@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -17,10 +15,7 @@ from ipsw9.footwear.stewart import POSE
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _snakemake(wd: Path, *extra: str) -> subprocess.CompletedProcess:
-    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
-           str(wd), "--configfile", str(ROOT / "config" / "test.yaml"), *extra]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+TEST_CONFIG = str(ROOT / "config" / "test.yaml")
 
 
 def _write_path(f: Path, amplitude: float = 0.8) -> None:
@@ -30,13 +25,12 @@ def _write_path(f: Path, amplitude: float = 0.8) -> None:
 
 
 @pytest.mark.slow
-def test_chapter_runs_on_a_user_path_and_records_it(tmp_path: Path):
+def test_chapter_runs_on_a_user_path_and_records_it(tmp_path: Path, smk):
     f = tmp_path / "my_path.csv"
     _write_path(f)
     cfg = tmp_path / "my.yaml"
     cfg.write_text(f"footwear:\n  path_file: {f}\n")
-    proc = _snakemake(tmp_path / "wd", str(cfg), "--cores", "2", "footwear")
-    assert proc.returncode == 0, proc.stderr[-3000:]
+    smk(tmp_path / "wd", "--configfile", TEST_CONFIG, str(cfg), "--cores", "2", "footwear")
     out = tmp_path / "wd" / "results" / "footwear"
     summary = json.loads((out / "summary.json").read_text())
     assert summary["data"] == "real"
@@ -48,7 +42,7 @@ def test_chapter_runs_on_a_user_path_and_records_it(tmp_path: Path):
 
 
 @pytest.mark.slow
-def test_bad_user_path_stops_with_file_row_and_column(tmp_path: Path):
+def test_bad_user_path_stops_with_file_row_and_column(tmp_path: Path, smk):
     f = tmp_path / "bad.csv"
     _write_path(f)
     df = pd.read_csv(f)
@@ -57,13 +51,15 @@ def test_bad_user_path_stops_with_file_row_and_column(tmp_path: Path):
     df.to_csv(f, index=False)
     cfg = tmp_path / "my.yaml"
     cfg.write_text(f"footwear:\n  path_file: {f}\n")
-    proc = _snakemake(tmp_path / "wd", str(cfg), "--cores", "1", "--keep-going",
-                      "results/footwear/stewart_paths.parquet")
+    proc = smk(tmp_path / "wd", "--configfile", TEST_CONFIG, str(cfg), "--cores", "1",
+               "--keep-going", "results/footwear/stewart_paths.parquet", check=False)
     assert proc.returncode != 0
-    log = (tmp_path / "wd" / "results" / "logs" / "footwear" / "stewart_paths_footwear.log").read_text()
+    log = (tmp_path / "wd" / "results" / "logs" / "footwear"
+           / "stewart_paths_footwear.log").read_text()
     assert "bad.csv: column 'roll', row 5" in log
     assert not (tmp_path / "wd" / "results" / "footwear" / "stewart_paths.parquet").exists()
     cfg.write_text("footwear:\n  path_file: /nonexistent/path.csv\n")
-    proc = _snakemake(tmp_path / "wd2", str(cfg), "-n", "footwear")
+    proc = smk(tmp_path / "wd2", "--configfile", TEST_CONFIG, str(cfg), "-n", "footwear",
+               check=False)
     assert proc.returncode != 0
     assert "footwear.path_file" in proc.stdout + proc.stderr

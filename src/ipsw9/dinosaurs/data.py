@@ -73,6 +73,10 @@ MEASUREMENTS = TableSchema(
     unique=("taxon",),
 )
 
+#: Rows dropped by :func:`clean_measurements` (1-based data row, taxon, reasons).
+DROPPED = TableSchema(columns=(Column("row", "int"), Column("taxon", "str", nullable=True),
+                               Column("reason", "str")), allow_extra=False)
+
 log = logging.getLogger("ipsw9.dinosaurs")
 
 
@@ -117,7 +121,7 @@ def bad_rows(df: pd.DataFrame) -> pd.DataFrame:
 
 
 def clean_measurements(
-    df: pd.DataFrame, *, source: str = "<table>", drop_bad_rows: bool = False
+    df: pd.DataFrame, *, drop_bad_rows: bool, source: str = "<table>"
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Validate a measurement table; optionally drop (and log) the bad rows first.
 

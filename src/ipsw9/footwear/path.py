@@ -15,7 +15,8 @@ the documented model is
   ``y = 2 mm sin^2(pi s)``, roll (eversion) ``alpha = 4 deg sin^2(pi s)``, yaw
   ``gamma = 1.5 deg (1 - cos(pi s)) / 2``.
 
-All amplitudes are scaled by ``amplitude`` (default 1).
+All amplitudes are scaled by ``amplitude`` (the ``footwear.simulate`` config section gives
+both parameters).
 """
 
 from __future__ import annotations
@@ -31,8 +32,7 @@ from ipsw9.footwear.stewart import POSE
 DEFAULT_KNOTS = (6, 5, 7, 5, 6, 5)
 
 
-def heel_toe_path(s: np.ndarray, heel_toe_length: float = 0.20,
-                  amplitude: float = 1.0) -> np.ndarray:
+def heel_toe_path(s: np.ndarray, *, heel_toe_length: float, amplitude: float) -> np.ndarray:
     """Contact poses ``(len(s), 6)`` (m, rad) of the documented heel-toe model above."""
     s = np.asarray(s, dtype=float)
     dh = amplitude * (0.06 * s * (1 - s) ** 2 - 0.05 * s**3)
@@ -102,3 +102,31 @@ class SplinePath:
 
     def labels(self) -> list[str]:
         return [f"{POSE[j]}_{i}" for j, k in enumerate(self.knots) for i in range(len(k))]
+
+
+def spline_locality(spline: SplinePath, params: np.ndarray, variable: int = 2,
+                    moved: float = 3.0, points: int = 400) -> dict[str, float | int]:
+    """How local a change of one control point is (Figure 2.7): move the middle control point
+    of ``variable`` (0-5; default z) by ``moved`` scaled units (mm or degrees) and measure the
+    change of the spline path over ``points`` times in [0, 1].
+
+    Returns ``knot`` (the parameter's index in ``params``), ``moved``, ``max_change`` (scaled
+    units), ``share_near`` -- the share of the change's squared 2-norm over the time grid that
+    falls within the two knot intervals next to the moved point (one either side) -- and
+    ``other_variables_change`` (max change of the other five variables; 0 for independent
+    splines).
+    """
+    knots = spline.knots[variable]
+    mid = len(knots) // 2
+    index = int(sum(len(k) for k in spline.knots[:variable]) + mid)
+    varied = np.asarray(params, dtype=float).copy()
+    varied[index] += moved
+    s = np.linspace(0.0, 1.0, points)
+    d = (spline.evaluate(varied, s) - spline.evaluate(params, s)) / UNIT_SCALE
+    lo, hi = knots[max(mid - 1, 0)], knots[min(mid + 1, len(knots) - 1)]
+    near = (s >= lo) & (s <= hi)
+    dz = d[:, variable]
+    return {"variable": int(variable), "knot": index, "moved": float(moved),
+            "max_change": float(np.abs(dz).max()),
+            "share_near": float((dz[near] ** 2).sum() / (dz**2).sum()),
+            "other_variables_change": float(np.abs(np.delete(d, variable, axis=1)).max())}

@@ -18,16 +18,12 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/data.smk"
 include: "workflow/rules/runlock.smk"
 include: "workflow/rules/provenance.smk"
-
-
 # Each chapter's rule file registers its final targets in CHAPTER_TARGETS.
 include: "workflow/rules/dinosaurs.smk"
 include: "workflow/rules/footwear.smk"
 include: "workflow/rules/seismic.smk"
 include: "workflow/rules/equity.smk"
 include: "workflow/rules/reservoir.smk"
-
-
 include: "workflow/rules/report.smk"
 
 

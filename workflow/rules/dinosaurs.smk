@@ -21,9 +21,10 @@ rule simulate_dinosaurs:
         mem_mb=500,
     params:
         run=step("dinosaurs/simulate.py"),
+        files=files(),
         cfg=as_json(DINO_CFG["simulate"]),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule validate_dinosaurs:
@@ -41,9 +42,10 @@ rule validate_dinosaurs:
         mem_mb=500,
     params:
         run=reading([DINO_INPUT], step("dinosaurs/validate.py")),
+        files=files(),
         cfg=as_json({"drop_bad_rows": DINO_CFG["drop_bad_rows"]}),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule scaling_dinosaurs:
@@ -64,9 +66,10 @@ rule scaling_dinosaurs:
         mem_mb=1000,
     params:
         run=step("dinosaurs/scaling.py"),
+        files=files(),
         cfg=as_json(DINO_CFG["scaling"]),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule tail_modes_dinosaurs:
@@ -87,9 +90,10 @@ rule tail_modes_dinosaurs:
         mem_mb=1000,
     params:
         run=step("dinosaurs/tail_modes.py"),
+        files=files(),
         cfg=as_json(DINO_CFG["tail"]),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 if DINO_LIMBS is not None:
@@ -110,9 +114,10 @@ if DINO_LIMBS is not None:
             mem_mb=500,
         params:
             run=step("dinosaurs/limb_scaling.py"),
+            files=files(),
             cfg=as_json(DINO_CFG["scaling"]),
         shell:
-            "{params.run} --params {params.cfg:q} > {log} 2>&1"
+            "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule figures_dinosaurs:
@@ -142,9 +147,10 @@ rule figures_dinosaurs:
         mem_mb=1000,
     params:
         run=reading([DINO_LIMBS], step("dinosaurs/figures.py")),
+        files=files(),
         cfg=as_json({"data": DINO_DATA}),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule summary_dinosaurs:
@@ -169,9 +175,10 @@ rule summary_dinosaurs:
         mem_mb=500,
     params:
         run=reading([DINO_INPUT, DINO_LIMBS], step("dinosaurs/summary.py")),
+        files=files(),
         cfg=as_json(DINO_CFG),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule claims_dinosaurs:
@@ -196,10 +203,11 @@ rule claims_dinosaurs:
         mem_mb=1000,
     params:
         run=step("dinosaurs/claims.py"),
+        files=files(),
         cfg=as_json({"tail": DINO_CFG["tail"], "alpha": DINO_CFG["scaling"]["alpha"]}),
         data=DINO_DATA,
     shell:
-        "{params.run} --params {params.cfg:q} --data {params.data} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} --data {params.data} > {log} 2>&1"
 
 
 CHAPTER_TARGETS["dinosaurs"] = [

@@ -22,9 +22,10 @@ rule simulate_footwear:
         mem_mb=300,
     params:
         run=step("footwear/simulate.py"),
+        files=files(),
         cfg=as_json(FW["simulate"]),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule elastic_block_footwear:
@@ -40,9 +41,10 @@ rule elastic_block_footwear:
         mem_mb=2500,
     params:
         run=step("footwear/elastic_block.py"),
+        files=files(),
         cfg=as_json(FW["elastic"]),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule cond_sweep_footwear:
@@ -57,10 +59,11 @@ rule cond_sweep_footwear:
         mem_mb=500,
     params:
         run=step("footwear/cond_sweep.py"),
+        files=files(),
         cfg=as_json(FW["sweep"]),
         elastic=as_json(FW["elastic"]),
     shell:
-        "{params.run} --params {params.cfg:q} --elastic {params.elastic:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} --elastic {params.elastic:q} > {log} 2>&1"
 
 
 rule stewart_paths_footwear:
@@ -78,9 +81,10 @@ rule stewart_paths_footwear:
         mem_mb=500,
     params:
         run=reading([FW_PATH], step("footwear/stewart_paths.py")),
+        files=files(),
         cfg=as_json(FW["stewart"]),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule force_control_footwear:
@@ -99,9 +103,10 @@ rule force_control_footwear:
         mem_mb=500,
     params:
         run=reading([FW_PATH], step("footwear/force_control.py")),
+        files=files(),
         cfg=as_json(FW["force"]),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule figures_footwear:
@@ -132,9 +137,10 @@ rule figures_footwear:
         mem_mb=800,
     params:
         run=reading([FW_PATH], step("footwear/figures.py")),
+        files=files(),
         cfg=as_json({"data": FW_DATA}),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule summary_footwear:
@@ -155,9 +161,10 @@ rule summary_footwear:
         mem_mb=300,
     params:
         run=reading([FW_PATH], step("footwear/summary.py")),
+        files=files(),
         cfg=as_json(FW),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule claims_footwear:
@@ -178,9 +185,10 @@ rule claims_footwear:
         mem_mb=1000,
     params:
         run=step("footwear/claims.py"),
+        files=files(),
         data=FW_DATA,
     shell:
-        "{params.run} --data {params.data} > {log} 2>&1"
+        "{params.run} {params.files} --data {params.data} > {log} 2>&1"
 
 
 CHAPTER_TARGETS["footwear"] = [

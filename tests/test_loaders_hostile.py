@@ -123,16 +123,23 @@ def write_ascii(p: Path) -> None:  # OpendTect ASCII export: inline crossline sa
 
 
 def load_reservoir(p: Path):  # as scripts/reservoir/prepare.py does
-    return prepare_dataset(read_table(p), source=str(p), target="velocity", coordinates=None)
+    return prepare_dataset(read_table(p), source=str(p), target="velocity", well_column="well",
+                           time_column="time_ms", features=None, coordinates=None,
+                           min_samples_per_well=10, drop_bad_rows=False)
 
 
 LOADERS: dict[str, tuple[str, Callable[[Path], None], Callable[[Path], object]]] = {
     "dinosaurs": ("measurements.csv", write_dinosaurs, lambda p: read_table(p, MEASUREMENTS)),
     "footwear": ("path.csv", write_path, read_path),
-    "french": ("49_Industry_Portfolios.CSV", write_french, industry_panel),
+    "french": ("49_Industry_Portfolios.CSV", write_french,
+               lambda p: industry_panel(p, weighting="value")),
     "sp500": ("sp500_rets.csv", write_sp500, sp500_panel),
     "panel": ("panel.csv", write_panel, load_panel),
-    "poseidon": ("wells.csv", write_poseidon, load_poseidon),
+    "poseidon": ("wells.csv", write_poseidon,
+                 lambda p: load_poseidon(p, resample_ms=4.0, target="vp",
+                                         attributes=["integrated_near", "integrated_mid",
+                                                     "integrated_far", "envelope_mid",
+                                                     "bg_vel"])),
     "reservoir": ("attributes.csv", write_reservoir, load_reservoir),
     "seismic_npy": ("section.npy", write_npy, load_image),
     "seismic_segy": ("section.sgy", write_segy, load_image),
@@ -317,7 +324,8 @@ def test_6_a_bad_user_file_ends_a_script_with_one_line_not_a_traceback(tmp_path)
     p = valid_file(tmp_path, "dinosaurs")
     p.write_text(p.read_text().replace("biped", "biped,extra", 1))
     proc = subprocess.run([sys.executable, str(root / "scripts" / "dinosaurs" / "validate.py"),
-                           "--input", str(p), "--out", str(tmp_path / "o.parquet"),
+                           "--params", '{"drop_bad_rows": false}', "--measurements", str(p),
+                           "--valid", str(tmp_path / "o.parquet"),
                            "--dropped", str(tmp_path / "d.parquet")],
                           capture_output=True, text=True, timeout=60,
                           env={"PYTHONPATH": str(root / "src"), "PATH": "/usr/bin:/bin"})

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import json
 
 import numpy as np
 
 from ipsw9.cli import configure_logging, params_arg
+from ipsw9.dinosaurs.scaling import planted_truth_check
 from ipsw9.dinosaurs.tables import CLAIMS, CONVERGENCE, SCALING, SYNCHRONY, TESTS
-from ipsw9.io import read_table
+from ipsw9.io import read_json, read_table
 from ipsw9.provenance import write_summary
 
 
@@ -23,38 +23,21 @@ def _records(df, key_cols, value_cols):
     return out
 
 
-def truth_check(scaling, truth: dict) -> dict:
-    """Whether each planted value lies inside the reported 95% interval."""
-    out = {}
-    for g, t in truth["groups"].items():
-        planted = {("optimal_exponents", "a", "t"): t["a"], ("optimal_exponents", "b", "t"):
-                   t["b"], ("optimal_exponents", "log_const", "t"): t["log_const"],
-                   ("ols_tail_on_leg", "slope", "t"): t["tail_on_leg"]["ols_slope"],
-                   ("sma_tail_on_leg", "slope", "exact"): t["tail_on_leg"]["sma_slope"]}
-        for (fit, par, how), value in planted.items():
-            row = scaling[(scaling["group"] == g) & (scaling["fit"] == fit)
-                          & (scaling["parameter"] == par) & (scaling["ci_method"] == how)]
-            if len(row):
-                lo, hi = float(row["ci_low"].iloc[0]), float(row["ci_high"].iloc[0])
-                out.setdefault(g, {})[f"{fit}.{par}"] = {
-                    "planted": value, "ci": [lo, hi], "inside": bool(lo <= value <= hi)}
-    return out
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     params_arg(parser)
-    for name in ("scaling", "tests", "claims", "synchrony", "convergence", "out"):
+    for name in ("scaling", "tests", "verbal", "synchrony", "convergence", "summary"):
         parser.add_argument(f"--{name}", required=True)
     parser.add_argument("--truth", default=None, help="truth JSON of the generator, if used")
-    parser.add_argument("--inputs", nargs="*", default=[], help="input files to fingerprint")
+    parser.add_argument("--inputs", nargs="+", required=True,
+                        help="the measurement table (fingerprinted)")
     parser.add_argument("--limbs", default=None, help="limbs.json of the real-limb-data fit")
     parser.add_argument("--limbs-input", default=None, help="the limb table behind --limbs")
     args = parser.parse_args(argv)
     log = configure_logging()
     scaling = read_table(args.scaling, SCALING)
     tests = read_table(args.tests, TESTS)
-    claims = read_table(args.claims, CLAIMS)
+    claims = read_table(args.verbal, CLAIMS)
     sync = read_table(args.synchrony, SYNCHRONY)
     conv = read_table(args.convergence, CONVERGENCE)
     nmax = int(conv["n_blocks"].max())
@@ -80,19 +63,17 @@ def main(argv: list[str] | None = None) -> int:
     }
     synthetic = args.truth is not None
     if synthetic:
-        with open(args.truth) as fh:
-            headline["planted_truth_inside_95ci"] = truth_check(scaling, json.load(fh))
+        headline["planted_truth_inside_95ci"] = planted_truth_check(scaling, read_json(args.truth))
     inputs = list(args.inputs)
     if args.limbs:
-        with open(args.limbs) as fh:
-            headline["limbs_real_data"] = {
-                "data": "real", "what": "body mass on femoral circumference by gait "
-                "(MASSTIMATE, Campione & Evans 2020); the tail analyses above use the "
-                f"{'synthetic' if synthetic else 'given'} measurements", **json.load(fh)}
+        headline["limbs_real_data"] = {
+            "data": "real", "what": "body mass on femoral circumference by gait "
+            "(MASSTIMATE, Campione & Evans 2020); the tail analyses above use the "
+            f"{'synthetic' if synthetic else 'given'} measurements", **read_json(args.limbs)}
         inputs.append(args.limbs_input)
-    write_summary(args.out, headline, chapter="dinosaurs", inputs=inputs,
+    write_summary(args.summary, headline, chapter="dinosaurs", inputs=inputs,
                   config=args.params, synthetic=synthetic)
-    log.info("wrote %s (%s data); p-values: %s", args.out,
+    log.info("wrote %s (%s data); p-values: %s", args.summary,
              "synthetic" if synthetic else "real",
              {f"{r.group}/{r.test}": float(np.round(r.p_value, 4)) for r in tests.itertuples()})
     return 0

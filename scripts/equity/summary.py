@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import json
 
 from ipsw9.cli import configure_logging, params_arg
-from ipsw9.io import read_table
+from ipsw9.io import read_json, read_table
 from ipsw9.provenance import write_summary
 
 
@@ -14,19 +13,15 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     params_arg(parser)
     for a in ("metrics", "band-metrics", "adaptive-metrics", "fit-info", "monitor-info",
-              "adaptive-info", "overfit-info", "panel-info", "weights", "out"):
+              "adaptive-info", "overfit-info", "panel-info", "weights", "summary"):
         parser.add_argument(f"--{a}", required=True)
-    parser.add_argument("--truth-meta", default=None)
-    parser.add_argument("--inputs", nargs="*", default=[])
+    parser.add_argument("--truth", default=None, help="generator truth (JSON), if synthetic")
+    parser.add_argument("--data", nargs="*", default=[], help="the user's input file(s)")
     args = parser.parse_args(argv)
     configure_logging()
 
-    def js(path: str) -> dict:
-        with open(path) as fh:
-            return json.load(fh)
-
-    pinfo, finfo = js(args.panel_info), js(args.fit_info)
-    minfo, ainfo, oinfo = js(args.monitor_info), js(args.adaptive_info), js(args.overfit_info)
+    pinfo, finfo = read_json(args.panel_info), read_json(args.fit_info)
+    minfo, ainfo, oinfo = read_json(args.monitor_info), read_json(args.adaptive_info), read_json(args.overfit_info)
 
     def table(path: str, period: str, keys=("hit_ratio", "information_ratio",
                                             "information_ratio_low", "information_ratio_high",
@@ -57,8 +52,8 @@ def main(argv: list[str] | None = None) -> int:
             "best_test_information_ratio", "expected_max_information_ratio_unskilled",
             "deflated_sharpe_ratio", "pbo", "pbo_blocks", "train_spa")},
     }
-    if args.truth_meta:
-        meta = js(args.truth_meta)
+    if args.truth:
+        meta = read_json(args.truth)
         w = read_table(args.weights)
         nnls = w[w["model"] == "nnls"].set_index("factor")["weight"]
         headline["planted"] = {
@@ -67,7 +62,7 @@ def main(argv: list[str] | None = None) -> int:
             "nnls_nonzero_weight_on_noise": int((nnls.drop(meta["predictive_factors"]) > 0).sum()),
             "detection": minfo["planted"],
         }
-    write_summary(args.out, headline, chapter="equity", inputs=args.inputs, config=args.params,
+    write_summary(args.summary, headline, chapter="equity", inputs=args.data, config=args.params,
                   synthetic=bool(pinfo["synthetic"]))
     return 0
 

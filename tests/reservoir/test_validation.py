@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
 from sklearn.base import BaseEstimator, RegressorMixin
 
-from ipsw9.reservoir.data import prepare_dataset, simulate_reservoir
+from ipsw9.reservoir.data import prepare_dataset
 from ipsw9.reservoir.evaluation import METHODS, evaluate_method
 from ipsw9.reservoir.models import MultilinearRegression
 from ipsw9.reservoir.validation import WellSearch, leave_one_well_out, per_well_scores
@@ -81,9 +83,9 @@ def test_lowo_never_fits_on_the_held_out_well():
 
 
 @pytest.fixture(scope="module")
-def tiny_dataset():
-    data, _, _ = simulate_reservoir(seed=3, n_wells=4, n_samples=120)
-    return prepare_dataset(data, source="sim", target="velocity")
+def tiny_dataset(simulate):
+    data, _, _ = simulate(seed=3, n_wells=4, n_samples=120)
+    return _prepare(data, source="sim", target="velocity")
 
 
 SMALL = {
@@ -99,16 +101,17 @@ SMALL = {
 
 
 @pytest.mark.parametrize("method", METHODS)
-def test_no_leakage_of_held_out_target(tiny_dataset, method):
+def test_no_leakage_of_held_out_target(tiny_dataset, method, res):
     """Changing the held-out well's log must not change its nested-LOWO prediction."""
     ds = tiny_dataset
-    base = evaluate_method(ds, method, SMALL[method]).predictions
+    tuning = {**res["tuning"][method], **SMALL[method]}
+    base = evaluate_method(ds, method, tuning, "correlation").predictions
     target_well = ds.table["well"].iloc[0]
     sel = (ds.table["well"] == target_well).to_numpy()
     table = ds.table.copy()
     table.loc[sel, "target"] = table.loc[sel, "target"].to_numpy()[::-1] * 1.7 - 500.0
     ds2 = type(ds)(table, ds.features, ds.target_name)
-    pert = evaluate_method(ds2, method, SMALL[method]).predictions
+    pert = evaluate_method(ds2, method, tuning, "correlation").predictions
     b = base[(base["protocol"] == "nested") & (base["well"] == target_well)]["predicted"]
     p = pert[(pert["protocol"] == "nested") & (pert["well"] == target_well)]["predicted"]
     np.testing.assert_allclose(p.to_numpy(), b.to_numpy(), rtol=1e-9, atol=1e-9)
@@ -190,3 +193,33 @@ def test_lowo_standardises_and_scores_with_training_wells_only(small_wells):
         if w == "A":
             leaky = Ridge(alpha=pw * (~te).sum()).fit(leaky_scaler.transform(X[~te]), y[~te])
             assert not np.allclose(leaky.predict(leaky_scaler.transform(X[te])), p, rtol=1e-6)
+
+
+def _prepare(raw, **kw):
+    """prepare_dataset with the schema's settings for every keyword not given."""
+    keys = ("well_column", "time_column", "features", "coordinates", "min_samples_per_well",
+            "drop_bad_rows")
+    return prepare_dataset(raw, **{**{k: _DEFAULTS[k] for k in keys}, **kw})
+
+
+def _schema_defaults() -> dict:
+    from ipsw9.config import _validate, load_schema
+
+    cfg: dict = {}
+    _validate(cfg, load_schema(Path(__file__).resolve().parents[2] / "workflow" / "schemas"
+                               / "reservoir.schema.yaml"), "reservoir")
+    return cfg
+
+
+_DEFAULTS = _schema_defaults()
+
+
+def test_method_result_summary_frame_is_the_mean_over_wells(tiny_dataset, res):
+    r = evaluate_method(tiny_dataset, "mlr", {**res["tuning"]["mlr"], **SMALL["mlr"]},
+                        "correlation")
+    s = r.summary_frame()
+    for protocol in ("nested", "chapter"):
+        sc = r.scores[r.scores["protocol"] == protocol]
+        assert s.loc[("mlr", protocol), "correlation"] == pytest.approx(
+            np.mean(sc["correlation"].to_numpy()))
+        assert s.loc[("mlr", protocol), "n_wells"] == 4

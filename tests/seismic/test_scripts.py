@@ -42,7 +42,7 @@ def _run(run_script, name: str, params: dict | None, **files) -> None:
             argv.append(f"--{key.replace('_', '-')}")
         else:
             argv += [f"--{key.replace('_', '-')}", str(value)]
-    assert run_script("seismic", name).main(argv) == 0
+    assert run_script(f"seismic/{name}.py", *argv) == 0
 
 
 def _chapter(run_script, d: Path, p: dict, *, draw: bool = True) -> None:

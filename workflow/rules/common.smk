@@ -73,31 +73,35 @@ def _file_flags(files, skip):
     return flags
 
 
-def step(script, skip=()):
-    """``params:`` function giving the command that runs ``scripts/<script>`` on the rule's files.
+def step(script):
+    """``params:`` value: the command that runs ``scripts/<script>``, without its file flags.
 
-    The command is ``IPSW9_CODE=<digest> "$IPSW9_PYTHON" "$IPSW9_ROOT"/scripts/<script>``
-    followed by one flag per named input and output of the rule: key ``rdf_table`` gives
-    ``--rdf-table <path>``, a list gives its paths after one flag, an empty list no flag; keys
-    in ``skip`` are left out.  So a script's flags are its rule's keys, written once.
-
-    The interpreter is ``$IPSW9_PYTHON`` and the script lies under ``$IPSW9_ROOT`` (both set by
-    ipsw9.jobenv), so the command is the same text whichever way Snakemake was started and
-    wherever the checkout lives.  ``<digest>`` covers the script and exactly the ipsw9 modules
-    it imports (ipsw9.provenance.import_closure), so editing code reruns just the rules whose
-    scripts run it.
+    ``IPSW9_CODE=<digest> "$IPSW9_PYTHON" "$IPSW9_ROOT"/scripts/<script>``: the interpreter is
+    ``$IPSW9_PYTHON`` and the script lies under ``$IPSW9_ROOT`` (both set by ipsw9.jobenv), so
+    the command is the same text whichever way Snakemake was started and wherever the checkout
+    lives.  ``<digest>`` covers the script and exactly the ipsw9 modules it imports
+    (ipsw9.provenance.import_closure), so editing code reruns just the rules whose scripts run
+    it.  It is a plain string on purpose: Snakemake leaves params computed from a rule's
+    input/output ("derived", as files() is) out of its params rerun trigger.
     """
-    command = f'IPSW9_CODE={_code_of(script)} "$IPSW9_PYTHON" "$IPSW9_ROOT"/scripts/{script}'
-
-    def run(wildcards, input, output):
-        return " ".join([command, *_file_flags(input, skip), *_file_flags(output, skip)])
-
-    return run
-
-
-def legacy_step(script):
-    """The command of step() without file flags, for rules not yet converted (goes with #12)."""
     return f'IPSW9_CODE={_code_of(script)} "$IPSW9_PYTHON" "$IPSW9_ROOT"/scripts/{script}'
+
+
+legacy_step = step  # rules not yet in the chapter template (goes with #12's merge)
+
+
+def files(skip=()):
+    """``params:`` function giving one flag per named input and output of the rule.
+
+    Key ``rdf_table`` gives ``--rdf-table <path>``, a list gives its paths after one flag, an
+    empty list no flag; keys in ``skip`` are left out.  So a script's file flags are its rule's
+    keys, written once: ``shell: "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"``.
+    """
+
+    def flags(wildcards, input, output):
+        return " ".join([*_file_flags(input, skip), *_file_flags(output, skip)])
+
+    return flags
 
 
 def log_path(chapter, rule):
@@ -115,8 +119,9 @@ with open(os.path.join(IPSW9_ROOT, "workflow", "report", "chapters.yaml")) as _f
     REPORT_CHAPTERS = yaml.safe_load(_f)
 
 
-def figure(chapter, stem):
-    """Report entry of figure ``<RESULTS>/<chapter>/figures/<stem>.png``.
+def figure(chapter, stem, ext="png"):
+    """Report entry of figure ``<RESULTS>/<chapter>/figures/<stem>.<ext>`` (``ext="html"`` for
+    a table page written by ipsw9.overview.table_page).
 
     Caption ``workflow/report/<chapter>/<stem>.rst``; category, subcategory and title from
     ``workflow/report/chapters.yaml`` (``<chapter>: figures: <stem>: {title, subcategory}``).
@@ -128,11 +133,33 @@ def figure(chapter, stem):
             "(give the figure a title and a subcategory)"
         )
     return report(
-        f"{RESULTS}/{chapter}/figures/{stem}.png",
+        f"{RESULTS}/{chapter}/figures/{stem}.{ext}",
         caption=os.path.join(IPSW9_ROOT, "workflow", "report", chapter, f"{stem}.rst"),
         category=REPORT_CHAPTERS[chapter]["category"],
         subcategory=entry["subcategory"],
         labels={"figure": entry["title"]},
+    )
+
+
+def vector_figures(chapter, stems):
+    """Report entries of the SVG twins that ipsw9.plotting.save_figure writes beside each PNG of
+    figure(chapter, stem), in the chapter's subcategory "Vector figures (SVG)".
+
+    Declare them as one output key of the figures rule and leave that key out of the script's
+    flags: ``svg=vector_figures(...)`` with ``files(skip=("svg",))``.
+    """
+    return [_vector_figure(chapter, stem) for stem in stems]
+
+
+def _vector_figure(chapter, stem):
+    figure(chapter, stem)  # the same check that the figure has a title
+    title = REPORT_CHAPTERS[chapter]["figures"][stem]["title"]
+    return report(
+        f"{RESULTS}/{chapter}/figures/{stem}.svg",
+        caption=os.path.join(IPSW9_ROOT, "workflow", "report", chapter, f"{stem}.rst"),
+        category=REPORT_CHAPTERS[chapter]["category"],
+        subcategory="Vector figures (SVG)",
+        labels={"figure": f"{title} (SVG)"},
     )
 
 

@@ -63,9 +63,10 @@ rule simulate_seismic:
         mem_mb=500,
     params:
         run=step("seismic/simulate.py"),
+        files=files(),
         cfg=as_json(SEIS["simulate"]),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule prepare_seismic:
@@ -83,6 +84,7 @@ rule prepare_seismic:
         mem_mb=1000,
     params:
         run=reading([SEIS["image"]], step("seismic/prepare.py")),
+        files=files(),
         cfg=as_json(
             {
                 k: SEIS[k]
@@ -91,7 +93,7 @@ rule prepare_seismic:
         ),
         synth="--synthetic" if SEIS_SYNTH else "",
     shell:
-        "{params.run} --params {params.cfg:q} {params.synth} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} {params.synth} > {log} 2>&1"
 
 
 rule transform_tile_seismic:
@@ -112,9 +114,10 @@ rule transform_tile_seismic:
         mem_mb=seis_mem(SEIS_TILE_MB, 80),
     params:
         run=step("seismic/transform_tile.py"),
+        files=files(),
         cfg=as_json(SEIS["transform"]),
     shell:
-        "{params.run} --params {params.cfg:q} --tile {wildcards.tile} --threads {threads}"
+        "{params.run} {params.files} --params {params.cfg:q} --tile {wildcards.tile} --threads {threads}"
         " > {log} 2>&1"
 
 
@@ -132,8 +135,9 @@ rule gather_seismic:
         mem_mb=200,
     params:
         run=step("seismic/gather.py"),
+        files=files(),
     shell:
-        "{params.run} > {log} 2>&1"
+        "{params.run} {params.files} > {log} 2>&1"
 
 
 rule peaks_tile_seismic:
@@ -152,12 +156,13 @@ rule peaks_tile_seismic:
     resources:
         mem_mb=seis_mem(SEIS_TILE_MB, 80),
     params:
-        run=step("seismic/peaks_tile.py", skip=("amps",)),
+        run=step("seismic/peaks_tile.py"),
+        files=files(skip=("amps",)),
         cfg=as_json(SEIS["peaks"]),
         n_tiles=len(SEIS_PEAK_TILES),
         memory_mb=SEIS_MB,
     shell:
-        "{params.run} --params {params.cfg:q} --tile {wildcards.tile}"
+        "{params.run} {params.files} --params {params.cfg:q} --tile {wildcards.tile}"
         " --n-tiles {params.n_tiles} --memory-mb {params.memory_mb} > {log} 2>&1"
 
 
@@ -181,10 +186,11 @@ rule peaks_seismic:
     resources:
         mem_mb=1000,
     params:
-        run=step("seismic/peaks.py", skip=("amps",)),
+        run=step("seismic/peaks.py"),
+        files=files(skip=("amps",)),
         cfg=as_json(SEIS["peaks"]),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule peak_methods_seismic:
@@ -207,10 +213,11 @@ rule peak_methods_seismic:
         mem_mb=1000,
     params:
         run=step("seismic/peak_methods.py"),
+        files=files(),
         cfg=as_json(SEIS["comparison"]),
         n_peaks=SEIS["peaks"]["n_peaks"],
     shell:
-        "{params.run} --params {params.cfg:q} --n-peaks {params.n_peaks} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} --n-peaks {params.n_peaks} > {log} 2>&1"
 
 
 rule pseudosection_seismic:
@@ -230,9 +237,10 @@ rule pseudosection_seismic:
         mem_mb=seis_mem(400, 1400),
     params:
         run=step("seismic/pseudosection.py"),
+        files=files(),
         cfg=as_json(SEIS["classes"]),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule layers_null_seismic:
@@ -253,11 +261,12 @@ rule layers_null_seismic:
         mem_mb=seis_mem(SEIS_NULL_MB, 240),
     params:
         run=step("seismic/layers_null.py"),
+        files=files(),
         cfg=as_json(SEIS["layers"]),
         n_tiles=len(SEIS_TILES),
         memory_mb=SEIS_MB,
     shell:
-        "{params.run} --params {params.cfg:q} --tile {wildcards.tile}"
+        "{params.run} {params.files} --params {params.cfg:q} --tile {wildcards.tile}"
         " --n-tiles {params.n_tiles} --memory-mb {params.memory_mb} > {log} 2>&1"
 
 
@@ -280,9 +289,10 @@ rule layers_seismic:
         mem_mb=seis_mem(700, 900),
     params:
         run=step("seismic/layers.py"),
+        files=files(),
         cfg=as_json(SEIS["layers"]),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule sparse_tile_seismic:
@@ -303,9 +313,10 @@ rule sparse_tile_seismic:
         mem_mb=seis_mem(SEIS_TILE_MB, 80),
     params:
         run=step("seismic/sparse_tile.py"),
+        files=files(),
         cfg=as_json(SEIS["sparse"]),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule sparse_seismic:
@@ -329,11 +340,12 @@ rule sparse_seismic:
     resources:
         mem_mb=seis_mem(400, 200),
     params:
-        run=step("seismic/sparse.py", skip=("amps",)),
+        run=step("seismic/sparse.py"),
+        files=files(skip=("amps",)),
         cfg=as_json(SEIS["sparse"]),
         memory_mb=SEIS_MB,
     shell:
-        "{params.run} --params {params.cfg:q} --memory-mb {params.memory_mb} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} --memory-mb {params.memory_mb} > {log} 2>&1"
 
 
 rule figures_seismic:
@@ -368,8 +380,9 @@ rule figures_seismic:
         mem_mb=seis_mem(400, 600),
     params:
         run=step("seismic/figures.py"),
+        files=files(),
     shell:
-        "{params.run} > {log} 2>&1"
+        "{params.run} {params.files} > {log} 2>&1"
 
 
 rule summary_seismic:
@@ -391,9 +404,10 @@ rule summary_seismic:
         mem_mb=500,
     params:
         run=reading([SEIS["image"]], step("seismic/summary.py")),
+        files=files(),
         cfg=as_json(SEIS),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule claims_seismic:
@@ -417,9 +431,10 @@ rule claims_seismic:
         mem_mb=1000,
     params:
         run=step("seismic/claims.py"),
+        files=files(),
         data="synthetic" if SEIS_SYNTH else "real",
     shell:
-        "{params.run} --data {params.data} > {log} 2>&1"
+        "{params.run} {params.files} --data {params.data} > {log} 2>&1"
 
 
 rule explorer_seismic:
@@ -446,10 +461,11 @@ rule explorer_seismic:
     resources:
         mem_mb=seis_mem(400, 2000),
     params:
-        run=step("seismic/explorer.py", skip=("amps",)),
+        run=step("seismic/explorer.py"),
+        files=files(skip=("amps",)),
         cfg=as_json(SEIS["explorer"]),
     shell:
-        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 CHAPTER_TARGETS["seismic"] = [

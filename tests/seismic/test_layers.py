@@ -39,8 +39,8 @@ def test_contrast_peaks_at_a_step_and_detection_against_noise_null():
     rows = np.nanargmax(e[:, 10:40], axis=0)
     assert np.all(np.abs(rows - 29.5) <= 1)
     null = [contrast_map(rng.standard_normal((2, 60, 50)) * 0.3, 4) for _ in range(3)]
-    res = detect_boundaries(e, null, alpha=0.01, vertical=np.nan_to_num(dv) >= np.nan_to_num(dh),
-                            correction="bh")
+    res = detect_boundaries(e, null, alpha=0.01, half_window=4, correction="bh",
+                            vertical=np.nan_to_num(dv) >= np.nan_to_num(dh))
     ys = np.nonzero(res.boundaries)[0]
     assert ys.size > 40 and np.mean(np.abs(ys - 29.5) <= 1.5) > 0.95
     truth = np.zeros((60, 50), bool)
@@ -52,11 +52,11 @@ def test_contrast_peaks_at_a_step_and_detection_against_noise_null():
 def test_boundary_scores_exact_and_tolerance():
     t = np.zeros((20, 20), bool)
     t[10] = True
-    assert boundary_scores(t, t)["f1"] == 1.0
+    assert boundary_scores(t, t, 2.0)["f1"] == 1.0
     shifted = np.roll(t, 2, axis=0)
     assert boundary_scores(shifted, t, tolerance=1)["f1"] == 0.0
     assert boundary_scores(shifted, t, tolerance=2)["f1"] == 1.0
-    assert boundary_scores(np.zeros_like(t), t)["recall"] == 0.0
+    assert boundary_scores(np.zeros_like(t), t, 2.0)["recall"] == 0.0
 
 
 def test_benjamini_hochberg_known_case():

@@ -73,7 +73,8 @@ def test_f3_layers_more_continuous_than_surrogate_and_edges_found(section):
     assert r_data > r_sur
     sel = list(EDGE_ATTRIBUTES)
     e = contrast_map(feats[sel], 4, 8)
-    res = detect_boundaries(e, [contrast_map(sur[sel], 4, 8)], alpha=0.05, half_window=4)
+    res = detect_boundaries(e, [contrast_map(sur[sel], 4, 8)], alpha=0.05, half_window=4,
+                            correction="none")
     assert 0 < res.boundaries.mean() < 0.2
 
 

@@ -239,7 +239,7 @@ def _side_means(f: np.ndarray, w: int, axis: int) -> tuple[np.ndarray, np.ndarra
     return box(idx - w, idx), box(idx + 1, idx + 1 + w)
 
 
-def contrast_map(features: np.ndarray, half_window: int = 4, lateral: int | None = None,
+def contrast_map(features: np.ndarray, half_window: int, lateral: int | None = None,
                  *, return_parts: bool = False
                  ) -> np.ndarray | tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Edge strength ``E[y, x] = max(D_v, D_h)``, shape (Ny, Nx), NaN near the borders.
@@ -332,9 +332,8 @@ class EdgeResult:
 
 
 def detect_boundaries(contrast: np.ndarray, null_contrasts: Sequence[np.ndarray], *,
-                      alpha: float = 0.05, half_window: int = 4,
-                      vertical: np.ndarray | None = None, correction: str = "none"
-                      ) -> EdgeResult:
+                      alpha: float, half_window: int, correction: str,
+                      vertical: np.ndarray | None = None) -> EdgeResult:
     """Boundaries where the contrast exceeds what phase-randomised surrogates produce.
 
     p-value of pixel ``i``: ``(1 + #{null >= E_i}) / (1 + n_null)`` over the pooled (stationary)
@@ -369,7 +368,7 @@ def detect_boundaries(contrast: np.ndarray, null_contrasts: Sequence[np.ndarray]
                       null_q95=float(np.quantile(null, 0.95)), n_null=int(null.size))
 
 
-def boundary_scores(detected: np.ndarray, truth: np.ndarray, tolerance: float = 2.0,
+def boundary_scores(detected: np.ndarray, truth: np.ndarray, tolerance: float,
                     margin: int = 0) -> dict[str, float]:
     """Precision, recall and F1 of a boundary map with a distance ``tolerance`` (pixels).
 

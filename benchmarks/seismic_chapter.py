@@ -34,8 +34,8 @@ detect_layers with 6 surrogates 142 s, sparse_seismic 41.7 s, transform 7.2 s):
   transform's) held on their coarse grids and interpolated block by block while picked, no cube
   written: 4.4 CPU s (one F3 surrogate, parts timed by process_time, same order as a
   pyinstrument profile: pick kernel 2.2 s, coarse voices 0.3 s, interpolation 0.8 s,
-  surrogate and trace attributes ~0.4 s).  The null agrees with the full-transform null (tests/seismic/test_real.py
-  on an F3 crop, 6 surrogates each way: contrast 95% quantile within 3%, boundaries Jaccard
+  surrogate and trace attributes ~0.4 s).  The null agrees with the full-transform null
+  (tests/seismic/test_real.py on an F3 crop, 6 surrogates each way: contrast 95% quantile within 3%, boundaries Jaccard
   > 0.9, correlation z-scores within 0.3; on a 128 x 192 F3 crop, 8 surrogates: q95 0.852 vs
   0.846, boundaries Jaccard 0.98, identical Monte-Carlo p-values).  The pick is now most of a
   surrogate and is exact (the same kernel as the data's), which is why the chapter stays above
@@ -52,16 +52,21 @@ contention, ratios within one run are comparable), 19 surrogates, memory_mb 256:
   12.4 s = 1.56x / 1.39x (tiles 1.25x, gather 0.30x), floor 0.36 / 0.24 s; layer test 81 s
   (surrogate tiles 69.3 s = 8.7x, gather 11.9 s = 1.5x); figures 7.4 s (0.93x); whole chapter
   131.7 s = 16.5x / 135.4 s = 15.2x the transform (was 185 s = 28x; goal 12x not reached).
-* Synthetic 2048 x 2048 (end to end): transform 61.5 CPU s (4 tiles, 453 MB RSS each), peak
-  tiles 60.2 s (544 MB), peaks gather 15.1 s, band-limited tiles 36.7 s, sparse gather 25.7 s,
-  surrogates 47 CPU s each (465.8 s for 10 of 19; coarse voices of 790 MB go to a temporary
-  6.2 GB cube), pseudosection 41.3 s at 5.7 GB RSS and explorer 8.0 GB RSS (they read the
-  whole peaks table / cube slices in memory).
+* Synthetic 2048 x 2048, end to end (wall 1837 s): transform 61.5 CPU s (4 tiles); peaks
+  75.3 s = 1.23x (tiles 60.2 s, gather 15.1 s), floor 3.6 s; surrogates 878 s = 14.3x (46 s
+  each: their coarse voices, 790 MB, pass half of memory_mb and go to a temporary 6.2 GB cube),
+  layer gather 150.7 s = 2.45x; band-limited tiles 36.7 s, sparse gather 25.7 s,
+  pseudosection 41.3 s, claims 42.9 s (the trace k-means baseline), figures 22.8 s; whole
+  chapter 1347 CPU s = 21.9x the transform.  RSS of the gathers: layers 6.2 GB, pseudosection
+  5.7 GB, figures 3.8 GB, explorer 8.0 GB (each reads whole per-pixel tables or maps).
+* Penobscot (1501 x 601): not re-run after these changes (before: transform 11.6 s, pick 1.61x,
+  chapter 29x).
 * RSS against memory_mb 256 (declared ``mem_mb`` = base + bytes per pixel, fitted through F3
   and 2048 x 2048 in workflow/rules/seismic.smk): transform 169 / 453 MB, band-limited 250 /
   446, peak tiles 258 / 544, surrogate tiles 483 / 1357 (F3 / 2048^2).  The voice buffers stay
-  within memory_mb; the per-pixel outputs (peaks, attribute maps, the interpreter's ~150 MB)
-  do not fit 256 MB at 2048^2, so the declarations grow with the section instead.
+  within memory_mb; the per-pixel outputs (peaks, attribute maps) and the interpreter's
+  ~150 MB do not fit 256 MB at 2048^2, so the declarations grow with the section instead (the
+  gathers too: layers 969 MB / 6.2 GB, pseudosection 795 MB / 5.7 GB, explorer 1.1 / 8.0 GB).
 """
 
 from __future__ import annotations

@@ -286,7 +286,7 @@ rule layers_seismic:
     benchmark:
         bench_path("seismic", "layers_seismic")
     resources:
-        mem_mb=seis_mem(700, 900),
+        mem_mb=seis_mem(400, 1700),
     params:
         run=step("seismic/layers.py"),
         files=files(),
@@ -377,7 +377,7 @@ rule figures_seismic:
     benchmark:
         bench_path("seismic", "figures_seismic")
     resources:
-        mem_mb=seis_mem(400, 600),
+        mem_mb=seis_mem(300, 1000),
     params:
         run=step("seismic/figures.py"),
         files=files(),

@@ -59,11 +59,14 @@ contention, ratios within one run are comparable), 19 surrogates, memory_mb 256:
   pseudosection 41.3 s, claims 42.9 s (the trace k-means baseline), figures 22.8 s; whole
   chapter 1347 CPU s = 21.9x the transform.  RSS of the gathers: layers 6.2 GB, pseudosection
   5.7 GB, figures 3.8 GB, explorer 8.0 GB (each reads whole per-pixel tables or maps).
-* Penobscot (1501 x 601): not re-run after these changes (before: transform 11.6 s, pick 1.61x,
-  chapter 29x).
+* Penobscot crossline (1501 x 601, SEG-Y; final code, peaks.n_tiles 2): transform 14.2 CPU s;
+  peaks 16.2 s = 1.13x (2 tiles 0.93x, gather 0.21x); surrogates 159.9 s = 11.2x (8.4 s each:
+  their coarse voices pass half of memory_mb, so they go through a temporary cube), layer gather
+  22.0 s = 1.54x; whole chapter 257 CPU s = 18.0x (was 334 s = 29x); wall 182 s.
 * RSS against memory_mb 256 (declared ``mem_mb`` = base + bytes per pixel, fitted through F3
   and 2048 x 2048 in workflow/rules/seismic.smk): transform 169 / 453 MB, band-limited 250 /
-  446, peak tiles 258 / 544, surrogate tiles 483 / 1357 (F3 / 2048^2).  The voice buffers stay
+  446, peak tiles 258 / 544, surrogate tiles 483 / 1357 (F3 / 2048^2; Penobscot 194, 278,
+  362, 538: every job within its declared mem_mb).  The voice buffers stay
   within memory_mb; the per-pixel outputs (peaks, attribute maps) and the interpreter's
   ~150 MB do not fit 256 MB at 2048^2, so the declarations grow with the section instead (the
   gathers too: layers 969 MB / 6.2 GB, pseudosection 795 MB / 5.7 GB, explorer 1.1 / 8.0 GB).

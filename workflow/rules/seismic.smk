@@ -338,7 +338,7 @@ rule sparse_seismic:
     benchmark:
         bench_path("seismic", "sparse_seismic")
     resources:
-        mem_mb=seis_mem(400, 200),
+        mem_mb=seis_mem(400, 250),
     params:
         run=step("seismic/sparse.py"),
         files=files(skip=("amps",)),

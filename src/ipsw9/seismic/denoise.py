@@ -1,0 +1,396 @@
+"""Denoising from local spectra: section 3.2's final goal ("improve the signal to noise ratio").
+
+The S-transform's exact inverse (section 3.3): ``sum_{y,x} S[k; y, x] = H[k]`` for every DFT
+index ``k`` (see :mod:`ipsw9.seismic.stransform`), so any weighting ``M[k; y, x]`` of the cube
+gives an image back, ``h_M = IDFT(sum_{y,x} M S)``; ``M = 1`` returns ``h`` to rounding.  This
+needs *every* DFT index as a voice (all ``ky``, ``kx = 0..Nx/2``, the rest by Hermitian
+symmetry): on a subset of voices (the pipeline's band-limited grid) the same sum recovers only
+``H`` on those indices, i.e. the orthogonal projection of ``h`` onto their Fourier modes (see
+:func:`st_inverse`; tested on a planted image that lies in that span).  The voices are streamed
+one ``ky`` row at a time (never the whole cube), so memory is ``O(Nx Ny Nx)``.
+
+Denoisers (each returns one image per value of its parameter grid, so a threshold can be
+calibrated on separate seeds; :func:`denoise_variants`):
+
+* ``st_peaks`` - the cube restricted to each pixel's retained peaks: the peaks picked by the
+  chapter's Gaussian subtraction on the voice grid (:func:`~ipsw9.seismic.layers.local_peaks`),
+  each kept if its height exceeds ``lambda`` times the noise level of ``|S|`` at its wavevector
+  (:func:`st_noise_sd`), weighted by the Gaussian of its fitted width ``sigma_p`` (times
+  ``width``) and its mirror, the weights summed and clipped to 1.
+* ``st_threshold`` - the cube soft-thresholded voice by voice at ``lambda`` times the noise
+  level of ``|S|`` there.
+* ``fk_threshold`` - baseline: hard threshold of the 2D DFT (f-k spectrum) at ``lambda`` times
+  the noise level ``sigma sqrt(Ny Nx)`` of a DFT coefficient.
+* ``wavelet_soft`` - baseline: 2D orthogonal wavelet (PyWavelets, ``sym4``, periodised) soft
+  threshold of the detail coefficients at ``lambda sigma``.
+
+The noise level ``sigma`` is estimated from the data by every method alike (:func:`noise_sigma`,
+Donoho's MAD of the finest diagonal wavelet coefficients).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import pandas as pd
+import scipy.fft as sfft
+from scipy import stats
+
+from ipsw9.io import Column, TableSchema
+from ipsw9.seismic.layers import local_peaks
+from ipsw9.seismic.peaks import PeakSet
+from ipsw9.seismic.stransform import stransform2d, voice_grid, window
+
+__all__ = [
+    "DENOISE_METHODS",
+    "DENOISE_SCHEMA",
+    "calibrate",
+    "denoise_experiment",
+    "denoise_tiled",
+    "denoise_variants",
+    "fk_threshold",
+    "grid_settings",
+    "noise_sigma",
+    "noisy_section",
+    "peak_gaussians",
+    "peak_weights",
+    "snr_db",
+    "st_inverse",
+    "st_masked_inverse",
+    "st_noise_sd",
+    "wavelet_soft",
+]
+
+DENOISE_METHODS = ("st_peaks", "st_threshold", "fk_threshold", "wavelet_soft")
+BASELINES = ("fk_threshold", "wavelet_soft")
+
+DENOISE_SCHEMA = TableSchema(
+    columns=(
+        Column("method", "str"),
+        Column("snr_in_db", "float"),
+        Column("n_seeds", "int", check=lambda v: v >= 2, check_doc=">= 2"),
+        Column("gain_db", "float"),
+        Column("gain_db_ci_low", "float"),
+        Column("gain_db_ci_high", "float"),
+        Column("diff_vs_best_baseline_db", "float"),
+        Column("diff_vs_best_baseline_ci_low", "float"),
+        Column("diff_vs_best_baseline_ci_high", "float"),
+        Column("best_baseline", "str"),
+        Column("parameter", "str"),
+        Column("parameter_value", "float"),
+        Column("n_calibration_seeds", "int", check=lambda v: v >= 1, check_doc=">= 1"),
+    ),
+    allow_extra=False,
+    unique=("method", "snr_in_db"),
+)
+
+
+def snr_db(clean: np.ndarray, estimate: np.ndarray) -> float:
+    """``10 log10(|clean|^2 / |estimate - clean|^2)`` in dB."""
+    err = np.sum((np.asarray(estimate) - clean) ** 2)
+    return float(10 * np.log10(np.sum(np.asarray(clean) ** 2) / max(err, 1e-300)))
+
+
+def noise_sigma(image: np.ndarray) -> float:
+    """White-noise standard deviation from the data: ``median |HH_1| / 0.6745`` of the finest
+    diagonal ``sym4`` wavelet coefficients (Donoho & Johnstone 1994; the basis is orthonormal,
+    so white noise keeps its variance there, and the seismic band lies well below it)."""
+    import pywt
+
+    _, (_, _, hh) = pywt.dwt2(np.asarray(image, dtype=float), "sym4", mode="periodization")
+    return float(np.median(np.abs(hh)) / 0.6745)
+
+
+def st_noise_sd(ky: np.ndarray, kx: np.ndarray, shape: Sequence[int], sigma: float,
+                gamma: float = 1.0) -> np.ndarray:
+    """Standard deviation of ``S[k; y, x]`` for white noise of ``sigma``, at voices ``(ky, kx)``
+    (integer DFT indices, same shape arrays): ``sigma sqrt(sum_p G_k(p)^2 / (Ny Nx))``, with the
+    transform's own window (about ``sigma |nu| / (2 sqrt(pi) gamma)`` when the window spans
+    several bins)."""
+    ny, nx = (int(v) for v in shape)
+    ky, kx = np.broadcast_arrays(np.asarray(ky), np.asarray(kx))
+    out = np.empty(ky.shape)
+    for i, (a, b) in enumerate(zip(ky.ravel(), kx.ravel())):  # a few thousand short windows
+        nu2 = (a / ny) ** 2 + (b / nx) ** 2
+        out.flat[i] = np.sqrt(np.sum(window(ny, nu2, gamma) ** 2)
+                              * np.sum(window(nx, nu2, gamma) ** 2) / (ny * nx))
+    return sigma * out
+
+
+def _all_voices(shape: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
+    """Every DFT index on the half plane: ``ky`` signed (fftfreq order), ``kx = 0..Nx/2``."""
+    ny, nx = (int(v) for v in shape)
+    return (sfft.fftfreq(ny, 1.0 / ny).astype(np.int64),
+            np.arange(nx // 2 + 1, dtype=np.int64))
+
+
+def _hermitian_image(half: np.ndarray, ky: np.ndarray, kx: np.ndarray, ny: int, nx: int
+                     ) -> np.ndarray:
+    """Real image(s) from spectra known on voices ``(ky, kx >= 0)`` (``half``: ``(..., nky,
+    nkx)``), zero elsewhere, completed by ``H[-k] = conj(H[k])``; the real part projects any
+    non-Hermitian remainder (on ``kx = 0, Nx/2``) onto real images."""
+    full = np.zeros((*half.shape[:-2], ny, nx), dtype=complex)
+    rows = (ky % ny)[:, None]
+    full[..., rows, (kx % nx)[None, :]] = half
+    neg = kx[(kx > 0) & (2 * kx != nx)]
+    sel = np.isin(kx, neg)
+    full[..., ((-ky) % ny)[:, None], ((-neg) % nx)[None, :]] = np.conj(half[..., sel])
+    return np.real(sfft.ifft2(full, axes=(-2, -1)))
+
+
+def st_masked_inverse(image: np.ndarray, reduce: Callable[[int, np.ndarray, np.ndarray],
+                      np.ndarray], gamma: float = 1.0, *, ky: np.ndarray | None = None,
+                      kx: np.ndarray | None = None, workers: int = 1) -> np.ndarray:
+    """``IDFT(sum_{y,x} M_v S)`` for ``V`` weightings at once, streamed one ``ky`` row at a time.
+
+    ``reduce(ky, kx, S_row)`` gets one ``ky`` index, the ``kx`` indices and that row of the cube
+    ``(nkx, Ny, Nx)`` (complex) and returns ``(V, nkx)``: for each weighting ``v`` the sum over
+    pixels of the weighted (or thresholded: it may be nonlinear in ``S``) row.  Voices default to
+    every DFT index (:func:`_all_voices`).  Returns ``(V, Ny, Nx)`` images.
+    """
+    img = np.asarray(image, dtype=float)
+    ny, nx = img.shape
+    aky, akx = _all_voices(img.shape)
+    ky = aky if ky is None else np.asarray(ky, dtype=np.int64)
+    kx = akx if kx is None else np.asarray(kx, dtype=np.int64)
+    half = None
+    for i, a in enumerate(ky):  # one row of voices at a time: the cube is never held
+        s = stransform2d(img, [int(a)], kx, gamma, workers=workers)[0]
+        row = np.asarray(reduce(int(a), kx, s))  # (V, nkx): sum over pixels = the inverse
+        if half is None:
+            half = np.zeros((row.shape[0], ky.size, kx.size), dtype=complex)
+        half[:, i] = row
+    return _hermitian_image(half, ky, kx, ny, nx)
+
+
+def st_inverse(image: np.ndarray, ky: np.ndarray | None = None, kx: np.ndarray | None = None,
+               gamma: float = 1.0) -> np.ndarray:
+    """The unweighted inverse: ``h`` itself on all voices; on a subset, the projection of ``h``
+    onto the Fourier modes ``+-(ky, kx)`` of the voices (what a band-limited cube recovers)."""
+    return st_masked_inverse(image, lambda a, b, s: s.sum(axis=(-2, -1))[None], gamma,
+                             ky=ky, kx=kx)[0]
+
+
+def peak_gaussians(peaks: PeakSet, ky: int, kx: np.ndarray, shape: Sequence[int],
+                   width: float) -> np.ndarray:
+    """``g(nu - k_p) + g(nu + k_p)`` at voices ``(ky, kx)`` for every pixel's peaks:
+    ``(nkx, npix, n_peaks)`` float32, ``g`` the Gaussian of standard deviation
+    ``width * sigma_p`` (the peak's fitted width, cycles/sample); 0 for peaks of no width."""
+    ny, nx = (int(v) for v in shape)
+    nuy = np.float32(((ky + ny // 2) % ny - ny // 2) / ny)
+    nux = (np.asarray(kx) / nx).astype(np.float32)[:, None, None]
+    s = (width * np.nan_to_num(peaks.sigma, nan=0.0)).astype(np.float32)
+    inv = (-0.5 / np.maximum(s, np.float32(1e-12)) ** 2)[None]
+    p_y, p_x = peaks.ky.astype(np.float32)[None], peaks.kx.astype(np.float32)[None]
+    g = (np.exp(((nuy - p_y) ** 2 + (nux - p_x) ** 2) * inv)
+         + np.exp(((nuy + p_y) ** 2 + (nux + p_x) ** 2) * inv))
+    return np.where((s > 0)[None], g, np.float32(0))
+
+
+def peak_weights(peaks: PeakSet, ky: int, kx: np.ndarray, shape: Sequence[int],
+                 keep: np.ndarray, width: float) -> np.ndarray:
+    """Weights ``(nkx, Ny, Nx)`` of voices ``(ky, kx)`` from each pixel's retained peaks:
+    ``sum_p keep_p [g(nu - k_p) + g(nu + k_p)]`` (:func:`peak_gaussians`) clipped to 1;
+    ``keep`` (npix, n_peaks) bool."""
+    ny, nx = (int(v) for v in shape)
+    g = peak_gaussians(peaks, ky, kx, shape, width)
+    return np.minimum((g * keep[None]).sum(-1), 1.0).reshape(len(kx), ny, nx)
+
+
+def fk_threshold(image: np.ndarray, sigma: float, lambdas: Sequence[float]) -> np.ndarray:
+    """f-k (2D DFT) hard threshold at ``lambda sigma sqrt(Ny Nx)``: ``(len(lambdas), Ny, Nx)``."""
+    img = np.asarray(image, dtype=float)
+    spec = sfft.fft2(img)
+    mag = np.abs(spec)
+    lev = sigma * np.sqrt(img.size)
+    out = np.stack([np.real(sfft.ifft2(np.where(mag > lam * lev, spec, 0))) for lam in lambdas])
+    return out
+
+
+def wavelet_soft(image: np.ndarray, sigma: float, lambdas: Sequence[float], *,
+                 wavelet: str = "sym4", level: int | None = None) -> np.ndarray:
+    """2D orthogonal wavelet soft threshold (PyWavelets) of the detail coefficients at
+    ``lambda sigma``: ``(len(lambdas), Ny, Nx)``."""
+    import pywt
+
+    img = np.asarray(image, dtype=float)
+    if level is None:
+        level = max(1, min(4, pywt.dwtn_max_level(img.shape, wavelet)))
+    coeffs = pywt.wavedec2(img, wavelet, mode="periodization", level=level)
+    out = []
+    for lam in lambdas:
+        t = lam * sigma
+        c = [coeffs[0]] + [tuple(pywt.threshold(d, t, mode="soft") for d in lev)
+                           for lev in coeffs[1:]]
+        out.append(pywt.waverec2(c, wavelet, mode="periodization")[: img.shape[0], : img.shape[1]])
+    return np.stack(out)
+
+
+def grid_settings(method: str, grid: Mapping[str, Sequence[float]]) -> list[dict[str, float]]:
+    """The parameter settings of ``method``, in the order :func:`denoise_variants` returns them."""
+    lams = [float(v) for v in grid["lambda"]]
+    if method == "st_peaks":
+        return [{"width": float(w), "lambda": lam} for w in grid["width"] for lam in lams]
+    return [{"lambda": lam} for lam in lams]
+
+
+def denoise_variants(method: str, image: np.ndarray, sigma: float,
+                     grid: Mapping[str, Sequence[float]], *, gamma: float = 1.0,
+                     voices: Mapping[str, Any] | None = None, n_peaks: int = 4
+                     ) -> tuple[np.ndarray, list[dict[str, float]]]:
+    """Every parameter setting of ``method`` on ``image``: ``(V, Ny, Nx)`` and the settings.
+
+    ``grid``: ``lambda`` (all methods) and ``width`` (``st_peaks``).  ``voices``: the peak
+    picker's voice grid (``ky_max, n_ky, kx_max, n_kx`` as in the transform config).
+    """
+    img = np.asarray(image, dtype=float)
+    lams = [float(v) for v in grid["lambda"]]
+    if method == "fk_threshold":
+        return fk_threshold(img, sigma, lams), [{"lambda": v} for v in lams]
+    if method == "wavelet_soft":
+        return wavelet_soft(img, sigma, lams), [{"lambda": v} for v in lams]
+    ny, nx = img.shape
+    aky, akx = _all_voices(img.shape)
+    if method == "st_threshold":
+        lam = np.asarray(lams, dtype=np.float32)[:, None, None, None]
+
+        def soft(a: int, kx: np.ndarray, s: np.ndarray) -> np.ndarray:
+            t = st_noise_sd(np.full(kx.shape, a), kx, img.shape, sigma, gamma)
+            mag = np.abs(s)
+            shrink = np.maximum(0, 1 - lam * t[None, :, None, None] / np.maximum(mag, 1e-30))
+            return (shrink * s[None]).sum(axis=(-2, -1))
+
+        return st_masked_inverse(img, soft, gamma), [{"lambda": v} for v in lams]
+    if method == "st_peaks":
+        v = dict(voices or {})
+        cky, ckx = voice_grid(img.shape, v.get("ky_max", 0.25), v.get("n_ky", 41),
+                              v.get("kx_max", 0.1), v.get("n_kx", 9))
+        ps = local_peaks(img, cky, ckx, gamma=gamma, n_peaks=n_peaks)
+        # Noise level of |S| at each peak (nearest DFT index), for the retention test.
+        iy = np.rint(ps.ky * ny).astype(np.int64)
+        ix = np.rint(ps.kx * nx).astype(np.int64)
+        table = st_noise_sd(aky[:, None], akx[None, :], img.shape, sigma, gamma)
+        level = table[iy % ny, np.clip(ix, 0, akx[-1])]
+        combos = [(float(w), lam) for w in grid["width"] for lam in lams]
+        keeps = {(w, lam): ps.amplitude > lam * level for w, lam in combos}
+
+        def restrict(a: int, kx: np.ndarray, s: np.ndarray) -> np.ndarray:
+            flat = s.reshape(len(kx), -1)
+            out = []
+            for w in grid["width"]:  # the Gaussians once per width, the retention per lambda
+                g = peak_gaussians(ps, a, kx, img.shape, float(w))
+                for lam in lams:
+                    wt = np.minimum((g * keeps[(float(w), lam)][None]).sum(-1), 1.0)
+                    out.append((wt * flat).sum(-1))
+            return np.stack(out)
+
+        return (st_masked_inverse(img, restrict, gamma),
+                [{"width": float(w), "lambda": float(lam)} for w, lam in combos])
+    raise ValueError(f"unknown denoiser {method!r}; use one of {DENOISE_METHODS}")
+
+
+def noisy_section(shape: Sequence[int], seed: int, snr_in_db: float
+                  ) -> tuple[np.ndarray, np.ndarray, float]:
+    """Clean synthetic section (:func:`~ipsw9.seismic.data.simulate_seismic` without noise) and
+    a noisy copy with white noise at ``snr_in_db`` (``10 log10`` of signal over noise variance);
+    returns ``(clean, noisy, noise_sd)``.  The noise has its own stream per (seed, SNR)."""
+    from ipsw9.seismic.data import simulate_seismic
+
+    clean = simulate_seismic(shape, seed=seed, snr_db=np.inf).image
+    sd = float(clean.std() * 10 ** (-snr_in_db / 20))
+    rng = np.random.default_rng([int(seed), int(round(100 * snr_in_db)) % 2**31, 16])
+    return clean, clean + sd * rng.standard_normal(clean.shape), sd
+
+
+def _scores(method: str, shape, seeds, snrs, grid, opts) -> np.ndarray:
+    """SNR gains (dB), shape ``(len(snrs), len(seeds), V)``."""
+    out = []
+    for snr in snrs:
+        row = []
+        for seed in seeds:
+            clean, noisy, _ = noisy_section(shape, seed, snr)
+            sig = noise_sigma(noisy)
+            imgs, _ = denoise_variants(method, noisy, sig, grid, **opts)
+            base = snr_db(clean, noisy)
+            row.append([snr_db(clean, im) - base for im in imgs])
+        out.append(row)
+    return np.asarray(out)
+
+
+def calibrate(method: str, shape, seeds, snrs, grid, **opts) -> tuple[int, dict[str, float]]:
+    """Index and setting of the parameter grid with the highest mean SNR gain over the
+    calibration ``seeds`` and all ``snrs`` (one setting for every noise level: the methods adapt
+    through their estimated ``sigma``)."""
+    gains = _scores(method, shape, seeds, snrs, grid, opts)
+    best = int(np.argmax(gains.mean(axis=(0, 1))))
+    return best, grid_settings(method, grid)[best]
+
+
+def _mean_ci(x: np.ndarray) -> tuple[float, float, float]:
+    """Mean and Student-t 95% interval over seeds."""
+    m, n = float(np.mean(x)), len(x)
+    h = float(stats.t.ppf(0.975, n - 1) * np.std(x, ddof=1) / np.sqrt(n)) if n > 1 else np.nan
+    return m, m - h, m + h
+
+
+def denoise_experiment(shape: Sequence[int], snrs: Sequence[float], seeds: Sequence[int],
+                       calibration_seeds: Sequence[int], grids: Mapping[str, Mapping],
+                       *, methods: Sequence[str] = DENOISE_METHODS, **opts
+                       ) -> tuple[pd.DataFrame, dict[str, dict[str, float]]]:
+    """SNR gain of every method at every input SNR, 95% CIs over ``seeds``.
+
+    Each method's parameter is calibrated on ``calibration_seeds`` (disjoint from ``seeds``) and
+    then applied unchanged to the reported seeds.  Returns the ``DENOISE_SCHEMA`` table and the
+    calibrated settings.
+    """
+    if set(seeds) & set(calibration_seeds):
+        raise ValueError("calibration seeds must differ from the reported seeds")
+    gains, chosen = {}, {}
+    for m in methods:
+        idx, setting = calibrate(m, shape, calibration_seeds, snrs, grids[m], **opts)
+        chosen[m] = setting
+        gains[m] = _scores(m, shape, seeds, snrs, grids[m], opts)[:, :, idx]
+    rows = []
+    for i, snr in enumerate(snrs):
+        base = [b for b in BASELINES if b in gains]
+        best = max(base, key=lambda b: gains[b][i].mean()) if base else None
+        for m in methods:
+            g, lo, hi = _mean_ci(gains[m][i])
+            d = gains[m][i] - gains[best][i] if best else np.full(len(seeds), np.nan)
+            dm, dlo, dhi = _mean_ci(d)
+            key = "width,lambda" if m == "st_peaks" else "lambda"
+            rows.append({
+                "method": m, "snr_in_db": float(snr), "n_seeds": len(seeds), "gain_db": g,
+                "gain_db_ci_low": lo, "gain_db_ci_high": hi, "diff_vs_best_baseline_db": dm,
+                "diff_vs_best_baseline_ci_low": dlo, "diff_vs_best_baseline_ci_high": dhi,
+                "best_baseline": best or "", "parameter": key,
+                "parameter_value": float(chosen[m]["lambda"]),
+                "n_calibration_seeds": len(calibration_seeds),
+            })
+    return pd.DataFrame(rows), chosen
+
+
+def denoise_tiled(image: np.ndarray, fn: Callable[[np.ndarray], np.ndarray], tile: int,
+                  ) -> np.ndarray:
+    """Apply ``fn`` (tile -> denoised tile) on ``tile x tile`` windows at half-tile hops and
+    blend them with ``sin^2`` weights (which sum to 1 at half overlap), the section padded by
+    reflection to whole tiles.  Sections no larger than one tile go to ``fn`` whole."""
+    img = np.asarray(image, dtype=float)
+    ny, nx = img.shape
+    if ny <= tile and nx <= tile:
+        return fn(img)
+    hop = tile // 2
+    py = (-(ny + hop)) % hop + hop
+    px = (-(nx + hop)) % hop + hop
+    pad = np.pad(img, ((hop, py), (hop, px)), mode="reflect")
+    w1 = np.sin(np.pi * (np.arange(tile) + 0.5) / tile) ** 2
+    w = np.outer(w1, w1)
+    acc = np.zeros_like(pad)
+    norm = np.zeros_like(pad)
+    for y0 in range(0, pad.shape[0] - tile + 1, hop):
+        for x0 in range(0, pad.shape[1] - tile + 1, hop):  # tiles: each a whole transform
+            acc[y0: y0 + tile, x0: x0 + tile] += w * fn(pad[y0: y0 + tile, x0: x0 + tile])
+            norm[y0: y0 + tile, x0: x0 + tile] += w
+    return (acc / np.maximum(norm, 1e-12))[hop: hop + ny, hop: hop + nx]

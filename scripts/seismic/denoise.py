@@ -41,6 +41,22 @@ def lateral_correlation(x: np.ndarray) -> float:
     return float(np.corrcoef(a, b)[0, 1])
 
 
+def verdict(table) -> list[str]:
+    """Per input SNR: the best method by mean gain, and whether each S-transform denoiser beats
+    the better baseline with its paired 95% interval above 0 (or loses, below 0)."""
+    out = []
+    for snr, d in table.groupby("snr_in_db"):
+        best = d.loc[d["gain_db"].idxmax()]
+        parts = [f"{snr:g} dB: best {best['method']} (+{best['gain_db']:.1f} dB)"]
+        for m in ("st_peaks", "st_threshold"):
+            r = d[d["method"] == m].iloc[0]
+            word = ("beats" if r["diff_vs_best_baseline_ci_low"] > 0 else
+                    "loses to" if r["diff_vs_best_baseline_ci_high"] < 0 else "ties")
+            parts.append(f"{m} {word} {r['best_baseline']} ({r['diff_vs_best_baseline_db']:+.1f})")
+        out.append("; ".join(parts))
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     params_arg(ap)
@@ -84,7 +100,7 @@ def main(argv: list[str] | None = None) -> int:
              "section_lateral_correlation": lateral_correlation(img),
              "synthetic_section": bool(meta.get("synthetic", False)),
              "calibrated": chosen, "section": section, "shape": list(shape),
-             "reported_seeds": seeds, "calibration_seeds": cal}
+             "reported_seeds": seeds, "calibration_seeds": cal, "verdict": verdict(table)}
     write_json(stats, a.stats)
 
     fig, ax = plt.subplots(2, 5, figsize=(18, 7), constrained_layout=True)
@@ -111,8 +127,8 @@ def main(argv: list[str] | None = None) -> int:
         axj.grid(False)
     kind = "synthetic section" if stats["synthetic_section"] else "real section"
     fig.suptitle(f"Denoising from local spectra (section 3.2's goal): top, the {kind} and each "
-                 f"method's output; bottom, SNR gains on planted noise and what each removed",
-                 fontsize=10)
+                 f"method's output; bottom, SNR gains on planted noise and what each removed\n"
+                 + "\n".join(stats["verdict"]), fontsize=9)
     save_figure(fig, a.fig)
     return 0
 

@@ -21,6 +21,13 @@ seismic:
     The 2D S-transform (3.1) of a seismic section into a cube of local spectra, spectral peaks by
     Gaussian subtraction and the methods the workshop compared, a classified pseudosection, and
     layer/edge detection tested against a surrogate null.
+  figures:
+    fig_denoise:
+      title: "Denoising from local spectra"
+      subcategory: "Denoising"
+    fig_transform_comparison:
+      title: "Alternative transforms scored"
+      subcategory: "Transforms"
 equity:
   category: "4 Equity ranking"
   title: "Chapter 4 — Adaptive statistical evaluation tools for equity ranking models"

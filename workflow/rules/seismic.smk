@@ -474,3 +474,75 @@ rule explorer_seismic:
 
 
 CHAPTER_TARGETS["seismic"].append(f"{SEIS_OUT}/explorer.html")
+
+
+# Issue 16: section 3.2's SNR goal (denoising from local spectra) and the transforms of sections
+# 3.5-3.6 (band-limited voices, DOST, Gabor, oriented Morlet), scored on planted truth.
+
+
+rule denoise_seismic:
+    """SNR gains of the S-transform denoisers vs f-k and wavelet baselines; the section's removed noise."""
+    input:
+        image=rules.prepare_seismic.output.image,
+        meta=rules.prepare_seismic.output.meta,
+    output:
+        table=f"{SEIS_OUT}/denoise.parquet",
+        stats=f"{SEIS_OUT}/denoise.json",
+        fig=figure("seismic", "fig_denoise"),
+    log:
+        log_path("seismic", "denoise_seismic"),
+    benchmark:
+        bench_path("seismic", "denoise_seismic")
+    resources:
+        mem_mb=1500,
+    params:
+        run=step("seismic/denoise.py"),
+        cfg=as_json(
+            {
+                **SEIS["denoise"],
+                "gamma": SEIS["transform"]["gamma"],
+                "voices": {k: SEIS["transform"][k] for k in ("ky_max", "n_ky", "kx_max", "n_kx")},
+            }
+        ),
+    shell:
+        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+
+
+rule transform_comparison_seismic:
+    """S-transform, band-limited voices, DOST, Gabor and Morlet: peaks, layer F1, cost, agreement."""
+    input:
+        image=rules.simulate_seismic.output.image,
+        boundaries=rules.simulate_seismic.output.boundaries,
+    output:
+        table=f"{SEIS_OUT}/transform_comparison.parquet",
+        fig=figure("seismic", "fig_transform_comparison"),
+    log:
+        log_path("seismic", "transform_comparison_seismic"),
+    benchmark:
+        bench_path("seismic", "transform_comparison_seismic")
+    resources:
+        mem_mb=2000,
+    params:
+        run=step("seismic/transform_comparison.py"),
+        cfg=as_json(
+            {
+                **SEIS["transforms"],
+                "gamma": SEIS["transform"]["gamma"],
+                "n_sd": SEIS["sparse"]["n_sd"],
+                "n_peaks": SEIS["peaks"]["n_peaks"],
+                "voices": {k: SEIS["transform"][k] for k in ("ky_max", "n_ky", "kx_max", "n_kx")},
+                "layers": {
+                    k: SEIS["layers"][k] for k in ("half_window", "lateral", "alpha", "tolerance")
+                },
+            }
+        ),
+    shell:
+        "{params.run} --params {params.cfg:q} > {log} 2>&1"
+
+
+CHAPTER_TARGETS["seismic"] += [
+    f"{SEIS_OUT}/denoise.parquet",
+    f"{SEIS_OUT}/transform_comparison.parquet",
+    f"{SEIS_FIG}/fig_denoise.png",
+    f"{SEIS_FIG}/fig_transform_comparison.png",
+]

@@ -141,3 +141,97 @@ properties:
         type: number
         exclusiveMinimum: 0
         default: 20.0
+  # Issue 16: denoising from local spectra (section 3.2) and the alternative transforms
+  # (sections 3.5-3.6), scored on planted truth.
+  denoise:
+    description: >-
+      SNR gain of the S-transform denoisers (retained peaks, soft threshold) against an f-k
+      threshold and a wavelet soft threshold, on synthetic sections with planted white noise;
+      each method's parameter is calibrated on n_calibration_seeds seeds that are not reported
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      shape:
+        description: synthetic section size (samples, traces); every DFT index is a voice
+        type: array
+        items: {type: integer, minimum: 16, maximum: 512}
+        minItems: 2
+        maxItems: 2
+        default: [48, 64]
+      snrs:
+        description: input SNRs in dB (10 log10 of signal over noise variance)
+        type: array
+        items: {type: number, minimum: -40, maximum: 60}
+        minItems: 1
+        maxItems: 20
+        default: [-5.0, 0.0, 5.0, 10.0]
+      n_seeds: {type: integer, minimum: 2, maximum: 1000, default: 20}
+      n_calibration_seeds: {type: integer, minimum: 1, maximum: 100, default: 5}
+      seed: {type: integer, minimum: 0, maximum: 1000000000, default: 100}
+      n_peaks: {type: integer, minimum: 1, maximum: 10, default: 3}
+      st_lambda:
+        description: retention / soft-threshold levels, in noise SDs of |S| at the voice
+        type: array
+        items: {type: number, minimum: 0, maximum: 100}
+        minItems: 1
+        maxItems: 20
+        default: [0.0, 1.5, 3.0, 4.5]
+      st_width:
+        description: retained peaks' Gaussian weights, in units of each peak's fitted width
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 100}
+        minItems: 1
+        maxItems: 20
+        default: [1.0, 2.0, 3.0]
+      fk_lambda:
+        description: f-k hard-threshold levels, in noise SDs of a DFT coefficient
+        type: array
+        items: {type: number, minimum: 0, maximum: 100}
+        minItems: 1
+        maxItems: 20
+        default: [1.0, 2.0, 3.0, 4.0, 5.0]
+      wavelet_lambda:
+        description: wavelet soft-threshold levels, in noise SDs
+        type: array
+        items: {type: number, minimum: 0, maximum: 100}
+        minItems: 1
+        maxItems: 20
+        default: [0.5, 1.0, 1.5, 2.0, 3.0]
+      tile:
+        description: tile size of the S-transform denoisers on the configured section
+        type: integer
+        minimum: 16
+        maximum: 1024
+        default: 64
+  transforms:
+    description: >-
+      S-transform, band-limited voices, DOST, Gabor and oriented Morlet on the transform's voice
+      grid, scored on planted plane-wave images and the synthetic section's planted boundaries
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_planted: {type: integer, minimum: 10, maximum: 20000, default: 200}
+      planted_size: {type: integer, minimum: 16, maximum: 512, default: 64}
+      planted_noise:
+        description: white-noise SD of the planted images (the dominant wave's amplitude is 1)
+        type: number
+        minimum: 0
+        default: 0.05
+      n_surrogates: {type: integer, minimum: 1, maximum: 100, default: 4}
+      seed: {type: integer, minimum: 0, maximum: 4294967295, default: 3}
+      gabor_sigma_f:
+        description: >-
+          the Gabor window's SD in cycles/sample (default 0.1 / (2 pi): the S-transform's
+          window at |k| = 0.1 cycles/sample)
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.0159
+      morlet_epsilon:
+        description: the Morlet wavelet's width across its wavevector over that along it
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10
+        default: 0.5

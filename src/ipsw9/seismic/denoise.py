@@ -300,7 +300,7 @@ def noisy_section(shape: Sequence[int], seed: int, snr_in_db: float
 
     clean = simulate_seismic(shape, seed=seed, snr_db=np.inf).image
     sd = float(clean.std() * 10 ** (-snr_in_db / 20))
-    rng = np.random.default_rng([int(seed), int(round(100 * snr_in_db)) % 2**31, 16])
+    rng = np.random.default_rng([int(seed), round(100 * float(snr_in_db)) % 2**31, 16])
     return clean, clean + sd * rng.standard_normal(clean.shape), sd
 
 

@@ -95,7 +95,7 @@ def dyadic_bands(n: int) -> Bands:
         hi = min(2 * lo, top + 1)
         pos.append((lo, hi - lo))
         lo = hi
-    bands = [(0, 1)] + pos
+    bands = [(0, 1), *pos]
     if n % 2 == 0 and n > 1:
         bands.append((n // 2, 1))
     bands += [(-(s + w - 1), w) for s, w in reversed(pos)]

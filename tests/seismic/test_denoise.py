@@ -1,0 +1,110 @@
+"""Denoising from local spectra: the exact inverse, what a band-limited cube recovers, the noise
+level of |S|, the baselines, and seed-separated calibration."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ipsw9.io import validate_table
+from ipsw9.seismic.denoise import (
+    DENOISE_SCHEMA,
+    denoise_experiment,
+    denoise_tiled,
+    denoise_variants,
+    fk_threshold,
+    noise_sigma,
+    noisy_section,
+    peak_weights,
+    snr_db,
+    st_inverse,
+    st_noise_sd,
+    wavelet_soft,
+)
+from ipsw9.seismic.peaks import PeakSet
+from ipsw9.seismic.stransform import stransform2d
+
+
+@pytest.mark.parametrize("shape", [(24, 30), (17, 20)])
+def test_sum_over_pixels_inverts_the_full_cube(shape):
+    h = np.random.default_rng(0).standard_normal(shape)
+    assert np.abs(st_inverse(h) - h).max() < 1e-12
+
+
+def test_band_limited_cube_recovers_the_projection_onto_its_modes():
+    ny, nx = 24, 30
+    y, x = np.mgrid[0:ny, 0:nx]
+    inside = (np.cos(2 * np.pi * (3 * y / ny + 2 * x / nx) + 0.4)
+              + 0.5 * np.cos(2 * np.pi * (-5 * y / ny + 4 * x / nx)) + 0.2)
+    outside = 0.3 * np.cos(2 * np.pi * 7 * x / nx) + 0.1 * np.cos(2 * np.pi * 6 * y / ny)
+    ky, kx = np.array([-5, -3, 0, 3, 5]), np.array([0, 2, 4])
+    assert np.abs(st_inverse(inside + outside, ky, kx) - inside).max() < 1e-12
+
+
+def test_noise_level_of_the_s_transform_matches_white_noise():
+    sigma = 0.7
+    # voices whose windows span several DFT bins (each bin is one complex noise value)
+    ky, kx = np.array([24, -16, 12]), np.array([10, 6, 0])
+    rng = np.random.default_rng(2)
+    # low voices have wide windows (few independent pixels): average several realisations
+    s2 = [np.abs(stransform2d(rng.standard_normal((128, 128)) * sigma, ky, kx)) ** 2
+          for _ in range(8)]
+    emp = np.sqrt(np.mean(s2, axis=(0, 3, 4)))
+    pred = st_noise_sd(ky[:, None], kx[None, :], (128, 128), sigma)
+    assert np.allclose(emp, pred, rtol=0.1)
+    nu = np.hypot(24 / 128, 10 / 128)  # wide window: sigma |nu| / (2 sqrt(pi))
+    assert pred[0, 0] == pytest.approx(sigma * nu / (2 * np.sqrt(np.pi)), rel=0.01)
+
+
+def test_noise_sigma_recovers_a_planted_level_under_signal():
+    clean, noisy, sd = noisy_section((64, 96), 3, 0.0)
+    assert noise_sigma(noisy) == pytest.approx(sd, rel=0.1)
+    assert snr_db(clean, noisy) == pytest.approx(0.0, abs=0.3)
+
+
+def test_baselines_at_zero_threshold_are_the_identity():
+    h = np.random.default_rng(3).standard_normal((32, 48))
+    assert np.allclose(fk_threshold(h, 1.0, [0.0])[0], h)
+    assert np.allclose(wavelet_soft(h, 1.0, [0.0])[0], h)
+
+
+def test_peak_weights_are_one_at_a_peak_and_mirror_symmetric():
+    one = np.ones((8, 1))
+    ps = PeakSet(ky=0.125 * one, kx=0 * one, amplitude=one, sigma=0.02 * one,
+                 energy_fraction=one)
+    keep = np.ones((8, 1), bool)
+    w_pos = peak_weights(ps, 1, np.array([0, 1]), (8, 1), keep, 1.0)  # nu = (1/8, 0)
+    w_neg = peak_weights(ps, -1, np.array([0, 1]), (8, 1), keep, 1.0)
+    assert w_pos[0, 0, 0] == pytest.approx(1.0) and w_neg[0, 0, 0] == pytest.approx(1.0)
+
+
+def test_st_denoisers_with_everything_kept_return_the_input():
+    _, noisy, _ = noisy_section((32, 32), 1, 5.0)
+    out, _ = denoise_variants("st_threshold", noisy, 1.0, {"lambda": [0.0]})
+    assert np.abs(out[0] - noisy).max() < 1e-10
+
+
+def test_st_peaks_denoiser_gains_on_planted_noise():
+    clean, noisy, _ = noisy_section((32, 48), 5, 0.0)
+    out, settings = denoise_variants(
+        "st_peaks", noisy, noise_sigma(noisy), {"lambda": [3.0], "width": [2.0]},
+        voices={"ky_max": 0.25, "n_ky": 17, "kx_max": 0.1, "n_kx": 5}, n_peaks=3)
+    assert settings == [{"width": 2.0, "lambda": 3.0}]
+    assert snr_db(clean, out[0]) - snr_db(clean, noisy) > 5.0
+
+
+def test_tiled_identity_is_exact():
+    h = np.random.default_rng(4).standard_normal((50, 70))
+    assert np.allclose(denoise_tiled(h, lambda t: t, 16), h)
+
+
+def test_experiment_rejects_shared_seeds_and_writes_its_table():
+    grids = {"fk_threshold": {"lambda": [2.0, 3.0]}, "wavelet_soft": {"lambda": [1.0, 2.0]}}
+    with pytest.raises(ValueError, match="calibration seeds"):
+        denoise_experiment((32, 32), [0.0], [1, 2], [2], grids, methods=list(grids))
+    df, chosen = denoise_experiment((32, 32), [0.0, 10.0], [1, 2, 3], [9], grids,
+                                    methods=list(grids))
+    validate_table(df, DENOISE_SCHEMA, source="denoise")
+    assert set(chosen) == set(grids) and len(df) == 4
+    assert (df["gain_db_ci_low"] <= df["gain_db"]).all()
+    assert (df["gain_db"] <= df["gain_db_ci_high"]).all()

@@ -24,7 +24,8 @@ from ipsw9.seismic.denoise import (
 )
 
 LABELS = {"st_peaks": "S-transform, retained peaks", "st_threshold": "S-transform, soft threshold",
-          "fk_threshold": "f-k threshold", "wavelet_soft": "wavelet soft threshold"}
+          "fk_threshold": "f-k threshold", "wavelet_soft": "wavelet soft threshold",
+          "curvelet_threshold": "curvelet threshold"}
 
 
 def grids(p: dict) -> dict[str, dict[str, list[float]]]:
@@ -32,7 +33,8 @@ def grids(p: dict) -> dict[str, dict[str, list[float]]]:
     return {"st_peaks": {"lambda": p["st_lambda"], "width": p["st_width"]},
             "st_threshold": {"lambda": p["st_lambda"]},
             "fk_threshold": {"lambda": p["fk_lambda"]},
-            "wavelet_soft": {"lambda": p["wavelet_lambda"]}}
+            "wavelet_soft": {"lambda": p["wavelet_lambda"]},
+            "curvelet_threshold": {"lambda": p["curvelet_lambda"]}}
 
 
 def lateral_correlation(x: np.ndarray) -> float:
@@ -103,7 +105,7 @@ def main(argv: list[str] | None = None) -> int:
              "reported_seeds": seeds, "calibration_seeds": cal, "verdict": verdict(table)}
     write_json(stats, a.stats)
 
-    fig, ax = plt.subplots(2, 5, figsize=(18, 7), constrained_layout=True)
+    fig, ax = plt.subplots(2, 6, figsize=(21, 7), constrained_layout=True)
     v = np.percentile(np.abs(img), 99)
     ax[0, 0].imshow(img, cmap="gray", aspect="auto", vmin=-v, vmax=v)
     ax[0, 0].set_title(f"section (sigma_hat = {sigma:.3g})", fontsize=9)

@@ -9,6 +9,7 @@ import pytest
 from ipsw9.io import validate_table
 from ipsw9.seismic.denoise import (
     DENOISE_SCHEMA,
+    curvelet_threshold,
     denoise_experiment,
     denoise_tiled,
     denoise_variants,
@@ -66,6 +67,14 @@ def test_baselines_at_zero_threshold_are_the_identity():
     h = np.random.default_rng(3).standard_normal((32, 48))
     assert np.allclose(fk_threshold(h, 1.0, [0.0])[0], h)
     assert np.allclose(wavelet_soft(h, 1.0, [0.0])[0], h)
+    assert np.allclose(curvelet_threshold(h, 1.0, [0.0])[0], h)  # the UDCT's exact inverse
+
+
+def test_curvelet_threshold_removes_white_noise_alone():
+    # pure noise: at 3 noise levels per band little survives outside the low-pass
+    n = np.random.default_rng(5).standard_normal((64, 64))
+    out = curvelet_threshold(n, 1.0, [3.0])[0]
+    assert out.std() < 0.35
 
 
 def test_peak_weights_are_one_at_a_peak_and_mirror_symmetric():

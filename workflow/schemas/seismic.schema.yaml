@@ -166,8 +166,8 @@ properties:
         minItems: 1
         maxItems: 20
         default: [-5.0, 0.0, 5.0, 10.0]
-      n_seeds: {type: integer, minimum: 2, maximum: 1000, default: 20}
-      n_calibration_seeds: {type: integer, minimum: 1, maximum: 100, default: 5}
+      n_seeds: {type: integer, minimum: 2, maximum: 1000, default: 16}
+      n_calibration_seeds: {type: integer, minimum: 1, maximum: 100, default: 4}
       seed: {type: integer, minimum: 0, maximum: 1000000000, default: 100}
       n_peaks: {type: integer, minimum: 1, maximum: 10, default: 3}
       st_lambda:
@@ -198,6 +198,13 @@ properties:
         minItems: 1
         maxItems: 20
         default: [0.5, 1.0, 1.5, 2.0, 3.0]
+      curvelet_lambda:
+        description: curvelet hard-threshold levels, in noise SDs of each band
+        type: array
+        items: {type: number, minimum: 0, maximum: 100}
+        minItems: 1
+        maxItems: 20
+        default: [2.0, 3.0, 4.0, 5.0]
       tile:
         description: tile size of the S-transform denoisers on the configured section
         type: integer

@@ -23,6 +23,10 @@ calibrated on separate seeds; :func:`denoise_variants`):
   the noise level ``sigma sqrt(Ny Nx)`` of a DFT coefficient.
 * ``wavelet_soft`` - baseline: 2D orthogonal wavelet (PyWavelets, ``sym4``, periodised) soft
   threshold of the detail coefficients at ``lambda sigma``.
+* ``curvelet_threshold`` - baseline, section 3.5's curvelets: the uniform discrete curvelet
+  transform of the ``curvelets`` package (Nguyen & Chauris' UDCT; exact inverse), hard threshold
+  of every band but the low-pass at ``lambda`` times the band's noise level (the classic
+  curvelet denoiser; the levels measured on white noise through the same transform).
 
 The noise level ``sigma`` is estimated from the data by every method alike (:func:`noise_sigma`,
 Donoho's MAD of the finest diagonal wavelet coefficients).
@@ -47,6 +51,7 @@ __all__ = [
     "DENOISE_METHODS",
     "DENOISE_SCHEMA",
     "calibrate",
+    "curvelet_threshold",
     "denoise_experiment",
     "denoise_tiled",
     "denoise_variants",
@@ -63,8 +68,9 @@ __all__ = [
     "wavelet_soft",
 ]
 
-DENOISE_METHODS = ("st_peaks", "st_threshold", "fk_threshold", "wavelet_soft")
-BASELINES = ("fk_threshold", "wavelet_soft")
+DENOISE_METHODS = ("st_peaks", "st_threshold", "fk_threshold", "wavelet_soft",
+                   "curvelet_threshold")
+BASELINES = ("fk_threshold", "wavelet_soft", "curvelet_threshold")
 
 DENOISE_SCHEMA = TableSchema(
     columns=(
@@ -236,6 +242,48 @@ def grid_settings(method: str, grid: Mapping[str, Sequence[float]]) -> list[dict
     return [{"lambda": lam} for lam in lams]
 
 
+def _udct(shape: tuple[int, int]):
+    """The curvelet transform of ``shape``: ``log2(min side) - 2`` scales (2 to 5), 3 wedges per
+    direction at the coarsest (doubling finer)."""
+    from curvelets.numpy import UDCT
+
+    scales = int(np.clip(np.floor(np.log2(min(shape))) - 2, 2, 5))
+    return UDCT(shape=tuple(int(v) for v in shape), num_scales=scales, wedges_per_direction=3)
+
+
+def _bands(coeffs):
+    """The curvelet bands as one flat list (scale 0, the low-pass, first)."""
+    return [w for s in coeffs for d in s for w in d]
+
+
+def curvelet_threshold(image: np.ndarray, sigma: float, lambdas: Sequence[float]) -> np.ndarray:
+    """Curvelet (UDCT) hard threshold at ``lambda sigma s_b`` in every band ``b`` but the
+    low-pass, ``s_b`` the band's RMS coefficient for unit white noise (averaged over 4 noise
+    fields through the same transform): ``(len(lambdas), Ny, Nx)``."""
+    img = np.asarray(image, dtype=float)
+    tr = _udct(img.shape)
+    rng = np.random.default_rng(0)
+    levels = np.sqrt(np.mean([[np.mean(np.abs(b) ** 2) for b in _bands(tr.forward(
+        rng.standard_normal(img.shape)))] for _ in range(4)], axis=0))
+    coeffs = tr.forward(img)
+    out = []
+    for lam in lambdas:
+        k = 0
+        kept = []
+        for s_i, s in enumerate(coeffs):
+            ds = []
+            for d in s:
+                ws = []
+                for w in d:  # a few dozen bands
+                    ws.append(w if s_i == 0 else np.where(np.abs(w) > lam * sigma * levels[k],
+                                                          w, 0))
+                    k += 1
+                ds.append(ws)
+            kept.append(ds)
+        out.append(np.real(tr.backward(kept)))
+    return np.stack(out)
+
+
 def denoise_variants(method: str, image: np.ndarray, sigma: float,
                      grid: Mapping[str, Sequence[float]], *, gamma: float = 1.0,
                      voices: Mapping[str, Any] | None = None, n_peaks: int = 4
@@ -251,6 +299,8 @@ def denoise_variants(method: str, image: np.ndarray, sigma: float,
         return fk_threshold(img, sigma, lams), [{"lambda": v} for v in lams]
     if method == "wavelet_soft":
         return wavelet_soft(img, sigma, lams), [{"lambda": v} for v in lams]
+    if method == "curvelet_threshold":
+        return curvelet_threshold(img, sigma, lams), [{"lambda": v} for v in lams]
     ny, nx = img.shape
     aky, akx = _all_voices(img.shape)
     if method == "st_threshold":

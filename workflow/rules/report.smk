@@ -6,6 +6,11 @@
 report: "../report/workflow.rst"
 
 
+# The numbers each overview opens with: label, summary key, unit, the proceedings' value, claim.
+with open(os.path.join(IPSW9_ROOT, "workflow", "report", "headline.yaml")) as _f:
+    HEADLINE = yaml.safe_load(_f)
+
+
 for _chapter in CHAPTERS:
 
     rule:
@@ -22,6 +27,7 @@ for _chapter in CHAPTERS:
                 caption="../report/overview.rst",
                 category=REPORT_CHAPTERS[_chapter]["category"],
                 subcategory="0 Overview",
+                labels={"figure": "Overview: headline numbers, claims, inputs"},
             ),
         log:
             log_path(_chapter, f"overview_{_chapter}"),
@@ -32,15 +38,13 @@ for _chapter in CHAPTERS:
         params:
             run=step("report/chapter_overview.py"),
             meta=as_json({k: REPORT_CHAPTERS[_chapter][k] for k in ("title", "intro")}),
+            headline=as_json(HEADLINE[_chapter]),
         shell:
-            "{params.run} --meta {params.meta:q} > {log} 2>&1"
+            "{params.run} --meta {params.meta:q} --headline {params.headline:q} > {log} 2>&1"
 
 
 CLAIMS_FILES = [
-    t
-    for c in CHAPTERS
-    for t in CHAPTER_TARGETS[c]
-    if os.path.basename(t) == "claims.parquet"
+    t for c in CHAPTERS for t in CHAPTER_TARGETS[c] if os.path.basename(t) == "claims.parquet"
 ]
 
 
@@ -54,6 +58,7 @@ rule claims_ledger:
             f"{RESULTS}/claims_ledger.html",
             caption="../report/claims_ledger.rst",
             category="0 Claims ledger",
+            labels={"page": "Every claim of the proceedings and its verdict"},
         ),
     log:
         log_path("pipeline", "claims_ledger"),
@@ -78,7 +83,9 @@ rule pipeline_benchmarks:
             f"{RESULTS}/figures/pipeline_timings.png",
             caption="../report/pipeline_timings.rst",
             category="6 Pipeline",
+            labels={"figure": "Time per rule and chapter of this run"},
         ),
+        svg=f"{RESULTS}/figures/pipeline_timings.svg",
     log:
         log_path("pipeline", "pipeline_benchmarks"),
     benchmark:
@@ -86,7 +93,7 @@ rule pipeline_benchmarks:
     resources:
         mem_mb=500,
     params:
-        run=step("report/collect_benchmarks.py"),
+        run=step("report/collect_benchmarks.py", skip=("svg",)),
         bench_dir=lambda wildcards: BENCH,  # read at run time: every benchmark file so far
     shell:
         "{params.run} --bench-dir {params.bench_dir} > {log} 2>&1"

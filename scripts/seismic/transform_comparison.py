@@ -24,8 +24,9 @@ LABELS = {"stransform": "S-transform", "band_limited": "band-limited voices", "d
 def verdict(df) -> str:
     """Which transform is best for what, from the table."""
     def top(col: str, low: bool = False) -> str:
-        r = df.loc[df[col].idxmin() if low else df[col].idxmax()]
-        return f"{LABELS[r['transform']]} ({r[col]:.3g})"
+        best = df[col].min() if low else df[col].max()
+        tied = df[np.isclose(df[col], best, rtol=1e-9, atol=0)]  # ties are all named
+        return f"{', '.join(LABELS[n] for n in tied['transform'])} ({best:.3g})"
 
     others = df[df["transform"] != "stransform"]
     close = others.loc[others["spectrum_correlation"].idxmax()]

@@ -32,7 +32,7 @@ def verdict(df) -> str:
     close = others.loc[others["spectrum_correlation"].idxmax()]
     return (f"best dominant-peak recovery: {top('dominant_found')}; secondary: "
             f"{top('secondary_recall')}; layer F1: {top('boundary_f1')}; least storage: "
-            f"{top('storage_ratio', low=True)}; fastest: {top('time_ratio', low=True)}; "
+            f"{top('storage_ratio', low=True)}; fastest: {top('speedup_vs_stransform')}; "
             f"closest to the S-transform: {LABELS[close['transform']]} "
             f"(correlation {close['spectrum_correlation']:.3f})")
 
@@ -83,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
     ax[1, 1].set(title=f"layer-boundary F1 (planted, {p['n_surrogates']} surrogates)",
                  ylim=(0, 1))
     ax[1, 2].bar(x - 0.2, df["storage_ratio"], 0.4, label="storage / S-transform")
-    ax[1, 2].bar(x + 0.2, df["time_ratio"], 0.4, label="time / S-transform")
+    ax[1, 2].bar(x + 0.2, 1 / df["speedup_vs_stransform"], 0.4, label="time / S-transform")
     ax[1, 2].set(yscale="log", title="cost, measured in this run")
     ax[1, 2].legend(fontsize=7)
     ax[1, 3].bar(x - 0.2, df["spectrum_correlation"], 0.4, label="spectrum correlation")
@@ -94,7 +94,7 @@ def main(argv: list[str] | None = None) -> int:
         axj.set_xticks(x, names, rotation=30, ha="right", fontsize=8)
     ax[1, 4].axis("off")
     ax[1, 4].text(0, 0.5, "\n".join(
-        f"{LABELS[r.transform]}: {r.values:,} values, {r.seconds:.3f} s"
+        f"{LABELS[r.transform]}: {r.values:,} values, {r.cube_seconds:.3f} s"
         for r in df.itertuples()), fontsize=8, va="center")
     fig.suptitle(f"Transforms of sections 3.5-3.6 on the same voice grid ({len(ky)} x {len(kx)}"
                  f" voices, synthetic {ny} x {nx} section), same peak picker and layer detector\n"

@@ -33,12 +33,13 @@ def test_denoise_verdict_says_when_the_s_transform_loses():
 
 
 def test_transform_verdict_names_ties_and_the_best():
-    cols = ["dominant_found", "secondary_recall", "boundary_f1", "storage_ratio", "time_ratio",
-            "spectrum_correlation"]
+    cols = ["dominant_found", "secondary_recall", "boundary_f1", "storage_ratio",
+            "speedup_vs_stransform", "spectrum_correlation"]
     df = pd.DataFrame([["stransform", 1.0, 0.5, 0.6, 1.0, 1.0, 1.0],
-                       ["dost", 0.4, 0.1, 0.3, 0.003, 0.4, 0.7],
-                       ["gabor", 1.0, 0.7, 0.4, 1.0, 0.6, 0.9]], columns=["transform", *cols])
+                       ["dost", 0.4, 0.1, 0.3, 0.003, 2.5, 0.7],
+                       ["gabor", 1.0, 0.7, 0.4, 1.0, 1.6, 0.9]], columns=["transform", *cols])
     v = _script("transform_comparison").verdict(df)
     assert "best dominant-peak recovery: S-transform, Gabor (fixed window) (1)" in v
     assert "layer F1: S-transform (0.6)" in v and "least storage: DOST" in v
+    assert "fastest: DOST (2.5)" in v
     assert "closest to the S-transform: Gabor (fixed window)" in v

@@ -87,7 +87,7 @@ def test_comparison_table_on_a_small_section():
 
     validate_table(df, TRANSFORM_SCHEMA, source="comparison")
     ref = df.set_index("transform").loc["stransform"]
-    assert ref["time_ratio"] == 1.0 and ref["storage_ratio"] == 1.0
+    assert ref["speedup_vs_stransform"] == 1.0 and ref["storage_ratio"] == 1.0
     assert ref["spectrum_correlation"] == pytest.approx(1.0)
     bl = df.set_index("transform").loc["band_limited"]
     assert bl["spectrum_correlation"] > 0.99  # band-limited voices ~ the full cube

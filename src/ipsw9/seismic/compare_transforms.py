@@ -15,8 +15,9 @@ Scores (one row per transform, :data:`TRANSFORM_SCHEMA`):
   :func:`~ipsw9.seismic.peaks.score_peaks` (Wilson 95% intervals);
 * layer-boundary precision/recall/F1 against the synthetic section's planted boundaries, from
   the spectral peak attributes alone (so the transform is all that differs);
-* cost: complex values of the representation and seconds on the section, both as ratios to
-  the S-transform measured in the same run;
+* cost: complex values of the representation (``storage_ratio`` to the S-transform's) and the
+  cube's seconds on the section (``speedup_vs_stransform``: the S-transform's time over it,
+  measured in the same run);
 * the chapter's issue 3: how far each local spectrum agrees with the full S-transform's on the
   section (median per-pixel correlation and relative L2 difference, share of pixels whose
   dominant peak lies within half a peak width of the S-transform's).
@@ -75,8 +76,10 @@ TRANSFORM_SCHEMA = TableSchema(
         Column("values", "int", check=lambda v: v > 0, check_doc="> 0"),
         Column("bytes_complex64", "int", check=lambda v: v > 0, check_doc="> 0"),
         Column("storage_ratio", _float),
-        Column("seconds", _float, check=lambda v: v >= 0, check_doc=">= 0"),
-        Column("time_ratio", _float),
+        # wall-clock columns (named so the determinism checks skip them): the cube's time on the
+        # section, and the S-transform's time over it (> 1: faster than the S-transform)
+        Column("cube_seconds", _float, check=lambda v: v >= 0, check_doc=">= 0"),
+        Column("speedup_vs_stransform", _float),
         Column("spectrum_correlation", _float),
         Column("spectrum_rel_l2", _float),
         Column("dominant_agreement", _float),
@@ -242,7 +245,8 @@ def compare_transforms(section: np.ndarray, truth: np.ndarray, ky: np.ndarray, k
             "boundary_precision": ls["precision"], "boundary_recall": ls["recall"],
             "boundary_f1": ls["f1"], "n_surrogates": n_surrogates,
             "values": int(values), "bytes_complex64": int(8 * values),
-            "seconds": seconds, "time_ratio": seconds / max(ref_seconds, 1e-12), **agree,
+            "cube_seconds": seconds, "speedup_vs_stransform": ref_seconds / max(seconds, 1e-12),
+            **agree,
         })
     df = pd.DataFrame(rows)
     df["storage_ratio"] = df["values"] / df.loc[df["transform"] == "stransform", "values"].iloc[0]

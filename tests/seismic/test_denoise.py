@@ -102,6 +102,26 @@ def test_st_peaks_denoiser_gains_on_planted_noise():
     assert snr_db(clean, out[0]) - snr_db(clean, noisy) > 5.0
 
 
+def test_st_peaks_fast_path_equals_the_weights_written_out():
+    # the row loop's separable Gaussians against peak_weights() through st_masked_inverse
+    from ipsw9.seismic.denoise import st_masked_inverse, st_noise_sd
+    from ipsw9.seismic.layers import local_peaks
+    from ipsw9.seismic.stransform import voice_grid
+
+    _, noisy, _ = noisy_section((24, 32), 2, 0.0)
+    sig, v = noise_sigma(noisy), {"ky_max": 0.25, "n_ky": 9, "kx_max": 0.1, "n_kx": 3}
+    out, _ = denoise_variants("st_peaks", noisy, sig, {"lambda": [2.0], "width": [1.5]},
+                              voices=v, n_peaks=2)
+    ps = local_peaks(noisy, *voice_grid(noisy.shape, 0.25, 9, 0.1, 3), n_peaks=2)
+    ky, kx = np.fft.fftfreq(24, 1 / 24).astype(int), np.arange(17)
+    lev = st_noise_sd(ky[:, None], kx[None, :], noisy.shape, sig)[
+        np.rint(ps.ky * 24).astype(int) % 24, np.clip(np.rint(ps.kx * 32).astype(int), 0, 16)]
+    keep = ps.amplitude > 2.0 * lev
+    ref = st_masked_inverse(noisy, lambda a, b, s: (peak_weights(
+        ps, a, b, noisy.shape, keep, 1.5) * s).sum(axis=(-2, -1))[None])[0]
+    assert np.abs(out[0] - ref).max() < 1e-4 * np.abs(ref).max()
+
+
 def test_tiled_identity_is_exact():
     h = np.random.default_rng(4).standard_normal((50, 70))
     assert np.allclose(denoise_tiled(h, lambda t: t, 16), h)

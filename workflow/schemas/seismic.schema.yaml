@@ -166,8 +166,8 @@ properties:
         minItems: 1
         maxItems: 20
         default: [-5.0, 0.0, 5.0, 10.0]
-      n_seeds: {type: integer, minimum: 2, maximum: 1000, default: 16}
-      n_calibration_seeds: {type: integer, minimum: 1, maximum: 100, default: 4}
+      n_seeds: {type: integer, minimum: 2, maximum: 1000, default: 12}
+      n_calibration_seeds: {type: integer, minimum: 1, maximum: 100, default: 3}
       seed: {type: integer, minimum: 0, maximum: 1000000000, default: 100}
       n_peaks: {type: integer, minimum: 1, maximum: 10, default: 3}
       st_lambda:
@@ -176,14 +176,14 @@ properties:
         items: {type: number, minimum: 0, maximum: 100}
         minItems: 1
         maxItems: 20
-        default: [0.0, 1.5, 3.0, 4.5]
+        default: [3.0, 4.5, 6.0]
       st_width:
         description: retained peaks' Gaussian weights, in units of each peak's fitted width
         type: array
         items: {type: number, exclusiveMinimum: 0, maximum: 100}
         minItems: 1
         maxItems: 20
-        default: [1.0, 2.0, 3.0]
+        default: [1.5, 2.5]
       fk_lambda:
         description: f-k hard-threshold levels, in noise SDs of a DFT coefficient
         type: array
@@ -206,11 +206,13 @@ properties:
         maxItems: 20
         default: [2.0, 3.0, 4.0, 5.0]
       tile:
-        description: tile size of the S-transform denoisers on the configured section
+        description: >-
+          tile size of the S-transform denoisers on the configured section (their cost per pixel
+          grows with the tile's area: every DFT index of a tile is a voice)
         type: integer
         minimum: 16
         maximum: 1024
-        default: 64
+        default: 32
   transforms:
     description: >-
       S-transform, band-limited voices, DOST, Gabor and oriented Morlet on the transform's voice

@@ -31,7 +31,7 @@ LABELS = {"st_peaks": "S-transform, retained peaks", "st_threshold": "S-transfor
 def grids(p: dict) -> dict[str, dict[str, list[float]]]:
     """Each method's parameter grid from the config section."""
     return {"st_peaks": {"lambda": p["st_lambda"], "width": p["st_width"]},
-            "st_threshold": {"lambda": p["st_lambda"]},
+            "st_threshold": {"lambda": p["st_threshold_lambda"]},
             "fk_threshold": {"lambda": p["fk_lambda"]},
             "wavelet_soft": {"lambda": p["wavelet_lambda"]},
             "curvelet_threshold": {"lambda": p["curvelet_lambda"]}}

@@ -171,12 +171,19 @@ properties:
       seed: {type: integer, minimum: 0, maximum: 1000000000, default: 100}
       n_peaks: {type: integer, minimum: 1, maximum: 10, default: 3}
       st_lambda:
-        description: retention / soft-threshold levels, in noise SDs of |S| at the voice
+        description: retained peaks' minimum height, in noise SDs of |S| at the peak
         type: array
         items: {type: number, minimum: 0, maximum: 100}
         minItems: 1
         maxItems: 20
         default: [3.0, 4.5, 6.0]
+      st_threshold_lambda:
+        description: soft-threshold levels of the cube, in noise SDs of |S| at the voice
+        type: array
+        items: {type: number, minimum: 0, maximum: 100}
+        minItems: 1
+        maxItems: 20
+        default: [1.0, 1.5, 2.0, 3.0]
       st_width:
         description: retained peaks' Gaussian weights, in units of each peak's fitted width
         type: array

@@ -109,13 +109,17 @@ def main(argv: list[str] | None = None) -> int:
     v = np.percentile(np.abs(img), 99)
     ax[0, 0].imshow(img, cmap="gray", aspect="auto", vmin=-v, vmax=v)
     ax[0, 0].set_title(f"section (sigma_hat = {sigma:.3g})", fontsize=9)
+    # The removed parts on their own (shared) scale: on real sections they are far weaker than
+    # the reflections and would be a flat grey at the section's scale.
+    rv = float(np.percentile(np.abs([img - out[m] for m in DENOISE_METHODS]), 99))
     for j, m in enumerate(DENOISE_METHODS, start=1):
         ax[0, j].imshow(out[m], cmap="gray", aspect="auto", vmin=-v, vmax=v)
         ax[0, j].set_title(f"{LABELS[m]}", fontsize=9)
-        ax[1, j].imshow(img - out[m], cmap="gray", aspect="auto", vmin=-v, vmax=v)
+        ax[1, j].imshow(img - out[m], cmap="gray", aspect="auto", vmin=-rv, vmax=rv)
         s = section[m]
-        ax[1, j].set_title(f"removed: rms {s['removed_rms_over_sigma']:.2f} sigma_hat, "
-                           f"trace corr {s['removed_lateral_correlation']:.2f}", fontsize=8)
+        ax[1, j].set_title(f"removed (x{v / rv:.1f} the section's scale): rms "
+                           f"{s['removed_rms_over_sigma']:.2f} sigma_hat,\ntrace corr "
+                           f"{s['removed_lateral_correlation']:.2f}", fontsize=8)
     for m in DENOISE_METHODS:
         d = table[table["method"] == m]
         ax[1, 0].errorbar(d["snr_in_db"], d["gain_db"],

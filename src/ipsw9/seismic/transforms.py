@@ -16,9 +16,10 @@ same peak picker and layer detector as the S-transform's.
   spectrum is a Gaussian centred at ``nu`` of standard deviation ``|nu| / (2 pi gamma)`` along
   ``nu`` and ``epsilon`` times that across it, minus the correction that makes it vanish at
   ``f = 0``.  Scale ``|nu|`` and orientation ``atan2(ky, kx)`` come from the voice, so its own
-  (scale, angle) grid *is* the voice grid.  Written with FFTs here: PyWavelets' ``cwt`` is 1D
-  only and kymatio's 2D Morlet bank is fixed to dyadic scales and ``L`` equal angles for
-  scattering, so neither evaluates a wavelet at a given wavevector.
+  (scale, angle) grid *is* the voice grid.  Written with FFTs here (a few lines of numpy):
+  PyWavelets' ``cwt`` is 1D only; kymatio (not installed, last release 2022) builds 2D Morlet
+  filters for its scattering networks but offers no CWT evaluated on a given set of
+  wavevectors.
 * :func:`local_amplitude_cube` - every transform of the comparison by name: the S-transform
   (:func:`~ipsw9.seismic.stransform.stransform2d`), its band-limited voices
   (:func:`~ipsw9.seismic.sparse.sparse_stransform2d`), the DOST

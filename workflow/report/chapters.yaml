@@ -87,6 +87,12 @@ seismic:
     fig_sparse:
       title: "Band-limited voices"
       subcategory: "3.6 Computing the transform"
+    fig_denoise:
+      title: "Denoising from local spectra"
+      subcategory: "3.2 Denoising"
+    fig_transform_comparison:
+      title: "Alternative transforms scored"
+      subcategory: "3.6 Other transforms"
 equity:
   category: "4 Equity ranking"
   title: "Chapter 4 — Adaptive statistical evaluation tools for equity ranking models"

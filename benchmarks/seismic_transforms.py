@@ -18,6 +18,7 @@ import time
 import numpy as np
 import scipy.fft as sfft
 
+from ipsw9.config import default_config
 from ipsw9.seismic.data import simulate_seismic
 from ipsw9.seismic.denoise import st_inverse
 from ipsw9.seismic.dost import dost2d, idost2d
@@ -34,13 +35,21 @@ def best(fn, repeat: int) -> float:
     return min(times)
 
 
+_SEISMIC = default_config()["seismic"]
+#: the default run's transform settings (the schema's defaults)
+PARAMS = {**_SEISMIC["transforms"], "n_sd": _SEISMIC["sparse"]["n_sd"]}
+
+
 def one_size(n: int, repeat: int) -> None:
-    img = simulate_seismic((n, n), seed=0).image
+    model = _SEISMIC["simulate"]
+    img = simulate_seismic((n, n), seed=0, snr_db=model["snr_db"], n_units=model["n_units"],
+                           wavelet_peak=model["wavelet_peak"]).image
     ky, kx = voice_grid(img.shape, 0.25, 41, 0.1, 9)
     print(f"\n{n} x {n} image, {len(ky)} x {len(kx)} voices")
     ref_t = ref_v = None
     for name in TRANSFORMS:
-        t = best(lambda name=name: local_amplitude_cube(name, img, ky, kx), repeat)
+        t = best(lambda name=name: local_amplitude_cube(name, img, ky, kx, gamma=1.0,
+                                                        params=PARAMS), repeat)
         v = representation_values(name, img.shape, ky, kx)
         ref_t, ref_v = (t, v) if ref_t is None else (ref_t, ref_v)
         print(f"  {name:13s} {t:8.3f} s  x{t / ref_t:6.2f} of the S-transform   "

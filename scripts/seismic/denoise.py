@@ -76,7 +76,7 @@ def main(argv: list[str] | None = None) -> int:
     cal = [p["seed"] + 1_000_000 + i for i in range(p["n_calibration_seeds"])]
     g = grids(p)
     t0 = time.perf_counter()
-    table, chosen = denoise_experiment(shape, p["snrs"], seeds, cal, g, **opts)
+    table, chosen = denoise_experiment(shape, p["snrs"], seeds, cal, g, p["model"], **opts)
     log.info("synthetic experiment: %.1f s; chosen %s", time.perf_counter() - t0, chosen)
     write_table(table, a.table, DENOISE_SCHEMA)
 

@@ -190,3 +190,17 @@ def _set_dotted(config: MutableMapping[str, Any], key: str, value: Any) -> None:
     for p in parents:
         node = node[p]
     node[leaf] = value
+
+
+def default_config(schema_dir: str | os.PathLike[str] | None = None) -> dict[str, Any]:
+    """The whole configuration as the schemas' defaults give it (what ``config/config.yaml``,
+    which is empty, runs with): for tests and benchmarks that need a chapter's settings without
+    writing a default a second time.  ``schema_dir`` defaults to this checkout's
+    ``workflow/schemas``."""
+    from pathlib import Path
+
+    if schema_dir is None:
+        schema_dir = Path(__file__).resolve().parents[2] / "workflow" / "schemas"
+    config: dict[str, Any] = {}
+    validate_config(config, schema_dir)
+    return config

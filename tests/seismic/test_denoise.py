@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from ipsw9.config import default_config
 from ipsw9.io import validate_table
 from ipsw9.seismic.denoise import (
     DENOISE_SCHEMA,
@@ -24,6 +25,9 @@ from ipsw9.seismic.denoise import (
 )
 from ipsw9.seismic.peaks import PeakSet
 from ipsw9.seismic.stransform import stransform2d
+
+#: the default run's synthetic model (the schema's seismic.simulate)
+MODEL = {k: default_config()["seismic"]["simulate"][k] for k in ("n_units", "wavelet_peak")}
 
 
 @pytest.mark.parametrize("shape", [(24, 30), (17, 20)])
@@ -58,7 +62,7 @@ def test_noise_level_of_the_s_transform_matches_white_noise():
 
 
 def test_noise_sigma_recovers_a_planted_level_under_signal():
-    clean, noisy, sd = noisy_section((64, 96), 3, 0.0)
+    clean, noisy, sd = noisy_section((64, 96), 3, 0.0, MODEL)
     assert noise_sigma(noisy) == pytest.approx(sd, rel=0.1)
     assert snr_db(clean, noisy) == pytest.approx(0.0, abs=0.3)
 
@@ -88,13 +92,13 @@ def test_peak_weights_are_one_at_a_peak_and_mirror_symmetric():
 
 
 def test_st_denoisers_with_everything_kept_return_the_input():
-    _, noisy, _ = noisy_section((32, 32), 1, 5.0)
+    _, noisy, _ = noisy_section((32, 32), 1, 5.0, MODEL)
     out, _ = denoise_variants("st_threshold", noisy, 1.0, {"lambda": [0.0]})
     assert np.abs(out[0] - noisy).max() < 1e-10
 
 
 def test_st_peaks_denoiser_gains_on_planted_noise():
-    clean, noisy, _ = noisy_section((32, 48), 5, 0.0)
+    clean, noisy, _ = noisy_section((32, 48), 5, 0.0, MODEL)
     out, settings = denoise_variants(
         "st_peaks", noisy, noise_sigma(noisy), {"lambda": [3.0], "width": [2.0]},
         voices={"ky_max": 0.25, "n_ky": 17, "kx_max": 0.1, "n_kx": 5}, n_peaks=3)
@@ -108,7 +112,7 @@ def test_st_peaks_fast_path_equals_the_weights_written_out():
     from ipsw9.seismic.layers import local_peaks
     from ipsw9.seismic.stransform import voice_grid
 
-    _, noisy, _ = noisy_section((24, 32), 2, 0.0)
+    _, noisy, _ = noisy_section((24, 32), 2, 0.0, MODEL)
     sig, v = noise_sigma(noisy), {"ky_max": 0.25, "n_ky": 9, "kx_max": 0.1, "n_kx": 3}
     out, _ = denoise_variants("st_peaks", noisy, sig, {"lambda": [2.0], "width": [1.5]},
                               voices=v, n_peaks=2)
@@ -130,8 +134,8 @@ def test_tiled_identity_is_exact():
 def test_experiment_rejects_shared_seeds_and_writes_its_table():
     grids = {"fk_threshold": {"lambda": [2.0, 3.0]}, "wavelet_soft": {"lambda": [1.0, 2.0]}}
     with pytest.raises(ValueError, match="calibration seeds"):
-        denoise_experiment((32, 32), [0.0], [1, 2], [2], grids, methods=list(grids))
-    df, chosen = denoise_experiment((32, 32), [0.0, 10.0], [1, 2, 3], [9], grids,
+        denoise_experiment((32, 32), [0.0], [1, 2], [2], grids, MODEL, methods=list(grids))
+    df, chosen = denoise_experiment((32, 32), [0.0, 10.0], [1, 2, 3], [9], grids, MODEL,
                                     methods=list(grids))
     validate_table(df, DENOISE_SCHEMA, source="denoise")
     assert set(chosen) == set(grids) and len(df) == 4

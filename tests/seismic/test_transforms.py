@@ -24,12 +24,19 @@ from ipsw9.seismic.transforms import (
 )
 
 
+def _params():
+    from ipsw9.config import default_config
+
+    seismic = default_config()["seismic"]
+    return {**seismic["transforms"], "n_sd": seismic["sparse"]["n_sd"]}
+
+
 @pytest.mark.parametrize("name", TRANSFORMS)
 def test_plane_wave_reads_half_its_amplitude_at_its_voice(name):
     ny, nx, p, q, a = 64, 96, 10, 6, 2.0
     y, x = np.mgrid[0:ny, 0:nx]
     img = a * np.cos(2 * np.pi * (p * y / ny + q * x / nx) + 0.3)
-    cube = local_amplitude_cube(name, img, [p, -p], [q])
+    cube = local_amplitude_cube(name, img, [p, -p], [q], gamma=1.0, params=_params())
     assert np.allclose(cube[0, 0, 20:44, 30:66], a / 2, rtol=1e-3)
     assert cube[1, 0].max() < 0.01 * a  # the other half plane's voice: nothing
 
@@ -79,10 +86,16 @@ def test_storage_counts():
 
 
 def test_comparison_table_on_a_small_section():
-    s = simulate_seismic((48, 64), seed=0, snr_db=10)
+    from ipsw9.config import default_config
+
+    seismic = default_config()["seismic"]
+    model = seismic["simulate"]
+    s = simulate_seismic((48, 64), seed=0, snr_db=10, n_units=model["n_units"],
+                         wavelet_peak=model["wavelet_peak"])
     ky, kx = voice_grid(s.image.shape, 0.25, 13, 0.1, 4)
     df = compare_transforms(s.image, s.boundaries, ky, kx, n_planted=20, planted_size=32,
-                            n_surrogates=1, layers={"half_window": 3, "lateral": 6})
+                            n_surrogates=1, params=_params(),
+                            layers={**seismic["layers"], "half_window": 3, "lateral": 6})
     from ipsw9.io import validate_table
 
     validate_table(df, TRANSFORM_SCHEMA, source="comparison")

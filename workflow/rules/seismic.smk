@@ -495,7 +495,7 @@ rule seismic:
 rule denoise_seismic:
     """SNR gains of the S-transform denoisers vs f-k and wavelet baselines; the section's removed noise."""
     input:
-        image=rules.prepare_seismic.output.image,
+        image=rules.prepare_seismic.output.section,
         meta=rules.prepare_seismic.output.meta,
     output:
         table=f"{SEIS_OUT}/denoise.parquet",
@@ -513,6 +513,7 @@ rule denoise_seismic:
         cfg=as_json(
             {
                 **SEIS["denoise"],
+                "model": {k: SEIS["simulate"][k] for k in ("n_units", "wavelet_peak")},
                 "gamma": SEIS["transform"]["gamma"],
                 "voices": {k: SEIS["transform"][k] for k in ("ky_max", "n_ky", "kx_max", "n_kx")},
             }
@@ -546,7 +547,8 @@ rule transform_comparison_seismic:
                 "n_peaks": SEIS["peaks"]["n_peaks"],
                 "voices": {k: SEIS["transform"][k] for k in ("ky_max", "n_ky", "kx_max", "n_kx")},
                 "layers": {
-                    k: SEIS["layers"][k] for k in ("half_window", "lateral", "alpha", "tolerance")
+                    k: SEIS["layers"][k]
+                    for k in ("half_window", "lateral", "alpha", "tolerance", "correction")
                 },
             }
         ),
@@ -555,8 +557,6 @@ rule transform_comparison_seismic:
 
 
 CHAPTER_TARGETS["seismic"] += [
-    f"{SEIS_OUT}/denoise.parquet",
-    f"{SEIS_OUT}/transform_comparison.parquet",
-    f"{SEIS_FIG}/fig_denoise.png",
-    f"{SEIS_FIG}/fig_transform_comparison.png",
+    *rules.denoise_seismic.output,
+    *rules.transform_comparison_seismic.output,
 ]

@@ -43,7 +43,8 @@ from ipsw9.seismic.layers import (
     robust_scale,
     surrogate_rng,
 )
-from ipsw9.seismic.peaks import PeakSet, score_peaks, wilson_interval
+from ipsw9.seismic.peak_methods import score_peaks, wilson_interval
+from ipsw9.seismic.peaks import PeakSet
 from ipsw9.seismic.peaks_fast import gaussian_subtraction_fast
 from ipsw9.seismic.transforms import TRANSFORMS, local_amplitude_cube, representation_values
 
@@ -146,8 +147,8 @@ def _spectral_features(ps: PeakSet, shape: tuple[int, int]) -> np.ndarray:
 
 
 def layer_scores(features: np.ndarray, null_features: Sequence[np.ndarray], truth: np.ndarray,
-                 *, half_window: int, lateral: int, alpha: float, tolerance: float
-                 ) -> dict[str, float]:
+                 *, half_window: int, lateral: int, alpha: float, tolerance: float,
+                 correction: str) -> dict[str, float]:
     """Boundary precision/recall/F1 of the spectral attributes against planted ``truth``.
 
     ``features`` (4, Ny, Nx) from :func:`~ipsw9.seismic.layers.attribute_maps`; the
@@ -159,7 +160,7 @@ def layer_scores(features: np.ndarray, null_features: Sequence[np.ndarray], trut
                                return_parts=True)
     nulls = [contrast_map(((f - centre) / scale)[sel], half_window, lateral)
              for f in null_features]
-    res = detect_boundaries(e, nulls, alpha=alpha, half_window=half_window,
+    res = detect_boundaries(e, nulls, alpha=alpha, half_window=half_window, correction=correction,
                             vertical=np.nan_to_num(d_v, nan=-1) >= np.nan_to_num(d_h, nan=-1))
     return boundary_scores(res.boundaries, truth, tolerance, margin=half_window)
 
@@ -191,17 +192,19 @@ def spectrum_agreement(cube: np.ndarray, reference: np.ndarray, ps: PeakSet,
 def compare_transforms(section: np.ndarray, truth: np.ndarray, ky: np.ndarray, kx: np.ndarray,
                        *, gamma: float = 1.0, n_planted: int = 200, planted_size: int = 64,
                        planted_noise: float = 0.05, n_surrogates: int = 4, seed: int = 0,
-                       n_peaks: int = 4, layers: Mapping[str, Any] | None = None,
-                       params: Mapping[str, Any] | None = None,
+                       n_peaks: int = 4, layers: Mapping[str, Any],
+                       params: Mapping[str, Any],
                        transforms: Sequence[str] = TRANSFORMS) -> pd.DataFrame:
     """Every transform on the same planted images, section, surrogates and detector.
 
     ``section`` (Ny, Nx) with planted boundaries ``truth``; ``ky, kx`` the section's integer
     voice indices; the planted images use the voice grid of the same wavenumbers in cycles/sample
-    rounded to their own size.  ``layers``: ``half_window, lateral, alpha, tolerance`` of the
-    layer detector.  Returns the :data:`TRANSFORM_SCHEMA` table.
+    rounded to their own size.  ``layers``: ``half_window, lateral, alpha, tolerance,
+    correction`` of the layer detector (the config's ``seismic.layers``); ``params``: the
+    transforms' settings (:func:`~ipsw9.seismic.transforms.local_amplitude_cube`).  Returns the
+    :data:`TRANSFORM_SCHEMA` table.
     """
-    lay = {"half_window": 6, "lateral": 16, "alpha": 0.05, "tolerance": 4.0, **dict(layers or {})}
+    lay = {k: layers[k] for k in ("half_window", "lateral", "alpha", "tolerance", "correction")}
     ny, nx = section.shape
     ky_cps, kx_cps = np.asarray(ky) / ny, np.asarray(kx) / nx
     pky = np.unique(np.rint(ky_cps * planted_size).astype(np.int64))

@@ -363,26 +363,28 @@ def denoise_variants(method: str, image: np.ndarray, sigma: float,
     raise ValueError(f"unknown denoiser {method!r}; use one of {DENOISE_METHODS}")
 
 
-def noisy_section(shape: Sequence[int], seed: int, snr_in_db: float
+def noisy_section(shape: Sequence[int], seed: int, snr_in_db: float, model: Mapping[str, Any]
                   ) -> tuple[np.ndarray, np.ndarray, float]:
-    """Clean synthetic section (:func:`~ipsw9.seismic.data.simulate_seismic` without noise) and
-    a noisy copy with white noise at ``snr_in_db`` (``10 log10`` of signal over noise variance);
+    """Clean synthetic section (:func:`~ipsw9.seismic.data.simulate_seismic` without noise, its
+    ``n_units`` and ``wavelet_peak`` from ``model``: the config's ``seismic.simulate``) and a
+    noisy copy with white noise at ``snr_in_db`` (``10 log10`` of signal over noise variance);
     returns ``(clean, noisy, noise_sd)``.  The noise has its own stream per (seed, SNR)."""
     from ipsw9.seismic.data import simulate_seismic
 
-    clean = simulate_seismic(shape, seed=seed, snr_db=np.inf).image
+    clean = simulate_seismic(shape, seed=seed, snr_db=np.inf, n_units=model["n_units"],
+                             wavelet_peak=model["wavelet_peak"]).image
     sd = float(clean.std() * 10 ** (-snr_in_db / 20))
     rng = np.random.default_rng([int(seed), round(100 * float(snr_in_db)) % 2**31, 16])
     return clean, clean + sd * rng.standard_normal(clean.shape), sd
 
 
-def _scores(method: str, shape, seeds, snrs, grid, opts) -> np.ndarray:
+def _scores(method: str, shape, seeds, snrs, grid, model, opts) -> np.ndarray:
     """SNR gains (dB), shape ``(len(snrs), len(seeds), V)``."""
     out = []
     for snr in snrs:
         row = []
         for seed in seeds:
-            clean, noisy, _ = noisy_section(shape, seed, snr)
+            clean, noisy, _ = noisy_section(shape, seed, snr, model)
             sig = noise_sigma(noisy)
             imgs, _ = denoise_variants(method, noisy, sig, grid, **opts)
             base = snr_db(clean, noisy)
@@ -391,11 +393,12 @@ def _scores(method: str, shape, seeds, snrs, grid, opts) -> np.ndarray:
     return np.asarray(out)
 
 
-def calibrate(method: str, shape, seeds, snrs, grid, **opts) -> tuple[int, dict[str, float]]:
+def calibrate(method: str, shape, seeds, snrs, grid, model, **opts
+              ) -> tuple[int, dict[str, float]]:
     """Index and setting of the parameter grid with the highest mean SNR gain over the
     calibration ``seeds`` and all ``snrs`` (one setting for every noise level: the methods adapt
     through their estimated ``sigma``)."""
-    gains = _scores(method, shape, seeds, snrs, grid, opts)
+    gains = _scores(method, shape, seeds, snrs, grid, model, opts)
     best = int(np.argmax(gains.mean(axis=(0, 1))))
     return best, grid_settings(method, grid)[best]
 
@@ -409,7 +412,8 @@ def _mean_ci(x: np.ndarray) -> tuple[float, float, float]:
 
 def denoise_experiment(shape: Sequence[int], snrs: Sequence[float], seeds: Sequence[int],
                        calibration_seeds: Sequence[int], grids: Mapping[str, Mapping],
-                       *, methods: Sequence[str] = DENOISE_METHODS, **opts
+                       model: Mapping[str, Any], *, methods: Sequence[str] = DENOISE_METHODS,
+                       **opts
                        ) -> tuple[pd.DataFrame, dict[str, dict[str, float]]]:
     """SNR gain of every method at every input SNR, 95% CIs over ``seeds``.
 
@@ -421,9 +425,9 @@ def denoise_experiment(shape: Sequence[int], snrs: Sequence[float], seeds: Seque
         raise ValueError("calibration seeds must differ from the reported seeds")
     gains, chosen = {}, {}
     for m in methods:
-        idx, setting = calibrate(m, shape, calibration_seeds, snrs, grids[m], **opts)
+        idx, setting = calibrate(m, shape, calibration_seeds, snrs, grids[m], model, **opts)
         chosen[m] = setting
-        gains[m] = _scores(m, shape, seeds, snrs, grids[m], opts)[:, :, idx]
+        gains[m] = _scores(m, shape, seeds, snrs, grids[m], model, opts)[:, :, idx]
     rows = []
     for i, snr in enumerate(snrs):
         base = [b for b in BASELINES if b in gains]

@@ -137,24 +137,24 @@ def morlet2d(image: np.ndarray, ky: Sequence[int], kx: Sequence[int], gamma: flo
 
 
 def local_amplitude_cube(name: str, image: np.ndarray, ky: Sequence[int], kx: Sequence[int],
-                         *, gamma: float = 1.0, params: Mapping[str, Any] | None = None
-                         ) -> np.ndarray:
+                         *, gamma: float, params: Mapping[str, Any]) -> np.ndarray:
     """Local amplitude cube ``(len(ky), len(kx), Ny, Nx)`` float32 of transform ``name``.
 
-    ``params``: ``gabor_sigma_f`` (cycles/sample), ``morlet_epsilon``, ``n_sd`` (band-limited
-    voices' support in standard deviations).
+    ``params`` (the schema's ``seismic.transforms`` values, ``n_sd`` from ``seismic.sparse``):
+    ``gabor_sigma_f`` (cycles/sample), ``morlet_epsilon``, ``n_sd`` (band-limited voices'
+    support in standard deviations).
     """
-    p = dict(params or {})
+    p = params
     if name == "stransform":
         return np.abs(stransform2d(image, ky, kx, gamma, precision="single"))
     if name == "band_limited":
-        return sparse_stransform2d(image, ky, kx, gamma, n_sd=p.get("n_sd", 5.0))
+        return sparse_stransform2d(image, ky, kx, gamma, n_sd=p["n_sd"])
     if name == "dost":
         return dost2d_voices(image, ky, kx)
     if name == "gabor":
-        return gabor2d(image, ky, kx, p.get("gabor_sigma_f", 0.1 / (2 * np.pi * gamma)))
+        return gabor2d(image, ky, kx, p["gabor_sigma_f"])
     if name == "morlet":
-        return morlet2d(image, ky, kx, gamma, p.get("morlet_epsilon", 0.5))
+        return morlet2d(image, ky, kx, gamma, p["morlet_epsilon"])
     raise ValueError(f"unknown transform {name!r}; use one of {TRANSFORMS}")
 
 

@@ -10,6 +10,8 @@ from ipsw9.claims import write_ledger
 from ipsw9.cli import configure_logging
 from ipsw9.io import read_json, read_table, write_json
 from ipsw9.seismic.claims import chapter_claims, pseudosection_agreement
+from ipsw9.seismic.compare_transforms import TRANSFORM_SCHEMA
+from ipsw9.seismic.denoise import DENOISE_SCHEMA
 from ipsw9.seismic.peak_methods import PEAK_METHODS_SCHEMA, PEAK_TIMING_SCHEMA
 
 
@@ -22,6 +24,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--image", required=True)
     ap.add_argument("--classes", required=True)
     ap.add_argument("--units", nargs="*", default=[], help="planted unit labels (.npy), synthetic")
+    ap.add_argument("--denoise", required=True, help="denoise.parquet")
+    ap.add_argument("--transforms", required=True, help="transform_comparison.parquet")
     ap.add_argument("--data", required=True, choices=["synthetic", "real"])
     ap.add_argument("--agreement", required=True, help="ARI summary (JSON)")
     ap.add_argument("--claims", required=True)
@@ -36,7 +40,8 @@ def main(argv: list[str] | None = None) -> int:
     methods = read_table(args.methods, PEAK_METHODS_SCHEMA).merge(
         read_table(args.methods_timing, PEAK_TIMING_SCHEMA), on="method", how="left")
     claims = chapter_claims(methods, read_json(args.layers), read_json(args.sparse), agreement,
-                            data=args.data)
+                            data=args.data, denoise=read_table(args.denoise, DENOISE_SCHEMA),
+                            transforms=read_table(args.transforms, TRANSFORM_SCHEMA))
     write_ledger(claims, args.claims, log)
     return 0
 

@@ -13,7 +13,11 @@ import numpy as np
 from ipsw9.cli import configure_logging, params_arg
 from ipsw9.io import write_table
 from ipsw9.plotting import plt, save_figure
-from ipsw9.seismic.compare_transforms import TRANSFORM_SCHEMA, compare_transforms
+from ipsw9.seismic.compare_transforms import (
+    TRANSFORM_SCHEMA,
+    TRANSFORM_TIMING_SCHEMA,
+    compare_transforms,
+)
 from ipsw9.seismic.stransform import voice_grid
 from ipsw9.seismic.transforms import TRANSFORMS, local_amplitude_cube
 
@@ -43,6 +47,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--image", required=True, help="the synthetic section (section.npy)")
     ap.add_argument("--boundaries", required=True, help="its planted boundaries (.npy)")
     ap.add_argument("--table", required=True, help="transform_comparison.parquet")
+    ap.add_argument("--timing", required=True, help="its wall-clock columns (Parquet)")
     ap.add_argument("--fig", required=True)
     a = ap.parse_args(argv)
     log = configure_logging()
@@ -58,7 +63,8 @@ def main(argv: list[str] | None = None) -> int:
                             n_surrogates=p["n_surrogates"], seed=p["seed"],
                             n_peaks=p["n_peaks"], layers=p["layers"], params=tp)
     log.info("comparison:\n%s", df.to_string())
-    write_table(df, a.table, TRANSFORM_SCHEMA)
+    write_table(df[TRANSFORM_SCHEMA.names], a.table, TRANSFORM_SCHEMA)
+    write_table(df[TRANSFORM_TIMING_SCHEMA.names], a.timing, TRANSFORM_TIMING_SCHEMA)
 
     ny, nx = img.shape
     py, px = ny // 2, nx // 3

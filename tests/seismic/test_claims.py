@@ -88,3 +88,45 @@ def test_verdicts_follow_the_numbers():
     real = chapter_claims(_methods(), {"n_surrogates": 19, "correlation_pvalue": [[0.5]]},
                           SPARSE, None, data="real").set_index("claim_id")
     assert real.loc["3.2-pseudosection", "verdict"] == "not_testable"
+
+
+def _denoise(diffs):
+    """denoise.parquet rows of st_peaks at 0/5/10 dB with the given (diff, ci_low, ci_high)."""
+    return pd.DataFrame([{"method": "st_peaks", "snr_in_db": snr, "n_seeds": 12,
+                          "gain_db": 8.0, "gain_db_ci_low": 7.5, "gain_db_ci_high": 8.5,
+                          "diff_vs_best_baseline_db": d, "diff_vs_best_baseline_ci_low": lo,
+                          "diff_vs_best_baseline_ci_high": hi}
+                         for snr, (d, lo, hi) in zip((0.0, 5.0, 10.0), diffs)])
+
+
+def _transforms(gabor=(1.0, 0.65, 0.44), dost_agreement=0.18):
+    cols = ["transform", "n_spectra", "dominant_found", "secondary_recall",
+            "secondary_recall_ci_low", "secondary_recall_ci_high", "boundary_f1",
+            "storage_ratio", "dominant_agreement"]
+    return pd.DataFrame([["stransform", 200, 1.0, 0.52, 0.45, 0.59, 0.54, 1.0, 1.0],
+                         ["gabor", 200, gabor[0], gabor[1], 0.58, 0.71, gabor[2], 1.0, 0.8],
+                         ["dost", 200, 0.37, 0.09, 0.05, 0.13, 0.34, 0.0027, dost_agreement]],
+                        columns=cols)
+
+
+def test_open_goal_verdicts_follow_the_denoising_and_transform_tables():
+    from ipsw9.seismic.claims import open_goal_claims
+
+    def verdicts(denoise, transforms):
+        return {c.claim_id: c for c in open_goal_claims(denoise, transforms)}
+
+    ahead = [(1.5, 1.1, 1.9), (1.2, 1.0, 1.4), (0.5, 0.1, 0.9)]
+    v = verdicts(_denoise(ahead), _transforms())
+    assert v["3.2-snr-goal"].verdict == "reproduced" and v["3.2-snr-goal"].robustness == 1.0
+    assert v["3.5-directional"].verdict == "conditional"  # better peaks, worse layers
+    assert v["3.6-dost"].verdict == "conditional"  # non-redundant, but disagrees
+    tie = [(1.5, 1.1, 1.9), (1.2, 1.0, 1.4), (-0.1, -0.4, 0.3)]
+    v = verdicts(_denoise(tie), _transforms(gabor=(1.0, 0.65, 0.6), dost_agreement=0.95))
+    assert v["3.2-snr-goal"].verdict == "conditional"
+    assert v["3.2-snr-goal"].robustness == pytest.approx(2 / 3)
+    assert v["3.5-directional"].verdict == "conditional"  # ties on the dominant peak
+    assert v["3.6-dost"].verdict == "reproduced"
+    behind = [(-1.0, -1.5, -0.5)] * 3
+    v = verdicts(_denoise(behind), _transforms(gabor=(0.9, 0.4, 0.3)))
+    assert v["3.2-snr-goal"].verdict == "contradicted"
+    assert v["3.5-directional"].verdict == "contradicted"

@@ -98,7 +98,7 @@ def test_comparison_table_on_a_small_section():
                             layers={**seismic["layers"], "half_window": 3, "lateral": 6})
     from ipsw9.io import validate_table
 
-    validate_table(df, TRANSFORM_SCHEMA, source="comparison")
+    validate_table(df[TRANSFORM_SCHEMA.names], TRANSFORM_SCHEMA, source="comparison")
     ref = df.set_index("transform").loc["stransform"]
     assert ref["speedup_vs_stransform"] == 1.0 and ref["storage_ratio"] == 1.0
     assert ref["spectrum_correlation"] == pytest.approx(1.0)

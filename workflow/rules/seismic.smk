@@ -420,6 +420,8 @@ rule claims_seismic:
         image=rules.prepare_seismic.output.section,
         classes=rules.pseudosection_seismic.output.classes,
         units=[rules.simulate_seismic.output.layers] if SEIS_SYNTH else [],
+        denoise=f"{SEIS_OUT}/denoise.parquet",  # rules further down (issue 16)
+        transforms=f"{SEIS_OUT}/transform_comparison.parquet",
     output:
         claims=f"{SEIS_OUT}/claims.parquet",
         agreement=f"{SEIS_OUT}/pseudosection_agreement.json",
@@ -529,6 +531,7 @@ rule transform_comparison_seismic:
         boundaries=rules.simulate_seismic.output.boundaries,
     output:
         table=f"{SEIS_OUT}/transform_comparison.parquet",
+        timing=f"{SEIS_OUT}/transform_comparison_timing.parquet",
         fig=figure("seismic", "fig_transform_comparison"),
     log:
         log_path("seismic", "transform_comparison_seismic"),

@@ -45,11 +45,73 @@ def pseudosection_agreement(classes: np.ndarray, units: np.ndarray, image: np.nd
             "ari_trace": ari_trace, "n_classes": k}
 
 
+def open_goal_claims(denoise: pd.DataFrame, transforms: pd.DataFrame) -> list[Claim]:
+    """Rows for the chapter's open goals (issue 16): section 3.2's SNR goal and the tools of
+    3.5-3.6, from ``denoise.parquet`` and ``transform_comparison.parquet``.  Both experiments
+    run on seeded synthetic sections that carry none of the chapter's numbers, so they decide
+    the claims (``data = synthetic`` whatever the section of the run)."""
+    rows = []
+    st = denoise[denoise["method"] == "st_peaks"].sort_values("snr_in_db")
+    beats = (st["diff_vs_best_baseline_ci_low"] > 0).to_numpy()
+    loses = (st["diff_vs_best_baseline_ci_high"] < 0).to_numpy()
+    mid = st.iloc[len(st) // 2]
+    rows.append(Claim(
+        "3.2-snr-goal", "3.2",
+        "The local spectra can improve the section's signal-to-noise ratio (the chapter's goal).",
+        f"S-transform restricted to each pixel's retained peaks, parameters calibrated on separate "
+        f"seeds: gain {mid['gain_db']:.1f} dB at {mid['snr_in_db']:g} dB input, "
+        f"{mid['diff_vs_best_baseline_db']:+.1f} dB against the best of f-k, wavelet and curvelet "
+        f"thresholds; ahead (95 % CI above 0) at {int(beats.sum())} of {len(st)} input SNRs, "
+        f"behind at {int(loses.sum())}; robustness: share of SNRs where it is ahead.",
+        "reproduced" if beats.all() else ("conditional" if beats.any() else "contradicted"),
+        "synthetic", value=float(mid["gain_db"]), ci_low=float(mid["gain_db_ci_low"]),
+        ci_high=float(mid["gain_db_ci_high"]), robustness=float(beats.mean()),
+        n_trials=int(mid["n_seeds"])))
+    t = transforms.set_index("transform")
+    ref = t.loc["stransform"]
+    scores = ("dominant_found", "secondary_recall", "boundary_f1")
+    alt = [n for n in ("gabor", "morlet") if n in t.index]
+    better = {n: [s for s in scores if t.loc[n, s] > ref[s]] for n in alt}
+    best = max(alt, key=lambda n: t.loc[n, "secondary_recall"])
+    rows.append(Claim(
+        "3.5-directional", "3.5-3.6",
+        "Localised Fourier (Gabor) and directional wavelet tools apply directly to the problem.",
+        "Same peak picker and layer detector on each cube: "
+        + "; ".join(f"{n} better than the S-transform on {', '.join(b) or 'none'}"
+                    for n, b in better.items())
+        + f" (secondary recall {t.loc[best, 'secondary_recall']:.2f} vs "
+          f"{ref['secondary_recall']:.2f}; layer F1 {t.loc[best, 'boundary_f1']:.2f} vs "
+          f"{ref['boundary_f1']:.2f}).",
+        "reproduced" if any(len(b) == len(scores) for b in better.values())
+        else ("conditional" if any(better.values()) else "contradicted"),
+        "synthetic", value=float(t.loc[best, "secondary_recall"]),
+        ci_low=float(t.loc[best, "secondary_recall_ci_low"]),
+        ci_high=float(t.loc[best, "secondary_recall_ci_high"]),
+        n_trials=int(t.loc[best, "n_spectra"])))
+    if "dost" in t.index:
+        d = t.loc["dost"]
+        small, agrees = d["storage_ratio"] < 0.01, d["dominant_agreement"] >= 0.9
+        rows.append(Claim(
+            "3.6-dost", "3.6",
+            "A fast, non-redundant analogue of the S-transform (the DOST) would do the job.",
+            f"DOST: {d['storage_ratio']:.4f} of the cube's values with an exact inverse, but its "
+            f"dominant peak agrees with the S-transform's at {d['dominant_agreement']:.0%} of "
+            f"pixels and its layer F1 is {d['boundary_f1']:.2f} (S-transform "
+            f"{ref['boundary_f1']:.2f}): its octave bands are too coarse for peak picking.",
+            "reproduced" if small and agrees else ("conditional" if small else "contradicted"),
+            "synthetic", value=float(d["dominant_agreement"]), n_trials=int(d["n_spectra"])))
+    return rows
+
+
 def chapter_claims(methods: pd.DataFrame, layers: Mapping[str, Any], sparse: Mapping[str, Any],
                    agreement: Mapping[str, Any] | None, *, data: str,
+                   denoise: pd.DataFrame | None = None, transforms: pd.DataFrame | None = None,
                    alpha: float = 0.05) -> pd.DataFrame:
-    """The ledger rows of chapter 3 (sections 3.4-3.9)."""
+    """The ledger rows of chapter 3 (sections 3.2-3.9); with ``denoise`` and ``transforms``,
+    also those of its open goals (:func:`open_goal_claims`)."""
     rows: list[Claim] = []
+    if denoise is not None and transforms is not None:
+        rows += open_goal_claims(denoise, transforms)
     m = methods.set_index("method")
 
     # ---- 3.4: Gaussian subtraction, chosen over the other peak methods

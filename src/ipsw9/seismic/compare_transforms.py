@@ -50,6 +50,7 @@ from ipsw9.seismic.transforms import TRANSFORMS, local_amplitude_cube, represent
 
 __all__ = [
     "TRANSFORM_SCHEMA",
+    "TRANSFORM_TIMING_SCHEMA",
     "compare_transforms",
     "layer_scores",
     "pick",
@@ -77,13 +78,21 @@ TRANSFORM_SCHEMA = TableSchema(
         Column("values", "int", check=lambda v: v > 0, check_doc="> 0"),
         Column("bytes_complex64", "int", check=lambda v: v > 0, check_doc="> 0"),
         Column("storage_ratio", _float),
-        # wall-clock columns (named so the determinism checks skip them): the cube's time on the
-        # section, and the S-transform's time over it (> 1: faster than the S-transform)
-        Column("cube_seconds", _float, check=lambda v: v >= 0, check_doc=">= 0"),
-        Column("speedup_vs_stransform", _float),
         Column("spectrum_correlation", _float),
         Column("spectrum_rel_l2", _float),
         Column("dominant_agreement", _float),
+    ),
+    allow_extra=False,
+    unique=("transform",),
+)
+
+#: Wall-clock columns, kept out of TRANSFORM_SCHEMA's table so that it is byte-identical run to
+#: run: the cube's time on the section, and the S-transform's time over it (> 1: faster).
+TRANSFORM_TIMING_SCHEMA = TableSchema(
+    columns=(
+        Column("transform", "str"),
+        Column("cube_seconds", _float, check=lambda v: v >= 0, check_doc=">= 0"),
+        Column("speedup_vs_stransform", _float),
     ),
     allow_extra=False,
     unique=("transform",),
@@ -253,4 +262,4 @@ def compare_transforms(section: np.ndarray, truth: np.ndarray, ky: np.ndarray, k
         })
     df = pd.DataFrame(rows)
     df["storage_ratio"] = df["values"] / df.loc[df["transform"] == "stransform", "values"].iloc[0]
-    return df[[c.name for c in TRANSFORM_SCHEMA.columns]]
+    return df[[*TRANSFORM_SCHEMA.names, *TRANSFORM_TIMING_SCHEMA.names[1:]]]

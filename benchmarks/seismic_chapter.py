@@ -48,10 +48,12 @@ detect_layers with 6 surrogates 142 s, sparse_seismic 41.7 s, transform 7.2 s):
 Measured on 2 shared cores (load average 5-9 from other sessions: CPU seconds are inflated by
 contention, ratios within one run are comparable), 19 surrogates, memory_mb 256:
 
-* F3, whole section (463 x 951), two runs: transform 8.0 / 8.9 CPU s; peaks (4 tiles + gather)
-  12.4 s = 1.56x / 1.39x (tiles 1.25x, gather 0.30x), floor 0.36 / 0.24 s; layer test 81 s
-  (surrogate tiles 69.3 s = 8.7x, gather 11.9 s = 1.5x); figures 7.4 s (0.93x); whole chapter
-  131.7 s = 16.5x / 135.4 s = 15.2x the transform (was 185 s = 28x; goal 12x not reached).
+* F3, whole section (463 x 951), final code on a quiet machine (load ~1): wall 88 s (was 186);
+  transform 7.2 CPU s; peaks 9.6 s = 1.34x (2 tiles 1.05x, gather 0.29x), floor 0.20 s;
+  surrogates 62.7 s = 8.7x (3.3 s each), layer gather 9.3 s = 1.29x, figures 8.4 s = 1.16x;
+  whole chapter 114.9 CPU s = 16.0x the transform (was 185 s = 28x; the 12x goal is not
+  reached).  Two earlier runs under load 5-9, 4 peak tiles: 15.2x and 16.5x, peaks 1.39x and
+  1.56x.
 * Synthetic 2048 x 2048, end to end (wall 1837 s): transform 61.5 CPU s (4 tiles); peaks
   75.3 s = 1.23x (tiles 60.2 s, gather 15.1 s), floor 3.6 s; surrogates 878 s = 14.3x (46 s
   each: their coarse voices, 790 MB, pass half of memory_mb and go to a temporary 6.2 GB cube),

@@ -144,6 +144,19 @@ def test_editing_code_reruns_exactly_the_rules_whose_scripts_import_it(test_run,
                                                "_equity"))], jobs
 
 
+@pytest.mark.slow
+def test_seismic_outputs_are_byte_identical_on_one_core(smk, test_run, tmp_path):
+    """#13.10: the seismic chain whose jobs run side by side on 2 cores (transform, peak and
+    surrogate tiles and their gathers) gives the same bytes run one job at a time in a fresh
+    folder: peaks, layers and the boundary map (timing files aside)."""
+    wd = tmp_path / "one_core"
+    targets = ["results/seismic/peaks.parquet", "results/seismic/layers.json",
+               "results/seismic/boundaries.npy"]
+    smk(wd, "--configfile", str(TEST_CONFIG), "--cores", "1", *targets)
+    for t in targets:
+        assert (wd / t).read_bytes() == (test_run / t).read_bytes(), t
+
+
 def test_workflow_usable_as_a_module(tmp_path):
     """Another Snakefile imports ipsw9 as a Snakemake module: schemas, datasets and scripts are
     found relative to this workflow, not the importer."""

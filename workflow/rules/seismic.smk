@@ -21,29 +21,6 @@ SEIS_TILE_MB = int(SEIS_MB * 1.2)
 SEIS_NULL_MB = SEIS_TILE_MB + int(SEIS_MB)
 
 
-def seis_mem(base_mb, bytes_per_pixel):
-    """``resources: mem_mb`` function: ``base_mb`` + ``bytes_per_pixel`` x the pixels of the
-    prepared section (read from the job's ``image``, ``meta`` or ``cube`` input when it runs)."""
-
-    def mem_mb(wildcards, input):
-        if "image" in input.keys():
-            import numpy as np
-
-            shape = np.load(input.image, mmap_mode="r").shape
-        elif "meta" in input.keys():
-            shape = json.loads(Path(input.meta).read_text())["shape"]
-        else:
-            shape = json.loads(Path(input.cube).read_text())["image_shape"]
-        return int(base_mb + bytes_per_pixel * shape[0] * shape[1] / 2**20)
-
-    return mem_mb
-
-
-def seis_tiles(pattern, tiles=SEIS_TILES):
-    """``pattern`` (with ``{tile}``) for every tile, in tile order."""
-    return expand(pattern, tile=tiles)
-
-
 wildcard_constraints:
     tile=r"\d+",
 
@@ -111,7 +88,7 @@ rule transform_tile_seismic:
     benchmark:
         bench_path("seismic", "transform_tile_seismic_{tile}")
     resources:
-        mem_mb=seis_mem(SEIS_TILE_MB, 80),
+        mem_mb=mem_for_section(SEIS_TILE_MB, 80),
     params:
         run=step("seismic/transform_tile.py"),
         files=files(),
@@ -124,7 +101,7 @@ rule transform_tile_seismic:
 rule gather_seismic:
     """Gather: index the tiles as one cube (nothing copied)."""
     input:
-        sides=seis_tiles(rules.transform_tile_seismic.output.side),
+        sides=each_tile(rules.transform_tile_seismic.output.side, SEIS_TILES),
     output:
         cube=f"{SEIS_OUT}/cube/cube.json",
     log:
@@ -144,7 +121,7 @@ rule peaks_tile_seismic:
     """Scatter: Gaussian subtraction (or the appendix's pick) at every pixel of one row tile."""
     input:
         cube=rules.gather_seismic.output.cube,
-        amps=seis_tiles(rules.transform_tile_seismic.output.amp),
+        amps=each_tile(rules.transform_tile_seismic.output.amp, SEIS_TILES),
     output:
         peaks=temp(f"{SEIS_OUT}/peaks/tile_{{tile}}.npy"),
         stats=f"{SEIS_OUT}/peaks/tile_{{tile}}.json",
@@ -154,7 +131,7 @@ rule peaks_tile_seismic:
     benchmark:
         bench_path("seismic", "peaks_tile_seismic_{tile}")
     resources:
-        mem_mb=seis_mem(SEIS_TILE_MB, 80),
+        mem_mb=mem_for_section(SEIS_TILE_MB, 80),
     params:
         run=step("seismic/peaks_tile.py"),
         files=files(skip=("amps",)),
@@ -170,10 +147,10 @@ rule peaks_seismic:
     """Gather the row tiles' peaks -> peaks.parquet; the example pixel of Figures 3.2 and 3.3."""
     input:
         cube=rules.gather_seismic.output.cube,
-        amps=seis_tiles(rules.transform_tile_seismic.output.amp),
-        tiles=seis_tiles(rules.peaks_tile_seismic.output.peaks, SEIS_PEAK_TILES),
-        tile_stats=seis_tiles(rules.peaks_tile_seismic.output.stats, SEIS_PEAK_TILES),
-        tile_timings=seis_tiles(rules.peaks_tile_seismic.output.timing, SEIS_PEAK_TILES),
+        amps=each_tile(rules.transform_tile_seismic.output.amp, SEIS_TILES),
+        tiles=each_tile(rules.peaks_tile_seismic.output.peaks, SEIS_PEAK_TILES),
+        tile_stats=each_tile(rules.peaks_tile_seismic.output.stats, SEIS_PEAK_TILES),
+        tile_timings=each_tile(rules.peaks_tile_seismic.output.timing, SEIS_PEAK_TILES),
     output:
         peaks=f"{SEIS_OUT}/peaks.parquet",
         stats=f"{SEIS_OUT}/peaks_stats.json",
@@ -234,7 +211,7 @@ rule pseudosection_seismic:
     benchmark:
         bench_path("seismic", "pseudosection_seismic")
     resources:
-        mem_mb=seis_mem(400, 1400),
+        mem_mb=mem_for_section(400, 1400),
     params:
         run=step("seismic/pseudosection.py"),
         files=files(),
@@ -258,7 +235,7 @@ rule layers_null_seismic:
     benchmark:
         bench_path("seismic", "layers_null_seismic_{tile}")
     resources:
-        mem_mb=seis_mem(SEIS_NULL_MB, 240),
+        mem_mb=mem_for_section(SEIS_NULL_MB, 240),
     params:
         run=step("seismic/layers_null.py"),
         files=files(),
@@ -275,7 +252,7 @@ rule layers_seismic:
     input:
         image=rules.prepare_seismic.output.section,
         peaks=rules.peaks_seismic.output.peaks,
-        nulls=seis_tiles(rules.layers_null_seismic.output.maps),
+        nulls=each_tile(rules.layers_null_seismic.output.maps, SEIS_TILES),
         truth=[rules.simulate_seismic.output.boundaries] if SEIS_SYNTH else [],
     output:
         boundaries=f"{SEIS_OUT}/boundaries.npy",
@@ -286,7 +263,7 @@ rule layers_seismic:
     benchmark:
         bench_path("seismic", "layers_seismic")
     resources:
-        mem_mb=seis_mem(400, 1700),
+        mem_mb=mem_for_section(400, 1700),
     params:
         run=step("seismic/layers.py"),
         files=files(),
@@ -310,7 +287,7 @@ rule sparse_tile_seismic:
     benchmark:
         bench_path("seismic", "sparse_tile_seismic_{tile}")
     resources:
-        mem_mb=seis_mem(SEIS_TILE_MB, 80),
+        mem_mb=mem_for_section(SEIS_TILE_MB, 80),
     params:
         run=step("seismic/sparse_tile.py"),
         files=files(),
@@ -324,10 +301,10 @@ rule sparse_seismic:
     input:
         meta=rules.prepare_seismic.output.meta,
         peaks=rules.peaks_seismic.output.peaks,
-        amps=seis_tiles(rules.sparse_tile_seismic.output.amp),
-        sides=seis_tiles(rules.sparse_tile_seismic.output.side),
-        timings=seis_tiles(rules.sparse_tile_seismic.output.timing),
-        full_timings=seis_tiles(rules.transform_tile_seismic.output.timing),
+        amps=each_tile(rules.sparse_tile_seismic.output.amp, SEIS_TILES),
+        sides=each_tile(rules.sparse_tile_seismic.output.side, SEIS_TILES),
+        timings=each_tile(rules.sparse_tile_seismic.output.timing, SEIS_TILES),
+        full_timings=each_tile(rules.transform_tile_seismic.output.timing, SEIS_TILES),
     output:
         stats=f"{SEIS_OUT}/sparse.json",
         timing=f"{SEIS_OUT}/sparse.timing.json",
@@ -338,7 +315,7 @@ rule sparse_seismic:
     benchmark:
         bench_path("seismic", "sparse_seismic")
     resources:
-        mem_mb=seis_mem(400, 250),
+        mem_mb=mem_for_section(400, 250),
     params:
         run=step("seismic/sparse.py"),
         files=files(skip=("amps",)),
@@ -377,7 +354,7 @@ rule figures_seismic:
     benchmark:
         bench_path("seismic", "figures_seismic")
     resources:
-        mem_mb=seis_mem(300, 1000),
+        mem_mb=mem_for_section(300, 1000),
     params:
         run=step("seismic/figures.py"),
         files=files(),
@@ -447,7 +424,7 @@ rule explorer_seismic:
         classes=rules.pseudosection_seismic.output.classes,
         peaks=rules.peaks_seismic.output.peaks,
         cube=rules.gather_seismic.output.cube,
-        amps=seis_tiles(rules.transform_tile_seismic.output.amp),
+        amps=each_tile(rules.transform_tile_seismic.output.amp, SEIS_TILES),
     output:
         html=report(
             f"{SEIS_OUT}/explorer.html",
@@ -461,7 +438,7 @@ rule explorer_seismic:
     benchmark:
         bench_path("seismic", "explorer_seismic")
     resources:
-        mem_mb=seis_mem(400, 2000),
+        mem_mb=mem_for_section(400, 2000),
     params:
         run=step("seismic/explorer.py"),
         files=files(skip=("amps",)),

@@ -2,19 +2,10 @@
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import pandas as pd
 
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def _script(name: str):
-    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / "seismic" / f"{name}.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+from ipsw9.seismic.compare_transforms import transform_verdict
+from ipsw9.seismic.denoise import denoise_verdict
 
 
 def _row(method, gain, diff, lo, hi):
@@ -27,7 +18,7 @@ def test_denoise_verdict_says_when_the_s_transform_loses():
     table = pd.DataFrame([_row("st_peaks", 5.0, -2.0, -3.0, -1.0),
                           _row("st_threshold", 7.0, 0.1, -0.5, 0.7),
                           _row("fk_threshold", 7.0, 0.0, 0.0, 0.0)])
-    (line,) = _script("denoise").verdict(table)
+    (line,) = denoise_verdict(table)
     assert "st_peaks loses to fk_threshold" in line and "st_threshold ties" in line
     assert line.startswith("0 dB: best st_threshold")
 
@@ -38,7 +29,7 @@ def test_transform_verdict_names_ties_and_the_best():
     df = pd.DataFrame([["stransform", 1.0, 0.5, 0.6, 1.0, 1.0, 1.0],
                        ["dost", 0.4, 0.1, 0.3, 0.003, 2.5, 0.7],
                        ["gabor", 1.0, 0.7, 0.4, 1.0, 1.6, 0.9]], columns=["transform", *cols])
-    v = _script("transform_comparison").verdict(df)
+    v = transform_verdict(df)
     assert "best dominant-peak recovery: S-transform, Gabor (fixed window) (1)" in v
     assert "layer F1: S-transform (0.6)" in v and "least storage: DOST" in v
     assert "fastest: DOST (2.5)" in v

@@ -23,7 +23,29 @@ OVERRIDES = {
     "transform": {"n_ky": 17, "n_kx": 5, "n_tiles": N_TILES, "memory_mb": 64},
     "comparison": {"n_spectra": 40, "n_lsq": 2},
     "layers": {"n_surrogates": 3, "half_window": 3, "lateral": 4, "lags": [1, 2, 4]},
+    "denoise": {"shape": [24, 32], "snrs": [0.0], "n_seeds": 2, "n_calibration_seeds": 1,
+                "st_lambda": [3.0], "st_width": [2.0], "st_threshold_lambda": [1.0],
+                "fk_lambda": [2.0], "wavelet_lambda": [1.0], "curvelet_lambda": [1.0]},
+    "transforms": {"n_planted": 10, "planted_size": 16, "n_surrogates": 1},
 }
+
+
+def _voices(p: dict) -> dict:
+    return {k: p["transform"][k] for k in ("ky_max", "n_ky", "kx_max", "n_kx")}
+
+
+def _denoise_params(p: dict) -> dict:
+    """The denoising step's params, as workflow/rules/seismic.smk builds them."""
+    return {**p["denoise"], "gamma": p["transform"]["gamma"], "voices": _voices(p),
+            "model": {k: p["simulate"][k] for k in ("n_units", "wavelet_peak")}}
+
+
+def _transforms_params(p: dict) -> dict:
+    """The transform comparison's params, as workflow/rules/seismic.smk builds them."""
+    return {**p["transforms"], "gamma": p["transform"]["gamma"], "n_sd": p["sparse"]["n_sd"],
+            "n_peaks": p["peaks"]["n_peaks"], "voices": _voices(p),
+            "layers": {k: p["layers"][k] for k in ("half_window", "lateral", "alpha",
+                                                   "tolerance", "correction")}}
 
 
 def _params() -> dict:
@@ -102,6 +124,13 @@ def _chapter(run_script, d: Path, p: dict, *, draw: bool = True) -> None:
          full_timings=[cube / f"tile_{t}.timing.json" for t in tiles], memory_mb=64,
          stats=d / "sparse.json", timing=d / "sparse.timing.json", index=d / "sparse_cube.json",
          dominant=d / "sparse_dominant.npy")
+    _run(run_script, "denoise", _denoise_params(p), image=d / "image.npy",
+         meta=d / "image.json", table=d / "denoise.parquet", stats=d / "denoise.json",
+         denoised=d / "denoised.npy")
+    _run(run_script, "transform_comparison", _transforms_params(p), image=syn / "section.npy",
+         boundaries=syn / "truth_boundaries.npy", table=d / "transform_comparison.parquet",
+         timing=d / "transform_comparison_timing.parquet", spectra=d / "transform_spectra.npy",
+         spectra_meta=d / "transform_spectra.json")
     if draw:
         _draw(run_script, d)
     _run(run_script, "summary", p, inputs=[syn / "section.npy"], meta=d / "image.json",
@@ -110,7 +139,8 @@ def _chapter(run_script, d: Path, p: dict, *, draw: bool = True) -> None:
     _run(run_script, "claims", None, methods=d / "peak_methods.parquet",
          methods_timing=d / "peak_methods_timing.parquet", layers=d / "layers.json",
          sparse=d / "sparse.json", image=d / "image.npy", classes=d / "classes.npy",
-         units=[], data="synthetic", claims=d / "claims.parquet",
+         units=[], denoise=d / "denoise.parquet", transforms=d / "transform_comparison.parquet",
+         data="synthetic", claims=d / "claims.parquet",
          agreement=d / "pseudosection_agreement.json")
 
 
@@ -123,8 +153,13 @@ def _draw(run_script, d: Path) -> None:
          contrast=d / "layers_contrast.npy", boundaries=d / "boundaries.npy",
          truth=[syn / "truth_boundaries.npy"], dominant=d / "sparse_dominant.npy",
          sparse=d / "sparse.json", sparse_timing=d / "sparse.timing.json",
+         denoise_table=d / "denoise.parquet", denoise_stats=d / "denoise.json",
+         denoised=d / "denoised.npy", transforms=d / "transform_comparison.parquet",
+         transforms_timing=d / "transform_comparison_timing.parquet",
+         spectra=d / "transform_spectra.npy", spectra_meta=d / "transform_spectra.json",
          **{f"fig_{k}": fig / f"{k}.png" for k in ("spectrum", "subtraction", "methods",
-                                                   "pseudosection", "layers", "sparse")})
+                                                   "pseudosection", "layers", "sparse",
+                                                   "denoise", "transform_comparison")})
     _run(run_script, "explorer", {"max_mb": 2.0}, image=d / "image.npy", meta=d / "image.json",
          classes=d / "classes.npy", peaks=d / "peaks.parquet", cube=cube / "cube.json",
          html=d / "explorer.html")

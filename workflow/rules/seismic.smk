@@ -365,6 +365,14 @@ rule figures_seismic:
         dominant=rules.sparse_seismic.output.dominant,
         sparse=rules.sparse_seismic.output.stats,
         sparse_timing=rules.sparse_seismic.output.timing,
+        # issue 16's steps (their rules are further down)
+        denoise_table=f"{SEIS_OUT}/denoise.parquet",
+        denoise_stats=f"{SEIS_OUT}/denoise.json",
+        denoised=f"{SEIS_OUT}/denoised.npy",
+        transforms=f"{SEIS_OUT}/transform_comparison.parquet",
+        transforms_timing=f"{SEIS_OUT}/transform_comparison_timing.parquet",
+        spectra=f"{SEIS_OUT}/transform_spectra.npy",
+        spectra_meta=f"{SEIS_OUT}/transform_spectra.json",
     output:
         fig_spectrum=figure("seismic", "fig_3_2_local_spectrum"),
         fig_subtraction=figure("seismic", "fig_3_3_subtraction"),
@@ -372,6 +380,8 @@ rule figures_seismic:
         fig_pseudosection=figure("seismic", "fig_pseudosection"),
         fig_layers=figure("seismic", "fig_layers"),
         fig_sparse=figure("seismic", "fig_sparse"),
+        fig_denoise=figure("seismic", "fig_denoise"),
+        fig_transform_comparison=figure("seismic", "fig_transform_comparison"),
     log:
         log_path("seismic", "figures_seismic"),
     benchmark:
@@ -502,7 +512,7 @@ rule denoise_seismic:
     output:
         table=f"{SEIS_OUT}/denoise.parquet",
         stats=f"{SEIS_OUT}/denoise.json",
-        fig=figure("seismic", "fig_denoise"),
+        denoised=f"{SEIS_OUT}/denoised.npy",
     log:
         log_path("seismic", "denoise_seismic"),
     benchmark:
@@ -532,7 +542,8 @@ rule transform_comparison_seismic:
     output:
         table=f"{SEIS_OUT}/transform_comparison.parquet",
         timing=f"{SEIS_OUT}/transform_comparison_timing.parquet",
-        fig=figure("seismic", "fig_transform_comparison"),
+        spectra=f"{SEIS_OUT}/transform_spectra.npy",
+        spectra_meta=f"{SEIS_OUT}/transform_spectra.json",
     log:
         log_path("seismic", "transform_comparison_seismic"),
     benchmark:

@@ -49,13 +49,16 @@ from ipsw9.seismic.peaks_fast import gaussian_subtraction_fast
 from ipsw9.seismic.transforms import TRANSFORMS, local_amplitude_cube, representation_values
 
 __all__ = [
+    "TRANSFORM_LABELS",
     "TRANSFORM_SCHEMA",
     "TRANSFORM_TIMING_SCHEMA",
     "compare_transforms",
     "layer_scores",
     "pick",
+    "pixel_spectra",
     "planted_images",
     "spectrum_agreement",
+    "transform_verdict",
 ]
 
 _float = "float"
@@ -263,3 +266,37 @@ def compare_transforms(section: np.ndarray, truth: np.ndarray, ky: np.ndarray, k
     df = pd.DataFrame(rows)
     df["storage_ratio"] = df["values"] / df.loc[df["transform"] == "stransform", "values"].iloc[0]
     return df[[*TRANSFORM_SCHEMA.names, *TRANSFORM_TIMING_SCHEMA.names[1:]]]
+
+
+#: Readable names of the transforms (figures, verdicts).
+TRANSFORM_LABELS = {"stransform": "S-transform", "band_limited": "band-limited voices",
+                    "dost": "DOST", "gabor": "Gabor (fixed window)",
+                    "morlet": "oriented Morlet CWT"}
+
+
+def transform_verdict(df: pd.DataFrame) -> str:
+    """Which transform is best for what, from the comparison table (with its timing columns):
+    ties are all named."""
+    def top(col: str, low: bool = False) -> str:
+        best = df[col].min() if low else df[col].max()
+        tied = df[np.isclose(df[col], best, rtol=1e-9, atol=0)]
+        return f"{', '.join(TRANSFORM_LABELS[n] for n in tied['transform'])} ({best:.3g})"
+
+    others = df[df["transform"] != "stransform"]
+    close = others.loc[others["spectrum_correlation"].idxmax()]
+    return (f"best dominant-peak recovery: {top('dominant_found')}; secondary: "
+            f"{top('secondary_recall')}; layer F1: {top('boundary_f1')}; least storage: "
+            f"{top('storage_ratio', low=True)}; fastest: {top('speedup_vs_stransform')}; "
+            f"closest to the S-transform: {TRANSFORM_LABELS[close['transform']]} "
+            f"(correlation {close['spectrum_correlation']:.3f})")
+
+
+def pixel_spectra(section: np.ndarray, ky: np.ndarray, kx: np.ndarray, *, gamma: float,
+                  params: Mapping[str, Any], transforms: Sequence[str] = TRANSFORMS
+                  ) -> tuple[np.ndarray, tuple[int, int]]:
+    """Every transform's local amplitude spectrum at one pixel (the section's row ``Ny // 2``,
+    column ``Nx // 3``): ``(len(transforms), len(ky), len(kx))`` float32, and the pixel."""
+    ny, nx = np.shape(section)
+    py, px = ny // 2, nx // 3
+    return np.stack([local_amplitude_cube(n, section, ky, kx, gamma=gamma, params=params)
+                     [:, :, py, px] for n in transforms]).astype(np.float32), (py, px)

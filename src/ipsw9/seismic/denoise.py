@@ -50,13 +50,18 @@ from ipsw9.seismic.stransform import stransform2d, voice_grid, window
 __all__ = [
     "DENOISE_METHODS",
     "DENOISE_SCHEMA",
+    "METHOD_LABELS",
     "calibrate",
     "curvelet_threshold",
     "denoise_experiment",
+    "denoise_section",
     "denoise_tiled",
     "denoise_variants",
+    "denoise_verdict",
     "fk_threshold",
     "grid_settings",
+    "lateral_correlation",
+    "method_grids",
     "noise_sigma",
     "noisy_section",
     "peak_gaussians",
@@ -470,3 +475,72 @@ def denoise_tiled(image: np.ndarray, fn: Callable[[np.ndarray], np.ndarray], til
             acc[y0: y0 + tile, x0: x0 + tile] += w * fn(pad[y0: y0 + tile, x0: x0 + tile])
             norm[y0: y0 + tile, x0: x0 + tile] += w
     return (acc / np.maximum(norm, 1e-12))[hop: hop + ny, hop: hop + nx]
+
+
+#: Readable names of the denoisers (figures, verdicts).
+METHOD_LABELS = {"st_peaks": "S-transform, retained peaks",
+                 "st_threshold": "S-transform, soft threshold",
+                 "fk_threshold": "f-k threshold", "wavelet_soft": "wavelet soft threshold",
+                 "curvelet_threshold": "curvelet threshold"}
+
+
+def method_grids(p: Mapping[str, Any]) -> dict[str, dict[str, list[float]]]:
+    """Each denoiser's parameter grid from the config's ``seismic.denoise`` section."""
+    return {"st_peaks": {"lambda": p["st_lambda"], "width": p["st_width"]},
+            "st_threshold": {"lambda": p["st_threshold_lambda"]},
+            "fk_threshold": {"lambda": p["fk_lambda"]},
+            "wavelet_soft": {"lambda": p["wavelet_lambda"]},
+            "curvelet_threshold": {"lambda": p["curvelet_lambda"]}}
+
+
+def lateral_correlation(x: np.ndarray) -> float:
+    """Correlation of neighbouring traces of ``x`` (Ny, Nx): ~0 for white noise, high for
+    reflections."""
+    a, b = x[:, :-1].ravel(), x[:, 1:].ravel()
+    return float(np.corrcoef(a, b)[0, 1])
+
+
+def denoise_verdict(table: pd.DataFrame) -> list[str]:
+    """Per input SNR of a :data:`DENOISE_SCHEMA` table: the best method by mean gain, and
+    whether each S-transform denoiser beats the better baseline with its paired 95 % interval
+    above 0 (or loses, below 0)."""
+    out = []
+    for snr, d in table.groupby("snr_in_db"):
+        best = d.loc[d["gain_db"].idxmax()]
+        parts = [f"{snr:g} dB: best {best['method']} (+{best['gain_db']:.1f} dB)"]
+        for m in ("st_peaks", "st_threshold"):
+            r = d[d["method"] == m].iloc[0]
+            word = ("beats" if r["diff_vs_best_baseline_ci_low"] > 0 else
+                    "loses to" if r["diff_vs_best_baseline_ci_high"] < 0 else "ties")
+            parts.append(f"{m} {word} {r['best_baseline']} ({r['diff_vs_best_baseline_db']:+.1f})")
+        out.append("; ".join(parts))
+    return out
+
+
+def denoise_section(image: np.ndarray, chosen: Mapping[str, Mapping[str, float]], *, tile: int,
+                    methods: Sequence[str] = DENOISE_METHODS, **opts
+                    ) -> tuple[np.ndarray, dict[str, dict[str, Any]], float]:
+    """Every denoiser at its calibrated setting (``chosen``) on a section (Ny, Nx).
+
+    The S-transform denoisers stream every voice of the image, so they run on ``tile``-sized
+    windows (:func:`denoise_tiled`).  Returns the denoised sections ``(len(methods), Ny, Nx)``
+    float32 in ``methods`` order, per method what it removed (rms over the estimated noise
+    level, lateral correlations) and the estimated noise level ``sigma_hat``.
+    """
+    img = np.asarray(image, dtype=float)
+    sigma = noise_sigma(img)
+    out, stats = [], {}
+    for m in methods:
+        only = {k: [v] for k, v in chosen[m].items()}  # the calibrated setting alone
+
+        def one(t: np.ndarray, m: str = m, only: dict = only) -> np.ndarray:
+            return denoise_variants(m, t, sigma, only, **opts)[0][0]
+
+        den = denoise_tiled(img, one, tile) if m.startswith("st_") else one(img)
+        removed = img - den
+        stats[m] = {"setting": dict(chosen[m]),
+                    "removed_rms_over_sigma": float(removed.std() / sigma),
+                    "removed_lateral_correlation": lateral_correlation(removed),
+                    "kept_lateral_correlation": lateral_correlation(den)}
+        out.append(den.astype(np.float32))
+    return np.stack(out), stats, float(sigma)

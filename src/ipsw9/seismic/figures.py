@@ -13,9 +13,12 @@ import numpy as np
 import pandas as pd
 
 from ipsw9.plotting import plt
+from ipsw9.seismic.compare_transforms import TRANSFORM_LABELS, transform_verdict
+from ipsw9.seismic.denoise import METHOD_LABELS, denoise_verdict
 
-__all__ = ["layers_figure", "local_spectrum_figure", "peak_methods_figure",
-           "pseudosection_figure", "sparse_figure", "subtraction_figure"]
+__all__ = ["denoise_figure", "layers_figure", "local_spectrum_figure", "peak_methods_figure",
+           "pseudosection_figure", "sparse_figure", "subtraction_figure",
+           "transform_comparison_figure"]
 
 
 def local_spectrum_figure(example: Mapping[str, Any], *, sample_interval: float,
@@ -208,4 +211,100 @@ def sparse_figure(dominant: np.ndarray, stats: Mapping[str, Any], timing: Mappin
                  f" ({ny} x {nx}; {kind}): {timing['speedup_coarse']:.1f}x faster without and "
                  f"{timing['speedup_with_interpolation']:.1f}x with interpolation, "
                  f"{stats['redundancy_ratio']:.1f}x fewer samples", fontsize=10)
+    return fig
+
+
+def denoise_figure(image: np.ndarray, denoised: np.ndarray, table: pd.DataFrame,
+                   stats: Mapping[str, Any], *, kind: str) -> plt.Figure:
+    """Section 3.2's goal: the section and each denoiser's output (top), the SNR gains on
+    planted noise with 95 % CIs and what each method removed (bottom).
+
+    ``denoised`` (M, Ny, Nx) in ``stats["methods"]`` order (the denoising step's outputs).
+    """
+    methods = stats["methods"]
+    sigma = stats["sigma_hat"]
+    fig, ax = plt.subplots(2, len(methods) + 1, figsize=(21, 7), constrained_layout=True)
+    v = np.percentile(np.abs(image), 99)
+    ax[0, 0].imshow(image, cmap="gray", aspect="auto", vmin=-v, vmax=v)
+    ax[0, 0].set_title(f"section (sigma_hat = {sigma:.3g})", fontsize=9)
+    removed = image[None] - denoised
+    # The removed parts on their own (shared) scale: on real sections they are far weaker than
+    # the reflections and would be a flat grey at the section's scale.
+    rv = float(np.percentile(np.abs(removed), 99))
+    for j, m in enumerate(methods, start=1):
+        ax[0, j].imshow(denoised[j - 1], cmap="gray", aspect="auto", vmin=-v, vmax=v)
+        ax[0, j].set_title(METHOD_LABELS[m], fontsize=9)
+        ax[1, j].imshow(removed[j - 1], cmap="gray", aspect="auto", vmin=-rv, vmax=rv)
+        s = stats["section"][m]
+        ax[1, j].set_title(f"removed (x{v / rv:.1f} the section's scale): rms "
+                           f"{s['removed_rms_over_sigma']:.2f} sigma_hat,\ntrace corr "
+                           f"{s['removed_lateral_correlation']:.2f}", fontsize=8)
+    for m in methods:
+        d = table[table["method"] == m]
+        ax[1, 0].errorbar(d["snr_in_db"], d["gain_db"],
+                          yerr=[d["gain_db"] - d["gain_db_ci_low"],
+                                d["gain_db_ci_high"] - d["gain_db"]],
+                          marker="o", capsize=3, label=METHOD_LABELS[m])
+    shape = stats["shape"]
+    ax[1, 0].set(xlabel="input SNR (dB)", ylabel="SNR gain (dB), 95% CI",
+                 title=f"synthetic {shape[0]}x{shape[1]}, {len(stats['reported_seeds'])} seeds")
+    ax[1, 0].legend(fontsize=7)
+    for axj in list(ax[0]) + list(ax[1, 1:]):
+        axj.grid(False)
+    fig.suptitle(f"Denoising from local spectra (section 3.2's goal): top, the {kind} and each "
+                 f"method's output; bottom, SNR gains on planted noise and what each removed\n"
+                 + "\n".join(denoise_verdict(table)), fontsize=9)
+    return fig
+
+
+def transform_comparison_figure(df: pd.DataFrame, spectra: np.ndarray,
+                                spectra_meta: Mapping[str, Any]) -> plt.Figure:
+    """Sections 3.5-3.6: each transform's local spectrum at one pixel (top) and the scores of
+    the comparison table with its timing columns (bottom).
+
+    ``spectra`` (T, nky, nkx) in ``spectra_meta["transforms"]`` order, at
+    ``spectra_meta["pixel"]`` of a section of ``spectra_meta["shape"]``.
+    """
+    names = spectra_meta["transforms"]
+    ky, kx = np.asarray(spectra_meta["ky"]), np.asarray(spectra_meta["kx"])
+    ny, nx = spectra_meta["shape"]
+    py, px = spectra_meta["pixel"]
+    fig, ax = plt.subplots(2, len(names), figsize=(18, 7), constrained_layout=True)
+    ext = [kx[0] / nx, kx[-1] / nx, ky[-1] / ny, ky[0] / ny]
+    for j, name in enumerate(names):
+        ax[0, j].imshow(spectra[j], aspect="auto", extent=ext, cmap="viridis")
+        ax[0, j].set(title=f"{TRANSFORM_LABELS[name]}: pixel ({py}, {px})",
+                     xlabel="kx (cycles/sample)", ylabel="ky (cycles/sample)")
+        ax[0, j].grid(False)
+    labels = [TRANSFORM_LABELS[t] for t in df["transform"]]
+    x = np.arange(len(df))
+    for off, col, lab in ((-0.2, "dominant_found", "dominant found"),
+                          (0.2, "secondary_recall", "secondary recall")):
+        lo, hi = df[f"{col}_ci_low"], df[f"{col}_ci_high"]
+        ax[1, 0].bar(x + off, df[col], 0.4, yerr=[df[col] - lo, hi - df[col]], capsize=3,
+                     label=lab)
+    ax[1, 0].set(title=f"peaks on {int(df['n_spectra'].iloc[0])} planted images (95% CI)",
+                 ylim=(0, 1))
+    ax[1, 0].legend(fontsize=7)
+    ax[1, 1].bar(x, df["boundary_f1"], 0.6)
+    ax[1, 1].set(title=f"layer-boundary F1 (planted, {int(df['n_surrogates'].iloc[0])} "
+                 "surrogates)", ylim=(0, 1))
+    ax[1, 2].bar(x - 0.2, df["storage_ratio"], 0.4, label="storage / S-transform")
+    ax[1, 2].bar(x + 0.2, 1 / df["speedup_vs_stransform"], 0.4, label="time / S-transform")
+    ax[1, 2].set(yscale="log", title="cost, measured in this run")
+    ax[1, 2].legend(fontsize=7)
+    ax[1, 3].bar(x - 0.2, df["spectrum_correlation"], 0.4, label="spectrum correlation")
+    ax[1, 3].bar(x + 0.2, df["dominant_agreement"], 0.4, label="dominant peak agrees")
+    ax[1, 3].set(title="issue 3: agreement with the full S-transform", ylim=(0, 1.05))
+    ax[1, 3].legend(fontsize=7)
+    for axj in ax[1, :4]:
+        axj.set_xticks(x, labels, rotation=30, ha="right", fontsize=8)
+    for axj in ax[1, 4:]:
+        axj.axis("off")
+    ax[1, -1].text(0, 0.5, "\n".join(
+        f"{TRANSFORM_LABELS[r.transform]}: {r.values:,} values, {r.cube_seconds:.3f} s"
+        for r in df.itertuples()), fontsize=8, va="center")
+    fig.suptitle(f"Transforms of sections 3.5-3.6 on the same voice grid ({len(ky)} x {len(kx)}"
+                 f" voices, synthetic {ny} x {nx} section), same peak picker and layer detector\n"
+                 f"{transform_verdict(df)}", fontsize=9)
     return fig

@@ -56,19 +56,19 @@ contention, ratios within one run are comparable), 19 surrogates, memory_mb 256:
   1.56x.
 * Synthetic 2048 x 2048, end to end (wall 1837 s): transform 61.5 CPU s (4 tiles); peaks
   75.3 s = 1.23x (tiles 60.2 s, gather 15.1 s), floor 3.6 s; surrogates 878 s = 14.3x (46 s
-  each: their coarse voices, 790 MB, pass half of memory_mb and go to a temporary 6.2 GB cube),
+  each: their coarse voices, 790 MB, pass memory_mb and go to a temporary 6.2 GB cube),
   layer gather 150.7 s = 2.45x; band-limited tiles 36.7 s, sparse gather 25.7 s,
   pseudosection 41.3 s, claims 42.9 s (the trace k-means baseline), figures 22.8 s; whole
   chapter 1347 CPU s = 21.9x the transform.  RSS of the gathers: layers 6.2 GB, pseudosection
   5.7 GB, figures 3.8 GB, explorer 8.0 GB (each reads whole per-pixel tables or maps).
-* Penobscot crossline (1501 x 601, SEG-Y; final code, peaks.n_tiles 2): transform 14.2 CPU s;
-  peaks 16.2 s = 1.13x (2 tiles 0.93x, gather 0.21x); surrogates 159.9 s = 11.2x (8.4 s each:
-  their coarse voices pass half of memory_mb, so they go through a temporary cube), layer gather
-  22.0 s = 1.54x; whole chapter 257 CPU s = 18.0x (was 334 s = 29x); wall 182 s.
+* Penobscot crossline (1501 x 601, SEG-Y; final code): transform 11.4 CPU s; peaks 16.6 s =
+  1.45x (2 tiles 1.17x, gather 0.29x); surrogates 127.6 s = 11.2x (6.7 s each, coarse voices
+  in memory; 8.4 s each when they went through a temporary cube), layer gather 21.6 s = 1.89x;
+  whole chapter 221 CPU s = 19.4x the transform (was 334 s = 29x); wall 223 s.
 * RSS against memory_mb 256 (declared ``mem_mb`` = base + bytes per pixel, fitted through F3
   and 2048 x 2048 in workflow/rules/seismic.smk): transform 169 / 453 MB, band-limited 250 /
   446, peak tiles 258 / 544, surrogate tiles 483 / 1357 (F3 / 2048^2; Penobscot 194, 278,
-  362, 538: every job within its declared mem_mb).  The voice buffers stay
+  362, 700: every job within its declared mem_mb).  The voice buffers stay
   within memory_mb; the per-pixel outputs (peaks, attribute maps) and the interpreter's
   ~150 MB do not fit 256 MB at 2048^2, so the declarations grow with the section instead (the
   gathers too: layers 969 MB / 6.2 GB, pseudosection 795 MB / 5.7 GB, explorer 1.1 / 8.0 GB).

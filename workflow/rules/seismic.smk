@@ -17,7 +17,7 @@ SEIS_MB = SEIS["transform"]["memory_mb"]
 # voice buffers stay within transform.memory_mb; what grows with the section is the per-pixel
 # output (peaks, attribute maps) and the interpreter's numpy/pandas/numba (~150 MB) is fixed.
 SEIS_TILE_MB = int(SEIS_MB * 1.2)
-# Surrogate tiles: their band-limited voices may also take half of memory_mb in memory.
+# Surrogate tiles: their band-limited voices may also take memory_mb in memory.
 SEIS_NULL_MB = SEIS_TILE_MB + int(SEIS_MB)
 
 

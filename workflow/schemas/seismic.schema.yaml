@@ -117,8 +117,9 @@ properties:
       surrogate_voices:
         description: >
           local spectra of the surrogates: "band_limited" (section 3.6's band-limited voices on
-          their coarse grids, interpolated while picked; no cube written, about half the cost)
-          or "full" (the data's transform, each surrogate's cube on disk)
+          their coarse grids, interpolated while picked, no cube written while they fit
+          transform.memory_mb; about half the cost of "full", the same null) or "full" (the
+          data's transform, each surrogate's cube on disk)
         type: string
         enum: ["band_limited", "full"]
         default: "band_limited"

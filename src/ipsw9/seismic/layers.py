@@ -115,10 +115,11 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
 
         if n_sd is None:
             raise ValueError("band-limited surrogate voices need their n_sd")
-        # The coarse voices in memory when they take at most half the budget; else the
-        # same amplitudes streamed to a temporary cube (large sections: 2048 x 2048).
+        # The coarse voices in memory when they fit the budget (the job's declared memory
+        # adds it to a peak tile's); else the same amplitudes streamed to a temporary cube
+        # (large sections: 2048 x 2048).
         coarse_bytes = 8 * redundancy(sur.shape, ky, kx, gamma, n_sd=n_sd)["sparse_samples"]
-        if coarse_bytes <= memory_mb * 2**19:
+        if coarse_bytes <= memory_mb * 2**20:
             bl = BandLimitedVoices(sur, ky, kx, gamma, n_sd=n_sd)
             ps = peaks_from_cube(bl, 2, method=method, sig=sig, memory_mb=memory_mb / 8,
                                  second_amplitude_only=True)

@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from ipsw9.config import default_config
 from ipsw9.reservoir.attributes import lowpass, ricker
 from ipsw9.reservoir.data import (
     GARDNER_A,
@@ -187,13 +188,4 @@ def _prepare(raw, **kw):
     return prepare_dataset(raw, **{**{k: _DEFAULTS[k] for k in keys}, **kw})
 
 
-def _schema_defaults() -> dict:
-    from ipsw9.config import _validate, load_schema
-
-    cfg: dict = {}
-    _validate(cfg, load_schema(Path(__file__).resolve().parents[2] / "workflow" / "schemas"
-                               / "reservoir.schema.yaml"), "reservoir")
-    return cfg
-
-
-_DEFAULTS = _schema_defaults()
+_DEFAULTS = default_config()["reservoir"]  # the schema's settings

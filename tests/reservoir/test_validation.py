@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pandas as pd
 import pytest
 from sklearn.base import BaseEstimator, RegressorMixin
 
+from ipsw9.config import default_config
 from ipsw9.reservoir.data import prepare_dataset
 from ipsw9.reservoir.evaluation import METHODS, evaluate_method
 from ipsw9.reservoir.models import MultilinearRegression
@@ -202,16 +201,7 @@ def _prepare(raw, **kw):
     return prepare_dataset(raw, **{**{k: _DEFAULTS[k] for k in keys}, **kw})
 
 
-def _schema_defaults() -> dict:
-    from ipsw9.config import _validate, load_schema
-
-    cfg: dict = {}
-    _validate(cfg, load_schema(Path(__file__).resolve().parents[2] / "workflow" / "schemas"
-                               / "reservoir.schema.yaml"), "reservoir")
-    return cfg
-
-
-_DEFAULTS = _schema_defaults()
+_DEFAULTS = default_config()["reservoir"]  # the schema's settings
 
 
 def test_method_result_summary_frame_is_the_mean_over_wells(tiny_dataset, res):

@@ -111,3 +111,11 @@ def test_import_closure_holds_every_module_the_script_really_imports(script):
     static = {p.resolve() for p in import_closure(path, root / "src")}
     assert loaded, "the probe saw no ipsw9 module"
     assert loaded <= static, sorted(str(p) for p in loaded - static)
+
+
+def test_one_data_kind_label():
+    from ipsw9.provenance import data_kind
+    from ipsw9.seismic.data import section_kind
+
+    assert (data_kind(True), data_kind(False)) == ("synthetic", "real")
+    assert data_kind(False, "data") == "real data" and section_kind(True) == "synthetic section"

@@ -10,7 +10,7 @@ from ipsw9.cli import configure_logging, params_arg
 from ipsw9.dinosaurs.scaling import planted_truth_check
 from ipsw9.dinosaurs.tables import CLAIMS, CONVERGENCE, SCALING, SYNCHRONY, TESTS
 from ipsw9.io import read_json, read_table
-from ipsw9.provenance import write_summary
+from ipsw9.provenance import data_kind, write_summary
 
 
 def _records(df, key_cols, value_cols):
@@ -74,7 +74,7 @@ def main(argv: list[str] | None = None) -> int:
     write_summary(args.summary, headline, chapter="dinosaurs", inputs=inputs,
                   config=args.params, synthetic=synthetic)
     log.info("wrote %s (%s data); p-values: %s", args.summary,
-             "synthetic" if synthetic else "real",
+             data_kind(synthetic),
              {f"{r.group}/{r.test}": float(np.round(r.p_value, 4)) for r in tests.itertuples()})
     return 0
 

@@ -9,6 +9,7 @@ from ipsw9.cli import configure_logging
 from ipsw9.equity import figures as F
 from ipsw9.io import read_json, read_table
 from ipsw9.plotting import save_figure
+from ipsw9.provenance import data_kind
 
 INPUTS = ("weights", "returns", "metrics", "slices", "fit_info", "monitor", "monitor_info",
           "walk_forward", "pbo", "overfit_info", "panel_info")
@@ -22,7 +23,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--truth", default=None, help="generator truth (JSON), if synthetic")
     args = parser.parse_args(argv)
     configure_logging()
-    tag = "synthetic" if read_json(args.panel_info)["synthetic"] else "real"
+    tag = data_kind(read_json(args.panel_info)["synthetic"])
     meta = read_json(args.truth) if args.truth else None
     w = read_table(args.weights)
     ret = read_table(args.returns)

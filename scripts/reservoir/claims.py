@@ -9,6 +9,7 @@ import pandas as pd
 from ipsw9.claims import write_ledger
 from ipsw9.cli import configure_logging, params_arg
 from ipsw9.io import read_json, read_table, write_table
+from ipsw9.provenance import data_kind
 from ipsw9.reservoir.claims import chapter_claims
 from ipsw9.reservoir.evaluation import detrended_scores, training_size_curve
 from ipsw9.reservoir.tables import (
@@ -49,7 +50,7 @@ def main(argv: list[str] | None = None) -> int:
                 pd.DataFrame(columns=SIZE_CURVE_SCHEMA.names), args.size_curve,
                 SIZE_CURVE_SCHEMA)
     claims = chapter_claims(read_table(args.scores, SCORES_SCHEMA), det, chosen,
-                            data="synthetic" if meta["synthetic"] else "real",
+                            data=data_kind(meta["synthetic"]),
                             size_curve=curve)
     write_ledger(claims, args.claims, log)
     return 0

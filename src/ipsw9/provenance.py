@@ -148,6 +148,14 @@ def import_closure(script: str | os.PathLike[str], src: str | os.PathLike[str]) 
     return [first, *sorted(rest)]
 
 
+def data_kind(synthetic: bool, noun: str = "") -> str:
+    """The one data-kind label of every summary, claim, title and caption: ``"synthetic"`` (the
+    pipeline's seeded generators, planted truth known) or ``"real"``, followed by ``noun`` when
+    given (``data_kind(True, "section")`` is ``"synthetic section"``)."""
+    kind = "synthetic" if synthetic else "real"
+    return f"{kind} {noun}" if noun else kind
+
+
 def package_versions(names: Iterable[str] = PACKAGES) -> dict[str, str | None]:
     out: dict[str, str | None] = {}
     for n in names:
@@ -207,7 +215,7 @@ def write_summary(
     """
     doc = {
         "chapter": chapter,
-        "data": "synthetic" if synthetic else "real",
+        "data": data_kind(synthetic),
         "headline": dict(headline),
         "provenance": provenance(inputs, config),
     }

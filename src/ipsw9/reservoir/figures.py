@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.ticker import MaxNLocator
 
+from ipsw9.provenance import data_kind
 from ipsw9.reservoir.evaluation import METHODS, PUBLISHED_MEAN_CORRELATION
 
 __all__ = ["attribute_scatter", "best_worst_logs", "correlation_by_well", "local_layer_figure",
@@ -19,7 +20,7 @@ _COLORS = dict(zip(METHODS, plt.get_cmap("tab10").colors))
 
 
 def _tag(synthetic: bool) -> str:
-    return "synthetic data" if synthetic else "real data"
+    return data_kind(synthetic, "data")
 
 
 # Units of the targets and attributes the chapter's inputs use (unknown names: no unit).

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from ipsw9.io import InputError, check_input_digest, expected_digest
+from ipsw9.provenance import data_kind
 
 __all__ = [
     "SyntheticSection",
@@ -226,7 +227,7 @@ def segy_sample_interval(path: str | os.PathLike[str]) -> float | None:
 def section_kind(synthetic: bool) -> str:
     """The data-kind label of every seismic figure title and caption: ``"synthetic section"``
     (the seeded generator, planted truth known) or ``"real section"``."""
-    return "synthetic section" if synthetic else "real section"
+    return data_kind(synthetic, "section")
 
 
 def ricker(n: int, peak: float) -> np.ndarray:

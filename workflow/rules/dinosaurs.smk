@@ -139,6 +139,17 @@ rule figures_dinosaurs:
         fig_tail_modes=figure("dinosaurs", "fig_tail_modes"),
         fig_frequency_ratio=figure("dinosaurs", "fig_frequency_ratio"),
         fig_tail_simulation=figure("dinosaurs", "fig_tail_simulation"),
+        svg=vector_figures(
+            "dinosaurs",
+            [
+                *(["fig_limb_scaling"] if DINO_LIMBS else []),
+                "fig_1_4",
+                "fig_1_5",
+                "fig_tail_modes",
+                "fig_frequency_ratio",
+                "fig_tail_simulation",
+            ],
+        ),
     log:
         log_path("dinosaurs", "figures_dinosaurs"),
     benchmark:
@@ -147,7 +158,7 @@ rule figures_dinosaurs:
         mem_mb=1000,
     params:
         run=reading([DINO_LIMBS], step("dinosaurs/figures.py")),
-        files=files(),
+        files=files(skip=("svg",)),
         cfg=as_json({"data": DINO_DATA}),
     shell:
         "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"

@@ -217,6 +217,19 @@ rule figures_equity:
         fig_4_6=figure("equity", "fig_4_6"),
         fig_4_7=figure("equity", "fig_4_7"),
         fig_4_8=figure("equity", "fig_4_8"),
+        svg=vector_figures(
+            "equity",
+            [
+                "fig_4_1",
+                "fig_4_2",
+                "fig_4_3",
+                "fig_4_4",
+                "fig_4_5",
+                "fig_4_6",
+                "fig_4_7",
+                "fig_4_8",
+            ],
+        ),
     log:
         log_path("equity", "figures_equity"),
     benchmark:
@@ -225,7 +238,7 @@ rule figures_equity:
         mem_mb=1500,
     params:
         run=step("equity/figures.py"),
-        files=files(),
+        files=files(skip=("svg",)),
     shell:
         "{params.run} {params.files} > {log} 2>&1"
 

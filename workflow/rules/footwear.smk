@@ -129,6 +129,20 @@ rule figures_footwear:
         fig_2_4_cond_sweep=figure("footwear", "fig_2_4_cond_sweep"),
         fig_2_2_force_control=figure("footwear", "fig_2_2_force_control"),
         fig_2_verdict=figure("footwear", "fig_2_verdict"),
+        svg=vector_figures(
+            "footwear",
+            [
+                "fig_2_2",
+                "fig_2_3",
+                "fig_2_4",
+                "fig_2_5",
+                "fig_2_6_2_7",
+                "fig_2_4_convergence",
+                "fig_2_4_cond_sweep",
+                "fig_2_2_force_control",
+                "fig_2_verdict",
+            ],
+        ),
     log:
         log_path("footwear", "figures_footwear"),
     benchmark:
@@ -137,7 +151,7 @@ rule figures_footwear:
         mem_mb=800,
     params:
         run=reading([FW_PATH], step("footwear/figures.py")),
-        files=files(),
+        files=files(skip=("svg",)),
         cfg=as_json({"data": FW_DATA}),
     shell:
         "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"

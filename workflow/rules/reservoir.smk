@@ -210,6 +210,7 @@ rule figures_reservoir:
         scores=rules.collect_reservoir.output.scores,
     output:
         **{key: figure("reservoir", stem) for key, stem in RES_FIG_NAMES.items()},
+        svg=vector_figures("reservoir", list(RES_FIG_NAMES.values())),
     log:
         log_path("reservoir", "figures_reservoir"),
     benchmark:
@@ -218,7 +219,7 @@ rule figures_reservoir:
         mem_mb=1000,
     params:
         run=step("reservoir/figures.py"),
-        files=files(),
+        files=files(skip=("svg",)),
     shell:
         "{params.run} {params.files} > {log} 2>&1"
 

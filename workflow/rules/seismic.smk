@@ -359,6 +359,19 @@ rule figures_seismic:
         fig_sparse=figure("seismic", "fig_sparse"),
         fig_denoise=figure("seismic", "fig_denoise"),
         fig_transform_comparison=figure("seismic", "fig_transform_comparison"),
+        svg=vector_figures(
+            "seismic",
+            [
+                "fig_3_2_local_spectrum",
+                "fig_3_3_subtraction",
+                "fig_peak_methods",
+                "fig_pseudosection",
+                "fig_layers",
+                "fig_sparse",
+                "fig_denoise",
+                "fig_transform_comparison",
+            ],
+        ),
     log:
         log_path("seismic", "figures_seismic"),
     benchmark:
@@ -367,7 +380,7 @@ rule figures_seismic:
         mem_mb=mem_for_section(300, 1000),
     params:
         run=step("seismic/figures.py"),
-        files=files(),
+        files=files(skip=("svg",)),
     shell:
         "{params.run} {params.files} > {log} 2>&1"
 

@@ -21,9 +21,10 @@ seismic:
   transform: {ky_max: 0.25, n_ky: 17, kx_max: 0.1, n_kx: 5, n_tiles: 2, memory_mb: 128}
   comparison: {n_spectra: 60, n_lsq: 5}
   layers: {n_surrogates: 2, half_window: 3, lateral: 8, lags: [1, 2, 4, 8]}
-  denoise: {shape: [32, 48], n_seeds: 10, n_calibration_seeds: 2, st_lambda: [3.0, 4.5], st_width: [2.0],
-            st_threshold_lambda: [1.5, 3.0]}
-  transforms: {n_planted: 40, planted_size: 32, n_surrogates: 2}
+  denoise: {shape: [32, 48], snrs: [0.0, 10.0], n_seeds: 4, n_calibration_seeds: 1,
+            st_lambda: [3.0], st_width: [2.0], st_threshold_lambda: [1.5], fk_lambda: [2.0],
+            wavelet_lambda: [1.0], curvelet_lambda: [1.0]}
+  transforms: {n_planted: 20, planted_size: 32, n_surrogates: 1}
 
 equity:
   simulate: {n_assets: 40, n_factors: 12, n_months: 89, switch_on: 50, switch_off: 30}

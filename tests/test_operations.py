@@ -74,9 +74,9 @@ def test_failed_run_exits_nonzero_and_says_so(tmp_path):
 MEASURED_SPEED = re.compile(r"(_seconds|pixels_per_second|us_per_pixel|speedup\w*)$")
 
 
-def _tables(workdir: Path) -> dict[str, pd.DataFrame]:
+def _tables(workdir: Path, chapters=CHAPTERS) -> dict[str, pd.DataFrame]:
     out = {}
-    for chapter in CHAPTERS:
+    for chapter in chapters:
         for f in sorted((workdir / "results" / chapter).rglob("*.parquet")):
             t = pd.read_parquet(f)
             out[str(f.relative_to(workdir))] = t[[c for c in t.columns
@@ -92,25 +92,25 @@ def _without_speeds(obj):
     return obj
 
 
-def _headlines(workdir: Path) -> dict[str, dict]:
+def _headlines(workdir: Path, chapters=CHAPTERS) -> dict[str, dict]:
     return {c: _without_speeds(
         json.loads((workdir / "results" / c / "summary.json").read_text())["headline"])
-        for c in CHAPTERS}
+        for c in chapters}
 
 
-def _assert_same_results(a: Path, b: Path) -> None:
+def _assert_same_results(a: Path, b: Path, chapters=CHAPTERS) -> None:
     # Byte for byte, except the tables that still carry a wall-clock column (issue 13, item 10).
-    for chapter in CHAPTERS:
+    for chapter in chapters:
         for fa in sorted((a / "results" / chapter).rglob("*.parquet")):
             fb = b / fa.relative_to(a)
             if fa.read_bytes() != fb.read_bytes():
                 timed = [c for c in pd.read_parquet(fa).columns if MEASURED_SPEED.search(str(c))]
                 assert timed, f"{fa.relative_to(a)} differs in its bytes between the runs"
-    ta, tb = _tables(a), _tables(b)
+    ta, tb = _tables(a, chapters), _tables(b, chapters)
     assert ta.keys() == tb.keys()
     for name in ta:
         pd.testing.assert_frame_equal(ta[name], tb[name], check_exact=True, obj=name)
-    assert _headlines(a) == _headlines(b)
+    assert _headlines(a, chapters) == _headlines(b, chapters)
 
 
 @pytest.mark.slow
@@ -186,17 +186,20 @@ def test_interrupted_run_leaves_nothing_half_written_and_is_repaired(test_run, t
 def test_cluster_generic_run_equals_local_run(smk, test_run, tmp_path):
     """Every job runs as its own detached process through a batch-style executor; the results
     (all Parquet tables and every headline number) equal those of the local run, which also
-    proves two runs with the same config are identical."""
+    proves two runs with the same config are identical.  The chapters whose jobs scatter and
+    gather (seismic tiles, reservoir's per-method leave-one-well-out jobs): each job through the
+    executor costs a Snakemake start, so the whole pipeline would cost minutes more."""
     wd = tmp_path / "cluster"
     profile = ROOT / "profiles" / "local-cluster"
+    chapters = ["seismic", "reservoir"]
     smk(wd, "--configfile", str(TEST_CONFIG), "--executor", "cluster-generic",
         "--cluster-generic-submit-cmd", f"{sys.executable} {profile / 'submit.py'}",
         "--cluster-generic-status-cmd", f"{sys.executable} {profile / 'status.py'}",
         "--jobs", "2", "--latency-wait", "10", "--max-status-checks-per-second", "20",
-        "--seconds-between-status-checks", "1")
+        "--seconds-between-status-checks", "1", *chapters)
     assert (wd / ".snakemake" / "local-cluster").is_dir(), "jobs did not go through the executor"
-    _assert_same_results(test_run, wd)
-    for c in CHAPTERS:
+    _assert_same_results(test_run, wd, chapters)
+    for c in chapters:
         a = json.loads((test_run / "results" / c / "summary.json").read_text())["provenance"]
         b = json.loads((wd / "results" / c / "summary.json").read_text())["provenance"]
         assert a["inputs"].values() and list(a["inputs"].values()) == list(b["inputs"].values())

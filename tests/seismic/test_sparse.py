@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from ipsw9.seismic.sparse import coarse_size, interpolation_matrix, redundancy, sparse_stransform2d
 from ipsw9.seismic.stransform import stransform2d
@@ -82,6 +83,20 @@ def test_band_limited_voices_read_like_a_cube_and_equal_the_interpolated_transfo
     _columns_abs(part, b0, b1, fx, a)
     _columns_abs_numpy(part, b0, b1, fx, b)
     np.testing.assert_allclose(a, b, rtol=1e-6)
+
+
+def test_compiled_voice_reader_equals_the_numpy_one_bit_for_bit():
+    from ipsw9.seismic.sparse import BandLimitedVoices, _rows_compiled
+
+    if _rows_compiled is None:
+        pytest.skip("numba not installed")
+    rng = np.random.default_rng(6)
+    img = np.cumsum(rng.standard_normal((45, 64)), axis=0)
+    bl = BandLimitedVoices(img, np.arange(-10, 11, 2), np.arange(0, 9, 2), 1.0, n_sd=5.0)
+    for y0, y1 in ((0, 45), (3, 4), (17, 31)):
+        fast = bl.rows(y0, y1).copy()
+        ref = bl._rows_numpy(y0, y1, np.empty_like(fast))
+        np.testing.assert_array_equal(fast, ref)
 
 
 def test_band_limited_cube_on_disk_equals_the_voices_in_memory(tmp_path):

@@ -68,15 +68,20 @@ def _kernel(spec, ky, kx, n_peaks, gamma, factors, floor, mirror_ky, amp_only_la
     half = f32(0.5)
     two = f32(2.0)
     zero = f32(0.0)
+    cm = np.empty(nky, np.float32)  # each ky row's highest residual (over kx)
     for p in range(npix):
         for j in range(nkx):
             for i in range(nky):
                 r[j, i] = f32(spec[p, i, j])
+        # Energy and row maxima in one contiguous (SIMD) pass; the sums keep their order.
         for i in range(nky):
             acc[i] = 0.0
+            cm[i] = r[0, i]
         for j in range(nkx):
             for i in range(nky):
-                acc[i] += f32(r[j, i] * r[j, i])
+                v = r[j, i]
+                acc[i] += f32(v * v)
+                cm[i] = v if v > cm[i] else cm[i]
         total = 0.0
         for i in range(nky):
             total += acc[i]
@@ -84,16 +89,17 @@ def _kernel(spec, ky, kx, n_peaks, gamma, factors, floor, mirror_ky, amp_only_la
         if not total > 0:
             total = 1.0
         for pk in range(n_peaks):
-            # Highest point, first in (ky, kx) row-major order as numpy's argmax.
-            best = r[0, 0]
+            # Highest point, first in (ky, kx) row-major order as numpy's argmax: the first
+            # ky row holding the highest row maximum, then the first kx in it that reaches it.
+            best = cm[0]
             iy = 0
+            for i in range(1, nky):
+                if cm[i] > best:
+                    best = cm[i]
+                    iy = i
             ix = 0
-            for i in range(nky):
-                for j in range(nkx):
-                    if r[j, i] > best:
-                        best = r[j, i]
-                        iy = i
-                        ix = j
+            while ix < nkx - 1 and r[ix, iy] != best:  # (NaN-safe bound)
+                ix += 1
             amp = best
             if amp_only_last and pk == n_peaks - 1:
                 o_ky[p, pk] = ky[iy]
@@ -182,9 +188,10 @@ def _kernel(spec, ky, kx, n_peaks, gamma, factors, floor, mirror_ky, amp_only_la
             o_amp[p, pk] = amp
             o_sig[p, pk] = max(factors[b] * base, factors[b] * floor)
             o_ef[p, pk] = min(max(a64 * a64 * gg[b] / total, 0.0), 1.0)
-            # R <- max(R - A m, 0), and its energy for the next pick, in one pass.
+            # R <- max(R - A m, 0), its energy and row maxima for the next pick, in one pass.
             for i in range(nky):
                 acc[i] = 0.0
+                cm[i] = zero
             for j in range(nkx):
                 g = gx[b, j]
                 m = mx[b, j]
@@ -196,6 +203,7 @@ def _kernel(spec, ky, kx, n_peaks, gamma, factors, floor, mirror_ky, amp_only_la
                     v = v if v > zero else zero
                     r[j, i] = v
                     acc[i] += f32(v * v)
+                    cm[i] = v if v > cm[i] else cm[i]
             rr = 0.0
             for i in range(nky):
                 rr += acc[i]

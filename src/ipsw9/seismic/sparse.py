@@ -253,6 +253,18 @@ class BandLimitedVoices:
         self.kx_cps = self.kx_index / nx
         self.meta = {"gamma": gamma, "n_sd": n_sd, "ky_index": self.ky_index.tolist(),
                      "kx_index": self.kx_index.tolist()}
+        # For the compiled reader: every voice's real and imaginary parts in two flat float32
+        # buffers, and each voice's two interpolation taps per axis, packed (nvoices, N).
+        voices = [c for row in self.coarse for c in row]
+        sizes = np.array([c.size for c in voices], dtype=np.int64)
+        self._offset = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
+        self._width = np.array([c.shape[1] for c in voices], dtype=np.int64)
+        flat = np.concatenate([c.ravel() for c in voices]) if voices else np.zeros(0, np.complex64)
+        self._re, self._im = np.ascontiguousarray(flat.real), np.ascontiguousarray(flat.imag)
+        ty = [_taps(ny, c.shape[0]) for c in voices]
+        tx = [_taps(nx, c.shape[1]) for c in voices]
+        self._ytaps = tuple(np.array([t[k] for t in ty]).reshape(len(voices), ny) for k in range(3))
+        self._xtaps = tuple(np.array([t[k] for t in tx]).reshape(len(voices), nx) for k in range(3))
 
     @property
     def shape(self) -> tuple[int, int, int, int]:
@@ -265,12 +277,22 @@ class BandLimitedVoices:
     def rows(self, y0: int, y1: int, out: np.ndarray | None = None) -> np.ndarray:
         """Amplitudes of image rows ``[y0, y1)`` of every voice, ``(nky, nkx, y1 - y0, Nx)``
         float32 (in ``out``'s memory when given, as ``STCube.rows``)."""
-        ny, nx = self.image_shape
+        nx = self.image_shape[1]
         nky, nkx = len(self.coarse), len(self.coarse[0]) if self.coarse else 0
         r = y1 - y0
         n = nky * nkx * r * nx
         block = (np.empty(n, np.float32) if out is None else out.reshape(-1)[:n]).reshape(
             nky, nkx, r, nx)
+        if _rows_compiled is not None:  # both passes of every voice in one compiled call
+            _rows_compiled(self._re, self._im, self._offset, self._width, *self._ytaps,
+                           *self._xtaps, y0, y1, block.reshape(nky * nkx, r, nx))
+            return block
+        return self._rows_numpy(y0, y1, block)
+
+    def _rows_numpy(self, y0: int, y1: int, block: np.ndarray) -> np.ndarray:
+        """:meth:`rows` voice by voice, the y pass in numpy (the reference of the compiled
+        reader, which computes the same float32 operations in the same order)."""
+        ny, nx = self.image_shape
         for i, row in enumerate(self.coarse):
             for j, c in enumerate(row):  # a voice per iteration, each over the block's pixels
                 a0, a1, fy = (t[y0:y1] for t in _taps(ny, c.shape[0]))
@@ -296,12 +318,45 @@ def _columns_abs_kernel(part, b0, b1, fx, out):  # pragma: no cover - compiled
             out[y, x] = math.sqrt(v.real * v.real + v.imag * v.imag)
 
 
+def _rows_kernel(re, im, offset, width, ya0, ya1, yf, xb0, xb1, xf, y0, y1,
+                 out):  # pragma: no cover - compiled
+    # BandLimitedVoices.rows for every voice v: out[v, y - y0, x] = |W_y c_v W_x^T| by two
+    # taps per axis, real and imaginary parts apart (the same products and sums as complex
+    # times a real weight, bit for bit) so the x pass is SIMD.
+    nv, _, nx = out.shape
+    f32 = np.float32
+    one = f32(1.0)
+    pr = np.empty(width.max(), np.float32)
+    pi = np.empty(width.max(), np.float32)
+    for v in range(nv):
+        o = offset[v]
+        m = width[v]
+        for y in range(y0, y1):
+            w = yf[v, y]
+            w1 = one - w
+            r0 = o + ya0[v, y] * m
+            r1 = o + ya1[v, y] * m
+            for q in range(m):
+                pr[q] = re[r0 + q] * w1 + re[r1 + q] * w
+                pi[q] = im[r0 + q] * w1 + im[r1 + q] * w
+            for x in range(nx):  # in float64, as _columns_abs (its weights are 1 - w)
+                u = float(xf[v, x])
+                u1 = 1.0 - u
+                a = xb0[v, x]
+                b = xb1[v, x]
+                vr = pr[a] * u1 + pr[b] * u
+                vi = pi[a] * u1 + pi[b] * u
+                out[v, y - y0, x] = math.sqrt(vr * vr + vi * vi)
+
+
 try:  # one pass instead of five full-size temporaries; numpy where numba is missing
     import numba
 
     _columns_abs = numba.njit(cache=True, nogil=True)(_columns_abs_kernel)
+    _rows_compiled = numba.njit(cache=True, nogil=True)(_rows_kernel)
 except ImportError:  # pragma: no cover
     _columns_abs = _columns_abs_numpy
+    _rows_compiled = None
 
 
 def band_limited_cube(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int],

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import scipy.fft as sfft
+from bench_common import best
 
 from ipsw9.seismic.stransform import (
     _voice_batches,
@@ -30,15 +31,6 @@ from ipsw9.seismic.stransform import (
     stransform2d_spatial,
     write_cube,
 )
-
-
-def best(fn, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 def floor_vs_ours(n: int, n_voices: int, batch: int, repeat: int) -> tuple[float, float]:

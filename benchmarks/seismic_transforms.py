@@ -13,10 +13,10 @@ voice, streamed by ky rows) against one full-grid S-transform of the pipeline's 
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
 import scipy.fft as sfft
+from bench_common import best
 
 from ipsw9.config import default_config
 from ipsw9.seismic.data import simulate_seismic
@@ -24,16 +24,6 @@ from ipsw9.seismic.denoise import st_inverse
 from ipsw9.seismic.dost import dost2d, idost2d
 from ipsw9.seismic.stransform import voice_grid
 from ipsw9.seismic.transforms import TRANSFORMS, local_amplitude_cube, representation_values
-
-
-def best(fn, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
-
 
 _SEISMIC = default_config()["seismic"]
 #: the default run's transform settings (the schema's defaults)

@@ -160,24 +160,6 @@ def _vector_figure(chapter, stem):
     )
 
 
-def mem_for_section(base_mb, bytes_per_pixel):
-    """``resources: mem_mb`` function: ``base_mb`` + ``bytes_per_pixel`` x the pixels of the
-    prepared section (read from the job's ``image``, ``meta`` or ``cube`` input when it runs)."""
-
-    def mem_mb(wildcards, input):
-        if "image" in input.keys():
-            import numpy as np
-
-            shape = np.load(input.image, mmap_mode="r").shape
-        elif "meta" in input.keys():
-            shape = json.loads(Path(input.meta).read_text())["shape"]
-        else:
-            shape = json.loads(Path(input.cube).read_text())["image_shape"]
-        return int(base_mb + bytes_per_pixel * shape[0] * shape[1] / 2**20)
-
-    return mem_mb
-
-
 def each_tile(pattern, tiles):
     """``pattern`` (with ``{tile}``) for every tile, in tile order."""
     return expand(pattern, tile=tiles)

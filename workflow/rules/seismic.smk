@@ -4,6 +4,9 @@
 # Timings go to <output>.timing.json files beside the outputs, so every other output is the
 # same bytes run after run.
 
+from ipsw9.seismic.resources import mem_for_section  # noqa: E402
+
+
 SEIS = config["seismic"]
 SEIS_OUT = f"{RESULTS}/seismic"
 SEIS_SYNTH = SEIS["image"] is None

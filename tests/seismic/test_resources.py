@@ -1,0 +1,31 @@
+"""Declared memory of the seismic jobs: base + bytes per pixel of the prepared section."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from snakemake.iocontainers import Namedlist
+
+from ipsw9.seismic.resources import mem_for_section, section_mem_mb, section_shape
+
+
+def test_shape_from_image_meta_or_cube_and_the_declared_mb(tmp_path):
+    img, meta, cube = tmp_path / "image.npy", tmp_path / "image.json", tmp_path / "cube.json"
+    np.save(img, np.zeros((463, 951), np.float32))
+    meta.write_text(json.dumps({"shape": [463, 951]}))
+    cube.write_text(json.dumps({"image_shape": [463, 951]}))
+    for kw in ({"image": img}, {"meta": meta}, {"cube": cube}):
+        assert section_shape(**kw) == (463, 951)
+    # 2048^2 pixels at 1 MB per 2^20 bytes: 4 MB per byte per pixel.
+    assert section_mem_mb(400, 1700, (2048, 2048)) == 400 + 1700 * 4
+    assert section_mem_mb(307, 80, (463, 951)) == int(307 + 80 * 463 * 951 / 2**20)
+    # As Snakemake calls it: the job's inputs, the image preferred over meta and cube.
+    fn = mem_for_section(307, 80)
+    other = tmp_path / "other.json"
+    other.write_text(json.dumps({"shape": [10, 10]}))
+    assert fn(None, Namedlist(fromdict={"image": str(img), "meta": str(other)})) == 340
+    assert fn(None, {"cube": str(cube)}) == 340
+    with pytest.raises(ValueError, match="needs an image"):
+        fn(None, {"peaks": "x"})

@@ -180,3 +180,35 @@ def test_combined_contrast_is_the_attribute_weighted_rms_of_its_parts():
         np.testing.assert_allclose(np.sqrt((3 * x**2 + 2 * y**2) / 5), got, rtol=1e-12)
     np.testing.assert_allclose(np.fmax(np.sqrt((3 * a_v**2 + 2 * b_v**2) / 5),
                                        np.sqrt((3 * a_h**2 + 2 * b_h**2) / 5)), e, rtol=1e-12)
+
+
+def test_contrast_map_and_p_values_against_direct_loops():
+    # Independent, loop-by-loop versions of the box means and of the Monte-Carlo p-values.
+    from ipsw9.seismic.layers import _sorted_quantile, contrast_map, detect_boundaries
+
+    rng = np.random.default_rng(11)
+    f = rng.normal(size=(2, 17, 23))
+    w, lat = 3, 2
+    e, d_v, d_h = contrast_map(f, w, lat, return_parts=True)
+    from scipy import ndimage
+
+    for axis, across, d in ((1, 2, d_v), (2, 1, d_h)):
+        m = ndimage.uniform_filter1d(f, 2 * lat + 1, axis=across, mode="nearest")
+        mm = np.moveaxis(m, axis, 1)
+        dd = np.moveaxis(d[None], axis, 1)[0]
+        n = mm.shape[1]
+        for i in range(n):
+            if i < w or i + w >= n:
+                assert np.isnan(dd[i]).all()
+            else:
+                diff = mm[:, i - w:i].mean(1) - mm[:, i + 1:i + 1 + w].mean(1)
+                np.testing.assert_allclose(dd[i], np.sqrt((diff**2).mean(0)), rtol=1e-12)
+    null = [rng.normal(size=(17, 23)) for _ in range(3)]
+    res = detect_boundaries(e, null, alpha=0.05, half_window=w, correction="none")
+    pooled = np.concatenate([n.ravel() for n in null])
+    for v, p in zip(e.ravel(), res.pvalue.ravel()):
+        want = (1 + (pooled >= v).sum()) / (1 + pooled.size) if np.isfinite(v) else 1.0
+        assert p == want
+    assert res.null_q95 == float(np.quantile(pooled, 0.95))
+    for q in (0.0, 0.3, 0.95, 1.0):
+        assert _sorted_quantile(np.sort(pooled), q) == float(np.quantile(pooled, q))

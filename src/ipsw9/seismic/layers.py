@@ -221,23 +221,27 @@ def robust_scale(features: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return med[:, None, None], scale[:, None, None]
 
 
-def _side_means(f: np.ndarray, w: int, axis: int) -> tuple[np.ndarray, np.ndarray]:
-    """Means of ``f`` over the ``w`` samples strictly before and strictly after each pixel
-    along ``axis`` (cumulative sums, O(size)); NaN where the window leaves the array."""
+def _side_difference_rms(f: np.ndarray, w: int, axis: int) -> np.ndarray:
+    """Root-mean-square over the first axis (attributes) of the difference between the means
+    of ``f`` over the ``w`` samples strictly before and strictly after each pixel along
+    ``axis`` (1 or 2), shape ``f.shape[1:]``; NaN where either window leaves the array.
+
+    Box means by cumulative sums, O(size), computed only where both windows fit (a slab of
+    slices: no index arrays, no NaN-filled intermediates)."""
     n = f.shape[axis]
     c = np.cumsum(f, axis=axis)
     c = np.concatenate([np.zeros_like(np.take(c, [0], axis=axis)), c], axis=axis)
-    idx = np.arange(n)
-    shape = [1] * f.ndim
-    shape[axis] = n
 
-    def box(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-        ok = ((lo >= 0) & (hi <= n)).reshape(shape)
-        lo_c, hi_c = np.clip(lo, 0, n), np.clip(hi, 0, n)
-        m = (np.take(c, hi_c, axis=axis) - np.take(c, lo_c, axis=axis)) / w
-        return np.where(ok, m, np.nan)
+    def along(lo: int, hi: int) -> tuple[slice, ...]:
+        return tuple(slice(lo, hi) if d == axis else slice(None) for d in range(f.ndim))
 
-    return box(idx - w, idx), box(idx + 1, idx + 1 + w)
+    out = np.full(f.shape[1:], np.nan)
+    if n - 2 * w > 0:  # pixels i with w <= i < n - w: windows [i - w, i) and [i + 1, i + 1 + w)
+        before = (c[along(w, n - w)] - c[along(0, n - 2 * w)]) / w
+        after = (c[along(2 * w + 1, n + 1)] - c[along(w + 1, n - w + 1)]) / w
+        inner = tuple(slice(w, n - w) if d == axis - 1 else slice(None) for d in range(2))
+        out[inner] = np.sqrt(((before - after) ** 2).mean(0))
+    return out
 
 
 def contrast_map(features: np.ndarray, half_window: int, lateral: int | None = None,
@@ -260,8 +264,7 @@ def contrast_map(features: np.ndarray, half_window: int, lateral: int | None = N
     out = []
     for axis, across in ((1, 2), (2, 1)):
         m = ndimage.uniform_filter1d(f, 2 * lat + 1, axis=across, mode="nearest")
-        ma, mb = _side_means(m, w, axis)
-        out.append(np.sqrt(((ma - mb) ** 2).mean(0)))
+        out.append(_side_difference_rms(m, w, axis))
     e = np.fmax(out[0], out[1])
     return (e, out[0], out[1]) if return_parts else e
 
@@ -300,12 +303,15 @@ def neighbour_correlation(features: np.ndarray, lags: Sequence[int]) -> np.ndarr
     """
     out = np.empty((features.shape[0], len(lags)))
     for j, lag in enumerate(lags):  # a few lags, each over all pixels
-        a = features[:, :, :-lag].reshape(features.shape[0], -1)
-        b = features[:, :, lag:].reshape(features.shape[0], -1)
-        a = a - a.mean(1, keepdims=True)
-        b = b - b.mean(1, keepdims=True)
-        den = np.sqrt((a**2).sum(1) * (b**2).sum(1))
-        out[:, j] = np.where(den > 0, (a * b).sum(1) / np.where(den > 0, den, 1), 0.0)
+        # Centred copies of the two shifted views (one pass each), then the three sums of
+        # products without temporaries.
+        a = features[:, :, :-lag]
+        b = features[:, :, lag:]
+        a = a - a.mean((1, 2), keepdims=True)
+        b = b - b.mean((1, 2), keepdims=True)
+        den = np.sqrt(np.einsum("fyx,fyx->f", a, a) * np.einsum("fyx,fyx->f", b, b))
+        ab = np.einsum("fyx,fyx->f", a, b)
+        out[:, j] = np.where(den > 0, ab / np.where(den > 0, den, 1), 0.0)
     return out
 
 
@@ -332,6 +338,18 @@ class EdgeResult:
     n_null: int
 
 
+def _sorted_quantile(values: np.ndarray, q: float) -> float:
+    """``np.quantile(values, q)`` (its default "linear" method, the same arithmetic) of an
+    already sorted 1D array, read at the two samples around ``q (n - 1)``: no copy."""
+    pos = (values.size - 1) * q
+    lo = int(np.floor(pos))
+    hi = min(lo + 1, values.size - 1)
+    t = pos - lo
+    a, b = values[lo], values[hi]
+    diff = b - a
+    return float(b - diff * (1 - t) if t >= 0.5 else a + diff * t)
+
+
 def detect_boundaries(contrast: np.ndarray, null_contrasts: Sequence[np.ndarray], *,
                       alpha: float, half_window: int, correction: str,
                       vertical: np.ndarray | None = None) -> EdgeResult:
@@ -351,7 +369,13 @@ def detect_boundaries(contrast: np.ndarray, null_contrasts: Sequence[np.ndarray]
     if null.size == 0:
         raise ValueError("no finite surrogate contrasts (image too small for the window?)")
     e = np.where(np.isfinite(contrast), contrast, -np.inf)
-    exceed = null.size - np.searchsorted(null, e, side="left")
+    # Queries in increasing order walk the sorted null forwards (numpy's search starts from
+    # the previous answer): the same counts as searching in pixel order, without its cache
+    # misses on a null of tens of millions of values.
+    order = np.argsort(e, axis=None, kind="stable")
+    exceed = np.empty(e.size, dtype=np.int64)
+    exceed[order] = null.size - np.searchsorted(null, e.ravel()[order], side="left")
+    exceed = exceed.reshape(e.shape)
     p = (1 + exceed) / (1 + null.size)
     p = np.where(np.isfinite(contrast), p, 1.0)
     if correction == "bh":
@@ -366,7 +390,7 @@ def detect_boundaries(contrast: np.ndarray, null_contrasts: Sequence[np.ndarray]
     vert = np.ones(e.shape, dtype=bool) if vertical is None else np.asarray(vertical, bool)
     ridge = np.where(vert, ridge_v, ridge_h)
     return EdgeResult(boundaries=sig & ridge, pvalue=p, contrast=contrast,
-                      null_q95=float(np.quantile(null, 0.95)), n_null=int(null.size))
+                      null_q95=_sorted_quantile(null, 0.95), n_null=int(null.size))
 
 
 def boundary_scores(detected: np.ndarray, truth: np.ndarray, tolerance: float,

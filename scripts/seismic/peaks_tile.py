@@ -10,11 +10,9 @@ from __future__ import annotations
 import argparse
 import time
 
-import numpy as np
-
 from ipsw9.cli import configure_logging, params_arg
-from ipsw9.io import save_npy, write_json
-from ipsw9.seismic.peaks import PEAKSET_FIELDS, peaks_from_cube, row_tiles
+from ipsw9.io import write_json
+from ipsw9.seismic.peaks import row_tiles, write_peak_tile
 from ipsw9.seismic.stransform import open_cube
 
 
@@ -36,11 +34,10 @@ def main(argv: list[str] | None = None) -> int:
     y0, y1 = row_tiles(ny, a.n_tiles)[a.tile]
     t0, c0 = time.perf_counter(), time.process_time()
     # An eighth of the budget for the block of spectra: the interpreter with numpy, scipy,
-    # pandas (ipsw9.io) and numba takes most of it.
-    ps = peaks_from_cube(cube, p["n_peaks"], method=p["method"], sig=p["pick_sig"],
-                         memory_mb=a.memory_mb / 8, rows=(y0, y1))
+    # pandas (ipsw9.io) and numba takes most of it.  The peaks go to disk block by block.
+    write_peak_tile(cube, a.peaks, p["n_peaks"], rows=(y0, y1), method=p["method"],
+                    sig=p["pick_sig"], memory_mb=a.memory_mb / 8)
     dt, cpu = time.perf_counter() - t0, time.process_time() - c0
-    save_npy(np.stack([getattr(ps, f) for f in PEAKSET_FIELDS]), a.peaks)
     write_json({"rows": [y0, y1], "pixels": (y1 - y0) * nx}, a.stats)
     write_json({"seconds": dt, "cpu_seconds": cpu}, a.timing)
     log.info("tile %d rows %d-%d: %d pixels in %.2f s", a.tile, y0, y1, (y1 - y0) * nx, dt)

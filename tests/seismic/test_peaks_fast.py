@@ -101,3 +101,17 @@ def test_fast_equals_numpy_on_f3_crop_and_tiles_concatenate(f3_crop_cube):
     for f in FIELDS:
         np.testing.assert_array_equal(np.concatenate([getattr(p, f) for p in parts]),
                                       getattr(fast, f))
+
+
+def test_peak_tile_written_block_by_block_is_the_stacked_array(f3_crop_cube, tmp_path):
+    from ipsw9.seismic.peaks import PEAKSET_FIELDS, write_peak_tile
+
+    cube = f3_crop_cube
+    rows = row_tiles(cube.shape[2], 3)[1]
+    # A small budget: several blocks per tile, each written where its pixels go.
+    npix = write_peak_tile(cube, tmp_path / "tile.npy", 4, rows=rows, method="subtraction",
+                           memory_mb=0.5)
+    ps = peaks_from_cube(cube, 4, method="subtraction", memory_mb=64, rows=rows)
+    np.save(tmp_path / "ref.npy", np.stack([getattr(ps, f) for f in PEAKSET_FIELDS]))
+    assert npix == (rows[1] - rows[0]) * cube.shape[3]
+    assert (tmp_path / "tile.npy").read_bytes() == (tmp_path / "ref.npy").read_bytes()

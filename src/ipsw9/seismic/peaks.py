@@ -22,7 +22,7 @@ The four methods section 3.4 reports as failed, and the comparison on planted sp
 from __future__ import annotations
 
 import itertools
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,11 +38,13 @@ __all__ = [
     "first_peaks_from_table",
     "gaus1",
     "gaussian_subtraction",
+    "peak_blocks",
     "peaks_from_cube",
     "peakset_from_frame",
     "pick_gaus1",
     "row_tiles",
     "subtraction_example",
+    "write_peak_tile",
     "write_peaks_table",
 ]
 
@@ -315,6 +317,46 @@ def row_tiles(ny: int, n_tiles: int) -> list[tuple[int, int]]:
     return [(int(a), int(b)) for a, b in itertools.pairwise(edges)]
 
 
+def peak_blocks(cube, n_peaks: int, *, method: str, memory_mb: float,
+                sig: float | None = None, gamma: float | None = None,
+                rows_per_block: int | None = None, rows: tuple[int, int] | None = None,
+                engine: str = "auto", second_amplitude_only: bool = False
+                ) -> Iterator[tuple[int, PeakSet]]:
+    """The peaks of :func:`peaks_from_cube` block by block: ``(first pixel, PeakSet)`` of each
+    block of image rows, the first pixel counted from the start of ``rows``; memory of one
+    block of spectra and its peaks."""
+    from ipsw9.seismic.peaks_fast import gaussian_subtraction_fast
+
+    nky, nkx, ny, nx = cube.shape
+    if gamma is not None and gamma != cube.meta["gamma"]:
+        raise ValueError(f"gamma {gamma} differs from the cube's {cube.meta['gamma']}")
+    gamma = cube.meta["gamma"]
+    if method == "pick" and sig is None:
+        raise ValueError("method 'pick' needs its width sig")
+    if method not in ("subtraction", "pick"):
+        raise ValueError(f"unknown peak method {method!r} (use 'subtraction' or 'pick')")
+    y_lo, y_hi = (0, ny) if rows is None else (int(rows[0]), int(rows[1]))
+    if not 0 <= y_lo <= y_hi <= ny:
+        raise ValueError(f"rows {rows} outside the image's {ny} rows")
+    compiled = method == "subtraction" and engine != "numpy"
+    if rows_per_block is None:
+        per_row = (2 * 4 if compiled else 10 * 8) * nky * nkx * nx
+        rows_per_block = int(max(1, memory_mb * 2**20 // per_row))
+    rows_per_block = min(rows_per_block, max(1, y_hi - y_lo))
+    buf = np.empty(nky * nkx * rows_per_block * nx, dtype=np.float32)  # reused by every block
+    for y0 in range(y_lo, y_hi, rows_per_block):
+        y1 = min(y_hi, y0 + rows_per_block)
+        block = cube.rows(y0, y1, out=buf)  # (nky, nkx, r, Nx)
+        spec = np.moveaxis(block.reshape(nky, nkx, -1), 2, 0)  # (pixels, nky, nkx), a view
+        if method == "subtraction":
+            ps = gaussian_subtraction_fast(
+                spec, cube.ky_cps, cube.kx_cps, n_peaks, gamma=gamma, engine=engine,
+                second_amplitude_only=second_amplitude_only)
+        else:
+            ps = pick_gaus1(spec, cube.ky_cps, cube.kx_cps, n_peaks, sig=sig)
+        yield (y0 - y_lo) * nx, ps
+
+
 def peaks_from_cube(cube, n_peaks: int, *, method: str, memory_mb: float,
                     sig: float | None = None, gamma: float | None = None,
                     rows_per_block: int | None = None, rows: tuple[int, int] | None = None,
@@ -327,45 +369,52 @@ def peaks_from_cube(cube, n_peaks: int, *, method: str, memory_mb: float,
     the numpy :func:`gaussian_subtraction` with ``engine="numpy"``; ``"pick"``: the appendix's
     :func:`pick_gaus1`).  ``rows = (y0, y1)`` restricts to those image rows (one scatter job);
     pixels are returned in row-major order.  ``gamma`` is the cube's (its sidecar; a
-    different value is an error); ``sig`` is the appendix's width, for ``"pick"`` only.  ``second_amplitude_only`` (subtraction only): the
-    last pick reports its height only (see :mod:`ipsw9.seismic.peaks_fast`).  ``rows_per_block`` defaults to what fits
-    ``memory_mb`` (the numpy paths hold about 10 float64 copies of a block, the compiled one the
-    block itself).
+    different value is an error); ``sig`` is the appendix's width, for ``"pick"`` only.
+    ``second_amplitude_only`` (subtraction only): the last pick reports its height only (see
+    :mod:`ipsw9.seismic.peaks_fast`).  ``rows_per_block`` defaults to what fits ``memory_mb``
+    (the numpy paths hold about 10 float64 copies of a block, the compiled one the block
+    itself).  :func:`write_peak_tile` writes the same arrays to disk block by block.
     """
-    from ipsw9.seismic.peaks_fast import gaussian_subtraction_fast
-
-    nky, nkx, ny, nx = cube.shape
-    if gamma is not None and gamma != cube.meta["gamma"]:
-        raise ValueError(f"gamma {gamma} differs from the cube's {cube.meta['gamma']}")
-    gamma = cube.meta["gamma"]
-    if method == "pick" and sig is None:
-        raise ValueError("method 'pick' needs its width sig")
+    _, _, ny, nx = cube.shape
     y_lo, y_hi = (0, ny) if rows is None else (int(rows[0]), int(rows[1]))
-    if not 0 <= y_lo <= y_hi <= ny:
-        raise ValueError(f"rows {rows} outside the image's {ny} rows")
-    compiled = method == "subtraction" and engine != "numpy"
-    if rows_per_block is None:
-        per_row = (2 * 4 if compiled else 10 * 8) * nky * nkx * nx
-        rows_per_block = int(max(1, memory_mb * 2**20 // per_row))
-    rows_per_block = min(rows_per_block, max(1, y_hi - y_lo))
-    buf = np.empty(nky * nkx * rows_per_block * nx, dtype=np.float32)  # reused by every block
-    out = [np.empty(((y_hi - y_lo) * nx, n_peaks)) for _ in PEAKSET_FIELDS]  # filled per block
-    for y0 in range(y_lo, y_hi, rows_per_block):
-        y1 = min(y_hi, y0 + rows_per_block)
-        block = cube.rows(y0, y1, out=buf)  # (nky, nkx, r, Nx)
-        spec = np.moveaxis(block.reshape(nky, nkx, -1), 2, 0)  # (pixels, nky, nkx), a view
-        if method == "subtraction":
-            ps = gaussian_subtraction_fast(
-                spec, cube.ky_cps, cube.kx_cps, n_peaks, gamma=gamma, engine=engine,
-                second_amplitude_only=second_amplitude_only)
-        elif method == "pick":
-            ps = pick_gaus1(spec, cube.ky_cps, cube.kx_cps, n_peaks, sig=sig)
-        else:
-            raise ValueError(f"unknown peak method {method!r} (use 'subtraction' or 'pick')")
-        sl = slice((y0 - y_lo) * nx, (y1 - y_lo) * nx)
+    npix = max(0, y_hi - y_lo) * nx
+    out = [np.empty((npix, n_peaks)) for _ in PEAKSET_FIELDS]  # filled per block
+    for p0, ps in peak_blocks(cube, n_peaks, method=method, memory_mb=memory_mb, sig=sig,
+                              gamma=gamma, rows_per_block=rows_per_block, rows=rows,
+                              engine=engine, second_amplitude_only=second_amplitude_only):
+        sl = slice(p0, p0 + ps.ky.shape[0])
         for arr, f in zip(out, PEAKSET_FIELDS):
             arr[sl] = getattr(ps, f)
     return PeakSet(*out)
+
+
+def write_peak_tile(cube, path, n_peaks: int, *, rows: tuple[int, int], method: str,
+                    memory_mb: float, sig: float | None = None, engine: str = "auto") -> int:
+    """The peaks of image rows ``rows`` as a ``(5, pixels, n_peaks)`` float64 ``.npy`` at
+    ``path`` (``PEAKSET_FIELDS`` in order, pixels row-major): the same file as saving
+    :func:`peaks_from_cube`'s arrays stacked, written block by block by positioned writes, so
+    the job holds one block (memory bounded by ``memory_mb``, not by the section's size).
+    Returns the number of pixels."""
+    import os
+
+    from ipsw9.io import atomic_path
+
+    _, _, _, nx = cube.shape
+    npix = (int(rows[1]) - int(rows[0])) * nx
+    with atomic_path(path) as tmp:
+        mm = np.lib.format.open_memmap(tmp, mode="w+", dtype=np.float64,
+                                       shape=(len(PEAKSET_FIELDS), npix, n_peaks))
+        offset = mm.offset
+        del mm  # header on disk; the blocks go in by positioned writes (not in RSS)
+        field_bytes = npix * n_peaks * 8
+        with open(tmp, "r+b") as fh:
+            for p0, ps in peak_blocks(cube, n_peaks, method=method, memory_mb=memory_mb,
+                                      sig=sig, rows=rows, engine=engine):
+                for k, f in enumerate(PEAKSET_FIELDS):
+                    arr = np.ascontiguousarray(getattr(ps, f), dtype=np.float64)
+                    os.pwrite(fh.fileno(), memoryview(arr).cast("B"),
+                              offset + k * field_bytes + p0 * n_peaks * 8)
+    return npix
 
 
 def subtraction_example(cube, n_peaks: int, *, gamma: float,

@@ -116,6 +116,10 @@ if os.environ.get("IPSW9_RUSAGE_LOG") and sys.argv and sys.argv[0].endswith(".py
 # Rule <step>_seismic runs scripts/seismic/<step>.py (the chapter template); scatter rules:
 TILE_RULES = ("transform_tile_seismic", "peaks_tile_seismic", "layers_null_seismic",
               "sparse_tile_seismic")
+# Issue 16's experiments, which joined the chapter after issue 15 set its goal: the denoising
+# study and the transform comparison (on the seeded synthetic section, simulated for them when
+# the section is real).  Totals are printed with and without them.
+EXPERIMENT_RULES = ("denoise_seismic", "transform_comparison_seismic", "simulate_seismic")
 
 
 def run_chapter(name: str, workdir: Path, cores: int) -> tuple[float, list[str]]:
@@ -195,12 +199,16 @@ def report(name: str, workdir: Path, wall: float, failed: list[str]) -> None:
         print(f"\nFAILED rules (not in the sums): {failed}")
     peaks = table["peaks_tile_seismic"]["cpu"] + table["peaks_seismic"]["cpu"]
     total = sum(r["cpu"] for r in table.values())
+    core = sum(r["cpu"] for k, r in table.items() if k not in EXPERIMENT_RULES)
     tiles = [r for r in table if r in TILE_RULES]
     over = [r for r in tiles if table[r]["rss"] > mem]
+    null = table.get("layers_null_seismic", {"cpu": float("nan")})["cpu"]
     print(f"\npeaks (tiles + gather) {peaks:.1f} CPU s = {peaks / t_tr:.2f}x the transform "
-          f"(goal <= 1.5x), {peaks / floor:.1f}x the floor; whole chapter {total:.1f} CPU s = "
-          f"{total / t_tr:.1f}x the transform (goal <= 12x); tile jobs over memory_mb: "
-          f"{over or 'none'}")
+          f"(goal <= 1.5x), {peaks / floor:.1f}x the floor; surrogates {null:.1f} CPU s = "
+          f"{null / t_tr:.2f}x; chapter without issue 16's experiments "
+          f"({', '.join(EXPERIMENT_RULES)}) {core:.1f} CPU s = {core / t_tr:.1f}x the transform "
+          f"(issue 15's goal <= 12x); whole chapter with them {total:.1f} CPU s = "
+          f"{total / t_tr:.1f}x; tile jobs over memory_mb: {over or 'none'}")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -212,3 +212,19 @@ def test_contrast_map_and_p_values_against_direct_loops():
     assert res.null_q95 == float(np.quantile(pooled, 0.95))
     for q in (0.0, 0.3, 0.95, 1.0):
         assert _sorted_quantile(np.sort(pooled), q) == float(np.quantile(pooled, q))
+
+
+def test_surrogate_maps_block_by_block_equal_the_whole_sections_peaks():
+    # The surrogate's four maps are filled block by block (memory of the maps, not of the
+    # section's peaks): bit for bit the maps of the whole section's PeakSet.
+    from ipsw9.seismic.peaks import peaks_from_cube
+    from ipsw9.seismic.sparse import BandLimitedVoices
+
+    rng = np.random.default_rng(8)
+    img = np.cumsum(rng.standard_normal((36, 44)), axis=0)
+    ky, kx = np.arange(-10, 11, 2), np.arange(0, 7, 2)
+    maps, _ = surrogate_attributes(img, ky, kx, 5, 2, gamma=1.0, method="subtraction", sig=1.5,
+                                   memory_mb=0.3, voices="band_limited", n_sd=5.0)
+    bl = BandLimitedVoices(phase_surrogate(img, surrogate_rng(5, 2)), ky, kx, 1.0, n_sd=5.0)
+    ps = peaks_from_cube(bl, 2, method="subtraction", memory_mb=64, second_amplitude_only=True)
+    np.testing.assert_array_equal(maps, attribute_maps(ps, img.shape))

@@ -32,7 +32,7 @@ from ipsw9.seismic.peaks import (
     PEAKS_SCHEMA,
     PeakSet,
     gaussian_subtraction,
-    peaks_from_cube,
+    peak_blocks,
     pick_gaus1,
 )
 from ipsw9.seismic.stransform import open_cube, stransform2d, write_cube
@@ -121,25 +121,37 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
         coarse_bytes = 8 * redundancy(sur.shape, ky, kx, gamma, n_sd=n_sd)["sparse_samples"]
         if coarse_bytes <= memory_mb * 2**20:
             bl = BandLimitedVoices(sur, ky, kx, gamma, n_sd=n_sd)
-            ps = peaks_from_cube(bl, 2, method=method, sig=sig, memory_mb=memory_mb / 8,
-                                 second_amplitude_only=True)
+            maps = _attribute_maps_of_cube(bl, method=method, sig=sig, memory_mb=memory_mb / 8)
+            del bl
         else:
             with tempfile.TemporaryDirectory(dir=workdir, prefix="surrogate_") as d:
                 cube = band_limited_cube(sur, Path(d) / "cube.npy", ky, kx, gamma, n_sd=n_sd)
-                ps = peaks_from_cube(cube, 2, method=method, sig=sig, memory_mb=memory_mb / 8,
-                                     second_amplitude_only=True)
+                maps = _attribute_maps_of_cube(cube, method=method, sig=sig,
+                                               memory_mb=memory_mb / 8)
                 del cube
-        return attribute_maps(ps, sur.shape), trace_attributes(sur)
+        return maps, trace_attributes(sur)
     if voices != "full":
         raise ValueError(f"voices must be 'full' or 'band_limited', got {voices!r}")
     with tempfile.TemporaryDirectory(dir=workdir, prefix="surrogate_") as d:
         path = Path(d) / "cube.npy"
         write_cube(sur, path, ky, kx, gamma=gamma, memory_mb=memory_mb)
         cube = open_cube(path.with_suffix(".json"))
-        ps = peaks_from_cube(cube, 2, method=method, sig=sig,
-                             memory_mb=memory_mb / 8, second_amplitude_only=True)
+        maps = _attribute_maps_of_cube(cube, method=method, sig=sig, memory_mb=memory_mb / 8)
         del cube
-    return attribute_maps(ps, sur.shape), trace_attributes(sur)
+    return maps, trace_attributes(sur)
+
+
+def _attribute_maps_of_cube(cube, *, method: str, sig: float, memory_mb: float) -> np.ndarray:
+    """:func:`attribute_maps` of the first two peaks of every pixel of ``cube`` (the second's
+    height only, ``second_amplitude_only``), filled block by block: the job holds the four
+    maps, not the whole section's peaks (five fields of two peaks)."""
+    _, _, ny, nx = cube.shape
+    out = np.empty((4, ny * nx))
+    for p0, ps in peak_blocks(cube, 2, method=method, sig=sig, memory_mb=memory_mb,
+                              second_amplitude_only=True):
+        n = ps.ky.shape[0]
+        out[:, p0:p0 + n] = attribute_maps(ps, (n,))
+    return out.reshape(4, ny, nx)
 
 
 def attribute_maps(peaks: PeakSet, shape: tuple[int, int]) -> np.ndarray:

@@ -53,12 +53,18 @@ def interpolation_matrix(n: int, m: int) -> np.ndarray:
     return w
 
 
+def _coarse_shape(ny: int, nx: int, a: int, b: int, gamma: float, n_sd: float
+                  ) -> tuple[int, int]:
+    """(My, Mx) of voice ``(a, b)`` (integer wavenumbers) of an ``(ny, nx)`` image."""
+    nu = float(np.sqrt((a / ny) ** 2 + (b / nx) ** 2))
+    return coarse_size(ny, nu, gamma, n_sd), coarse_size(nx, nu, gamma, n_sd)
+
+
 def _coarse_voice(spec: np.ndarray, a: int, b: int, gamma: float, n_sd: float) -> np.ndarray:
     """One voice on its coarse grid: shape (My, Mx), complex."""
     ny, nx = spec.shape
     nu2 = (a / ny) ** 2 + (b / nx) ** 2
-    nu = float(np.sqrt(nu2))
-    my, mx = coarse_size(ny, nu, gamma, n_sd), coarse_size(nx, nu, gamma, n_sd)
+    my, mx = _coarse_shape(ny, nx, a, b, gamma, n_sd)
     # Signed frequencies kept, in FFT order of the small grid.
     py = sfft.fftfreq(my, 1.0 / my).astype(int)
     px = sfft.fftfreq(mx, 1.0 / mx).astype(int)
@@ -247,24 +253,44 @@ class BandLimitedVoices:
         spec = sfft.fft2(img)
         self.ky_index = np.asarray(ky, dtype=np.int64)
         self.kx_index = np.asarray(kx, dtype=np.int64)
-        self.coarse = [[_coarse_voice(spec, int(a), int(b), gamma, n_sd).astype(np.complex64)
-                        for b in self.kx_index] for a in self.ky_index]
         self.ky_cps = self.ky_index / ny
         self.kx_cps = self.kx_index / nx
         self.meta = {"gamma": gamma, "n_sd": n_sd, "ky_index": self.ky_index.tolist(),
                      "kx_index": self.kx_index.tolist()}
-        # For the compiled reader: every voice's real and imaginary parts in two flat float32
-        # buffers, and each voice's two interpolation taps per axis, packed (nvoices, N).
-        voices = [c for row in self.coarse for c in row]
-        sizes = np.array([c.size for c in voices], dtype=np.int64)
+        # Every voice's complex64 samples as real and imaginary parts in two flat float32
+        # buffers (voice v at offset[v], (height[v], width[v]) row-major), filled voice by
+        # voice: memory of the coarse voices once.  Each voice's two interpolation taps per
+        # axis are packed (nvoices, N) for the compiled reader.
+        shapes = [_coarse_shape(ny, nx, int(a), int(b), gamma, n_sd)
+                  for a in self.ky_index for b in self.kx_index]
+        sizes = np.array([m * n for m, n in shapes], dtype=np.int64)
         self._offset = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
-        self._width = np.array([c.shape[1] for c in voices], dtype=np.int64)
-        flat = np.concatenate([c.ravel() for c in voices]) if voices else np.zeros(0, np.complex64)
-        self._re, self._im = np.ascontiguousarray(flat.real), np.ascontiguousarray(flat.imag)
-        ty = [_taps(ny, c.shape[0]) for c in voices]
-        tx = [_taps(nx, c.shape[1]) for c in voices]
-        self._ytaps = tuple(np.array([t[k] for t in ty]).reshape(len(voices), ny) for k in range(3))
-        self._xtaps = tuple(np.array([t[k] for t in tx]).reshape(len(voices), nx) for k in range(3))
+        self._height = np.array([m for m, _ in shapes], dtype=np.int64)
+        self._width = np.array([n for _, n in shapes], dtype=np.int64)
+        self._re = np.empty(int(sizes.sum()), np.float32)
+        self._im = np.empty(int(sizes.sum()), np.float32)
+        v = 0
+        for a in self.ky_index:
+            for b in self.kx_index:
+                c = _coarse_voice(spec, int(a), int(b), gamma, n_sd).astype(np.complex64)
+                o = self._offset[v]
+                self._re[o:o + c.size] = c.real.ravel()
+                self._im[o:o + c.size] = c.imag.ravel()
+                v += 1
+        ty = [_taps(ny, m) for m, _ in shapes]
+        tx = [_taps(nx, n) for _, n in shapes]
+        nv = len(shapes)
+        self._ytaps = tuple(np.array([t[k] for t in ty]).reshape(nv, ny) for k in range(3))
+        self._xtaps = tuple(np.array([t[k] for t in tx]).reshape(nv, nx) for k in range(3))
+
+    def coarse_voice(self, i: int, j: int) -> np.ndarray:
+        """Voice ``(ky[i], kx[j])`` on its coarse grid, complex64 ``(My, Mx)``."""
+        v = i * self.kx_index.size + j
+        o, m, n = self._offset[v], self._height[v], self._width[v]
+        c = np.empty((m, n), np.complex64)
+        c.real = self._re[o:o + m * n].reshape(m, n)
+        c.imag = self._im[o:o + m * n].reshape(m, n)
+        return c
 
     @property
     def shape(self) -> tuple[int, int, int, int]:
@@ -272,13 +298,13 @@ class BandLimitedVoices:
 
     @property
     def nbytes(self) -> int:
-        return sum(c.nbytes for row in self.coarse for c in row)
+        return self._re.nbytes + self._im.nbytes
 
     def rows(self, y0: int, y1: int, out: np.ndarray | None = None) -> np.ndarray:
         """Amplitudes of image rows ``[y0, y1)`` of every voice, ``(nky, nkx, y1 - y0, Nx)``
         float32 (in ``out``'s memory when given, as ``STCube.rows``)."""
         nx = self.image_shape[1]
-        nky, nkx = len(self.coarse), len(self.coarse[0]) if self.coarse else 0
+        nky, nkx = self.ky_index.size, self.kx_index.size
         r = y1 - y0
         n = nky * nkx * r * nx
         block = (np.empty(n, np.float32) if out is None else out.reshape(-1)[:n]).reshape(
@@ -293,8 +319,9 @@ class BandLimitedVoices:
         """:meth:`rows` voice by voice, the y pass in numpy (the reference of the compiled
         reader, which computes the same float32 operations in the same order)."""
         ny, nx = self.image_shape
-        for i, row in enumerate(self.coarse):
-            for j, c in enumerate(row):  # a voice per iteration, each over the block's pixels
+        for i in range(self.ky_index.size):
+            for j in range(self.kx_index.size):  # a voice per iteration, over the block's pixels
+                c = self.coarse_voice(i, j)
                 a0, a1, fy = (t[y0:y1] for t in _taps(ny, c.shape[0]))
                 b0, b1, fx = _taps(nx, c.shape[1])
                 part = c[a0] * (1 - fy)[:, None] + c[a1] * fy[:, None]  # (r, Mx)

@@ -18,7 +18,63 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
-Where the time went (pyinstrument on F3; the issue's table had pick_peaks 37.5 s = 5.2x,
+This round (pyinstrument and process_time parts on F3, side by side with the code before it
+in the same minutes; 2 cores shared with three other sessions, load 1-9, so CPU seconds are
+inflated by 10-20% from run to run and only ratios within one run are compared):
+
+* one F3 surrogate (band-limited voices, 41 x 9): 3.1 -> 2.5 CPU s (best of 3, old and new
+  alternating; its six maps bit-equal to the old code's).  Its parts: phase surrogate 0.06 s,
+  coarse voices 0.3-0.4 s, interpolation 0.81 -> 0.55 s (every voice of a block in one
+  compiled call, real and imaginary parts apart; bit-equal to the numpy reader), pick
+  1.57 -> 1.22 s (kernel 4.0 -> 2.8 us/pixel: each highest point from row maxima kept in the
+  contiguous energy and subtraction passes instead of a strided scalar scan; bit-equal peaks,
+  and 11.0 -> 9.6 us/pixel for the data's 4 peaks), trace attributes 0.05-0.09 s.
+* inside the pick kernel (2.8 us/pixel, parts removed one at a time): libm ``expf`` ~1.0 us
+  (6 widths x 59 Gaussian factors per pick), the width fit's float64 sums ~0.4 us (serial, in
+  numpy's order so the peaks stay bit-equal; running the six widths' sums side by side was
+  slower), the bilinear forms ~0.2 us, the strided copy, refinement and subtraction pass the
+  rest.  A branch-free polynomial float32 exp gained 10% (LLVM does not vectorise it inside
+  the kernel) and changes bits: not kept.  What would cut the pick in half: a kernel with
+  pixels in the SIMD lanes (the exps vectorised), or the 0.5/2.0 and 0.7/2.8 widths'
+  Gaussians from the 1.0 and 1.4 ones by squaring / square roots (2 exps instead of 6 per
+  point; not bit-equal, would need its own equivalence test on the layer statistic).
+* the layer gather 9.3 -> 6.3 s: box means by slices where both windows fit (bit-equal, 4x),
+  p-values by searching the sorted null in sorted order (same counts, no cache misses on a
+  pooled null of 8 million values), its 95% quantile read off the sorted null, neighbour
+  correlations without reshaped copies (to 1e-15).  Tested against direct loops.
+* numba: a job loads the pick kernel from its cache in ~0.5 CPU s; after the kernel's source
+  changes, the first jobs compile it (~5.5 CPU s each).  Runs here are with warm caches, as
+  any second run of the same code.
+* memory: peak tiles write their peaks block by block (``peaks.write_peak_tile``, the same
+  .npy bytes): a 2048 x 2048 half-section tile (41 x 9 voices, memory_mb 256, measured on a
+  sparse all-zero cube) 885 -> 244 MB peak RSS, now within memory_mb; F3 tiles 291 -> 239 MB.
+  A surrogate fills its four maps block by block and keeps its coarse voices once (flat
+  real/imaginary float32): one F3 surrogate 442 -> 361 MB; at 2048^2 the job no longer holds
+  the section's two peaks x five fields (335 MB; not measured there).  The gathers are as
+  before (layers 6.2 GB at 2048^2).
+
+F3 now (whole inline 362, 19 surrogates, default settings), two runs:
+
+* run A (load 1-8): transform 7.0 CPU s; peaks 8.5 s = 1.23x (tiles 6.1, gather 2.4);
+  surrogates 53.8 s = 7.7x (2.8 s each); layer gather 6.3 s = 0.90x; figures 15.3 s (now
+  also the denoising and transform-comparison figures: 8.4 s before they joined); chapter
+  without issue 16's experiments 111.1 CPU s = 16.0x the transform: issue 15's 12x goal is
+  NOT reached (the same 16.0x as the last round's run, whose figures were 7 s lighter).
+  Issue 16's experiments, which joined the chapter after the goal was set: denoise 265.9 s
+  (38x), transform comparison 66.3 s (9.5x): the whole chapter 443.6 CPU s = 63.8x; wall
+  584 s (the denoising alone runs for minutes on one core).
+* run B (final code, load 1.4-3.6 but busier during the surrogates): transform 7.0 CPU s;
+  peaks 11.2 s = 1.59x (tiles 9.1, gather 2.1); surrogates 65.3 s = 9.3x (3.4 s each);
+  layer gather 8.1 s; figures 15.4 s; chapter without the experiments 127.4 CPU s = 18.1x;
+  with them (denoise 294.3 s) 489.5 s = 69.7x; wall 445 s.  The two runs of nearly the same
+  code differ by 13%: on this shared machine one run's ratio is good to about +-15%.
+* peak RSS, F3 (runs A / B): surrogate tiles 601 / 452 MB (B keeps the coarse voices once;
+  483 in the last round), peak tiles 239 / 239 (291), layer gather 878 / 880 (962); every
+  job within its declared mem_mb.  Tile jobs over memory_mb 256: the surrogate tiles only.
+* not rerun this round: Penobscot and the 2048 x 2048 synthetic end to end (the tables below
+  are the last round's).
+
+Earlier rounds: where the time went (pyinstrument on F3; the issue's table had pick_peaks 37.5 s = 5.2x,
 detect_layers with 6 surrogates 142 s, sparse_seismic 41.7 s, transform 7.2 s):
 
 * peaks: the numpy Gaussian subtraction spent 73 us/pixel on ``(pixels, voices, widths)``

@@ -71,6 +71,9 @@ F3 now (whole inline 362, 19 surrogates, default settings), two runs:
 * peak RSS, F3 (runs A / B): surrogate tiles 601 / 452 MB (B keeps the coarse voices once;
   483 in the last round), peak tiles 239 / 239 (291), layer gather 878 / 880 (962); every
   job within its declared mem_mb.  Tile jobs over memory_mb 256: the surrogate tiles only.
+* outputs against the last round's F3 run: peaks.parquet (1.76 million rows), boundaries,
+  contrast and classes identical; layers.json differs only in the neighbour correlations
+  and their z-scores, by ~1e-13 (the same p-values).
 * not rerun this round: Penobscot and the 2048 x 2048 synthetic end to end (the tables below
   are the last round's).
 

@@ -23,15 +23,6 @@ def _headline() -> dict:
     return yaml.safe_load(HEADLINE.read_text(encoding="utf-8"))
 
 
-def _resolve(node, key: str):
-    """The node at dot path ``key``, or KeyError naming the first missing segment."""
-    for part in key.split("."):
-        if not isinstance(node, dict) or part not in node:
-            raise KeyError(f"{key}: no {part!r}")
-        node = node[part]
-    return node
-
-
 def _is_number(x) -> bool:
     return isinstance(x, Real) and not isinstance(x, bool) and math.isfinite(x)
 

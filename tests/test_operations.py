@@ -98,19 +98,25 @@ def _headlines(workdir: Path, chapters=CHAPTERS) -> dict[str, dict]:
         for c in chapters}
 
 
-def _assert_same_results(a: Path, b: Path, chapters=CHAPTERS) -> None:
-    # Byte for byte, except the tables that still carry a wall-clock column (issue 13, item 10).
+def _assert_same_results(reference: Path, run: Path, chapters=CHAPTERS) -> None:
+    """Every Parquet table ``run`` made for ``chapters`` is the same bytes as in ``reference``
+    (a run may stop short of a chapter's figures, so its own files are the ones compared), and
+    so is every headline number."""
+    compared = 0
     for chapter in chapters:
-        for fa in sorted((a / "results" / chapter).rglob("*.parquet")):
-            fb = b / fa.relative_to(a)
+        for fb in sorted((run / "results" / chapter).rglob("*.parquet")):
+            fa = reference / fb.relative_to(run)
+            assert fa.is_file(), f"{fb.relative_to(run)} is not in the reference run"
             if fa.read_bytes() != fb.read_bytes():
                 timed = [c for c in pd.read_parquet(fa).columns if MEASURED_SPEED.search(str(c))]
-                assert timed, f"{fa.relative_to(a)} differs in its bytes between the runs"
-    ta, tb = _tables(a, chapters), _tables(b, chapters)
-    assert ta.keys() == tb.keys()
-    for name in ta:
-        pd.testing.assert_frame_equal(ta[name], tb[name], check_exact=True, obj=name)
-    assert _headlines(a, chapters) == _headlines(b, chapters)
+                assert timed, f"{fa.relative_to(reference)} differs in its bytes between the runs"
+                name = str(fb.relative_to(run))
+                pd.testing.assert_frame_equal(_tables(reference, [chapter])[name],
+                                              _tables(run, [chapter])[name], check_exact=True,
+                                              obj=name)
+            compared += 1
+    assert compared >= 5 * len(chapters), f"only {compared} tables compared"
+    assert _headlines(reference, chapters) == _headlines(run, chapters)
 
 
 @pytest.mark.slow
@@ -192,11 +198,13 @@ def test_cluster_generic_run_equals_local_run(smk, test_run, tmp_path):
     wd = tmp_path / "cluster"
     profile = ROOT / "profiles" / "local-cluster"
     chapters = ["seismic", "reservoir"]
+    # Up to the summaries (every table and headline number); the figures add nothing here.
+    targets = [f"results/{c}/summary.json" for c in chapters]
     smk(wd, "--configfile", str(TEST_CONFIG), "--executor", "cluster-generic",
         "--cluster-generic-submit-cmd", f"{sys.executable} {profile / 'submit.py'}",
         "--cluster-generic-status-cmd", f"{sys.executable} {profile / 'status.py'}",
         "--jobs", "2", "--latency-wait", "10", "--max-status-checks-per-second", "20",
-        "--seconds-between-status-checks", "1", *chapters)
+        "--seconds-between-status-checks", "1", *targets)
     assert (wd / ".snakemake" / "local-cluster").is_dir(), "jobs did not go through the executor"
     _assert_same_results(test_run, wd, chapters)
     for c in chapters:

@@ -145,16 +145,24 @@ def test_editing_code_reruns_exactly_the_rules_whose_scripts_import_it(test_run,
 
 
 @pytest.mark.slow
-def test_seismic_outputs_are_byte_identical_on_one_core(smk, test_run, tmp_path):
-    """#13.10: the seismic chain whose jobs run side by side on 2 cores (transform, peak and
-    surrogate tiles and their gathers) gives the same bytes run one job at a time in a fresh
-    folder: peaks, layers and the boundary map (timing files aside)."""
+def test_every_table_is_byte_identical_on_one_core(smk, test_run, tmp_path):
+    """#13.10: every chapter's computations up to its claims ledger, run one job at a time in a
+    fresh folder, give the same bytes as the session's two-core run, where scattered jobs
+    (transform, peak and surrogate tiles, reservoir's per-method evaluations, equity's
+    walk-forward models) ran side by side: every Parquet table, array and JSON result, timing
+    files aside.  This is also the run-to-run determinism check (two fresh runs, same bytes)."""
     wd = tmp_path / "one_core"
-    targets = ["results/seismic/peaks.parquet", "results/seismic/layers.json",
-               "results/seismic/boundaries.npy"]
-    smk(wd, "--configfile", str(TEST_CONFIG), "--cores", "1", *targets)
-    for t in targets:
-        assert (wd / t).read_bytes() == (test_run / t).read_bytes(), t
+    smk(wd, "--configfile", str(TEST_CONFIG), "--cores", "1",
+        *[f"results/{c}/claims.parquet" for c in CHAPTERS])
+    made = [f for f in (wd / "results").rglob("*")
+            if f.suffix in {".parquet", ".npy", ".json"}
+            and "timing" not in str(f.relative_to(wd / "results"))
+            and not {"logs", "benchmarks"} & set(f.relative_to(wd / "results").parts)]
+    assert {f.relative_to(wd / "results").parts[0] for f in made} == set(CHAPTERS)
+    assert len(made) > 100
+    differ = [str(f.relative_to(wd)) for f in made
+              if f.read_bytes() != (test_run / f.relative_to(wd)).read_bytes()]
+    assert differ == []
 
 
 def test_workflow_usable_as_a_module(tmp_path):

@@ -99,8 +99,10 @@ _Validator = _extend_with_default(jsonschema.Draft202012Validator)
 
 
 def load_schema(path: str | os.PathLike[str]) -> dict[str, Any]:
+    # libyaml's loader when present: the schema is read on every Snakemake start.
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
     with open(path) as fh:
-        return yaml.safe_load(fh)
+        return yaml.load(fh, Loader=loader)
 
 
 def _key(prefix: str, path: Any) -> str:

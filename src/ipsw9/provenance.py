@@ -8,6 +8,7 @@ No timestamps are written, so two runs with the same inputs and config give iden
 from __future__ import annotations
 
 import contextlib
+import functools
 import hashlib
 import os
 import subprocess
@@ -86,8 +87,6 @@ def import_closure(script: str | os.PathLike[str], src: str | os.PathLike[str]) 
 
     Returns the sorted paths, ``script`` itself first.
     """
-    import ast
-
     root = Path(src)
 
     def module_file(name: str) -> Path | None:
@@ -110,25 +109,8 @@ def import_closure(script: str | os.PathLike[str], src: str | os.PathLike[str]) 
         return ".".join(parts[:-1])
 
     def imported(path: Path) -> set[str]:
-        names: set[str] = set()
-        tree = ast.parse(path.read_bytes(), filename=str(path))
-        for node in ast.walk(tree):
-            if isinstance(node, ast.Import):
-                names.update(a.name for a in node.names)
-            elif isinstance(node, ast.ImportFrom):
-                if node.level:
-                    pkg = package_of(path)
-                    if pkg is None:
-                        continue
-                    parts = pkg.split(".")
-                    parts = parts[: len(parts) - node.level + 1]
-                    base = ".".join(parts + ([node.module] if node.module else []))
-                else:
-                    base = node.module or ""
-                names.add(base)
-                # ``from ipsw9.seismic import peaks`` imports the submodule peaks
-                names.update(f"{base}.{a.name}" for a in node.names)
-        return {n for n in names if n == "ipsw9" or n.startswith("ipsw9.")}
+        st = path.stat()
+        return _ipsw9_imports(str(path), package_of(path), st.st_mtime_ns, st.st_size)
 
     seen: dict[Path, None] = {}
     todo = [Path(script)]
@@ -146,6 +128,38 @@ def import_closure(script: str | os.PathLike[str], src: str | os.PathLike[str]) 
                     todo.append(f)
     first, *rest = seen
     return [first, *sorted(rest)]
+
+
+
+@functools.lru_cache(maxsize=4096)
+def _ipsw9_imports(path: str, package: str | None, mtime_ns: int, size: int) -> frozenset[str]:
+    """Names of the ``ipsw9`` modules one file imports (static parse), cached per file version.
+
+    The workflow computes the import closure of every script when it parses the Snakefile; the
+    scripts share most modules, so parsing each file once (not once per script) makes that
+    about ten times cheaper.  ``mtime_ns`` and ``size`` are part of the key so an edited file
+    is parsed again.
+    """
+    import ast
+
+    names: set[str] = set()
+    tree = ast.parse(Path(path).read_bytes(), filename=path)
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                if package is None:
+                    continue
+                parts = package.split(".")
+                parts = parts[: len(parts) - node.level + 1]
+                base = ".".join(parts + ([node.module] if node.module else []))
+            else:
+                base = node.module or ""
+            names.add(base)
+            # ``from ipsw9.seismic import peaks`` imports the submodule peaks
+            names.update(f"{base}.{a.name}" for a in node.names)
+    return frozenset(n for n in names if n == "ipsw9" or n.startswith("ipsw9."))
 
 
 def data_kind(synthetic: bool, noun: str = "") -> str:

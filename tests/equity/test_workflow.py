@@ -34,9 +34,9 @@ def test_dry_run_commands_pass_one_flag_per_rule_key(smk, tmp_path):
 
 
 @pytest.mark.slow
-def test_chapter_on_test_config(smk, tmp_path):
-    smk(tmp_path, "--configfile", str(TEST_CONFIG), "--cores", "2", "--", "equity")
-    res = tmp_path / "results" / "equity"
+def test_chapter_on_test_config(test_run):
+    # The session's run of config/test.yaml (tests/conftest.py).
+    res = test_run / "results" / "equity"
     for i in range(1, 9):
         assert (res / "figures" / f"fig_4_{i}.png").stat().st_size > 1000
     fit_info = (res / "fit_info.json").read_text()

@@ -32,9 +32,9 @@ def test_dry_run_commands_pass_one_flag_per_rule_key(smk, tmp_path):
 
 
 @pytest.mark.slow
-def test_chapter_on_test_config(smk, tmp_path):
-    smk(tmp_path, "--configfile", str(TEST_CONFIG), "--cores", "2", "--", "reservoir")
-    res = tmp_path / "results" / "reservoir"
+def test_chapter_on_test_config(test_run):
+    # The session's run of config/test.yaml (tests/conftest.py).
+    res = test_run / "results" / "reservoir"
     for png in ("fig_5_9_attribute_scatter", "fig_5_5_best_worst_logs", "fig_correlation_by_well",
                 "fig_validation_curve", "fig_5_14_local_layer_plane", "fig_5_16_local_layer_log"):
         assert (res / "figures" / f"{png}.png").stat().st_size > 10_000

@@ -24,9 +24,10 @@ def _run(workdir: Path, *configfiles: Path, extra: tuple[str, ...] = ()) -> None
 
 
 @pytest.mark.slow
-def test_chapter_on_test_config(tmp_path):
-    _run(tmp_path, ROOT / "config" / "test.yaml")
-    res = tmp_path / "results" / "seismic"
+def test_chapter_on_test_config(test_run):
+    # The session's run of config/test.yaml (tests/conftest.py); run-to-run and one-core
+    # byte-identity of every table: tests/test_workflow.py.
+    res = test_run / "results" / "seismic"
     summary = json.loads((res / "summary.json").read_text())
     assert summary["data"] == "synthetic" and summary["chapter"] == "seismic"
     head = summary["headline"]
@@ -38,12 +39,6 @@ def test_chapter_on_test_config(tmp_path):
                 "fig_pseudosection", "fig_layers", "fig_sparse"):
         assert (res / "figures" / f"{fig}.png").stat().st_size > 1000
     assert not list(res.rglob(".*.tmp*"))  # atomic writes left nothing half-written
-    # Issue 13, item 10: every table is the same bytes when the whole chapter runs again
-    # (timings live in *.timing.json and peak_methods_timing.parquet only).
-    tables = {f: f.read_bytes() for f in res.rglob("*.parquet") if "timing" not in f.name}
-    assert len(tables) >= 3
-    _run(tmp_path, ROOT / "config" / "test.yaml", extra=("--forceall",))
-    assert [f.name for f, b in tables.items() if f.read_bytes() != b] == []
 
 
 @pytest.mark.slow

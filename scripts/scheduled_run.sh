@@ -10,7 +10,8 @@
 # - takes the working directory's run lock (.snakemake/ipsw9.run.lock, the lock every ipsw9
 #   snakemake takes in onstart) and checks that no other snakemake process works there: while
 #   a manual or cluster run is active it exits 0 saying so, and unlocks, cleans and runs nothing;
-# - ends job processes orphaned by a killed earlier run before repairing (src/ipsw9/runlock.py);
+# - ends the jobs a killed earlier run left (each job runs in a process group of its own, recorded
+#   under .snakemake/ipsw9.jobs/; src/ipsw9/jobgroups.py) before repairing, and logs one line;
 # - repairs what an interrupted run left (incomplete outputs are rerun, stale locks removed),
 #   then runs `snakemake --cores N` with the project's rerun triggers (mtime, params, input, code:
 #   a changed input file or config value reruns only the rules downstream of it);
@@ -29,7 +30,7 @@ while [ $# -gt 0 ]; do
         --cores) CORES="$2"; shift 2 ;;
         --workdir) WORKDIR="$2"; shift 2 ;;
         --) shift; EXTRA=("$@"); break ;;
-        -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
         *) echo "scheduled_run: unknown argument '$1'" >&2; exit 2 ;;
     esac
 done
@@ -93,7 +94,7 @@ LOG="$WORKDIR/results/logs/scheduled/$STAMP.log"
     # We hold the run lock and no other snakemake lives here: job processes left by a killed
     # run are orphans (ended first, so none writes after the repair), a snakemake lock left by
     # it is stale, and so are temporary files of atomic writes that a killed job never renamed.
-    PYTHONPATH="$REPO/src" "$PY" -m ipsw9.runlock recover "$WORKDIR"
+    PYTHONPATH="$REPO/src" "$PY" -m ipsw9.jobgroups recover "$WORKDIR"
     find "$WORKDIR/results" -name '.*.tmp*' -type f -print -delete 2>/dev/null || true
     $SNAKEMAKE -s "$SNAKEFILE" --directory "$WORKDIR" --unlock "${EXTRA[@]}" >/dev/null 2>&1 || true
     $SNAKEMAKE -s "$SNAKEFILE" --directory "$WORKDIR" --cores "$CORES" \

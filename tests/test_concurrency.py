@@ -1,9 +1,11 @@
-"""Concurrent and interrupted runs (issue 13, items 2, 3, 4 and 9): each test reproduces an
-attack on a scratch working directory and asserts that nothing was run, cleaned or overwritten."""
+"""Concurrent and interrupted runs (issue 13, items 2, 3, 4, 8 and 9; item 4's process groups and
+its kill -9 attack are in tests/test_process_groups.py): each test reproduces an attack on a
+scratch working directory and asserts that nothing was run, cleaned or overwritten."""
 
 from __future__ import annotations
 
 import os
+import socket
 import subprocess
 import sys
 import time
@@ -192,12 +194,16 @@ def test_4_jobs_see_their_run_and_a_run_ends_orphans_before_its_first_job(tmp_pa
                                "--cores", "1", SMALL_TARGET],
                               capture_output=True, text=True, timeout=120, env=ENV)
         assert proc.returncode == 0, proc.stderr[-3000:]
-        assert f"ended job process {orphan.pid}" in proc.stderr
+        assert f"loose job process {orphan.pid}" in proc.stderr
         assert orphan.wait(timeout=5) != 0
     finally:
         orphan.kill()
         orphan.wait()
     assert (wd / SMALL_TARGET).exists()
+    # The real workflow's job ran through scripts/job_shell.sh, in a group of its own that it
+    # recorded for recovery (tests/test_process_groups.py has the kill -9 attack).
+    records = list((wd / ".snakemake" / "ipsw9.jobs").iterdir())
+    assert len(records) == 1 and records[0].read_text().startswith(socket.gethostname() + ":")
 
 
 # --- 9: the code that runs is the code that is fingerprinted --------------------------------------
@@ -210,6 +216,7 @@ def test_9_a_second_checkout_runs_its_own_code_and_records_its_own_commit(tmp_pa
         if (ROOT / f).is_file():
             (checkout / f).parent.mkdir(parents=True, exist_ok=True)
             (checkout / f).write_bytes((ROOT / f).read_bytes())
+            (checkout / f).chmod((ROOT / f).stat().st_mode)  # as git checks it out
     git = ["git", "-c", "user.name=t", "-c", "user.email=t@t", "-c", "commit.gpgsign=false"]
     subprocess.run([*git, "init", "-q"], cwd=checkout, check=True)
     subprocess.run([*git, "add", "-A"], cwd=checkout, check=True)

@@ -114,7 +114,9 @@ def test_4_a_job_gets_its_own_recorded_process_group_and_recovery_ends_all_of_it
         assert os.getpgid(job.pid) == job.pid == os.getsid(job.pid) != os.getpgrp()
         assert os.getpgid(child) == job.pid
         record = wd / ".snakemake" / "ipsw9.jobs" / f"{socket.gethostname()}.{job.pid}"
-        assert record.read_text().strip() == token
+        run, mark = record.read_text().splitlines()
+        assert run == token and mark.startswith(f"{job.pid}:")
+        assert f"IPSW9_JOB_GROUP={mark}".encode() in Path(f"/proc/{child}/environ").read_bytes()
         assert jobgroups.job_groups(wd) == {job.pid: sorted([job.pid, child])}
         groups, loose = jobgroups.end_leftover_jobs(wd, grace_s=2)
         assert groups == {job.pid: sorted([job.pid, child])} and loose == []
@@ -135,7 +137,8 @@ def with_kill(proc: subprocess.Popen) -> None:
 
 def test_4_a_record_never_names_an_unrelated_group(tmp_path):
     """A stale record whose id now belongs to a group that job_shell.sh did not start (no
-    IPSW9_JOB_GROUP mark) is dropped, and that group is left alone; so are other workdirs'."""
+    IPSW9_JOB_GROUP mark), or our own group, is dropped and that group left alone; so is a live
+    job of another workdir, even when its record was copied here (cp -a of a workdir)."""
     wd, other = tmp_path / "wd", tmp_path / "other"
     wd.mkdir()
     other.mkdir()
@@ -148,6 +151,8 @@ def test_4_a_record_never_names_an_unrelated_group(tmp_path):
         (records / f"{host}.{pgid}").write_text("\n")
     try:
         wait_for(lambda: elsewhere.pid in recorded_groups(other))
+        copied = other / ".snakemake" / "ipsw9.jobs" / f"{host}.{elsewhere.pid}"
+        (records / copied.name).write_text(copied.read_text())
         assert jobgroups.end_leftover_jobs(wd, grace_s=1) == ({}, [])
         assert list(records.iterdir()) == []
         assert stranger.poll() is None and elsewhere.poll() is None

@@ -2,9 +2,10 @@
 
 Snakemake starts every job of this workflow through ``scripts/job_shell.sh`` (its shell
 executable, set in ``workflow/rules/runlock.smk``).  That launcher gives the job a session and
-process group of its own, exports ``IPSW9_JOB_GROUP=<pgid>`` (every process of the group
-inherits it) and records the group as ``<workdir>/.snakemake/ipsw9.jobs/<host>.<pgid>``, the
-file holding the run's ``$IPSW9_RUN``; then it becomes the job's bash under the same pid.
+process group of its own, exports ``IPSW9_JOB_GROUP=<pgid>:<start time>`` (every process of
+the group inherits it) and records the group as ``<workdir>/.snakemake/ipsw9.jobs/<host>.<pgid>``,
+the file holding the run's ``$IPSW9_RUN`` and that mark; then it becomes the job's bash under the
+same pid.
 
 After a ``kill -9`` of Snakemake a job and everything it started keep running in that group.
 :func:`end_leftover_jobs` ends them: it is called, while holding the working directory's run lock
@@ -35,9 +36,9 @@ import sys
 import time
 from pathlib import Path
 
-from ipsw9.runlock import _alive, _ancestors, _procs, _read, leftover_jobs
+from ipsw9.runlock import _alive, _ancestors, _cwd, _procs, _read, leftover_jobs
 
-#: ``<pgid>`` of the job's own process group, exported by ``scripts/job_shell.sh``.
+#: ``<pgid>:<start time>`` of the job's own process group, exported by ``scripts/job_shell.sh``.
 GROUP_ENV = "IPSW9_JOB_GROUP"
 #: where ``scripts/job_shell.sh`` records each job's group, relative to the workdir.
 JOBS_RELATIVE = Path(".snakemake") / "ipsw9.jobs"
@@ -73,30 +74,44 @@ def _records(workdir: str | os.PathLike[str]) -> dict[int, Path]:
     return out
 
 
-def _is_job_group(pgid: int, members: list[int]) -> bool:
-    """Whether a member of group ``pgid`` carries ``IPSW9_JOB_GROUP=<pgid>`` from job_shell.sh."""
-    mark = f"\0{GROUP_ENV}={pgid}\0".encode()
-    return pgid != os.getpgrp() and any(mark in b"\0" + _read(m, "environ") for m in members)
+def _read_record(rec: Path) -> tuple[str, str]:
+    """``(run token, group mark)`` of a record: its first two lines (see job_shell.sh)."""
+    lines = [*rec.read_text(errors="replace").splitlines(), "", ""]
+    return lines[0].strip(), lines[1].strip()
+
+
+def _is_job_group(pgid: int, mark: str, members: list[int], workdir: Path) -> bool:
+    """Whether group ``pgid`` is the job recorded with ``mark``: a member working in
+    ``workdir`` carries ``IPSW9_JOB_GROUP=<mark>`` (``<pgid>:<start time>``, unique to the job,
+    so a stale or copied record never names a group that later took the same id)."""
+    if not mark.startswith(f"{pgid}:") or pgid == os.getpgrp():
+        return False
+    env = f"\0{GROUP_ENV}={mark}\0".encode()
+    where = str(workdir)
+    return any(env in b"\0" + _read(m, "environ") and _cwd(m) == where for m in members)
 
 
 def job_groups(workdir: str | os.PathLike[str]) -> dict[int, list[int]]:
     """Recorded job process groups of ``workdir`` on this host that still have members.
 
-    ``{pgid: member pids}``.  A group counts only if a member carries ``IPSW9_JOB_GROUP=<pgid>``
-    (so a record never names an unrelated group that reused the id), and never when it holds
-    this process or one of its ancestors.  Records of groups that are gone are deleted.  Call
-    it while holding the run lock: then no live run owns these groups, they are orphans.
+    ``{pgid: member pids}``.  A group counts only if it is the recorded job
+    (:func:`_is_job_group`), and never when it holds this process or one of its ancestors.
+    Records of groups that are gone are deleted.  Call it while holding the run lock: then no
+    live run owns these groups, they are orphans.
     """
+    where = Path(workdir).resolve()
     groups = _process_groups()
     mine = _ancestors(os.getpid()) | {os.getpid()}
     out = {}
-    for pgid, rec in _records(workdir).items():
+    for pgid, rec in _records(where).items():
         members = sorted(groups.get(pgid, []))
-        if _is_job_group(pgid, members) and not mine.intersection(members):
-            out[pgid] = members
-        else:
-            with contextlib.suppress(OSError):
-                rec.unlink()
+        with contextlib.suppress(OSError):
+            _, mark = _read_record(rec)
+            if _is_job_group(pgid, mark, members, where) and not mine.intersection(members):
+                out[pgid] = members
+                continue
+        with contextlib.suppress(OSError):
+            rec.unlink()
     return out
 
 
@@ -158,11 +173,13 @@ def signal_run_jobs(workdir: str | os.PathLike[str], token: str, sig: int) -> li
     The jobs are out of Snakemake's process group, so the terminal's Ctrl-C or hang-up reaches
     only Snakemake; ``runlock.smk`` forwards them with this.  Returns the groups signalled.
     """
+    where = Path(workdir).resolve()
     groups = _process_groups()
     sent = []
-    for pgid, rec in _records(workdir).items():
+    for pgid, rec in _records(where).items():
         with contextlib.suppress(OSError):
-            if rec.read_text().strip() == token and _is_job_group(pgid, groups.get(pgid, [])):
+            run, mark = _read_record(rec)
+            if run == token and _is_job_group(pgid, mark, groups.get(pgid, []), where):
                 os.killpg(pgid, sig)
                 sent.append(pgid)
     return sent

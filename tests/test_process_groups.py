@@ -16,6 +16,8 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
+
 from ipsw9 import jobgroups, runlock
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -200,15 +202,17 @@ def test_4_an_orphan_of_a_killed_run_is_ended_and_cannot_overwrite_the_newer_res
                 os.killpg(pgid, signal.SIGKILL)
 
 
-def test_4_ctrl_c_still_reaches_the_jobs_of_the_run(tmp_path):
-    """The jobs left the terminal's process group; Snakemake passes a SIGINT on to them."""
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGHUP])
+def test_4_ctrl_c_or_a_hang_up_still_reaches_the_jobs_of_the_run(tmp_path, sig):
+    """The jobs left the terminal's process group; Snakemake passes a Ctrl-C (SIGINT) or a
+    hang-up (SIGHUP, the terminal closed) on to them, so none is left running."""
     wd, snakefile = tiny_workflow(tmp_path)
     run = subprocess.Popen(snakemake(snakefile, wd, "--config", "value=old", "delay=60"),
                            env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         wait_for(lambda: (wd / "started").exists() and " " in (wd / "started").read_text())
         [pgid] = recorded_groups(wd)
-        run.send_signal(signal.SIGINT)
+        run.send_signal(sig)
         run.communicate(timeout=30)
         assert run.returncode != 0
         wait_for(lambda: not group_members(pgid), timeout=10)

@@ -1,9 +1,11 @@
-"""Concurrent and interrupted runs (issue 13, items 2, 3, 4 and 9): each test reproduces an
-attack on a scratch working directory and asserts that nothing was run, cleaned or overwritten."""
+"""Concurrent and interrupted runs (issue 13, items 2, 3, 4, 8 and 9; item 4's process groups and
+its kill -9 attack are in tests/test_process_groups.py): each test reproduces an attack on a
+scratch working directory and asserts that nothing was run, cleaned or overwritten."""
 
 from __future__ import annotations
 
 import os
+import socket
 import subprocess
 import sys
 import time
@@ -192,12 +194,16 @@ def test_4_jobs_see_their_run_and_a_run_ends_orphans_before_its_first_job(tmp_pa
                                "--cores", "1", SMALL_TARGET],
                               capture_output=True, text=True, timeout=120, env=ENV)
         assert proc.returncode == 0, proc.stderr[-3000:]
-        assert f"ended job process {orphan.pid}" in proc.stderr
+        assert f"loose job process {orphan.pid}" in proc.stderr
         assert orphan.wait(timeout=5) != 0
     finally:
         orphan.kill()
         orphan.wait()
     assert (wd / SMALL_TARGET).exists()
+    # The real workflow's job ran through scripts/job_shell.sh, in a group of its own that it
+    # recorded for recovery (tests/test_process_groups.py has the kill -9 attack).
+    records = list((wd / ".snakemake" / "ipsw9.jobs").iterdir())
+    assert len(records) == 1 and records[0].read_text().startswith(socket.gethostname() + ":")
 
 
 # --- 9: the code that runs is the code that is fingerprinted --------------------------------------
@@ -210,6 +216,7 @@ def test_9_a_second_checkout_runs_its_own_code_and_records_its_own_commit(tmp_pa
         if (ROOT / f).is_file():
             (checkout / f).parent.mkdir(parents=True, exist_ok=True)
             (checkout / f).write_bytes((ROOT / f).read_bytes())
+            (checkout / f).chmod((ROOT / f).stat().st_mode)  # as git checks it out
     git = ["git", "-c", "user.name=t", "-c", "user.email=t@t", "-c", "commit.gpgsign=false"]
     subprocess.run([*git, "init", "-q"], cwd=checkout, check=True)
     subprocess.run([*git, "add", "-A"], cwd=checkout, check=True)
@@ -291,3 +298,39 @@ def test_8_a_file_replaced_mid_run_stops_the_job_and_the_summary(tmp_path, monke
     with pytest.raises(InputError, match="changed since this run started"):
         write_summary(summary, {"n": 1}, chapter="dinosaurs", inputs=[data], synthetic=False)
     assert not summary.exists()
+
+
+# --- 10: the same bytes at --cores 1 and 2 ----------------------------------------------------------
+
+# Per chapter besides seismic (tests/test_workflow.py runs its chain at --cores 1): the cheapest
+# rules that write Parquet, and those whose numbers go through BLAS (least squares, NNLS), where a
+# thread count would show first.  About 10 s: six jobs and one DAG.
+ONE_CORE_TARGETS = [
+    "results/dinosaurs/measurements_valid.parquet",  # validate_dinosaurs
+    "results/dinosaurs/scaling.parquet",  # scaling_dinosaurs: regressions, four more tables
+    "results/footwear/stewart_paths.parquet",  # stewart_paths_footwear
+    "results/equity/panel.parquet",  # prepare_equity
+    "results/equity/walk_forward/nnls.parquet",  # walk_forward_equity (NNLS)
+    "results/reservoir/methods/mlr_scores.parquet",  # evaluate_reservoir (least squares)
+]
+
+
+@pytest.mark.slow
+def test_10_other_chapters_tables_are_the_same_bytes_one_job_at_a_time(smk, test_run, tmp_path):
+    """#13.10: rules rerun at ``--cores 1`` in a copy of the session's ``--cores 2`` run write the
+    same bytes.  None of these chapters' rules declares ``threads``, so each job gets one thread
+    (Snakemake sets OMP/MKL/OPENBLAS_NUM_THREADS to it) and the same command at any ``--cores``;
+    what is left to differ is run-to-run noise and jobs running side by side, checked here."""
+    import shutil
+
+    wd = tmp_path / "one_core"
+    shutil.copytree(test_run, wd, symlinks=True)  # times kept: only the forced jobs run
+    chapters = ("dinosaurs", "footwear", "equity", "reservoir")
+    tables = sorted(f.relative_to(wd) for c in chapters for f in (wd / "results" / c)
+                    .rglob("*.parquet") if not f.name.startswith("."))
+    copied = time.time()
+    smk(wd, "--configfile", str(TEST_CONFIG), "--cores", "1", "--force", *ONE_CORE_TARGETS)
+    for t in ONE_CORE_TARGETS:
+        assert (wd / t).stat().st_mtime >= copied - 1, f"{t} was not rewritten"
+    for t in tables:
+        assert (wd / t).read_bytes() == (test_run / t).read_bytes(), t

@@ -300,37 +300,4 @@ def test_8_a_file_replaced_mid_run_stops_the_job_and_the_summary(tmp_path, monke
     assert not summary.exists()
 
 
-# --- 10: the same bytes at --cores 1 and 2 ----------------------------------------------------------
-
-# Per chapter besides seismic (tests/test_workflow.py runs its chain at --cores 1): the cheapest
-# rules that write Parquet, and those whose numbers go through BLAS (least squares, NNLS), where a
-# thread count would show first.  About 10 s: six jobs and one DAG.
-ONE_CORE_TARGETS = [
-    "results/dinosaurs/measurements_valid.parquet",  # validate_dinosaurs
-    "results/dinosaurs/scaling.parquet",  # scaling_dinosaurs: regressions, four more tables
-    "results/footwear/stewart_paths.parquet",  # stewart_paths_footwear
-    "results/equity/panel.parquet",  # prepare_equity
-    "results/equity/walk_forward/nnls.parquet",  # walk_forward_equity (NNLS)
-    "results/reservoir/methods/mlr_scores.parquet",  # evaluate_reservoir (least squares)
-]
-
-
-@pytest.mark.slow
-def test_10_other_chapters_tables_are_the_same_bytes_one_job_at_a_time(smk, test_run, tmp_path):
-    """#13.10: rules rerun at ``--cores 1`` in a copy of the session's ``--cores 2`` run write the
-    same bytes.  None of these chapters' rules declares ``threads``, so each job gets one thread
-    (Snakemake sets OMP/MKL/OPENBLAS_NUM_THREADS to it) and the same command at any ``--cores``;
-    what is left to differ is run-to-run noise and jobs running side by side, checked here."""
-    import shutil
-
-    wd = tmp_path / "one_core"
-    shutil.copytree(test_run, wd, symlinks=True)  # times kept: only the forced jobs run
-    chapters = ("dinosaurs", "footwear", "equity", "reservoir")
-    tables = sorted(f.relative_to(wd) for c in chapters for f in (wd / "results" / c)
-                    .rglob("*.parquet") if not f.name.startswith("."))
-    copied = time.time()
-    smk(wd, "--configfile", str(TEST_CONFIG), "--cores", "1", "--force", *ONE_CORE_TARGETS)
-    for t in ONE_CORE_TARGETS:
-        assert (wd / t).stat().st_mtime >= copied - 1, f"{t} was not rewritten"
-    for t in tables:
-        assert (wd / t).read_bytes() == (test_run / t).read_bytes(), t
+# --- 10: the same bytes at --cores 1 and 2: tests/test_workflow.py (every chapter, fresh folder).

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from ipsw9 import runlock
+from ipsw9 import jobgroups, runlock
 from ipsw9.io import OrphanedJobError, write_json
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -159,7 +159,7 @@ def test_4_recovery_ends_orphaned_jobs_of_this_directory_only(tmp_path):
     elsewhere = sleeper(other, env={"IPSW9_CODE": "0123"})
     try:
         assert runlock.leftover_jobs(wd) == [orphan.pid]
-        assert runlock.kill_leftover_jobs(wd, grace_s=2) == [orphan.pid]
+        assert jobgroups.end_leftover_jobs(wd, grace_s=2) == ({}, [orphan.pid])
         assert orphan.wait(timeout=5) != 0
         assert not_a_job.poll() is None and elsewhere.poll() is None
     finally:

@@ -11,8 +11,9 @@
   directory is the workdir); the scheduled run refuses to unlock or clean while one lives.
 * **Orphaned jobs**: every job command starts with ``IPSW9_CODE=<digest>`` (``step()`` in
   ``common.smk``), so a job process is recognised by that variable and its working directory.
-  After its Snakemake died (``kill -9``) such a process keeps running; :func:`kill_leftover_jobs`
-  ends it (and its children) before recovery reruns anything.  Independently, a job never
+  After its Snakemake died (``kill -9``) such a process keeps running; recovery
+  (:func:`ipsw9.jobgroups.end_leftover_jobs`) ends it, with every job's own process group,
+  before any job of the new run starts.  Independently, a job never
   commits an output once its run is gone (:func:`run_alive`, checked by
   :func:`ipsw9.io.atomic_path`), so a late orphan cannot overwrite a newer result.
 
@@ -26,10 +27,8 @@ import contextlib
 import errno
 import fcntl
 import os
-import signal
 import socket
 import sys
-import time
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -172,45 +171,19 @@ def _alive(pid: int) -> bool:
     return bool(stat) and stat.rsplit(")", 1)[1].split()[0] != "Z"
 
 
-def kill_leftover_jobs(workdir: str | os.PathLike[str], grace_s: float = 5.0) -> list[int]:
-    """End orphaned job processes in ``workdir``: SIGTERM, then SIGKILL after ``grace_s``.
-
-    Returns the pids that were ended.  Only processes recognised by :func:`leftover_jobs` are
-    signalled (never a whole process group: it may hold the shell that started the run).
-    """
-    pids = leftover_jobs(workdir)
-    for sig in (signal.SIGTERM, signal.SIGKILL):
-        for pid in pids:
-            with contextlib.suppress(ProcessLookupError, PermissionError):
-                os.kill(pid, sig)
-        deadline = time.monotonic() + grace_s
-        while any(_alive(p) for p in pids) and time.monotonic() < deadline:
-            time.sleep(0.05)
-        if not any(_alive(p) for p in pids):
-            break
-    return pids
-
-
 def main(argv: list[str] | None = None) -> int:
-    """``python -m ipsw9.runlock busy|recover WORKDIR`` for ``scripts/scheduled_run.sh``.
-
-    ``busy`` prints the pids of other Snakemake processes in WORKDIR and exits 1 if there are
-    any; ``recover`` ends orphaned jobs (see :func:`kill_leftover_jobs`) and prints them.
-    """
+    """``python -m ipsw9.runlock busy WORKDIR`` for ``scripts/scheduled_run.sh``: prints the
+    pids of other Snakemake processes in WORKDIR and exits 1 if there are any.  (Recovery of
+    orphaned jobs is ``python -m ipsw9.jobgroups recover WORKDIR``.)"""
     ap = argparse.ArgumentParser(description=main.__doc__)
-    ap.add_argument("action", choices=["busy", "recover"])
+    ap.add_argument("action", choices=["busy"])
     ap.add_argument("workdir", type=Path)
     args = ap.parse_args(argv)
-    if args.action == "busy":
-        pids = snakemake_processes(args.workdir)
-        if pids:
-            print(" ".join(map(str, pids)))
-            return 1
-        return 0
-    for pid in kill_leftover_jobs(args.workdir):
-        print(f"ended orphaned job process {pid}")
+    pids = snakemake_processes(args.workdir)
+    if pids:
+        print(" ".join(map(str, pids)))
+        return 1
     return 0
-
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -132,3 +132,24 @@ def test_table_page_is_an_escaped_html_table():
     assert "<th>method</th><th>F1</th>" in page and "Peak methods &amp; more" in page
     assert "<tr><td>&lt;a&gt;</td><td>0.1235</td></tr>" in page
     assert "<tr><td>b</td><td></td></tr>" in page
+
+
+def test_one_cell_formatter_for_the_claims_and_the_table_pages():
+    import numpy as np
+    import pandas as pd
+
+    from ipsw9.overview import _cell, claims_html, table_page
+
+    # missing values of every kind are blank; floats (also numpy's) to the given figures
+    for missing in (None, pd.NA, float("nan"), np.float32("nan"), float("inf")):
+        assert _cell(missing) == ""
+    assert _cell(0.123456) == "0.1235" and _cell(np.float32(0.123456), 2) == "0.12"
+    assert _cell(12) == "12" and _cell("a<b & c") == "a&lt;b &amp; c"
+    # both pages render a cell through it: the same text for the same value
+    row = {"claim_id": "x<1>", "section": "1", "statement": "s", "evidence": "e",
+           "value": 0.987654, "ci_low": float("nan"), "ci_high": None, "verdict": "open",
+           "robustness": None, "n_trials": 3, "data": "real"}
+    claims = claims_html(pd.DataFrame([row]))
+    table = table_page(pd.DataFrame([row]), "t")
+    for v in row.values():
+        assert f"<td>{_cell(v)}</td>" in claims and f"<td>{_cell(v)}</td>" in table

@@ -39,6 +39,16 @@ def _fmt(v: Any) -> str:
     return text if len(text) <= 120 else text[:117] + "..."
 
 
+def _cell(v: Any, digits: int = 4) -> str:
+    """One HTML table cell's text, escaped: missing values (None, NA, NaN, inf) blank, floats
+    to ``digits`` significant figures, anything else as ``str``."""
+    if v is None or v is pd.NA or (isinstance(v, float | np.floating) and not np.isfinite(v)):
+        return ""
+    if isinstance(v, float | np.floating):
+        return html.escape(f"{float(v):.{digits}g}")
+    return html.escape(str(v))
+
+
 def claims_html(claims: pd.DataFrame) -> str:
     """The chapter's claims ledger (:data:`ipsw9.claims.CLAIMS_SCHEMA`) as an HTML table.
 
@@ -46,16 +56,10 @@ def claims_html(claims: pd.DataFrame) -> str:
     """
     cols = ["claim_id", "section", "statement", "evidence", "value", "ci_low", "ci_high",
             "verdict", "robustness", "n_trials", "data"]
-
-    def cell(v: Any) -> str:
-        if v is None or (isinstance(v, float) and not np.isfinite(v)) or v is pd.NA:
-            return ""
-        return html.escape(_fmt(v) if isinstance(v, float) else str(v))
-
     head = "".join(f"<th>{html.escape(c)}</th>" for c in cols)
     body = "\n".join(
         f'<tr class="verdict-{html.escape(str(r["verdict"]))}">'
-        + "".join(f"<td>{cell(r[c])}</td>" for c in cols) + "</tr>"
+        + "".join(f"<td>{_cell(r[c])}</td>" for c in cols) + "</tr>"
         for r in claims[cols].to_dict("records")
     )
     return f'<h3>Claims ledger</h3>\n<table class="claims"><tr>{head}</tr>\n{body}\n</table>'
@@ -255,17 +259,11 @@ summary.json</a> (headline numbers, configuration and provenance).</p>
 
 def table_page(table: pd.DataFrame, title: str, note: str = "", digits: int = 4) -> str:
     """A table as a self-contained HTML page for the report (instead of a picture of a table):
-    every cell escaped, floats to ``digits`` significant figures, missing values blank."""
-    def cell(v: Any) -> str:
-        if v is None or v is pd.NA or (isinstance(v, float) and not np.isfinite(v)):
-            return ""
-        if isinstance(v, float | np.floating):
-            return f"{float(v):.{digits}g}"
-        return str(v)
-
+    every cell escaped (:func:`_cell`), floats to ``digits`` significant figures, missing
+    values blank."""
     e = html.escape
     head = "".join(f"<th>{e(str(c))}</th>" for c in table.columns)
-    body = "\n".join("<tr>" + "".join(f"<td>{e(cell(v))}</td>" for v in row) + "</tr>"
+    body = "\n".join("<tr>" + "".join(f"<td>{_cell(v, digits)}</td>" for v in row) + "</tr>"
                      for row in table.itertuples(index=False))
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{e(title)}</title>

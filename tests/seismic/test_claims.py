@@ -130,3 +130,129 @@ def test_open_goal_verdicts_follow_the_denoising_and_transform_tables():
     v = verdicts(_denoise(behind), _transforms(gabor=(0.9, 0.4, 0.3)))
     assert v["3.2-snr-goal"].verdict == "contradicted"
     assert v["3.5-directional"].verdict == "contradicted"
+
+
+# ---- Figures 3.2 and 3.3
+
+
+class _Cube:
+    """The STCube surface spectrum_smoothness reads: shape, meta['gamma'], voices, pixel()."""
+
+    def __init__(self, amps, ky, kx, gamma=1.0):
+        self.amps, self.ky_cps, self.kx_cps = amps, np.asarray(ky), np.asarray(kx)
+        self.meta = {"gamma": gamma}
+        self.shape = amps.shape
+
+    def pixel(self, y, x):
+        return self.amps[:, :, y, x]
+
+
+def _noise_cube(ny=40, nx=48, seed=3):
+    from ipsw9.seismic.stransform import stransform2d, voice_grid
+
+    kyi, kxi = voice_grid((ny, nx), 0.25, 17, 0.1, 5)
+    image = np.random.default_rng(seed).standard_normal((ny, nx))
+    return _Cube(np.abs(stransform2d(image, kyi, kxi, 1.0)), kyi / ny, kxi / nx)
+
+
+def test_one_gaussian_pair_is_removed_whole_and_rough_spectra_are_not():
+    from ipsw9.seismic.claims import gaussian_r2
+
+    ky, kx = np.linspace(-0.25, 0.25, 33), np.linspace(0, 0.125, 9)
+    k0 = (0.125, 0.03125)  # on the grid; width = 1.0 x |k0| / (2 pi), one of the widths tried
+    sig = np.hypot(*k0) / (2 * np.pi)
+    gy, gx = (np.exp(-0.5 * ((k[:, None] - s * c) / sig) ** 2)
+              for k, c, s in ((ky, k0[0], 1), (kx, k0[1], 1)))
+    my, mx = (np.exp(-0.5 * ((k[:, None] + c) / sig) ** 2) for k, c in ((ky, k0[0]),
+                                                                        (kx, k0[1])))
+    pair = (gy * gx.T + my * mx.T)[None]
+    r2, picks = gaussian_r2(pair, ky, kx, 1, gamma=1.0)
+    assert r2[0] > 0.999 and picks.ky[0, 0] == pytest.approx(0.125, abs=1e-9)
+    # independent: R^2 of two planted pairs against a model with one of them only
+    two = pair + 0.5 * np.roll(pair, 8, axis=1)
+    r2, _ = gaussian_r2(two, ky, kx, 1, gamma=1.0)
+    one = two - pair
+    assert r2[0] == pytest.approx(1 - (one**2).sum() / ((two - two.mean()) ** 2).sum(), abs=0.02)
+    rough = np.random.default_rng(0).uniform(size=(50, 33, 9))
+    r2, _ = gaussian_r2(rough, ky, kx, 4, gamma=1.0)
+    assert np.median(r2) < 0
+
+
+def test_repick_share_counts_later_picks_within_an_earlier_width():
+    from ipsw9.seismic.claims import repick_share
+    from ipsw9.seismic.peaks import PeakSet
+
+    ky = np.array([[0.1, 0.2], [0.1, 0.105], [0.1, -0.102]])  # distinct, repick, mirror repick
+    kx = np.array([[0.0, 0.0], [0.0, 0.0], [0.01, -0.01]])
+    sig = np.full_like(ky, 0.01)
+    assert repick_share(PeakSet(ky, kx, np.ones_like(ky), sig, np.ones_like(ky))) == \
+        pytest.approx(2 / 3)
+
+
+def test_white_noise_spectra_are_smoothed_by_the_transform_but_not_gaussian_like():
+    from ipsw9.seismic.claims import GAUSSIAN_LIKE, spectrum_smoothness
+
+    out = spectrum_smoothness(_noise_cube(), 4, n_pixels=64)
+    assert out["n_pixels"] == 64 and out["noise_shape"] == [40, 48]
+    # both images are white noise (different draws): the same R^2, from the windows alone
+    d, z = np.median(out["data_r2"]), np.median(out["noise_r2"])
+    assert abs(d - z) < 0.15 and z < GAUSSIAN_LIKE
+    # spectra with no window at all (independent voices) fit worse still
+    rough = _noise_cube()
+    rough.amps = np.random.default_rng(1).uniform(size=rough.amps.shape)
+    assert np.median(spectrum_smoothness(rough, 4, n_pixels=64)["data_r2"]) < min(d, 0)
+
+
+def _wilson(p, n, z=1.959964):
+    centre = (p + z**2 / (2 * n)) / (1 + z**2 / n)
+    half = z * np.sqrt(p * (1 - p) / n + z**2 / (4 * n**2)) / (1 + z**2 / n)
+    return centre - half, centre + half
+
+
+def _fig_methods(sub, loc, n=60):
+    rows = []
+    for method, rec in (("gaussian_subtraction", sub), ("derivative_2d", loc)):
+        lo, hi = _wilson(rec, n)
+        rows.append({"method": method, "n_spectra": n, "secondary_recall": rec,
+                     "secondary_recall_ci_low": lo, "secondary_recall_ci_high": hi})
+    return pd.DataFrame(rows)
+
+
+EXAMPLE = {"residuals": [np.ones((3, 2)).tolist(), np.full((3, 2), 0.5).tolist(),
+                         np.zeros((3, 2)).tolist()]}
+
+
+@pytest.mark.parametrize("data_med, noise_med", [(0.98, 0.97), (0.98, 0.6), (0.7, 0.97)])
+def test_figure_3_2_verdict_follows_both_shares(data_med, noise_med):
+    from ipsw9.seismic.claims import GAUSSIAN_LIKE, figure_claims
+
+    smooth = {"data_r2": [data_med - 0.01, data_med, data_med + 0.01],
+              "noise_r2": [noise_med] * 4, "repick_share": 0.05, "n_pixels": 3,
+              "n_peaks": 4, "noise_shape": [8, 8]}
+    for data in ("synthetic", "real"):
+        row = {c.claim_id: c for c in figure_claims(smooth, EXAMPLE, _fig_methods(0.2, 0.02),
+                                                    data=data)}["fig-3.2"]
+        transform_made = data_med >= GAUSSIAN_LIKE and noise_med >= GAUSSIAN_LIKE
+        expected = ("reproduced" if transform_made else
+                    "not_testable" if data_med < GAUSSIAN_LIKE and data == "synthetic"
+                    else "contradicted")
+        assert row.verdict == expected
+        assert row.value == pytest.approx(data_med) and row.n_trials == 3
+        if noise_med < GAUSSIAN_LIKE <= data_med:
+            assert "the data's, not the transform's" in row.evidence
+
+
+@pytest.mark.parametrize("sub, loc", [(0.22, 0.017), (0.22, 0.15), (0.1, 0.15)])
+def test_figure_3_3_verdict_follows_the_secondary_recall_intervals(sub, loc):
+    from ipsw9.seismic.claims import figure_claims
+
+    smooth = {"data_r2": [0.99], "noise_r2": [0.99], "repick_share": 0.066,
+              "n_pixels": 1, "n_peaks": 2, "noise_shape": [8, 8]}
+    row = {c.claim_id: c for c in figure_claims(smooth, EXAMPLE, _fig_methods(sub, loc),
+                                                data="synthetic")}["fig-3.3"]
+    # independently: Wilson intervals of the two recalls over 60 planted spectra
+    (s_lo, _), (_, l_hi) = _wilson(sub, 60), _wilson(loc, 60)
+    expected = "reproduced" if s_lo > l_hi else ("conditional" if sub > loc else "contradicted")
+    assert row.verdict == expected
+    assert (row.value, row.ci_low) == pytest.approx((sub, s_lo))
+    assert "keeps 25.0%, 0.0% of its energy" in row.evidence  # (1/2)^2 and "6.6%" in row.evidence

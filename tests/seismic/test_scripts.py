@@ -140,7 +140,8 @@ def _chapter(run_script, d: Path, p: dict, *, draw: bool = True) -> None:
          methods_timing=d / "peak_methods_timing.parquet", layers=d / "layers.json",
          sparse=d / "sparse.json", image=d / "image.npy", classes=d / "classes.npy",
          units=[], denoise=d / "denoise.parquet", transforms=d / "transform_comparison.parquet",
-         data="synthetic", claims=d / "claims.parquet",
+         cube=cube / "cube.json", peak_stats=d / "peaks_stats.json",
+         example=d / "peaks_example.json", data="synthetic", claims=d / "claims.parquet",
          agreement=d / "pseudosection_agreement.json")
 
 
@@ -192,7 +193,8 @@ def test_every_step_writes_its_outputs_and_figures(chapter_dir):
     assert summary["headline"]["image_shape"] == [40, 64] and summary["data"] == "synthetic"
     layers = json.loads((d / "layers.json").read_text())
     assert layers["n_surrogates"] == 3 and layers["half_window"] == 3  # the params, not defaults
-    assert len(pd.read_parquet(d / "claims.parquet")) > 0
+    claims = pd.read_parquet(d / "claims.parquet").set_index("claim_id")
+    assert {"fig-3.2", "fig-3.3"} <= set(claims.index)
 
 
 def test_timings_are_only_in_timing_files(chapter_dir):

@@ -422,6 +422,10 @@ rule claims_seismic:
         units=[rules.simulate_seismic.output.layers] if SEIS_SYNTH else [],
         denoise=f"{SEIS_OUT}/denoise.parquet",  # rules further down (issue 16)
         transforms=f"{SEIS_OUT}/transform_comparison.parquet",
+        cube=rules.gather_seismic.output.cube,  # Figures 3.2-3.3's rows: sampled local spectra
+        amps=each_tile(rules.transform_tile_seismic.output.amp, SEIS_TILES),
+        peak_stats=rules.peaks_seismic.output.stats,
+        example=rules.peaks_seismic.output.example,
     output:
         claims=f"{SEIS_OUT}/claims.parquet",
         agreement=f"{SEIS_OUT}/pseudosection_agreement.json",
@@ -433,7 +437,7 @@ rule claims_seismic:
         mem_mb=1000,
     params:
         run=step("seismic/claims.py"),
-        files=files(),
+        files=files(skip=("amps",)),
         data="synthetic" if SEIS_SYNTH else "real",
     shell:
         "{params.run} {params.files} --data {params.data} > {log} 2>&1"

@@ -1,6 +1,13 @@
 """Chapter 3's claims ledger (see :mod:`ipsw9.claims`), built from the chapter's outputs.
 
-New here: :func:`pseudosection_agreement`, the adjusted Rand index of the spectral
+Figures 3.2 and 3.3 (rows ``fig-3.2``, ``fig-3.3``): :func:`spectrum_smoothness` measures how
+Gaussian-like the section's local spectra are -- the R^2 of the Gaussians the chapter's
+subtraction fits at each sampled pixel -- beside the same R^2 for a white-noise image
+transformed on the same voices, which tests the chapter's guess that the smoothness is the
+transform's (its redundancy), not the data's; :func:`repick_share` counts pixels whose later
+picks land back on an earlier one.
+
+Also here: :func:`pseudosection_agreement`, the adjusted Rand index of the spectral
 pseudosection (``classes.npy``) against the planted geological units, beside a baseline that
 needs no S-transform -- k-means of the plain trace attributes (log envelope, instantaneous
 frequency) with the same number of classes.  Everything else is read from the peak-method
@@ -21,8 +28,159 @@ from sklearn.metrics import adjusted_rand_score
 
 from ipsw9.claims import Claim, ledger
 from ipsw9.seismic.layers import robust_scale, trace_attributes
+from ipsw9.seismic.peaks import PeakSet, gaussian_subtraction
+from ipsw9.seismic.stransform import stransform2d
 
-__all__ = ["chapter_claims", "chapter_headline", "pseudosection_agreement"]
+__all__ = ["GAUSSIAN_LIKE", "NOISE_PATCH", "chapter_claims", "chapter_headline", "figure_claims",
+           "gaussian_r2", "pseudosection_agreement", "repick_share", "spectrum_smoothness"]
+
+#: Figure 3.2's "smooth, Gaussian-like" peaks: the chapter's ``n_peaks`` fitted Gaussians
+#: explain at least this share of the median sampled pixel's spectrum (R^2, :func:`gaussian_r2`).
+GAUSSIAN_LIKE = 0.75
+#: side (samples, traces) of the white-noise image whose local spectra are the smoothness null
+NOISE_PATCH = 256
+
+
+def gaussian_r2(spectra: np.ndarray, ky: np.ndarray, kx: np.ndarray, n_peaks: int, *,
+                gamma: float) -> tuple[np.ndarray, PeakSet]:
+    """How Gaussian each local spectrum is: R^2 of the chapter's ``n_peaks`` fitted Gaussians.
+
+    ``spectra`` (npix, nky, nkx) amplitude spectra on voices ``ky``, ``kx`` (cycles/sample);
+    the peaks are picked by :func:`ipsw9.seismic.peaks.gaussian_subtraction` (section 3.4) and
+    their model ``M = sum_j A_j [g_j(k - k_j) + g_j(k + k_j)]`` (each pick with its mirror)
+    scored as ``1 - sum (S - M)^2 / sum (S - mean S)^2`` per pixel (the subtraction's own
+    clipped residual would forgive every overshoot).  Returns R^2 and the picks.
+    """
+    S = np.asarray(spectra, dtype=float)
+    ky, kx = np.asarray(ky, float), np.asarray(kx, float)
+    picks = gaussian_subtraction(S, ky, kx, n_peaks, gamma=gamma, chunk=max(1, S.shape[0]))
+    model = np.zeros_like(S)
+    for j in range(picks.ky.shape[1]):       # a handful of picks, vectorised over pixels
+        a, k0y, k0x, sig = (getattr(picks, f)[:, j] for f in ("amplitude", "ky", "kx", "sigma"))
+
+        def g(k: np.ndarray, k0: np.ndarray, sig: np.ndarray = sig) -> np.ndarray:
+            return np.exp(-0.5 * ((k[None, :] - k0[:, None]) / sig[:, None]) ** 2)
+
+        model += a[:, None, None] * (g(ky, k0y)[:, :, None] * g(kx, k0x)[:, None, :]
+                                     + g(ky, -k0y)[:, :, None] * g(kx, -k0x)[:, None, :])
+    spread = np.square(S - S.mean((1, 2), keepdims=True)).sum((1, 2))
+    r2 = 1.0 - np.square(S - model).sum((1, 2)) / np.where(spread > 0, spread, 1.0)
+    return r2, picks
+
+
+def repick_share(picks: PeakSet) -> float:
+    """Share of pixels where a later pick lies within one fitted width (``sigma``) of an
+    earlier pick or of its mirror ``-k``: the subtraction did not expose a new peak there."""
+    ky, kx, sig = picks.ky, picks.kx, picks.sigma
+    repicked = np.zeros(ky.shape[0], dtype=bool)
+    for i in range(1, ky.shape[1]):          # a handful of ranks, vectorised over pixels
+        for j in range(i):
+            d = np.minimum(np.hypot(ky[:, i] - ky[:, j], kx[:, i] - kx[:, j]),
+                           np.hypot(ky[:, i] + ky[:, j], kx[:, i] + kx[:, j]))
+            repicked |= d < sig[:, j]
+    return float(repicked.mean())
+
+
+def spectrum_smoothness(cube, n_peaks: int, *, n_pixels: int = 256, seed: int = 0
+                        ) -> dict[str, Any]:
+    """Figures 3.2-3.3's numbers over the section: :func:`gaussian_r2` and
+    :func:`repick_share` at ``n_pixels`` pixels drawn (seeded, without replacement) from
+    ``cube`` (:class:`ipsw9.seismic.stransform.STCube`), and the same R^2 at as many pixels
+    of a white-noise image (:data:`NOISE_PATCH` square, or the section's shape if smaller)
+    transformed with the cube's gamma on its voices rounded to the noise image's DFT grid.
+
+    White noise has no smooth spectrum of its own, so a Gaussian-like R^2 on noise is the
+    transform's doing (its Gaussian windows), which is what the chapter conjectures.
+    Returns ``data_r2``, ``noise_r2`` (per pixel), ``repick_share``, ``n_pixels``,
+    ``n_peaks``, ``noise_shape``.
+    """
+    _, _, ny, nx = cube.shape
+    gamma = float(cube.meta["gamma"])
+    rng = np.random.default_rng(seed)
+    n = int(min(n_pixels, ny * nx))
+    flat = rng.choice(ny * nx, size=n, replace=False)
+    spectra = np.stack([cube.pixel(int(f // nx), int(f % nx)) for f in flat])
+    data_r2, picks = gaussian_r2(spectra, cube.ky_cps, cube.kx_cps, n_peaks, gamma=gamma)
+    py, px = min(ny, NOISE_PATCH), min(nx, NOISE_PATCH)
+    kyi = np.unique(np.round(cube.ky_cps * py).astype(np.int64))
+    kxi = np.unique(np.round(cube.kx_cps * px).astype(np.int64))
+    noise = rng.standard_normal((py, px))
+    at = rng.choice(py * px, size=min(n, py * px), replace=False)
+    ys, xs = at // px, at % px
+    # one ky row of voices at a time: only the drawn pixels of each voice are kept
+    amp = np.concatenate([np.abs(stransform2d(noise, [k], kxi, gamma))[:, :, ys, xs]
+                          for k in kyi], axis=0)
+    noise_r2, _ = gaussian_r2(np.moveaxis(amp, -1, 0), kyi / py, kxi / px, n_peaks,
+                                    gamma=gamma)
+    return {"data_r2": data_r2.tolist(), "noise_r2": noise_r2.tolist(),
+            "repick_share": repick_share(picks), "n_pixels": n, "n_peaks": int(n_peaks),
+            "noise_shape": [py, px]}
+
+
+def figure_claims(smoothness: Mapping[str, Any], example: Mapping[str, Any],
+                  methods: pd.DataFrame, *, data: str) -> list[Claim]:
+    """Rows ``fig-3.2`` and ``fig-3.3``.
+
+    ``fig-3.2`` (a typical local spectrum; section 3.4: its peaks are smooth and Gaussian-like,
+    "a reflection of the redundancy in the S-transform"): ``reproduced`` when the median
+    :func:`gaussian_r2` is at least :data:`GAUSSIAN_LIKE` both on the section and on white
+    noise (so the transform makes it so), ``contradicted`` otherwise (the evidence says which
+    part fails; on synthetic data a section that is not Gaussian-like says only something about
+    the generator: ``not_testable``).  Value: the section's median R^2.
+
+    ``fig-3.3`` (subtracting the fitted Gaussian exposes the next peak, "high peaks shadowed by
+    adjacent higher peaks"): on the planted spectra of ``peak_methods.parquet`` the
+    subtraction's secondary-peak recall against the plain local maxima ranked by height
+    (``derivative_2d``, no subtraction): ``reproduced`` when its Wilson interval lies above
+    theirs, ``contradicted`` when its recall is not higher, ``conditional`` between.  The
+    example pixel's residual energy after each pick (the figure's panels) and the section's
+    :func:`repick_share` are in the evidence.  Value: the subtraction's secondary recall.
+    """
+    rows = []
+    d = float(np.median(smoothness["data_r2"]))
+    z = float(np.median(smoothness["noise_r2"]))
+    k, n = smoothness["n_peaks"], smoothness["n_pixels"]
+    both = d >= GAUSSIAN_LIKE and z >= GAUSSIAN_LIKE
+    why = ("" if both else
+           ": the section's spectra are not Gaussian-like" if d < GAUSSIAN_LIKE else
+           ": Gaussian-like on the section but not on noise, so the smoothness is the data's, "
+           "not the transform's")
+    verdict = ("reproduced" if both else
+               "not_testable" if d < GAUSSIAN_LIKE and data == "synthetic" else "contradicted")
+    rows.append(Claim(
+        "fig-3.2", "3.2, 3.4",
+        "Figure 3.2: a typical local spectrum; its peaks are smooth and Gaussian-like, "
+        "apparently a reflection of the S-transform's redundancy rather than of the data.",
+        f"The {k} Gaussians picked by subtraction (each with its mirror) explain a median "
+        f"R^2 = {d:.2f} of the local spectrum at {n} pixels of the section and {z:.2f} at as "
+        f"many pixels of a {smoothness['noise_shape'][0]} x {smoothness['noise_shape'][1]} "
+        f"white-noise image on the same voices (rule: at least {GAUSSIAN_LIKE:g} on both)"
+        f"{why}.", verdict, data, value=d, n_trials=int(n)))
+
+    m = methods.set_index("method")
+    if {"gaussian_subtraction", "derivative_2d"} <= set(m.index):
+        sub, loc = m.loc["gaussian_subtraction"], m.loc["derivative_2d"]
+        res = [np.square(np.asarray(r, float)).sum() for r in example["residuals"]]
+        steps = ", ".join(f"{r / res[0]:.1%}" for r in res[1:])
+        above = bool(sub["secondary_recall_ci_low"] > loc["secondary_recall_ci_high"])
+        higher = bool(sub["secondary_recall"] > loc["secondary_recall"])
+        rows.append(Claim(
+            "fig-3.3", "3.4",
+            "Figure 3.3: subtracting a Gaussian fitted at the highest peak exposes the next "
+            "one, also a peak shadowed by an adjacent higher one; repeated, the major peaks "
+            "are found in turn (in mirror pairs).",
+            f"Planted spectra ({int(sub['n_spectra'])}, secondary peak 1.5-3 widths from the "
+            f"dominant): secondary found by subtraction in {sub['secondary_recall']:.0%} "
+            f"[{sub['secondary_recall_ci_low']:.0%}, {sub['secondary_recall_ci_high']:.0%}], "
+            f"by local maxima ranked by height {loc['secondary_recall']:.0%} "
+            f"[{loc['secondary_recall_ci_low']:.0%}, {loc['secondary_recall_ci_high']:.0%}]. "
+            f"The figure's pixel keeps {steps} of its energy after each pick; over "
+            f"{smoothness['n_pixels']} pixels a later pick lands within a fitted width of an "
+            f"earlier one at {smoothness['repick_share']:.1%}.",
+            "reproduced" if above else ("conditional" if higher else "contradicted"), data,
+            value=float(sub["secondary_recall"]), ci_low=float(sub["secondary_recall_ci_low"]),
+            ci_high=float(sub["secondary_recall_ci_high"]), n_trials=int(sub["n_spectra"])))
+    return rows
 
 
 def pseudosection_agreement(classes: np.ndarray, units: np.ndarray, image: np.ndarray,
@@ -106,12 +264,18 @@ def open_goal_claims(denoise: pd.DataFrame, transforms: pd.DataFrame) -> list[Cl
 def chapter_claims(methods: pd.DataFrame, layers: Mapping[str, Any], sparse: Mapping[str, Any],
                    agreement: Mapping[str, Any] | None, *, data: str,
                    denoise: pd.DataFrame | None = None, transforms: pd.DataFrame | None = None,
+                   smoothness: Mapping[str, Any] | None = None,
+                   example: Mapping[str, Any] | None = None,
                    alpha: float = 0.05) -> pd.DataFrame:
     """The ledger rows of chapter 3 (sections 3.2-3.9); with ``denoise`` and ``transforms``,
-    also those of its open goals (:func:`open_goal_claims`)."""
+    also those of its open goals (:func:`open_goal_claims`); with ``smoothness``
+    (:func:`spectrum_smoothness`) and ``example`` (``peaks_example.json``), those of Figures
+    3.2 and 3.3 (:func:`figure_claims`)."""
     rows: list[Claim] = []
     if denoise is not None and transforms is not None:
         rows += open_goal_claims(denoise, transforms)
+    if smoothness is not None and example is not None:
+        rows += figure_claims(smoothness, example, methods, data=data)
     m = methods.set_index("method")
 
     # ---- 3.4: Gaussian subtraction, chosen over the other peak methods

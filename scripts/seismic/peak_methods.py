@@ -8,6 +8,7 @@ import pandas as pd
 
 from ipsw9.cli import configure_logging, params_arg
 from ipsw9.io import atomic_path, write_table
+from ipsw9.overview import table_page
 from ipsw9.seismic.appendix import score_literal
 from ipsw9.seismic.peak_methods import PEAK_METHODS_SCHEMA, PEAK_TIMING_SCHEMA, compare_methods
 from ipsw9.seismic.stransform import open_cube
@@ -20,7 +21,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--n-peaks", type=int, required=True, help="peaks per spectrum (seismic.peaks)")
     ap.add_argument("--table", required=True, help="the scores (Parquet)")
     ap.add_argument("--timing", required=True, help="us_per_pixel of each method (Parquet)")
-    ap.add_argument("--html", required=True)
+    ap.add_argument("--html", required=True, help="the scores and costs as an HTML table page")
     a = ap.parse_args(argv)
     log = configure_logging()
     p = a.params
@@ -37,9 +38,11 @@ def main(argv: list[str] | None = None) -> int:
     write_table(df[PEAK_TIMING_SCHEMA.names], a.timing, PEAK_TIMING_SCHEMA)
     log.info("\n%s", df.to_string())
     with atomic_path(a.html) as tmp:
-        tmp.write_text(
-            "<h3>Peak methods on planted local spectra (section 3.4)</h3>\n"
-            + df.to_html(index=False, float_format=lambda v: f"{v:.4g}", border=0) + "\n")
+        tmp.write_text(table_page(
+            df, "Peak methods on planted local spectra (section 3.4)",
+            note=f"{p['n_spectra']} planted spectra (least squares: the first {p['n_lsq']}); "
+                 "recovery rates with Wilson 95 % intervals, position errors in cycles/sample, "
+                 "us_per_pixel: microseconds per local spectrum on this run's machine."))
     return 0
 
 

@@ -41,3 +41,19 @@ def test_a_different_world_is_called_not_reproduced():
     assert v["paths from three origins differ little (2.3)"] == "partly"
     assert v["0.1 mm moves and back change forces (2.2)"] == "not reproduced"
     assert v["runs to fit a 34-parameter path (2.5)"] == "not reproduced"
+
+
+def test_the_verdict_table_is_an_html_table_of_every_claim():
+    import html
+
+    from ipsw9.footwear.verdict import verdict_page
+
+    rows = verdicts(*_inputs(CHAPTER_A, 0.001, 5.0, 300))
+    page = verdict_page(rows)
+    assert page.startswith("<!DOCTYPE html>") and "<img" not in page
+    assert "<th>claim</th><th>chapter</th><th>this pipeline</th><th>rule</th><th>verdict</th>" \
+        in page
+    assert page.count("<tr><td>") == len(rows)
+    for r in rows:  # every cell of every record, escaped ("< 0.002 mm" must not open a tag)
+        for k in ("claim", "chapter", "measured", "rule", "status"):
+            assert f"<td>{html.escape(str(r[k]))}</td>" in page

@@ -37,7 +37,7 @@ def test_chapter_runs_on_a_user_path_and_records_it(tmp_path: Path, smk):
     assert str(f) in summary["provenance"]["inputs"]
     assert not (out / "human_path.parquet").exists()        # the generator did not run
     for name in ("elastic_block.json", "stewart_paths.parquet", "force_control.parquet",
-                 "figures/fig_2_verdict.png"):
+                 "figures/fig_2_verdict.html"):
         assert (out / name).stat().st_size > 0
 
 

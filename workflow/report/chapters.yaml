@@ -59,7 +59,7 @@ footwear:
       title: "2.2/2.5 force control on the simulated robot"
       subcategory: "Force control (2.2, 2.5)"
     fig_2_verdict:
-      title: "what reproduced and what did not"
+      title: "Table: what reproduced and what did not"
       subcategory: "Verdict"
 seismic:
   category: "3 Seismic local spectra"
@@ -77,6 +77,9 @@ seismic:
       subcategory: "3.4 Spectral peaks"
     fig_peak_methods:
       title: "Peak methods on planted spectra"
+      subcategory: "3.4 Spectral peaks"
+    peak_methods_table:
+      title: "Table: peak methods on planted spectra (scores and costs)"
       subcategory: "3.4 Spectral peaks"
     fig_pseudosection:
       title: "Pseudosection"

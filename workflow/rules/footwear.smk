@@ -110,7 +110,7 @@ rule force_control_footwear:
 
 
 rule figures_footwear:
-    """Figures 2.2-2.7, the section 2.4 checks and sweep, force control, the verdict."""
+    """Figures 2.2-2.7, the section 2.4 checks and sweep, force control, the verdict table."""
     input:
         path=FW_PATH,
         elastic=rules.elastic_block_footwear.output.json,
@@ -128,7 +128,7 @@ rule figures_footwear:
         fig_2_4_convergence=figure("footwear", "fig_2_4_convergence"),
         fig_2_4_cond_sweep=figure("footwear", "fig_2_4_cond_sweep"),
         fig_2_2_force_control=figure("footwear", "fig_2_2_force_control"),
-        fig_2_verdict=figure("footwear", "fig_2_verdict"),
+        fig_2_verdict=figure("footwear", "fig_2_verdict", ext="html"),
         svg=vector_figures(
             "footwear",
             [
@@ -140,7 +140,6 @@ rule figures_footwear:
                 "fig_2_4_convergence",
                 "fig_2_4_cond_sweep",
                 "fig_2_2_force_control",
-                "fig_2_verdict",
             ],
         ),
     log:

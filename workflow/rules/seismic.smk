@@ -177,11 +177,7 @@ rule peak_methods_seismic:
     output:
         table=f"{SEIS_OUT}/peak_methods.parquet",
         timing=f"{SEIS_OUT}/peak_methods_timing.parquet",
-        html=report(
-            f"{SEIS_OUT}/peak_methods.html",
-            caption="../report/seismic/peak_methods_table.rst",
-            category=REPORT_CHAPTERS["seismic"]["category"],
-        ),
+        html=figure("seismic", "peak_methods_table", ext="html"),
     log:
         log_path("seismic", "peak_methods_seismic"),
     benchmark:

@@ -1,4 +1,4 @@
-"""Figures of chapter 2: 2.2-2.7, the section 2.4 checks and sweep, force control, verdict.
+"""Figures of chapter 2: 2.2-2.7, the section 2.4 checks and sweep, force control.
 
 Each function takes what the compute steps wrote (their JSON documents and tables) and returns
 a :class:`matplotlib.figure.Figure`; none refits a model.
@@ -16,7 +16,7 @@ from ipsw9.footwear.stewart import POSE, StewartGeometry
 from ipsw9.plotting import plt
 
 __all__ = ["fig_2_2", "fig_2_3", "fig_2_4", "fig_2_5", "fig_2_6_2_7", "fig_convergence",
-           "fig_force", "fig_sweep", "fig_verdict"]
+           "fig_force", "fig_sweep"]
 
 UNITS = ["mm", "mm", "mm", "deg", "deg", "deg"]
 
@@ -320,21 +320,4 @@ def fig_force(fc: pd.DataFrame, fj: dict, data: str) -> Figure:
                  f"Nelder-Mead needs {nm if nm is not None else 'more than the allowed'} runs "
                  f"to 5% force error (chapter: 'hundreds')", fontsize=10)
     fig.tight_layout()
-    return fig
-
-
-def fig_verdict(v: list[dict]) -> Figure:
-    """The verdict table of :func:`ipsw9.footwear.verdict.verdicts`."""
-    fig, ax = plt.subplots(figsize=(12, 0.5 + 0.42 * len(v)))
-    ax.axis("off")
-    cells = [[r["claim"], r["chapter"], r["measured"], r["status"].upper()] for r in v]
-    tab = ax.table(cellText=cells, colLabels=["claim", "chapter", "this pipeline", "verdict"],
-                   loc="center", cellLoc="left", colWidths=[0.27, 0.13, 0.48, 0.12])
-    tab.auto_set_font_size(False)
-    tab.set_fontsize(7)
-    colour = {"REPRODUCED": "#c8e6c9", "PARTLY": "#fff3c4", "NOT REPRODUCED": "#ffcdd2"}
-    for i, row in enumerate(cells, start=1):
-        tab[i, 3].set_facecolor(colour[row[3]])
-    tab.scale(1, 1.4)
-    ax.set_title("Chapter 2: what reproduced and what did not")
     return fig

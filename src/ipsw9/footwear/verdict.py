@@ -5,8 +5,10 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+import pandas as pd
 
 from ipsw9.footwear.elastic_block import CHAPTER_A, CHAPTER_COND, cond2
+from ipsw9.overview import table_page
 
 
 def _rel(a: np.ndarray, b: np.ndarray) -> float:
@@ -78,3 +80,14 @@ def verdicts(elastic: dict[str, Any], stewart: dict[str, Any],
             "100 to 1000 runs", "reproduced" if r is not None and 100 <= r <= 1000
             else "not reproduced")
     return out
+
+
+def verdict_page(v: list[dict[str, Any]]) -> str:
+    """The verdict table of :func:`verdicts` as a self-contained HTML page (report entry
+    ``fig_2_verdict.html``): claim, the chapter's value, this pipeline's, rule, verdict."""
+    table = pd.DataFrame(v, columns=["claim", "chapter", "measured", "rule", "status"]).rename(
+        columns={"measured": "this pipeline", "status": "verdict"})
+    return table_page(table, "Chapter 2: what reproduced and what did not",
+                      note="Each claim of the chapter beside the number this pipeline measured "
+                           "and the rule used to call it reproduced, partly reproduced or not "
+                           "reproduced.")

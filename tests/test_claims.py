@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import ast
 import math
+from pathlib import Path
 
 import pytest
 
@@ -89,3 +91,100 @@ def test_ledger_page_gathers_every_chapter_and_overview_shows_its_rows(tmp_path,
                       "--summary", summary, "--headline", headline, "--claims", paths[0],
                       "--out", out) == 0
     assert "Claims ledger" in out.read_text()
+
+
+# ---- every ledger row has its own verdict test
+
+CHAPTERS = ("dinosaurs", "footwear", "seismic", "equity", "reservoir")
+TESTS = Path(__file__).resolve().parent
+SRC = TESTS.parent / "src" / "ipsw9"
+
+
+def _mentions_verdict(node) -> bool:
+    return any((isinstance(n, ast.Constant) and n.value == "verdict")
+               or (isinstance(n, ast.Attribute) and n.attr == "verdict")
+               for n in ast.walk(node))
+
+
+def _strings(node) -> set[str]:
+    return {n.value for n in ast.walk(node)
+            if isinstance(n, ast.Constant) and isinstance(n.value, str)}
+
+
+def _names(node) -> set[str]:
+    return {n.id for n in ast.walk(node) if isinstance(n, ast.Name)}
+
+
+def verdict_tested_ids(chapter: str) -> set[str]:
+    """Claim ids whose verdict a test under ``tests/<chapter>/`` checks.
+
+    An id counts when, inside a ``test_*`` function, it is a string constant of an ``assert``
+    that mentions the verdict (``"verdict"`` or ``.verdict``), or of the value bound to a name
+    (by ``=`` or as a ``for`` target, also through other names) that such an assert uses --
+    ``row = led.loc["x"]`` then ``assert row["verdict"] == ...``.  An id asserted on other columns only, named in a
+    helper, or sitting in the same test as another row's verdict check does not count.
+    """
+    ids: set[str] = set()
+    for f in sorted((TESTS / chapter).glob("test_*.py")):
+        for fn in ast.walk(ast.parse(f.read_text())):
+            if not (isinstance(fn, ast.FunctionDef) and fn.name.startswith("test_")):
+                continue
+            bound: dict[str, set[str]] = {}
+            uses: dict[str, set[str]] = {}
+            for n in ast.walk(fn):
+                pairs = ([(t, n.value) for t in n.targets] if isinstance(n, ast.Assign) else
+                         [(n.target, n.iter)] if isinstance(n, ast.For) else [])
+                for target, value in pairs:
+                    for name in _names(target):
+                        bound.setdefault(name, set()).update(_strings(value))
+                        uses.setdefault(name, set()).update(_names(value))
+            for _ in range(3):  # names bound from names: ``for m, cid in rows``
+                for name, used in uses.items():
+                    for u in used - {name}:
+                        bound[name] |= bound.get(u, set())
+            for a in ast.walk(fn):
+                if isinstance(a, ast.Assert) and _mentions_verdict(a):
+                    ids |= _strings(a)
+                    for name in _names(a):
+                        ids |= bound.get(name, set())
+    return ids
+
+
+def literal_claim_ids(chapter: str) -> set[str]:
+    """Claim ids written as plain string literals as the first argument of ``Claim(...)`` in
+    ``src/ipsw9/<chapter>/claims.py`` (ids built by f-strings are checked on the run's ledgers
+    by :func:`test_every_ledger_row_of_the_test_run_has_a_verdict_test`)."""
+    tree = ast.parse((SRC / chapter / "claims.py").read_text())
+    return {c.args[0].value for c in ast.walk(tree)
+            if isinstance(c, ast.Call) and getattr(c.func, "id", None) == "Claim" and c.args
+            and isinstance(c.args[0], ast.Constant) and isinstance(c.args[0].value, str)}
+
+
+def test_the_verdict_test_finder_sees_only_tests_that_check_a_verdict(tmp_path, monkeypatch):
+    d = tmp_path / "ch"
+    d.mkdir()
+    (d / "test_x.py").write_text(
+        "def test_a(led):\n    assert led.loc['c-1', 'verdict'] == 'reproduced'\n"
+        "def test_b(led):\n    row = led['c-2']\n    assert row.verdict == 'open'\n"
+        "def test_c(led):\n    assert led.loc['c-3', 'value'] == 1\n"
+        "    assert led.loc['c-6', 'verdict'] == 'open'\n"
+        "def test_d(led):\n    ids = ('c-5',)\n    for cid in ids:\n"
+        "        assert led.loc[cid].verdict\n"
+        "def helper(led):\n    assert led.loc['c-4', 'verdict'] == 'open'\n")
+    monkeypatch.setitem(globals(), "TESTS", tmp_path)
+    found = verdict_tested_ids("ch")
+    assert {"c-1", "c-2", "c-5", "c-6"} <= found and not {"c-3", "c-4"} & found
+
+
+@pytest.mark.parametrize("chapter", CHAPTERS)
+def test_every_literal_claim_id_has_a_verdict_test(chapter):
+    missing = literal_claim_ids(chapter) - verdict_tested_ids(chapter)
+    assert not missing, f"{chapter}: claims with no verdict test: {sorted(missing)}"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("chapter", CHAPTERS)
+def test_every_ledger_row_of_the_test_run_has_a_verdict_test(test_run, chapter):
+    ids = set(read_table(test_run / "results" / chapter / "claims.parquet")["claim_id"])
+    missing = ids - verdict_tested_ids(chapter)
+    assert not missing, f"{chapter}: claims with no verdict test: {sorted(missing)}"

@@ -144,3 +144,115 @@ def test_the_block_model_modes_have_k_minus_1_nodes():
     long = tl.mode_shape_table(table, shapes, list(table.index))
     nodes = tl.mode_nodes(long)
     assert (nodes["nodes"] == nodes["mode"] - 1).all()
+
+
+# ---- chapter_claims on small hand-made tables: each measurement row's verdict by its rule
+
+
+def _ledger_inputs(*, agrees=(True, False), p=None, a_ci=(0.3, 0.6), thick_low=1.2,
+                   inv_var=(0.5, 0.05)):
+    from ipsw9.dinosaurs.scaling import PUBLISHED_EXPONENTS
+
+    p = {"sma_common_slope": 0.4, "sma_common_elevation": 0.01, "F_beam_pendulum_1_1": 0.001,
+         "LR_cantilever": 0.3, **(p or {})}
+    verbal = pd.DataFrame([
+        {"group": g, "claim": "geometric-mean L_tail / L_leg", "stated": s, "estimate": s,
+         "ci_low": s - 0.2, "ci_high": s + 0.2, "data_agrees": ok}
+        for g, s, ok in (("biped", 2.0, agrees[0]), ("quadruped", 2.8, agrees[1]))]
+        + [{"group": "all", "claim": "R_tail(biped) / R_tail(quadruped) at equal L_leg",
+            "stated": np.nan, "estimate": thick_low + 0.3, "ci_low": thick_low,
+            "ci_high": thick_low + 0.6, "data_agrees": np.nan}])
+    tests = pd.DataFrame([{"group": g, "test": t, "statistic": 1.0, "p_value": p[t]}
+                          for g, t in (("all", "sma_common_slope"),
+                                       ("all", "sma_common_elevation"),
+                                       ("biped", "F_beam_pendulum_1_1"),
+                                       ("quadruped", "F_beam_pendulum_1_1"),
+                                       ("biped", "LR_cantilever"))])
+    scaling = pd.DataFrame([
+        {"group": g, "fit": "optimal_exponents", "parameter": k, "estimate": v,
+         "ci_low": v + a_ci[0] - 0.45, "ci_high": v + a_ci[1] - 0.45}
+        for g, (a, b) in PUBLISHED_EXPONENTS.items() for k, v in (("a", a), ("b", b))])
+    rng = np.random.default_rng(0)
+    invariants = pd.DataFrame({"group": np.repeat(["biped", "quadruped"], 6),
+                               "log10_invariant_1_1": rng.normal(0, np.sqrt(inv_var[0]), 12),
+                               "log10_optimal_1_2": rng.normal(0, np.sqrt(inv_var[1]), 12)})
+    synchrony = pd.DataFrame([{"group": g, "statistic": "geomean_ratio_mode1", "estimate": 9.4,
+                               "ci_low": 8.0, "ci_high": 11.0, "p_value": np.nan, "n": 6}
+                              for g in ("biped", "quadruped")])
+    sweep = pd.DataFrame([{"group": g, "hip_factor": h, "column_fraction": 0.35,
+                           "geomean_ratio": 5.0, "asynchronous": True}
+                          for g in ("biped", "quadruped") for h in (1.0, 0.0)])
+    convergence = pd.DataFrame({"n_blocks": [10, 40], "relative_error": [0.02, 0.001]})
+    shapes = _shapes(lambda k: k - 1)
+    return verbal, tests, scaling, invariants, synchrony, sweep, convergence, shapes
+
+
+def _led(data="real", **kw):
+    from ipsw9.dinosaurs.claims import chapter_claims
+
+    return chapter_claims(*_ledger_inputs(**kw), data=data, alpha=0.05).set_index("claim_id")
+
+
+@pytest.mark.parametrize("kw", [
+    {},
+    {"agrees": (False, True), "p": {"sma_common_slope": 0.01, "F_beam_pendulum_1_1": 0.2,
+                                    "LR_cantilever": 0.01},
+     "a_ci": (0.5, 0.6), "thick_low": 0.9, "inv_var": (0.05, 0.5)},
+])
+def test_measurement_rows_follow_their_rules_on_real_data(kw):
+    from ipsw9.dinosaurs.scaling import PUBLISHED_EXPONENTS
+
+    led = _led(**kw)
+    inputs = _ledger_inputs(**kw)
+    verbal, tests, scaling, invariants = inputs[:4]
+    p = tests.set_index(["group", "test"])["p_value"]
+    ratio = verbal.set_index("group")["data_agrees"]
+    assert led.loc["1.2-tail-to-leg-biped", "verdict"] == (
+        "reproduced" if ratio["biped"] else "contradicted")
+    assert led.loc["1.2-tail-to-leg-quadruped", "verdict"] == (
+        "reproduced" if ratio["quadruped"] else "contradicted")
+    # Figure 1.4: one common slope (not rejected), two elevations (rejected)
+    assert led.loc["fig-1.4", "verdict"] == (
+        "reproduced" if p["all", "sma_common_slope"] > 0.05
+        and p["all", "sma_common_elevation"] < 0.05 else "contradicted")
+    # Figure 1.5: (1.1) rejected in both groups and (1.2)'s invariant less variable
+    v11 = invariants.groupby("group")["log10_invariant_1_1"].var().max()
+    v12 = invariants.groupby("group")["log10_optimal_1_2"].var().max()
+    rejected = p["biped", "F_beam_pendulum_1_1"] < 0.05 > p["quadruped", "F_beam_pendulum_1_1"]
+    assert led.loc["fig-1.5", "verdict"] == (
+        "reproduced" if rejected and v12 < v11 else "contradicted")
+    assert led.loc["fig-1.5", "value"] == pytest.approx(v11 / v12)
+    fit = scaling.set_index(["group", "parameter"])
+    for g, cid in (("biped", "eq-1.2-biped"), ("quadruped", "eq-1.2-quadruped")):
+        inside = all(fit.loc[(g, k), "ci_low"] <= v <= fit.loc[(g, k), "ci_high"]
+                     for k, v in zip("ab", PUBLISHED_EXPONENTS[g]))
+        assert led.loc[cid, "verdict"] == ("reproduced" if inside else "contradicted")
+    thick = verbal[verbal.claim.str.startswith("R_tail(biped)")].iloc[0]
+    assert led.loc["1.2-thicker-biped-tails", "verdict"] == (
+        "reproduced" if thick["ci_low"] > 1 else "contradicted")
+    assert led.loc["1.2-cantilever-bipeds", "verdict"] == (
+        "reproduced" if p["biped", "LR_cantilever"] > 0.05 else "contradicted")
+    # the arithmetic rows do not depend on the data: 2^(-b/a) is 0.548 and 1/8
+    for g, cid in (("biped", "1.2-doubling-biped"), ("quadruped", "1.2-doubling-quadruped")):
+        a, b = PUBLISHED_EXPONENTS[g]
+        assert led.loc[cid, "verdict"] == "explained"
+        assert led.loc[cid, "value"] == pytest.approx(2 ** (-b / a))
+    assert led.loc["eq-1.1-radius-grows", "verdict"] == "reproduced"  # 2^(4/2) = 4 > 1
+    assert led.loc["eq-1.1-radius-grows", "value"] == 4.0
+    assert led.loc["eq-1.10-block-model", "verdict"] == "reproduced"  # 0.1 % < 1 %
+    # seeded with the chapter's own numbers, none of the measurement rows is decided
+    syn = _led(data="synthetic", **kw)
+    for cid in ("1.2-tail-to-leg-biped", "1.2-tail-to-leg-quadruped", "fig-1.4", "fig-1.5",
+                "eq-1.2-biped", "eq-1.2-quadruped", "1.2-thicker-biped-tails",
+                "1.2-cantilever-bipeds"):
+        assert syn.loc[cid, "verdict"] == "not_testable"
+
+
+def test_block_model_row_fails_when_the_beam_is_not_recovered():
+    inputs = list(_ledger_inputs())
+    inputs[6] = pd.DataFrame({"n_blocks": [10, 40], "relative_error": [0.2, 0.05]})
+    from ipsw9.dinosaurs.claims import chapter_claims
+
+    led = chapter_claims(*inputs, data="real", alpha=0.05).set_index("claim_id")
+    assert led.loc["eq-1.10-block-model", "verdict"] == "contradicted"
+    assert led.loc["eq-1.10-block-model", "value"] == 0.05

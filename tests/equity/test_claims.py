@@ -135,3 +135,44 @@ def test_universe_row_counts_delistings_and_names_the_survivor_panel():
                          source="panel").set_index("claim_id").loc["4.3-universe"]
     assert row["value"] == 3 and "held to its last return" in row["evidence"]
     assert "survivor" not in row["evidence"]
+
+
+def _ir_interval(e):
+    """Annualised information ratio and its 95 % interval (Mertens' variance), from scratch."""
+    sr = e.mean() / e.std(ddof=1)
+    var = (1 - stats.skew(e) * sr + (stats.kurtosis(e, fisher=False) - 1) / 4 * sr**2) / e.size
+    return tuple(x * np.sqrt(12) for x in (sr, sr - 1.959964 * np.sqrt(var),
+                                           sr + 1.959964 * np.sqrt(var)))
+
+
+@pytest.mark.parametrize("gain", [0.0, 0.01, -0.02])
+def test_each_models_index_and_equal_weight_rows_follow_independent_intervals(gain):
+    ret = _returns(gain=gain, seed=2)
+    led = chapter_claims(ret, OVERFIT, {}, None, PANEL, data="real",
+                         source="panel").set_index("claim_id")
+    rows = (("ga", "fig-4.4-ga", "4.5-ga-vs-equal-weight"),
+            ("nn", "fig-4.4-nn", "4.5-nn-vs-equal-weight"),
+            ("nnls", "fig-4.4-nnls", "4.5-nnls-vs-equal-weight"))
+    for m, fig_id, ew_id in rows:
+        # Figures 4.4-4.5: the model's monthly excess over the index in the test months
+        r = ret[(ret.model == m) & (ret.period == "test")]
+        ir, lo, hi = _ir_interval(r["excess"].to_numpy())
+        row = led.loc[fig_id]
+        assert (row["value"], row["ci_low"], row["ci_high"]) == pytest.approx((ir, lo, hi),
+                                                                              rel=1e-5)
+        assert row["verdict"] == ("reproduced" if lo > 0 else
+                                  "contradicted" if hi < 0 else "open")
+        # 4.5: the model minus equal weights of the same factors, month by month
+        p = ret.pivot(index="date", columns="model", values="portfolio")
+        ir, lo, hi = _ir_interval((p[m] - p["equal_weight"]).to_numpy())
+        row = led.loc[ew_id]
+        assert row["ci_low"] == pytest.approx(lo, rel=1e-5)
+        assert row["verdict"] == ("reproduced" if lo > 0 else "contradicted")
+    if gain > 0:   # a planted gain over equal weights shows in the GA's rows
+        assert led.loc["4.5-ga-vs-equal-weight", "verdict"] == "reproduced"
+    # seeded data decide none of them (an interval containing 0 stays open)
+    syn = chapter_claims(ret, OVERFIT, {}, None, PANEL, data="synthetic",
+                         source="synthetic").set_index("claim_id")
+    for cid in [c for _, *ids in rows for c in ids]:
+        assert syn.loc[cid, "verdict"] == ("open" if led.loc[cid, "verdict"] == "open"
+                                           else "not_testable")

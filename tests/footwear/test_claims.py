@@ -172,10 +172,83 @@ def test_incompressible_verdict_follows_the_locking_free_values():
     from ipsw9.footwear.claims import incompressible_claim
 
     row = incompressible_claim(_inc([22.8, 25.8]), data="synthetic")
-    assert row.verdict == "contradicted"          # factor 1.13: barely depends on nu
+    # factor 1.13: barely depends on nu
+    assert (row.claim_id, row.verdict) == ("2.4-incompressible", "contradicted")
     assert (row.value, row.ci_low, row.ci_high) == (25.8, 22.8, 25.8)
     assert "18.2" in row.evidence                 # the locked value is shown beside
     assert incompressible_claim(_inc([22.8, 60.0]), data="synthetic").verdict == "reproduced"
     # a B-bar that fails its closed-form check decides nothing
     assert incompressible_claim(_inc([22.8, 25.8], (0.001, 0.2)),
                                 data="synthetic").verdict == "open"
+
+
+def _world(chapter_like: bool):
+    """Inputs where every verdicts() rule passes (the chapter's own A, 5 % irreversibility with
+    slip, a singular Jacobian, 300 Nelder-Mead runs) or fails."""
+    el, st, fc, runs = _inputs([3, 7], [(0.1, 1.0), (0.6, 2.0)], 0.008, 0.4)
+    if chapter_like:
+        el["grid_convergence"]["richardson_A"] = CHAPTER_A
+        el["readings"]["closest_A"][0]["rel_distance"] = 0.02
+        st["max_origin_difference_mm"] = 0.001
+        fc["cases"]["slip"]["probes"] = [{"irreversibility_max_percent": 5.0, "cond": 2e6}]
+        fc["cases"]["slip"]["optimisers"] = {"nelder-mead": {"runs": 2000,
+                                                             "runs_to": {"0.05": 300}}}
+    else:
+        st["max_origin_difference_mm"], st["max_kink_deg"] = 0.02, 0.05
+        fc["cases"]["slip"]["probes"] = [{"irreversibility_max_percent": 0.0, "cond": 30.0}]
+        fc["cases"]["slip"]["optimisers"] = {"nelder-mead": {"runs": 2000,
+                                                             "runs_to": {"0.05": None}}}
+    return el, st, fc, runs
+
+
+@pytest.mark.parametrize("chapter_like, gs_distance", [(True, 0.3), (False, 0.3), (False, 0.04)])
+def test_every_verdict_table_row_follows_its_rule(chapter_like, gs_distance):
+    el, st, fc, runs = _world(chapter_like)
+    gs = pd.DataFrame({"sweeps": [600], "rel_distance": [gs_distance], "cond": [148.0],
+                       "residual": [0.1]})
+    led = chapter_claims(el, st, fc, runs, gs, data="synthetic").set_index("claim_id")
+    A = np.asarray(el["grid_convergence"]["richardson_A"], float)
+    # the rules of ipsw9.footwear.verdict, recomputed from the raw numbers
+    d = min(np.linalg.norm(s * A - CHAPTER_A) for s in (1, -1)) / np.linalg.norm(CHAPTER_A)
+    c = np.linalg.cond(A, 2)
+    unconverged = gs_distance < 0.1 and abs(148.0 / CHAPTER_COND - 1) < 0.1
+
+    def off(ok):  # a failed A check is explained by the unconverged Gauss-Seidel solve
+        return "reproduced" if ok else ("explained" if unconverged else "contradicted")
+
+    assert led.loc["eq-2.4-A", "verdict"] == off(d < 0.1)
+    assert led.loc["2.4-readings", "verdict"] == off(
+        el["readings"]["closest_A"][0]["rel_distance"] < 0.1)
+    assert led.loc["2.4-cond", "verdict"] == off(abs(c / CHAPTER_COND - 1) < 0.1)
+    f25 = el["figure_2_5"]
+    assert led.loc["2.4-insensitive", "verdict"] == (
+        "conditional" if c > 10 and f25["relative_force_change"]
+        < 0.2 * f25["relative_bc_change"] else "contradicted")
+    assert led.loc["2.3-origins", "verdict"] == (
+        "reproduced" if st["max_origin_difference_mm"] < 0.002 else "contradicted")
+    assert led.loc["fig-2.3-kinks", "verdict"] == (
+        "reproduced" if st["max_kink_deg"] > 0.1 else "contradicted")
+    slip, no_slip = fc["cases"]["slip"]["probes"][0], fc["cases"]["no_slip"]["probes"][0]
+    irr, irr0 = slip["irreversibility_max_percent"], no_slip["irreversibility_max_percent"]
+    assert led.loc["2.2-irreversible", "verdict"] == (
+        "reproduced" if 0.5 <= irr <= 20 and irr0 < 1e-6 else
+        "conditional" if irr > irr0 else "contradicted")
+    assert led.loc["eq-2.1-singular", "verdict"] == (
+        "reproduced" if slip["cond"] > 1e6 else
+        "conditional" if slip["cond"] > no_slip["cond"] else "contradicted")
+    r = fc["cases"]["slip"]["optimisers"]["nelder-mead"]["runs_to"]["0.05"]
+    assert led.loc["2.5-runs", "verdict"] == (
+        "reproduced" if r is not None and 100 <= r <= 1000 else "contradicted")
+
+
+def test_unit_free_conditioning_and_the_open_row():
+    el, st, fc, runs = _inputs([3], [(0.1, 1.0), (0.6, 2.0)], 0.008, 0.4)
+    gs = pd.DataFrame({"sweeps": [600], "rel_distance": [0.3], "cond": [148.0],
+                       "residual": [0.1]})
+    led = chapter_claims(el, st, fc, runs, gs, data="synthetic").set_index("claim_id")
+    # a diagonal A is equilibrated to the identity: unit-free cond 1, whatever its cond(A) = 7
+    row = led.loc["2.4-unit-free-cond"]
+    assert row["verdict"] == "conditional" and row["value"] == pytest.approx(1.0, abs=1e-9)
+    assert np.linalg.cond(el["grid_convergence"]["richardson_A"]) == pytest.approx(7.0)
+    row = led.loc["2.6-path-conditioning"]
+    assert row["verdict"] == "open" and row["n_trials"] == 0

@@ -160,3 +160,60 @@ def test_size_and_beta_rows_follow_their_numbers():
         "claim_id")
     assert led.loc["5.3.2-grnn-rbfn-size", "verdict"] == "contradicted"
     assert led.loc["5.5.3-beta", "verdict"] == "contradicted"
+
+
+def _ledger_rows(best_alpha=0.15, detrended_gain=0.3, exact=True, data="real"):
+    mlr = np.array([0.50, 0.62, 0.41, 0.70, 0.55, 0.66])
+    per = {"mlr": mlr, "grnn": mlr + 0.05, "gam": mlr + 0.01, "spline": mlr + 0.02,
+           "rbfn": mlr - 0.1, "rbfn_exact": mlr - 0.2 if exact else np.full(6, np.nan)}
+    scores = _scores(per)
+    det_r = detrended_gain + np.array([0.05, -0.05, 0.1, -0.1, 0.02, -0.02])
+    det = pd.DataFrame({"method": "grnn", "protocol": "nested",
+                        "well": [f"W{i}" for i in range(6)], "n": 10,
+                        "correlation": mlr + 0.05, "correlation_detrended": det_r})
+    chosen = {"spline": {"chapter": {"best": {"alpha": best_alpha}},
+                         "nested": {f"W{i}": {"alpha": a}
+                                    for i, a in enumerate([0.15, 0.15, 0.3, 0.15])}}}
+    led = chapter_claims(scores, det, chosen, data=data).set_index("claim_id")
+    return led, per, det_r
+
+
+def test_published_and_figure_rows_are_our_wells_numbers_and_not_testable():
+    led, per, _ = _ledger_rows()
+    for m, cid in (("mlr", "5-published-mlr"), ("grnn", "5-published-grnn"),
+                   ("gam", "5-published-gam"), ("spline", "5-published-spline")):
+        row = led.loc[cid]
+        lo, hi = stats.t.interval(0.95, 5, per[m].mean(), stats.sem(per[m]))
+        assert row["verdict"] == "not_testable"  # the chapter's 12 wells are not public
+        assert (row["value"], row["ci_low"], row["ci_high"]) == pytest.approx(
+            (per[m].mean(), lo, hi))
+    for fig, m in (("fig-5.5-5.6", "grnn"), ("fig-5.7-5.8", "gam"),
+                   ("fig-5.11-5.12", "spline")):
+        row = led.loc[fig]
+        assert row["verdict"] == "not_testable"
+        assert row["value"] == pytest.approx(per[m].max()) and row["n_trials"] == 6
+    # the same on synthetic wells
+    syn, _, _ = _ledger_rows(data="synthetic")
+    assert syn.loc["5-published-mlr", "verdict"] == "not_testable"
+    assert syn.loc["fig-5.5-5.6", "verdict"] == "not_testable"
+
+
+@pytest.mark.parametrize("best_alpha, detrended_gain, exact",
+                         [(0.15, 0.3, True), (0.3, -0.3, True), (0.15, 0.0, False)])
+def test_alpha_detrended_and_exact_rbfn_rows_follow_their_numbers(best_alpha, detrended_gain,
+                                                                  exact):
+    led, per, det_r = _ledger_rows(best_alpha, detrended_gain, exact)
+    row = led.loc["eq-5.16-alpha"]
+    assert row["verdict"] == ("reproduced" if best_alpha == 0.15 else "contradicted")
+    assert row["value"] == best_alpha and row["robustness"] == 0.75  # 3 of 4 folds chose 0.15
+    # within-well skill of the best method (grnn here), by an independent t interval
+    lo, hi = stats.t.interval(0.95, 5, det_r.mean(), stats.sem(det_r))
+    row = led.loc["5.6-detrended"]
+    assert row["verdict"] == ("reproduced" if lo > 0 else "contradicted")
+    assert (row["value"], row["ci_low"], row["ci_high"]) == pytest.approx((det_r.mean(), lo, hi))
+    row = led.loc["eq-5.8-rbfn-exact"]
+    if exact:   # scored: the exact interpolant exists; value is ridge - exact, paired
+        assert row["verdict"] == "reproduced"
+        assert row["value"] == pytest.approx((per["rbfn"] - per["rbfn_exact"]).mean())
+    else:       # never scored (every fold failed): the equation is not checked
+        assert row["verdict"] == "open"

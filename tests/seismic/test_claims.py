@@ -256,3 +256,23 @@ def test_figure_3_3_verdict_follows_the_secondary_recall_intervals(sub, loc):
     assert row.verdict == expected
     assert (row.value, row.ci_low) == pytest.approx((sub, s_lo))
     assert "keeps 25.0%, 0.0% of its energy" in row.evidence  # (1/2)^2 and "6.6%" in row.evidence
+
+
+@pytest.mark.parametrize("slices_false, err, red", [(3.0, 0.042, 12.0), (0.5, 0.08, 12.0),
+                                                    (3.0, 0.01, 0.9)])
+def test_slices_band_limited_and_open_rows_follow_their_numbers(slices_false, err, red):
+    methods = _methods()
+    methods.loc[methods.method == "slices_1d", "false_peaks_per_spectrum"] = slices_false
+    sparse = {**SPARSE, "max_relative_amplitude_difference": err, "redundancy_ratio": red}
+    led = chapter_claims(methods, LAYERS, sparse, None, data="synthetic").set_index("claim_id")
+    # 1-D slices find the same peak several times: more false peaks than subtraction's 1.0
+    sub_false = methods.set_index("method").loc["gaussian_subtraction",
+                                                "false_peaks_per_spectrum"]
+    assert led.loc["3.4-slices-duplicate", "verdict"] == (
+        "reproduced" if slices_false > sub_false else "contradicted")
+    assert led.loc["3.4-slices-duplicate", "value"] == slices_false
+    # fewer samples and at most 5 % amplitude error after interpolation back
+    assert led.loc["3.6-band-limited", "verdict"] == (
+        "reproduced" if red > 1 and err < 0.05 else "contradicted")
+    row = led.loc["3.7-back-to-seismic"]
+    assert row["verdict"] == "open" and row["n_trials"] == 0

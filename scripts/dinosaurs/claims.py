@@ -15,6 +15,7 @@ from ipsw9.dinosaurs.tables import (
     INVARIANTS,
     MODE_SHAPES,
     SCALING,
+    SIMULATION,
     SWEEP,
     SYNCHRONY,
     TESTS,
@@ -26,7 +27,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     params_arg(parser)
     for name in ("measurements", "verbal", "tests", "scaling", "invariants", "synchrony",
-                 "convergence", "shapes", "sweep", "claims"):
+                 "convergence", "shapes", "simulation", "sweep", "claims"):
         parser.add_argument(f"--{name}", required=True)
     parser.add_argument("--data", required=True, choices=["synthetic", "real"])
     args = parser.parse_args(argv)
@@ -42,7 +43,8 @@ def main(argv: list[str] | None = None) -> int:
         read_table(args.verbal, CLAIMS), read_table(args.tests, TESTS),
         read_table(args.scaling, SCALING), read_table(args.invariants, INVARIANTS),
         read_table(args.synchrony, SYNCHRONY), sweep, read_table(args.convergence, CONVERGENCE),
-        read_table(args.shapes, MODE_SHAPES), data=args.data, alpha=p["alpha"])
+        read_table(args.shapes, MODE_SHAPES), data=args.data, alpha=p["alpha"],
+        simulation=read_table(args.simulation, SIMULATION))
     write_ledger(claims, args.claims, log)
     return 0
 

@@ -256,3 +256,65 @@ def test_block_model_row_fails_when_the_beam_is_not_recovered():
     led = chapter_claims(*inputs, data="real", alpha=0.05).set_index("claim_id")
     assert led.loc["eq-1.10-block-model", "verdict"] == "contradicted"
     assert led.loc["eq-1.10-block-model", "value"] == 0.05
+
+
+def _synchrony(shares):
+    rows = []
+    for g, share in zip(("biped", "quadruped"), shares):
+        rows += [{"group": g, "statistic": "geomean_ratio_mode1", "estimate": 9.0,
+                  "ci_low": 8.0, "ci_high": 10.0, "p_value": np.nan, "n": 10},
+                 {"group": g, "statistic": "share_with_mode_within_0.2", "estimate": share,
+                  "ci_low": np.nan, "ci_high": np.nan, "p_value": np.nan, "n": 10}]
+    return pd.DataFrame(rows)
+
+
+@pytest.mark.parametrize("shares", [(0.0, 0.0), (0.0, 0.1)])
+def test_frequency_ratio_row_follows_the_share_near_synchrony(shares):
+    from ipsw9.dinosaurs.claims import frequency_ratio_claim
+
+    real = frequency_ratio_claim(_synchrony(shares), "real")
+    assert (real.claim_id, real.verdict) == (
+        "fig-frequency-ratio", "reproduced" if max(shares) == 0 else "contradicted")
+    assert real.value == max(shares) and real.n_trials == 20
+    assert "within 20 %" in real.evidence
+    # synthetic taxa carry the chapter's own proportions: they cannot decide it
+    syn = frequency_ratio_claim(_synchrony(shares), "synthetic")
+    assert syn.verdict == "not_testable"
+    # and the ledger carries the row
+    inputs = list(_ledger_inputs())
+    inputs[4] = pd.concat([inputs[4], _synchrony(shares)]).drop_duplicates(
+        ["group", "statistic"], keep="last")
+    from ipsw9.dinosaurs.claims import chapter_claims
+
+    led = chapter_claims(*inputs, data="real", alpha=0.05).set_index("claim_id")
+    assert led.loc["fig-frequency-ratio", "verdict"] == real.verdict
+
+
+def _driven(small_gain, big_gain=0.57, periods=3.0):
+    """Tip swings A sin(2 pi t) against a linear steady state of amplitude 1 (per case)."""
+    t = np.linspace(0, periods, 241)
+    rows = []
+    for g, taxon in (("biped", "b1"), ("quadruped", "q1")):
+        for case, gain in (("stride_small", small_gain), ("stride_large", 1.0),
+                           ("resonant_small", 0.7), ("resonant_large", big_gain)):
+            lin = np.sin(2 * np.pi * t)
+            # a decaying start-up transient: only the last period counts
+            tip = gain * lin + 0.5 * np.exp(-5 * t) * np.cos(2 * np.pi * t)
+            rows.append(pd.DataFrame({"taxon": taxon, "group": g, "case": case,
+                                      "drive_hz": 1.0, "t_s": t, "t_over_period": t,
+                                      "hip_yaw_rad": 1e-3 * lin, "tip_y_m": tip,
+                                      "tip_y_linear_m": lin}))
+    return pd.concat(rows, ignore_index=True)
+
+
+@pytest.mark.parametrize("small_gain", [1.004, 1.05])
+def test_driven_tail_row_follows_the_small_drive_against_linear_theory(small_gain):
+    from ipsw9.dinosaurs.claims import LINEAR_TOLERANCE, driven_tail_claim
+
+    row = driven_tail_claim(_driven(small_gain), "synthetic")
+    # last period: the transient is down to 0.5 e^-10 ~ 2e-5, so the swing ratio is the gain
+    assert row.value == pytest.approx(small_gain - 1, abs=1e-4)
+    assert (row.claim_id, row.verdict) == (
+        "fig-tail-simulation",
+        "reproduced" if small_gain - 1 < LINEAR_TOLERANCE else "contradicted")
+    assert "biped 0.57" in row.evidence and row.n_trials == 2

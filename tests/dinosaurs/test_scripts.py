@@ -166,6 +166,7 @@ def test_claims_ledger_verdicts_match_independent_computations(chain, run_script
                              "--synchrony", str(d / "sync.parquet"),
                              "--convergence", str(d / "conv.parquet"),
                              "--shapes", str(d / "shapes.parquet"), "--data", "synthetic",
+                             "--simulation", str(d / "sim.parquet"),
                              "--sweep", str(d / "sweep.parquet"),
                              "--claims", str(d / "ledger.parquet")]) == 0
     led = read_table(d / "ledger.parquet", CLAIMS_SCHEMA).set_index("claim_id")

@@ -203,6 +203,7 @@ rule claims_dinosaurs:
         synchrony=rules.tail_modes_dinosaurs.output.synchrony,
         convergence=rules.tail_modes_dinosaurs.output.convergence,
         shapes=rules.tail_modes_dinosaurs.output.shapes,
+        simulation=rules.tail_modes_dinosaurs.output.simulation,
     output:
         claims=f"{DINO}/claims.parquet",
         sweep=f"{DINO}/synchrony_sweep.parquet",

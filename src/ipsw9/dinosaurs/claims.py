@@ -16,12 +16,15 @@ from ipsw9.claims import Claim, ledger, seeded_verdict
 from ipsw9.dinosaurs.scaling import BEAM_PENDULUM, PUBLISHED_EXPONENTS
 from ipsw9.dinosaurs.tail import mode_nodes
 
-__all__ = ["chapter_claims", "mode_shape_claim", "swapped_factor", "synchrony_crossings"]
+__all__ = ["LINEAR_TOLERANCE", "chapter_claims", "driven_tail_claim", "frequency_ratio_claim",
+           "mode_shape_claim", "swapped_factor", "synchrony_crossings"]
 
 #: the factors the chapter states for "doubling the tail" (section 1.2): halved, one-eighth.
 STATED_FACTORS = {"biped": 0.5, "quadruped": 1 / 8}
 #: a stated round number matches a computed factor within this ratio.
 ROUND_TOLERANCE = 1.25
+#: the driven tail's small-yaw steady swing must match linear theory within this share.
+LINEAR_TOLERANCE = 0.02
 
 
 def swapped_factor(a: float, b: float) -> float:
@@ -50,7 +53,8 @@ def _stat(sync: pd.DataFrame, group: str, name: str) -> pd.Series | None:
 def chapter_claims(verbal: pd.DataFrame, tests: pd.DataFrame, scaling: pd.DataFrame,
                    invariants: pd.DataFrame,
                    synchrony: pd.DataFrame, sweep: pd.DataFrame, convergence: pd.DataFrame,
-                   shapes: pd.DataFrame, *, data: str, alpha: float) -> pd.DataFrame:
+                   shapes: pd.DataFrame, *, data: str, alpha: float,
+                   simulation: pd.DataFrame | None = None) -> pd.DataFrame:
     """The ledger rows of chapter 1 (sections 1.2-1.5, Figures 1.4-1.5, open questions).
 
     Parameters
@@ -65,6 +69,8 @@ def chapter_claims(verbal: pd.DataFrame, tests: pd.DataFrame, scaling: pd.DataFr
     shapes : mode shapes of the representative taxa
         (:func:`ipsw9.dinosaurs.tail.mode_shape_table`, the tail-modes figure's data).
     data : ``synthetic`` or ``real``.
+    simulation : the driven tail (:func:`ipsw9.dinosaurs.tail.drive_cases`, the driven-tail
+        figure's data); without it that figure has no row.
     """
     rows: list[Claim] = []
     groups = [g for g in ("biped", "quadruped") if g in set(verbal["group"])]
@@ -194,6 +200,11 @@ def chapter_claims(verbal: pd.DataFrame, tests: pd.DataFrame, scaling: pd.DataFr
 
     # ---- the tail-modes figure: cantilever modes (mode k has k - 1 interior nodes)
     rows.append(mode_shape_claim(shapes, data))
+    # ---- the frequency-ratio figure (default hip) and the driven-tail figure
+    if synchrony["statistic"].str.startswith("share_with_mode_within_").any():
+        rows.append(frequency_ratio_claim(synchrony, data))
+    if simulation is not None:
+        rows.append(driven_tail_claim(simulation, data))
 
     # ---- 1.2 / 1.5: tails tuned for balance, not locomotion (depends on the hip condition)
     rows.append(_synchrony_claim(synchrony, sweep, data))
@@ -236,6 +247,68 @@ def mode_shape_claim(shapes: pd.DataFrame, data: str) -> Claim:
         f"cantilever's k - 1: {detail}.  Value is the share that match.",
         "reproduced" if ok.all() else "contradicted", data, value=share,
         n_trials=len(nodes))
+
+
+def frequency_ratio_claim(synchrony: pd.DataFrame, data: str) -> Claim:
+    """Row ``fig-frequency-ratio``: at the default hip no taxon's tail has a natural mode near
+    its legs' pendulum frequency (the synchrony the beam/pendulum argument behind (1.1) needs).
+
+    From the synchrony table's ``share_with_mode_within_<band>`` (share of taxa with any mode
+    within the band of the leg frequency) and ``geomean_ratio_mode1`` per group: ``reproduced``
+    when every share is 0, ``contradicted`` otherwise -- on synthetic taxa, whose proportions
+    are the chapter's own, ``not_testable``.  Value: the largest share.
+    """
+    share = synchrony[synchrony["statistic"].str.startswith("share_with_mode_within_")]
+    ratio = synchrony[synchrony["statistic"] == "geomean_ratio_mode1"].set_index("group")
+    band = float(share["statistic"].iloc[0].rsplit("_", 1)[1])
+    worst = float(share["estimate"].max())
+    text = "; ".join(
+        f"{g}s {ratio.loc[g, 'estimate']:.2f} [{ratio.loc[g, 'ci_low']:.2f}, "
+        f"{ratio.loc[g, 'ci_high']:.2f}], {100 * e:.0f} % of taxa with a mode within "
+        f"{100 * band:.0f} %" for g, e in zip(share["group"], share["estimate"]))
+    return Claim(
+        "fig-frequency-ratio", "1.2, 1.4",
+        "Frequency-ratio figure: the tails are not tuned to the stride -- no natural frequency "
+        "of a tail (block model, default hip) is near its legs' pendulum frequency.",
+        f"First tail mode over the leg-pendulum frequency, geometric mean by group: {text}.  "
+        "Value is the largest share (0 = no taxon near synchrony).",
+        seeded_verdict("reproduced" if worst == 0 else "contradicted", data), data,
+        value=worst, n_trials=int(share["n"].sum()))
+
+
+def driven_tail_claim(simulation: pd.DataFrame, data: str) -> Claim:
+    """Row ``fig-tail-simulation``: section 1.5's next step, the block model (1.11) driven by
+    the hip, checked where theory is known: with a small yaw at the stride frequency its
+    steady swing (largest tip displacement over the last drive period) must be the linear
+    steady state's within :data:`LINEAR_TOLERANCE`.  ``reproduced`` when it is for every
+    representative taxon, ``contradicted`` otherwise (a property of the integrator and the
+    model, so synthetic data decide it).  The large resonant drive's swing against linear
+    theory (the chain's geometric nonlinearity) is in the evidence.  Value: the largest
+    relative difference of the small drive.
+    """
+    def swing(case: str) -> pd.DataFrame:
+        part = simulation[simulation["case"] == case]
+        last = part[part["t_over_period"] >= part.groupby("taxon")["t_over_period"]
+                    .transform("max") - 1.0]
+        out = last.groupby(["group", "taxon"])[["tip_y_m", "tip_y_linear_m"]].agg(
+            lambda v: float(np.abs(v).max()))
+        return out["tip_y_m"] / out["tip_y_linear_m"]
+
+    small = swing("stride_small")
+    diff = float((small - 1).abs().max())
+    big = swing("resonant_large")
+    return Claim(
+        "fig-tail-simulation", "1.5",
+        "Driven-tail figure (section 1.5's next step, simulate the block model): the nonlinear "
+        "block chain driven by the hip follows linear theory at small yaw.",
+        "Steady tip swing over the last drive period / the linear steady state: small yaw at "
+        "the stride frequency " + ", ".join(f"{g} {v:.4f}" for (g, _), v in small.items())
+        + f" (rule: within {100 * LINEAR_TOLERANCE:g} %); large yaw at the first tail mode "
+        + ", ".join(f"{g} {v:.2f}" for (g, _), v in big.items())
+        + " (the geometric nonlinearity holds the resonant swing below linear theory).  No "
+          "measured tail motion to compare with (row 1.5-living-animal).",
+        "reproduced" if diff < LINEAR_TOLERANCE else "contradicted", data, value=diff,
+        n_trials=int(small.size))
 
 
 def _synchrony_claim(synchrony: pd.DataFrame, sweep: pd.DataFrame, data: str) -> Claim:

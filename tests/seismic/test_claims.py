@@ -276,3 +276,24 @@ def test_slices_band_limited_and_open_rows_follow_their_numbers(slices_false, er
         "reproduced" if red > 1 and err < 0.05 else "contradicted")
     row = led.loc["3.7-back-to-seismic"]
     assert row["verdict"] == "open" and row["n_trials"] == 0
+
+
+def test_headline_recovery_rates_carry_their_wilson_intervals_to_the_overview():
+    from ipsw9.overview import headline_table
+    from ipsw9.seismic.claims import chapter_headline
+
+    methods = _methods()
+    head = chapter_headline({"shape": [40, 30], "source": "x"},
+                            {"shape": [17, 5], "tiles": [0], "gamma": 1.0}, methods,
+                            {"boundary_fraction": 0.1, "correlation_z": [[1.0]], "lags": [1]},
+                            {"redundancy_ratio": 12.0,
+                             "sparse_dominant_agreement_within_one_step": 0.99,
+                             "dominant_agreement_within_one_step": 0.99})
+    sub = methods.set_index("method").loc["gaussian_subtraction"]
+    got = head["peak_methods"]["gaussian_subtraction"]
+    assert (got["dominant_found"], got["dominant_found_ci_low"], got["dominant_found_ci_high"]) \
+        == (sub["dominant_found"], sub["dominant_found_ci_low"], sub["dominant_found_ci_high"])
+    row = headline_table(head, [{"label": "dominant", "unit": "share", "proceedings": None,
+                                 "key": "peak_methods.gaussian_subtraction.dominant_found",
+                                 "claim": None}]).iloc[0]
+    assert (row["estimate"], row["ci_low"], row["ci_high"]) == pytest.approx((0.9, 0.85, 0.95))

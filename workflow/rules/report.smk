@@ -59,6 +59,7 @@ rule claims_ledger:
             f"{RESULTS}/claims_ledger.html",
             caption="../report/claims_ledger.rst",
             category="0 Claims ledger",
+            subcategory="All chapters",
             labels={"page": "Every claim of the proceedings and its verdict"},
         ),
     log:
@@ -85,9 +86,16 @@ rule pipeline_benchmarks:
             f"{RESULTS}/figures/pipeline_timings.png",
             caption="../report/pipeline_timings.rst",
             category="6 Pipeline",
+            subcategory="Timings",
             labels={"figure": "Time per rule and chapter of this run"},
         ),
-        svg=f"{RESULTS}/figures/pipeline_timings.svg",
+        svg=report(
+            f"{RESULTS}/figures/pipeline_timings.svg",
+            caption="../report/pipeline_timings.rst",
+            category="6 Pipeline",
+            subcategory="Vector figures (SVG)",
+            labels={"figure": "Time per rule and chapter of this run (SVG)"},
+        ),
     log:
         log_path("pipeline", "pipeline_benchmarks"),
     benchmark:

@@ -420,17 +420,20 @@ def chapter_claims(methods: pd.DataFrame, layers: Mapping[str, Any], sparse: Map
 
 def chapter_headline(meta: Mapping[str, Any], cube: Mapping[str, Any], methods: pd.DataFrame,
                      layers: Mapping[str, Any], sparse: Mapping[str, Any]) -> dict[str, Any]:
-    """``summary.json``'s headline: section, voices, the peak methods' recovery rates, the layer
-    test and the band-limited comparison (no timings: they differ run to run)."""
+    """``summary.json``'s headline: section, voices, the peak methods' recovery rates (with their
+    Wilson intervals), the layer test and the band-limited comparison (no timings: they differ
+    run to run)."""
     m = methods.set_index("method")
     la, sp = layers, sparse
     return {
         "image_shape": meta["shape"], "source": meta["source"],
         "voices": cube["shape"][0] * cube["shape"][1], "n_tiles": len(cube["tiles"]),
         "gamma": cube["gamma"],
+        # each recovery rate with its Wilson 95 % interval as <name>_ci_low / <name>_ci_high
         "peak_methods": {
-            k: {"dominant_found": float(r["dominant_found"]),
-                "secondary_recall": float(r["secondary_recall"])}
+            k: {f"{c}{end}": float(r[f"{c}{end}"])
+                for c in ("dominant_found", "secondary_recall")
+                for end in ("", "_ci_low", "_ci_high")}
             for k, r in m.iterrows()},
         "subtraction_secondary_recall": float(m.loc["gaussian_subtraction", "secondary_recall"]),
         "boundary_fraction": la["boundary_fraction"],

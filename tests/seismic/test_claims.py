@@ -155,7 +155,7 @@ def _noise_cube(ny=40, nx=48, seed=3):
     return _Cube(np.abs(stransform2d(image, kyi, kxi, 1.0)), kyi / ny, kxi / nx)
 
 
-def test_one_gaussian_pair_is_removed_whole_and_rough_spectra_are_not():
+def test_one_gaussian_pair_fits_with_r2_one_and_rough_spectra_do_not():
     from ipsw9.seismic.claims import gaussian_r2
 
     ky, kx = np.linspace(-0.25, 0.25, 33), np.linspace(0, 0.125, 9)

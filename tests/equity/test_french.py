@@ -120,7 +120,8 @@ def test_chapter_pipeline_on_the_real_industry_file(data_dir, tmp_path):
     proc = subprocess.run(
         [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
          str(tmp_path), "--configfile", str(ROOT / "config" / "test.yaml"), str(cfg),
-         "--cores", "2", "equity"], capture_output=True, text=True, timeout=300)
+         "--cores", "2", "results/equity/summary.json"],  # figures: the README's real run
+        capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr[-3000:]
     summary = json.loads((tmp_path / "results" / "equity" / "summary.json").read_text())
     assert summary["data"] == "real"

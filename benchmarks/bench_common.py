@@ -7,7 +7,7 @@ import time
 from collections.abc import Callable
 
 
-def best(fn: Callable[[], object], repeat: int) -> float:
+def best(fn: Callable[[], object], repeat: int = 3) -> float:
     """Wall seconds of the fastest of ``repeat`` calls of ``fn`` (the least disturbed run on
     a shared machine)."""
     times = []

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import yaml
+from bench_common import best
 from scipy import stats
 
 from ipsw9.dinosaurs import lines as ln
@@ -36,15 +37,6 @@ def tail_of(*args, **kw):
     return replace(MATERIAL, **dict(zip(("length", "base_radius"), args)), **kw)
 
 
-def best_of(fn, repeat: int = 3) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
-
-
 def bootstrap_loop(x, y, n_boot, rng):
     n = x.size
     slopes = np.empty(n_boot)
@@ -59,11 +51,11 @@ def main() -> None:
     n, n_boot = 40, 4000
     x = rng.normal(size=n)
     y = 0.9 * x + rng.normal(scale=0.4, size=n)
-    t_vec = best_of(lambda: ln.bootstrap_line(x, y, "sma", n_boot=n_boot, random_state=1))
-    t_loop = best_of(lambda: bootstrap_loop(x, y, n_boot, np.random.default_rng(1)), 1)
-    t_scipy = best_of(lambda: stats.bootstrap(
+    t_vec = best(lambda: ln.bootstrap_line(x, y, "sma", n_boot=n_boot, random_state=1))
+    t_loop = best(lambda: bootstrap_loop(x, y, n_boot, np.random.default_rng(1)), 1)
+    t_scipy = best(lambda: stats.bootstrap(
         (x, y), lambda a, b, axis=-1: ln._line(a, b, "sma")[0], paired=True, vectorized=True,
-        n_resamples=n_boot, method="BCa", random_state=2))
+        n_resamples=n_boot, method="BCa", random_state=2), 3)
     print(f"BCa bootstrap, n = {n}, B = {n_boot}:")
     print(f"  vectorised {t_vec * 1e3:8.1f} ms | python loop {t_loop * 1e3:8.1f} ms "
           f"({t_loop / t_vec:5.1f}x) | scipy.stats.bootstrap {t_scipy * 1e3:8.1f} ms "
@@ -83,8 +75,8 @@ def main() -> None:
         w2, u = np.linalg.eigh(0.5 * (a + a.swapaxes(-1, -2)))
         return w2[:, :3], np.linalg.solve(chol.swapaxes(-1, -2), u[..., :3])
 
-    t_ours = best_of(lambda: tl.block_modes(blocks, 3))
-    t_numpy = best_of(numpy_batched)
+    t_ours = best(lambda: tl.block_modes(blocks, 3), 3)
+    t_numpy = best(numpy_batched, 3)
     err = np.abs(tl.block_modes(blocks, 3)[0] ** 2 / numpy_batched()[0] - 1).max()
     print(f"modes of {n_taxa} tails x {n_blocks} blocks: block_modes (LAPACK subset solver "
           f"per tail) {t_ours * 1e3:7.1f} ms | numpy batched full eigh {t_numpy * 1e3:7.1f} ms "

@@ -6,7 +6,6 @@
 
 from ipsw9.seismic.resources import mem_for_section  # noqa: E402
 
-
 SEIS = config["seismic"]
 SEIS_OUT = f"{RESULTS}/seismic"
 SEIS_SYNTH = SEIS["image"] is None

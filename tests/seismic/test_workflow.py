@@ -14,9 +14,9 @@ import yaml
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _run(workdir: Path, *configfiles: Path, extra: tuple[str, ...] = ()) -> None:
+def _run(workdir: Path, *configfiles: Path, target: str = "seismic") -> None:
     cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
-           str(workdir), "--cores", "2", *extra, "seismic"]
+           str(workdir), "--cores", "2", target]
     for c in configfiles:
         cmd += ["--configfile", str(c)]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
@@ -48,7 +48,9 @@ def test_chapter_on_f3_crop(tmp_path):
     cfg = {"seismic": {**test_cfg, "image": "f3_inline362", "crop": [300, 396, 400, 528],
                        "sample_interval": 0.004, "trace_spacing": 25.0}}
     (tmp_path / "f3.yaml").write_text(yaml.safe_dump(cfg))
-    _run(tmp_path, ROOT / "config" / "test.yaml", tmp_path / "f3.yaml")
+    # Up to the summary, which is what is checked; the README's F3 run in CI draws the figures.
+    _run(tmp_path, ROOT / "config" / "test.yaml", tmp_path / "f3.yaml",
+         target="results/seismic/summary.json")
     summary = json.loads((tmp_path / "results" / "seismic" / "summary.json").read_text())
     assert summary["data"] == "real"
     assert summary["headline"]["image_shape"] == [96, 128]

@@ -69,33 +69,17 @@ def test_failed_run_exits_nonzero_and_says_so(tmp_path):
     assert "boom" in log.read_text()
 
 
-# Wall-clock measurements of this machine (seconds, pixels per second, speed-ups) are the only
-# values allowed to differ between two runs of the same config; everything else must be identical.
-MEASURED_SPEED = re.compile(r"(_seconds|pixels_per_second|us_per_pixel|speedup\w*)$")
-
-
+# Since issue 13 item 10 no table or headline carries a wall-clock value (timings are in their
+# own files, which these checks do not read), so two runs of the same config must agree to the byte.
 def _tables(workdir: Path, chapters=CHAPTERS) -> dict[str, pd.DataFrame]:
-    out = {}
-    for chapter in chapters:
-        for f in sorted((workdir / "results" / chapter).rglob("*.parquet")):
-            t = pd.read_parquet(f)
-            out[str(f.relative_to(workdir))] = t[[c for c in t.columns
-                                                  if not MEASURED_SPEED.search(str(c))]]
-    return out
-
-
-def _without_speeds(obj):
-    if isinstance(obj, dict):
-        return {k: _without_speeds(v) for k, v in obj.items() if not MEASURED_SPEED.search(k)}
-    if isinstance(obj, list):
-        return [_without_speeds(v) for v in obj]
-    return obj
+    return {str(f.relative_to(workdir)): pd.read_parquet(f)
+            for chapter in chapters
+            for f in sorted((workdir / "results" / chapter).rglob("*.parquet"))}
 
 
 def _headlines(workdir: Path, chapters=CHAPTERS) -> dict[str, dict]:
-    return {c: _without_speeds(
-        json.loads((workdir / "results" / c / "summary.json").read_text())["headline"])
-        for c in chapters}
+    return {c: json.loads((workdir / "results" / c / "summary.json").read_text())["headline"]
+            for c in chapters}
 
 
 def _assert_same_results(reference: Path, run: Path, chapters=CHAPTERS) -> None:
@@ -107,13 +91,8 @@ def _assert_same_results(reference: Path, run: Path, chapters=CHAPTERS) -> None:
         for fb in sorted((run / "results" / chapter).rglob("*.parquet")):
             fa = reference / fb.relative_to(run)
             assert fa.is_file(), f"{fb.relative_to(run)} is not in the reference run"
-            if fa.read_bytes() != fb.read_bytes():
-                timed = [c for c in pd.read_parquet(fa).columns if MEASURED_SPEED.search(str(c))]
-                assert timed, f"{fa.relative_to(reference)} differs in its bytes between the runs"
-                name = str(fb.relative_to(run))
-                pd.testing.assert_frame_equal(_tables(reference, [chapter])[name],
-                                              _tables(run, [chapter])[name], check_exact=True,
-                                              obj=name)
+            assert fa.read_bytes() == fb.read_bytes(), \
+                f"{fa.relative_to(reference)} differs in its bytes between the runs"
             compared += 1
     assert compared >= 5 * len(chapters), f"only {compared} tables compared"
     assert _headlines(reference, chapters) == _headlines(run, chapters)

@@ -14,6 +14,8 @@ import socket
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -131,6 +133,21 @@ def test_4_a_job_gets_its_own_recorded_process_group_and_recovery_ends_all_of_it
         with_kill(job)
 
 
+@contextmanager
+def reaped(run: subprocess.Popen, wd: Path) -> Iterator[subprocess.Popen]:
+    """Yield ``run`` (a Snakemake of the tiny workflow in ``wd``); afterwards, whatever happened,
+    kill it and every job group it recorded that still has members."""
+    try:
+        yield run
+    finally:
+        if run.poll() is None:
+            run.kill()
+            run.wait()
+        for pgid in recorded_groups(wd):
+            if group_members(pgid):
+                os.killpg(pgid, signal.SIGKILL)
+
+
 def with_kill(proc: subprocess.Popen) -> None:
     if proc.poll() is None:
         os.killpg(proc.pid, signal.SIGKILL)
@@ -170,7 +187,7 @@ def test_4_an_orphan_of_a_killed_run_is_ended_and_cannot_overwrite_the_newer_res
     out = wd / "results" / "tail_modes.json"
     old = subprocess.Popen(snakemake(snakefile, wd, "--config", "value=old", "delay=60"),
                            env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    try:
+    with reaped(old, wd):
         wait_for(lambda: (wd / "started").exists() and " " in (wd / "started").read_text())
         [pgid] = recorded_groups(wd)
         grandchild = int((wd / "started").read_text().split()[1])
@@ -193,13 +210,6 @@ def test_4_an_orphan_of_a_killed_run_is_ended_and_cannot_overwrite_the_newer_res
         assert group_members(pgid) == []  # nothing of the old job is left to write
         assert json.loads(out.read_text()) == {"config": "new"}
         assert (wd / "started").read_text().startswith("new")
-    finally:
-        if old.poll() is None:
-            old.kill()
-            old.wait()
-        for pgid in recorded_groups(wd):
-            if group_members(pgid):
-                os.killpg(pgid, signal.SIGKILL)
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGHUP])
@@ -209,7 +219,7 @@ def test_4_ctrl_c_or_a_hang_up_still_reaches_the_jobs_of_the_run(tmp_path, sig):
     wd, snakefile = tiny_workflow(tmp_path)
     run = subprocess.Popen(snakemake(snakefile, wd, "--config", "value=old", "delay=60"),
                            env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    try:
+    with reaped(run, wd):
         wait_for(lambda: (wd / "started").exists() and " " in (wd / "started").read_text())
         [pgid] = recorded_groups(wd)
         run.send_signal(sig)
@@ -217,13 +227,6 @@ def test_4_ctrl_c_or_a_hang_up_still_reaches_the_jobs_of_the_run(tmp_path, sig):
         assert run.returncode != 0
         wait_for(lambda: not group_members(pgid), timeout=10)
         assert not (wd / "results" / "tail_modes.json").exists()
-    finally:
-        if run.poll() is None:
-            run.kill()
-            run.wait()
-        for pgid in recorded_groups(wd):
-            if group_members(pgid):
-                os.killpg(pgid, signal.SIGKILL)
 
 
 def test_4_scheduled_run_ends_leftover_groups_before_snakemake_and_logs_one_line(tmp_path):

@@ -41,6 +41,11 @@ GAUSSIAN_LIKE = 0.75
 NOISE_PATCH = 256
 
 
+def _rate_ci(row: Mapping[str, Any], key: str) -> str:
+    """``row[key]`` as a percentage with its interval: "22% [13%, 34%]"."""
+    return f"{row[key]:.0%} [{row[key + '_ci_low']:.0%}, {row[key + '_ci_high']:.0%}]"
+
+
 def gaussian_r2(spectra: np.ndarray, ky: np.ndarray, kx: np.ndarray, n_peaks: int, *,
                 gamma: float) -> tuple[np.ndarray, PeakSet]:
     """How Gaussian each local spectrum is: R^2 of the chapter's ``n_peaks`` fitted Gaussians.
@@ -170,10 +175,8 @@ def figure_claims(smoothness: Mapping[str, Any], example: Mapping[str, Any],
             "one, also a peak shadowed by an adjacent higher one; repeated, the major peaks "
             "are found in turn (in mirror pairs).",
             f"Planted spectra ({int(sub['n_spectra'])}, secondary peak 1.5-3 widths from the "
-            f"dominant): secondary found by subtraction in {sub['secondary_recall']:.0%} "
-            f"[{sub['secondary_recall_ci_low']:.0%}, {sub['secondary_recall_ci_high']:.0%}], "
-            f"by local maxima ranked by height {loc['secondary_recall']:.0%} "
-            f"[{loc['secondary_recall_ci_low']:.0%}, {loc['secondary_recall_ci_high']:.0%}]. "
+            f"dominant): secondary found by subtraction in {_rate_ci(sub, 'secondary_recall')}, "
+            f"by local maxima ranked by height {_rate_ci(loc, 'secondary_recall')}. "
             f"The figure's pixel keeps {steps} of its energy after each pick; over "
             f"{smoothness['n_pixels']} pixels a later pick lands within a fitted width of an "
             f"earlier one at {smoothness['repick_share']:.1%}.",
@@ -290,8 +293,7 @@ def chapter_claims(methods: pd.DataFrame, layers: Mapping[str, Any], sparse: Map
             "Gaussian subtraction is the peak-finding method to use (1-D slices, 2-D "
             "derivatives, least squares and k-means were tried and set aside).",
             f"Planted spectra ({int(sub['n_spectra'])}): subtraction finds the dominant peak in "
-            f"{sub['dominant_found']:.0%} [{sub['dominant_found_ci_low']:.0%}, "
-            f"{sub['dominant_found_ci_high']:.0%}]; best other, {best_other}, "
+            f"{_rate_ci(sub, 'dominant_found')}; best other, {best_other}, "
             f"{others.loc[best_other, 'dominant_found']:.0%}.",
             "reproduced" if beats else ("conditional" if ties else "contradicted"), data,
             value=float(sub["dominant_found"]), ci_low=float(sub["dominant_found_ci_low"]),

@@ -20,16 +20,22 @@ import json
 import math
 import os
 import re
+import sys
 import tempfile
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
-import pandas as pd
 
 from ipsw9.runlock import RUN_ENV, run_alive
+
+# pandas (which loads pyarrow: ~110 MB and ~0.5 CPU s per process) is imported only by the
+# functions that read or write a table, so jobs that never touch one (the seismic tile jobs,
+# whose memory budget is seismic.transform.memory_mb) do not load it.
+if TYPE_CHECKING:
+    import pandas as pd
 
 DtypeKind = Literal["float", "int", "str", "bool", "datetime"]
 
@@ -189,6 +195,8 @@ def _as_float(v: Any) -> Any:
 
 
 def _coerce(s: pd.Series, col: Column, source: str) -> pd.Series:
+    import pandas as pd
+
     name = col.name
     isna = s.isna().to_numpy()
     if col.kind in ("float", "int"):
@@ -389,6 +397,8 @@ def read_csv_checked(path: str | os.PathLike[str], *, encoding: str = "utf-8",
     (pandas would silently rename the second ``x.1``), rows with more fields than the header
     (the line is named), and anything else the parser rejects.
     """
+    import pandas as pd
+
     p = Path(path)
     raw = p.read_bytes()
     if expected_digest(p) is not None:
@@ -439,6 +449,8 @@ def read_parquet_checked(path: str | os.PathLike[str],
                          columns: Sequence[str] | None = None) -> pd.DataFrame:
     """``pandas.read_parquet`` of a user's file, with one-line :class:`InputError` s naming it
     (empty, another format, truncated or corrupt, a column name twice)."""
+    import pandas as pd
+
     p = Path(path)
     with open(p, "rb") as fh:
         head = fh.read(8)
@@ -527,7 +539,8 @@ def _json_default(obj: Any) -> Any:
         return obj.tolist()
     if isinstance(obj, Path):
         return str(obj)
-    if isinstance(obj, pd.Timestamp):
+    pd = sys.modules.get("pandas")  # a Timestamp exists only where pandas is loaded
+    if pd is not None and isinstance(obj, pd.Timestamp):
         return obj.isoformat()
     raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
 

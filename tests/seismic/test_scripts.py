@@ -243,3 +243,56 @@ def test_peaks_step_equals_the_library_and_the_null_uses_the_picked_method(chapt
                                        voices="band_limited", n_sd=5.0,
                                        workdir=d)
     np.testing.assert_allclose(maps[0], np.concatenate([spec, trace]).astype(np.float32))
+
+
+# What a process that loaded pandas holds before it does anything: pandas and the pyarrow it
+# loads (~110 MB), nearly half of seismic.transform.memory_mb's default 256 MB.
+TABLE_MODULES = ("pandas", "pyarrow")
+PROBE = """\
+import json, runpy, sys
+sys.argv = sys.argv[1:]
+try:
+    runpy.run_path(sys.argv[0], run_name="__main__")
+except SystemExit as e:
+    assert not e.code, e.code
+print(json.dumps([m for m in {mods!r} if m in sys.modules]))
+"""
+
+
+def test_tile_jobs_load_no_table_library_and_write_the_same_bytes(chapter_dir, tmp_path):
+    """Issue 15: the scatter jobs (transform, peaks, surrogates, band-limited voices) never read
+    or write a table, so a fresh process of each imports neither pandas nor pyarrow (their
+    peak RSS stays within memory_mb) and writes the same bytes as the chapter's run."""
+    import subprocess
+    import sys
+
+    d, p, o = chapter_dir, _params(), tmp_path
+    jobs = {
+        "transform_tile": (p["transform"], ["--image", d / "image.npy", "--meta",
+                           d / "image.json", "--tile", 1, "--threads", 1, "--amp", o / "amp.npy",
+                           "--side", o / "amp.json", "--timing", o / "t1.json"],
+                           {"amp.npy": d / "cube" / "tile_1.npy"}),
+        "peaks_tile": (p["peaks"], ["--cube", d / "cube" / "cube.json", "--tile", 1,
+                       "--n-tiles", N_TILES, "--memory-mb", 64, "--peaks", o / "peaks.npy",
+                       "--stats", o / "ps.json", "--timing", o / "t2.json"],
+                       {"peaks.npy": d / "peaks" / "tile_1.npy"}),
+        "layers_null": (p["layers"], ["--image", d / "image.npy", "--cube",
+                        d / "cube" / "cube.json", "--peak-stats", d / "peaks_stats.json",
+                        "--tile", 1, "--n-tiles", N_TILES, "--memory-mb", 64, "--maps",
+                        o / "maps.npy", "--stats", o / "ns.json", "--timing", o / "t3.json"],
+                        {"maps.npy": d / "layers_null" / "tile_1.npy"}),
+        "sparse_tile": (p["sparse"], ["--image", d / "image.npy", "--full-side",
+                        d / "cube" / "tile_1.json", "--full-amp", d / "cube" / "tile_1.npy",
+                        "--amp", o / "sparse.npy", "--side", o / "sparse.json", "--timing",
+                        o / "t4.json"], {"sparse.npy": d / "sparse" / "tile_1.npy"}),
+    }
+    env = {**__import__("os").environ, "PYTHONPATH": str(ROOT / "src")}
+    for name, (params, argv, same) in jobs.items():
+        run = subprocess.run(
+            [sys.executable, "-c", PROBE.format(mods=TABLE_MODULES),
+             str(ROOT / "scripts" / "seismic" / f"{name}.py"), "--params", json.dumps(params),
+             *map(str, argv)], capture_output=True, text=True, env=env, timeout=300)
+        assert run.returncode == 0, run.stderr[-2000:]
+        assert json.loads(run.stdout.splitlines()[-1]) == [], f"{name} loaded a table library"
+        for made, ref in same.items():
+            assert (o / made).read_bytes() == ref.read_bytes(), f"{name}: {made} differs"

@@ -22,9 +22,9 @@ import tempfile
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 from scipy import ndimage
 
 from ipsw9.io import TableSchema, read_table
@@ -36,6 +36,9 @@ from ipsw9.seismic.peaks import (
     pick_gaus1,
 )
 from ipsw9.seismic.stransform import open_cube, stransform2d, write_cube
+
+if TYPE_CHECKING:  # pandas only where a table is made (ipsw9.io says why)
+    import pandas as pd
 
 # Attributes (rows of attribute_maps) used for edges: |k_1|, log A_1, A_2/A_1.  The dip is left
 # out: it is noisy where the dominant peak sits on the kx = 0 line.
@@ -532,6 +535,8 @@ class LayerTest:
     def summary_frame(self) -> pd.DataFrame:
         """One row per feature set: boundary fraction, the null's 95% contrast and, with
         truth, precision/recall/F1."""
+        import pandas as pd
+
         rows = []
         for k, e in self.edges.items():
             row = {"features": k, "boundary_fraction": float(e.boundaries.mean()),

@@ -24,11 +24,14 @@ from __future__ import annotations
 import itertools
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from ipsw9.io import Column, TableSchema
+
+if TYPE_CHECKING:  # pandas is loaded by the functions that make or read tables, not by the
+    import pandas as pd  # tile jobs that only pick (ipsw9.io says why)
 
 __all__ = [
     "PEAKSET_FIELDS",
@@ -95,6 +98,8 @@ class PeakSet:
 
     def to_frame(self, y: np.ndarray, x: np.ndarray) -> pd.DataFrame:
         """Long table (one row per pixel and peak) in the ``PEAKS_SCHEMA`` layout."""
+        import pandas as pd
+
         npix, n = self.ky.shape
         return pd.DataFrame({
             "y": np.repeat(np.asarray(y, dtype=np.int64), n),
@@ -442,6 +447,8 @@ def first_peaks_from_table(path, shape: tuple[int, int]) -> np.ndarray:
     Only those columns and rows are read (filtered while reading: a quarter of the table), and
     validated against their ``PEAKS_SCHEMA`` declarations; pixels are placed by ``y Nx + x``.
     """
+    import pandas as pd
+
     from ipsw9.io import validate_table
 
     ny, nx = shape

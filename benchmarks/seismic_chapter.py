@@ -177,8 +177,9 @@ TILE_RULES = ("transform_tile_seismic", "peaks_tile_seismic", "layers_null_seism
               "sparse_tile_seismic")
 # Issue 16's experiments, which joined the chapter after issue 15 set its goal: the denoising
 # study and the transform comparison (on the seeded synthetic section, simulated for them when
-# the section is real).  Totals are printed with and without them.
-EXPERIMENT_RULES = ("denoise_seismic", "transform_comparison_seismic", "simulate_seismic")
+# the section is real), and their figures (a job of their own since this round).  Totals are printed with and without them.
+EXPERIMENT_RULES = ("denoise_seismic", "transform_comparison_seismic", "simulate_seismic",
+                    "experiment_figures_seismic")
 
 
 def run_chapter(name: str, workdir: Path, cores: int) -> tuple[float, list[str]]:

@@ -1,5 +1,6 @@
-"""The seismic chapter's figures (Figures 3.2, 3.3 and the issues' figures) from the compute
-steps' outputs; nothing is recomputed here."""
+"""The seismic chapter's figures (Figures 3.2, 3.3 and issues 3-5's figures) from the compute
+steps' outputs; nothing is recomputed here.  Issue 16's experiments are drawn by
+``experiment_figures.py``, a job of their own."""
 
 from __future__ import annotations
 
@@ -11,9 +12,7 @@ from ipsw9.cli import configure_logging
 from ipsw9.io import read_json, read_table
 from ipsw9.plotting import save_figure
 from ipsw9.seismic import figures
-from ipsw9.seismic.compare_transforms import TRANSFORM_SCHEMA, TRANSFORM_TIMING_SCHEMA
 from ipsw9.seismic.data import section_kind
-from ipsw9.seismic.denoise import DENOISE_SCHEMA
 from ipsw9.seismic.layers import peak_attributes_from_table
 from ipsw9.seismic.peak_methods import PEAK_METHODS_SCHEMA, PEAK_TIMING_SCHEMA
 
@@ -23,9 +22,7 @@ def main(argv: list[str] | None = None) -> int:
     for flag in ("image", "meta", "example", "methods", "methods-timing", "peaks", "classes",
                  "layers", "contrast", "boundaries", "dominant", "sparse", "sparse-timing",
                  "fig-spectrum", "fig-subtraction", "fig-methods", "fig-pseudosection",
-                 "fig-layers", "fig-sparse", "denoise-table", "denoise-stats", "denoised",
-                 "transforms", "transforms-timing", "spectra", "spectra-meta", "fig-denoise",
-                 "fig-transform-comparison"):
+                 "fig-layers", "fig-sparse"):
         ap.add_argument(f"--{flag}", required=True)
     ap.add_argument("--truth", nargs="*", default=[], help="planted boundaries (synthetic)")
     a = ap.parse_args(argv)
@@ -49,14 +46,6 @@ def main(argv: list[str] | None = None) -> int:
         np.load(a.truth[0]) if a.truth else None, kind=kind), a.fig_layers)
     save_figure(figures.sparse_figure(np.load(a.dominant), read_json(a.sparse),
                                       read_json(a.sparse_timing), kind=kind), a.fig_sparse)
-    save_figure(figures.denoise_figure(image, np.load(a.denoised),
-                                       read_table(a.denoise_table, DENOISE_SCHEMA),
-                                       read_json(a.denoise_stats), kind=kind), a.fig_denoise)
-    comparison = read_table(a.transforms, TRANSFORM_SCHEMA).merge(
-        read_table(a.transforms_timing, TRANSFORM_TIMING_SCHEMA), on="transform")
-    save_figure(figures.transform_comparison_figure(comparison, np.load(a.spectra),
-                                                    read_json(a.spectra_meta)),
-                a.fig_transform_comparison)
     return 0
 
 

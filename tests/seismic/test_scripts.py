@@ -154,13 +154,14 @@ def _draw(run_script, d: Path) -> None:
          contrast=d / "layers_contrast.npy", boundaries=d / "boundaries.npy",
          truth=[syn / "truth_boundaries.npy"], dominant=d / "sparse_dominant.npy",
          sparse=d / "sparse.json", sparse_timing=d / "sparse.timing.json",
+         **{f"fig_{k}": fig / f"{k}.png" for k in ("spectrum", "subtraction", "methods",
+                                                   "pseudosection", "layers", "sparse")})
+    _run(run_script, "experiment_figures", None, image=d / "image.npy", meta=d / "image.json",
          denoise_table=d / "denoise.parquet", denoise_stats=d / "denoise.json",
          denoised=d / "denoised.npy", transforms=d / "transform_comparison.parquet",
          transforms_timing=d / "transform_comparison_timing.parquet",
          spectra=d / "transform_spectra.npy", spectra_meta=d / "transform_spectra.json",
-         **{f"fig_{k}": fig / f"{k}.png" for k in ("spectrum", "subtraction", "methods",
-                                                   "pseudosection", "layers", "sparse",
-                                                   "denoise", "transform_comparison")})
+         fig_denoise=fig / "denoise.png", fig_transform_comparison=fig / "transform_comparison.png")
     _run(run_script, "explorer", {"max_mb": 2.0}, image=d / "image.npy", meta=d / "image.json",
          classes=d / "classes.npy", peaks=d / "peaks.parquet", cube=cube / "cube.json",
          html=d / "explorer.html")
@@ -187,7 +188,8 @@ def chapter_dir(tmp_path_factory, run_script):
 
 def test_every_step_writes_its_outputs_and_figures(chapter_dir):
     d = chapter_dir
-    for png in ("spectrum", "subtraction", "methods", "pseudosection", "layers", "sparse"):
+    for png in ("spectrum", "subtraction", "methods", "pseudosection", "layers", "sparse",
+                "denoise", "transform_comparison"):
         assert (d / "figures" / f"{png}.png").stat().st_size > 5000
     summary = json.loads((d / "summary.json").read_text())
     assert summary["headline"]["image_shape"] == [40, 64] and summary["data"] == "synthetic"

@@ -324,7 +324,7 @@ rule sparse_seismic:
 
 
 rule figures_seismic:
-    """The chapter's figures (3.2, 3.3 and the issues') from the compute steps' outputs."""
+    """The chapter's figures (3.2, 3.3 and issues 3-5's) from the compute steps' outputs."""
     input:
         image=rules.prepare_seismic.output.section,
         meta=rules.prepare_seismic.output.meta,
@@ -340,14 +340,6 @@ rule figures_seismic:
         dominant=rules.sparse_seismic.output.dominant,
         sparse=rules.sparse_seismic.output.stats,
         sparse_timing=rules.sparse_seismic.output.timing,
-        # issue 16's steps (their rules are further down)
-        denoise_table=f"{SEIS_OUT}/denoise.parquet",
-        denoise_stats=f"{SEIS_OUT}/denoise.json",
-        denoised=f"{SEIS_OUT}/denoised.npy",
-        transforms=f"{SEIS_OUT}/transform_comparison.parquet",
-        transforms_timing=f"{SEIS_OUT}/transform_comparison_timing.parquet",
-        spectra=f"{SEIS_OUT}/transform_spectra.npy",
-        spectra_meta=f"{SEIS_OUT}/transform_spectra.json",
     output:
         fig_spectrum=figure("seismic", "fig_3_2_local_spectrum"),
         fig_subtraction=figure("seismic", "fig_3_3_subtraction"),
@@ -355,8 +347,6 @@ rule figures_seismic:
         fig_pseudosection=figure("seismic", "fig_pseudosection"),
         fig_layers=figure("seismic", "fig_layers"),
         fig_sparse=figure("seismic", "fig_sparse"),
-        fig_denoise=figure("seismic", "fig_denoise"),
-        fig_transform_comparison=figure("seismic", "fig_transform_comparison"),
         svg=vector_figures(
             "seismic",
             [
@@ -366,8 +356,6 @@ rule figures_seismic:
                 "fig_pseudosection",
                 "fig_layers",
                 "fig_sparse",
-                "fig_denoise",
-                "fig_transform_comparison",
             ],
         ),
     log:
@@ -562,7 +550,37 @@ rule transform_comparison_seismic:
         "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
+rule experiment_figures_seismic:
+    """Issue 16's figures: the denoisers' SNR gains and the transforms compared."""
+    input:
+        image=rules.prepare_seismic.output.section,
+        meta=rules.prepare_seismic.output.meta,
+        denoise_table=rules.denoise_seismic.output.table,
+        denoise_stats=rules.denoise_seismic.output.stats,
+        denoised=rules.denoise_seismic.output.denoised,
+        transforms=rules.transform_comparison_seismic.output.table,
+        transforms_timing=rules.transform_comparison_seismic.output.timing,
+        spectra=rules.transform_comparison_seismic.output.spectra,
+        spectra_meta=rules.transform_comparison_seismic.output.spectra_meta,
+    output:
+        fig_denoise=figure("seismic", "fig_denoise"),
+        fig_transform_comparison=figure("seismic", "fig_transform_comparison"),
+        svg=vector_figures("seismic", ["fig_denoise", "fig_transform_comparison"]),
+    log:
+        log_path("seismic", "experiment_figures_seismic"),
+    benchmark:
+        bench_path("seismic", "experiment_figures_seismic")
+    resources:
+        mem_mb=mem_for_section(300, 600),
+    params:
+        run=step("seismic/experiment_figures.py"),
+        files=files(skip=("svg",)),
+    shell:
+        "{params.run} {params.files} > {log} 2>&1"
+
+
 CHAPTER_TARGETS["seismic"] += [
     *rules.denoise_seismic.output,
     *rules.transform_comparison_seismic.output,
+    *rules.experiment_figures_seismic.output,
 ]

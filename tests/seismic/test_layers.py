@@ -8,6 +8,7 @@ import pytest
 from ipsw9.seismic.classify import peak_features, pseudosection
 from ipsw9.seismic.layers import (
     _bh,
+    analytic_signal,
     attribute_maps,
     boundary_scores,
     contrast_map,
@@ -98,6 +99,16 @@ def test_trace_attributes_of_a_cosine():
     inner = slice(40, 216)  # away from the Hilbert transform's end effects
     np.testing.assert_allclose(freq[inner], 0.07, atol=2e-3)
     np.testing.assert_allclose(np.exp(logenv[inner]), 3.0, rtol=0.02)
+
+
+@pytest.mark.parametrize("ny", [64, 65, 1, 2])
+def test_analytic_signal_is_scipy_signals_hilbert_to_the_bit(ny):
+    from scipy.signal import hilbert
+
+    traces = np.random.default_rng(ny).standard_normal((ny, 7))
+    z = analytic_signal(traces)
+    np.testing.assert_array_equal(z, hilbert(traces, axis=0))
+    np.testing.assert_allclose(z.real, traces, atol=1e-12)  # the signal is its real part
 
 
 def test_pseudosection_estimator_predicts_new_pixels_and_get_params():

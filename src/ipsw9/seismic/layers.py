@@ -50,6 +50,7 @@ __all__ = [
     "LayerTest",
     "attribute_maps",
     "boundary_scores",
+    "analytic_signal",
     "contrast_map",
     "correlation_test",
     "detect_boundaries",
@@ -205,6 +206,22 @@ def peak_attributes_from_table(path, shape: tuple[int, int]) -> np.ndarray:
     return out.reshape(4, ny, nx)
 
 
+def analytic_signal(traces: np.ndarray) -> np.ndarray:
+    """Analytic signal of each column of ``traces`` (time along axis 0), complex ``(Ny, Nx)``:
+    the one-sided spectrum (positive frequencies doubled, negative ones zeroed) transformed
+    back, as ``scipy.signal.hilbert(traces, axis=0)`` computes it, to the bit
+    (tests/seismic/test_layers.py).  Written out with ``scipy.fft`` because importing
+    ``scipy.signal`` costs each surrogate job ~0.4 CPU s and ~40 MB, a sixth of its memory
+    budget."""
+    import scipy.fft as sfft
+
+    n = traces.shape[0]
+    spec = sfft.fft(traces, axis=0)
+    spec[1:(n + 1) // 2] *= 2.0
+    spec[n // 2 + 1:] = 0.0
+    return sfft.ifft(spec, axis=0)
+
+
 def trace_attributes(image: np.ndarray) -> np.ndarray:
     """Baseline without the S-transform: per-trace complex-trace attributes, shape (2, Ny, Nx).
 
@@ -212,9 +229,7 @@ def trace_attributes(image: np.ndarray) -> np.ndarray:
     the time axis (Hilbert transform), smoothed over 5 samples: what an interpreter gets from a
     plain trace-attribute edge detector, to compare the local-spectrum attributes against.
     """
-    from scipy.signal import hilbert
-
-    z = hilbert(np.asarray(image, dtype=float), axis=0)
+    z = analytic_signal(np.asarray(image, dtype=float))
     env = np.abs(z)
     dphi = np.angle(z[1:] * np.conj(z[:-1])) / (2 * np.pi)
     inst = np.concatenate([dphi[:1], dphi], axis=0)

@@ -1,7 +1,7 @@
 """The seismic chapter rule by rule against its S-transform and the one-pass floor.
 
     python benchmarks/seismic_chapter.py [--sections f3 penobscot synth2048] [--cores 2]
-        [--workdir DIR] [--keep]
+        [--workdir DIR] [--light-experiments] [--report-only]
 
 Runs the chapter's Snakemake target (default settings: 41 x 9 voices, 4 tiles, 19 surrogates,
 ``transform.memory_mb`` 256) on each section in its own work folder and prints, per rule
@@ -182,12 +182,23 @@ EXPERIMENT_RULES = ("denoise_seismic", "transform_comparison_seismic", "simulate
                     "experiment_figures_seismic")
 
 
-def run_chapter(name: str, workdir: Path, cores: int) -> tuple[float, list[str]]:
+# ``--light-experiments``: issue 16's seeded studies at config/test.yaml's sizes.  The ratios
+# of issue 15's goal leave those rules out, and the studies' size does not depend on the
+# section, so this changes no number the goal is measured by; it saves ~8 minutes a run (the
+# denoising study alone is ~470 CPU s at the default settings, on one core).
+def light_experiments() -> dict:
+    test = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())["seismic"]
+    return {k: test[k] for k in ("denoise", "transforms")}
+
+
+def run_chapter(name: str, workdir: Path, cores: int, *, light: bool = False
+                ) -> tuple[float, list[str]]:
     """Run the chapter on section ``name`` in ``workdir``: wall seconds and failed rules (the
     run goes on past a failed job, ``--keep-going``, so the other rules are still measured)."""
     workdir.mkdir(parents=True, exist_ok=True)
     cfg = workdir / "section.yaml"
-    cfg.write_text(yaml.safe_dump({"seismic": SECTIONS[name]}))
+    cfg.write_text(yaml.safe_dump({"seismic": {**SECTIONS[name],
+                                               **(light_experiments() if light else {})}}))
     hook = workdir / "rusage_hook"
     hook.mkdir(exist_ok=True)
     (hook / "sitecustomize.py").write_text(HOOK)
@@ -277,6 +288,9 @@ def main(argv: list[str] | None = None) -> int:
                     choices=list(SECTIONS))
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--workdir", default=None, help="keep the runs here (default: a temp dir)")
+    ap.add_argument("--light-experiments", action="store_true",
+                    help="issue 16's seeded studies at config/test.yaml's sizes (excluded from "
+                         "the goal's ratios either way)")
     ap.add_argument("--report-only", action="store_true",
                     help="tabulate existing runs in --workdir without running them")
     a = ap.parse_args(argv)
@@ -285,7 +299,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"# seismic chapter per rule, default settings, {a.cores} cores; runs in {base}")
     for name in a.sections:
         wd = base / name
-        wall, failed = (float("nan"), []) if a.report_only else run_chapter(name, wd, a.cores)
+        wall, failed = ((float("nan"), []) if a.report_only
+                        else run_chapter(name, wd, a.cores, light=a.light_experiments))
         report(name, wd, wall, failed)
     return 0
 

@@ -3,7 +3,7 @@ thresholds.
 
 Synthetic sections with known white noise at several SNRs (parameters calibrated on separate
 seeds) -> the gain table; the configured section -> each method's denoised section and what it
-removed (drawn by figures_seismic).
+removed (drawn by experiment_figures_seismic).
 """
 
 from __future__ import annotations

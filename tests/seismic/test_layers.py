@@ -226,5 +226,67 @@ def test_surrogate_maps_block_by_block_equal_the_whole_sections_peaks():
     maps, _ = surrogate_attributes(img, ky, kx, 5, 2, gamma=1.0, method="subtraction", sig=1.5,
                                    memory_mb=0.3, voices="band_limited", n_sd=5.0)
     bl = BandLimitedVoices(phase_surrogate(img, surrogate_rng(5, 2)), ky, kx, 1.0, n_sd=5.0)
-    ps = peaks_from_cube(bl, 2, method="subtraction", memory_mb=64, second_amplitude_only=True)
+    ps = peaks_from_cube(bl, 2, method="subtraction", memory_mb=64, second_amplitude_only=True,
+                         derived_widths=True)
     np.testing.assert_array_equal(maps, attribute_maps(ps, img.shape))
+
+
+def _layered_image() -> np.ndarray:
+    """96 x 128: a dipping cosine above row 48, a faster flat one below, plus a laterally
+    continuous reflectivity and noise."""
+    rng = np.random.default_rng(7)
+    ny, nx = 96, 128
+    y, x = np.arange(ny)[:, None], np.arange(nx)[None, :]
+    refl = rng.standard_normal((ny, 1)) + 0.3 * rng.standard_normal((ny, nx))
+    return np.where(y < 48, np.cos(2 * np.pi * 0.08 * y + 0.02 * x),
+                    np.cos(2 * np.pi * 0.17 * y)) + 0.5 * refl
+
+
+def _f3_crop() -> np.ndarray:
+    from pathlib import Path
+
+    path = (Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "seismic"
+            / "f3_inline362" / "f3_inline362.npy")
+    if not path.exists():
+        pytest.skip(f"shared seismic data absent ({path})")
+    return np.load(path)[150:246, 300:428].astype(float)
+
+
+@pytest.mark.parametrize("image", [_layered_image, _f3_crop], ids=["layered", "f3_crop"])
+def test_layer_test_null_with_derived_widths_is_the_exact_kernels(image, tmp_path):
+    # The surrogates' peaks with derived widths (peaks_fast: 4th powers/roots of the middle
+    # widths' Gaussians) against the exact kernel's: the attribute maps use the first pick
+    # (before any Gaussian: bit for bit) and the second height (after subtracting the first
+    # peak: float32 rounding), so the layer test's null is the same.
+    from ipsw9.seismic.layers import layer_test
+    from ipsw9.seismic.peaks import peaks_from_cube
+    from ipsw9.seismic.peaks_fast import HAVE_NUMBA
+    from ipsw9.seismic.stransform import open_cube, voice_grid, write_cube
+
+    img = image()
+    ky, kx = voice_grid(img.shape, 0.25, 41, 0.1, 9)
+    write_cube(img, tmp_path / "c.npy", ky, kx, memory_mb=64)
+    data = attribute_maps(peaks_from_cube(open_cube(tmp_path / "c.json"), 4,
+                                          method="subtraction", memory_mb=64), img.shape)
+    kw = {"half_window": 4, "lateral": 8, "lags": [1, 2, 4, 8], "alpha": 0.05,
+          "correction": "none", "features": "combined", "tolerance": 4.0}
+    maps = {dw: [np.concatenate(surrogate_attributes(
+        img, ky, kx, 2, i, gamma=1.0, method="subtraction", sig=1.5, memory_mb=64,
+        voices="band_limited", n_sd=5.0, derived_widths=dw)) for i in range(6)]
+        for dw in (False, True)}
+    exact, fast = (layer_test(img, data, iter(maps[dw]), **kw) for dw in (False, True))
+    for m0, m1 in zip(maps[False], maps[True]):
+        np.testing.assert_array_equal(m1[[0, 1, 2, 4, 5]], m0[[0, 1, 2, 4, 5]])
+        np.testing.assert_allclose(m1[3], m0[3], rtol=1e-5, atol=1e-7)  # A_2 / A_1
+    if HAVE_NUMBA:  # (the numpy fallback has no variant: the same maps)
+        assert any(not np.array_equal(m1[3], m0[3]) for m0, m1 in zip(maps[False], maps[True]))
+    for k in exact.edges:
+        e0, e1 = exact.edges[k], fast.edges[k]
+        assert e1.n_null == e0.n_null
+        assert e1.null_q95 == pytest.approx(e0.null_q95, rel=1e-6, abs=0)
+        np.testing.assert_array_equal(e1.pvalue, e0.pvalue)
+        np.testing.assert_array_equal(e1.boundaries, e0.boundaries)
+    c0, c1 = exact.correlation_null, fast.correlation_null
+    np.testing.assert_array_equal(c1["pvalue"], c0["pvalue"])
+    np.testing.assert_allclose(c1["z"], c0["z"], rtol=1e-6, atol=1e-6)
+    assert exact.boundaries.any()  # the test has boundaries to agree on

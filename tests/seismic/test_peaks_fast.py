@@ -115,3 +115,136 @@ def test_peak_tile_written_block_by_block_is_the_stacked_array(f3_crop_cube, tmp
     np.save(tmp_path / "ref.npy", np.stack([getattr(ps, f) for f in PEAKSET_FIELDS]))
     assert npix == (rows[1] - rows[0]) * cube.shape[3]
     assert (tmp_path / "tile.npy").read_bytes() == (tmp_path / "ref.npy").read_bytes()
+
+
+# --- derived widths (the layer test's surrogates): 2 exps per grid point instead of 6 ----------
+
+def test_derived_width_plan_finds_the_halves_and_doubles():
+    from ipsw9.seismic.peaks_fast import derived_width_plan
+
+    how, src = derived_width_plan((0.5, 0.7, 1.0, 1.4, 2.0, 2.8))
+    np.testing.assert_array_equal(how, [1, 1, 0, 0, 2, 2])
+    np.testing.assert_array_equal(src, [2, 3, 2, 3, 2, 3])
+    # Without the f/2, f, 2f structure every width is evaluated by exp.
+    for factors in ((0.5, 1.0, 3.0), (0.6, 1.0, 1.7), (1.0,)):
+        how, src = derived_width_plan(factors)
+        assert not how.any() and np.array_equal(src, np.arange(len(factors)))
+    how, _ = derived_width_plan((0.5, 1.0, 2.0, 3.0))
+    np.testing.assert_array_equal(how, [1, 0, 2, 0])
+
+
+@needs_numba
+def test_derived_gaussians_equal_the_direct_exp_to_float32_rounding():
+    # The kernel's widths sigma_f = max(f base, f floor) and exponents e = f32(d^2 f32(-1/2
+    # sigma^2)): halving/doubling f multiplies e by exactly 4 / 1/4, so exp(e_{f/2}) =
+    # exp(e_f)^4 and exp(e_{2f}) = exp(e_f)^(1/4).  From a correctly rounded exp(e_f) (unit
+    # roundoff u = 2^-24) the 4th power is within 7u of exp(e_{f/2}) (4u carried, 3 roundings),
+    # the 4th root within 2u; floored factors (e <= -27.6) are the floor's constant exactly.
+    from ipsw9.seismic.peaks_fast import _derived
+
+    rng = np.random.default_rng(0)
+    k32 = np.linspace(-0.25, 0.25, 41).astype(np.float32)
+    floor, lo = 0.0125, np.float32(-27.6)
+    tail = np.float32(np.exp(lo))
+    u = 2.0**-24
+    worst = {1: 0.0, 2: 0.0}
+    n_live = {1: 0, 2: 0}
+
+    def exponent(f, base, k0):
+        sig = max(f * base, f * floor)
+        inv = np.float32(-0.5 / (sig * sig))
+        return inv, (k32 - k0) * (k32 - k0) * inv
+
+    for _ in range(3000):
+        k0, base = np.float32(rng.uniform(-0.25, 0.25)), rng.uniform(0.0, 0.05)
+        for fm in (1.0, 1.4):
+            _, e_m = exponent(fm, base, k0)
+            src = np.where(e_m > lo, np.exp(e_m.astype(float)), tail).astype(np.float32)
+            for how, f in ((1, fm / 2), (2, 2 * fm)):
+                inv, e = exponent(f, base, k0)
+                np.testing.assert_array_equal(e, 4 * e_m if how == 1 else e_m / 4)
+                out = np.empty_like(k32)
+                _derived(out, src, k32, k0, False, inv, how, lo, tail)
+                live = e > lo
+                assert (out[~live] == tail).all()
+                rel = np.abs(out[live] / np.exp(e[live].astype(float)) - 1)
+                worst[how] = max(worst[how], rel.max(initial=0.0))
+                n_live[how] += live.sum()
+    assert min(n_live.values()) > 10000
+    assert worst[1] <= 7 * u and worst[2] <= 2 * u, worst  # both well inside 1e-6
+
+
+def _surrogate_variant_agrees(exact: PeakSet, fast: PeakSet) -> np.ndarray:
+    """Pixels where the surrogate variant's first peak (every field) and second height agree
+    with the exact kernel's (to 1e-5 relative)."""
+    ok = _agree(PeakSet(*(getattr(exact, f)[:, :1] for f in FIELDS)),
+                PeakSet(*(getattr(fast, f)[:, :1] for f in FIELDS)), rtol=1e-5)
+    return ok & np.isclose(fast.amplitude[:, 1], exact.amplitude[:, 1], rtol=1e-5, atol=1e-7)
+
+
+def _same_width_same_second_height(exact: PeakSet, fast: PeakSet) -> None:
+    """Where the first pick chose the same width (>= 99.9% of pixels), the second height,
+    the highest point left after subtracting it, differs by float32 rounding only."""
+    same = fast.sigma[:, 0] == exact.sigma[:, 0]
+    assert same.mean() >= 0.999
+    a, b = fast.amplitude[same, 1], exact.amplitude[same, 1]
+    np.testing.assert_allclose(a, b, rtol=2e-6, atol=1e-6 * exact.amplitude[:, 0].max())
+
+
+@needs_numba
+def test_derived_widths_pick_the_exact_kernels_peaks_on_planted_spectra():
+    ky = np.linspace(-0.25, 0.25, 41)
+    kx = np.linspace(0.0, 0.1, 9)
+    spec, _, _ = planted_spectra(3000, ky, kx, seed=5)
+    kw = {"engine": "numba", "second_amplitude_only": True}
+    exact = gaussian_subtraction_fast(spec, ky, kx, 2, **kw)
+    fast = gaussian_subtraction_fast(spec, ky, kx, 2, derived_widths=True, **kw)
+    ok = _surrogate_variant_agrees(exact, fast)
+    assert ok.mean() >= 0.999, f"{(~ok).sum()} of {ok.size} planted spectra differ"
+    _same_width_same_second_height(exact, fast)
+    # The first pick's height and position come before any Gaussian: bit for bit.
+    for f in ("amplitude", "ky", "kx"):
+        np.testing.assert_array_equal(getattr(fast, f)[:, 0], getattr(exact, f)[:, 0])
+    # It is a different computation (float32 rounding differs somewhere), not the same one.
+    assert not np.array_equal(fast.energy_fraction[:, 0], exact.energy_fraction[:, 0])
+    # Without the structure (no f/2, 2f pairs) the flag changes nothing, bit for bit.
+    odd = (0.6, 1.0, 1.7)
+    a = gaussian_subtraction_fast(spec, ky, kx, 2, width_factors=odd, **kw)
+    b = gaussian_subtraction_fast(spec, ky, kx, 2, width_factors=odd, derived_widths=True, **kw)
+    for f in FIELDS:
+        np.testing.assert_array_equal(getattr(a, f), getattr(b, f))
+
+
+def test_derived_widths_numpy_fallback_is_the_numpy_path():
+    ky = np.linspace(-0.25, 0.25, 21)
+    kx = np.linspace(0.0, 0.1, 5)
+    spec, _, _ = planted_spectra(200, ky, kx, seed=6)
+    ref = gaussian_subtraction(spec, ky, kx, 2)
+    got = gaussian_subtraction_fast(spec, ky, kx, 2, engine="numpy", derived_widths=True)
+    for f in FIELDS:
+        np.testing.assert_array_equal(getattr(got, f), getattr(ref, f))
+
+
+@needs_numba
+def test_derived_widths_on_f3_crop_and_the_data_path_stays_exact(f3_crop_cube, tmp_path):
+    from ipsw9.seismic.peaks import PEAKSET_FIELDS, write_peak_tile
+
+    cube = f3_crop_cube
+    kw = {"method": "subtraction", "memory_mb": 64, "second_amplitude_only": True}
+    exact = peaks_from_cube(cube, 2, **kw)
+    fast = peaks_from_cube(cube, 2, derived_widths=True, **kw)
+    ok = _surrogate_variant_agrees(exact, fast)
+    assert ok.mean() >= 0.999, f"{(~ok).sum()} of {ok.size} F3 pixels differ"
+    _same_width_same_second_height(exact, fast)
+    # The data's peaks (the peaks_tile job: write_peak_tile, 4 peaks, default) are the exact
+    # kernel's, bit for bit, and not the derived widths' (which differ in the last bits).
+    rows = (0, cube.shape[2])
+    write_peak_tile(cube, tmp_path / "tile.npy", 4, rows=rows, method="subtraction",
+                    memory_mb=1)
+    tile = np.load(tmp_path / "tile.npy")
+    direct = peaks_from_cube(cube, 4, method="subtraction", memory_mb=64, derived_widths=False)
+    derived = peaks_from_cube(cube, 4, method="subtraction", memory_mb=64, derived_widths=True)
+    for k, f in enumerate(PEAKSET_FIELDS):
+        np.testing.assert_array_equal(tile[k], getattr(direct, f))
+    assert not np.array_equal(tile[PEAKSET_FIELDS.index("energy_fraction")],
+                              derived.energy_fraction)

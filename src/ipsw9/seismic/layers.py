@@ -90,8 +90,8 @@ def surrogate_rng(seed: int, index: int) -> np.random.Generator:
 def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed: int,
                          index: int, *, gamma: float, method: str, sig: float,
                          memory_mb: float, voices: str, n_sd: float | None = None,
-                         workdir: str | os.PathLike[str] | None = None
-                         ) -> tuple[np.ndarray, np.ndarray]:
+                         workdir: str | os.PathLike[str] | None = None,
+                         derived_widths: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """Raw attribute maps of phase-randomised surrogate ``index``: ``(4, Ny, Nx)`` peak
     attributes (:func:`attribute_maps`) and ``(2, Ny, Nx)`` trace attributes.
 
@@ -108,6 +108,10 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
       from the transform's by the interpolation (a few per cent at the voices' edges); the
       layer test's null made this way agrees with the full one (tests/seismic/test_layers.py
       and benchmarks/seismic_chapter.py compare them on F3).
+
+    ``derived_widths`` (Gaussian subtraction): the narrow and wide widths' Gaussians derived
+    from the middle ones' (:func:`~ipsw9.seismic.peaks_fast.gaussian_subtraction_fast`); the
+    null made so is the exact kernel's (tests/seismic/test_layers.py).
     """
     sur = phase_surrogate(np.asarray(image, dtype=float), surrogate_rng(seed, index))
     if voices == "band_limited":
@@ -121,13 +125,15 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
         coarse_bytes = 8 * redundancy(sur.shape, ky, kx, gamma, n_sd=n_sd)["sparse_samples"]
         if coarse_bytes <= memory_mb * 2**20:
             bl = BandLimitedVoices(sur, ky, kx, gamma, n_sd=n_sd)
-            maps = _attribute_maps_of_cube(bl, method=method, sig=sig, memory_mb=memory_mb / 8)
+            maps = _attribute_maps_of_cube(bl, method=method, sig=sig, memory_mb=memory_mb / 8,
+                                           derived_widths=derived_widths)
             del bl
         else:
             with tempfile.TemporaryDirectory(dir=workdir, prefix="surrogate_") as d:
                 cube = band_limited_cube(sur, Path(d) / "cube.npy", ky, kx, gamma, n_sd=n_sd)
                 maps = _attribute_maps_of_cube(cube, method=method, sig=sig,
-                                               memory_mb=memory_mb / 8)
+                                               memory_mb=memory_mb / 8,
+                                               derived_widths=derived_widths)
                 del cube
         return maps, trace_attributes(sur)
     if voices != "full":
@@ -136,19 +142,23 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
         path = Path(d) / "cube.npy"
         write_cube(sur, path, ky, kx, gamma=gamma, memory_mb=memory_mb)
         cube = open_cube(path.with_suffix(".json"))
-        maps = _attribute_maps_of_cube(cube, method=method, sig=sig, memory_mb=memory_mb / 8)
+        maps = _attribute_maps_of_cube(cube, method=method, sig=sig, memory_mb=memory_mb / 8,
+                                       derived_widths=derived_widths)
         del cube
     return maps, trace_attributes(sur)
 
 
-def _attribute_maps_of_cube(cube, *, method: str, sig: float, memory_mb: float) -> np.ndarray:
+def _attribute_maps_of_cube(cube, *, method: str, sig: float, memory_mb: float,
+                            derived_widths: bool = True) -> np.ndarray:
     """:func:`attribute_maps` of the first two peaks of every pixel of ``cube`` (the second's
     height only, ``second_amplitude_only``), filled block by block: the job holds the four
-    maps, not the whole section's peaks (five fields of two peaks)."""
+    maps, not the whole section's peaks (five fields of two peaks).  Gaussian subtraction with
+    ``derived_widths`` (:func:`~ipsw9.seismic.peaks_fast.gaussian_subtraction_fast`: a third
+    of the exps; the same null, tests/seismic/test_layers.py)."""
     _, _, ny, nx = cube.shape
     out = np.empty((4, ny * nx))
     for p0, ps in peak_blocks(cube, 2, method=method, sig=sig, memory_mb=memory_mb,
-                              second_amplitude_only=True):
+                              second_amplitude_only=True, derived_widths=derived_widths):
         n = ps.ky.shape[0]
         out[:, p0:p0 + n] = attribute_maps(ps, (n,))
     return out.reshape(4, ny, nx)

@@ -18,7 +18,23 @@ peak and the second peak's height): the last pick stops at its height, the highe
 residual, which is exactly the ``amplitude`` the full pick reports; its position is the grid
 point, and ``sigma``/``energy_fraction`` are NaN.
 
-Without numba installed, :func:`gaussian_subtraction_fast` falls back to the numpy path.
+``derived_widths`` (the layer test's surrogates only; the data's peaks keep the direct exps,
+bit for bit): the width factors ``0.5, 1.0, 2.0`` and ``0.7, 1.4, 2.8`` are ``f/2, f, 2f``
+exactly in binary, so (``sigma = f max(base, floor)``) the narrow and wide widths' exponents
+are exactly 4 and 1/4 times the middle one's: their Gaussians are the 4th power and the 4th
+root of its ``exp`` (:func:`derived_width_plan`; each width's own exponent still decides the
+floor; a wide factor whose middle one is floored is by ``exp``).  Per pixel of an F3 surrogate
+that is ~116 ``exp`` calls in place of ~271, the Gaussians within 7 and 2 units of float32
+roundoff of the direct ones; the chosen widths were the same in every pixel tried and the
+second heights within 6e-7, so the null is the exact kernel's (tests/seismic/test_layers.py).
+Measured (2-core shared machine, ``time.process_time``, best of 3, one F3 surrogate's
+band-limited voices, 463 x 951 pixels): kernel 3.64 us/pixel exact (3.68 before this
+change), 3.22 with derived widths (-11%, 0.18 s a surrogate); ``surrogate_attributes``
+2.69 s -> 2.60 s a surrogate.  Order-free (split or float32 SIMD) width-fit sums were
+tried for the surrogates and measured no faster: they are kept serial, as the data's.
+
+Without numba installed, :func:`gaussian_subtraction_fast` falls back to the numpy path (for
+which ``derived_widths`` changes nothing).
 """
 
 from __future__ import annotations
@@ -38,13 +54,13 @@ except ImportError:  # pragma: no cover - exercised only where numba is missing
     numba = None
     HAVE_NUMBA = False
 
-__all__ = ["HAVE_NUMBA", "gaussian_subtraction_fast"]
+__all__ = ["HAVE_NUMBA", "derived_width_plan", "gaussian_subtraction_fast"]
 
 _FLOOR32 = np.float32(-27.6)
 
 
-def _kernel(spec, ky, kx, n_peaks, gamma, factors, floor, mirror_ky, amp_only_last,
-            o_ky, o_kx, o_amp, o_sig, o_ef):  # pragma: no cover - compiled, tested via wrapper
+def _kernel(spec, ky, kx, n_peaks, gamma, factors, how, src, order, floor, mirror_ky,
+            amp_only_last, o_ky, o_kx, o_amp, o_sig, o_ef):  # pragma: no cover - compiled, tested via wrapper
     npix, nky, nkx = spec.shape
     nf = factors.size
     f32 = np.float32
@@ -129,28 +145,43 @@ def _kernel(spec, ky, kx, n_peaks, gamma, factors, floor, mirror_ky, amp_only_la
             k0y32 = f32(k0y)
             k0x32 = f32(k0x)
             a64 = float(amp)
-            for f in range(nf):
+            # Widths in the order ``order``: those by exp (how = 0) before those derived from
+            # them (how = 1: 4th power, 2: 4th root of width src's Gaussians; _derived).
+            for t in range(nf):
+                f = t
+                h = 0
+                if how is not None:  # (None: compiled without the derived widths' code)
+                    f = order[t]
+                    h = how[f]
                 sig = max(factors[f] * base, factors[f] * floor)
                 inv = f32(-0.5 / (sig * sig))
-                for i in range(nky):
-                    d = ky32[i] - k0y32
-                    e = d * d * inv
-                    gy[f, i] = math.exp(e) if e > lo else tail
+                if h != 0:
+                    s = src[f]
+                    _derived(gy[f], gy[s], ky32, k0y32, False, inv, h, lo, tail)
+                    if not mirror_ky:
+                        _derived(my[f], my[s], ky32, k0y32, True, inv, h, lo, tail)
+                    _derived(gx[f], gx[s], kx32, k0x32, False, inv, h, lo, tail)
+                    _derived(mx[f], mx[s], kx32, k0x32, True, inv, h, lo, tail)
+                else:
+                    for i in range(nky):
+                        d = ky32[i] - k0y32
+                        e = d * d * inv
+                        gy[f, i] = math.exp(e) if e > lo else tail
+                    if not mirror_ky:
+                        for i in range(nky):
+                            d = ky32[i] + k0y32
+                            e = d * d * inv
+                            my[f, i] = math.exp(e) if e > lo else tail
+                    for j in range(nkx):
+                        d = kx32[j] - k0x32
+                        e = d * d * inv
+                        gx[f, j] = math.exp(e) if e > lo else tail
+                        d = kx32[j] + k0x32
+                        e = d * d * inv
+                        mx[f, j] = math.exp(e) if e > lo else tail
                 if mirror_ky:
                     for i in range(nky):
                         my[f, i] = gy[f, nky - 1 - i]
-                else:
-                    for i in range(nky):
-                        d = ky32[i] + k0y32
-                        e = d * d * inv
-                        my[f, i] = math.exp(e) if e > lo else tail
-                for j in range(nkx):
-                    d = kx32[j] - k0x32
-                    e = d * d * inv
-                    gx[f, j] = math.exp(e) if e > lo else tail
-                    d = kx32[j] + k0x32
-                    e = d * d * inv
-                    mx[f, j] = math.exp(e) if e > lo else tail
                 # Bilinear forms gy^T R gx + my^T R mx: (R gx)_i for all ky rows at once.
                 for i in range(nky):
                     tg[i] = zero
@@ -209,6 +240,31 @@ def _kernel(spec, ky, kx, n_peaks, gamma, factors, floor, mirror_ky, amp_only_la
                 rr += acc[i]
 
 
+def _derived(out, src_row, k, k0, plus, inv, how, lo, tail):  # pragma: no cover - compiled
+    """A derived width's Gaussian factor ``out[i] = exp(e_i)``, ``e_i = (k_i -+ k0)^2 inv``
+    (``+`` if ``plus``), ``exp(-27.6)`` where ``e_i <= -27.6`` (float32, as the direct one).
+    ``how = 1``, half the width of ``src_row``'s (``e_i`` is exactly 4 times its exponent):
+    ``src_row[i]^4``; ``how = 2``, twice the width (a quarter of its exponent):
+    ``sqrt(sqrt(src_row[i]))`` where ``src_row[i]`` is not floored, else by ``exp``."""
+    four = np.float32(4.0)
+    if how == 1:
+        for i in range(k.size):  # no call in the loop
+            d = k[i] + k0 if plus else k[i] - k0
+            e = d * d * inv
+            b2 = src_row[i] * src_row[i]
+            out[i] = b2 * b2 if e > lo else tail
+    else:
+        for i in range(k.size):  # no call in the loop (measured faster than one loop)
+            d = k[i] + k0 if plus else k[i] - k0
+            e = d * d * inv
+            out[i] = math.sqrt(math.sqrt(src_row[i])) if e * four > lo else tail
+        for i in range(k.size):  # where src_row is floored and out is not: by exp
+            d = k[i] + k0 if plus else k[i] - k0
+            e = d * d * inv
+            if e > lo and not e * four > lo:
+                out[i] = math.exp(e)
+
+
 def _interp(pos, axis):  # pragma: no cover - compiled
     """``np.interp(pos, arange(n), axis)`` for ``pos`` in ``[0, n - 1]``."""
     n = axis.size
@@ -223,14 +279,42 @@ def _interp(pos, axis):  # pragma: no cover - compiled
 
 if HAVE_NUMBA:
     _interp = numba.njit(cache=True, nogil=True)(_interp)
+    _derived = numba.njit(cache=True, nogil=True, inline="always")(_derived)
     _kernel = numba.njit(cache=True, nogil=True)(_kernel)
+
+
+def derived_width_plan(width_factors: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
+    """Which width factors' Gaussians can be derived from another's, exactly in exponent.
+
+    A factor ``f`` whose ``f / 2`` and ``2 f`` are also factors (equal in float64: halving and
+    doubling are exact) is evaluated by ``exp``; ``f / 2`` then has exactly 4 times its
+    exponent (``sigma = f max(base, floor)`` scales exactly by 2) and is its 4th power, ``2 f``
+    a quarter of it, its 4th root.  Every other factor is evaluated by ``exp``.
+
+    Returns
+    -------
+    how : (nf,) int64, 0 (by ``exp``), 1 (4th power of ``src``), 2 (4th root of ``src``).
+    src : (nf,) int64, the factor each is derived from (itself for ``how = 0``).
+    """
+    fac = [float(f) for f in width_factors]
+    how = np.zeros(len(fac), dtype=np.int64)
+    src = np.arange(len(fac), dtype=np.int64)
+    mids = [i for i, f in enumerate(fac) if f > 0 and f / 2 in fac and 2 * f in fac]
+    for m in mids:
+        for i, f in enumerate(fac):
+            if how[i] == 0 and i not in mids:
+                if f == fac[m] / 2:
+                    how[i], src[i] = 1, m
+                elif f == 2 * fac[m]:
+                    how[i], src[i] = 2, m
+    return how, src
 
 
 def gaussian_subtraction_fast(spectra: np.ndarray, ky: np.ndarray, kx: np.ndarray,
                               n_peaks: int = 4, *, gamma: float = 1.0,
                               width_factors: Sequence[float] = (0.5, 0.7, 1.0, 1.4, 2.0, 2.8),
-                              second_amplitude_only: bool = False, engine: str = "auto"
-                              ) -> PeakSet:
+                              second_amplitude_only: bool = False,
+                              derived_widths: bool = False, engine: str = "auto") -> PeakSet:
     """The chapter's Gaussian subtraction, same algorithm and result as
     :func:`~ipsw9.seismic.peaks.gaussian_subtraction` (to float32 rounding), compiled.
 
@@ -241,6 +325,12 @@ def gaussian_subtraction_fast(spectra: np.ndarray, ky: np.ndarray, kx: np.ndarra
     ky, kx : (nky,), (nkx,) voice wavenumbers, cycles/sample.
     second_amplitude_only : with ``n_peaks = 2``-style use: the last pick reports only its
         height (see the module docstring).
+    derived_widths : the Gaussians of the widths ``f / 2`` and ``2 f`` as the 4th power and
+        4th root of those of ``f`` (:func:`derived_width_plan`; factors without that structure
+        by ``exp`` as without it): the same Gaussians to float32 rounding (relative 1e-6,
+        ``tests/seismic/test_peaks_fast.py``), not bit for bit, for the layer test's
+        surrogates.  Default off: the data's peaks are the exact kernel's.  Without numba
+        (``engine="numpy"``) it has no effect.
     engine : ``"numba"``, ``"numpy"`` (the reference path) or ``"auto"`` (numba if installed).
 
     Returns
@@ -271,7 +361,12 @@ def gaussian_subtraction_fast(spectra: np.ndarray, ky: np.ndarray, kx: np.ndarra
     mirror = bool(np.array_equal(ky.astype(np.float32)[::-1], -ky.astype(np.float32)))
     if spectra.dtype != np.float32:
         spectra = spectra.astype(np.float32)
-    _kernel(spectra, ky, kx, int(n_peaks), float(gamma),
-            np.asarray(width_factors, dtype=float), float(floor), mirror,
+    factors = np.asarray(width_factors, dtype=float)
+    how = src = order = None
+    if derived_widths:
+        how, src = derived_width_plan(factors)
+        order = np.argsort(how, kind="stable")  # widths by exp before those derived from them
+    _kernel(spectra, ky, kx, int(n_peaks), float(gamma), factors, how, src, order, float(floor),
+            mirror,
             bool(second_amplitude_only), *out)
     return PeakSet(*out)

@@ -18,7 +18,55 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
-This round (pyinstrument and process_time parts on F3, side by side with the code before it
+Round of 2026-12-23 (2 shared cores; CPU seconds of the same unchanged code moved by 25%
+between runs of the same day, so only ratios within one run are compared):
+
+* what changed: the tile jobs import no table library (pandas loads pyarrow: ~110 MB and ~0.5
+  CPU s a process; CONTRIBUTING rule 11, tested); the surrogates' pick derives the 0.5/2.0 and
+  0.7/2.8 widths' Gaussians from the 1.0 and 1.4 ones (4th power and 4th root: kernel -11%,
+  the layer test's p-values, boundaries and q95 identical, tests/seismic/test_layers.py; the
+  data's peaks keep the exact kernel, bit for bit); the analytic signal of the trace
+  attributes by scipy.fft (bit-equal to scipy.signal.hilbert, whose import cost ~0.4 CPU s and
+  ~40 MB a surrogate job); the band-limited reader gathers its taps into contiguous rows (same
+  bits, -15%); issue 16's figures are a job of their own (``experiment_figures_seismic``,
+  counted with the experiments).  Tried, no gain, not kept: the bilinear form in a compiled
+  function of its own (the kernel's machine code has almost no packed ymm arithmetic; the
+  separate function was no faster), smaller pick blocks for the surrogates (slower), float32
+  or split width-fit sums.
+* F3, whole inline 362, final code (run B) against the code before this round (run A, the
+  same day, cold numba caches in its first jobs):
+
+  | | A | B |
+  | --- | --- | --- |
+  | transform (4 jobs) | 7.6 CPU s | 9.5 CPU s (same code; slower machine) |
+  | peaks, tiles + gather | 1.57x | 1.63x (the 1.5x goal: not met in this run) |
+  | 19 surrogates | 9.27x | 6.70x (3.4 CPU s each, job start included) |
+  | figures | 2.48x | 1.53x (issue 16's two now apart: 1.00x) |
+  | chapter without issue 16's experiments | 18.7x | **15.1x** (goal <= 12x: not met) |
+  | peak RSS: transform / peak / sparse / surrogate tiles | 210 / 319 / 328 / 536 MB | 106 / 175 / 186 / 346 MB |
+
+  Only the surrogate tiles are over memory_mb 256: their coarse voices (83 MB) on top of
+  ~175 MB for the interpreter, numpy, scipy.fft, numba and the compiled kernels.  Every job
+  is within its declared mem_mb (the declarations of the sparse gather, figures,
+  pseudosection, explorer, peak gather and claims were raised this round: at 2048 x 2048 the
+  pseudosection and explorer were within 0.1% and 2% of theirs, the sparse gather and the
+  figures over theirs on F3).  Why 12x is still out of reach on F3: the transform is only
+  ~2 CPU s of work per tile job; the chapter's ~27 other jobs each start an interpreter
+  (0.2-1.1 CPU s with their imports), and the 19 surrogates are each a band-limited
+  transform plus the exact pick of the data (kernel ~1.2 s, reader ~0.6 s of ~3 s).
+* synthetic 2048 x 2048 (code of this round from the peak tiles on; denoise_seismic, the
+  section's own denoising (issue 16), ran past 30 minutes on one core and was stopped, so the
+  claims step, which reads its table, did not run): transform 33.8 CPU s; peaks 83.4 s =
+  2.46x (tiles 68.4, gather 15.0), floor 6.8 s; surrogates 821 s = 24.3x (43 s each: their
+  coarse voices, 790 MB, exceed memory_mb and go through a temporary full cube); layer
+  gather 84 s = 2.5x; pseudosection 33 s; sparse tiles 26 s and gather 27 s; figures 27 s;
+  chapter without the experiments (and without claims) 1145 CPU s = 33.8x.  Peak RSS: peak
+  tiles 212 MB (544 last round: now within memory_mb), transform tiles 389, sparse tiles 388,
+  surrogate tiles 948; gathers: layers 6.1 GB, pseudosection 6.0 GB, explorer 8.2 GB, figures
+  4.1 GB; every job within its declared mem_mb.
+PENOBSCOT_PLACEHOLDER
+
+Previous round (pyinstrument and process_time parts on F3, side by side with the code before it
 in the same minutes; 2 cores shared with three other sessions, load 1-9, so CPU seconds are
 inflated by 10-20% from run to run and only ratios within one run are compared):
 
@@ -183,9 +231,10 @@ EXPERIMENT_RULES = ("denoise_seismic", "transform_comparison_seismic", "simulate
 
 
 # ``--light-experiments``: issue 16's seeded studies at config/test.yaml's sizes.  The ratios
-# of issue 15's goal leave those rules out, and the studies' size does not depend on the
-# section, so this changes no number the goal is measured by; it saves ~8 minutes a run (the
-# denoising study alone is ~470 CPU s at the default settings, on one core).
+# of issue 15's goal leave those rules out, so this changes no number the goal is measured by.
+# It saves the transform comparison's time (F3: 78 -> 24 CPU s) but hardly the denoising job's
+# (474 -> 495 s on F3, noise): that is the denoising of the section itself, which grows with
+# it (on the 2048 x 2048 section it ran past 30 min on one core and was stopped).
 def light_experiments() -> dict:
     test = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())["seismic"]
     return {k: test[k] for k in ("denoise", "transforms")}
@@ -212,7 +261,8 @@ def run_chapter(name: str, workdir: Path, cores: int, *, light: bool = False
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
     wall = time.perf_counter() - t0
-    failed = sorted(set(re.findall(r"Error in rule (\w+):", proc.stdout + proc.stderr)))
+    failed = sorted(set(re.findall(r"(?:Error in rule|output files of failed job) (\w+)",
+                                   proc.stdout + proc.stderr)))
     if proc.returncode and not failed:
         raise RuntimeError(f"{name}: snakemake failed\n{proc.stdout[-3000:]}{proc.stderr[-3000:]}")
     return wall, failed
@@ -232,6 +282,26 @@ def rule_table(log: Path) -> dict[str, dict[str, float]]:
         r["jobs"] += 1
         r["rss"] = max(r["rss"], rec["rss_mb"])
     return dict(out)
+
+
+def declared_mem_mb(workdir: Path) -> dict[str, int]:
+    """Per rule, the largest ``mem_mb`` its jobs declare (``resources:``), as Snakemake plans
+    the chapter in ``workdir`` after the run (a dry run of every job: the declarations that
+    scale with the section read its shape from the run's outputs)."""
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
+           str(workdir), "--configfile", str(workdir / "section.yaml"), "-n", "--forceall",
+           "--", "seismic"]
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+    mem: dict[str, int] = {}
+    rule = None
+    for line in out.splitlines():
+        m = re.match(r"(?:local)?rule (\w+):", line)
+        if m:
+            rule = m.group(1)
+        m = re.search(r"\bmem_mb=(\d+)", line)
+        if m and rule:
+            mem[rule] = max(mem.get(rule, 0), int(m.group(1)))
+    return mem
 
 
 def one_pass_floor(cube_json: Path) -> float:
@@ -259,13 +329,15 @@ def report(name: str, workdir: Path, wall: float, failed: list[str]) -> None:
     t_tr = table["transform_tile_seismic"]["cpu"]
     print(f"\n## {name}: {shape[0]} x {shape[1]}, wall {wall:.0f} s on the chapter, "
           f"one-pass floor {floor:.2f} CPU s, transform.memory_mb {mem}")
-    print("| rule | jobs | CPU s | x transform | x floor | max RSS MB |")
-    print("| --- | --- | --- | --- | --- | --- |")
+    declared = declared_mem_mb(workdir)
+    print("| rule | jobs | CPU s | x transform | x floor | max RSS MB | declared mem_mb |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
     order = sorted(table, key=lambda r: -table[r]["cpu"])
     for rule in order:
         r = table[rule]
         print(f"| {rule} | {r['jobs']} | {r['cpu']:.1f} | {r['cpu'] / t_tr:.2f} | "
-              f"{r['cpu'] / floor:.1f} | {r['rss']:.0f} |")
+              f"{r['cpu'] / floor:.1f} | {r['rss']:.0f} | {declared.get(rule, 'n/a')} |")
+    over_declared = [r for r in table if table[r]["rss"] > declared.get(r, float("inf"))]
     if failed:
         print(f"\nFAILED rules (not in the sums): {failed}")
     peaks = table["peaks_tile_seismic"]["cpu"] + table["peaks_seismic"]["cpu"]
@@ -279,7 +351,8 @@ def report(name: str, workdir: Path, wall: float, failed: list[str]) -> None:
           f"{null / t_tr:.2f}x; chapter without issue 16's experiments "
           f"({', '.join(EXPERIMENT_RULES)}) {core:.1f} CPU s = {core / t_tr:.1f}x the transform "
           f"(issue 15's goal <= 12x); whole chapter with them {total:.1f} CPU s = "
-          f"{total / t_tr:.1f}x; tile jobs over memory_mb: {over or 'none'}")
+          f"{total / t_tr:.1f}x; tile jobs over memory_mb: {over or 'none'}; jobs over their "
+          f"declared mem_mb: {over_declared or 'none'}")
 
 
 def main(argv: list[str] | None = None) -> int:

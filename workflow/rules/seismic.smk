@@ -163,7 +163,7 @@ rule peaks_seismic:
     benchmark:
         bench_path("seismic", "peaks_seismic")
     resources:
-        mem_mb=1000,
+        mem_mb=mem_for_section(800, 90),
     params:
         run=step("seismic/peaks.py"),
         files=files(skip=("amps",)),
@@ -209,7 +209,7 @@ rule pseudosection_seismic:
     benchmark:
         bench_path("seismic", "pseudosection_seismic")
     resources:
-        mem_mb=mem_for_section(400, 1400),
+        mem_mb=mem_for_section(400, 1550),
     params:
         run=step("seismic/pseudosection.py"),
         files=files(),
@@ -313,7 +313,7 @@ rule sparse_seismic:
     benchmark:
         bench_path("seismic", "sparse_seismic")
     resources:
-        mem_mb=mem_for_section(400, 250),
+        mem_mb=mem_for_section(500, 260),
     params:
         run=step("seismic/sparse.py"),
         files=files(skip=("amps",)),
@@ -363,7 +363,7 @@ rule figures_seismic:
     benchmark:
         bench_path("seismic", "figures_seismic")
     resources:
-        mem_mb=mem_for_section(300, 1000),
+        mem_mb=mem_for_section(450, 1050),
     params:
         run=step("seismic/figures.py"),
         files=files(skip=("svg",)),
@@ -420,7 +420,7 @@ rule claims_seismic:
     benchmark:
         bench_path("seismic", "claims_seismic")
     resources:
-        mem_mb=1000,
+        mem_mb=mem_for_section(800, 600),
     params:
         run=step("seismic/claims.py"),
         files=files(skip=("amps",)),
@@ -451,7 +451,7 @@ rule explorer_seismic:
     benchmark:
         bench_path("seismic", "explorer_seismic")
     resources:
-        mem_mb=mem_for_section(400, 2000),
+        mem_mb=mem_for_section(450, 2200),
     params:
         run=step("seismic/explorer.py"),
         files=files(skip=("amps",)),

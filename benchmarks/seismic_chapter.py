@@ -64,7 +64,13 @@ between runs of the same day, so only ratios within one run are compared):
   tiles 212 MB (544 last round: now within memory_mb), transform tiles 389, sparse tiles 388,
   surrogate tiles 948; gathers: layers 6.1 GB, pseudosection 6.0 GB, explorer 8.2 GB, figures
   4.1 GB; every job within its declared mem_mb.
-PENOBSCOT_PLACEHOLDER
+* Penobscot crossline (1501 x 601, SEG-Y; final code; its denoising was stopped after 4.5
+  CPU min, so claims did not run): transform 10.7 CPU s; peaks 16.5 s = 1.54x (tiles 13.2,
+  gather 3.3); surrogates 121.8 s = 11.4x (6.4 s each, coarse voices in memory); layer gather
+  11.5 s; chapter without the experiments (and claims) 203 CPU s = 19.0x (last round 221 s =
+  19.4x).  RSS: transform tiles 130 MB, peak tiles 176, sparse tiles 212, surrogate tiles
+  539; gathers up to 2.0 GB (explorer); every job within its declared mem_mb.  At this size
+  the surrogates are 60% of the chapter.
 
 Previous round (pyinstrument and process_time parts on F3, side by side with the code before it
 in the same minutes; 2 cores shared with three other sessions, load 1-9, so CPU seconds are

@@ -69,12 +69,17 @@ def test_failed_run_exits_nonzero_and_says_so(tmp_path):
     assert "boom" in log.read_text()
 
 
-# Since issue 13 item 10 no table or headline carries a wall-clock value (timings are in their
-# own files, which these checks do not read), so two runs of the same config must agree to the byte.
+# Since issue 13 item 10 wall-clock values live only in timing files (``*.timing.json``,
+# ``*_timing.parquet``), which these checks leave out; every other table and every headline of
+# two runs of the same config must agree to the byte.
+def _result_tables(workdir: Path, chapter: str) -> list[Path]:
+    return [f for f in sorted((workdir / "results" / chapter).rglob("*.parquet"))
+            if not f.name.endswith("_timing.parquet")]
+
+
 def _tables(workdir: Path, chapters=CHAPTERS) -> dict[str, pd.DataFrame]:
     return {str(f.relative_to(workdir)): pd.read_parquet(f)
-            for chapter in chapters
-            for f in sorted((workdir / "results" / chapter).rglob("*.parquet"))}
+            for chapter in chapters for f in _result_tables(workdir, chapter)}
 
 
 def _headlines(workdir: Path, chapters=CHAPTERS) -> dict[str, dict]:
@@ -88,7 +93,7 @@ def _assert_same_results(reference: Path, run: Path, chapters=CHAPTERS) -> None:
     so is every headline number."""
     compared = 0
     for chapter in chapters:
-        for fb in sorted((run / "results" / chapter).rglob("*.parquet")):
+        for fb in _result_tables(run, chapter):
             fa = reference / fb.relative_to(run)
             assert fa.is_file(), f"{fb.relative_to(run)} is not in the reference run"
             assert fa.read_bytes() == fb.read_bytes(), \

@@ -35,3 +35,22 @@ def explorer_dir(tmp_path_factory):
     write_table(frame, d / "peaks.parquet", PEAKS_SCHEMA)
     return d
 
+
+
+@pytest.fixture
+def layer_test_inputs(tmp_path):
+    """``layer_test_inputs(img, ky, kx) -> (attributes, kw)``: the data's peak attributes
+    (``attribute_maps`` of 4 peaks picked from its cube, written under ``tmp_path``) and the
+    layer-test settings the surrogate-null comparisons share."""
+    from ipsw9.seismic.layers import attribute_maps
+
+    def make(img, ky, kx):
+        write_cube(img, tmp_path / "c.npy", ky, kx, memory_mb=64)
+        attributes = attribute_maps(peaks_from_cube(open_cube(tmp_path / "c.json"), 4,
+                                                    method="subtraction", memory_mb=64),
+                                    img.shape)
+        kw = {"half_window": 4, "lateral": 8, "lags": [1, 2, 4, 8], "alpha": 0.05,
+              "correction": "none", "features": "combined", "tolerance": 4.0}
+        return attributes, kw
+
+    return make

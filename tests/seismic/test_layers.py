@@ -264,23 +264,18 @@ def _f3_crop() -> np.ndarray:
 
 
 @pytest.mark.parametrize("image", [_layered_image, _f3_crop], ids=["layered", "f3_crop"])
-def test_layer_test_null_with_derived_widths_is_the_exact_kernels(image, tmp_path):
+def test_layer_test_null_with_derived_widths_is_the_exact_kernels(image, layer_test_inputs):
     # The surrogates' peaks with derived widths (peaks_fast: 4th powers/roots of the middle
     # widths' Gaussians) against the exact kernel's: the attribute maps use the first pick
     # (before any Gaussian: bit for bit) and the second height (after subtracting the first
     # peak: float32 rounding), so the layer test's null is the same.
     from ipsw9.seismic.layers import layer_test
-    from ipsw9.seismic.peaks import peaks_from_cube
     from ipsw9.seismic.peaks_fast import HAVE_NUMBA
-    from ipsw9.seismic.stransform import open_cube, voice_grid, write_cube
+    from ipsw9.seismic.stransform import voice_grid
 
     img = image()
     ky, kx = voice_grid(img.shape, 0.25, 41, 0.1, 9)
-    write_cube(img, tmp_path / "c.npy", ky, kx, memory_mb=64)
-    data = attribute_maps(peaks_from_cube(open_cube(tmp_path / "c.json"), 4,
-                                          method="subtraction", memory_mb=64), img.shape)
-    kw = {"half_window": 4, "lateral": 8, "lags": [1, 2, 4, 8], "alpha": 0.05,
-          "correction": "none", "features": "combined", "tolerance": 4.0}
+    data, kw = layer_test_inputs(img, ky, kx)
     maps = {dw: [np.concatenate(surrogate_attributes(
         img, ky, kx, 2, i, gamma=1.0, method="subtraction", sig=1.5, memory_mb=64,
         voices="band_limited", n_sd=5.0, derived_widths=dw)) for i in range(6)]

@@ -78,7 +78,8 @@ def test_f3_layers_more_continuous_than_surrogate_and_edges_found(section):
     assert 0 < res.boundaries.mean() < 0.2
 
 
-def test_band_limited_surrogates_give_the_full_null_on_f3(real_dataset, tmp_path):
+def test_band_limited_surrogates_give_the_full_null_on_f3(real_dataset, tmp_path,
+                                                          layer_test_inputs):
     """Issue 15: the layer test's null from band-limited surrogate voices (no cube, a tenth of
     the FFTs) agrees with the null from each surrogate's full transform, on a crop of real F3:
     same pooled contrast quantile, same boundaries, same correlation null and p-values."""
@@ -86,11 +87,7 @@ def test_band_limited_surrogates_give_the_full_null_on_f3(real_dataset, tmp_path
 
     img = load_image(real_dataset("f3_inline362"), crop=[150, 246, 300, 428])
     ky, kx = voice_grid(img.shape, 0.25, 25, 0.1, 7)
-    write_cube(img, tmp_path / "c.npy", ky, kx, memory_mb=64)
-    data = attribute_maps(peaks_from_cube(open_cube(tmp_path / "c.json"), 4,
-                                          method="subtraction", memory_mb=64), img.shape)
-    kw = {"half_window": 4, "lateral": 8, "lags": [1, 2, 4, 8], "alpha": 0.05,
-          "correction": "none", "features": "combined", "tolerance": 4.0}
+    data, kw = layer_test_inputs(img, ky, kx)
     n = 6
     res = {}
     for voices in ("full", "band_limited"):

@@ -54,7 +54,8 @@ def _params() -> dict:
     return cfg["seismic"]
 
 
-def _run(run_script, name: str, params: dict | None, **files) -> None:
+def _argv(params: dict | None, **files) -> list[str]:
+    """A script's command line: ``--params`` as JSON, then one flag per file or value."""
     argv = [] if params is None else ["--params", json.dumps(params)]
     for key, value in files.items():
         if isinstance(value, list):
@@ -64,7 +65,53 @@ def _run(run_script, name: str, params: dict | None, **files) -> None:
             argv.append(f"--{key.replace('_', '-')}")
         else:
             argv += [f"--{key.replace('_', '-')}", str(value)]
-    assert run_script(f"seismic/{name}.py", *argv) == 0
+    return argv
+
+
+def _run(run_script, name: str, params: dict | None, **files) -> None:
+    assert run_script(f"seismic/{name}.py", *_argv(params, **files)) == 0
+
+
+def _tile_steps(d: Path, p: dict, t: int, out: Path | None = None) -> dict[str, tuple]:
+    """The four scatter steps of tile ``t`` as workflow/rules/seismic.smk runs them:
+    ``{script: (params, inputs, outputs)}``.  The outputs go into the chapter's folders, or
+    with ``out`` under ``out/<script>/`` by the same names (a tile's side is named after its
+    array), the inputs staying the chapter's."""
+    cube, peaks, nul, sp = (d / s for s in ("cube", "peaks", "layers_null", "sparse"))
+    steps = {
+        "transform_tile": (
+            p["transform"], {"image": d / "image.npy", "meta": d / "image.json", "tile": t,
+                             "threads": 1},
+            {"amp": cube / f"tile_{t}.npy", "side": cube / f"tile_{t}.json",
+             "timing": cube / f"tile_{t}.timing.json"}),
+        "peaks_tile": (
+            p["peaks"], {"cube": cube / "cube.json", "tile": t, "n_tiles": N_TILES,
+                         "memory_mb": 64},
+            {"peaks": peaks / f"tile_{t}.npy", "stats": peaks / f"tile_{t}.json",
+             "timing": peaks / f"tile_{t}.timing.json"}),
+        "layers_null": (
+            p["layers"], {"image": d / "image.npy", "cube": cube / "cube.json",
+                          "peak_stats": d / "peaks_stats.json", "tile": t, "n_tiles": N_TILES,
+                          "memory_mb": 64},
+            {"maps": nul / f"tile_{t}.npy", "stats": nul / f"tile_{t}.json",
+             "timing": nul / f"tile_{t}.timing.json"}),
+        "sparse_tile": (
+            p["sparse"], {"image": d / "image.npy", "full_side": cube / f"tile_{t}.json",
+                          "full_amp": cube / f"tile_{t}.npy"},
+            {"amp": sp / f"tile_{t}.npy", "side": sp / f"tile_{t}.json",
+             "timing": sp / f"tile_{t}.timing.json"}),
+    }
+    if out is None:
+        return steps
+    for s in steps:
+        (out / s).mkdir(parents=True, exist_ok=True)
+    return {s: (params, inputs, {k: out / s / v.name for k, v in outputs.items()})
+            for s, (params, inputs, outputs) in steps.items()}
+
+
+def _run_tile(run_script, d: Path, p: dict, step: str, t: int) -> None:
+    params, inputs, outputs = _tile_steps(d, p, t)[step]
+    _run(run_script, step, params, **inputs, **outputs)
 
 
 def _chapter(run_script, d: Path, p: dict, *, draw: bool = True) -> None:
@@ -83,15 +130,11 @@ def _chapter(run_script, d: Path, p: dict, *, draw: bool = True) -> None:
          image=syn / "section.npy", synthetic=True, section=d / "image.npy", meta=d / "image.json")
     tiles = range(N_TILES)
     for t in tiles:
-        _run(run_script, "transform_tile", p["transform"], image=d / "image.npy",
-             meta=d / "image.json", tile=t, threads=1, amp=cube / f"tile_{t}.npy",
-             side=cube / f"tile_{t}.json", timing=cube / f"tile_{t}.timing.json")
+        _run_tile(run_script, d, p, "transform_tile", t)
     _run(run_script, "gather", None, sides=[cube / f"tile_{t}.json" for t in tiles],
          cube=cube / "cube.json")
     for t in tiles:
-        _run(run_script, "peaks_tile", p["peaks"], cube=cube / "cube.json", tile=t,
-             n_tiles=N_TILES, memory_mb=64, peaks=peaks / f"tile_{t}.npy",
-             stats=peaks / f"tile_{t}.json", timing=peaks / f"tile_{t}.timing.json")
+        _run_tile(run_script, d, p, "peaks_tile", t)
     _run(run_script, "peaks", p["peaks"], cube=cube / "cube.json",
          tiles=[peaks / f"tile_{t}.npy" for t in tiles],
          tile_stats=[peaks / f"tile_{t}.json" for t in tiles],
@@ -105,19 +148,13 @@ def _chapter(run_script, d: Path, p: dict, *, draw: bool = True) -> None:
          peaks=d / "peaks.parquet", classes=d / "classes.npy", stats=d / "classes_stats.json",
          timing=d / "classes.timing.json")
     for t in tiles:
-        _run(run_script, "layers_null", p["layers"], image=d / "image.npy",
-             cube=cube / "cube.json", peak_stats=d / "peaks_stats.json", tile=t,
-             n_tiles=N_TILES, memory_mb=64, maps=nul / f"tile_{t}.npy",
-             stats=nul / f"tile_{t}.json", timing=nul / f"tile_{t}.timing.json")
+        _run_tile(run_script, d, p, "layers_null", t)
     _run(run_script, "layers", p["layers"], image=d / "image.npy", peaks=d / "peaks.parquet",
          nulls=[nul / f"tile_{t}.npy" for t in tiles], truth=[syn / "truth_boundaries.npy"],
          boundaries=d / "boundaries.npy", stats=d / "layers.json",
          contrast=d / "layers_contrast.npy")
     for t in tiles:
-        _run(run_script, "sparse_tile", p["sparse"], image=d / "image.npy",
-             full_side=cube / f"tile_{t}.json", full_amp=cube / f"tile_{t}.npy",
-             amp=sp / f"tile_{t}.npy", side=sp / f"tile_{t}.json",
-             timing=sp / f"tile_{t}.timing.json")
+        _run_tile(run_script, d, p, "sparse_tile", t)
     _run(run_script, "sparse", p["sparse"], meta=d / "image.json", peaks=d / "peaks.parquet",
          sides=[sp / f"tile_{t}.json" for t in tiles],
          timings=[sp / f"tile_{t}.timing.json" for t in tiles],
@@ -268,33 +305,20 @@ def test_tile_jobs_load_no_table_library_and_write_the_same_bytes(chapter_dir, t
     import subprocess
     import sys
 
-    d, p, o = chapter_dir, _params(), tmp_path
-    jobs = {
-        "transform_tile": (p["transform"], ["--image", d / "image.npy", "--meta",
-                           d / "image.json", "--tile", 1, "--threads", 1, "--amp", o / "amp.npy",
-                           "--side", o / "amp.json", "--timing", o / "t1.json"],
-                           {"amp.npy": d / "cube" / "tile_1.npy"}),
-        "peaks_tile": (p["peaks"], ["--cube", d / "cube" / "cube.json", "--tile", 1,
-                       "--n-tiles", N_TILES, "--memory-mb", 64, "--peaks", o / "peaks.npy",
-                       "--stats", o / "ps.json", "--timing", o / "t2.json"],
-                       {"peaks.npy": d / "peaks" / "tile_1.npy"}),
-        "layers_null": (p["layers"], ["--image", d / "image.npy", "--cube",
-                        d / "cube" / "cube.json", "--peak-stats", d / "peaks_stats.json",
-                        "--tile", 1, "--n-tiles", N_TILES, "--memory-mb", 64, "--maps",
-                        o / "maps.npy", "--stats", o / "ns.json", "--timing", o / "t3.json"],
-                        {"maps.npy": d / "layers_null" / "tile_1.npy"}),
-        "sparse_tile": (p["sparse"], ["--image", d / "image.npy", "--full-side",
-                        d / "cube" / "tile_1.json", "--full-amp", d / "cube" / "tile_1.npy",
-                        "--amp", o / "sparse.npy", "--side", o / "sparse.json", "--timing",
-                        o / "t4.json"], {"sparse.npy": d / "sparse" / "tile_1.npy"}),
-    }
+    d, p = chapter_dir, _params()
     env = {**__import__("os").environ, "PYTHONPATH": str(ROOT / "src")}
-    for name, (params, argv, same) in jobs.items():
+    chapters = _tile_steps(d, p, 1)
+    for name, (params, inputs, outputs) in _tile_steps(d, p, 1, out=tmp_path).items():
         run = subprocess.run(
             [sys.executable, "-c", PROBE.format(mods=TABLE_MODULES),
-             str(ROOT / "scripts" / "seismic" / f"{name}.py"), "--params", json.dumps(params),
-             *map(str, argv)], capture_output=True, text=True, env=env, timeout=300)
+             str(ROOT / "scripts" / "seismic" / f"{name}.py"),
+             *_argv(params, **inputs, **outputs)], capture_output=True, text=True, env=env,
+            timeout=300)
         assert run.returncode == 0, run.stderr[-2000:]
         assert json.loads(run.stdout.splitlines()[-1]) == [], f"{name} loaded a table library"
-        for made, ref in same.items():
-            assert (o / made).read_bytes() == ref.read_bytes(), f"{name}: {made} differs"
+        # The arrays are the job's result; its JSON sides name their own paths.
+        arrays = [k for k, v in outputs.items() if v.suffix == ".npy"]
+        assert arrays, name
+        for k in arrays:
+            assert outputs[k].read_bytes() == chapters[name][2][k].read_bytes(), \
+                f"{name}: {k} differs"

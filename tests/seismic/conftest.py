@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ipsw9.io import write_table
-from ipsw9.seismic.peaks import PEAKS_SCHEMA, peaks_from_cube
+from ipsw9.seismic.peaks import PEAKS_SCHEMA, PEAKSET_FIELDS, PeakSet, peak_blocks, peaks_from_cube
 from ipsw9.seismic.stransform import open_cube, voice_grid, write_cube
 
 
@@ -35,6 +35,17 @@ def explorer_dir(tmp_path_factory):
     write_table(frame, d / "peaks.parquet", PEAKS_SCHEMA)
     return d
 
+
+@pytest.fixture
+def surrogate_peaks():
+    """``surrogate_peaks(cube, n_peaks, **kw) -> PeakSet``: the peaks the layer test's
+    surrogates pick (:func:`peak_blocks` with ``derived_widths``), blocks stacked."""
+    def pick(cube, n_peaks, **kw):
+        blocks = [ps for _, ps in peak_blocks(cube, n_peaks, derived_widths=True, **kw)]
+        return PeakSet(*[np.concatenate([getattr(ps, f) for ps in blocks])
+                         for f in PEAKSET_FIELDS])
+
+    return pick
 
 
 @pytest.fixture

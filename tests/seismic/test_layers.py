@@ -225,10 +225,9 @@ def test_contrast_map_and_p_values_against_direct_loops():
         assert _sorted_quantile(np.sort(pooled), q) == float(np.quantile(pooled, q))
 
 
-def test_surrogate_maps_block_by_block_equal_the_whole_sections_peaks():
+def test_surrogate_maps_block_by_block_equal_the_whole_sections_peaks(surrogate_peaks):
     # The surrogate's four maps are filled block by block (memory of the maps, not of the
-    # section's peaks): bit for bit the maps of the whole section's PeakSet.
-    from ipsw9.seismic.peaks import peaks_from_cube
+    # section's peaks): bit for bit the maps of the whole section's PeakSet (one block).
     from ipsw9.seismic.sparse import BandLimitedVoices
 
     rng = np.random.default_rng(8)
@@ -237,8 +236,8 @@ def test_surrogate_maps_block_by_block_equal_the_whole_sections_peaks():
     maps, _ = surrogate_attributes(img, ky, kx, 5, 2, gamma=1.0, method="subtraction", sig=1.5,
                                    memory_mb=0.3, voices="band_limited", n_sd=5.0)
     bl = BandLimitedVoices(phase_surrogate(img, surrogate_rng(5, 2)), ky, kx, 1.0, n_sd=5.0)
-    ps = peaks_from_cube(bl, 2, method="subtraction", memory_mb=64, second_amplitude_only=True,
-                         derived_widths=True)
+    ps = surrogate_peaks(bl, 2, method="subtraction", memory_mb=64, second_amplitude_only=True)
+    assert ps.ky.shape[0] == img.size
     np.testing.assert_array_equal(maps, attribute_maps(ps, img.shape))
 
 

@@ -226,13 +226,14 @@ def test_derived_widths_numpy_fallback_is_the_numpy_path():
 
 
 @needs_numba
-def test_derived_widths_on_f3_crop_and_the_data_path_stays_exact(f3_crop_cube, tmp_path):
+def test_derived_widths_on_f3_crop_and_the_data_path_stays_exact(f3_crop_cube, tmp_path,
+                                                                 surrogate_peaks):
     from ipsw9.seismic.peaks import PEAKSET_FIELDS, write_peak_tile
 
     cube = f3_crop_cube
     kw = {"method": "subtraction", "memory_mb": 64, "second_amplitude_only": True}
     exact = peaks_from_cube(cube, 2, **kw)
-    fast = peaks_from_cube(cube, 2, derived_widths=True, **kw)
+    fast = surrogate_peaks(cube, 2, **kw)
     ok = _surrogate_variant_agrees(exact, fast)
     assert ok.mean() >= 0.999, f"{(~ok).sum()} of {ok.size} F3 pixels differ"
     _same_width_same_second_height(exact, fast)
@@ -242,8 +243,8 @@ def test_derived_widths_on_f3_crop_and_the_data_path_stays_exact(f3_crop_cube, t
     write_peak_tile(cube, tmp_path / "tile.npy", 4, rows=rows, method="subtraction",
                     memory_mb=1)
     tile = np.load(tmp_path / "tile.npy")
-    direct = peaks_from_cube(cube, 4, method="subtraction", memory_mb=64, derived_widths=False)
-    derived = peaks_from_cube(cube, 4, method="subtraction", memory_mb=64, derived_widths=True)
+    direct = peaks_from_cube(cube, 4, method="subtraction", memory_mb=64)
+    derived = surrogate_peaks(cube, 4, method="subtraction", memory_mb=64)
     for k, f in enumerate(PEAKSET_FIELDS):
         np.testing.assert_array_equal(tile[k], getattr(direct, f))
     assert not np.array_equal(tile[PEAKSET_FIELDS.index("energy_fraction")],

@@ -366,8 +366,7 @@ def peak_blocks(cube, n_peaks: int, *, method: str, memory_mb: float,
 def peaks_from_cube(cube, n_peaks: int, *, method: str, memory_mb: float,
                     sig: float | None = None, gamma: float | None = None,
                     rows_per_block: int | None = None, rows: tuple[int, int] | None = None,
-                    engine: str = "auto", second_amplitude_only: bool = False,
-                    derived_widths: bool = False) -> PeakSet:
+                    engine: str = "auto", second_amplitude_only: bool = False) -> PeakSet:
     """Peaks of every pixel of an :class:`~ipsw9.seismic.stransform.STCube`, in row blocks.
 
     A block of image rows is read from the cube (``nky nkx rows Nx`` float32) and picked by
@@ -378,7 +377,7 @@ def peaks_from_cube(cube, n_peaks: int, *, method: str, memory_mb: float,
     pixels are returned in row-major order.  ``gamma`` is the cube's (its sidecar; a
     different value is an error); ``sig`` is the appendix's width, for ``"pick"`` only.
     ``second_amplitude_only`` (subtraction only): the last pick reports its height only (see
-    :mod:`ipsw9.seismic.peaks_fast`); ``derived_widths`` as in :func:`peak_blocks`.
+    :mod:`ipsw9.seismic.peaks_fast`).
     ``rows_per_block`` defaults to what fits ``memory_mb`` (the numpy paths hold about 10
     float64 copies of a block, the compiled one the block itself).  :func:`write_peak_tile` writes the same arrays to disk block by block.
     """
@@ -388,8 +387,7 @@ def peaks_from_cube(cube, n_peaks: int, *, method: str, memory_mb: float,
     out = [np.empty((npix, n_peaks)) for _ in PEAKSET_FIELDS]  # filled per block
     for p0, ps in peak_blocks(cube, n_peaks, method=method, memory_mb=memory_mb, sig=sig,
                               gamma=gamma, rows_per_block=rows_per_block, rows=rows,
-                              engine=engine, second_amplitude_only=second_amplitude_only,
-                              derived_widths=derived_widths):
+                              engine=engine, second_amplitude_only=second_amplitude_only):
         sl = slice(p0, p0 + ps.ky.shape[0])
         for arr, f in zip(out, PEAKSET_FIELDS):
             arr[sl] = getattr(ps, f)

@@ -9,9 +9,13 @@ import json
 from ipsw9.cli import configure_logging, params_arg
 from ipsw9.io import read_json, read_table
 from ipsw9.provenance import write_summary
-from ipsw9.reservoir.evaluation import PUBLISHED_MEAN_CORRELATION
 from ipsw9.reservoir.summary import headline, resolution_ceiling
-from ipsw9.reservoir.tables import SCORES_SCHEMA, TRUTH_SCHEMA, read_dataset
+from ipsw9.reservoir.tables import (
+    PUBLISHED_MEAN_CORRELATION,
+    SCORES_SCHEMA,
+    TRUTH_SCHEMA,
+    read_dataset,
+)
 
 
 def main(argv: list[str] | None = None) -> int:

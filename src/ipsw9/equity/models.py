@@ -17,6 +17,7 @@ from sklearn.base import BaseEstimator
 from threadpoolctl import threadpool_limits
 
 from ipsw9.equity.backtest import scores, top_quantile_excess
+from ipsw9.equity.tables import MODELS
 
 __all__ = ["MODELS", "EqualWeightRanker", "GeneticRanker", "NNLSRanker", "NeuralRanker",
            "RankNNLSRanker", "cross_sectional_ranks", "make_model"]
@@ -287,7 +288,6 @@ class NeuralRanker(BaseEstimator):
         return w
 
 
-MODELS = ("ga", "nn", "nnls", "nnls_rank", "equal_weight")
 _CLASSES = {"ga": GeneticRanker, "nn": NeuralRanker, "nnls": NNLSRanker,
             "nnls_rank": RankNNLSRanker, "equal_weight": EqualWeightRanker}
 

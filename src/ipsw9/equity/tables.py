@@ -5,13 +5,17 @@ from __future__ import annotations
 import numpy as np
 
 from ipsw9.equity.metrics import METRICS
-from ipsw9.equity.models import MODELS
 from ipsw9.io import Column, TableSchema
 
 __all__ = [
     "FACTOR_MONITOR", "METRICS_TABLE", "PBO_TABLE", "RETURNS", "ROLLING_SELECTION", "SLICES", "TRUTH",
     "WALK_FORWARD", "WEIGHTS", "split_rows",
 ]
+
+#: The rankers of :mod:`ipsw9.equity.models`, by name.  Declared with the schemas (which allow
+#: only these), so that a job reading or writing tables does not import the estimators
+#: (scikit-learn, scipy.optimize: ~0.7 s a process).
+MODELS = ("ga", "nn", "nnls", "nnls_rank", "equal_weight")
 
 _finite = (lambda v: np.isfinite(v.astype(float)), "finite")
 

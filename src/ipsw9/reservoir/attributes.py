@@ -10,7 +10,6 @@ frequency, integrated trace (relative impedance) and the quadrature trace.
 from __future__ import annotations
 
 import numpy as np
-from scipy.signal import hilbert
 
 __all__ = [
     "ATTRIBUTE_NAMES",
@@ -123,6 +122,8 @@ def compute_attributes(
     unknown = sorted(set(names) - set(ATTRIBUTE_NAMES))
     if unknown:
         raise ValueError(f"unknown attribute(s) {unknown}; choose from {list(ATTRIBUTE_NAMES)}")
+    from scipy.signal import hilbert  # here: importing scipy.signal costs every job ~0.5 s
+
     analytic = hilbert(trace, axis=1)
     phase = np.unwrap(np.angle(analytic), axis=1)
     dt_s = dt_ms * 1e-3

@@ -18,7 +18,7 @@ import pandas as pd
 from scipy import stats
 
 from ipsw9.claims import Claim, ledger, seeded_verdict
-from ipsw9.reservoir.evaluation import BASELINE_PREFIX, METHODS, PUBLISHED_MEAN_CORRELATION
+from ipsw9.reservoir.tables import BASELINE_PREFIX, METHODS, PUBLISHED_MEAN_CORRELATION
 
 __all__ = ["chapter_claims", "paired_difference"]
 

@@ -34,7 +34,6 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-from scipy.signal import hilbert, lfilter
 
 from ipsw9.io import Column, InputError, TableSchema, read_table, validate_table
 from ipsw9.reservoir.attributes import (
@@ -348,6 +347,8 @@ def simulate_reservoir(
     # AR(1) roughness along each log (correlation 0.9 per 0.5 ms), std roughness_m_s.
     eps = rng.normal(0.0, roughness_m_s * np.sqrt(1 - 0.81), size=(n_wells, n_fine))
     eps[:, 0] /= np.sqrt(1 - 0.81)  # start in the stationary distribution
+    from scipy.signal import lfilter  # here: importing scipy.signal costs every job ~0.5 s
+
     rough = lfilter([1.0], [1.0, -0.9], eps, axis=1)
     v_smooth = v_layer + rough
     # Thin fast beds: Poisson starts, thickness 1-4 fine samples, velocity increase uniform.
@@ -496,6 +497,8 @@ def load_poseidon(
         raise InputError(f"{path}: column 'well_id': well {w!r} spans {int(per_well[w])} "
                          f"{resample_ms:g} ms bin(s); at least 4 are needed for its attributes")
     out = [binned[["well_id", "time_ms", target]].rename(columns={"well_id": "well"})]
+    from scipy.signal import hilbert
+
     derived: dict[str, np.ndarray] = {}
     for _, g in binned.groupby("well_id", sort=True):
         # Gaps in a well's time axis would break running sums; the file has none (PROVENANCE).

@@ -34,17 +34,19 @@ from ipsw9.reservoir.models import (
     SplineInterpolant,
     StepwiseRegression,
 )
+from ipsw9.reservoir.tables import (
+    BASELINE_PREFIX,
+    METHODS,
+    PUBLISHED_MEAN_CORRELATION,
+    is_method_name,
+)
 from ipsw9.reservoir.validation import WellSearch, leave_one_well_out, per_well_scores
 
-__all__ = ["BASELINE_PREFIX", "METHODS", "LocalPlane", "MethodResult", "design_matrix",
-           "detrended_scores", "evaluate_method", "is_method_name", "local_layer_plane",
-           "make_searches", "single_attribute_baselines", "training_size_curve"]
+__all__ = ["BASELINE_PREFIX", "METHODS", "PUBLISHED_MEAN_CORRELATION", "LocalPlane",
+           "MethodResult", "design_matrix", "detrended_scores", "evaluate_method",
+           "is_method_name", "local_layer_plane", "make_searches", "single_attribute_baselines",
+           "training_size_curve"]
 
-METHODS = ("mlr", "grnn", "rbfn", "rbfn_exact", "gam", "spline", "local_layer", "stepwise")
-BASELINE_PREFIX = "baseline:"
-
-# Published averages of per-well LOWO correlation in the chapter (12 wells, other data).
-PUBLISHED_MEAN_CORRELATION = {"mlr": 0.5857, "gam": 0.5860, "grnn": 0.633, "spline": 0.631}
 
 def design_matrix(dataset: Dataset, method: str) -> np.ndarray:
     """``X`` for a method: the attributes ``(N, M)``; for ``local_layer`` ``(x_m, y_m, time_ms)``."""
@@ -181,13 +183,6 @@ def evaluate_method(dataset: Dataset, method: str, tuning: Mapping[str, Any],
     nested_params = nested.fold_params
     return MethodResult(pd.concat(preds, ignore_index=True), score_df,
                         {"nested": nested_params, "chapter": chapter_params})
-
-
-def is_method_name(names: np.ndarray) -> np.ndarray:
-    """True where a name is one of :data:`METHODS` or ``baseline:<attribute>``."""
-    return np.array([str(v) in METHODS or (str(v).startswith(BASELINE_PREFIX)
-                                           and len(str(v)) > len(BASELINE_PREFIX))
-                     for v in names], dtype=bool)
 
 
 def single_attribute_baselines(dataset: Dataset) -> MethodResult:

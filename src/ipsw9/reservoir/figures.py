@@ -11,7 +11,7 @@ import pandas as pd
 from matplotlib.ticker import MaxNLocator
 
 from ipsw9.provenance import data_kind
-from ipsw9.reservoir.evaluation import METHODS, PUBLISHED_MEAN_CORRELATION
+from ipsw9.reservoir.tables import METHODS, PUBLISHED_MEAN_CORRELATION
 
 __all__ = ["attribute_scatter", "best_worst_logs", "correlation_by_well", "local_layer_figure",
            "local_layer_figure_from_tables", "local_layer_log", "validation_curve"]

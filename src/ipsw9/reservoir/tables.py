@@ -10,10 +10,27 @@ import numpy as np
 
 from ipsw9.io import Column, TableSchema, read_table
 from ipsw9.reservoir.data import Dataset, dataset_schema
-from ipsw9.reservoir.evaluation import METHODS, is_method_name
 
-__all__ = ["DETRENDED_SCHEMA", "PREDICTIONS_SCHEMA", "SCORES_SCHEMA", "SIZE_CURVE_SCHEMA",
-           "TRUTH_SCHEMA", "read_dataset"]
+__all__ = ["BASELINE_PREFIX", "DETRENDED_SCHEMA", "METHODS", "PREDICTIONS_SCHEMA",
+           "PUBLISHED_MEAN_CORRELATION", "SCORES_SCHEMA", "SIZE_CURVE_SCHEMA", "TRUTH_SCHEMA",
+           "is_method_name", "read_dataset"]
+
+# The method names live with the schemas that allow only them (and are re-exported by
+# ipsw9.reservoir.evaluation), so that a job reading or writing tables does not import the
+# estimators (scikit-learn, scipy.stats: ~0.7 s a process).
+METHODS = ("mlr", "grnn", "rbfn", "rbfn_exact", "gam", "spline", "local_layer", "stepwise")
+BASELINE_PREFIX = "baseline:"
+
+# Published averages of per-well LOWO correlation in the chapter (12 wells, other data).
+PUBLISHED_MEAN_CORRELATION = {"mlr": 0.5857, "gam": 0.5860, "grnn": 0.633, "spline": 0.631}
+
+
+def is_method_name(names: np.ndarray) -> np.ndarray:
+    """True where a name is one of :data:`METHODS` or ``baseline:<attribute>``."""
+    return np.array([str(v) in METHODS or (str(v).startswith(BASELINE_PREFIX)
+                                           and len(str(v)) > len(BASELINE_PREFIX))
+                     for v in names], dtype=bool)
+
 
 _methods = frozenset(METHODS)
 # a method of METHODS or a single-attribute baseline "baseline:<attribute>"

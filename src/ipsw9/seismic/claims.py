@@ -23,8 +23,6 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-from sklearn.cluster import KMeans
-from sklearn.metrics import adjusted_rand_score
 
 from ipsw9.claims import Claim, ledger
 from ipsw9.seismic.layers import robust_scale, trace_attributes
@@ -195,6 +193,10 @@ def pseudosection_agreement(classes: np.ndarray, units: np.ndarray, image: np.nd
     into as many classes, once per seed.  Returns ``ari_spectral``, ``ari_trace`` (per seed),
     ``n_classes``.
     """
+    # scikit-learn here, not at import: the chapter's summary job imports this module too.
+    from sklearn.cluster import KMeans
+    from sklearn.metrics import adjusted_rand_score
+
     k = int(np.unique(classes).size)
     f = trace_attributes(image)
     med, scale = robust_scale(f)

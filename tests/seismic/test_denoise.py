@@ -61,6 +61,23 @@ def test_noise_level_of_the_s_transform_matches_white_noise():
     assert pred[0, 0] == pytest.approx(sigma * nu / (2 * np.sqrt(np.pi)), rel=0.01)
 
 
+def test_noise_level_of_every_voice_at_once_is_the_per_voice_windows_to_the_bit():
+    # st_noise_sd takes every window of a chunk of voices at once; the reference is the
+    # transform's window() one voice at a time.  4096 rows: three chunks, and nu = 0.
+    from ipsw9.seismic.stransform import window
+
+    ny, nx, sigma, gamma = 4096, 64, 0.7, 1.3
+    ky, kx = np.arange(-300, 300)[:, None], np.array([0, 3])[None, :]
+    got = st_noise_sd(ky, kx, (ny, nx), sigma, gamma)
+    ref = np.empty(got.shape)
+    for (i, j), _ in np.ndenumerate(ref):
+        nu2 = (ky[i, 0] / ny) ** 2 + (kx[0, j] / nx) ** 2
+        ref[i, j] = np.sqrt(np.sum(window(ny, nu2, gamma) ** 2)
+                            * np.sum(window(nx, nu2, gamma) ** 2) / (ny * nx))
+    np.testing.assert_array_equal(got, sigma * ref)
+    assert got[300, 0] == sigma / np.sqrt(ny * nx)  # nu = 0: the mean's single bin
+
+
 def test_noise_sigma_recovers_a_planted_level_under_signal():
     clean, noisy, sd = noisy_section((64, 96), 3, 0.0, MODEL)
     assert noise_sigma(noisy) == pytest.approx(sd, rel=0.1)

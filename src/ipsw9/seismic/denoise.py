@@ -45,7 +45,7 @@ from scipy import stats
 from ipsw9.io import Column, TableSchema
 from ipsw9.seismic.layers import local_peaks
 from ipsw9.seismic.peaks import PeakSet
-from ipsw9.seismic.stransform import stransform2d, voice_grid, window
+from ipsw9.seismic.stransform import _axis_window, stransform2d, voice_grid
 
 __all__ = [
     "DENOISE_METHODS",
@@ -122,12 +122,15 @@ def st_noise_sd(ky: np.ndarray, kx: np.ndarray, shape: Sequence[int], sigma: flo
     several bins)."""
     ny, nx = (int(v) for v in shape)
     ky, kx = np.broadcast_arrays(np.asarray(ky), np.asarray(kx))
-    out = np.empty(ky.shape)
-    for i, (a, b) in enumerate(zip(ky.ravel(), kx.ravel())):  # a few thousand short windows
-        nu2 = (a / ny) ** 2 + (b / nx) ** 2
-        out.flat[i] = np.sqrt(np.sum(window(ny, nu2, gamma) ** 2)
-                              * np.sum(window(nx, nu2, gamma) ** 2) / (ny * nx))
-    return sigma * out
+    nu2 = ((ky / ny) ** 2 + (kx / nx) ** 2).ravel()
+    out = np.empty(nu2.size)
+    step = max(1, (1 << 21) // max(ny, nx))  # voices per chunk: windows of ~16 MB
+    for v0 in range(0, nu2.size, step):  # every window of a chunk at once (was one per voice)
+        v = nu2[v0: v0 + step]
+        ey = np.sum(_axis_window(ny, v, gamma, np.float64) ** 2, axis=1)
+        ex = np.sum(_axis_window(nx, v, gamma, np.float64) ** 2, axis=1)
+        out[v0: v0 + step] = np.sqrt(ey * ex / (ny * nx))
+    return sigma * out.reshape(ky.shape)
 
 
 def _all_voices(shape: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:

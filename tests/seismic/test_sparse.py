@@ -99,15 +99,47 @@ def test_compiled_voice_reader_equals_the_numpy_one_bit_for_bit():
         np.testing.assert_array_equal(fast, ref)
 
 
-def test_band_limited_cube_on_disk_equals_the_voices_in_memory(tmp_path):
-    from ipsw9.seismic.sparse import BandLimitedVoices, band_limited_cube
+def test_coarse_voices_held_on_disk_read_as_in_memory_and_give_their_pages_back(tmp_path):
+    # Fields whose coarse voices exceed a job's memory keep them in an unlinked temporary file
+    # mapped into memory; each block's pages are given back after use.
+    from ipsw9.seismic.sparse import BandLimitedVoices
 
     rng = np.random.default_rng(5)
     img = np.cumsum(rng.standard_normal((40, 56)), axis=0)
     ky, kx = np.arange(-9, 10, 3), np.arange(0, 7, 3)
-    disk = band_limited_cube(img, tmp_path / "b.npy", ky, kx, 1.0, n_sd=5.0)
+    disk = BandLimitedVoices(img, ky, kx, 1.0, n_sd=5.0, workdir=tmp_path)
     mem = BandLimitedVoices(img, ky, kx, 1.0, n_sd=5.0)
-    assert disk.shape == mem.shape
-    np.testing.assert_allclose(disk.rows(5, 30), mem.rows(5, 30), rtol=1e-5,
-                               atol=1e-6 * float(mem.rows(0, 40).max()))
-    np.testing.assert_array_equal(disk.ky_cps, mem.ky_cps)
+    assert list(tmp_path.iterdir()) == []  # unlinked at once: nothing is left behind
+    for y0, y1 in ((0, 40), (5, 30), (39, 40)):
+        np.testing.assert_array_equal(disk.rows(y0, y1), mem.rows(y0, y1))
+    np.testing.assert_array_equal(disk.coarse_voice(2, 1), mem.coarse_voice(2, 1))
+    assert disk.nbytes == mem.nbytes
+    # 116 MB of coarse voices (768 x 768, the chapter's 41 x 9 voices), written and then read
+    # block by block in a fresh process: its peak RSS grows by at least a third of the
+    # voices less than with the voices in memory.
+    probe = """
+import resource, sys
+import numpy as np
+from ipsw9.seismic.sparse import BandLimitedVoices
+from ipsw9.seismic.stransform import voice_grid
+n = 768
+img = np.cumsum(np.random.default_rng(1).standard_normal((n, n)), axis=0)
+ky, kx = voice_grid((n, n), 0.25, 41, 0.1, 9)
+BandLimitedVoices(img[:8, :8], ky[:2], kx[:2], 1.0, n_sd=5.0).rows(0, 8)  # load the kernel
+before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+held = BandLimitedVoices(img, ky, kx, 1.0, n_sd=5.0, workdir=sys.argv[1])
+for y0 in range(0, n, 8):
+    held.rows(y0, y0 + 8)
+print(held.nbytes, (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) * 1024)
+"""
+    import subprocess
+    import sys
+
+    grown = {}
+    for where, code in (("disk", probe), ("memory", probe.replace(", workdir=sys.argv[1]", ""))):
+        run = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True,
+                             text=True, timeout=300)
+        assert run.returncode == 0, run.stderr[-2000:]
+        nbytes, grown[where] = map(int, run.stdout.split())
+    assert nbytes > 100e6 and grown["memory"] > nbytes, (nbytes, grown)
+    assert grown["disk"] < grown["memory"] - 0.35 * nbytes, (nbytes, grown)

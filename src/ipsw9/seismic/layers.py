@@ -119,26 +119,21 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
     """
     sur = phase_surrogate(np.asarray(image, dtype=float), surrogate_rng(seed, index))
     if voices == "band_limited":
-        from ipsw9.seismic.sparse import BandLimitedVoices, band_limited_cube, redundancy
+        from ipsw9.seismic.sparse import BandLimitedVoices, redundancy
 
         if n_sd is None:
             raise ValueError("band-limited surrogate voices need their n_sd")
         # The coarse voices in memory when they fit the budget (the job's declared memory
-        # adds it to a peak tile's); else the same amplitudes streamed to a temporary cube
-        # (large sections: 2048 x 2048).
+        # adds it to a peak tile's); else held in a temporary file under ``workdir`` and
+        # mapped block by block (large sections: 2048 x 2048), the same amplitudes.
         coarse_bytes = 8 * redundancy(sur.shape, ky, kx, gamma, n_sd=n_sd)["sparse_samples"]
-        if coarse_bytes <= memory_mb * 2**20:
-            bl = BandLimitedVoices(sur, ky, kx, gamma, n_sd=n_sd)
-            maps = _attribute_maps_of_cube(bl, method=method, sig=sig, memory_mb=memory_mb / 8,
-                                           derived_widths=derived_widths)
-            del bl
-        else:
-            with tempfile.TemporaryDirectory(dir=workdir, prefix="surrogate_") as d:
-                cube = band_limited_cube(sur, Path(d) / "cube.npy", ky, kx, gamma, n_sd=n_sd)
-                maps = _attribute_maps_of_cube(cube, method=method, sig=sig,
-                                               memory_mb=memory_mb / 8,
-                                               derived_widths=derived_widths)
-                del cube
+        on_disk = None
+        if coarse_bytes > memory_mb * 2**20:
+            on_disk = tempfile.gettempdir() if workdir is None else workdir
+        bl = BandLimitedVoices(sur, ky, kx, gamma, n_sd=n_sd, workdir=on_disk)
+        maps = _attribute_maps_of_cube(bl, method=method, sig=sig, memory_mb=memory_mb / 8,
+                                       derived_widths=derived_widths)
+        del bl
         return maps, trace_attributes(sur)
     if voices != "full":
         raise ValueError(f"voices must be 'full' or 'band_limited', got {voices!r}")

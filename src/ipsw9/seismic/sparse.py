@@ -29,8 +29,9 @@ import scipy.fft as sfft
 from ipsw9.io import atomic_path
 from ipsw9.seismic.stransform import window
 
-__all__ = ["BandLimitedVoices", "band_limited_cube", "band_limited_speed", "coarse_size", "dominant_comparison", "interpolate_voice",
-           "interpolation_matrix", "redundancy", "sparse_stransform2d", "write_sparse_tile"]
+__all__ = ["BandLimitedVoices", "band_limited_speed", "coarse_size", "dominant_comparison",
+           "interpolate_voice", "interpolation_matrix", "redundancy", "sparse_stransform2d",
+           "write_sparse_tile"]
 
 
 def coarse_size(n: int, nu: float, gamma: float = 1.0, n_sd: float = 5.0) -> int:
@@ -246,7 +247,7 @@ class BandLimitedVoices:
     """
 
     def __init__(self, image: np.ndarray, ky: Sequence[int], kx: Sequence[int], gamma: float,
-                 *, n_sd: float) -> None:
+                 *, n_sd: float, workdir: str | os.PathLike[str] | None = None) -> None:
         img = np.asarray(image, dtype=float)
         self.image_shape = img.shape
         ny, nx = img.shape
@@ -267,8 +268,13 @@ class BandLimitedVoices:
         self._offset = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
         self._height = np.array([m for m, _ in shapes], dtype=np.int64)
         self._width = np.array([n for _, n in shapes], dtype=np.int64)
-        self._re = np.empty(int(sizes.sum()), np.float32)
-        self._im = np.empty(int(sizes.sum()), np.float32)
+        # With ``workdir`` (fields whose coarse voices exceed the job's memory) the two buffers
+        # are unlinked temporary files mapped into memory whose pages are given back as the
+        # blocks move down the image (:meth:`_release`): memory of a band of rows, not of
+        # every coarse voice.
+        self._maps: list[Any] = []
+        self._rows_read = 0
+        self._re, self._im = (self._buffer(int(sizes.sum()), workdir) for _ in range(2))
         v = 0
         for a in self.ky_index:
             for b in self.kx_index:
@@ -276,12 +282,43 @@ class BandLimitedVoices:
                 o = self._offset[v]
                 self._re[o:o + c.size] = c.real.ravel()
                 self._im[o:o + c.size] = c.imag.ravel()
+                self._release(o, o + c.size)  # written: on to the file, out of memory
                 v += 1
         ty = [_taps(ny, m) for m, _ in shapes]
         tx = [_taps(nx, n) for _, n in shapes]
         nv = len(shapes)
         self._ytaps = tuple(np.array([t[k] for t in ty]).reshape(nv, ny) for k in range(3))
         self._xtaps = tuple(np.array([t[k] for t in tx]).reshape(nv, nx) for k in range(3))
+
+    def _buffer(self, n: int, workdir: str | os.PathLike[str] | None) -> np.ndarray:
+        if workdir is None:
+            return np.empty(n, np.float32)
+        import mmap
+        import tempfile
+
+        fd, name = tempfile.mkstemp(dir=workdir, prefix="coarse_voices_", suffix=".f32")
+        try:
+            os.ftruncate(fd, max(1, 4 * n))
+            m = mmap.mmap(fd, max(1, 4 * n))
+            # A block reads a few coarse rows of every voice: no read-ahead, no fault-around
+            # (the kernel maps 64 KB around each fault otherwise: most of the file per block).
+            m.madvise(mmap.MADV_RANDOM)
+        finally:
+            os.close(fd)
+            os.unlink(name)  # the mapping keeps the file: nothing is left behind, even if killed
+        self._maps.append(m)
+        return np.frombuffer(m, np.float32, count=n)
+
+    def _release(self, lo: int = 0, hi: int | None = None) -> None:
+        """Give the mapped buffers' pages of samples ``[lo, hi)`` back to the file (all of them
+        by default): out of the process's memory, still in the file; a no-op in memory."""
+        import mmap
+
+        start = (4 * lo) // mmap.PAGESIZE * mmap.PAGESIZE
+        for m in self._maps:
+            stop = len(m) if hi is None else min(len(m), 4 * hi)
+            if stop > start:
+                m.madvise(mmap.MADV_DONTNEED, start, stop - start)
 
     def coarse_voice(self, i: int, j: int) -> np.ndarray:
         """Voice ``(ky[i], kx[j])`` on its coarse grid, complex64 ``(My, Mx)``."""
@@ -312,8 +349,14 @@ class BandLimitedVoices:
         if _rows_compiled is not None:  # both passes of every voice in one compiled call
             _rows_compiled(self._re, self._im, self._offset, self._width, *self._ytaps,
                            *self._xtaps, y0, y1, block.reshape(nky * nkx, r, nx))
-            return block
-        return self._rows_numpy(y0, y1, block)
+        else:
+            self._rows_numpy(y0, y1, block)
+        if self._maps:  # pages given back every 1/16 of the image: ~1/16 of the voices held
+            self._rows_read += r
+            if self._rows_read * 16 >= self.image_shape[0]:
+                self._release()
+                self._rows_read = 0
+        return block
 
     def _rows_numpy(self, y0: int, y1: int, block: np.ndarray) -> np.ndarray:
         """:meth:`rows` voice by voice, the y pass in numpy (the reference of the compiled
@@ -396,30 +439,3 @@ except ImportError:  # pragma: no cover
     _columns_abs = _columns_abs_numpy
     _rows_compiled = None
 
-
-def band_limited_cube(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int],
-                      kx: Sequence[int], gamma: float, *, n_sd: float):
-    """The band-limited voices interpolated to the full grid and streamed to a float32 ``.npy``
-    at ``path`` voice by voice (memory ``O(Ny Nx)``), returned as an
-    :class:`~ipsw9.seismic.stransform.STCube` over that file: the same amplitudes as
-    :class:`BandLimitedVoices`, for fields whose coarse voices do not fit in memory."""
-    from ipsw9.seismic.stransform import STCube
-
-    img = np.asarray(image, dtype=float)
-    ny, nx = img.shape
-    ky, kx = np.asarray(ky, dtype=np.int64), np.asarray(kx, dtype=np.int64)
-    spec = sfft.fft2(img)
-    path = Path(path)
-    mm = np.lib.format.open_memmap(path, mode="w+", dtype=np.float32,
-                                   shape=(ky.size, kx.size, ny, nx))
-    offset = mm.offset
-    del mm  # header on disk; voices go in by positioned writes (not in RSS)
-    with open(path, "r+b") as fh:
-        for i, a in enumerate(ky):
-            for j, b in enumerate(kx):  # one voice at a time
-                amp = np.ascontiguousarray(interpolate_voice(
-                    _coarse_voice(spec, int(a), int(b), gamma, n_sd), (ny, nx)), np.float32)
-                os.pwrite(fh.fileno(), memoryview(amp).cast("B"),
-                          offset + 4 * ny * nx * (i * kx.size + j))
-    return STCube(meta={"gamma": gamma, "n_sd": n_sd}, amps=[np.load(path, mmap_mode="r")],
-                  phases=None, ky_cps=ky / ny, kx_cps=kx / nx)

@@ -22,6 +22,21 @@ def snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.Compl
     return proc
 
 
+def pytest_configure(config):
+    """``pytest`` alone runs the fast suite (the house's 10-minute goal); ``pytest -m slow``
+    runs the end-to-end workflow tests, and CI runs both.  Tests named on the command line (a
+    file, a node id) run whatever their marks, and ``-m`` chooses as usual."""
+    if not config.option.markexpr and config.args_source == pytest.Config.ArgsSource.TESTPATHS:
+        config.option.markexpr = "not slow"
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(config, items):
+    # A test that needs the session's pipeline run (``test_run``, ~2 minutes) is end to end.
+    for item in items:
+        if "test_run" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.slow)
+
 
 @pytest.fixture(scope="session")
 def test_run(tmp_path_factory) -> Path:

@@ -23,9 +23,10 @@ def snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.Compl
 
 
 def pytest_configure(config):
-    """``pytest`` alone runs the fast suite (the house's 10-minute goal); ``pytest -m slow``
-    runs the end-to-end workflow tests, and CI runs both.  Tests named on the command line (a
-    file, a node id) run whatever their marks, and ``-m`` chooses as usual."""
+    """``pytest`` alone (from the repository's root) runs the fast suite, the house's 10-minute
+    goal; ``pytest -m slow`` runs the end-to-end workflow tests, and CI runs both.  Tests
+    chosen by a path (a folder, a file, a node id) run whatever their marks, and ``-m``
+    chooses as usual."""
     if not config.option.markexpr and config.args_source == pytest.Config.ArgsSource.TESTPATHS:
         config.option.markexpr = "not slow"
 

@@ -25,12 +25,15 @@ with contextlib.redirect_stdout(io.StringIO()):
 print(json.dumps(sorted(sys.modules)))
 """
 
-# Jobs that read, gather or write tables and fit nothing.
+# Jobs that read, gather or write tables and fit nothing (a library a job's function needs
+# when it runs, such as scipy.signal for real Poseidon logs in reservoir/prepare.py, is
+# imported by that function).
 LIGHT_JOBS = {
     "equity/claims.py": ESTIMATORS,
     "seismic/summary.py": ("sklearn",),
     "reservoir/prepare.py": ("sklearn", "scipy.signal"),
     "reservoir/collect.py": ("sklearn", "scipy.signal", "scipy.stats"),
+    "reservoir/summary.py": ("sklearn", "scipy.signal"),
     "reservoir/figures.py": ("sklearn", "scipy.signal", "scipy.stats"),
 }
 

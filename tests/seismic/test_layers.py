@@ -166,17 +166,30 @@ def test_attributes_from_the_table_equal_attribute_maps(tmp_path):
         peak_attributes_from_table(tmp_path / "q.parquet", (ny, nx))
 
 
-def test_band_limited_surrogates_on_disk_equal_those_in_memory(tmp_path):
-    # Over the budget the coarse voices go to a temporary cube: same attributes.
+def test_band_limited_surrogates_on_disk_equal_those_in_memory(tmp_path, monkeypatch):
+    # Over the budget the coarse voices go to a temporary file under workdir (mapped, deleted
+    # at once): the same attributes, bit for bit.
+    from ipsw9.seismic.sparse import BandLimitedVoices
+
+    held = []
+    buffer = BandLimitedVoices._buffer
+
+    def spy(self, n, workdir):
+        held.append(workdir)
+        return buffer(self, n, workdir)
+
+    monkeypatch.setattr(BandLimitedVoices, "_buffer", spy)
     rng = np.random.default_rng(6)
     img = np.cumsum(rng.standard_normal((40, 48)), axis=0)
     ky, kx = np.arange(-10, 11, 2), np.arange(0, 7, 2)
     kw = {"gamma": 1.0, "method": "subtraction", "sig": 1.5, "voices": "band_limited",
           "n_sd": 5.0, "workdir": tmp_path}
     mem = surrogate_attributes(img, ky, kx, 3, 1, memory_mb=64, **kw)
+    assert held == [None, None]
     disk = surrogate_attributes(img, ky, kx, 3, 1, memory_mb=0.01, **kw)
+    assert held[2:] == [tmp_path, tmp_path]
     for a, b in zip(mem, disk):
-        np.testing.assert_allclose(a, b, rtol=1e-5, atol=1e-6)
+        np.testing.assert_array_equal(a, b)
     assert not list(tmp_path.iterdir())
 
 

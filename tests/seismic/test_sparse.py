@@ -101,7 +101,7 @@ def test_compiled_voice_reader_equals_the_numpy_one_bit_for_bit():
 
 def test_coarse_voices_held_on_disk_read_as_in_memory_and_give_their_pages_back(tmp_path):
     # Fields whose coarse voices exceed a job's memory keep them in an unlinked temporary file
-    # mapped into memory; each block's pages are given back after use.
+    # mapped into memory; the pages are given back every 1/16 of the image.
     from ipsw9.seismic.sparse import BandLimitedVoices
 
     rng = np.random.default_rng(5)

@@ -8,8 +8,8 @@ from ipsw9.equity.metrics import METRICS
 from ipsw9.io import Column, TableSchema
 
 __all__ = [
-    "FACTOR_MONITOR", "METRICS_TABLE", "PBO_TABLE", "RETURNS", "ROLLING_SELECTION", "SLICES", "TRUTH",
-    "WALK_FORWARD", "WEIGHTS", "split_rows",
+    "FACTOR_MONITOR", "METRICS_TABLE", "MODELS", "PBO_TABLE", "RETURNS", "ROLLING_SELECTION",
+    "SLICES", "TRUTH", "WALK_FORWARD", "WEIGHTS", "split_rows",
 ]
 
 #: The rankers of :mod:`ipsw9.equity.models`, by name.  Declared with the schemas (which allow

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from ipsw9.reservoir.evaluation import METHODS
+from ipsw9.reservoir.tables import METHODS
 
 
 def _mean_ci(v: np.ndarray, alpha: float = 0.05) -> dict[str, float]:

@@ -111,7 +111,9 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
       written, and the voices cost a tenth of the transform's FFTs.  The amplitudes differ
       from the transform's by the interpolation (a few per cent at the voices' edges); the
       layer test's null made this way agrees with the full one (tests/seismic/test_layers.py
-      and benchmarks/seismic_chapter.py compare them on F3).
+      and benchmarks/seismic_chapter.py compare them on F3).  Coarse voices larger than
+      ``memory_mb`` are held in a deleted temporary file under ``workdir`` (default: the
+      system's temporary folder) and mapped block by block, with the same result.
 
     ``derived_widths`` (Gaussian subtraction): the narrow and wide widths' Gaussians derived
     from the middle ones' (:func:`~ipsw9.seismic.peaks_fast.gaussian_subtraction_fast`); the

@@ -244,6 +244,9 @@ class BandLimitedVoices:
     :class:`~ipsw9.seismic.stransform.STCube` (``shape``, ``rows``, ``ky_cps``, ``kx_cps``,
     ``meta["gamma"]``), so the peaks of a field are picked without its cube ever being written:
     the layer test's surrogates (:func:`~ipsw9.seismic.layers.surrogate_attributes`).
+    With ``workdir`` the coarse voices are held in a deleted temporary file there, mapped into
+    memory and given back to the file as the blocks move down the image (fields whose coarse
+    voices exceed a job's memory: 790 MB at 2048 x 2048 with 41 x 9 voices); the same bits.
     """
 
     def __init__(self, image: np.ndarray, ky: Sequence[int], kx: Sequence[int], gamma: float,
@@ -298,10 +301,11 @@ class BandLimitedVoices:
 
         fd, name = tempfile.mkstemp(dir=workdir, prefix="coarse_voices_", suffix=".f32")
         try:
-            os.ftruncate(fd, max(1, 4 * n))
+            # Allocated now: a full disk is an OSError here, not a SIGBUS when a page is written.
+            os.posix_fallocate(fd, 0, max(1, 4 * n))
             m = mmap.mmap(fd, max(1, 4 * n))
-            # A block reads a few coarse rows of every voice: no read-ahead, no fault-around
-            # (the kernel maps 64 KB around each fault otherwise: most of the file per block).
+            # A block reads a few coarse rows of every voice: fewer pages mapped around each
+            # fault (one pass over a 768 x 768 field's 116 MB of voices: 87 -> 57 MB resident).
             m.madvise(mmap.MADV_RANDOM)
         finally:
             os.close(fd)
@@ -311,7 +315,8 @@ class BandLimitedVoices:
 
     def _release(self, lo: int = 0, hi: int | None = None) -> None:
         """Give the mapped buffers' pages of samples ``[lo, hi)`` back to the file (all of them
-        by default): out of the process's memory, still in the file; a no-op in memory."""
+        by default): out of the process's memory, still in the file (a shared mapping keeps
+        its data); a no-op in memory.  ``madvise`` is Linux's and the BSDs'."""
         import mmap
 
         start = (4 * lo) // mmap.PAGESIZE * mmap.PAGESIZE

@@ -132,8 +132,9 @@ def _voice_batches(image: np.ndarray, kyv: np.ndarray, kxv: np.ndarray, gamma: f
     non-zero rows (or ``Q`` columns, whichever is fewer), the second over the full image.  That
     is at most one full ``ifft2`` per voice and much less for the low voices; the result equals
     the definition to the working precision (the dropped terms are below its rounding).
-    The shifted spectrum ``H[(p+ky) mod Ny, (q+kx) mod Nx]`` is a gather from the spectrum
-    tiled 2x2 restricted to the block.  The yielded array is a work buffer, overwritten by the
+    The shifted spectrum ``H[(p+ky) mod Ny, (q+kx) mod Nx]`` is a gather from the spectrum at
+    the block's indices modulo the image's size (the same values as a gather from the spectrum
+    tiled 2x2, without its three extra copies: 100 MB at 2048 x 2048 in single precision).  The yielded array is a work buffer, overwritten by the
     next batch: consumers copy (or reduce) it before asking for more.
     """
     if gamma <= 0:
@@ -143,7 +144,6 @@ def _voice_batches(image: np.ndarray, kyv: np.ndarray, kxv: np.ndarray, gamma: f
     rdt = np.float32 if cdt is np.complex64 else np.float64
     tiny = 1e-3 * np.finfo(rdt).eps
     spec = sfft.fft2(image.astype(rdt, copy=False), workers=workers).astype(cdt, copy=False)
-    tiled = np.tile(spec, (2, 2))
     nu2 = (kyv / ny) ** 2 + (kxv / nx) ** 2
     gy = _axis_window(ny, nu2, gamma, rdt)
     gx = _axis_window(nx, nu2, gamma, rdt)
@@ -154,7 +154,7 @@ def _voice_batches(image: np.ndarray, kyv: np.ndarray, kxv: np.ndarray, gamma: f
         for j, v in enumerate(range(start, stop)):  # loop over voices, each a whole image
             rsel = np.flatnonzero(gy[v] > tiny)
             csel = np.flatnonzero(gx[v] > tiny)
-            blk = tiled[np.ix_(oy[v] + rsel, ox[v] + csel)]
+            blk = spec[np.ix_((oy[v] + rsel) % ny, (ox[v] + csel) % nx)]
             blk *= gy[v][rsel][:, None]
             blk *= gx[v][csel][None, :]
             full = out[j]
@@ -326,13 +326,13 @@ def _batch_size(shape: tuple[int, int], precision: str, phase: bool, memory_mb: 
     """Voices per batch so that this process stays within ``memory_mb`` (RSS, whole process).
 
     Per voice in a batch: the complex work array, the IFFT output and the float32 amplitude
-    (and phase); fixed: the spectrum tiled 2x2.  The process's current RSS counts against the
-    budget too, so the budget is what ``ru_maxrss`` will show.
+    (and phase); fixed: the spectrum, the image and the FFT's temporaries.  The process's
+    current RSS counts against the budget too, so the budget is what ``ru_maxrss`` will show.
     """
     ny, nx = shape
     c = 8 if precision == "single" else 16
     per_voice = ny * nx * (2 * c + 4 + (4 if phase else 0))
-    fixed = ny * nx * (4 * c + 8 + 2 * c)  # tiled spectrum, image, FFT temporaries
+    fixed = ny * nx * (c + 8 + 2 * c)  # spectrum, image, FFT temporaries
     avail = memory_mb * 2**20 - _rss_bytes() - fixed
     # The budget is a ceiling, not a target: beyond a few MiB of voices a batch gains nothing
     # and every fresh page of a larger buffer costs a first-touch fault (measured: more than

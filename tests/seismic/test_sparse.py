@@ -117,20 +117,27 @@ def test_coarse_voices_held_on_disk_read_as_in_memory_and_give_their_pages_back(
     # 116 MB of coarse voices (768 x 768, the chapter's 41 x 9 voices), written and then read
     # block by block in a fresh process: its peak RSS grows by at least a third of the
     # voices less than with the voices in memory.
+    # The peak is reset after the kernel is loaded (compiling it, in a fresh clone, peaks
+    # higher than what is measured): /proc/self/clear_refs, then VmHWM.
     probe = """
-import resource, sys
+import sys
 import numpy as np
 from ipsw9.seismic.sparse import BandLimitedVoices
 from ipsw9.seismic.stransform import voice_grid
+def peak():
+    with open("/proc/self/status") as f:
+        return next(int(v.split()[1]) for v in f if v.startswith("VmHWM:")) * 1024
 n = 768
 img = np.cumsum(np.random.default_rng(1).standard_normal((n, n)), axis=0)
 ky, kx = voice_grid((n, n), 0.25, 41, 0.1, 9)
 BandLimitedVoices(img[:8, :8], ky[:2], kx[:2], 1.0, n_sd=5.0).rows(0, 8)  # load the kernel
-before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+with open("/proc/self/clear_refs", "w") as f:
+    f.write("5")
+before = peak()
 held = BandLimitedVoices(img, ky, kx, 1.0, n_sd=5.0, workdir=sys.argv[1])
 for y0 in range(0, n, 8):
     held.rows(y0, y0 + 8)
-print(held.nbytes, (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) * 1024)
+print(held.nbytes, peak() - before)
 """
     import subprocess
     import sys

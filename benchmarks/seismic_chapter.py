@@ -18,6 +18,29 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
+Second round of 2026-12-23 (what changed: large fields' surrogates and the transform's
+memory; jobs' imports):
+
+* synthetic 2048 x 2048, one job at a time, old and new code side by side (two runs each,
+  alternating): a surrogate whose coarse voices (790 MB) exceed memory_mb now keeps them in a
+  deleted temporary file mapped into memory, given back to the file every 1/16 of the image
+  (``BandLimitedVoices(workdir=...)``), instead of writing a 6.2 GB band-limited cube and
+  picking from it: 49.4-56.4 -> 35.6-38.0 CPU s, peak RSS 673-731 -> 663 MB, the six maps
+  bit for bit the same.  A transform tile gathers each voice's block from the spectrum at
+  indices modulo the image's size instead of from the spectrum tiled 2 x 2: peak RSS 385 ->
+  254 MB (within memory_mb 256), the same bytes, the same CPU time (7.0-7.1 s).  The chapter
+  was not rerun end to end at this size.
+* F3, whole inline 362, final code (its only changes on this path: the summary job no longer
+  imports scikit-learn, 1.5 -> 0.6 s to start; the transform's gather): transform 6.6 CPU s
+  (9.5 in the first round's run B, the same transform code: the machine, not the code);
+  peaks 9.6 s = 1.47x (tiles 7.7, gather 2.0; the 1.5x goal met in this run); 19 surrogates
+  56.4 s = 8.6x; chapter without issue 16's experiments 114.5 CPU s = 17.4x (143.8 s = 15.1x
+  in run B: the absolute seconds fell by a fifth, the transform's by 30%).  Peak RSS:
+  transform tiles 91 MB (106), peak 175, sparse 185, surrogate tiles 346 (the only tile jobs
+  over memory_mb 256); every job within its declared mem_mb.  The 12x goal stays out of
+  reach for the reasons below: the pick of each surrogate is scalar code, and ~25 jobs each
+  pay 0.2-1.1 CPU s of interpreter and imports against a transform of ~1.6 CPU s a tile.
+
 Round of 2026-12-23 (2 shared cores; CPU seconds of the same unchanged code moved by 25%
 between runs of the same day, so only ratios within one run are compared):
 

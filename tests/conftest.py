@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -64,6 +65,36 @@ def run_script():
     process (argv items may be paths) and return its exit code."""
     def run(script: str, *argv) -> int:
         return script_main(script)([str(a) for a in argv])
+    return run
+
+
+_IMPORTS_PROBE = """\
+import contextlib, io, json, runpy, sys
+sys.argv = sys.argv[1:]
+with contextlib.redirect_stdout(io.StringIO()):  # a script's own output (--help's text)
+    try:
+        runpy.run_path(sys.argv[0], run_name="__main__")
+    except SystemExit as e:
+        assert not e.code, e.code
+print(json.dumps(sorted(sys.modules)))
+"""
+
+
+@pytest.fixture(scope="session")
+def script_imports():
+    """``script_imports("seismic/peaks_tile.py", *argv) -> set``: run ``scripts/<script>``
+    with ``argv`` (``"--help"``: its imports only) in a fresh process, as a job runs, and
+    return the modules it loaded.  A failing script fails the test with its stderr."""
+    import os
+
+    def run(script: str, *argv) -> set[str]:
+        proc = subprocess.run(
+            [sys.executable, "-c", _IMPORTS_PROBE, str(ROOT / "scripts" / script),
+             *map(str, argv)], capture_output=True, text=True, timeout=300,
+            env={**os.environ, "PYTHONPATH": str(ROOT / "src")})
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        return set(json.loads(proc.stdout.splitlines()[-1]))
+
     return run
 
 

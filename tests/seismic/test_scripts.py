@@ -287,35 +287,18 @@ def test_peaks_step_equals_the_library_and_the_null_uses_the_picked_method(chapt
 # What a process that loaded pandas holds before it does anything: pandas and the pyarrow it
 # loads (~110 MB), nearly half of seismic.transform.memory_mb's default 256 MB.
 TABLE_MODULES = ("pandas", "pyarrow")
-PROBE = """\
-import json, runpy, sys
-sys.argv = sys.argv[1:]
-try:
-    runpy.run_path(sys.argv[0], run_name="__main__")
-except SystemExit as e:
-    assert not e.code, e.code
-print(json.dumps([m for m in {mods!r} if m in sys.modules]))
-"""
 
 
-def test_tile_jobs_load_no_table_library_and_write_the_same_bytes(chapter_dir, tmp_path):
+def test_tile_jobs_load_no_table_library_and_write_the_same_bytes(chapter_dir, tmp_path,
+                                                                  script_imports):
     """Issue 15: the scatter jobs (transform, peaks, surrogates, band-limited voices) never read
     or write a table, so a fresh process of each imports neither pandas nor pyarrow (their
     peak RSS stays within memory_mb) and writes the same bytes as the chapter's run."""
-    import subprocess
-    import sys
-
     d, p = chapter_dir, _params()
-    env = {**__import__("os").environ, "PYTHONPATH": str(ROOT / "src")}
     chapters = _tile_steps(d, p, 1)
     for name, (params, inputs, outputs) in _tile_steps(d, p, 1, out=tmp_path).items():
-        run = subprocess.run(
-            [sys.executable, "-c", PROBE.format(mods=TABLE_MODULES),
-             str(ROOT / "scripts" / "seismic" / f"{name}.py"),
-             *_argv(params, **inputs, **outputs)], capture_output=True, text=True, env=env,
-            timeout=300)
-        assert run.returncode == 0, run.stderr[-2000:]
-        assert json.loads(run.stdout.splitlines()[-1]) == [], f"{name} loaded a table library"
+        loaded = script_imports(f"seismic/{name}.py", *_argv(params, **inputs, **outputs))
+        assert not loaded & set(TABLE_MODULES), f"{name} loaded a table library"
         # The arrays are the job's result; its JSON sides name their own paths.
         arrays = [k for k, v in outputs.items() if v.suffix == ".npy"]
         assert arrays, name

@@ -20,6 +20,7 @@ from ipsw9.seismic.denoise import (
     peak_weights,
     snr_db,
     st_inverse,
+    st_masked_inverse,
     st_noise_sd,
     wavelet_soft,
 )
@@ -158,3 +159,57 @@ def test_experiment_rejects_shared_seeds_and_writes_its_table():
     assert set(chosen) == set(grids) and len(df) == 4
     assert (df["gain_db_ci_low"] <= df["gain_db"]).all()
     assert (df["gain_db"] <= df["gain_db_ci_high"]).all()
+
+
+@pytest.mark.parametrize("method, grid", [
+    ("st_threshold", {"lambda": [0.5, 1.5, 3.0]}),
+    ("st_peaks", {"lambda": [2.0, 4.0], "width": [1.5, 2.5]}),
+])
+def test_st_denoisers_of_a_stack_of_tiles_are_each_tile_alone(method, grid):
+    # denoise_tiled hands the S-transform denoisers a stack of tiles: every setting of every
+    # tile must be what the tile gives alone, bit for bit (the settings axis first).
+    tiles = np.stack([noisy_section((16, 24), s, 0.0, MODEL)[1] for s in (3, 4, 5)])
+    v = {"ky_max": 0.25, "n_ky": 9, "kx_max": 0.1, "n_kx": 3}
+    out, settings = denoise_variants(method, tiles, 1.0, grid, voices=v, n_peaks=2)
+    assert out.shape == (len(settings), 3, 16, 24)
+    for i, t in enumerate(tiles):
+        alone, same = denoise_variants(method, t, 1.0, grid, voices=v, n_peaks=2)
+        assert same == settings
+        assert np.array_equal(out[:, i], alone)
+
+
+def test_masked_inverse_of_a_stack_keeps_each_images_sums():
+    imgs = np.random.default_rng(8).standard_normal((4, 12, 10))
+    # the unweighted inverse returns each image, and a weighting by the image's index scales it
+    back = st_masked_inverse(imgs, lambda a, b, s: s.sum(axis=(-2, -1))[None])[0]
+    assert np.abs(back - imgs).max() < 1e-12
+    scaled = st_masked_inverse(imgs, lambda a, b, s: (
+        s * np.arange(1, 5)[:, None, None]).sum(axis=(-2, -1))[None])[0]
+    assert np.abs(scaled - imgs * np.arange(1, 5)[:, None, None]).max() < 1e-11
+    with pytest.raises(ValueError, match="one image"):
+        denoise_variants("fk_threshold", imgs, 1.0, {"lambda": [1.0]})
+
+
+def test_tiled_blend_by_stacks_equals_tile_by_tile_blending():
+    # an independent per-tile loop (sin^2 weights at half overlap, reflection padding) against
+    # the stacked blend, for a tile-dependent fn and several stack sizes
+    h = np.random.default_rng(5).standard_normal((37, 53))
+    tile, hop = 16, 8
+
+    def fn(t):  # each tile scaled by its own mean and shifted: order matters
+        return t * t.mean(axis=(-2, -1), keepdims=True) + t.std(axis=(-2, -1), keepdims=True)
+
+    pad = np.pad(h, ((hop, (-(37 + hop)) % hop + hop), (hop, (-(53 + hop)) % hop + hop)),
+                 mode="reflect")
+    w1 = np.sin(np.pi * (np.arange(tile) + 0.5) / tile) ** 2
+    acc, norm = np.zeros_like(pad), np.zeros_like(pad)
+    for y0 in range(0, pad.shape[0] - tile + 1, hop):
+        for x0 in range(0, pad.shape[1] - tile + 1, hop):
+            acc[y0:y0 + tile, x0:x0 + tile] += np.outer(w1, w1) * fn(
+                pad[y0:y0 + tile, x0:x0 + tile])
+            norm[y0:y0 + tile, x0:x0 + tile] += np.outer(w1, w1)
+    ref = (acc / norm)[hop:hop + 37, hop:hop + 53]
+    for batch in (1, 5, 1000):
+        assert np.array_equal(denoise_tiled(h, fn, tile, batch=batch), ref)
+    with pytest.raises(ValueError, match="batch"):
+        denoise_tiled(h, fn, tile, batch=0)

@@ -308,3 +308,19 @@ def test_layer_test_null_with_derived_widths_is_the_exact_kernels(image, layer_t
     np.testing.assert_array_equal(c1["pvalue"], c0["pvalue"])
     np.testing.assert_allclose(c1["z"], c0["z"], rtol=1e-6, atol=1e-6)
     assert exact.boundaries.any()  # the test has boundaries to agree on
+
+
+def test_local_peaks_of_a_stack_are_each_images_alone():
+    # the denoisers pick the peaks of a stack of tiles at once: pixels in (tile, y, x) order
+    rng = np.random.default_rng(7)
+    x = np.arange(24)
+    tiles = np.stack([np.cos(2 * np.pi * (0.1 * i * x[:, None] / 24 + 0.15 * x[None, :]))
+                      + 0.3 * rng.standard_normal((24, 24)) for i in range(1, 4)])
+    ky, kx = np.arange(-6, 7), np.arange(0, 4)
+    stacked = local_peaks(tiles, ky, kx, n_peaks=2)
+    assert stacked.ky.shape == (3 * 24 * 24, 2)
+    for i, t in enumerate(tiles):
+        alone = local_peaks(t, ky, kx, n_peaks=2)
+        sl = slice(i * 576, (i + 1) * 576)
+        for f in ("ky", "kx", "amplitude", "sigma", "energy_fraction"):
+            assert np.array_equal(getattr(stacked, f)[sl], getattr(alone, f)), f

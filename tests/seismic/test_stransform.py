@@ -17,6 +17,7 @@ from ipsw9.seismic.stransform import (
     stransform2d,
     stransform2d_reference,
     stransform2d_spatial,
+    stransform_stack,
     voice_grid,
     write_cube,
     write_tile_index,
@@ -166,3 +167,21 @@ def test_cube_writer_rejects_negative_kx_and_leaves_nothing(tmp_path):
     with pytest.raises(ValueError, match="non-finite"):
         write_cube(np.full((8, 8), np.inf), tmp_path / "c.npy", [1], [1])
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("precision", ["double", "single"])
+def test_stack_transform_is_each_image_alone_bit_for_bit(precision):
+    # A stack of equal images (the denoisers' tiles) by one call per voice: the same operations
+    # on each image as stransform2d of it alone, with two leading axes to check their order.
+    imgs = RNG.standard_normal((2, 3, 20, 28))
+    ky, kx = [-7, -1, 0, 4, 9], [0, 3, 14]
+    st = stransform_stack(imgs, ky, kx, 1.3, precision=precision)
+    assert st.shape == (5, 3, 2, 3, 20, 28)
+    for a in range(2):
+        for b in range(3):
+            alone = stransform2d(imgs[a, b], ky, kx, 1.3, precision=precision)
+            assert np.array_equal(st[:, :, a, b], alone)
+    # and the definition itself (independent of the pruned FFTs), on one image of the stack
+    ref = stransform2d_reference(imgs[1, 2], ky, kx, 1.3)
+    tol = 1e-12 if precision == "double" else 1e-5
+    assert np.abs(st[:, :, 1, 2] - ref).max() < tol * np.abs(ref).max()

@@ -45,7 +45,7 @@ from scipy import stats
 from ipsw9.io import Column, TableSchema
 from ipsw9.seismic.layers import local_peaks
 from ipsw9.seismic.peaks import PeakSet
-from ipsw9.seismic.stransform import _axis_window, stransform2d, voice_grid
+from ipsw9.seismic.stransform import _axis_window, stransform_stack, voice_grid
 
 __all__ = [
     "DENOISE_METHODS",
@@ -163,19 +163,25 @@ def st_masked_inverse(image: np.ndarray, reduce: Callable[[int, np.ndarray, np.n
     ``(nkx, Ny, Nx)`` (complex) and returns ``(V, nkx)``: for each weighting ``v`` the sum over
     pixels of the weighted (or thresholded: it may be nonlinear in ``S``) row.  Voices default to
     every DFT index (:func:`_all_voices`).  Returns ``(V, Ny, Nx)`` images.
+
+    ``image`` may be a stack ``(..., Ny, Nx)`` of equal images (the tiles of
+    :func:`denoise_tiled`), all transformed at once by
+    :func:`~ipsw9.seismic.stransform.stransform_stack`: ``S_row`` is then ``(nkx, ..., Ny, Nx)``,
+    ``reduce`` returns ``(V, nkx, ...)`` (each image's own sums) and the result is
+    ``(V, ..., Ny, Nx)``, each image's the same as alone.
     """
     img = np.asarray(image, dtype=float)
-    ny, nx = img.shape
-    aky, akx = _all_voices(img.shape)
+    *lead, ny, nx = img.shape
+    aky, akx = _all_voices((ny, nx))
     ky = aky if ky is None else np.asarray(ky, dtype=np.int64)
     kx = akx if kx is None else np.asarray(kx, dtype=np.int64)
     half = None
     for i, a in enumerate(ky):  # one row of voices at a time: the cube is never held
-        s = stransform2d(img, [int(a)], kx, gamma, workers=workers)[0]
-        row = np.asarray(reduce(int(a), kx, s))  # (V, nkx): sum over pixels = the inverse
+        s = stransform_stack(img, [int(a)], kx, gamma, workers=workers)[0]
+        row = np.asarray(reduce(int(a), kx, s))  # (V, nkx, ...): sum over pixels = the inverse
         if half is None:
-            half = np.zeros((row.shape[0], ky.size, kx.size), dtype=complex)
-        half[:, i] = row
+            half = np.zeros((row.shape[0], *lead, ky.size, kx.size), dtype=complex)
+        half[..., i, :] = np.moveaxis(row, 1, -1)
     return _hermitian_image(half, ky, kx, ny, nx)
 
 
@@ -303,33 +309,37 @@ def denoise_variants(method: str, image: np.ndarray, sigma: float,
     """
     img = np.asarray(image, dtype=float)
     lams = [float(v) for v in grid["lambda"]]
+    if img.ndim != 2 and method in BASELINES:
+        raise ValueError(f"{method} denoises one image (Ny, Nx), got a stack {img.shape}")
     if method == "fk_threshold":
         return fk_threshold(img, sigma, lams), [{"lambda": v} for v in lams]
     if method == "wavelet_soft":
         return wavelet_soft(img, sigma, lams), [{"lambda": v} for v in lams]
     if method == "curvelet_threshold":
         return curvelet_threshold(img, sigma, lams), [{"lambda": v} for v in lams]
-    ny, nx = img.shape
-    aky, akx = _all_voices(img.shape)
+    *lead, ny, nx = img.shape  # the S-transform denoisers also take a stack of equal tiles
+    aky, akx = _all_voices((ny, nx))
     if method == "st_threshold":
-        lam = np.asarray(lams, dtype=np.float32)[:, None, None, None]
+        lam = np.asarray(lams, dtype=np.float32)
 
         def soft(a: int, kx: np.ndarray, s: np.ndarray) -> np.ndarray:
-            t = st_noise_sd(np.full(kx.shape, a), kx, img.shape, sigma, gamma)
-            mag = np.abs(s)
-            shrink = np.maximum(0, 1 - lam * t[None, :, None, None] / np.maximum(mag, 1e-30))
+            t = st_noise_sd(np.full(kx.shape, a), kx, (ny, nx), sigma, gamma)
+            mag = np.abs(s)  # s: (nkx, ..., Ny, Nx); lam and t broadcast along their axes
+            level = (lam.reshape((-1,) + (1,) * s.ndim)
+                     * t.reshape((1, -1) + (1,) * (s.ndim - 1)))
+            shrink = np.maximum(0, 1 - level / np.maximum(mag, 1e-30))
             return (shrink * s[None]).sum(axis=(-2, -1))
 
         return st_masked_inverse(img, soft, gamma), [{"lambda": v} for v in lams]
     if method == "st_peaks":
         v = dict(voices or {})
-        cky, ckx = voice_grid(img.shape, v.get("ky_max", 0.25), v.get("n_ky", 41),
+        cky, ckx = voice_grid((ny, nx), v.get("ky_max", 0.25), v.get("n_ky", 41),
                               v.get("kx_max", 0.1), v.get("n_kx", 9))
         ps = local_peaks(img, cky, ckx, gamma=gamma, n_peaks=n_peaks)
         # Noise level of |S| at each peak (nearest DFT index), for the retention test.
         iy = np.rint(ps.ky * ny).astype(np.int64)
         ix = np.rint(ps.kx * nx).astype(np.int64)
-        table = st_noise_sd(aky[:, None], akx[None, :], img.shape, sigma, gamma)
+        table = st_noise_sd(aky[:, None], akx[None, :], (ny, nx), sigma, gamma)
         level = table[iy % ny, np.clip(ix, 0, akx[-1])]
         combos = [(float(w), lam) for w in grid["width"] for lam in lams]
         keeps = {(w, lam): ps.amplitude > lam * level for w, lam in combos}
@@ -363,7 +373,8 @@ def denoise_variants(method: str, image: np.ndarray, sigma: float,
                     wt = np.zeros(flat.shape, dtype=np.float32)
                     for r in range(a_p.shape[0]):  # a few peak ranks, each a whole row slab
                         wt += a_p[r] * ex[r, kx] + a_m[r] * mx[r, kx]
-                    out.append((np.minimum(wt, 1.0) * flat).sum(-1))
+                    # each image's own sum over its pixels: (nkx, ...)
+                    out.append((np.minimum(wt, 1.0) * flat).reshape(len(kx), *lead, -1).sum(-1))
             return np.stack(out)
 
         return (st_masked_inverse(img, restrict, gamma),
@@ -456,15 +467,25 @@ def denoise_experiment(shape: Sequence[int], snrs: Sequence[float], seeds: Seque
     return pd.DataFrame(rows), chosen
 
 
-def denoise_tiled(image: np.ndarray, fn: Callable[[np.ndarray], np.ndarray], tile: int,
-                  ) -> np.ndarray:
-    """Apply ``fn`` (tile -> denoised tile) on ``tile x tile`` windows at half-tile hops and
-    blend them with ``sin^2`` weights (which sum to 1 at half overlap), the section padded by
-    reflection to whole tiles.  Sections no larger than one tile go to ``fn`` whole."""
+def denoise_tiled(image: np.ndarray, fn: Callable[[np.ndarray], np.ndarray], tile: int, *,
+                  batch: int = 128) -> np.ndarray:
+    """Apply ``fn`` on ``tile x tile`` windows at half-tile hops and blend them with ``sin^2``
+    weights (which sum to 1 at half overlap), the section padded by reflection to whole tiles.
+
+    ``fn`` denoises a stack of tiles, ``(B, tile, tile) -> (B, tile, tile)``, ``batch`` tiles
+    at a time: the S-transform denoisers then make one transform call per voice for the whole
+    stack (:func:`st_masked_inverse`) instead of one per tile, each tile's result the same as
+    alone (on F3 that was ~1800 tiles x 32 voice rows of small-array calls).  Memory: about
+    ``8 batch tile^2 (tile / 2 + 1)`` complex numbers for a row of voices of a stack (70 MB for
+    the default 128 tiles of 32 x 32).  Sections no larger than one tile go to ``fn`` whole,
+    as a stack of one.
+    """
     img = np.asarray(image, dtype=float)
     ny, nx = img.shape
+    if batch < 1:
+        raise ValueError(f"batch must be >= 1 tile, got {batch}")
     if ny <= tile and nx <= tile:
-        return fn(img)
+        return fn(img[None])[0]
     hop = tile // 2
     py = (-(ny + hop)) % hop + hop
     px = (-(nx + hop)) % hop + hop
@@ -473,9 +494,13 @@ def denoise_tiled(image: np.ndarray, fn: Callable[[np.ndarray], np.ndarray], til
     w = np.outer(w1, w1)
     acc = np.zeros_like(pad)
     norm = np.zeros_like(pad)
-    for y0 in range(0, pad.shape[0] - tile + 1, hop):
-        for x0 in range(0, pad.shape[1] - tile + 1, hop):  # tiles: each a whole transform
-            acc[y0: y0 + tile, x0: x0 + tile] += w * fn(pad[y0: y0 + tile, x0: x0 + tile])
+    corners = [(y0, x0) for y0 in range(0, pad.shape[0] - tile + 1, hop)
+               for x0 in range(0, pad.shape[1] - tile + 1, hop)]
+    for b0 in range(0, len(corners), batch):  # a stack of tiles per call, blended in order
+        part = corners[b0: b0 + batch]
+        den = fn(np.stack([pad[y0: y0 + tile, x0: x0 + tile] for y0, x0 in part]))
+        for (y0, x0), d in zip(part, den):
+            acc[y0: y0 + tile, x0: x0 + tile] += w * d
             norm[y0: y0 + tile, x0: x0 + tile] += w
     return (acc / np.maximum(norm, 1e-12))[hop: hop + ny, hop: hop + nx]
 
@@ -526,7 +551,7 @@ def denoise_section(image: np.ndarray, chosen: Mapping[str, Mapping[str, float]]
     """Every denoiser at its calibrated setting (``chosen``) on a section (Ny, Nx).
 
     The S-transform denoisers stream every voice of the image, so they run on ``tile``-sized
-    windows (:func:`denoise_tiled`).  Returns the denoised sections ``(len(methods), Ny, Nx)``
+    windows (:func:`denoise_tiled`, a stack of tiles at a time).  Returns the denoised sections ``(len(methods), Ny, Nx)``
     float32 in ``methods`` order, per method what it removed (rms over the estimated noise
     level, lateral correlations) and the estimated noise level ``sigma_hat``.
     """

@@ -35,7 +35,7 @@ from ipsw9.seismic.peaks import (
     peak_blocks,
     pick_gaus1,
 )
-from ipsw9.seismic.stransform import open_cube, stransform2d, write_cube
+from ipsw9.seismic.stransform import open_cube, stransform2d, stransform_stack, write_cube
 
 if TYPE_CHECKING:  # pandas only where a table is made (ipsw9.io says why)
     import pandas as pd
@@ -75,11 +75,17 @@ def local_peaks(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, *, gamma: flo
 
     ``ky, kx`` are integer voice indices; ``method`` as in
     :func:`~ipsw9.seismic.peaks.peaks_from_cube`.  Memory ``4 nky nkx Ny Nx`` bytes for the
-    amplitudes: for large images use the cube on disk.
+    amplitudes: for large images use the cube on disk.  ``image`` may be a stack
+    ``(..., Ny, Nx)`` of equal images (the denoisers' tiles, transformed together by
+    :func:`~ipsw9.seismic.stransform.stransform_stack`): the pixels are then those of every
+    image in row-major order, each image's peaks the same as alone.
     """
-    ny, nx = image.shape
-    amp = np.abs(stransform2d(image, ky, kx, gamma, precision="single", workers=workers))
-    spectra = amp.reshape(len(ky) * len(kx), ny * nx).T.reshape(ny * nx, len(ky), len(kx))
+    image = np.asarray(image)
+    amp = np.abs(stransform2d(image, ky, kx, gamma, precision="single", workers=workers)
+                 if image.ndim == 2 else
+                 stransform_stack(image, ky, kx, gamma, precision="single", workers=workers))
+    ny, nx = image.shape[-2:]
+    spectra = amp.reshape(len(ky) * len(kx), -1).T.reshape(-1, len(ky), len(kx))
     if method == "pick":
         return pick_gaus1(spectra, ky / ny, kx / nx, n_peaks, sig=sig)
     return gaussian_subtraction(spectra, ky / ny, kx / nx, n_peaks, gamma=gamma)

@@ -59,6 +59,7 @@ __all__ = [
     "stransform2d",
     "stransform2d_reference",
     "stransform2d_spatial",
+    "stransform_stack",
     "voice_grid",
     "window",
     "write_cube",
@@ -125,7 +126,9 @@ def _voice_batches(image: np.ndarray, kyv: np.ndarray, kxv: np.ndarray, gamma: f
                    ) -> Iterator[tuple[int, np.ndarray]]:
     """Yield ``(start, S)`` with ``S`` of shape ``(b, Ny, Nx)`` for consecutive voices.
 
-    ``kyv, kxv`` are the flattened voice indices (same length).  The window ``G`` is separable
+    ``kyv, kxv`` are the flattened voice indices (same length).  ``image`` may be a stack
+    ``(..., Ny, Nx)`` of equal images (the denoisers' tiles): ``S`` is then ``(b, ..., Ny, Nx)``,
+    each image's voices by the same operations as alone.  The window ``G`` is separable
     and Gaussian, so ``H(p + k) G(p)`` vanishes (below ``tiny`` = 1e-3 of the precision's
     epsilon, relative to the peak of ``G``) outside a block of ``P`` rows and ``Q`` columns.
     Each voice is then a *pruned* 2D inverse FFT: the first 1D pass runs only over the ``P``
@@ -139,7 +142,7 @@ def _voice_batches(image: np.ndarray, kyv: np.ndarray, kxv: np.ndarray, gamma: f
     """
     if gamma <= 0:
         raise ValueError(f"gamma must be > 0, got {gamma}")
-    ny, nx = image.shape
+    *lead, ny, nx = image.shape  # a stack of equal images: the same voices of each at once
     cdt = _complex_dtype(precision)
     rdt = np.float32 if cdt is np.complex64 else np.float64
     tiny = 1e-3 * np.finfo(rdt).eps
@@ -148,27 +151,27 @@ def _voice_batches(image: np.ndarray, kyv: np.ndarray, kxv: np.ndarray, gamma: f
     gy = _axis_window(ny, nu2, gamma, rdt)
     gx = _axis_window(nx, nu2, gamma, rdt)
     oy, ox = kyv % ny, kxv % nx
-    out = np.empty((min(batch, len(kyv)), ny, nx), dtype=cdt)
+    out = np.empty((min(batch, len(kyv)), *lead, ny, nx), dtype=cdt)
     for start in range(0, len(kyv), batch):
         stop = min(start + batch, len(kyv))
         for j, v in enumerate(range(start, stop)):  # loop over voices, each a whole image
             rsel = np.flatnonzero(gy[v] > tiny)
             csel = np.flatnonzero(gx[v] > tiny)
-            blk = spec[np.ix_((oy[v] + rsel) % ny, (ox[v] + csel) % nx)]
+            blk = spec[(..., *np.ix_((oy[v] + rsel) % ny, (ox[v] + csel) % nx))]
             blk *= gy[v][rsel][:, None]
             blk *= gx[v][csel][None, :]
             full = out[j]
             full[...] = 0
             if rsel.size <= csel.size:
-                part = np.zeros((rsel.size, nx), dtype=cdt)
-                part[:, csel] = blk
-                full[rsel] = sfft.ifft(part, axis=1, overwrite_x=True, workers=workers)
-                full[...] = sfft.ifft(full, axis=0, workers=workers)
+                part = np.zeros((*lead, rsel.size, nx), dtype=cdt)
+                part[..., csel] = blk
+                full[..., rsel, :] = sfft.ifft(part, axis=-1, overwrite_x=True, workers=workers)
+                full[...] = sfft.ifft(full, axis=-2, workers=workers)
             else:
-                part = np.zeros((ny, csel.size), dtype=cdt)
-                part[rsel] = blk
-                full[:, csel] = sfft.ifft(part, axis=0, overwrite_x=True, workers=workers)
-                full[...] = sfft.ifft(full, axis=1, workers=workers)
+                part = np.zeros((*lead, ny, csel.size), dtype=cdt)
+                part[..., rsel, :] = blk
+                full[..., csel] = sfft.ifft(part, axis=-2, overwrite_x=True, workers=workers)
+                full[...] = sfft.ifft(full, axis=-1, workers=workers)
         yield start, out[: stop - start]
 
 
@@ -189,14 +192,31 @@ def stransform2d(image: np.ndarray, ky: Sequence[int], kx: Sequence[int], gamma:
     -------
     complex array of shape ``(len(ky), len(kx), Ny, Nx)``.
     """
-    img = _check_image(image)
+    return stransform_stack(_check_image(image), ky, kx, gamma, precision=precision,
+                            workers=workers)
+
+
+def stransform_stack(images: np.ndarray, ky: Sequence[int], kx: Sequence[int],
+                     gamma: float = 1.0, *, precision: str = "double", workers: int = 1
+                     ) -> np.ndarray:
+    """:func:`stransform2d` of every image of a stack ``(..., Ny, Nx)`` of equal images at once.
+
+    Each image's voices are computed by the same operations as :func:`stransform2d` of it alone
+    (the same bits, tested); one call per voice for the whole stack instead of one per image,
+    which is what makes the denoisers' many small tiles affordable.
+
+    Returns
+    -------
+    complex array of shape ``(len(ky), len(kx), ..., Ny, Nx)``.
+    """
     kyi, kxi = _as_index(ky, "ky"), _as_index(kx, "kx")
     kyv, kxv = (g.ravel() for g in np.meshgrid(kyi, kxi, indexing="ij"))
-    ny, nx = img.shape
-    out = np.empty((kyv.size, ny, nx), dtype=_complex_dtype(precision))
-    for start, s in _voice_batches(img, kyv, kxv, gamma, precision, 16, workers):
+    *lead, ny, nx = np.shape(images)
+    out = np.empty((kyv.size, *lead, ny, nx), dtype=_complex_dtype(precision))
+    for start, s in _voice_batches(np.asarray(images), kyv, kxv, gamma, precision, 16,
+                                   workers):
         out[start: start + len(s)] = s
-    return out.reshape(kyi.size, kxi.size, ny, nx)
+    return out.reshape(kyi.size, kxi.size, *lead, ny, nx)
 
 
 def stransform1d(signal: np.ndarray, k: Sequence[int], gamma: float = 1.0) -> np.ndarray:

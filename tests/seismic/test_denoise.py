@@ -172,10 +172,17 @@ def test_st_denoisers_of_a_stack_of_tiles_are_each_tile_alone(method, grid):
     v = {"ky_max": 0.25, "n_ky": 9, "kx_max": 0.1, "n_kx": 3}
     out, settings = denoise_variants(method, tiles, 1.0, grid, voices=v, n_peaks=2)
     assert out.shape == (len(settings), 3, 16, 24)
+    # the experiment's sections: one noise level each
+    sigmas = np.array([0.3, 1.0, 4.0])
+    own, _ = denoise_variants(method, tiles, sigmas, grid, voices=v, n_peaks=2)
     for i, t in enumerate(tiles):
         alone, same = denoise_variants(method, t, 1.0, grid, voices=v, n_peaks=2)
         assert same == settings
         assert np.array_equal(out[:, i], alone)
+        alone, _ = denoise_variants(method, t, sigmas[i], grid, voices=v, n_peaks=2)
+        assert np.array_equal(own[:, i], alone)
+    # the levels did reach the thresholds
+    assert not np.array_equal(own[:, 2], out[:, 2])
 
 
 def test_masked_inverse_of_a_stack_keeps_each_images_sums():

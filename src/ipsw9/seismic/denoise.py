@@ -298,7 +298,7 @@ def curvelet_threshold(image: np.ndarray, sigma: float, lambdas: Sequence[float]
     return np.stack(out)
 
 
-def denoise_variants(method: str, image: np.ndarray, sigma: float,
+def denoise_variants(method: str, image: np.ndarray, sigma: float | np.ndarray,
                      grid: Mapping[str, Sequence[float]], *, gamma: float = 1.0,
                      voices: Mapping[str, Any] | None = None, n_peaks: int = 4
                      ) -> tuple[np.ndarray, list[dict[str, float]]]:
@@ -306,6 +306,9 @@ def denoise_variants(method: str, image: np.ndarray, sigma: float,
 
     ``grid``: ``lambda`` (all methods) and ``width`` (``st_peaks``).  ``voices``: the peak
     picker's voice grid (``ky_max, n_ky, kx_max, n_kx`` as in the transform config).
+    The S-transform denoisers also take a stack ``(..., Ny, Nx)`` of equal images, with
+    ``sigma`` one value or one per image (shape ``...``): the result is then
+    ``(V, ..., Ny, Nx)``, each image's the same bits as alone (tested).
     """
     img = np.asarray(image, dtype=float)
     lams = [float(v) for v in grid["lambda"]]
@@ -317,20 +320,38 @@ def denoise_variants(method: str, image: np.ndarray, sigma: float,
         return wavelet_soft(img, sigma, lams), [{"lambda": v} for v in lams]
     if method == "curvelet_threshold":
         return curvelet_threshold(img, sigma, lams), [{"lambda": v} for v in lams]
+    reduce, settings = _st_reducer(method, img, sigma, grid, gamma=gamma, voices=voices,
+                                   n_peaks=n_peaks)
+    return st_masked_inverse(img, reduce, gamma), settings
+
+
+def _st_reducer(method: str, img: np.ndarray, sigma: float | np.ndarray,
+                grid: Mapping[str, Sequence[float]], *, gamma: float,
+                voices: Mapping[str, Any] | None, n_peaks: int
+                ) -> tuple[Callable[[int, np.ndarray, np.ndarray], np.ndarray],
+                           list[dict[str, float]]]:
+    """The ``reduce`` of :func:`st_masked_inverse` for an S-transform denoiser on ``img``
+    (``(..., Ny, Nx)``, ``sigma`` broadcast to its images), and its settings: what
+    :func:`denoise_variants` inverts, and what :func:`denoise_section` runs side by side on
+    one transform of each tile."""
+    lams = [float(v) for v in grid["lambda"]]
     *lead, ny, nx = img.shape  # the S-transform denoisers also take a stack of equal tiles
+    # Noise levels are sigma times the unit-noise ones (st_noise_sd is linear in sigma: the
+    # same products, per image of the stack).
+    sig = np.broadcast_to(np.asarray(sigma, dtype=float), tuple(lead))
     aky, akx = _all_voices((ny, nx))
     if method == "st_threshold":
         lam = np.asarray(lams, dtype=np.float32)
 
         def soft(a: int, kx: np.ndarray, s: np.ndarray) -> np.ndarray:
-            t = st_noise_sd(np.full(kx.shape, a), kx, (ny, nx), sigma, gamma)
+            t = np.multiply.outer(st_noise_sd(np.full(kx.shape, a), kx, (ny, nx), 1.0, gamma),
+                                  sig)  # (nkx, ...)
             mag = np.abs(s)  # s: (nkx, ..., Ny, Nx); lam and t broadcast along their axes
-            level = (lam.reshape((-1,) + (1,) * s.ndim)
-                     * t.reshape((1, -1) + (1,) * (s.ndim - 1)))
+            level = lam.reshape((-1,) + (1,) * s.ndim) * t.reshape((1, *t.shape, 1, 1))
             shrink = np.maximum(0, 1 - level / np.maximum(mag, 1e-30))
             return (shrink * s[None]).sum(axis=(-2, -1))
 
-        return st_masked_inverse(img, soft, gamma), [{"lambda": v} for v in lams]
+        return soft, [{"lambda": v} for v in lams]
     if method == "st_peaks":
         v = dict(voices or {})
         cky, ckx = voice_grid((ny, nx), v.get("ky_max", 0.25), v.get("n_ky", 41),
@@ -339,8 +360,8 @@ def denoise_variants(method: str, image: np.ndarray, sigma: float,
         # Noise level of |S| at each peak (nearest DFT index), for the retention test.
         iy = np.rint(ps.ky * ny).astype(np.int64)
         ix = np.rint(ps.kx * nx).astype(np.int64)
-        table = st_noise_sd(aky[:, None], akx[None, :], (ny, nx), sigma, gamma)
-        level = table[iy % ny, np.clip(ix, 0, akx[-1])]
+        table = st_noise_sd(aky[:, None], akx[None, :], (ny, nx), 1.0, gamma)
+        level = table[iy % ny, np.clip(ix, 0, akx[-1])] * np.repeat(sig.ravel(), ny * nx)[:, None]
         combos = [(float(w), lam) for w in grid["width"] for lam in lams]
         keeps = {(w, lam): ps.amplitude > lam * level for w, lam in combos}
 
@@ -377,8 +398,7 @@ def denoise_variants(method: str, image: np.ndarray, sigma: float,
                     out.append((np.minimum(wt, 1.0) * flat).reshape(len(kx), *lead, -1).sum(-1))
             return np.stack(out)
 
-        return (st_masked_inverse(img, restrict, gamma),
-                [{"width": float(w), "lambda": float(lam)} for w, lam in combos])
+        return restrict, [{"width": float(w), "lambda": float(lam)} for w, lam in combos]
     raise ValueError(f"unknown denoiser {method!r}; use one of {DENOISE_METHODS}")
 
 
@@ -398,18 +418,29 @@ def noisy_section(shape: Sequence[int], seed: int, snr_in_db: float, model: Mapp
 
 
 def _scores(method: str, shape, seeds, snrs, grid, model, opts) -> np.ndarray:
-    """SNR gains (dB), shape ``(len(snrs), len(seeds), V)``."""
-    out = []
-    for snr in snrs:
-        row = []
-        for seed in seeds:
-            clean, noisy, _ = noisy_section(shape, seed, snr, model)
-            sig = noise_sigma(noisy)
-            imgs, _ = denoise_variants(method, noisy, sig, grid, **opts)
+    """SNR gains (dB), shape ``(len(snrs), len(seeds), V)``.
+
+    The S-transform denoisers take the sections as stacks (one transform call per voice for
+    several sections, each its own ``sigma``; the same bits as one at a time), as many as
+    keep a row of voices and its ``V`` weightings near ``2^22`` complex numbers (~100 MB)."""
+    cases = [(snr, seed) for snr in snrs for seed in seeds]
+    sections = [noisy_section(shape, seed, snr, model) for snr, seed in cases]
+    sigmas = np.array([noise_sigma(noisy) for _, noisy, _ in sections])
+    ny, nx = (int(v) for v in shape)
+    n_set = len(grid["lambda"]) * (len(grid["width"]) if method == "st_peaks" else 1)
+    stack = 1 if method in BASELINES else max(1, (1 << 22) // (n_set * (nx // 2 + 1) * ny * nx))
+    gains = []
+    for c0 in range(0, len(cases), stack):
+        part = sections[c0: c0 + stack]
+        if method in BASELINES:
+            den = denoise_variants(method, part[0][1], sigmas[c0], grid, **opts)[0][:, None]
+        else:  # (V, sections, Ny, Nx)
+            den = denoise_variants(method, np.stack([noisy for _, noisy, _ in part]),
+                                   sigmas[c0: c0 + stack], grid, **opts)[0]
+        for j, (clean, noisy, _) in enumerate(part):
             base = snr_db(clean, noisy)
-            row.append([snr_db(clean, im) - base for im in imgs])
-        out.append(row)
-    return np.asarray(out)
+            gains.append([snr_db(clean, im) - base for im in den[:, j]])
+    return np.asarray(gains).reshape(len(snrs), len(seeds), -1)
 
 
 def calibrate(method: str, shape, seeds, snrs, grid, model, **opts
@@ -472,8 +503,9 @@ def denoise_tiled(image: np.ndarray, fn: Callable[[np.ndarray], np.ndarray], til
     """Apply ``fn`` on ``tile x tile`` windows at half-tile hops and blend them with ``sin^2``
     weights (which sum to 1 at half overlap), the section padded by reflection to whole tiles.
 
-    ``fn`` denoises a stack of tiles, ``(B, tile, tile) -> (B, tile, tile)``, ``batch`` tiles
-    at a time: the S-transform denoisers then make one transform call per voice for the whole
+    ``fn`` denoises a stack of tiles, ``(B, tile, tile) -> (B, ..., tile, tile)`` (``...``:
+    e.g. several denoisers' results, blended alike; the result is then ``(..., Ny, Nx)``),
+    ``batch`` tiles at a time: the S-transform denoisers then make one transform call per voice for the whole
     stack (:func:`st_masked_inverse`) instead of one per tile, each tile's result the same as
     alone (on F3 that was ~1800 tiles x 32 voice rows of small-array calls).  Memory: about
     ``8 batch tile^2 (tile / 2 + 1)`` complex numbers for a row of voices of a stack (70 MB for
@@ -492,17 +524,19 @@ def denoise_tiled(image: np.ndarray, fn: Callable[[np.ndarray], np.ndarray], til
     pad = np.pad(img, ((hop, py), (hop, px)), mode="reflect")
     w1 = np.sin(np.pi * (np.arange(tile) + 0.5) / tile) ** 2
     w = np.outer(w1, w1)
-    acc = np.zeros_like(pad)
+    acc = None
     norm = np.zeros_like(pad)
     corners = [(y0, x0) for y0 in range(0, pad.shape[0] - tile + 1, hop)
                for x0 in range(0, pad.shape[1] - tile + 1, hop)]
     for b0 in range(0, len(corners), batch):  # a stack of tiles per call, blended in order
         part = corners[b0: b0 + batch]
         den = fn(np.stack([pad[y0: y0 + tile, x0: x0 + tile] for y0, x0 in part]))
+        if acc is None:
+            acc = np.zeros(den.shape[1:-2] + pad.shape)
         for (y0, x0), d in zip(part, den):
-            acc[y0: y0 + tile, x0: x0 + tile] += w * d
+            acc[..., y0: y0 + tile, x0: x0 + tile] += w * d
             norm[y0: y0 + tile, x0: x0 + tile] += w
-    return (acc / np.maximum(norm, 1e-12))[hop: hop + ny, hop: hop + nx]
+    return (acc / np.maximum(norm, 1e-12))[..., hop: hop + ny, hop: hop + nx]
 
 
 #: Readable names of the denoisers (figures, verdicts).
@@ -546,25 +580,37 @@ def denoise_verdict(table: pd.DataFrame) -> list[str]:
 
 
 def denoise_section(image: np.ndarray, chosen: Mapping[str, Mapping[str, float]], *, tile: int,
-                    methods: Sequence[str] = DENOISE_METHODS, **opts
+                    gamma: float, voices: Mapping[str, Any] | None, n_peaks: int,
+                    methods: Sequence[str] = DENOISE_METHODS
                     ) -> tuple[np.ndarray, dict[str, dict[str, Any]], float]:
     """Every denoiser at its calibrated setting (``chosen``) on a section (Ny, Nx).
 
     The S-transform denoisers stream every voice of the image, so they run on ``tile``-sized
-    windows (:func:`denoise_tiled`, a stack of tiles at a time).  Returns the denoised sections ``(len(methods), Ny, Nx)``
-    float32 in ``methods`` order, per method what it removed (rms over the estimated noise
+    windows (:func:`denoise_tiled`, a stack of tiles at a time, both denoisers on one transform
+    of each tile); ``gamma, voices, n_peaks`` as in :func:`denoise_variants`.  Returns the
+    denoised sections ``(len(methods), Ny, Nx)`` float32 in ``methods`` order, per method what it removed (rms over the estimated noise
     level, lateral correlations) and the estimated noise level ``sigma_hat``.
     """
     img = np.asarray(image, dtype=float)
     sigma = noise_sigma(img)
+    only = {m: {k: [v] for k, v in chosen[m].items()} for m in methods}  # calibrated alone
+    st = [m for m in methods if m.startswith("st_")]
+
+    def st_all(tiles: np.ndarray) -> np.ndarray:
+        # Every S-transform denoiser on one transform of each tile: their reductions side by
+        # side on each row of voices (the same bits as one denoiser at a time; half the FFTs).
+        reducers = [_st_reducer(m, tiles, sigma, only[m], gamma=gamma, voices=voices,
+                                n_peaks=n_peaks)[0] for m in st]
+        den = st_masked_inverse(tiles, lambda a, kx, s: np.concatenate(
+            [r(a, kx, s) for r in reducers]), gamma)  # (len(st), B, t, t)
+        return np.moveaxis(den, 0, 1)
+
+    st_den = dict(zip(st, denoise_tiled(img, st_all, tile))) if st else {}
     out, stats = [], {}
     for m in methods:
-        only = {k: [v] for k, v in chosen[m].items()}  # the calibrated setting alone
-
-        def one(t: np.ndarray, m: str = m, only: dict = only) -> np.ndarray:
-            return denoise_variants(m, t, sigma, only, **opts)[0][0]
-
-        den = denoise_tiled(img, one, tile) if m.startswith("st_") else one(img)
+        den = (st_den[m] if m in st_den
+               else denoise_variants(m, img, sigma, only[m], gamma=gamma, voices=voices,
+                                     n_peaks=n_peaks)[0][0])
         removed = img - den
         stats[m] = {"setting": dict(chosen[m]),
                     "removed_rms_over_sigma": float(removed.std() / sigma),

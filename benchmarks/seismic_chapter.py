@@ -18,6 +18,36 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
+Round of 2026-12-24 (what changed: issue 16's denoising of the section, which had kept the
+large sections from finishing; nothing on the path of issue 15's ratios):
+
+* the S-transform denoisers transform stacks of 128 equal tiles with one call per voice
+  (``stransform_stack``) instead of one call per voice row per tile, and both denoisers share
+  each tile's transform; the denoised sections are the same bytes (tested per tile, and
+  checked against the last round's F3 output, all five methods bit for bit).  F3's section
+  denoising alone, old and new code in the same hour: 300.2 -> 101 CPU s
+  (``benchmarks/seismic_denoise.py`` reruns the comparison on a crop).
+* F3, whole inline 362 (wall 137 s for the whole chapter, 445-584 s in earlier rounds): the
+  denoising job 110.1 CPU s (330.7 last round).  The transform took 5.4 CPU s (6.6 last round,
+  the same code), so the ratios of unchanged rules rose: peaks 9.4 s = 1.74x (not the 1.5x
+  goal in this run; 9.6 s = 1.47x last round), 19 surrogates 54.2 s = 10.0x, chapter without
+  issue 16's experiments 109.2 CPU s = 20.2x (114.5 s = 17.4x last round).  Every job within
+  its declared mem_mb; tile jobs over memory_mb: the surrogate tiles (346 MB).
+* Penobscot crossline, end to end for the first time with its denoising and claims (wall
+  211 s): transform 10.9 CPU s; peaks 16.6 s = 1.53x; surrogates 100.4 s = 9.2x; denoising
+  191.5 s; chapter without the experiments 178.7 CPU s = 16.5x (203 s = 19.0x last round).
+  The claims job (its first run at this size) held 1511 MB against 1316 declared: its
+  declaration is refitted through F3, Penobscot and 2048 x 2048 below.
+* tried, not kept: (1) the pick kernel with 16 pixels in the SIMD lanes (each pixel's sums
+  in its own lane, in the scalar kernel's order): bit for bit the scalar kernel's peaks, but
+  0.85-1.0x its speed (one F3 block, best of 3): the Gaussians' libm ``expf`` calls stay
+  scalar and are most of each width's cost (0.36-0.4 us of 59 exps a width), and without
+  them the lanes gained nothing measurable.  (2) A fixed malloc mmap threshold
+  (``MALLOC_MMAP_THRESHOLD_``) in the tile jobs: a surrogate tile 354 -> 336 MB, but +3.4 s
+  of system time (page faults on every large allocation).  (3) The F3 surrogates' coarse
+  voices in a mapped file: 327 -> 288 MB, still over memory_mb 256 (~170 MB are the
+  interpreter, numpy, scipy.fft and the numba kernels before any data), and 3-5% more CPU.
+
 Second round of 2026-12-23 (what changed: large fields' surrogates and the transform's
 memory; jobs' imports):
 

@@ -15,6 +15,7 @@ from ipsw9.io import save_npy, write_json, write_table
 from ipsw9.seismic.compare_transforms import (
     TRANSFORM_SCHEMA,
     TRANSFORM_TIMING_SCHEMA,
+    central_window,
     compare_transforms,
     pixel_spectra,
 )
@@ -37,6 +38,11 @@ def main(argv: list[str] | None = None) -> int:
     p = a.params
     img = np.load(a.image).astype(float)
     truth = np.load(a.boundaries)
+    # Every transform's cube is held in memory: a large section is compared on its centre.
+    window = central_window(img.shape, p["max_shape"])
+    if img[window].shape != img.shape:
+        log.info("section %s compared on its central %s window", img.shape, img[window].shape)
+    img, truth = img[window], truth[window]
     v = p["voices"]
     ky, kx = voice_grid(img.shape, v["ky_max"], v["n_ky"], v["kx_max"], v["n_kx"])
     tp = {"gabor_sigma_f": p["gabor_sigma_f"], "morlet_epsilon": p["morlet_epsilon"],
@@ -52,6 +58,7 @@ def main(argv: list[str] | None = None) -> int:
     spectra, pixel = pixel_spectra(img, ky, kx, gamma=p["gamma"], params=tp)
     save_npy(spectra, a.spectra)
     write_json({"transforms": list(TRANSFORMS), "pixel": list(pixel), "shape": list(img.shape),
+                "window": [[w.start, w.stop] for w in window],
                 "ky": [int(k) for k in ky], "kx": [int(k) for k in kx]}, a.spectra_meta)
     return 0
 

@@ -26,7 +26,8 @@ OVERRIDES = {
     "denoise": {"shape": [24, 32], "snrs": [0.0], "n_seeds": 2, "n_calibration_seeds": 1,
                 "st_lambda": [3.0], "st_width": [2.0], "st_threshold_lambda": [1.0],
                 "fk_lambda": [2.0], "wavelet_lambda": [1.0], "curvelet_lambda": [1.0]},
-    "transforms": {"n_planted": 10, "planted_size": 16, "n_surrogates": 1},
+    # max_shape below the section's 40 x 64: the comparison runs on the central window
+    "transforms": {"n_planted": 10, "planted_size": 16, "n_surrogates": 1, "max_shape": [32, 48]},
 }
 
 
@@ -234,6 +235,9 @@ def test_every_step_writes_its_outputs_and_figures(chapter_dir):
     assert layers["n_surrogates"] == 3 and layers["half_window"] == 3  # the params, not defaults
     claims = pd.read_parquet(d / "claims.parquet").set_index("claim_id")
     assert {"fig-3.2", "fig-3.3"} <= set(claims.index)
+    # the transform comparison ran on the section's central 32 x 48 window (max_shape)
+    meta = json.loads((d / "transform_spectra.json").read_text())
+    assert meta["shape"] == [32, 48] and meta["window"] == [[4, 36], [8, 56]]
 
 
 def test_timings_are_only_in_timing_files(chapter_dir):

@@ -8,6 +8,7 @@ import pytest
 
 from ipsw9.seismic.compare_transforms import (
     TRANSFORM_SCHEMA,
+    central_window,
     compare_transforms,
     planted_images,
     spectrum_agreement,
@@ -106,3 +107,14 @@ def test_comparison_table_on_a_small_section():
     assert bl["spectrum_correlation"] > 0.99  # band-limited voices ~ the full cube
     assert df.set_index("transform").loc["dost", "storage_ratio"] == pytest.approx(
         1 / (len(ky) * len(kx)))
+
+
+def test_central_window_keeps_small_sections_whole_and_centres_large_ones():
+    assert central_window((160, 256), (256, 256)) == (slice(0, 160), slice(0, 256))
+    wy, wx = central_window((2048, 2048), (256, 256))
+    assert (wy, wx) == (slice(896, 1152), slice(896, 1152))
+    img = np.arange(41 * 64).reshape(41, 64)
+    win = img[central_window(img.shape, (20, 64))]
+    assert win.shape == (20, 64) and win[0, 0] == img[10, 0]  # (41 - 20) // 2 rows above
+    with pytest.raises(ValueError, match="positive"):
+        central_window((10, 10), (0, 5))

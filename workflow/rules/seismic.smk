@@ -420,7 +420,8 @@ rule claims_seismic:
     benchmark:
         bench_path("seismic", "claims_seismic")
     resources:
-        mem_mb=mem_for_section(800, 600),
+        # 861 / 1511 / 4059 MB measured on F3 / Penobscot / 2048 x 2048
+        mem_mb=mem_for_section(700, 1000),
     params:
         run=step("seismic/claims.py"),
         files=files(skip=("amps",)),
@@ -498,7 +499,8 @@ rule denoise_seismic:
     benchmark:
         bench_path("seismic", "denoise_seismic")
     resources:
-        mem_mb=1500,
+        # 434 / 691 / 2493 MB measured on F3 / Penobscot / 2048 x 2048 (the section's tiles)
+        mem_mb=mem_for_section(800, 600),
     params:
         run=step("seismic/denoise.py"),
         files=files(),

@@ -260,6 +260,16 @@ properties:
         default: 0.05
       n_surrogates: {type: integer, minimum: 1, maximum: 100, default: 4}
       seed: {type: integer, minimum: 0, maximum: 4294967295, default: 3}
+      max_shape:
+        description: >-
+          largest window of the synthetic section compared (samples, traces): every
+          transform's cube is held in memory (about 1.1 GB at 160 x 256 with 41 x 9 voices), so
+          a larger section is compared on its central window of this size
+        type: array
+        items: {type: integer, minimum: 16, maximum: 4096}
+        minItems: 2
+        maxItems: 2
+        default: [256, 256]
       gabor_sigma_f:
         description: >-
           the Gabor window's SD in cycles/sample (default 0.1 / (2 pi): the S-transform's

@@ -52,6 +52,7 @@ __all__ = [
     "TRANSFORM_LABELS",
     "TRANSFORM_SCHEMA",
     "TRANSFORM_TIMING_SCHEMA",
+    "central_window",
     "compare_transforms",
     "layer_scores",
     "pick",
@@ -199,6 +200,23 @@ def spectrum_agreement(cube: np.ndarray, reference: np.ndarray, ps: PeakSet,
     return {"spectrum_correlation": float(np.nanmedian(corr)),
             "spectrum_rel_l2": float(np.median(rel)),
             "dominant_agreement": float(np.mean(dist <= np.maximum(tol, 1e-12)))}
+
+
+def central_window(shape: Sequence[int], max_shape: Sequence[int]) -> tuple[slice, slice]:
+    """The central ``min(shape, max_shape)`` window of a section of ``shape`` (rows, columns).
+
+    The comparison holds every transform's cube of its section in memory (about nine complex
+    cubes: 1.1 GB at 160 x 256 with 41 x 9 voices, 24 GB and killed at 2048 x 2048), so a
+    section larger than ``max_shape`` (the config's ``seismic.transforms.max_shape``) is
+    compared on this window; a section within it is used whole.  Centred: the planted units
+    are layers in depth, so a window from the middle crosses boundaries like the whole does.
+    """
+    (ny, nx), (my, mx) = (tuple(int(v) for v in shape), tuple(int(v) for v in max_shape))
+    if my < 1 or mx < 1:
+        raise ValueError(f"max_shape must be positive, got {tuple(max_shape)}")
+    hy, hx = min(ny, my), min(nx, mx)
+    y0, x0 = (ny - hy) // 2, (nx - hx) // 2
+    return slice(y0, y0 + hy), slice(x0, x0 + hx)
 
 
 def compare_transforms(section: np.ndarray, truth: np.ndarray, ky: np.ndarray, kx: np.ndarray,

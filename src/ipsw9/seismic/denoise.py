@@ -7,7 +7,11 @@ needs *every* DFT index as a voice (all ``ky``, ``kx = 0..Nx/2``, the rest by He
 symmetry): on a subset of voices (the pipeline's band-limited grid) the same sum recovers only
 ``H`` on those indices, i.e. the orthogonal projection of ``h`` onto their Fourier modes (see
 :func:`st_inverse`; tested on a planted image that lies in that span).  The voices are streamed
-one ``ky`` row at a time (never the whole cube), so memory is ``O(Nx Ny Nx)``.
+one ``ky`` row at a time (never the whole cube), so memory is ``O(Nx Ny Nx)``.  Stacks of equal
+images (a section's tiles, the experiment's sections) go through together: one transform call per
+voice for the whole stack (:func:`~ipsw9.seismic.stransform.stransform_stack`), each image's
+result the same bits as alone, and the two S-transform denoisers share each tile's transform
+(``benchmarks/seismic_denoise.py``: 3x on F3).
 
 Denoisers (each returns one image per value of its parameter grid, so a threshold can be
 calibrated on separate seeds; :func:`denoise_variants`):

@@ -38,6 +38,20 @@ large sections from finishing; nothing on the path of issue 15's ratios):
   191.5 s; chapter without the experiments 178.7 CPU s = 16.5x (203 s = 19.0x last round).
   The claims job (its first run at this size) held 1511 MB against 1316 declared: its
   declaration is refitted through F3, Penobscot and 2048 x 2048 below.
+* synthetic 2048 x 2048, end to end for the first time (about 21 min wall; the chapter's
+  claims and issue 16's experiments included).  Its first run stopped in the transform
+  comparison, which holds every transform's cube of the synthetic section in memory: 23.8
+  GB, killed by the kernel's OOM killer.  It now compares the section's central window of
+  at most ``transforms.max_shape`` (default 256 x 256, which the default 160 x 256 section
+  fits whole): 32 CPU s, 1657 MB.  Transform 31.2 CPU s; peaks 70.8 s = 2.27x (tiles 59.8,
+  gather 10.9), floor 5.8 s; 19 surrogates 645 s = 20.7x (34 s each; 821 s, 43 s each, in
+  the last run at this size); layer gather 82.6 s; claims 51.5 s; the section's denoising
+  981 CPU s on one core (it had been stopped after 30 min); chapter without the
+  experiments 996 CPU s = 32.0x (1145 s = 33.8x without claims last time), whole chapter
+  2029 CPU s.  Peak RSS: denoising 2493 MB and claims 4059 MB, over their declarations of
+  1500 and 3200: both are now fitted through the three sections (denoising 800 MB + 600
+  B/pixel, claims 700 + 1000), and every job is within its declared mem_mb.  Tile jobs over
+  memory_mb 256: transform tiles 261 MB, band-limited tiles 396, surrogate tiles 951.
 * tried, not kept: (1) the pick kernel with 16 pixels in the SIMD lanes (each pixel's sums
   in its own lane, in the scalar kernel's order): bit for bit the scalar kernel's peaks, but
   0.85-1.0x its speed (one F3 block, best of 3): the Gaussians' libm ``expf`` calls stay

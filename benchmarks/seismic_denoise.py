@@ -16,10 +16,11 @@ The two give the same bits (checked here, and in tests/seismic/test_denoise.py);
 the speed-up.  Settings: the calibrated values of a default run (retained peaks width 2.0,
 lambda 3.0; soft threshold lambda 1.5; n_peaks 3; 41 x 9 peak voices).
 
-Measured on the 2-core development machine (2026-12-24, the whole F3 section, one process
-beside other work): 300.2 CPU s tile by tile (the code before stacks), 138 s with stacks of
-one denoiser at a time, 101 s with both on one transform: 3.0x, the same bytes (all five
-methods' sections bit for bit).  Where the rest goes (pyinstrument, a 192 x 384 crop): the
+Measured on the 2-core development machine (2026-12-24): this script's default crop
+(160 x 320), 40.1 CPU s tile by tile against 13.4 s by stacks, 2.99x, the same bits.  The
+whole F3 section, old and new code (one process beside other work): 300.2 CPU s tile by tile
+(the code before stacks), 138 s with stacks of one denoiser at a time, 101 s with both on one
+transform: 3.0x, the same bytes (all five methods' sections bit for bit).  Where the rest goes (pyinstrument, a 192 x 384 crop): the
 transform's per-voice gathers and inverse FFTs ~45%, the numpy Gaussian subtraction of the
 retained-peaks denoiser ~30% (kept: the compiled kernel agrees only to float32 rounding),
 the reductions the rest.

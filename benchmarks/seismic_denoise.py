@@ -7,8 +7,8 @@ the whole section) with the denoise config's defaults (32 x 32 tiles at half ove
 index of a tile a voice), side by side in this run, CPU seconds (``time.process_time``):
 
 * ``tile by tile``: each S-transform denoiser on its own, one tile per call of
-  :func:`~ipsw9.seismic.denoise.denoise_tiled` (``batch=1``), which is what the code did before
-  stacks: a transform call per voice row per tile, for each denoiser;
+  :func:`~ipsw9.seismic.denoise.denoise_tiled` (``batch=1``): the calls the code made before
+  stacks (a transform call per voice row per tile, for each denoiser), through today's code;
 * ``stacks``: :func:`~ipsw9.seismic.denoise.denoise_section`'s path, 128 tiles per call and
   both denoisers on one transform of each tile (their reductions side by side).
 
@@ -20,10 +20,10 @@ Measured on the 2-core development machine (2026-12-24): this script's default c
 (160 x 320), 40.1 CPU s tile by tile against 13.4 s by stacks, 2.99x, the same bits.  The
 whole F3 section, old and new code (one process beside other work): 300.2 CPU s tile by tile
 (the code before stacks), 138 s with stacks of one denoiser at a time, 101 s with both on one
-transform: 3.0x, the same bytes (all five methods' sections bit for bit).  Where the rest goes (pyinstrument, a 192 x 384 crop): the
-transform's per-voice gathers and inverse FFTs ~45%, the numpy Gaussian subtraction of the
-retained-peaks denoiser ~30% (kept: the compiled kernel agrees only to float32 rounding),
-the reductions the rest.
+transform: 3.0x, the same bytes (all five methods' sections bit for bit).  Where the rest
+goes (pyinstrument, a 192 x 384 crop): the transform's per-voice gathers and inverse FFTs
+~45%, the numpy Gaussian subtraction of the retained-peaks denoiser ~30% (kept: the compiled
+kernel agrees only to float32 rounding), the reductions the rest.
 """
 
 from __future__ import annotations

@@ -220,3 +220,40 @@ def test_tiled_blend_by_stacks_equals_tile_by_tile_blending():
         assert np.array_equal(denoise_tiled(h, fn, tile, batch=batch), ref)
     with pytest.raises(ValueError, match="batch"):
         denoise_tiled(h, fn, tile, batch=0)
+
+
+def test_section_runs_both_st_denoisers_on_one_transform_as_each_alone():
+    # denoise_section's shared transform and its labels, against each denoiser alone through
+    # denoise_tiled one tile at a time (the calls before stacks); a one-tile section too
+    from ipsw9.seismic.denoise import denoise_section
+
+    chosen = {"st_peaks": {"width": 2.0, "lambda": 3.0}, "st_threshold": {"lambda": 1.5}}
+    v = {"ky_max": 0.25, "n_ky": 9, "kx_max": 0.1, "n_kx": 3}
+    for shape in ((40, 56), (16, 16)):  # the second: one tile, handed over whole
+        img = noisy_section(shape, 6, 0.0, MODEL)[1]
+        sigma = noise_sigma(img)
+        den, stats, sig = denoise_section(img, chosen, tile=16, gamma=1.0, voices=v, n_peaks=2,
+                                          methods=("st_threshold", "st_peaks"))
+        assert sig == sigma and list(stats) == ["st_threshold", "st_peaks"]
+        for i, m in enumerate(("st_threshold", "st_peaks")):
+            only = {k: [x] for k, x in chosen[m].items()}
+            alone = denoise_tiled(img, lambda t, m=m, only=only, s=sigma: denoise_variants(
+                m, t, s, only, voices=v, n_peaks=2)[0][0], 16, batch=1)
+            assert np.array_equal(den[i], alone.astype(np.float32)), (shape, m)
+
+
+def test_experiment_scores_by_stacks_equal_the_case_by_case_loop():
+    # _scores stacks the (snr, seed) sections in chunks: the gains must come back in the
+    # loop's (snrs, seeds, settings) order
+    from ipsw9.seismic import denoise as dn
+
+    snrs, seeds = [0.0, 10.0], [1, 2, 3]
+    grid = {"lambda": [1.0, 2.0]}
+    got = dn._scores("st_threshold", (16, 24), seeds, snrs, grid, MODEL, {})
+    ref = np.empty((2, 3, 2))
+    for a, snr in enumerate(snrs):
+        for b, seed in enumerate(seeds):
+            clean, noisy, _ = noisy_section((16, 24), seed, snr, MODEL)
+            imgs, _ = denoise_variants("st_threshold", noisy, noise_sigma(noisy), grid)
+            ref[a, b] = [snr_db(clean, im) - snr_db(clean, noisy) for im in imgs]
+    assert np.array_equal(got, ref)

@@ -8,7 +8,12 @@ import numpy as np
 import pytest
 from snakemake.iocontainers import Namedlist
 
-from ipsw9.seismic.resources import mem_for_section, section_mem_mb, section_shape
+from ipsw9.seismic.resources import (
+    mem_for_section,
+    mem_for_window,
+    section_mem_mb,
+    section_shape,
+)
 
 
 def test_shape_from_image_meta_or_cube_and_the_declared_mb(tmp_path):
@@ -29,3 +34,13 @@ def test_shape_from_image_meta_or_cube_and_the_declared_mb(tmp_path):
     assert fn(None, {"cube": str(cube)}) == 340
     with pytest.raises(ValueError, match="needs an image"):
         fn(None, {"peaks": "x"})
+
+
+def test_window_memory_counts_the_window_not_the_section(tmp_path):
+    # the transform comparison works on the central window of at most max_shape
+    big, small = tmp_path / "big.npy", tmp_path / "small.npy"
+    np.save(big, np.zeros((2048, 2048), np.float32))
+    np.save(small, np.zeros((160, 200), np.float32))
+    fn = mem_for_window(400, 24000, [256, 256])
+    assert fn(None, {"image": str(big)}) == section_mem_mb(400, 24000, (256, 256))
+    assert fn(None, {"image": str(small)}) == section_mem_mb(400, 24000, (160, 200))

@@ -4,7 +4,7 @@
 # Timings go to <output>.timing.json files beside the outputs, so every other output is the
 # same bytes run after run.
 
-from ipsw9.seismic.resources import mem_for_section  # noqa: E402
+from ipsw9.seismic.resources import mem_for_section, mem_for_window  # noqa: E402
 
 SEIS = config["seismic"]
 SEIS_OUT = f"{RESULTS}/seismic"
@@ -421,7 +421,7 @@ rule claims_seismic:
         bench_path("seismic", "claims_seismic")
     resources:
         # 861 / 1511 / 4059 MB measured on F3 / Penobscot / 2048 x 2048
-        mem_mb=mem_for_section(700, 1000),
+        mem_mb=mem_for_section(800, 1000),
     params:
         run=step("seismic/claims.py"),
         files=files(skip=("amps",)),
@@ -531,7 +531,8 @@ rule transform_comparison_seismic:
     benchmark:
         bench_path("seismic", "transform_comparison_seismic")
     resources:
-        mem_mb=2000,
+        # every transform's cube of its window: 1115 / 1657 MB at 160 x 256 / 256 x 256
+        mem_mb=mem_for_window(400, 24000, SEIS["transforms"]["max_shape"]),
     params:
         run=step("seismic/transform_comparison.py"),
         files=files(),

@@ -264,7 +264,8 @@ properties:
         description: >-
           largest window of the synthetic section compared (samples, traces): every
           transform's cube is held in memory (about 1.1 GB at 160 x 256 with 41 x 9 voices), so
-          a larger section is compared on its central window of this size
+          a larger section is compared on its central window of this size, which holds only the
+          planted units that cross it (the layer scores then answer a narrower question)
         type: array
         items: {type: integer, minimum: 16, maximum: 4096}
         minItems: 2

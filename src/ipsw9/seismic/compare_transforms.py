@@ -208,8 +208,10 @@ def central_window(shape: Sequence[int], max_shape: Sequence[int]) -> tuple[slic
     The comparison holds every transform's cube of its section in memory (about nine complex
     cubes: 1.1 GB at 160 x 256 with 41 x 9 voices, 24 GB and killed at 2048 x 2048), so a
     section larger than ``max_shape`` (the config's ``seismic.transforms.max_shape``) is
-    compared on this window; a section within it is used whole.  Centred: the planted units
-    are layers in depth, so a window from the middle crosses boundaries like the whole does.
+    compared on this window; a section within it is used whole.  The window holds only the
+    planted units that cross it: at 2048 x 2048 (seed 0, 5 units) the central 256 x 256 crosses
+    two of them and none of the flat unit boundaries, so the comparison's layer F1 there scores
+    a different task than on the default 160 x 256 section, which it holds whole.
     """
     (ny, nx), (my, mx) = (tuple(int(v) for v in shape), tuple(int(v) for v in max_shape))
     if my < 1 or mx < 1:

@@ -428,19 +428,18 @@ def _scores(method: str, shape, seeds, snrs, grid, model, opts) -> np.ndarray:
     several sections, each its own ``sigma``; the same bits as one at a time), as many as
     keep a row of voices and its ``V`` weightings near ``2^22`` complex numbers (~100 MB)."""
     cases = [(snr, seed) for snr in snrs for seed in seeds]
-    sections = [noisy_section(shape, seed, snr, model) for snr, seed in cases]
-    sigmas = np.array([noise_sigma(noisy) for _, noisy, _ in sections])
     ny, nx = (int(v) for v in shape)
     n_set = len(grid["lambda"]) * (len(grid["width"]) if method == "st_peaks" else 1)
     stack = 1 if method in BASELINES else max(1, (1 << 22) // (n_set * (nx // 2 + 1) * ny * nx))
     gains = []
     for c0 in range(0, len(cases), stack):
-        part = sections[c0: c0 + stack]
+        part = [noisy_section(shape, seed, snr, model) for snr, seed in cases[c0: c0 + stack]]
+        sigmas = np.array([noise_sigma(noisy) for _, noisy, _ in part])
         if method in BASELINES:
-            den = denoise_variants(method, part[0][1], sigmas[c0], grid, **opts)[0][:, None]
+            den = denoise_variants(method, part[0][1], sigmas[0], grid, **opts)[0][:, None]
         else:  # (V, sections, Ny, Nx)
-            den = denoise_variants(method, np.stack([noisy for _, noisy, _ in part]),
-                                   sigmas[c0: c0 + stack], grid, **opts)[0]
+            den = denoise_variants(method, np.stack([noisy for _, noisy, _ in part]), sigmas,
+                                   grid, **opts)[0]
         for j, (clean, noisy, _) in enumerate(part):
             base = snr_db(clean, noisy)
             gains.append([snr_db(clean, im) - base for im in den[:, j]])
@@ -509,12 +508,13 @@ def denoise_tiled(image: np.ndarray, fn: Callable[[np.ndarray], np.ndarray], til
 
     ``fn`` denoises a stack of tiles, ``(B, tile, tile) -> (B, ..., tile, tile)`` (``...``:
     e.g. several denoisers' results, blended alike; the result is then ``(..., Ny, Nx)``),
-    ``batch`` tiles at a time: the S-transform denoisers then make one transform call per voice for the whole
-    stack (:func:`st_masked_inverse`) instead of one per tile, each tile's result the same as
-    alone (on F3 that was ~1800 tiles x 32 voice rows of small-array calls).  Memory: about
-    ``8 batch tile^2 (tile / 2 + 1)`` complex numbers for a row of voices of a stack (70 MB for
-    the default 128 tiles of 32 x 32).  Sections no larger than one tile go to ``fn`` whole,
-    as a stack of one.
+    ``batch`` tiles at a time: the S-transform denoisers then make one transform call per
+    voice for the whole stack (:func:`st_masked_inverse`) instead of one per tile, each tile's
+    result the same as alone (on F3 that was ~1800 tiles x 32 voice rows of small-array
+    calls).  A row of voices of a stack is ``batch (tile / 2 + 1) tile^2`` complex numbers
+    (36 MB for 128 tiles of 32 x 32; the two denoisers' reductions and peaks held ~175 MB):
+    :func:`denoise_section` sizes ``batch`` to keep it near 32 MB whatever the tile.  Sections
+    no larger than one tile go to ``fn`` whole, as a stack of one.
     """
     img = np.asarray(image, dtype=float)
     ny, nx = img.shape
@@ -537,7 +537,7 @@ def denoise_tiled(image: np.ndarray, fn: Callable[[np.ndarray], np.ndarray], til
         den = fn(np.stack([pad[y0: y0 + tile, x0: x0 + tile] for y0, x0 in part]))
         if acc is None:
             acc = np.zeros(den.shape[1:-2] + pad.shape)
-        for (y0, x0), d in zip(part, den):
+        for (y0, x0), d in zip(part, den, strict=True):
             acc[..., y0: y0 + tile, x0: x0 + tile] += w * d
             norm[y0: y0 + tile, x0: x0 + tile] += w
     return (acc / np.maximum(norm, 1e-12))[..., hop: hop + ny, hop: hop + nx]
@@ -592,8 +592,9 @@ def denoise_section(image: np.ndarray, chosen: Mapping[str, Mapping[str, float]]
     The S-transform denoisers stream every voice of the image, so they run on ``tile``-sized
     windows (:func:`denoise_tiled`, a stack of tiles at a time, both denoisers on one transform
     of each tile); ``gamma, voices, n_peaks`` as in :func:`denoise_variants`.  Returns the
-    denoised sections ``(len(methods), Ny, Nx)`` float32 in ``methods`` order, per method what it removed (rms over the estimated noise
-    level, lateral correlations) and the estimated noise level ``sigma_hat``.
+    denoised sections ``(len(methods), Ny, Nx)`` float32 in ``methods`` order, per method
+    what it removed (rms over the estimated noise level, lateral correlations) and the
+    estimated noise level ``sigma_hat``.
     """
     img = np.asarray(image, dtype=float)
     sigma = noise_sigma(img)
@@ -609,7 +610,10 @@ def denoise_section(image: np.ndarray, chosen: Mapping[str, Mapping[str, float]]
             [r(a, kx, s) for r in reducers]), gamma)  # (len(st), B, t, t)
         return np.moveaxis(den, 0, 1)
 
-    st_den = dict(zip(st, denoise_tiled(img, st_all, tile))) if st else {}
+    # Tiles per stack: a row of voices of the stack (complex128) near 32 MB whatever the tile.
+    batch = max(1, (1 << 21) // (tile * tile * (tile // 2 + 1)))
+    st_den = (dict(zip(st, denoise_tiled(img, st_all, tile, batch=batch), strict=True))
+              if st else {})
     out, stats = [], {}
     for m in methods:
         den = (st_den[m] if m in st_den

@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
-__all__ = ["mem_for_section", "section_mem_mb", "section_shape"]
+__all__ = ["mem_for_section", "mem_for_window", "section_mem_mb", "section_shape"]
 
 
 def section_shape(image: str | os.PathLike[str] | None = None,
@@ -51,5 +51,19 @@ def mem_for_section(base_mb: float, bytes_per_pixel: float) -> Callable[..., int
         # ``input`` is Snakemake's named list of the job's inputs (or any mapping)
         files = {k: input[k] for k in ("image", "meta", "cube") if k in input.keys()}
         return section_mem_mb(base_mb, bytes_per_pixel, section_shape(**files))
+
+    return mem_mb
+
+
+def mem_for_window(base_mb: float, bytes_per_pixel: float, max_shape: Sequence[int]
+                   ) -> Callable[..., int]:
+    """:func:`mem_for_section` of a job that works on the central window of at most
+    ``max_shape`` of the section in its ``image`` input (the transform comparison,
+    :func:`~ipsw9.seismic.compare_transforms.central_window`): its pixels, not the section's."""
+
+    def mem_mb(wildcards: object, input: Mapping[str, str]) -> int:
+        ny, nx = section_shape(image=input["image"])
+        return section_mem_mb(base_mb, bytes_per_pixel,
+                              (min(ny, int(max_shape[0])), min(nx, int(max_shape[1]))))
 
     return mem_mb

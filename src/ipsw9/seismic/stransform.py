@@ -209,12 +209,15 @@ def stransform_stack(images: np.ndarray, ky: Sequence[int], kx: Sequence[int],
     -------
     complex array of shape ``(len(ky), len(kx), ..., Ny, Nx)``.
     """
+    images = np.asarray(images)
+    if images.ndim < 2 or not np.all(np.isfinite(images)):
+        raise ValueError(f"images must be a stack (..., Ny, Nx) of finite values, got shape "
+                         f"{images.shape}")
     kyi, kxi = _as_index(ky, "ky"), _as_index(kx, "kx")
     kyv, kxv = (g.ravel() for g in np.meshgrid(kyi, kxi, indexing="ij"))
-    *lead, ny, nx = np.shape(images)
+    *lead, ny, nx = images.shape
     out = np.empty((kyv.size, *lead, ny, nx), dtype=_complex_dtype(precision))
-    for start, s in _voice_batches(np.asarray(images), kyv, kxv, gamma, precision, 16,
-                                   workers):
+    for start, s in _voice_batches(images, kyv, kxv, gamma, precision, 16, workers):
         out[start: start + len(s)] = s
     return out.reshape(kyi.size, kxi.size, *lead, ny, nx)
 

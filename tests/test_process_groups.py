@@ -215,10 +215,20 @@ def test_4_an_orphan_of_a_killed_run_is_ended_and_cannot_overwrite_the_newer_res
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGHUP])
 def test_4_ctrl_c_or_a_hang_up_still_reaches_the_jobs_of_the_run(tmp_path, sig):
     """The jobs left the terminal's process group; Snakemake passes a Ctrl-C (SIGINT) or a
-    hang-up (SIGHUP, the terminal closed) on to them, so none is left running."""
+    hang-up (SIGHUP, the terminal closed) on to them, so none is left running.
+
+    Snakemake starts with both signals at their defaults, as from a terminal, whatever this
+    test inherited: under ``nohup`` (SIGHUP ignored) or as a background job of a shell without
+    job control (SIGINT ignored) the signals would otherwise never reach it."""
     wd, snakefile = tiny_workflow(tmp_path)
+
+    def as_from_a_terminal() -> None:
+        for s in (signal.SIGINT, signal.SIGHUP):
+            signal.signal(s, signal.SIG_DFL)
+
     run = subprocess.Popen(snakemake(snakefile, wd, "--config", "value=old", "delay=60"),
-                           env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                           env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                           preexec_fn=as_from_a_terminal)
     with reaped(run, wd):
         wait_for(lambda: (wd / "started").exists() and " " in (wd / "started").read_text())
         [pgid] = recorded_groups(wd)

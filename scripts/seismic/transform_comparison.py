@@ -39,6 +39,7 @@ def main(argv: list[str] | None = None) -> int:
     img = np.load(a.image).astype(float)
     truth = np.load(a.boundaries)
     # Every transform's cube is held in memory: a large section is compared on its centre.
+    section_shape = list(img.shape)
     window = central_window(img.shape, p["max_shape"])
     if img[window].shape != img.shape:
         log.info("section %s compared on its central %s window", img.shape, img[window].shape)
@@ -58,7 +59,7 @@ def main(argv: list[str] | None = None) -> int:
     spectra, pixel = pixel_spectra(img, ky, kx, gamma=p["gamma"], params=tp)
     save_npy(spectra, a.spectra)
     write_json({"transforms": list(TRANSFORMS), "pixel": list(pixel), "shape": list(img.shape),
-                "window": [[w.start, w.stop] for w in window],
+                "section_shape": section_shape, "window": [[w.start, w.stop] for w in window],
                 "ky": [int(k) for k in ky], "kx": [int(k) for k in kx]}, a.spectra_meta)
     return 0
 

@@ -257,3 +257,13 @@ def test_experiment_scores_by_stacks_equal_the_case_by_case_loop():
             imgs, _ = denoise_variants("st_threshold", noisy, noise_sigma(noisy), grid)
             ref[a, b] = [snr_db(clean, im) - snr_db(clean, noisy) for im in imgs]
     assert np.array_equal(got, ref)
+
+
+def test_st_peaks_takes_its_voice_grid_and_peak_count_from_the_config_not_a_default():
+    _, noisy, _ = noisy_section((24, 32), 2, 0.0, MODEL)
+    grid = {"lambda": [2.0], "width": [1.5]}
+    with pytest.raises(ValueError, match="st_peaks needs voices"):
+        denoise_variants("st_peaks", noisy, 1.0, grid, n_peaks=2)
+    with pytest.raises(ValueError, match="n_peaks"):
+        denoise_variants("st_peaks", noisy, 1.0, grid,
+                         voices={"ky_max": 0.25, "n_ky": 9, "kx_max": 0.1, "n_kx": 3})

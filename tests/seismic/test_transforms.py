@@ -118,3 +118,18 @@ def test_central_window_keeps_small_sections_whole_and_centres_large_ones():
     assert win.shape == (20, 64) and win[0, 0] == img[10, 0]  # (41 - 20) // 2 rows above
     with pytest.raises(ValueError, match="positive"):
         central_window((10, 10), (0, 5))
+
+
+def test_the_comparison_figure_names_its_window_and_the_pixel_in_section_coordinates():
+    from ipsw9.seismic.figures import comparison_region
+
+    whole = {"shape": [160, 256], "section_shape": [160, 256], "window": [[0, 160], [0, 256]]}
+    assert comparison_region(whole) == ("synthetic 160 x 256 section", (0, 0))
+    assert comparison_region({"shape": [160, 256]})[1] == (0, 0)  # sidecars before the window
+    wy, wx = central_window((2048, 2048), (256, 256))
+    big = {"shape": [256, 256], "section_shape": [2048, 2048],
+           "window": [[wy.start, wy.stop], [wx.start, wx.stop]]}
+    text, origin = comparison_region(big)
+    assert origin == (896, 896)
+    assert text == ("central 256 x 256 window (rows 896-1151, traces 896-1151) of the "
+                    "synthetic 2048 x 2048 section")

@@ -46,6 +46,7 @@ from ipsw9.seismic.layers import (
 from ipsw9.seismic.peak_methods import score_peaks, wilson_interval
 from ipsw9.seismic.peaks import PeakSet
 from ipsw9.seismic.peaks_fast import gaussian_subtraction_fast
+from ipsw9.seismic.resources import central_window
 from ipsw9.seismic.transforms import TRANSFORMS, local_amplitude_cube, representation_values
 
 __all__ = [
@@ -200,25 +201,6 @@ def spectrum_agreement(cube: np.ndarray, reference: np.ndarray, ps: PeakSet,
     return {"spectrum_correlation": float(np.nanmedian(corr)),
             "spectrum_rel_l2": float(np.median(rel)),
             "dominant_agreement": float(np.mean(dist <= np.maximum(tol, 1e-12)))}
-
-
-def central_window(shape: Sequence[int], max_shape: Sequence[int]) -> tuple[slice, slice]:
-    """The central ``min(shape, max_shape)`` window of a section of ``shape`` (rows, columns).
-
-    The comparison holds every transform's cube of its section in memory (about nine complex
-    cubes: 1.1 GB at 160 x 256 with 41 x 9 voices, 24 GB and killed at 2048 x 2048), so a
-    section larger than ``max_shape`` (the config's ``seismic.transforms.max_shape``) is
-    compared on this window; a section within it is used whole.  The window holds only the
-    planted units that cross it: at 2048 x 2048 (seed 0, 5 units) the central 256 x 256 crosses
-    two of them and none of the flat unit boundaries, so the comparison's layer F1 there scores
-    a different task than on the default 160 x 256 section, which it holds whole.
-    """
-    (ny, nx), (my, mx) = (tuple(int(v) for v in shape), tuple(int(v) for v in max_shape))
-    if my < 1 or mx < 1:
-        raise ValueError(f"max_shape must be positive, got {tuple(max_shape)}")
-    hy, hx = min(ny, my), min(nx, mx)
-    y0, x0 = (ny - hy) // 2, (nx - hx) // 2
-    return slice(y0, y0 + hy), slice(x0, x0 + hx)
 
 
 def compare_transforms(section: np.ndarray, truth: np.ndarray, ky: np.ndarray, kx: np.ndarray,

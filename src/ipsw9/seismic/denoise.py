@@ -304,12 +304,14 @@ def curvelet_threshold(image: np.ndarray, sigma: float, lambdas: Sequence[float]
 
 def denoise_variants(method: str, image: np.ndarray, sigma: float | np.ndarray,
                      grid: Mapping[str, Sequence[float]], *, gamma: float = 1.0,
-                     voices: Mapping[str, Any] | None = None, n_peaks: int = 4
+                     voices: Mapping[str, Any] | None = None, n_peaks: int | None = None
                      ) -> tuple[np.ndarray, list[dict[str, float]]]:
     """Every parameter setting of ``method`` on ``image``: ``(V, Ny, Nx)`` and the settings.
 
-    ``grid``: ``lambda`` (all methods) and ``width`` (``st_peaks``).  ``voices``: the peak
-    picker's voice grid (``ky_max, n_ky, kx_max, n_kx`` as in the transform config).
+    ``grid``: ``lambda`` (all methods) and ``width`` (``st_peaks``).  ``st_peaks`` also needs
+    ``voices``, the peak picker's voice grid (``ky_max, n_ky, kx_max, n_kx`` as in the
+    transform config), and ``n_peaks`` (the config's ``denoise.n_peaks``): the schema is where
+    their defaults are written.
     The S-transform denoisers also take a stack ``(..., Ny, Nx)`` of equal images, with
     ``sigma`` one value or one per image (shape ``...``): the result is then
     ``(V, ..., Ny, Nx)``, each image's the same bits as alone (tested).
@@ -331,7 +333,7 @@ def denoise_variants(method: str, image: np.ndarray, sigma: float | np.ndarray,
 
 def _st_reducer(method: str, img: np.ndarray, sigma: float | np.ndarray,
                 grid: Mapping[str, Sequence[float]], *, gamma: float,
-                voices: Mapping[str, Any] | None, n_peaks: int
+                voices: Mapping[str, Any] | None, n_peaks: int | None
                 ) -> tuple[Callable[[int, np.ndarray, np.ndarray], np.ndarray],
                            list[dict[str, float]]]:
     """The ``reduce`` of :func:`st_masked_inverse` for an S-transform denoiser on ``img``
@@ -357,9 +359,12 @@ def _st_reducer(method: str, img: np.ndarray, sigma: float | np.ndarray,
 
         return soft, [{"lambda": v} for v in lams]
     if method == "st_peaks":
-        v = dict(voices or {})
-        cky, ckx = voice_grid((ny, nx), v.get("ky_max", 0.25), v.get("n_ky", 41),
-                              v.get("kx_max", 0.1), v.get("n_kx", 9))
+        need = ("ky_max", "n_ky", "kx_max", "n_kx")
+        if voices is None or n_peaks is None or any(k not in voices for k in need):
+            raise ValueError(f"st_peaks needs voices {need} and n_peaks (the config's "
+                             f"transform.voices and denoise.n_peaks), got voices={voices!r}, "
+                             f"n_peaks={n_peaks!r}")
+        cky, ckx = voice_grid((ny, nx), *(voices[k] for k in need))
         ps = local_peaks(img, cky, ckx, gamma=gamma, n_peaks=n_peaks)
         # Noise level of |S| at each peak (nearest DFT index), for the retention test.
         iy = np.rint(ps.ky * ny).astype(np.int64)

@@ -16,7 +16,7 @@ from ipsw9.plotting import plt
 from ipsw9.seismic.compare_transforms import TRANSFORM_LABELS, transform_verdict
 from ipsw9.seismic.denoise import METHOD_LABELS, denoise_verdict
 
-__all__ = ["denoise_figure", "layers_figure", "local_spectrum_figure", "peak_methods_figure",
+__all__ = ["comparison_region", "denoise_figure", "layers_figure", "local_spectrum_figure", "peak_methods_figure",
            "pseudosection_figure", "sparse_figure", "subtraction_figure",
            "transform_comparison_figure"]
 
@@ -257,18 +257,35 @@ def denoise_figure(image: np.ndarray, denoised: np.ndarray, table: pd.DataFrame,
     return fig
 
 
+def comparison_region(spectra_meta: Mapping[str, Any]) -> tuple[str, tuple[int, int]]:
+    """What the transform comparison ran on, in words, and the region's first (row, column)
+    in the section: the whole synthetic section, or its central window (a section larger than
+    ``seismic.transforms.max_shape``, :func:`~ipsw9.seismic.resources.central_window`)."""
+    ny, nx = (int(v) for v in spectra_meta["shape"])
+    full = [int(v) for v in spectra_meta.get("section_shape", (ny, nx))]
+    (y0, y1), (x0, x1) = spectra_meta.get("window", ((0, ny), (0, nx)))
+    if [ny, nx] == full:
+        return f"synthetic {ny} x {nx} section", (0, 0)
+    return (f"central {ny} x {nx} window (rows {y0}-{y1 - 1}, traces {x0}-{x1 - 1}) of the "
+            f"synthetic {full[0]} x {full[1]} section", (int(y0), int(x0)))
+
+
 def transform_comparison_figure(df: pd.DataFrame, spectra: np.ndarray,
                                 spectra_meta: Mapping[str, Any]) -> plt.Figure:
     """Sections 3.5-3.6: each transform's local spectrum at one pixel (top) and the scores of
     the comparison table with its timing columns (bottom).
 
     ``spectra`` (T, nky, nkx) in ``spectra_meta["transforms"]`` order, at
-    ``spectra_meta["pixel"]`` of a section of ``spectra_meta["shape"]``.
+    ``spectra_meta["pixel"]`` of the compared region of ``spectra_meta["shape"]``, the central
+    ``spectra_meta["window"]`` (rows, columns: [start, stop)) of a section of
+    ``spectra_meta["section_shape"]`` (:func:`comparison_region`; the pixel is titled in the
+    section's coordinates).
     """
     names = spectra_meta["transforms"]
     ky, kx = np.asarray(spectra_meta["ky"]), np.asarray(spectra_meta["kx"])
     ny, nx = spectra_meta["shape"]
-    py, px = spectra_meta["pixel"]
+    region, (y0, x0) = comparison_region(spectra_meta)
+    py, px = (int(v) + o for v, o in zip(spectra_meta["pixel"], (y0, x0), strict=True))
     fig, ax = plt.subplots(2, len(names), figsize=(18, 7), constrained_layout=True)
     ext = [kx[0] / nx, kx[-1] / nx, ky[-1] / ny, ky[0] / ny]
     for j, name in enumerate(names):
@@ -305,6 +322,6 @@ def transform_comparison_figure(df: pd.DataFrame, spectra: np.ndarray,
         f"{TRANSFORM_LABELS[r.transform]}: {r.values:,} values, {r.cube_seconds:.3f} s"
         for r in df.itertuples()), fontsize=8, va="center")
     fig.suptitle(f"Transforms of sections 3.5-3.6 on the same voice grid ({len(ky)} x {len(kx)}"
-                 f" voices, synthetic {ny} x {nx} section), same peak picker and layer detector\n"
+                 f" voices, {region}), same peak picker and layer detector\n"
                  f"{transform_verdict(df)}", fontsize=9)
     return fig

@@ -35,7 +35,7 @@ from ipsw9.seismic.peaks import (
     peak_blocks,
     pick_gaus1,
 )
-from ipsw9.seismic.stransform import open_cube, stransform2d, stransform_stack, write_cube
+from ipsw9.seismic.stransform import open_cube, stransform_stack, write_cube
 
 if TYPE_CHECKING:  # pandas only where a table is made (ipsw9.io says why)
     import pandas as pd
@@ -81,9 +81,7 @@ def local_peaks(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, *, gamma: flo
     image in row-major order, each image's peaks the same as alone.
     """
     image = np.asarray(image)
-    amp = np.abs(stransform2d(image, ky, kx, gamma, precision="single", workers=workers)
-                 if image.ndim == 2 else
-                 stransform_stack(image, ky, kx, gamma, precision="single", workers=workers))
+    amp = np.abs(stransform_stack(image, ky, kx, gamma, precision="single", workers=workers))
     ny, nx = image.shape[-2:]
     spectra = amp.reshape(len(ky) * len(kx), -1).T.reshape(-1, len(ky), len(kx))
     if method == "pick":

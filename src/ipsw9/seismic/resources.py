@@ -15,7 +15,8 @@ import os
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
-__all__ = ["mem_for_section", "mem_for_window", "section_mem_mb", "section_shape"]
+__all__ = ["central_window", "mem_for_section", "mem_for_window", "section_mem_mb",
+           "section_shape"]
 
 
 def section_shape(image: str | os.PathLike[str] | None = None,
@@ -57,13 +58,32 @@ def mem_for_section(base_mb: float, bytes_per_pixel: float) -> Callable[..., int
 
 def mem_for_window(base_mb: float, bytes_per_pixel: float, max_shape: Sequence[int]
                    ) -> Callable[..., int]:
-    """:func:`mem_for_section` of a job that works on the central window of at most
-    ``max_shape`` of the section in its ``image`` input (the transform comparison,
-    :func:`~ipsw9.seismic.compare_transforms.central_window`): its pixels, not the section's."""
+    """:func:`mem_for_section` of a job that works on the :func:`central_window` of at most
+    ``max_shape`` of the section in its ``image`` input (the transform comparison): its
+    pixels, not the section's."""
 
     def mem_mb(wildcards: object, input: Mapping[str, str]) -> int:
-        ny, nx = section_shape(image=input["image"])
-        return section_mem_mb(base_mb, bytes_per_pixel,
-                              (min(ny, int(max_shape[0])), min(nx, int(max_shape[1]))))
+        wy, wx = central_window(section_shape(image=input["image"]), max_shape)
+        return section_mem_mb(base_mb, bytes_per_pixel, (wy.stop - wy.start, wx.stop - wx.start))
 
     return mem_mb
+
+
+def central_window(shape: Sequence[int], max_shape: Sequence[int]) -> tuple[slice, slice]:
+    """The transform comparison's window: the central ``min(shape, max_shape)`` of a section of
+    ``shape`` (rows, columns).
+
+    The comparison holds every transform's cube of its section in memory (about nine complex
+    cubes: 1.1 GB at 160 x 256 with 41 x 9 voices, 24 GB and killed at 2048 x 2048), so a
+    section larger than ``max_shape`` (the config's ``seismic.transforms.max_shape``) is
+    compared on this window; a section within it is used whole.  The window holds only the
+    planted units that cross it: at 2048 x 2048 (seed 0, 5 units) the central 256 x 256 crosses
+    two of them and none of the flat unit boundaries, so the comparison's layer F1 there scores
+    a different task than on the default 160 x 256 section, which it holds whole.
+    """
+    (ny, nx), (my, mx) = (tuple(int(v) for v in shape), tuple(int(v) for v in max_shape))
+    if my < 1 or mx < 1:
+        raise ValueError(f"max_shape must be positive, got {tuple(max_shape)}")
+    hy, hx = min(ny, my), min(nx, mx)
+    y0, x0 = (ny - hy) // 2, (nx - hx) // 2
+    return slice(y0, y0 + hy), slice(x0, x0 + hx)

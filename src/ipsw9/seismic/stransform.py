@@ -192,8 +192,10 @@ def stransform2d(image: np.ndarray, ky: Sequence[int], kx: Sequence[int], gamma:
     -------
     complex array of shape ``(len(ky), len(kx), Ny, Nx)``.
     """
-    return stransform_stack(_check_image(image), ky, kx, gamma, precision=precision,
-                            workers=workers)
+    arr = np.asarray(image)
+    if arr.ndim != 2:  # (the stack checks the values, once)
+        raise ValueError(f"image must be 2D (rows = samples, columns = traces), got {arr.shape}")
+    return stransform_stack(arr, ky, kx, gamma, precision=precision, workers=workers)
 
 
 def stransform_stack(images: np.ndarray, ky: Sequence[int], kx: Sequence[int],
@@ -210,9 +212,10 @@ def stransform_stack(images: np.ndarray, ky: Sequence[int], kx: Sequence[int],
     complex array of shape ``(len(ky), len(kx), ..., Ny, Nx)``.
     """
     images = np.asarray(images)
-    if images.ndim < 2 or not np.all(np.isfinite(images)):
-        raise ValueError(f"images must be a stack (..., Ny, Nx) of finite values, got shape "
-                         f"{images.shape}")
+    if images.ndim < 2:
+        raise ValueError(f"images must be a stack (..., Ny, Nx), got shape {images.shape}")
+    if not np.all(np.isfinite(images)):
+        raise ValueError("image holds non-finite values")
     kyi, kxi = _as_index(ky, "ky"), _as_index(kx, "kx")
     kyv, kxv = (g.ravel() for g in np.meshgrid(kyi, kxi, indexing="ij"))
     *lead, ny, nx = images.shape

@@ -1,26 +1,22 @@
 """Section 3.2's SNR goal: denoising from local spectra against f-k, wavelet and curvelet
-thresholds.
+thresholds, on synthetic sections.
 
 Synthetic sections with known white noise at several SNRs (parameters calibrated on separate
-seeds) -> the gain table; the configured section -> each method's denoised section and what it
-removed (drawn by experiment_figures_seismic).
+seeds) -> the gain table and the calibrated settings (``--calibration``), which the section's
+denoising reads (denoise_tile_seismic, denoise_section_seismic).
 """
 
 from __future__ import annotations
 
 import argparse
 
-import numpy as np
-
 from ipsw9.cli import configure_logging, params_arg
-from ipsw9.io import read_json, save_npy, write_json, write_table
+from ipsw9.io import write_json, write_table
 from ipsw9.seismic.denoise import (
     DENOISE_METHODS,
     DENOISE_SCHEMA,
     denoise_experiment,
-    denoise_section,
     denoise_verdict,
-    lateral_correlation,
     method_grids,
 )
 
@@ -28,12 +24,9 @@ from ipsw9.seismic.denoise import (
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     params_arg(ap)
-    ap.add_argument("--image", required=True, help="the prepared section (image.npy)")
-    ap.add_argument("--meta", required=True, help="image.json (synthetic or real)")
     ap.add_argument("--table", required=True, help="denoise.parquet")
-    ap.add_argument("--stats", required=True, help="denoise.json")
-    ap.add_argument("--denoised", required=True,
-                    help="each method's denoised section, (methods, Ny, Nx) float32 .npy")
+    ap.add_argument("--calibration", required=True,
+                    help="denoise_calibration.json: each method's calibrated setting, seeds")
     a = ap.parse_args(argv)
     log = configure_logging()
     p = a.params
@@ -45,17 +38,9 @@ def main(argv: list[str] | None = None) -> int:
                                        p["model"], **opts)
     log.info("synthetic experiment: chosen %s", chosen)
     write_table(table, a.table, DENOISE_SCHEMA)
-
-    img = np.load(a.image).astype(float)
-    meta = read_json(a.meta)
-    denoised, section, sigma = denoise_section(img, chosen, tile=p["tile"], **opts)
-    save_npy(denoised, a.denoised)
-    write_json({"sigma_hat": sigma, "section_shape": list(img.shape),
-                "section_lateral_correlation": lateral_correlation(img),
-                "synthetic_section": bool(meta["synthetic"]), "methods": list(DENOISE_METHODS),
-                "calibrated": chosen, "section": section, "shape": list(shape),
+    write_json({"methods": list(DENOISE_METHODS), "calibrated": chosen, "shape": list(shape),
                 "reported_seeds": seeds, "calibration_seeds": cal,
-                "verdict": denoise_verdict(table)}, a.stats)
+                "verdict": denoise_verdict(table)}, a.calibration)
     return 0
 
 

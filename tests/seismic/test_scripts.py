@@ -35,10 +35,21 @@ def _voices(p: dict) -> dict:
     return {k: p["transform"][k] for k in ("ky_max", "n_ky", "kx_max", "n_kx")}
 
 
+def _denoise_pick(p: dict) -> dict:
+    """The denoisers' voice grid and peak count, as workflow/rules/seismic.smk builds them."""
+    return {"gamma": p["transform"]["gamma"], "voices": _voices(p),
+            "n_peaks": p["denoise"]["n_peaks"]}
+
+
 def _denoise_params(p: dict) -> dict:
-    """The denoising step's params, as workflow/rules/seismic.smk builds them."""
-    return {**p["denoise"], "gamma": p["transform"]["gamma"], "voices": _voices(p),
+    """The denoising experiment's params, as workflow/rules/seismic.smk builds them."""
+    return {**{k: v for k, v in p["denoise"].items() if k != "tile"}, **_denoise_pick(p),
             "model": {k: p["simulate"][k] for k in ("n_units", "wavelet_peak")}}
+
+
+def _denoise_section_params(p: dict) -> dict:
+    """The section's denoising (its scatter and gather), as the rules build its params."""
+    return {"tile": p["denoise"]["tile"], **_denoise_pick(p)}
 
 
 def _transforms_params(p: dict) -> dict:
@@ -74,11 +85,12 @@ def _run(run_script, name: str, params: dict | None, **files) -> None:
 
 
 def _tile_steps(d: Path, p: dict, t: int, out: Path | None = None) -> dict[str, tuple]:
-    """The four scatter steps of tile ``t`` as workflow/rules/seismic.smk runs them:
+    """The five scatter steps of tile ``t`` as workflow/rules/seismic.smk runs them:
     ``{script: (params, inputs, outputs)}``.  The outputs go into the chapter's folders, or
     with ``out`` under ``out/<script>/`` by the same names (a tile's side is named after its
     array), the inputs staying the chapter's."""
-    cube, peaks, nul, sp = (d / s for s in ("cube", "peaks", "layers_null", "sparse"))
+    cube, peaks, nul, sp, den = (d / s for s in ("cube", "peaks", "layers_null", "sparse",
+                                                 "denoise"))
     steps = {
         "transform_tile": (
             p["transform"], {"image": d / "image.npy", "meta": d / "image.json", "tile": t,
@@ -101,6 +113,11 @@ def _tile_steps(d: Path, p: dict, t: int, out: Path | None = None) -> dict[str, 
                           "full_amp": cube / f"tile_{t}.npy"},
             {"amp": sp / f"tile_{t}.npy", "side": sp / f"tile_{t}.json",
              "timing": sp / f"tile_{t}.timing.json"}),
+        "denoise_tile": (
+            _denoise_section_params(p), {"image": d / "image.npy",
+                                         "calibration": d / "denoise_calibration.json",
+                                         "tile": t, "n_tiles": N_TILES},
+            {"tiles": den / f"tile_{t}.npy", "timing": den / f"tile_{t}.timing.json"}),
     }
     if out is None:
         return steps
@@ -119,9 +136,10 @@ def _chapter(run_script, d: Path, p: dict, *, draw: bool = True) -> None:
     """Every step of workflow/rules/seismic.smk, flags as step() gives them (``draw``: the
     figures and the explorer page too).  The claims step gets no planted units: their
     trace-attribute k-means baseline is tested in test_claims.py and costs seconds here."""
-    syn, cube, peaks, nul, sp, fig = (d / s for s in ("synthetic", "cube", "peaks", "layers_null",
-                                                      "sparse", "figures"))
-    for folder in (syn, cube, peaks, nul, sp, fig):
+    syn, cube, peaks, nul, sp, fig, den = (d / s for s in ("synthetic", "cube", "peaks",
+                                                           "layers_null", "sparse", "figures",
+                                                           "denoise"))
+    for folder in (syn, cube, peaks, nul, sp, fig, den):
         folder.mkdir(parents=True, exist_ok=True)
     _run(run_script, "simulate", p["simulate"], image=syn / "section.npy",
          layers=syn / "truth_layers.npy", boundaries=syn / "truth_boundaries.npy",
@@ -162,8 +180,13 @@ def _chapter(run_script, d: Path, p: dict, *, draw: bool = True) -> None:
          full_timings=[cube / f"tile_{t}.timing.json" for t in tiles], memory_mb=64,
          stats=d / "sparse.json", timing=d / "sparse.timing.json", index=d / "sparse_cube.json",
          dominant=d / "sparse_dominant.npy")
-    _run(run_script, "denoise", _denoise_params(p), image=d / "image.npy",
-         meta=d / "image.json", table=d / "denoise.parquet", stats=d / "denoise.json",
+    _run(run_script, "denoise", _denoise_params(p), table=d / "denoise.parquet",
+         calibration=d / "denoise_calibration.json")
+    for t in tiles:
+        _run_tile(run_script, d, p, "denoise_tile", t)
+    _run(run_script, "denoise_section", _denoise_section_params(p), image=d / "image.npy",
+         meta=d / "image.json", calibration=d / "denoise_calibration.json",
+         tiles=[den / f"tile_{t}.npy" for t in tiles], stats=d / "denoise.json",
          denoised=d / "denoised.npy")
     _run(run_script, "transform_comparison", _transforms_params(p), image=syn / "section.npy",
          boundaries=syn / "truth_boundaries.npy", table=d / "transform_comparison.parquet",
@@ -286,6 +309,25 @@ def test_peaks_step_equals_the_library_and_the_null_uses_the_picked_method(chapt
                                        voices="band_limited", n_sd=5.0,
                                        workdir=d)
     np.testing.assert_allclose(maps[0], np.concatenate([spec, trace]).astype(np.float32))
+
+
+def test_the_section_denoised_in_parts_is_the_one_process_section_bit_for_bit(chapter_dir):
+    """The scatter (denoise_tile, N_TILES parts of the windows) and gather (denoise_section)
+    give the bytes of denoise_section in one process; denoise.json holds the experiment's
+    calibration."""
+    from ipsw9.seismic.denoise import denoise_section, tile_corners
+
+    d, p = chapter_dir, _params()
+    cal = json.loads((d / "denoise_calibration.json").read_text())
+    img = np.load(d / "image.npy").astype(float)
+    opts = _denoise_section_params(p)
+    parts = [np.load(d / "denoise" / f"tile_{t}.npy") for t in range(N_TILES)]
+    assert sum(len(t) for t in parts) == len(tile_corners(img.shape, opts["tile"])) > N_TILES
+    alone, section, sigma = denoise_section(img, cal["calibrated"], **opts)
+    assert np.load(d / "denoised.npy").tobytes() == alone.tobytes()
+    stats = json.loads((d / "denoise.json").read_text())
+    assert stats["section"] == json.loads(json.dumps(section)) and stats["sigma_hat"] == sigma
+    assert {k: stats[k] for k in cal} == cal
 
 
 # What a process that loaded pandas holds before it does anything: pandas and the pyarrow it

@@ -485,33 +485,83 @@ rule seismic:
 # 3.5-3.6 (band-limited voices, DOST, Gabor, oriented Morlet), scored on planted truth.
 
 
+# The denoisers' voice grid and peak count are the transform's and the denoise section's.
+SEIS_DENOISE_PICK = {
+    "gamma": SEIS["transform"]["gamma"],
+    "voices": {k: SEIS["transform"][k] for k in ("ky_max", "n_ky", "kx_max", "n_kx")},
+    "n_peaks": SEIS["denoise"]["n_peaks"],
+}
+
+
 rule denoise_seismic:
-    """SNR gains of the S-transform denoisers vs f-k and wavelet baselines; the section's removed noise."""
-    input:
-        image=rules.prepare_seismic.output.section,
-        meta=rules.prepare_seismic.output.meta,
+    """SNR gains of the S-transform denoisers vs f-k, wavelet and curvelet baselines; calibration."""
     output:
         table=f"{SEIS_OUT}/denoise.parquet",
-        stats=f"{SEIS_OUT}/denoise.json",
-        denoised=f"{SEIS_OUT}/denoised.npy",
+        calibration=f"{SEIS_OUT}/denoise_calibration.json",
     log:
         log_path("seismic", "denoise_seismic"),
     benchmark:
         bench_path("seismic", "denoise_seismic")
     resources:
-        # 434 / 691 / 2493 MB measured on F3 / Penobscot / 2048 x 2048 (the section's tiles)
-        mem_mb=mem_for_section(800, 600),
+        mem_mb=800,
     params:
         run=step("seismic/denoise.py"),
         files=files(),
         cfg=as_json(
             {
-                **SEIS["denoise"],
+                **{k: v for k, v in SEIS["denoise"].items() if k != "tile"},
+                **SEIS_DENOISE_PICK,
                 "model": {k: SEIS["simulate"][k] for k in ("n_units", "wavelet_peak")},
-                "gamma": SEIS["transform"]["gamma"],
-                "voices": {k: SEIS["transform"][k] for k in ("ky_max", "n_ky", "kx_max", "n_kx")},
             }
         ),
+    shell:
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
+
+
+rule denoise_tile_seismic:
+    """Scatter: the S-transform denoisers on one part of the section's windows."""
+    input:
+        image=rules.prepare_seismic.output.section,
+        calibration=rules.denoise_seismic.output.calibration,
+    output:
+        tiles=temp(f"{SEIS_OUT}/denoise/tile_{{tile}}.npy"),
+        timing=f"{SEIS_OUT}/denoise/tile_{{tile}}.timing.json",
+    log:
+        log_path("seismic", "denoise_tile_seismic_{tile}"),
+    benchmark:
+        bench_path("seismic", "denoise_tile_seismic_{tile}")
+    resources:
+        mem_mb=mem_for_section(SEIS_TILE_MB + 300, 40),
+    params:
+        run=step("seismic/denoise_tile.py"),
+        files=files(),
+        cfg=as_json({"tile": SEIS["denoise"]["tile"], **SEIS_DENOISE_PICK}),
+        n_tiles=len(SEIS_TILES),
+    shell:
+        "{params.run} {params.files} --params {params.cfg:q} --tile {wildcards.tile}"
+        " --n-tiles {params.n_tiles} > {log} 2>&1"
+
+
+rule denoise_section_seismic:
+    """Gather: the section's S-transform windows blended; the baselines on the whole section."""
+    input:
+        image=rules.prepare_seismic.output.section,
+        meta=rules.prepare_seismic.output.meta,
+        calibration=rules.denoise_seismic.output.calibration,
+        tiles=each_tile(rules.denoise_tile_seismic.output.tiles, SEIS_TILES),
+    output:
+        stats=f"{SEIS_OUT}/denoise.json",
+        denoised=f"{SEIS_OUT}/denoised.npy",
+    log:
+        log_path("seismic", "denoise_section_seismic"),
+    benchmark:
+        bench_path("seismic", "denoise_section_seismic")
+    resources:
+        mem_mb=mem_for_section(800, 600),
+    params:
+        run=step("seismic/denoise_section.py"),
+        files=files(),
+        cfg=as_json({"tile": SEIS["denoise"]["tile"], **SEIS_DENOISE_PICK}),
     shell:
         "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
@@ -559,8 +609,8 @@ rule experiment_figures_seismic:
         image=rules.prepare_seismic.output.section,
         meta=rules.prepare_seismic.output.meta,
         denoise_table=rules.denoise_seismic.output.table,
-        denoise_stats=rules.denoise_seismic.output.stats,
-        denoised=rules.denoise_seismic.output.denoised,
+        denoise_stats=rules.denoise_section_seismic.output.stats,
+        denoised=rules.denoise_section_seismic.output.denoised,
         transforms=rules.transform_comparison_seismic.output.table,
         transforms_timing=rules.transform_comparison_seismic.output.timing,
         spectra=rules.transform_comparison_seismic.output.spectra,
@@ -584,6 +634,7 @@ rule experiment_figures_seismic:
 
 CHAPTER_TARGETS["seismic"] += [
     *rules.denoise_seismic.output,
+    *rules.denoise_section_seismic.output,
     *rules.transform_comparison_seismic.output,
     *rules.experiment_figures_seismic.output,
 ]

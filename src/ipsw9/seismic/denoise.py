@@ -39,22 +39,24 @@ Donoho's MAD of the finest diagonal wavelet coefficients).
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 import scipy.fft as sfft
-from scipy import stats
 
 from ipsw9.io import Column, TableSchema
 from ipsw9.seismic.layers import local_peaks
 from ipsw9.seismic.peaks import PeakSet
 from ipsw9.seismic.stransform import _axis_window, stransform_stack, voice_grid
 
+if TYPE_CHECKING:  # the section's tile jobs load no table library (CONTRIBUTING rule 11)
+    import pandas as pd
+
 __all__ = [
     "DENOISE_METHODS",
     "DENOISE_SCHEMA",
     "METHOD_LABELS",
+    "blend_tiles",
     "calibrate",
     "curvelet_threshold",
     "denoise_experiment",
@@ -62,6 +64,7 @@ __all__ = [
     "denoise_tiled",
     "denoise_variants",
     "denoise_verdict",
+    "denoised_tiles",
     "fk_threshold",
     "grid_settings",
     "lateral_correlation",
@@ -70,10 +73,13 @@ __all__ = [
     "noisy_section",
     "peak_gaussians",
     "peak_weights",
+    "section_st_tiles",
     "snr_db",
     "st_inverse",
     "st_masked_inverse",
     "st_noise_sd",
+    "tile_corners",
+    "tile_part",
     "wavelet_soft",
 ]
 
@@ -463,6 +469,8 @@ def calibrate(method: str, shape, seeds, snrs, grid, model, **opts
 
 def _mean_ci(x: np.ndarray) -> tuple[float, float, float]:
     """Mean and Student-t 95% interval over seeds."""
+    from scipy import stats  # (rule 12: only the experiment's job pays for it)
+
     m, n = float(np.mean(x)), len(x)
     h = float(stats.t.ppf(0.975, n - 1) * np.std(x, ddof=1) / np.sqrt(n)) if n > 1 else np.nan
     return m, m - h, m + h
@@ -473,6 +481,8 @@ def denoise_experiment(shape: Sequence[int], snrs: Sequence[float], seeds: Seque
                        model: Mapping[str, Any], *, methods: Sequence[str] = DENOISE_METHODS,
                        **opts
                        ) -> tuple[pd.DataFrame, dict[str, dict[str, float]]]:
+    import pandas as pd
+
     """SNR gain of every method at every input SNR, 95% CIs over ``seeds``.
 
     Each method's parameter is calibrated on ``calibration_seeds`` (disjoint from ``seeds``) and
@@ -506,10 +516,76 @@ def denoise_experiment(shape: Sequence[int], snrs: Sequence[float], seeds: Seque
     return pd.DataFrame(rows), chosen
 
 
+def tile_corners(shape: Sequence[int], tile: int) -> list[tuple[int, int]]:
+    """Upper-left corners of the ``tile x tile`` windows of :func:`denoise_tiled`, in the order
+    they are blended: half-tile hops over the section padded by reflection (``hop = tile // 2``
+    on the top and left, to whole tiles on the bottom and right).  A section no larger than one
+    tile is one window, the section itself, at ``(0, 0)``."""
+    ny, nx = (int(v) for v in shape)
+    if ny <= tile and nx <= tile:
+        return [(0, 0)]
+    hop = tile // 2
+    height = ny + hop + (-(ny + hop)) % hop + hop
+    width = nx + hop + (-(nx + hop)) % hop + hop
+    return [(y0, x0) for y0 in range(0, height - tile + 1, hop)
+            for x0 in range(0, width - tile + 1, hop)]
+
+
+def _padded(img: np.ndarray, tile: int) -> np.ndarray:
+    ny, nx = img.shape
+    if ny <= tile and nx <= tile:
+        return img
+    hop = tile // 2
+    return np.pad(img, ((hop, (-(ny + hop)) % hop + hop), (hop, (-(nx + hop)) % hop + hop)),
+                  mode="reflect")
+
+
+def denoised_tiles(image: np.ndarray, fn: Callable[[np.ndarray], np.ndarray], tile: int,
+                   corners: Sequence[tuple[int, int]], *, batch: int = 128) -> np.ndarray:
+    """``fn`` of the windows of ``image`` at ``corners`` (some of :func:`tile_corners`), a stack
+    of ``batch`` at a time: ``(len(corners), ..., tile, tile)`` (the section itself for a
+    section of one tile).  Each window's result is the same whatever stack it is in, so the
+    corners can be split over jobs and :func:`blend_tiles` gives :func:`denoise_tiled`'s bits.
+    """
+    img = np.asarray(image, dtype=float)
+    if batch < 1:
+        raise ValueError(f"batch must be >= 1 tile, got {batch}")
+    pad = _padded(img, tile)
+    if pad is img:  # one window: the whole section
+        return fn(img[None]) if len(corners) else np.empty((0,))
+    parts = [fn(np.stack([pad[y0: y0 + tile, x0: x0 + tile] for y0, x0 in corners[b0: b0 + batch]]))
+             for b0 in range(0, len(corners), batch)]
+    return np.concatenate(parts) if parts else np.empty((0,))
+
+
+def blend_tiles(shape: Sequence[int], tile: int, tiles: np.ndarray) -> np.ndarray:
+    """The section ``(..., Ny, Nx)`` from the denoised windows of every one of
+    :func:`tile_corners` (``(n, ..., tile, tile)``, in that order), blended with ``sin^2``
+    weights (which sum to 1 at half overlap) in corner order."""
+    ny, nx = (int(v) for v in shape)
+    corners = tile_corners((ny, nx), tile)
+    if len(tiles) != len(corners):
+        raise ValueError(f"{len(tiles)} denoised tiles for the {len(corners)} windows of a "
+                         f"{ny} x {nx} section in {tile} x {tile} tiles")
+    if ny <= tile and nx <= tile:  # one window: the section itself
+        return tiles[0]
+    hop = tile // 2
+    height, width = _padded(np.empty((ny, nx)), tile).shape
+    w1 = np.sin(np.pi * (np.arange(tile) + 0.5) / tile) ** 2
+    w = np.outer(w1, w1)
+    acc = np.zeros((*tiles.shape[1:-2], height, width))
+    norm = np.zeros((height, width))
+    for (y0, x0), d in zip(corners, tiles, strict=True):
+        acc[..., y0: y0 + tile, x0: x0 + tile] += w * d
+        norm[y0: y0 + tile, x0: x0 + tile] += w
+    return (acc / np.maximum(norm, 1e-12))[..., hop: hop + ny, hop: hop + nx]
+
+
 def denoise_tiled(image: np.ndarray, fn: Callable[[np.ndarray], np.ndarray], tile: int, *,
                   batch: int = 128) -> np.ndarray:
     """Apply ``fn`` on ``tile x tile`` windows at half-tile hops and blend them with ``sin^2``
-    weights (which sum to 1 at half overlap), the section padded by reflection to whole tiles.
+    weights (which sum to 1 at half overlap), the section padded by reflection to whole tiles:
+    :func:`blend_tiles` of :func:`denoised_tiles` at every one of :func:`tile_corners`.
 
     ``fn`` denoises a stack of tiles, ``(B, tile, tile) -> (B, ..., tile, tile)`` (``...``:
     e.g. several denoisers' results, blended alike; the result is then ``(..., Ny, Nx)``),
@@ -522,30 +598,16 @@ def denoise_tiled(image: np.ndarray, fn: Callable[[np.ndarray], np.ndarray], til
     no larger than one tile go to ``fn`` whole, as a stack of one.
     """
     img = np.asarray(image, dtype=float)
-    ny, nx = img.shape
-    if batch < 1:
-        raise ValueError(f"batch must be >= 1 tile, got {batch}")
-    if ny <= tile and nx <= tile:
-        return fn(img[None])[0]
-    hop = tile // 2
-    py = (-(ny + hop)) % hop + hop
-    px = (-(nx + hop)) % hop + hop
-    pad = np.pad(img, ((hop, py), (hop, px)), mode="reflect")
-    w1 = np.sin(np.pi * (np.arange(tile) + 0.5) / tile) ** 2
-    w = np.outer(w1, w1)
-    acc = None
-    norm = np.zeros_like(pad)
-    corners = [(y0, x0) for y0 in range(0, pad.shape[0] - tile + 1, hop)
-               for x0 in range(0, pad.shape[1] - tile + 1, hop)]
-    for b0 in range(0, len(corners), batch):  # a stack of tiles per call, blended in order
-        part = corners[b0: b0 + batch]
-        den = fn(np.stack([pad[y0: y0 + tile, x0: x0 + tile] for y0, x0 in part]))
-        if acc is None:
-            acc = np.zeros(den.shape[1:-2] + pad.shape)
-        for (y0, x0), d in zip(part, den, strict=True):
-            acc[..., y0: y0 + tile, x0: x0 + tile] += w * d
-            norm[y0: y0 + tile, x0: x0 + tile] += w
-    return (acc / np.maximum(norm, 1e-12))[..., hop: hop + ny, hop: hop + nx]
+    return blend_tiles(img.shape, tile, denoised_tiles(img, fn, tile,
+                                                       tile_corners(img.shape, tile),
+                                                       batch=batch))
+
+
+def tile_part(n_tiles: int, part: int, n_parts: int) -> slice:
+    """Part ``part`` of ``n_parts`` of ``n_tiles`` windows: contiguous, sizes within one."""
+    if not 0 <= part < n_parts:
+        raise ValueError(f"part must be in [0, {n_parts}), got {part}")
+    return slice(part * n_tiles // n_parts, (part + 1) * n_tiles // n_parts)
 
 
 #: Readable names of the denoisers (figures, verdicts).
@@ -588,15 +650,63 @@ def denoise_verdict(table: pd.DataFrame) -> list[str]:
     return out
 
 
+def _st_stack_fn(sigma: float, chosen: Mapping[str, Mapping[str, float]], st: Sequence[str],
+                 *, gamma: float, voices: Mapping[str, Any] | None, n_peaks: int
+                 ) -> Callable[[np.ndarray], np.ndarray]:
+    """``fn`` of :func:`denoised_tiles` for the S-transform denoisers ``st`` at their settings:
+    ``(B, t, t) -> (B, len(st), t, t)``, every denoiser on one transform of each tile (their
+    reductions side by side on each row of voices: the same bits as one denoiser at a time,
+    half the FFTs)."""
+    only = {m: {k: [v] for k, v in chosen[m].items()} for m in st}  # calibrated alone
+
+    def st_all(tiles: np.ndarray) -> np.ndarray:
+        reducers = [_st_reducer(m, tiles, sigma, only[m], gamma=gamma, voices=voices,
+                                n_peaks=n_peaks)[0] for m in st]
+        den = st_masked_inverse(tiles, lambda a, kx, s: np.concatenate(
+            [r(a, kx, s) for r in reducers]), gamma)  # (len(st), B, t, t)
+        return np.moveaxis(den, 0, 1)
+
+    return st_all
+
+
+def _st_batch(tile: int) -> int:
+    # Tiles per stack: a row of voices of the stack (complex128) near 32 MB whatever the tile.
+    return max(1, (1 << 21) // (tile * tile * (tile // 2 + 1)))
+
+
+def section_st_tiles(image: np.ndarray, chosen: Mapping[str, Mapping[str, float]], *,
+                     tile: int, gamma: float, voices: Mapping[str, Any] | None, n_peaks: int,
+                     part: int = 0, n_parts: int = 1,
+                     methods: Sequence[str] = DENOISE_METHODS) -> np.ndarray:
+    """The S-transform denoisers' windows of part ``part`` of ``n_parts`` of the section (the
+    scatter of :func:`denoise_section`, one job each): ``(n, len(st), tile, tile)`` float64
+    for the windows :func:`tile_part` gives that part, ``st`` the S-transform methods of
+    ``methods`` in order; ``sigma`` is the whole section's :func:`noise_sigma` in every part.
+    The parts' windows, concatenated in part order, are :func:`denoise_section`'s ``st_tiles``
+    (the same bits as one process, tested)."""
+    img = np.asarray(image, dtype=float)
+    st = [m for m in methods if m.startswith("st_")]
+    if not st:
+        raise ValueError(f"no S-transform denoiser among {tuple(methods)}")
+    corners = tile_corners(img.shape, tile)
+    mine = corners[tile_part(len(corners), part, n_parts)]
+    fn = _st_stack_fn(noise_sigma(img), chosen, st, gamma=gamma, voices=voices,
+                      n_peaks=n_peaks)
+    return denoised_tiles(img, fn, tile, mine, batch=_st_batch(tile))
+
+
 def denoise_section(image: np.ndarray, chosen: Mapping[str, Mapping[str, float]], *, tile: int,
                     gamma: float, voices: Mapping[str, Any] | None, n_peaks: int,
-                    methods: Sequence[str] = DENOISE_METHODS
+                    methods: Sequence[str] = DENOISE_METHODS,
+                    st_tiles: np.ndarray | None = None
                     ) -> tuple[np.ndarray, dict[str, dict[str, Any]], float]:
     """Every denoiser at its calibrated setting (``chosen``) on a section (Ny, Nx).
 
     The S-transform denoisers stream every voice of the image, so they run on ``tile``-sized
     windows (:func:`denoise_tiled`, a stack of tiles at a time, both denoisers on one transform
-    of each tile); ``gamma, voices, n_peaks`` as in :func:`denoise_variants`.  Returns the
+    of each tile); ``gamma, voices, n_peaks`` as in :func:`denoise_variants`.  ``st_tiles``:
+    those windows already denoised (:func:`section_st_tiles` of every part, concatenated in
+    part order: the workflow's scatter), blended here instead of computed.  Returns the
     denoised sections ``(len(methods), Ny, Nx)`` float32 in ``methods`` order, per method
     what it removed (rms over the estimated noise level, lateral correlations) and the
     estimated noise level ``sigma_hat``.
@@ -605,19 +715,14 @@ def denoise_section(image: np.ndarray, chosen: Mapping[str, Mapping[str, float]]
     sigma = noise_sigma(img)
     only = {m: {k: [v] for k, v in chosen[m].items()} for m in methods}  # calibrated alone
     st = [m for m in methods if m.startswith("st_")]
-
-    def st_all(tiles: np.ndarray) -> np.ndarray:
-        # Every S-transform denoiser on one transform of each tile: their reductions side by
-        # side on each row of voices (the same bits as one denoiser at a time; half the FFTs).
-        reducers = [_st_reducer(m, tiles, sigma, only[m], gamma=gamma, voices=voices,
-                                n_peaks=n_peaks)[0] for m in st]
-        den = st_masked_inverse(tiles, lambda a, kx, s: np.concatenate(
-            [r(a, kx, s) for r in reducers]), gamma)  # (len(st), B, t, t)
-        return np.moveaxis(den, 0, 1)
-
-    # Tiles per stack: a row of voices of the stack (complex128) near 32 MB whatever the tile.
-    batch = max(1, (1 << 21) // (tile * tile * (tile // 2 + 1)))
-    st_den = (dict(zip(st, denoise_tiled(img, st_all, tile, batch=batch), strict=True))
+    if st and st_tiles is None:
+        st_tiles = denoised_tiles(img, _st_stack_fn(sigma, chosen, st, gamma=gamma,
+                                                    voices=voices, n_peaks=n_peaks),
+                                  tile, tile_corners(img.shape, tile), batch=_st_batch(tile))
+    if st and (st_tiles.ndim != 4 or st_tiles.shape[1] != len(st)):
+        raise ValueError(f"st_tiles must be (windows, {len(st)}, tile, tile) for {st}, got "
+                         f"{st_tiles.shape}")
+    st_den = (dict(zip(st, blend_tiles(img.shape, tile, st_tiles), strict=True))
               if st else {})
     out, stats = [], {}
     for m in methods:

@@ -294,8 +294,8 @@ if os.environ.get("IPSW9_RUSAGE_LOG") and sys.argv and sys.argv[0].endswith(".py
     atexit.register(_ipsw9_rusage)
 """
 # Rule <step>_seismic runs scripts/seismic/<step>.py (the chapter template); scatter rules:
-TILE_RULES = ("transform_tile_seismic", "peaks_tile_seismic", "layers_null_seismic", "denoise_tile_seismic",
-              "sparse_tile_seismic")
+TILE_RULES = ("transform_tile_seismic", "peaks_tile_seismic", "layers_null_seismic",
+              "sparse_tile_seismic", "denoise_tile_seismic")
 # Issue 16's experiments, which joined the chapter after issue 15 set its goal: the denoising
 # study and the transform comparison (on the seeded synthetic section, simulated for them when
 # the section is real), and their figures (a job of their own since this round).  Totals are printed with and without them.

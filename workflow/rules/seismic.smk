@@ -1,6 +1,7 @@
 # Chapter 3: seismic image analysis using local spectra (S-transform cube, peaks, pseudosection,
 # layers).  The S-transform voices are scattered over n_tiles jobs and gathered into one cube;
-# the peaks, the layer test's surrogates and the band-limited voices scatter over tiles too.
+# the peaks, the layer test's surrogates, the band-limited voices and the section's S-transform
+# denoising (issue 16) scatter over tiles too.
 # Timings go to <output>.timing.json files beside the outputs, so every other output is the
 # same bytes run after run.
 
@@ -503,6 +504,9 @@ rule denoise_seismic:
     benchmark:
         bench_path("seismic", "denoise_seismic")
     resources:
+        # 192 MB measured on the default 48 x 64 experiment (its sections are stacked so a row
+        # of voices stays near 2^20 complex numbers; one section of denoise.shape at a time
+        # is the floor)
         mem_mb=800,
     params:
         run=step("seismic/denoise.py"),
@@ -531,7 +535,9 @@ rule denoise_tile_seismic:
     benchmark:
         bench_path("seismic", "denoise_tile_seismic_{tile}")
     resources:
-        mem_mb=mem_for_section(SEIS_TILE_MB + 300, 40),
+        # F3: 140 MB measured.  Per pixel: the image and its padded copy (16 B) and this
+        # part's windows, 2 methods x 8 B x ~4 windows over each pixel / n_tiles.
+        mem_mb=mem_for_section(SEIS_TILE_MB, 24 + 64 / len(SEIS_TILES)),
     params:
         run=step("seismic/denoise_tile.py"),
         files=files(),

@@ -437,11 +437,13 @@ def _scores(method: str, shape, seeds, snrs, grid, model, opts) -> np.ndarray:
 
     The S-transform denoisers take the sections as stacks (one transform call per voice for
     several sections, each its own ``sigma``; the same bits as one at a time), as many as
-    keep a row of voices and its ``V`` weightings near ``2^22`` complex numbers (~100 MB)."""
+    keep a row of voices and its ``V`` weightings near ``2^20`` complex numbers (the default
+    experiment, 3 seeds x 4 SNRs of 48 x 64: 101 MB peak RSS, 245 MB at ``2^22``, the same
+    CPU time within the machine's noise)."""
     cases = [(snr, seed) for snr in snrs for seed in seeds]
     ny, nx = (int(v) for v in shape)
     n_set = len(grid["lambda"]) * (len(grid["width"]) if method == "st_peaks" else 1)
-    stack = 1 if method in BASELINES else max(1, (1 << 22) // (n_set * (nx // 2 + 1) * ny * nx))
+    stack = 1 if method in BASELINES else max(1, (1 << 20) // (n_set * (nx // 2 + 1) * ny * nx))
     gains = []
     for c0 in range(0, len(cases), stack):
         part = [noisy_section(shape, seed, snr, model) for snr, seed in cases[c0: c0 + stack]]
@@ -594,7 +596,7 @@ def denoise_tiled(image: np.ndarray, fn: Callable[[np.ndarray], np.ndarray], til
     result the same as alone (on F3 that was ~1800 tiles x 32 voice rows of small-array
     calls).  A row of voices of a stack is ``batch (tile / 2 + 1) tile^2`` complex numbers
     (36 MB for 128 tiles of 32 x 32; the two denoisers' reductions and peaks held ~175 MB):
-    :func:`denoise_section` sizes ``batch`` to keep it near 32 MB whatever the tile.  Sections
+    :func:`denoise_section` sizes ``batch`` to keep it near 8 MB whatever the tile.  Sections
     no larger than one tile go to ``fn`` whole, as a stack of one.
     """
     img = np.asarray(image, dtype=float)
@@ -670,8 +672,11 @@ def _st_stack_fn(sigma: float, chosen: Mapping[str, Mapping[str, float]], st: Se
 
 
 def _st_batch(tile: int) -> int:
-    # Tiles per stack: a row of voices of the stack (complex128) near 32 MB whatever the tile.
-    return max(1, (1 << 21) // (tile * tile * (tile // 2 + 1)))
+    # Tiles per stack: a row of voices of the stack (complex128) near 8 MB whatever the tile
+    # (30 tiles of 32 x 32).  Measured on F3 (a quarter of its windows, 2 runs each): 120
+    # tiles a stack (32 MB) took 28.2-29.9 CPU s and 280-289 MB, 30 took 23.8-25.6 s and
+    # 140-144 MB (fewer page faults), 8 took 27-28 s; the same bits at any size (tested).
+    return max(1, (1 << 19) // (tile * tile * (tile // 2 + 1)))
 
 
 def section_st_tiles(image: np.ndarray, chosen: Mapping[str, Mapping[str, float]], *,

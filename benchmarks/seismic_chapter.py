@@ -306,9 +306,9 @@ EXPERIMENT_RULES = ("denoise_seismic", "denoise_tile_seismic", "denoise_section_
 
 # ``--light-experiments``: issue 16's seeded studies at config/test.yaml's sizes.  The ratios
 # of issue 15's goal leave those rules out, so this changes no number the goal is measured by.
-# It saves the transform comparison's time (F3: 78 -> 24 CPU s) but hardly the denoising job's
-# (474 -> 495 s on F3, noise): that is the denoising of the section itself, which grows with
-# it (on the 2048 x 2048 section it ran past 30 min on one core and was stopped).
+# It saves the transform comparison's time (F3: 78 -> 24 CPU s) and the denoising experiment's
+# (denoise_seismic, ~80 -> ~4 CPU s), not the section's own denoising (denoise_tile_seismic,
+# which grows with the section: ~110 CPU s on F3, ~975 at 2048 x 2048, over n_tiles jobs).
 def light_experiments() -> dict:
     test = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())["seismic"]
     return {k: test[k] for k in ("denoise", "transforms")}

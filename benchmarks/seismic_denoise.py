@@ -9,8 +9,11 @@ index of a tile a voice), side by side in this run, CPU seconds (``time.process_
 * ``tile by tile``: each S-transform denoiser on its own, one tile per call of
   :func:`~ipsw9.seismic.denoise.denoise_tiled` (``batch=1``): the calls the code made before
   stacks (a transform call per voice row per tile, for each denoiser), through today's code;
-* ``stacks``: :func:`~ipsw9.seismic.denoise.denoise_section`'s path, 128 tiles per call and
-  both denoisers on one transform of each tile (their reductions side by side).
+* ``stacks``: :func:`~ipsw9.seismic.denoise.denoise_section`'s path, 30 tiles of 32 x 32 per
+  call (a row of voices near 8 MB; 120 until 2026-12-24's second round, which measured 30 as
+  10% faster and half the memory) and both denoisers on one transform of each tile (their
+  reductions side by side).  The workflow splits the windows over ``transform.n_tiles`` jobs
+  (``denoise_tile_seismic``) and blends them in one (the same bytes).
 
 The two give the same bits (checked here, and in tests/seismic/test_denoise.py); the ratio is
 the speed-up.  Settings: the calibrated values of a default run (retained peaks width 2.0,

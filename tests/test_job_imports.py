@@ -14,6 +14,8 @@ ESTIMATORS = ("sklearn", "scipy.optimize")
 LIGHT_JOBS = {
     "equity/claims.py": ESTIMATORS,
     "seismic/summary.py": ("sklearn",),
+    "seismic/denoise_tile.py": ("sklearn", "scipy.stats", "pandas"),
+    "seismic/denoise_section.py": ("sklearn", "scipy.stats", "pandas"),
     "reservoir/prepare.py": ("sklearn", "scipy.signal"),
     "reservoir/collect.py": ("sklearn", "scipy.signal", "scipy.stats"),
     "reservoir/summary.py": ("sklearn", "scipy.signal"),

@@ -34,8 +34,8 @@ def main(argv: list[str] | None = None) -> int:
     p = a.params
     img = np.load(a.image).astype(float)
     meta, cal = read_json(a.meta), read_json(a.calibration)
-    parts = [np.load(t) for t in a.tiles]
-    st_tiles = np.concatenate([t for t in parts if len(t)])  # (a part may hold no window)
+    # (a part may hold no window; the one-window section's window is the section's shape)
+    st_tiles = np.concatenate([t for t in map(np.load, a.tiles) if len(t)])
     denoised, section, sigma = denoise_section(
         img, cal["calibrated"], tile=p["tile"], gamma=p["gamma"], voices=p["voices"],
         n_peaks=p["n_peaks"], methods=cal["methods"], st_tiles=st_tiles)

@@ -3,6 +3,8 @@ level of |S|, the baselines, and seed-separated calibration."""
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -267,3 +269,73 @@ def test_st_peaks_takes_its_voice_grid_and_peak_count_from_the_config_not_a_defa
     with pytest.raises(ValueError, match="n_peaks"):
         denoise_variants("st_peaks", noisy, 1.0, grid,
                          voices={"ky_max": 0.25, "n_ky": 9, "kx_max": 0.1, "n_kx": 3})
+
+
+def test_the_window_parts_cover_every_window_once_contiguously_and_evenly():
+    from ipsw9.seismic.denoise import tile_part
+
+    for n, parts in ((36, 4), (7, 3), (2, 5), (1, 4)):
+        sl = [tile_part(n, k, parts) for k in range(parts)]
+        assert sl[0].start == 0 and sl[-1].stop == n
+        assert all(a.stop == b.start for a, b in itertools.pairwise(sl))
+        sizes = [s.stop - s.start for s in sl]
+        assert max(sizes) - min(sizes) <= 1
+    with pytest.raises(ValueError, match="part"):
+        tile_part(10, 4, 4)
+
+
+def test_tile_corners_cover_the_padded_section_at_half_tile_hops():
+    from ipsw9.seismic.denoise import tile_corners
+
+    assert tile_corners((10, 10), 16) == [(0, 0)]  # the section itself
+    corners = tile_corners((40, 50), 16)
+    ys, xs = sorted({y for y, _ in corners}), sorted({x for _, x in corners})
+    assert ys == list(range(0, ys[-1] + 1, 8)) and xs == list(range(0, xs[-1] + 1, 8))
+    assert len(corners) == len(ys) * len(xs)
+    # the last windows reach past the section's last row and column (padded by 8 on top/left)
+    assert ys[-1] + 16 >= 8 + 40 and xs[-1] + 16 >= 8 + 50
+
+
+@pytest.mark.parametrize("shape, n_parts", [((40, 50), 3), ((10, 10), 4), ((12, 40), 2),
+                                            ((17, 16), 3), ((40, 40), 100)])
+def test_windows_in_parts_blend_to_the_one_process_section_bit_for_bit(shape, n_parts):
+    from ipsw9.seismic.denoise import (
+        blend_tiles,
+        denoise_tiled,
+        denoised_tiles,
+        tile_corners,
+        tile_part,
+    )
+
+    img = np.random.default_rng(3).standard_normal(shape)
+
+    def fn(t):  # window-dependent, two "methods": any change of order or window shows
+        return np.stack([np.sqrt(np.abs(t)) + t.mean((1, 2))[:, None, None], t ** 2], axis=1)
+
+    whole = denoise_tiled(img, fn, 16, batch=5)
+    corners = tile_corners(shape, 16)
+    parts = [denoised_tiles(img, fn, 16, corners[tile_part(len(corners), k, n_parts)], batch=3)
+             for k in range(n_parts)]
+    blended = blend_tiles(shape, 16, np.concatenate([p for p in parts if len(p)]))
+    assert whole.shape == (2, *shape) and blended.tobytes() == whole.tobytes()
+    with pytest.raises(ValueError, match="denoised tiles"):
+        blend_tiles(shape, 16, np.concatenate([p for p in parts if len(p)])[1:])
+
+
+def test_section_st_tiles_in_parts_give_denoise_section():
+    from ipsw9.seismic.denoise import denoise_section, section_st_tiles
+
+    _, noisy, _ = noisy_section((40, 56), 4, 0.0, MODEL)
+    chosen = {"st_peaks": {"width": 2.0, "lambda": 3.0}, "st_threshold": {"lambda": 1.5}}
+    v = {"ky_max": 0.25, "n_ky": 9, "kx_max": 0.1, "n_kx": 3}
+    opts = {"tile": 16, "gamma": 1.0, "voices": v, "n_peaks": 2,
+            "methods": ("st_peaks", "st_threshold")}
+    parts = [section_st_tiles(noisy, chosen, part=k, n_parts=3, **opts) for k in range(3)]
+    assert all(p.shape[1:] == (2, 16, 16) for p in parts)
+    alone = denoise_section(noisy, chosen, **opts)
+    scattered = denoise_section(noisy, chosen, st_tiles=np.concatenate(parts), **opts)
+    assert scattered[0].tobytes() == alone[0].tobytes() and scattered[1:] == alone[1:]
+    empty = section_st_tiles(noisy[:10, :10], chosen, part=0, n_parts=2, **opts)
+    assert empty.shape == (0, 2, 16, 16)  # one window, in the last part
+    with pytest.raises(ValueError, match="no S-transform denoiser"):
+        section_st_tiles(noisy, chosen, **{**opts, "methods": ("fk_threshold",)})

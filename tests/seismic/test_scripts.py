@@ -116,7 +116,7 @@ def _tile_steps(d: Path, p: dict, t: int, out: Path | None = None) -> dict[str, 
         "denoise_tile": (
             _denoise_section_params(p), {"image": d / "image.npy",
                                          "calibration": d / "denoise_calibration.json",
-                                         "tile": t, "n_tiles": N_TILES},
+                                         "part": t, "n_parts": N_TILES},
             {"tiles": den / f"tile_{t}.npy", "timing": den / f"tile_{t}.timing.json"}),
     }
     if out is None:
@@ -337,9 +337,10 @@ TABLE_MODULES = ("pandas", "pyarrow")
 
 def test_tile_jobs_load_no_table_library_and_write_the_same_bytes(chapter_dir, tmp_path,
                                                                   script_imports):
-    """Issue 15: the scatter jobs (transform, peaks, surrogates, band-limited voices) never read
-    or write a table, so a fresh process of each imports neither pandas nor pyarrow (their
-    peak RSS stays within memory_mb) and writes the same bytes as the chapter's run."""
+    """Issue 15: the scatter jobs (transform, peaks, surrogates, band-limited voices, the
+    section's S-transform denoising) never read or write a table, so a fresh process of each
+    imports neither pandas nor pyarrow (~110 MB of RSS against memory_mb) and writes the same
+    bytes as the chapter's run."""
     d, p = chapter_dir, _params()
     chapters = _tile_steps(d, p, 1)
     for name, (params, inputs, outputs) in _tile_steps(d, p, 1, out=tmp_path).items():

@@ -535,8 +535,9 @@ rule denoise_tile_seismic:
     benchmark:
         bench_path("seismic", "denoise_tile_seismic_{tile}")
     resources:
-        # F3: 140 MB measured.  Per pixel: the image and its padded copy (16 B) and this
-        # part's windows, 2 methods x 8 B x ~4 windows over each pixel / n_tiles.
+        # 140 / 338-371 MB measured on F3 / 2048 x 2048.  Per pixel: the image and its padded
+        # copy (16 B) and this part's windows, 2 methods x 8 B x ~4 windows over each pixel
+        # / n_tiles.
         mem_mb=mem_for_section(SEIS_TILE_MB, 24 + 64 / len(SEIS_TILES)),
     params:
         run=step("seismic/denoise_tile.py"),
@@ -544,8 +545,8 @@ rule denoise_tile_seismic:
         cfg=as_json({"tile": SEIS["denoise"]["tile"], **SEIS_DENOISE_PICK}),
         n_tiles=len(SEIS_TILES),
     shell:
-        "{params.run} {params.files} --params {params.cfg:q} --tile {wildcards.tile}"
-        " --n-tiles {params.n_tiles} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} --part {wildcards.tile}"
+        " --n-parts {params.n_tiles} > {log} 2>&1"
 
 
 rule denoise_section_seismic:
@@ -563,6 +564,7 @@ rule denoise_section_seismic:
     benchmark:
         bench_path("seismic", "denoise_section_seismic")
     resources:
+        # 375 / 3013 MB measured on F3 / 2048 x 2048 (every window, the baselines' transforms)
         mem_mb=mem_for_section(800, 600),
     params:
         run=step("seismic/denoise_section.py"),

@@ -437,9 +437,11 @@ def _scores(method: str, shape, seeds, snrs, grid, model, opts) -> np.ndarray:
 
     The S-transform denoisers take the sections as stacks (one transform call per voice for
     several sections, each its own ``sigma``; the same bits as one at a time), as many as
-    keep a row of voices and its ``V`` weightings near ``2^20`` complex numbers (the default
-    experiment, 3 seeds x 4 SNRs of 48 x 64: 101 MB peak RSS, 245 MB at ``2^22``, the same
-    CPU time within the machine's noise)."""
+    keep a row of voices and its ``V`` weightings near ``2^20`` complex numbers: at the default
+    48 x 64 that is one section at a time for ``st_peaks`` (6 settings) and two for
+    ``st_threshold`` (4).  Measured on 3 seeds x 4 SNRs of 48 x 64: 101 MB peak RSS against
+    245 MB at ``2^22`` (4 and 8 sections a stack), the same CPU time within the machine's
+    noise; the whole default experiment's job peaks at 192 MB."""
     cases = [(snr, seed) for snr in snrs for seed in seeds]
     ny, nx = (int(v) for v in shape)
     n_set = len(grid["lambda"]) * (len(grid["width"]) if method == "st_peaks" else 1)
@@ -483,14 +485,14 @@ def denoise_experiment(shape: Sequence[int], snrs: Sequence[float], seeds: Seque
                        model: Mapping[str, Any], *, methods: Sequence[str] = DENOISE_METHODS,
                        **opts
                        ) -> tuple[pd.DataFrame, dict[str, dict[str, float]]]:
-    import pandas as pd
-
     """SNR gain of every method at every input SNR, 95% CIs over ``seeds``.
 
     Each method's parameter is calibrated on ``calibration_seeds`` (disjoint from ``seeds``) and
     then applied unchanged to the reported seeds.  Returns the ``DENOISE_SCHEMA`` table and the
     calibrated settings.
     """
+    import pandas as pd
+
     if set(seeds) & set(calibration_seeds):
         raise ValueError("calibration seeds must differ from the reported seeds")
     gains, chosen = {}, {}
@@ -685,8 +687,10 @@ def section_st_tiles(image: np.ndarray, chosen: Mapping[str, Mapping[str, float]
                      methods: Sequence[str] = DENOISE_METHODS) -> np.ndarray:
     """The S-transform denoisers' windows of part ``part`` of ``n_parts`` of the section (the
     scatter of :func:`denoise_section`, one job each): ``(n, len(st), tile, tile)`` float64
-    for the windows :func:`tile_part` gives that part, ``st`` the S-transform methods of
-    ``methods`` in order; ``sigma`` is the whole section's :func:`noise_sigma` in every part.
+    for the windows :func:`tile_part` gives that part (``n`` may be 0), ``st`` the S-transform
+    methods of ``methods`` in order; a section no larger than one tile is one window, the
+    section itself, ``(1, len(st), Ny, Nx)``.  ``sigma`` is the whole section's
+    :func:`noise_sigma` in every part.
     The parts' windows, concatenated in part order, are :func:`denoise_section`'s ``st_tiles``
     (the same bits as one process, tested)."""
     img = np.asarray(image, dtype=float)
@@ -695,6 +699,8 @@ def section_st_tiles(image: np.ndarray, chosen: Mapping[str, Mapping[str, float]
         raise ValueError(f"no S-transform denoiser among {tuple(methods)}")
     corners = tile_corners(img.shape, tile)
     mine = corners[tile_part(len(corners), part, n_parts)]
+    if not mine:  # more parts than windows: this part has none
+        return np.empty((0, len(st), tile, tile))
     fn = _st_stack_fn(noise_sigma(img), chosen, st, gamma=gamma, voices=voices,
                       n_peaks=n_peaks)
     return denoised_tiles(img, fn, tile, mine, batch=_st_batch(tile))

@@ -16,8 +16,8 @@ from ipsw9.plotting import plt
 from ipsw9.seismic.compare_transforms import TRANSFORM_LABELS, transform_verdict
 from ipsw9.seismic.denoise import METHOD_LABELS, denoise_verdict
 
-__all__ = ["comparison_region", "denoise_figure", "layers_figure", "local_spectrum_figure", "peak_methods_figure",
-           "pseudosection_figure", "sparse_figure", "subtraction_figure",
+__all__ = ["comparison_region", "denoise_figure", "layers_figure", "local_spectrum_figure",
+           "peak_methods_figure", "pseudosection_figure", "sparse_figure", "subtraction_figure",
            "transform_comparison_figure"]
 
 

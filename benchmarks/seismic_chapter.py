@@ -18,6 +18,30 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
+Second round of 2026-12-24 (what changed: the section's denoising, issue 16, scatters over
+jobs; nothing on the path of issue 15's ratios):
+
+* the section's S-transform denoising left the experiment's job: ``denoise_seismic`` runs the
+  synthetic experiment and writes the calibration, ``denoise_tile_seismic`` (``n_tiles`` jobs)
+  denoises a contiguous part of the section's windows, ``denoise_section_seismic`` blends them
+  in window order and runs the baselines: the same bytes as one process (tested; F3 against
+  the old code's output and the 2048 x 2048 section against the last round's, both bit for
+  bit).  The windows go 30 to a stack instead of 120 (a row of voices ~8 MB): a quarter of
+  F3's windows, two runs each, 28.2-29.9 -> 23.8-25.6 CPU s and 280-289 -> 140-144 MB.
+* F3, the code before and after in the same hour (before / after / after again): wall
+  179 / 173 / 159 s; the section's denoising 119.2 CPU s in one job of 433 MB against
+  102.4-105.5 s in four of 137-140 MB (plus the experiment, 3.3-3.6 s, and the blend,
+  1.8-2.3 s); every job within its declared mem_mb, the denoising tiles within memory_mb.
+  The same unchanged rules moved again with the machine (surrogates 61-78 CPU s, 52.7 in the
+  first run of the day): peaks 1.60-1.67x, chapter without the experiments 19.0-22.3x.
+* 2048 x 2048 (the denoising alone, two parts at a time): the four parts 232-251 CPU s each
+  (975 s in all, 981 s in one job last round), 338-371 MB each against 2493 MB for the old
+  job; the blend 22 CPU s, 3013 MB (declared 3316).  Over memory_mb 256 at this size: the
+  parts' windows (69 MB) and the section's two float64 copies (64 MB).
+* Penobscot (its first run with the scatter, a slower hour): wall 298 s (211 s last round);
+  the denoising 231.8 CPU s in four jobs of 159 MB (191.5 s in one last round), surrogates
+  142.4 s (100.4 last round: the same code), chapter without the experiments 17.6x.
+
 Round of 2026-12-24 (what changed: issue 16's denoising of the section, which had kept the
 large sections from finishing; nothing on the path of issue 15's ratios):
 

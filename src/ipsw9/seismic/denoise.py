@@ -46,7 +46,7 @@ import scipy.fft as sfft
 
 from ipsw9.io import Column, TableSchema
 from ipsw9.seismic.layers import local_peaks
-from ipsw9.seismic.peaks import PeakSet
+from ipsw9.seismic.peaks import PeakSet, row_tiles
 from ipsw9.seismic.stransform import _axis_window, stransform_stack, voice_grid
 
 if TYPE_CHECKING:  # the section's tile jobs load no table library (CONTRIBUTING rule 11)
@@ -520,28 +520,30 @@ def denoise_experiment(shape: Sequence[int], snrs: Sequence[float], seeds: Seque
     return pd.DataFrame(rows), chosen
 
 
+def _pad_widths(shape: Sequence[int], tile: int
+                ) -> tuple[tuple[int, int], tuple[int, int]] | None:
+    """``np.pad`` widths of :func:`denoise_tiled`'s reflection padding: ``hop = tile // 2`` on
+    the top and left, to whole hops plus one on the bottom and right; ``None`` for a section no
+    larger than one tile (one window, the section itself)."""
+    ny, nx = (int(v) for v in shape)
+    if ny <= tile and nx <= tile:
+        return None
+    hop = tile // 2
+    return (hop, (-(ny + hop)) % hop + hop), (hop, (-(nx + hop)) % hop + hop)
+
+
 def tile_corners(shape: Sequence[int], tile: int) -> list[tuple[int, int]]:
     """Upper-left corners of the ``tile x tile`` windows of :func:`denoise_tiled`, in the order
     they are blended: half-tile hops over the section padded by reflection (``hop = tile // 2``
     on the top and left, to whole tiles on the bottom and right).  A section no larger than one
     tile is one window, the section itself, at ``(0, 0)``."""
-    ny, nx = (int(v) for v in shape)
-    if ny <= tile and nx <= tile:
+    pad = _pad_widths(shape, tile)
+    if pad is None:
         return [(0, 0)]
+    height, width = (int(n) + a + b for n, (a, b) in zip(shape, pad, strict=True))
     hop = tile // 2
-    height = ny + hop + (-(ny + hop)) % hop + hop
-    width = nx + hop + (-(nx + hop)) % hop + hop
     return [(y0, x0) for y0 in range(0, height - tile + 1, hop)
             for x0 in range(0, width - tile + 1, hop)]
-
-
-def _padded(img: np.ndarray, tile: int) -> np.ndarray:
-    ny, nx = img.shape
-    if ny <= tile and nx <= tile:
-        return img
-    hop = tile // 2
-    return np.pad(img, ((hop, (-(ny + hop)) % hop + hop), (hop, (-(nx + hop)) % hop + hop)),
-                  mode="reflect")
 
 
 def denoised_tiles(image: np.ndarray, fn: Callable[[np.ndarray], np.ndarray], tile: int,
@@ -554,9 +556,10 @@ def denoised_tiles(image: np.ndarray, fn: Callable[[np.ndarray], np.ndarray], ti
     img = np.asarray(image, dtype=float)
     if batch < 1:
         raise ValueError(f"batch must be >= 1 tile, got {batch}")
-    pad = _padded(img, tile)
-    if pad is img:  # one window: the whole section
+    widths = _pad_widths(img.shape, tile)
+    if widths is None:  # one window: the whole section
         return fn(img[None]) if len(corners) else np.empty((0,))
+    pad = np.pad(img, widths, mode="reflect")
     parts = [fn(np.stack([pad[y0: y0 + tile, x0: x0 + tile] for y0, x0 in corners[b0: b0 + batch]]))
              for b0 in range(0, len(corners), batch)]
     return np.concatenate(parts) if parts else np.empty((0,))
@@ -571,10 +574,12 @@ def blend_tiles(shape: Sequence[int], tile: int, tiles: np.ndarray) -> np.ndarra
     if len(tiles) != len(corners):
         raise ValueError(f"{len(tiles)} denoised tiles for the {len(corners)} windows of a "
                          f"{ny} x {nx} section in {tile} x {tile} tiles")
-    if ny <= tile and nx <= tile:  # one window: the section itself
+    widths = _pad_widths((ny, nx), tile)
+    if widths is None:  # one window: the section itself
         return tiles[0]
     hop = tile // 2
-    height, width = _padded(np.empty((ny, nx)), tile).shape
+    (top, bottom), (left, right) = widths
+    height, width = ny + top + bottom, nx + left + right
     w1 = np.sin(np.pi * (np.arange(tile) + 0.5) / tile) ** 2
     w = np.outer(w1, w1)
     acc = np.zeros((*tiles.shape[1:-2], height, width))
@@ -608,10 +613,11 @@ def denoise_tiled(image: np.ndarray, fn: Callable[[np.ndarray], np.ndarray], til
 
 
 def tile_part(n_tiles: int, part: int, n_parts: int) -> slice:
-    """Part ``part`` of ``n_parts`` of ``n_tiles`` windows: contiguous, sizes within one."""
+    """Part ``part`` of ``n_parts`` of ``n_tiles`` windows: contiguous, sizes within one (the
+    peak tiles' split of rows, :func:`~ipsw9.seismic.peaks.row_tiles`)."""
     if not 0 <= part < n_parts:
         raise ValueError(f"part must be in [0, {n_parts}), got {part}")
-    return slice(part * n_tiles // n_parts, (part + 1) * n_tiles // n_parts)
+    return slice(*row_tiles(n_tiles, n_parts)[part])
 
 
 #: Readable names of the denoisers (figures, verdicts).
@@ -726,10 +732,9 @@ def denoise_section(image: np.ndarray, chosen: Mapping[str, Mapping[str, float]]
     sigma = noise_sigma(img)
     only = {m: {k: [v] for k, v in chosen[m].items()} for m in methods}  # calibrated alone
     st = [m for m in methods if m.startswith("st_")]
-    if st and st_tiles is None:
-        st_tiles = denoised_tiles(img, _st_stack_fn(sigma, chosen, st, gamma=gamma,
-                                                    voices=voices, n_peaks=n_peaks),
-                                  tile, tile_corners(img.shape, tile), batch=_st_batch(tile))
+    if st and st_tiles is None:  # every window in this process: the scatter's one part
+        st_tiles = section_st_tiles(img, chosen, tile=tile, gamma=gamma, voices=voices,
+                                    n_peaks=n_peaks, methods=methods)
     if st and (st_tiles.ndim != 4 or st_tiles.shape[1] != len(st)):
         raise ValueError(f"st_tiles must be (windows, {len(st)}, tile, tile) for {st}, got "
                          f"{st_tiles.shape}")

@@ -12,6 +12,7 @@ from ipsw9.io import (
     atomic_path,
     read_table,
     save_npy,
+    validate_columns,
     validate_table,
     write_json,
     write_table,
@@ -140,3 +141,127 @@ def test_json_nan_becomes_null_and_npy_roundtrip(tmp_path):
     save_npy(arr, tmp_path / "a.npy")
     np.testing.assert_array_equal(np.load(tmp_path / "a.npy"), arr)
     assert oct((tmp_path / "a.npy").stat().st_mode & 0o777) != oct(0o600)
+
+
+# validate_columns: validate_table's checks for numeric numpy columns, without pandas.
+NUMERIC = TableSchema(
+    columns=(
+        Column("y", "int", check=lambda v: v >= 0, check_doc=">= 0"),
+        Column("x", "int"),
+        Column("level", "int", allowed=frozenset({1, 2, 3})),
+        Column("value", "float", check=lambda v: v <= 1, check_doc="<= 1"),
+        Column("weight", "float", nullable=True, check=lambda v: v > 0, check_doc="> 0"),
+        Column("note", "float", required=False),
+    ),
+    allow_extra=False,
+    unique=("y", "x"),
+)
+
+
+def numeric_columns(n: int = 12) -> dict[str, np.ndarray]:
+    y, x = np.divmod(np.arange(n), 4)
+    return {"y": y.astype(np.int64), "x": x.astype(np.int64),
+            "level": np.arange(n) % 3 + 1, "value": np.linspace(-1, 1, n),
+            "weight": np.where(np.arange(n) % 5 == 0, np.nan, 1.0 + np.arange(n))}
+
+
+def _set(cols, name, row, value, dtype=None):
+    out = {k: v.copy() for k, v in cols.items()}
+    arr = out[name].astype(dtype) if dtype is not None else out[name]
+    arr[row] = value
+    out[name] = arr
+    return out
+
+
+def _shuffled_duplicate(cols):
+    out = {k: v[::-1].copy() for k, v in cols.items()}
+    out["x"][7] = out["x"][2]
+    out["y"][7] = out["y"][2]
+    return out
+
+
+@pytest.mark.parametrize("case", [
+    "good", "negative_y", "float_y_fraction", "float_y_integral", "nan_in_int", "inf_value",
+    "nan_value", "check_value", "allowed_level", "nullable_check", "sorted_duplicate",
+    "shuffled_duplicate", "missing_column", "undeclared_column", "booleans", "extra_optional",
+])
+def test_validate_columns_agrees_with_validate_table(case):
+    cols = numeric_columns()
+    cols = {
+        "good": lambda c: c,
+        "negative_y": lambda c: _set(c, "y", 5, -1),
+        "float_y_fraction": lambda c: _set(c, "y", 3, 0.5, float),
+        "float_y_integral": lambda c: {**c, "y": c["y"].astype(float)},
+        "nan_in_int": lambda c: _set(c, "x", 6, np.nan, float),
+        "inf_value": lambda c: _set(c, "value", 4, np.inf),
+        "nan_value": lambda c: _set(c, "value", 9, np.nan),
+        "check_value": lambda c: _set(c, "value", 10, 1.5),
+        "allowed_level": lambda c: _set(c, "level", 8, 7),
+        "nullable_check": lambda c: _set(c, "weight", 2, -3.0),
+        "sorted_duplicate": lambda c: _set(c, "x", 9, 0),  # rows (2, 0), (2, 1), (2, 0)
+        "shuffled_duplicate": _shuffled_duplicate,
+        "missing_column": lambda c: {k: v for k, v in c.items() if k != "level"},
+        "undeclared_column": lambda c: {**c, "extra": np.zeros(12)},
+        "booleans": lambda c: {**c, "value": np.ones(12, dtype=bool)},
+        "extra_optional": lambda c: {**c, "note": np.arange(12)},
+    }[case](cols)
+    try:
+        expected = validate_table(pd.DataFrame(cols), NUMERIC, source="t.parquet")
+    except ValueError as err:
+        with pytest.raises(ValueError) as got:
+            validate_columns(cols, NUMERIC, source="t.parquet")
+        assert str(got.value) == str(err)
+        return
+    got = validate_columns(cols, NUMERIC, source="t.parquet")
+    assert list(got) == list(expected.columns)
+    for name, values in got.items():
+        np.testing.assert_array_equal(values, expected[name].to_numpy())
+        assert values.dtype == expected[name].dtype, name
+
+
+def test_validate_columns_refuses_what_numpy_cannot_hold():
+    with pytest.raises(TypeError, match="use validate_table"):
+        validate_columns({"taxon": np.array(["a", "b"])},
+                         TableSchema(columns=(Column("taxon", "str"),)))
+    with pytest.raises(TypeError, match="nullable integer"):
+        validate_columns({"n": np.array([1.0, np.nan])},
+                         TableSchema(columns=(Column("n", "int", nullable=True),)))
+    with pytest.raises(ValueError, match="one length"):
+        validate_columns({"y": np.arange(3), "x": np.arange(4)}, NUMERIC)
+
+
+def test_first_duplicate_is_pandas_duplicated(rng=np.random.default_rng(5)):
+    from ipsw9.io import _first_duplicate
+
+    for n, high in [(1, 3), (2, 1), (50, 3), (200, 6), (200, 50), (1000, 40)]:
+        keys = [rng.integers(0, high, n) for _ in range(2)]
+        dup = pd.DataFrame({"a": keys[0], "b": keys[1]}).duplicated(keep="first").to_numpy()
+        assert _first_duplicate(keys) == (int(np.flatnonzero(dup)[0]) if dup.any() else None)
+        order = np.lexsort((keys[1], keys[0]))
+        first = np.unique(np.stack(keys, 1)[order], axis=0, return_index=True)[1]
+        sorted_unique = [k[order][first] for k in keys]  # strictly increasing: the fast path
+        assert _first_duplicate(sorted_unique) is None
+
+
+def test_arrow_table_is_the_columns_without_pandas(tmp_path):
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, numpy as np, pyarrow.parquet as pq\n"
+        "from ipsw9.io import arrow_table\n"
+        "t = arrow_table({'i': np.arange(5), 'f': np.linspace(0, 1, 5)[::-1]})\n"
+        f"pq.write_table(t, {str(tmp_path / 'a.parquet')!r})\n"
+        "print('pandas' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == ["False"]
+    back = pd.read_parquet(tmp_path / "a.parquet")
+    assert back["i"].dtype == np.int64
+    np.testing.assert_array_equal(back["i"], np.arange(5))
+    np.testing.assert_array_equal(back["f"], np.linspace(0, 1, 5)[::-1])
+    with pytest.raises(TypeError, match="float64 or int64"):
+        from ipsw9.io import arrow_table
+
+        arrow_table({"s": np.arange(3, dtype=np.int32)})

@@ -43,6 +43,7 @@ __all__ = [
     "Column",
     "InputError",
     "OrphanedJobError",
+    "arrow_table",
     "TableSchema",
     "atomic_path",
     "binary_format",
@@ -54,6 +55,7 @@ __all__ = [
     "read_parquet_checked",
     "read_table",
     "save_npy",
+    "validate_columns",
     "validate_table",
     "write_json",
     "write_table",
@@ -263,7 +265,7 @@ def _coerce(s: pd.Series, col: Column, source: str) -> pd.Series:
             pos = _first(bad)
             raise _bad(
                 source, name, pos,
-                f"value {coerced.iloc[pos - 1]!r} not in {sorted(map(str, col.allowed))}",
+                f"value {_scalar(coerced.iloc[pos - 1])!r} not in {sorted(map(str, col.allowed))}",
             )
     if col.check is not None:
         vals = coerced.to_numpy()
@@ -277,6 +279,164 @@ def _coerce(s: pd.Series, col: Column, source: str) -> pd.Series:
                 f"value {_scalar(vals[pos - 1])!r} fails the check {col.check_doc or 'declared'}",
             )
     return coerced
+
+
+def validate_columns(
+    columns: Mapping[str, np.ndarray], schema: TableSchema, source: str = "<table>"
+) -> dict[str, np.ndarray]:
+    """:func:`validate_table` for a table held as numeric numpy columns, without pandas.
+
+    For the large tables a job builds itself from arrays (the seismic peaks' gather, 1.8
+    million rows): the same checks, in the same order, with the same messages as
+    :func:`validate_table` on ``pd.DataFrame(columns)`` (tests/test_io.py compares them), at
+    the cost of a few passes over the arrays and without importing pandas (~0.7 CPU s).  The
+    ``unique`` key costs one pass where its rows are in strictly increasing order (a gather's
+    rows are) and a sort otherwise.
+
+    Parameters
+    ----------
+    columns : name -> (n,) array, every one the same length; float, integer or boolean.
+    schema : the declaration; its columns must be of kind ``float``, ``int`` or ``bool``.
+
+    Returns
+    -------
+    The columns, declared ones first in the schema's order (float64 / int64 / bool), then any
+    extra ones.
+
+    Raises
+    ------
+    ValueError
+        as :func:`validate_table`.
+    TypeError
+        for text, date or object columns, and nullable integers with missing values (which
+        numpy cannot hold): use :func:`validate_table`.
+    """
+    cols = {str(k): np.asarray(v) for k, v in columns.items()}
+    lengths = {v.shape for v in cols.values()}
+    if len(lengths) > 1 or any(len(s) != 1 for s in lengths):
+        raise ValueError(f"{source}: columns must be 1D and of one length, got shapes {lengths}")
+    missing = [c.name for c in schema.columns if c.required and c.name not in cols]
+    if missing:
+        raise _bad(source, missing[0], None, f"required column missing (have {list(cols)})")
+    if not schema.allow_extra:
+        extra = [c for c in cols if c not in schema.names]
+        if extra:
+            raise _bad(source, extra[0], None, "undeclared column")
+    out: dict[str, np.ndarray] = {}
+    for col in schema.columns:
+        if col.name in cols:
+            out[col.name] = _coerce_array(cols[col.name], col, source)
+    out.update({k: v for k, v in cols.items() if k not in out})
+    if schema.unique:
+        pos = _first_duplicate([out[k] for k in schema.unique])
+        if pos is not None:
+            key = ", ".join(f"{k}={_scalar(out[k][pos])!r}" for k in schema.unique)
+            raise _bad(source, ",".join(schema.unique), pos + 1, f"duplicated key ({key})")
+    return out
+
+
+def arrow_table(columns: Mapping[str, np.ndarray]):
+    """A ``pyarrow.Table`` of 1D float64 / int64 numpy columns, zero-copy, without pandas.
+
+    ``pyarrow.table`` and ``pyarrow.array`` ask pandas whether their input is one of its
+    objects, which imports it (~0.6 CPU s): the columns go in as Arrow buffers instead.  Other
+    dtypes raise TypeError (use ``pyarrow.table``)."""
+    import pyarrow as pa
+
+    types = {np.dtype(np.float64): pa.float64(), np.dtype(np.int64): pa.int64()}
+    arrays = []
+    for name, v in columns.items():
+        v = np.ascontiguousarray(v)
+        if v.ndim != 1 or v.dtype not in types:
+            raise TypeError(f"column '{name}': {v.dtype} {v.shape}; arrow_table takes 1D "
+                            "float64 or int64 arrays")
+        arrays.append(pa.Array.from_buffers(types[v.dtype], len(v), [None, pa.py_buffer(v)]))
+    return pa.Table.from_arrays(arrays, names=[str(k) for k in columns])
+
+
+def _coerce_array(v: np.ndarray, col: Column, source: str) -> np.ndarray:
+    """:func:`_coerce` of one numeric numpy column (its messages, its order of checks)."""
+    name = col.name
+    kind = v.dtype.kind
+    if col.kind not in ("float", "int", "bool") or kind not in "biuf":
+        raise TypeError(f"{source}: column '{name}' ({col.kind}, dtype {v.dtype}): "
+                        "validate_columns takes numeric columns; use validate_table")
+    if col.kind == "bool":
+        if kind != "b":  # (validate_table reads 0/1 numbers as booleans: leave that to it)
+            raise TypeError(f"{source}: column '{name}' (bool, dtype {v.dtype}): "
+                            "validate_columns takes boolean arrays for it; use validate_table")
+        return v
+    if kind == "b":
+        raise _bad(source, name, 1, f"expected {col.kind}, got booleans")
+    values = v.astype(np.float64, copy=False)
+    isna = np.isnan(values) if kind == "f" else np.zeros(v.shape, dtype=bool)
+    if kind == "f":
+        nonfinite = np.isinf(values)
+        if nonfinite.any():
+            raise _bad(source, name, _first(nonfinite), "non-finite value (inf)")
+    if col.kind == "int":
+        if kind == "f":
+            frac = ~isna & (np.where(isna, 0.0, values) % 1 != 0)
+            if frac.any():
+                pos = _first(frac)
+                raise _bad(source, name, pos,
+                           f"expected an integer, got {_scalar(values[pos - 1])!r}")
+        if isna.any():
+            if not col.nullable:
+                raise _bad(source, name, _first(isna), "missing value where none is allowed")
+            raise TypeError(f"{source}: column '{name}' is a nullable integer with missing "
+                            "values: use validate_table")
+        coerced = v.astype(np.int64, copy=False)
+    else:
+        coerced = values
+    if isna.any() and not col.nullable:
+        raise _bad(source, name, _first(isna), "missing value where none is allowed")
+    present = ~isna
+    if col.allowed is not None:
+        bad = present & ~np.isin(coerced, list(col.allowed))
+        if bad.any():
+            pos = _first(bad)
+            raise _bad(source, name, pos,
+                       f"value {_scalar(coerced[pos - 1])!r} not in {sorted(map(str, col.allowed))}")
+    if col.check is not None:
+        ok = np.ones(len(coerced), dtype=bool)
+        if present.all():
+            ok = np.asarray(col.check(coerced), dtype=bool)
+        elif present.any():
+            ok[present] = np.asarray(col.check(coerced[present]), dtype=bool)
+        if not ok.all():
+            pos = _first(~ok)
+            raise _bad(source, name, pos,
+                       f"value {_scalar(coerced[pos - 1])!r} fails the check "
+                       f"{col.check_doc or 'declared'}")
+    return coerced
+
+
+def _first_duplicate(keys: Sequence[np.ndarray]) -> int | None:
+    """0-based index of the first row whose key (the tuple of ``keys``' values) an earlier row
+    already has (pandas' ``duplicated(keep="first")``), or None.  One pass when the keys are
+    in strictly increasing lexicographic order, else a stable sort."""
+    n = len(keys[0])
+    if n < 2:
+        return None
+    # Strictly increasing: at each step the first key that changes goes up.
+    decided = np.zeros(n - 1, dtype=bool)
+    increasing = np.zeros(n - 1, dtype=bool)
+    for k in keys:
+        a, b = k[:-1], k[1:]
+        new = ~decided & (a != b)
+        increasing |= new & (a < b)
+        decided |= new
+    if increasing.all():
+        return None
+    order = np.lexsort(tuple(reversed(keys)))  # stable: equal keys stay in row order
+    same = np.ones(n - 1, dtype=bool)
+    for k in keys:
+        s = k[order]
+        same &= s[1:] == s[:-1]
+    if not same.any():
+        return None
+    return int(order[1:][same].min())  # a later member of each run of equal keys
 
 
 def read_table(

@@ -9,10 +9,12 @@ from ipsw9.io import validate_table
 from ipsw9.seismic.peak_methods import plane_wave_local_spectrum, planted_spectra
 from ipsw9.seismic.peaks import (
     PEAKS_SCHEMA,
+    PEAKSET_FIELDS,
     dip_degrees,
     gaussian_subtraction,
     peakset_from_frame,
     pick_gaus1,
+    write_peaks_table,
 )
 
 KY = np.linspace(-0.25, 0.25, 51)
@@ -111,3 +113,52 @@ def test_peaks_table_schema_round_trip():
         validate_table(bad, PEAKS_SCHEMA, "peaks")
 
 
+
+
+def _peak_tiles(tmp_path, shape, n_peaks, rows):
+    """Row tiles of planted peaks as the tile jobs write them: (5, pixels, n_peaks) arrays."""
+    ny, nx = shape
+    spec, _, _ = planted_spectra(ny * nx, KY, KX, seed=4)
+    ps = gaussian_subtraction(spec, KY, KX, n_peaks)
+    paths = []
+    for t, (y0, y1) in enumerate(rows):
+        arr = np.stack([getattr(ps, f)[y0 * nx:y1 * nx] for f in PEAKSET_FIELDS])
+        paths.append(tmp_path / f"tile_{t}.npy")
+        np.save(paths[-1], arr)
+    return ps, paths
+
+
+def test_peaks_table_gather_is_the_validated_frame(tmp_path, monkeypatch):
+    import pandas as pd
+
+    from ipsw9.seismic import peaks as peaks_mod
+
+    shape, rows = (7, 5), [(0, 3), (3, 4), (4, 7)]
+    ps, paths = _peak_tiles(tmp_path, shape, 3, rows)
+    monkeypatch.setattr(peaks_mod, "CHUNK_PIXELS", 8)  # several row groups a tile
+    write_peaks_table([str(p) for p in paths], rows, shape, 3, tmp_path / "peaks.parquet")
+    yy, xx = np.divmod(np.arange(35), 5)
+    expected = validate_table(ps.to_frame(yy, xx), PEAKS_SCHEMA, "peaks")
+    got = pd.read_parquet(tmp_path / "peaks.parquet")
+    pd.testing.assert_frame_equal(got, expected[PEAKS_SCHEMA.names], check_exact=True)
+    bad = np.load(paths[1])
+    bad[4, 2, 0] = 1.5  # an energy fraction over 1: the row's place in the user's file
+    np.save(paths[1], bad)
+    with pytest.raises(ValueError, match=r"peaks\.parquet \(rows 3-3\): column "
+                                         r"'energy_fraction', row 7: value 1\.5 fails"):
+        write_peaks_table([str(p) for p in paths], rows, shape, 3, tmp_path / "peaks.parquet")
+    pd.testing.assert_frame_equal(pd.read_parquet(tmp_path / "peaks.parquet"), got)  # kept
+
+
+def test_peaks_table_gather_does_not_import_pandas(tmp_path):
+    import subprocess
+    import sys
+
+    shape, rows = (4, 6), [(0, 2), (2, 4)]
+    _, paths = _peak_tiles(tmp_path, shape, 2, rows)
+    code = ("import sys\nfrom ipsw9.seismic.peaks import write_peaks_table\n"
+            f"write_peaks_table({[str(p) for p in paths]!r}, {rows!r}, {shape!r}, 2, "
+            f"{str(tmp_path / 'p.parquet')!r})\nprint(sorted(m for m in ('pandas', 'pandera') "
+            "if m in sys.modules))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

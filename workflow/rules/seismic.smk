@@ -5,7 +5,11 @@
 # Timings go to <output>.timing.json files beside the outputs, so every other output is the
 # same bytes run after run.
 
-from ipsw9.seismic.resources import mem_for_section, mem_for_window  # noqa: E402
+from ipsw9.seismic.resources import (  # noqa: E402
+    mem_for_section,
+    mem_for_window,
+    section_mem_mb,
+)
 
 SEIS = config["seismic"]
 SEIS_OUT = f"{RESULTS}/seismic"
@@ -504,10 +508,11 @@ rule denoise_seismic:
     benchmark:
         bench_path("seismic", "denoise_seismic")
     resources:
-        # 192 MB measured on the default 48 x 64 experiment (its sections are stacked so a row
-        # of voices stays near 2^20 complex numbers; one section of denoise.shape at a time
-        # is the floor)
-        mem_mb=800,
+        # Peak RSS measured with one seed, SNR and setting a method: 181 MB at the default
+        # 48 x 64, 209 MB at 128 x 128, 712 MB at 256 x 256 (one section's voices, ~10.7 kB a
+        # pixel, set the slope; 192 MB for the default experiment in full).  512 x 512, the
+        # schema's largest, is extrapolated (~2.7 GB), not measured: 256 x 256 took 496 s.
+        mem_mb=section_mem_mb(800, 12000, SEIS["denoise"]["shape"]),
     params:
         run=step("seismic/denoise.py"),
         files=files(),

@@ -96,12 +96,11 @@ class PeakSet:
     def dip_deg(self) -> np.ndarray:
         return dip_degrees(self.ky, self.kx)
 
-    def to_frame(self, y: np.ndarray, x: np.ndarray) -> pd.DataFrame:
-        """Long table (one row per pixel and peak) in the ``PEAKS_SCHEMA`` layout."""
-        import pandas as pd
-
+    def columns(self, y: np.ndarray, x: np.ndarray) -> dict[str, np.ndarray]:
+        """The long table's columns (one row per pixel and peak, ``PEAKS_SCHEMA``'s order) for
+        pixels at rows ``y`` and traces ``x`` ((npix,) each): arrays of ``npix n`` rows."""
         npix, n = self.ky.shape
-        return pd.DataFrame({
+        return {
             "y": np.repeat(np.asarray(y, dtype=np.int64), n),
             "x": np.repeat(np.asarray(x, dtype=np.int64), n),
             "rank": np.tile(np.arange(n, dtype=np.int64), npix),
@@ -109,7 +108,13 @@ class PeakSet:
             "wavenumber": self.wavenumber.ravel(), "dip_deg": self.dip_deg.ravel(),
             "amplitude": self.amplitude.ravel(), "sigma": self.sigma.ravel(),
             "energy_fraction": self.energy_fraction.ravel(),
-        })
+        }
+
+    def to_frame(self, y: np.ndarray, x: np.ndarray) -> pd.DataFrame:
+        """Long table (one row per pixel and peak) in the ``PEAKS_SCHEMA`` layout."""
+        import pandas as pd
+
+        return pd.DataFrame(self.columns(y, x))
 
 
 def dip_degrees(ky: np.ndarray, kx: np.ndarray) -> np.ndarray:
@@ -475,11 +480,12 @@ def write_peaks_table(tiles: Sequence[str], rows: Sequence[Sequence[int]], shape
     """Gather the row tiles' ``(5, pixels, n_peaks)`` arrays (``PEAKSET_FIELDS``) into one
     ``PEAKS_SCHEMA`` Parquet file, tile by tile and chunk by chunk (memory of one chunk's
     table).  ``rows`` are the tiles' ``[y0, y1)``; they must cover the image's rows once, in
-    order."""
-    import pyarrow as pa
+    order.  Without pandas: arrays validated by :func:`~ipsw9.io.validate_columns` straight into
+    Arrow (on F3, 1.8 million rows, the gather's 2.2 CPU s were 0.7 s importing pandas, 0.8 s
+    validating a DataFrame and 0.8 s trying dictionary pages on the float columns)."""
     import pyarrow.parquet as pq
 
-    from ipsw9.io import atomic_path, validate_table
+    from ipsw9.io import arrow_table, atomic_path, validate_columns
 
     ny, nx = shape
     rows = [tuple(r) for r in rows]
@@ -497,12 +503,15 @@ def write_peaks_table(tiles: Sequence[str], rows: Sequence[Sequence[int]], shape
             for p0 in range(0, (y1 - y0) * nx, step):
                 p1 = min((y1 - y0) * nx, p0 + step)
                 yy, xx = np.divmod(np.arange(y0 * nx + p0, y0 * nx + p1), nx)
-                df = validate_table(PeakSet(*arr[:, p0:p1]).to_frame(yy, xx), PEAKS_SCHEMA,
-                                    source=f"{path} (rows {yy[0]}-{yy[-1]})")
-                table = pa.Table.from_pandas(df[list(PEAKS_SCHEMA.names)], preserve_index=False)
+                cols = validate_columns(PeakSet(*arr[:, p0:p1]).columns(yy, xx), PEAKS_SCHEMA,
+                                        source=f"{path} (rows {yy[0]}-{yy[-1]})")
+                table = arrow_table(cols)
                 if writer is None:
-                    writer = pq.ParquetWriter(tmp, table.schema)
+                    # Dictionary pages only for the integer keys: the float columns have
+                    # almost no repeats, and trying them costs 0.8 CPU s on F3's 1.8 million
+                    # rows, makes the file 14% larger and reading it 3.6x slower.
+                    writer = pq.ParquetWriter(tmp, table.schema, use_dictionary=["y", "x", "rank"])
                 writer.write_table(table)
-                del df, table
+                del cols, table
             del arr
         writer.close()

@@ -230,8 +230,10 @@ def test_validate_columns_refuses_what_numpy_cannot_hold():
         validate_columns({"y": np.arange(3), "x": np.arange(4)}, NUMERIC)
 
 
-def test_first_duplicate_is_pandas_duplicated(rng=np.random.default_rng(5)):
+def test_first_duplicate_is_pandas_duplicated():
     from ipsw9.io import _first_duplicate
+
+    rng = np.random.default_rng(5)
 
     for n, high in [(1, 3), (2, 1), (50, 3), (200, 6), (200, 50), (1000, 40)]:
         keys = [rng.integers(0, high, n) for _ in range(2)]

@@ -18,6 +18,44 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
+Third round of 2026-12-24 (what changed: the peaks' gather and the figures' saving):
+
+* the peaks' gather builds no DataFrame: the tiles' peaks go from numpy columns
+  (``PeakSet.columns``) through ``ipsw9.io.validate_columns`` (``validate_table``'s checks and
+  messages, compared case by case in tests/test_io.py) into Arrow buffers
+  (``ipsw9.io.arrow_table``), dictionary pages only for the integer keys ``y, x, rank``; pandas
+  is never imported.  F3's gather, old and new code on the same tiles: 2.2 -> ~1.1 CPU s,
+  668 -> ~600 MB, ``peaks.parquet`` 89 -> 78 MB and 0.62 -> 0.17 s to read; the same table
+  (``assert_frame_equal``, exact).
+* ``save_figure`` solves each figure's layout once, for the PNG, and draws the SVG twin with
+  it (the PNGs' bytes unchanged): F3's six seismic figures, saving alone, alternating runs
+  9.3-9.6 -> 7.5-8.3 CPU s.
+* F3, three runs of this code in one day (the first in a quiet hour; unchanged rules moved by
+  up to 60% between them, denoising tiles 86-135 CPU s): wall 128 / 149 / 192 s; transform
+  5.4 / 5.7 / 7.2 CPU s; peaks (tiles + gather) 7.7 / 8.4 / 14.4 s = 1.44x / 1.46x / 2.00x
+  (the gather 0.8-1.2 s; the 1.5x goal met in two of the three); 19 surrogates 51.2 / 70.8
+  / 69.6 s = 9.5x / 12.4x / 9.7x; chapter without issue 16's experiments 101.3 / 132.1 /
+  141.9 s = 18.9x / 23.1x / 19.7x (goal 12x: not met; the rules other than the surrogates
+  are alone 9.3-10.8x).  Every job within its declared mem_mb; over memory_mb 256: the surrogate
+  tiles only (348-397 MB).
+* Penobscot crossline (the third F3 run's hour): wall 232 s (211-298 s last rounds);
+  transform 12.3 CPU s; peaks 15.3 s = 1.24x (gather 1.4 s, 726 MB; 16.6 s = 1.53x in the
+  first round of the day); 19 surrogates 112.1 s = 9.1x; chapter without the experiments
+  193.3 s = 15.7x (16.5-17.6x last rounds).  Every job within its declared mem_mb; over
+  memory_mb 256: the surrogate tiles (563 MB).
+* where a peak tile's time goes (pyinstrument, F3): importing numba 0.44 s and loading its
+  cached kernels 0.88 s (numba's ``CPUContext.refresh`` imports ``scipy.linalg.cython_blas``
+  for its array registry, 0.35 s), the rest the kernel.  A surrogate (4 of them in one tile
+  job, 21.5 s under the profiler): the pick kernel 10.8 s, the band-limited voices'
+  interpolation kernel 4.0 s, the coarse voices 2.5 s, numba's import and cache loads
+  1.2 s.  Their memory: ~170 MB before any data (interpreter, numpy, scipy.fft, numba and its
+  kernels) and ~129 MB traced numpy peak a surrogate (coarse voices 83 MB at n_sd 5, the
+  pick's block 32 MB, the maps 14 MB); holding the coarse voices on disk gives ~302 MB
+  against ~342 MB, 10% slower: not kept.
+* the figures job (F3, pyinstrument, before the layout change): saving 12.6 of 15.8 s
+  (constrained layout 3.85 s, text layout and PNG encoding most of the rest), reading the
+  peaks 0.8 s, imports 1.7 s.
+
 Second round of 2026-12-24 (what changed: the section's denoising, issue 16, scatters over
 jobs; nothing on the path of issue 15's ratios):
 

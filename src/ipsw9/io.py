@@ -156,13 +156,7 @@ def validate_table(
         ``check``, or a duplicated key of ``unique``.
     """
     out = df.copy()
-    missing = [c.name for c in schema.columns if c.required and c.name not in out.columns]
-    if missing:
-        raise _bad(source, missing[0], None, f"required column missing (have {list(out.columns)})")
-    if not schema.allow_extra:
-        extra = [c for c in out.columns if c not in schema.names]
-        if extra:
-            raise _bad(source, str(extra[0]), None, "undeclared column")
+    _check_column_names(list(out.columns), schema, source)
     for col in schema.columns:
         if col.name not in out.columns:
             continue
@@ -171,11 +165,27 @@ def validate_table(
         dup = out.duplicated(list(schema.unique), keep="first").to_numpy()
         if dup.any():
             pos = int(np.flatnonzero(dup)[0])
-            key = ", ".join(f"{k}={_scalar(out[k].iloc[pos])!r}" for k in schema.unique)
-            raise _bad(
-                source, ",".join(schema.unique), pos + 1, f"duplicated key ({key})"
-            )
+            raise _duplicated_key(source, schema.unique, pos,
+                                  [out[k].iloc[pos] for k in schema.unique])
     return out
+
+
+def _check_column_names(names: Sequence[Any], schema: TableSchema, source: str) -> None:
+    """A required column missing, or an undeclared one where ``allow_extra`` is False."""
+    missing = [c.name for c in schema.columns if c.required and c.name not in names]
+    if missing:
+        raise _bad(source, missing[0], None, f"required column missing (have {list(names)})")
+    if not schema.allow_extra:
+        extra = [c for c in names if c not in schema.names]
+        if extra:
+            raise _bad(source, str(extra[0]), None, "undeclared column")
+
+
+def _duplicated_key(source: str, unique: Sequence[str], pos: int, key: Sequence[Any]
+                    ) -> ValueError:
+    """The error for row ``pos`` (0-based) repeating an earlier row's key ``key``."""
+    shown = ", ".join(f"{k}={_scalar(v)!r}" for k, v in zip(unique, key, strict=True))
+    return _bad(source, ",".join(unique), pos + 1, f"duplicated key ({shown})")
 
 
 def _scalar(v: Any) -> Any:
@@ -215,17 +225,9 @@ def _coerce(s: pd.Series, col: Column, source: str) -> pd.Series:
                 source, name, pos, f"expected a number, got {s.iloc[pos - 1]!r}"
             )
         values = num.to_numpy(dtype=float, na_value=np.nan)
-        nonfinite = ~np.isfinite(values) & ~np.isnan(values)
-        if nonfinite.any():
-            raise _bad(source, name, _first(nonfinite), "non-finite value (inf)")
+        _check_numbers(values, isna, col, source)
         if col.kind == "int":
-            frac = ~isna & (np.where(isna, 0.0, values) % 1 != 0)
-            if frac.any():
-                pos = _first(frac)
-                raise _bad(source, name, pos, f"expected an integer, got {_scalar(values[pos - 1])!r}")
             if isna.any():
-                if not col.nullable:
-                    raise _bad(source, name, _first(isna), "missing value where none is allowed")
                 coerced = pd.Series(values, index=s.index).astype("Int64")
             else:
                 coerced = pd.Series(values.astype(np.int64), index=s.index)
@@ -258,27 +260,52 @@ def _coerce(s: pd.Series, col: Column, source: str) -> pd.Series:
         raise TypeError(col.kind)
     if isna.any() and not col.nullable:
         raise _bad(source, name, _first(isna), "missing value where none is allowed")
-    present = ~isna
     if col.allowed is not None:
-        bad = present & ~coerced.isin(list(col.allowed)).to_numpy(dtype=bool)
+        bad = ~isna & ~coerced.isin(list(col.allowed)).to_numpy(dtype=bool)
         if bad.any():
-            pos = _first(bad)
-            raise _bad(
-                source, name, pos,
-                f"value {_scalar(coerced.iloc[pos - 1])!r} not in {sorted(map(str, col.allowed))}",
-            )
-    if col.check is not None:
-        vals = coerced.to_numpy()
-        ok = np.ones(len(vals), dtype=bool)
-        if present.any():
-            ok[present] = np.asarray(col.check(vals[present]), dtype=bool)
-        if not ok.all():
-            pos = _first(~ok)
-            raise _bad(
-                source, name, pos,
-                f"value {_scalar(vals[pos - 1])!r} fails the check {col.check_doc or 'declared'}",
-            )
+            raise _not_allowed(source, col, _first(bad), coerced.iloc[_first(bad) - 1])
+    _check_declared(coerced.to_numpy(), ~isna, col, source)
     return coerced
+
+
+def _check_numbers(values: np.ndarray, isna: np.ndarray, col: Column, source: str) -> None:
+    """A number column's checks on its values (float, NaN where missing; an integer array has
+    nothing to check): no inf, and for an ``int`` column whole numbers and no missing value
+    unless it is nullable."""
+    if values.dtype.kind != "f":
+        return
+    name = col.name
+    nonfinite = np.isinf(values)
+    if nonfinite.any():
+        raise _bad(source, name, _first(nonfinite), "non-finite value (inf)")
+    if col.kind == "int":
+        frac = ~isna & (np.where(isna, 0.0, values) % 1 != 0)
+        if frac.any():
+            pos = _first(frac)
+            raise _bad(source, name, pos, f"expected an integer, got {_scalar(values[pos - 1])!r}")
+        if isna.any() and not col.nullable:
+            raise _bad(source, name, _first(isna), "missing value where none is allowed")
+
+
+def _not_allowed(source: str, col: Column, pos: int, value: Any) -> ValueError:
+    return _bad(source, col.name, pos,
+                f"value {_scalar(value)!r} not in {sorted(map(str, col.allowed))}")
+
+
+def _check_declared(vals: np.ndarray, present: np.ndarray, col: Column, source: str) -> None:
+    """``col.check`` on the present values of ``vals`` (the whole array when all are present:
+    no copy)."""
+    if col.check is None:
+        return
+    ok = np.ones(len(vals), dtype=bool)
+    if present.all():
+        ok = np.asarray(col.check(vals), dtype=bool)
+    elif present.any():
+        ok[present] = np.asarray(col.check(vals[present]), dtype=bool)
+    if not ok.all():
+        pos = _first(~ok)
+        raise _bad(source, col.name, pos,
+                   f"value {_scalar(vals[pos - 1])!r} fails the check {col.check_doc or 'declared'}")
 
 
 def validate_columns(
@@ -315,13 +342,7 @@ def validate_columns(
     lengths = {v.shape for v in cols.values()}
     if len(lengths) > 1 or any(len(s) != 1 for s in lengths):
         raise ValueError(f"{source}: columns must be 1D and of one length, got shapes {lengths}")
-    missing = [c.name for c in schema.columns if c.required and c.name not in cols]
-    if missing:
-        raise _bad(source, missing[0], None, f"required column missing (have {list(cols)})")
-    if not schema.allow_extra:
-        extra = [c for c in cols if c not in schema.names]
-        if extra:
-            raise _bad(source, extra[0], None, "undeclared column")
+    _check_column_names(list(cols), schema, source)
     out: dict[str, np.ndarray] = {}
     for col in schema.columns:
         if col.name in cols:
@@ -330,8 +351,7 @@ def validate_columns(
     if schema.unique:
         pos = _first_duplicate([out[k] for k in schema.unique])
         if pos is not None:
-            key = ", ".join(f"{k}={_scalar(out[k][pos])!r}" for k in schema.unique)
-            raise _bad(source, ",".join(schema.unique), pos + 1, f"duplicated key ({key})")
+            raise _duplicated_key(source, schema.unique, pos, [out[k][pos] for k in schema.unique])
     return out
 
 
@@ -368,47 +388,22 @@ def _coerce_array(v: np.ndarray, col: Column, source: str) -> np.ndarray:
         return v
     if kind == "b":
         raise _bad(source, name, 1, f"expected {col.kind}, got booleans")
-    values = v.astype(np.float64, copy=False)
-    isna = np.isnan(values) if kind == "f" else np.zeros(v.shape, dtype=bool)
-    if kind == "f":
-        nonfinite = np.isinf(values)
-        if nonfinite.any():
-            raise _bad(source, name, _first(nonfinite), "non-finite value (inf)")
+    isna = np.isnan(v) if kind == "f" else np.zeros(v.shape, dtype=bool)
+    _check_numbers(v, isna, col, source)
     if col.kind == "int":
-        if kind == "f":
-            frac = ~isna & (np.where(isna, 0.0, values) % 1 != 0)
-            if frac.any():
-                pos = _first(frac)
-                raise _bad(source, name, pos,
-                           f"expected an integer, got {_scalar(values[pos - 1])!r}")
         if isna.any():
-            if not col.nullable:
-                raise _bad(source, name, _first(isna), "missing value where none is allowed")
             raise TypeError(f"{source}: column '{name}' is a nullable integer with missing "
                             "values: use validate_table")
         coerced = v.astype(np.int64, copy=False)
     else:
-        coerced = values
+        coerced = v.astype(np.float64, copy=False)
     if isna.any() and not col.nullable:
         raise _bad(source, name, _first(isna), "missing value where none is allowed")
-    present = ~isna
     if col.allowed is not None:
-        bad = present & ~np.isin(coerced, list(col.allowed))
+        bad = ~isna & ~np.isin(coerced, list(col.allowed))
         if bad.any():
-            pos = _first(bad)
-            raise _bad(source, name, pos,
-                       f"value {_scalar(coerced[pos - 1])!r} not in {sorted(map(str, col.allowed))}")
-    if col.check is not None:
-        ok = np.ones(len(coerced), dtype=bool)
-        if present.all():
-            ok = np.asarray(col.check(coerced), dtype=bool)
-        elif present.any():
-            ok[present] = np.asarray(col.check(coerced[present]), dtype=bool)
-        if not ok.all():
-            pos = _first(~ok)
-            raise _bad(source, name, pos,
-                       f"value {_scalar(coerced[pos - 1])!r} fails the check "
-                       f"{col.check_doc or 'declared'}")
+            raise _not_allowed(source, col, _first(bad), coerced[_first(bad) - 1])
+    _check_declared(coerced, ~isna, col, source)
     return coerced
 
 

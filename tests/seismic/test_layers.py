@@ -22,6 +22,7 @@ from ipsw9.seismic.layers import (
     trace_attributes,
 )
 from ipsw9.seismic.peaks import PeakSet
+from ipsw9.seismic.peaks_fast import HAVE_NUMBA
 
 
 def test_phase_surrogate_keeps_amplitude_spectrum_and_is_real():
@@ -168,7 +169,10 @@ def test_attributes_from_the_table_equal_attribute_maps(tmp_path):
 
 def test_band_limited_surrogates_on_disk_equal_those_in_memory(tmp_path, monkeypatch):
     # Over the budget the coarse voices go to a temporary file under workdir (mapped, deleted
-    # at once): the same attributes, bit for bit.
+    # at once): the same attributes, bit for bit.  The process's resident set counts against
+    # the budget: the same field at the same budget goes to disk in a process that already
+    # holds most of it.
+    from ipsw9.seismic import layers
     from ipsw9.seismic.sparse import BandLimitedVoices
 
     held = []
@@ -184,13 +188,61 @@ def test_band_limited_surrogates_on_disk_equal_those_in_memory(tmp_path, monkeyp
     ky, kx = np.arange(-10, 11, 2), np.arange(0, 7, 2)
     kw = {"gamma": 1.0, "method": "subtraction", "sig": 1.5, "voices": "band_limited",
           "n_sd": 5.0, "workdir": tmp_path}
+    monkeypatch.setattr(layers, "resident_set_bytes", lambda: 0)
     mem = surrogate_attributes(img, ky, kx, 3, 1, memory_mb=64, **kw)
-    assert held == [None, None]
-    disk = surrogate_attributes(img, ky, kx, 3, 1, memory_mb=0.01, **kw)
-    assert held[2:] == [tmp_path, tmp_path]
+    assert held[-2:] == [None, None]
+    monkeypatch.setattr(layers, "resident_set_bytes", lambda: 63 * 2**20)
+    disk = surrogate_attributes(img, ky, kx, 3, 1, memory_mb=64, **kw)
+    assert held[-2:] == [tmp_path, tmp_path]
     for a, b in zip(mem, disk):
         np.testing.assert_array_equal(a, b)
     assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.skipif(not HAVE_NUMBA, reason="numba not installed")
+def test_surrogate_kernels_are_loaded_before_the_budget_is_checked(monkeypatch):
+    # The warm-up on a 16 x 16 field loads the very signatures a section's surrogate runs, so
+    # the resident set read before the coarse voices are placed already holds the kernels.
+    from ipsw9.seismic import layers, peaks_fast, sparse
+
+    kernels = (peaks_fast._kernel, sparse._rows_compiled)
+    layers._load_surrogate_kernels(gamma=1.0, method="subtraction", sig=1.5,
+                                   derived_widths=True)
+    loaded = [set(k.signatures) for k in kernels]
+    seen = []
+    monkeypatch.setattr(layers, "resident_set_bytes",
+                        lambda: seen.append([set(k.signatures) for k in kernels]) or 0)
+    rng = np.random.default_rng(8)
+    img = np.cumsum(rng.standard_normal((56, 72)), axis=0)
+    surrogate_attributes(img, np.arange(-12, 13, 3), np.arange(0, 9, 2), 3, 0, gamma=1.0,
+                         method="subtraction", sig=1.5, memory_mb=256,
+                         voices="band_limited", n_sd=5.0)
+    assert seen == [loaded]  # checked once, with every kernel the surrogate used in memory
+    assert [set(k.signatures) for k in kernels] == loaded
+
+
+def test_trace_attributes_in_bands_of_traces_are_the_whole_sections(monkeypatch):
+    # trace_attributes takes the traces in bands of columns: the same bits whatever the band,
+    # and the textbook attributes of scipy.signal.hilbert's analytic signal.
+    from scipy import ndimage
+    from scipy.signal import hilbert
+
+    from ipsw9.seismic import layers
+
+    rng = np.random.default_rng(9)
+    img = np.cumsum(rng.standard_normal((50, 37)), axis=0) * np.linspace(0.5, 2, 37)
+    monkeypatch.setattr(layers, "_TRACE_BAND_PIXELS", 10**9)
+    whole = trace_attributes(img)
+    for band_pixels in (1, 50 * 4, 50 * 36):  # one trace, 4 traces (a ragged last band), 36
+        monkeypatch.setattr(layers, "_TRACE_BAND_PIXELS", band_pixels)
+        np.testing.assert_array_equal(trace_attributes(img), whole)
+    z = hilbert(img, axis=0)
+    env = np.abs(z)
+    dphi = np.angle(z[1:] * np.conj(z[:-1])) / (2 * np.pi)
+    want = ndimage.uniform_filter1d(
+        np.stack([np.log(env + 1e-12 * env.max()), np.abs(np.vstack([dphi[:1], dphi]))]), 5,
+        axis=1, mode="nearest")
+    np.testing.assert_allclose(whole, want, rtol=1e-12, atol=1e-12)
 
 
 def test_combined_contrast_is_the_attribute_weighted_rms_of_its_parts():
@@ -240,7 +292,8 @@ def test_contrast_map_and_p_values_against_direct_loops():
 
 def test_surrogate_maps_block_by_block_equal_the_whole_sections_peaks(surrogate_peaks):
     # The surrogate's four maps are filled block by block (memory of the maps, not of the
-    # section's peaks): bit for bit the maps of the whole section's PeakSet (one block).
+    # section's peaks): bit for bit the maps of the whole section's PeakSet (one block), held
+    # as float32 (the precision the surrogates' file stores).
     from ipsw9.seismic.sparse import BandLimitedVoices
 
     rng = np.random.default_rng(8)
@@ -251,7 +304,8 @@ def test_surrogate_maps_block_by_block_equal_the_whole_sections_peaks(surrogate_
     bl = BandLimitedVoices(phase_surrogate(img, surrogate_rng(5, 2)), ky, kx, 1.0, n_sd=5.0)
     ps = surrogate_peaks(bl, 2, method="subtraction", memory_mb=64, second_amplitude_only=True)
     assert ps.ky.shape[0] == img.size
-    np.testing.assert_array_equal(maps, attribute_maps(ps, img.shape))
+    assert maps.dtype == np.float32
+    np.testing.assert_array_equal(maps, attribute_maps(ps, img.shape).astype(np.float32))
 
 
 def _layered_image() -> np.ndarray:

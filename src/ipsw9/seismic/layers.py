@@ -35,7 +35,7 @@ from ipsw9.seismic.peaks import (
     peak_blocks,
     pick_gaus1,
 )
-from ipsw9.seismic.stransform import open_cube, stransform_stack, write_cube
+from ipsw9.seismic.stransform import resident_set_bytes, open_cube, stransform_stack, write_cube
 
 if TYPE_CHECKING:  # pandas only where a table is made (ipsw9.io says why)
     import pandas as pd
@@ -101,7 +101,8 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
                          workdir: str | os.PathLike[str] | None = None,
                          derived_widths: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """Raw attribute maps of phase-randomised surrogate ``index``: ``(4, Ny, Nx)`` peak
-    attributes (:func:`attribute_maps`) and ``(2, Ny, Nx)`` trace attributes.
+    attributes (:func:`attribute_maps`, computed in float64 and held as float32, the precision
+    :func:`write_surrogate_maps` stores) and ``(2, Ny, Nx)`` trace attributes (float64).
 
     Only what the attributes use is picked: the first peak in full and the second peak's
     height (for Gaussian subtraction, ``second_amplitude_only``: the same heights as the full
@@ -115,9 +116,11 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
       written, and the voices cost a tenth of the transform's FFTs.  The amplitudes differ
       from the transform's by the interpolation (a few per cent at the voices' edges); the
       layer test's null made this way agrees with the full one (tests/seismic/test_layers.py
-      and benchmarks/seismic_chapter.py compare them on F3).  Coarse voices larger than
-      ``memory_mb`` are held in a deleted temporary file under ``workdir`` (default: the
-      system's temporary folder) and mapped block by block, with the same result.
+      and benchmarks/seismic_chapter.py compare them on F3).  The coarse voices are held in
+      memory when the process's resident set, measured once the compiled kernels are loaded
+      (:func:`_load_surrogate_kernels`), plus the voices and the pick's working set fit
+      ``memory_mb``; else in a deleted temporary file under ``workdir`` (default: the
+      system's temporary folder), mapped block by block, with the same result.
 
     ``derived_widths`` (Gaussian subtraction): the narrow and wide widths' Gaussians derived
     from the middle ones' (:func:`~ipsw9.seismic.peaks_fast.gaussian_subtraction_fast`); the
@@ -129,15 +132,20 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
 
         if n_sd is None:
             raise ValueError("band-limited surrogate voices need their n_sd")
-        # The coarse voices in memory when they fit the budget (the job's declared memory
-        # adds it to a peak tile's); else held in a temporary file under ``workdir`` and
-        # mapped block by block (large sections: 2048 x 2048), the same amplitudes.
+        # The coarse voices in memory when they fit what the budget leaves (the process's
+        # resident set counts, as for the transform's batches: the budget is what ru_maxrss
+        # shows); else held in a temporary file under ``workdir`` and mapped block by block
+        # (F3, Penobscot, 2048 x 2048 at the default 256 MB), the same amplitudes.
+        _load_surrogate_kernels(gamma=gamma, method=method, sig=sig,
+                                derived_widths=derived_widths)
         coarse_bytes = 8 * redundancy(sur.shape, ky, kx, gamma, n_sd=n_sd)["sparse_samples"]
         on_disk = None
-        if coarse_bytes > memory_mb * 2**20:
+        if resident_set_bytes() + coarse_bytes + _surrogate_working_bytes(sur.shape, memory_mb) > (
+                memory_mb * 2**20):
             on_disk = tempfile.gettempdir() if workdir is None else workdir
         bl = BandLimitedVoices(sur, ky, kx, gamma, n_sd=n_sd, workdir=on_disk)
-        maps = _attribute_maps_of_cube(bl, method=method, sig=sig, memory_mb=memory_mb / 8,
+        maps = _attribute_maps_of_cube(bl, method=method, sig=sig,
+                                       memory_mb=memory_mb / SURROGATE_BLOCK_PARTS,
                                        derived_widths=derived_widths)
         del bl
         return maps, trace_attributes(sur)
@@ -153,15 +161,47 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
     return maps, trace_attributes(sur)
 
 
+# The band-limited surrogates' pick reads blocks of memory_mb / SURROGATE_BLOCK_PARTS: a small
+# block costs the pick nothing measurable (4 MB blocks on Penobscot: 5.0-5.6 s a pick against
+# 4.8-5.4 s for 16 MB) and leaves the budget to the coarse voices' mapped pages (14 MB less).
+SURROGATE_BLOCK_PARTS = 32
+
+
+def _surrogate_working_bytes(shape: tuple[int, int], memory_mb: float) -> int:
+    """Bytes a band-limited surrogate holds beside its coarse voices: the field's spectrum
+    (complex128), the surrogate and the image (float64), the four attribute maps (float32) and
+    the pick's block of voices (``memory_mb / SURROGATE_BLOCK_PARTS``)."""
+    npix = int(shape[0]) * int(shape[1])
+    return npix * (16 + 8 + 8 + 4 * 4) + int(memory_mb / SURROGATE_BLOCK_PARTS * 2**20)
+
+
+def _load_surrogate_kernels(*, gamma: float, method: str, sig: float,
+                            derived_widths: bool) -> None:
+    """Load the compiled kernels a band-limited surrogate runs before its buffers are sized.
+
+    numba loads a kernel from its cache on the first call; the code and the compiler's state
+    then take ~100 MB of the job's resident set (measured on F3: 62 MB after the imports, 170
+    MB once loaded), so the budget is checked after they are in.  A 16 x 16 field through the
+    same path: the same signatures (the spectra are typed by dtype and rank, any strides), a
+    millisecond once loaded.  Without numba it is the numpy path on a tiny field.
+    """
+    from ipsw9.seismic.sparse import BandLimitedVoices
+
+    field = np.cos(np.arange(16.0) / 2)[:, None] * np.ones((1, 16))
+    bl = BandLimitedVoices(field, np.arange(-2, 3), np.arange(0, 3), gamma, n_sd=5.0)
+    _attribute_maps_of_cube(bl, method=method, sig=sig, memory_mb=1.0,
+                            derived_widths=derived_widths)
+
+
 def _attribute_maps_of_cube(cube, *, method: str, sig: float, memory_mb: float,
                             derived_widths: bool = True) -> np.ndarray:
     """:func:`attribute_maps` of the first two peaks of every pixel of ``cube`` (the second's
     height only, ``second_amplitude_only``), filled block by block: the job holds the four
-    maps, not the whole section's peaks (five fields of two peaks).  Gaussian subtraction with
+    maps (float32), not the whole section's peaks (five fields of two peaks).  Gaussian subtraction with
     ``derived_widths`` (:func:`~ipsw9.seismic.peaks_fast.gaussian_subtraction_fast`: a third
     of the exps; the same null, tests/seismic/test_layers.py)."""
     _, _, ny, nx = cube.shape
-    out = np.empty((4, ny * nx))
+    out = np.empty((4, ny * nx), np.float32)
     for p0, ps in peak_blocks(cube, 2, method=method, sig=sig, memory_mb=memory_mb,
                               second_amplitude_only=True, derived_widths=derived_widths):
         n = ps.ky.shape[0]
@@ -233,19 +273,39 @@ def analytic_signal(traces: np.ndarray) -> np.ndarray:
     return sfft.ifft(spec, axis=0)
 
 
+_TRACE_BAND_PIXELS = 2**17  # pixels of a band of traces in trace_attributes (~10 MB of temporaries)
+
+
 def trace_attributes(image: np.ndarray) -> np.ndarray:
     """Baseline without the S-transform: per-trace complex-trace attributes, shape (2, Ny, Nx).
 
     ``log`` envelope and instantaneous frequency (cycles/sample) of the analytic signal along
     the time axis (Hilbert transform), smoothed over 5 samples: what an interpreter gets from a
     plain trace-attribute edge detector, to compare the local-spectrum attributes against.
+
+    Every step runs along the time axis, so the traces are taken in bands of columns
+    (``_TRACE_BAND_PIXELS``): the complex temporaries of a band, not of the section (a
+    surrogate job's peak memory); the same bits as the whole section at once (the FFTs of
+    separate columns are independent; tests/seismic/test_layers.py).  The envelope's floor
+    ``1e-12 max(envelope)`` is the whole section's, so the envelopes are kept in a first pass.
     """
-    z = analytic_signal(np.asarray(image, dtype=float))
-    env = np.abs(z)
-    dphi = np.angle(z[1:] * np.conj(z[:-1])) / (2 * np.pi)
-    inst = np.concatenate([dphi[:1], dphi], axis=0)
-    f = np.stack([np.log(env + 1e-12 * env.max()), np.abs(inst)])
-    return ndimage.uniform_filter1d(f, 5, axis=1, mode="nearest")
+    img = np.asarray(image, dtype=float)
+    ny, nx = img.shape
+    step = max(1, _TRACE_BAND_PIXELS // max(ny, 1))
+    bands = [slice(c, min(c + step, nx)) for c in range(0, nx, step)]
+    f = np.empty((2, ny, nx))
+    for band in bands:
+        z = analytic_signal(img[:, band])
+        f[0, :, band] = np.abs(z)
+        dphi = np.angle(z[1:] * np.conj(z[:-1])) / (2 * np.pi)
+        f[1, :1, band] = np.abs(dphi[:1])
+        f[1, 1:, band] = np.abs(dphi)
+    floor = 1e-12 * f[0].max()
+    for band in bands:
+        part = f[:, :, band]
+        part[0] = np.log(part[0] + floor)
+        f[:, :, band] = ndimage.uniform_filter1d(part, 5, axis=1, mode="nearest")
+    return f
 
 
 def robust_scale(features: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -484,8 +544,11 @@ def write_surrogate_maps(image: np.ndarray, path: str | os.PathLike[str], ky: np
                 spec, trace = surrogate_attributes(
                     img, ky, kx, seed, i, gamma=gamma, method=method, sig=sig,
                     memory_mb=memory_mb, voices=voices, n_sd=n_sd, workdir=out.parent)
-                block = np.concatenate([spec, trace]).astype(np.float32)
+                # Cast into the float32 block: no float64 concatenation (43 MB on Penobscot).
+                block = np.empty((SURROGATE_FIELDS, *img.shape), np.float32)
+                block[:4], block[4:] = spec, trace
                 os.pwrite(fh.fileno(), memoryview(block).cast("B"), offset + j * block.nbytes)
+                del spec, trace, block  # not held while the next surrogate is computed
 
 
 def surrogate_maps(paths: Iterable[str | os.PathLike[str]]) -> Iterator[np.ndarray]:

@@ -54,6 +54,7 @@ sfft = _SciPyFFT()
 __all__ = [
     "STCube",
     "open_cube",
+    "resident_set_bytes",
     "split_voices",
     "stransform1d",
     "stransform2d",
@@ -339,8 +340,9 @@ def split_voices(n_ky: int, n_tiles: int) -> list[np.ndarray]:
     return list(np.array_split(np.arange(n_ky), n_tiles))
 
 
-def _rss_bytes() -> int:
-    """Current resident set size (Linux /proc; falls back to the peak from getrusage)."""
+def resident_set_bytes() -> int:
+    """This process's current resident set size in bytes (Linux /proc; elsewhere the peak
+    from getrusage): what a job's memory budget is checked against."""
     try:
         with open("/proc/self/statm") as fh:
             return int(fh.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
@@ -359,7 +361,7 @@ def _batch_size(shape: tuple[int, int], precision: str, phase: bool, memory_mb: 
     c = 8 if precision == "single" else 16
     per_voice = ny * nx * (2 * c + 4 + (4 if phase else 0))
     fixed = ny * nx * (c + 8 + 2 * c)  # spectrum, image, FFT temporaries
-    avail = memory_mb * 2**20 - _rss_bytes() - fixed
+    avail = memory_mb * 2**20 - resident_set_bytes() - fixed
     # The budget is a ceiling, not a target: beyond a few MiB of voices a batch gains nothing
     # and every fresh page of a larger buffer costs a first-touch fault (measured: more than
     # the FFTs on this machine), so the work buffers are capped at WORK_BYTES.

@@ -176,13 +176,13 @@ def test_band_limited_surrogates_on_disk_equal_those_in_memory(tmp_path, monkeyp
     from ipsw9.seismic.sparse import BandLimitedVoices
 
     held = []
-    buffer = BandLimitedVoices._buffer
+    file = BandLimitedVoices._file
 
-    def spy(self, n, workdir):
+    def spy(n, workdir):
         held.append(workdir)
-        return buffer(self, n, workdir)
+        return file(n, workdir)
 
-    monkeypatch.setattr(BandLimitedVoices, "_buffer", spy)
+    monkeypatch.setattr(BandLimitedVoices, "_file", staticmethod(spy))
     rng = np.random.default_rng(6)
     img = np.cumsum(rng.standard_normal((40, 48)), axis=0)
     ky, kx = np.arange(-10, 11, 2), np.arange(0, 7, 2)
@@ -190,10 +190,10 @@ def test_band_limited_surrogates_on_disk_equal_those_in_memory(tmp_path, monkeyp
           "n_sd": 5.0, "workdir": tmp_path}
     monkeypatch.setattr(layers, "resident_set_bytes", lambda: 0)
     mem = surrogate_attributes(img, ky, kx, 3, 1, memory_mb=64, **kw)
-    assert held[-2:] == [None, None]
+    assert held == []
     monkeypatch.setattr(layers, "resident_set_bytes", lambda: 63 * 2**20)
     disk = surrogate_attributes(img, ky, kx, 3, 1, memory_mb=64, **kw)
-    assert held[-2:] == [tmp_path, tmp_path]
+    assert held == [tmp_path, tmp_path]
     for a, b in zip(mem, disk):
         np.testing.assert_array_equal(a, b)
     assert not list(tmp_path.iterdir())

@@ -113,7 +113,15 @@ def test_coarse_voices_held_on_disk_read_as_in_memory_and_give_their_pages_back(
     for y0, y1 in ((0, 40), (5, 30), (39, 40)):
         np.testing.assert_array_equal(disk.rows(y0, y1), mem.rows(y0, y1))
     np.testing.assert_array_equal(disk.coarse_voice(2, 1), mem.coarse_voice(2, 1))
-    assert disk.nbytes == mem.nbytes
+    assert disk.nbytes >= mem.nbytes  # band-major: the rows two bands read, twice
+    # Fewer rows than bands (a band a row), every voice read row by row and whole.
+    small = img[:9, :20]
+    disk = BandLimitedVoices(small, ky[:4], kx, 1.0, n_sd=5.0, workdir=tmp_path)
+    mem = BandLimitedVoices(small, ky[:4], kx, 1.0, n_sd=5.0)
+    np.testing.assert_array_equal(np.concatenate([disk.rows(y, y + 1) for y in range(9)], 2),
+                                  mem.rows(0, 9))
+    for i, j in np.ndindex(4, kx.size):
+        np.testing.assert_array_equal(disk.coarse_voice(i, j), mem.coarse_voice(i, j))
     # 116 MB of coarse voices (768 x 768, the chapter's 41 x 9 voices), written and then read
     # block by block in a fresh process: its peak RSS grows by at least a third of the
     # voices less than with the voices in memory.
@@ -149,4 +157,5 @@ print(held.nbytes, peak() - before)
         assert run.returncode == 0, run.stderr[-2000:]
         nbytes, grown[where] = map(int, run.stdout.split())
     assert nbytes > 100e6 and grown["memory"] > nbytes, (nbytes, grown)
-    assert grown["disk"] < grown["memory"] - 0.35 * nbytes, (nbytes, grown)
+    # Band-major on disk: a block maps one band's pages, about 1/16 of the voices.
+    assert grown["disk"] < grown["memory"] - 0.75 * nbytes, (nbytes, grown)

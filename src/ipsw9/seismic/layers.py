@@ -544,11 +544,14 @@ def write_surrogate_maps(image: np.ndarray, path: str | os.PathLike[str], ky: np
                 spec, trace = surrogate_attributes(
                     img, ky, kx, seed, i, gamma=gamma, method=method, sig=sig,
                     memory_mb=memory_mb, voices=voices, n_sd=n_sd, workdir=out.parent)
-                # Cast into the float32 block: no float64 concatenation (43 MB on Penobscot).
-                block = np.empty((SURROGATE_FIELDS, *img.shape), np.float32)
-                block[:4], block[4:] = spec, trace
-                os.pwrite(fh.fileno(), memoryview(block).cast("B"), offset + j * block.nbytes)
-                del spec, trace, block  # not held while the next surrogate is computed
+                # The peak maps (float32 already) and the trace maps cast to float32 go in
+                # one after the other: no six-field copy (22 MB on Penobscot, 43 MB as float64).
+                at = offset + j * SURROGATE_FIELDS * img.size * 4
+                for part in (spec, trace):
+                    part32 = np.ascontiguousarray(part, dtype=np.float32)
+                    os.pwrite(fh.fileno(), memoryview(part32).cast("B"), at)
+                    at += part32.nbytes
+                del spec, trace, part, part32  # not held while the next surrogate is computed
 
 
 def surrogate_maps(paths: Iterable[str | os.PathLike[str]]) -> Iterator[np.ndarray]:

@@ -29,7 +29,8 @@ import scipy.fft as sfft
 from ipsw9.io import atomic_path
 from ipsw9.seismic.stransform import window
 
-RELEASE_PARTS = 16  # mapped coarse voices are given back every 1/RELEASE_PARTS of the rows
+DISK_BANDS = 16  # bands of image rows of the coarse voices held on disk (BandLimitedVoices)
+WRITE_GROUPS = 64  # groups of voices written at a time to the coarse voices on disk
 
 __all__ = ["BandLimitedVoices", "band_limited_speed", "coarse_size", "dominant_comparison",
            "interpolate_voice", "interpolation_matrix", "redundancy", "sparse_stransform2d",
@@ -264,59 +265,101 @@ class BandLimitedVoices:
         self.meta = {"gamma": gamma, "n_sd": n_sd, "ky_index": self.ky_index.tolist(),
                      "kx_index": self.kx_index.tolist()}
         # Every voice's complex64 samples as real and imaginary parts in two flat float32
-        # buffers (voice v at offset[v], (height[v], width[v]) row-major), filled voice by
-        # voice: memory of the coarse voices once.  Each voice's two interpolation taps per
-        # axis are packed (nvoices, N) for the compiled reader.
+        # buffers, filled voice by voice: memory of the coarse voices once.  Each voice's two
+        # interpolation taps per axis are packed (nvoices, N) for the compiled reader; tap
+        # indices as int32 (coarse grids are far below 2**31 samples): 40% less memory for the
+        # packed taps, 6 MB of a Penobscot surrogate job's budget, the same taps.
         shapes = [_coarse_shape(ny, nx, int(a), int(b), gamma, n_sd)
                   for a in self.ky_index for b in self.kx_index]
-        sizes = np.array([m * n for m, n in shapes], dtype=np.int64)
-        self._offset = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
+        nv = len(shapes)
         self._height = np.array([m for m, _ in shapes], dtype=np.int64)
         self._width = np.array([n for _, n in shapes], dtype=np.int64)
-        # With ``workdir`` (fields whose coarse voices exceed the job's memory) the two buffers
-        # are unlinked temporary files mapped into memory whose pages are given back as the
-        # blocks move down the image (:meth:`_release`): memory of a band of rows, not of
-        # every coarse voice.
-        self._maps: list[Any] = []
-        self._rows_read = 0
-        self._re, self._im = (self._buffer(int(sizes.sum()), workdir) for _ in range(2))
-        v = 0
-        for a in self.ky_index:
-            for b in self.kx_index:
-                c = _coarse_voice(spec, int(a), int(b), gamma, n_sd).astype(np.complex64)
-                o = self._offset[v]
-                self._re[o:o + c.size] = c.real.ravel()
-                self._im[o:o + c.size] = c.imag.ravel()
-                self._release(o, o + c.size)  # written: on to the file, out of memory
-                v += 1
         ty = [_taps(ny, m) for m, _ in shapes]
         tx = [_taps(nx, n) for _, n in shapes]
-        nv = len(shapes)
-        # Tap indices as int32 (coarse grids are far below 2**31 samples): 40% less memory for
-        # the packed taps, 6 MB of a Penobscot surrogate job's budget; the same taps.
         tap_type = (np.int32, np.int32, np.float32)
         self._ytaps = tuple(np.array([t[k] for t in ty], dtype=tap_type[k]).reshape(nv, ny)
                             for k in range(3))
         self._xtaps = tuple(np.array([t[k] for t in tx], dtype=tap_type[k]).reshape(nv, nx)
                             for k in range(3))
+        # The layout (:func:`_band_layout`): in memory, voice after voice, each whole; with
+        # ``workdir`` (fields whose coarse voices exceed the job's memory) the buffers are
+        # unlinked temporary files mapped into memory and laid out band-major: for each of
+        # DISK_BANDS bands of image rows, the coarse rows of every voice that band reads, so
+        # that a block touches one band's pages (the kernel maps 64 KB around each page fault:
+        # voice-major, a block of a few rows mapped a third of Penobscot's voices).  The pages
+        # of the bands already read are given back (:meth:`_release`): memory of a band, not
+        # of every coarse voice.
+        bands = 1 if workdir is None else min(DISK_BANDS, ny)
+        self._band_edges = np.linspace(0, ny, bands + 1).round().astype(np.int64)
+        self._band_of_row = (np.searchsorted(self._band_edges, np.arange(ny), side="right")
+                             - 1).astype(np.int32)
+        self._base, self._first, stored_rows = _band_layout(self._ytaps[0], self._height,
+                                                            self._width, self._band_edges)
+        self._band_start = self._base[:, 0].copy()
+        total = int((stored_rows * self._width[None, :]).sum())
+        self._maps: list[Any] = []
+        self._released_below = 0  # bands whose pages were given back
+        # On disk the voices go in by positioned writes, a group of voices (1/DISK_BANDS of
+        # them) at a time: a band's rows of consecutive voices are consecutive in the file, so
+        # a group is one write per band; the file is mapped once written.  Writing through the
+        # mapping instead costs a page fault a page (+0.35 s a F3 surrogate).
+        files = [] if workdir is None else [self._file(total, workdir) for _ in range(2)]
+        if not files:
+            self._re, self._im = (np.empty(total, np.float32) for _ in range(2))
+        group = max(1, nv // WRITE_GROUPS) if files else nv
+        pending: list[list[np.ndarray]] = []
+        v = 0
+        for a in self.ky_index:
+            for b in self.kx_index:
+                c = _coarse_voice(spec, int(a), int(b), gamma, n_sd).astype(np.complex64)
+                m = c.shape[0]
+                parts = []
+                for band in range(bands):
+                    o, lo, n = self._base[band, v], self._first[band, v], stored_rows[band, v]
+                    part = c if lo < 0 else c[np.arange(lo, lo + n) % m]
+                    if files:
+                        parts.append(part.ravel())
+                    else:
+                        self._re[o:o + part.size] = part.real.ravel()
+                        self._im[o:o + part.size] = part.imag.ravel()
+                pending.append(parts)
+                v += 1
+                if files and (v % group == 0 or v == nv):
+                    v0 = v - len(pending)
+                    for band in range(bands):
+                        chunk = np.concatenate([p[band] for p in pending])
+                        at = 4 * int(self._base[band, v0])
+                        for fd, plane in zip(files, (chunk.real, chunk.imag)):
+                            _pwrite_all(fd, np.ascontiguousarray(plane), at)
+                    pending = []
+        if files:
+            self._re, self._im = (self._map(fd, total) for fd in files)
 
-    def _buffer(self, n: int, workdir: str | os.PathLike[str] | None) -> np.ndarray:
-        if workdir is None:
-            return np.empty(n, np.float32)
-        import mmap
+    @staticmethod
+    def _file(n: int, workdir: str | os.PathLike[str]) -> int:
+        """An unlinked temporary file of ``n`` float32 under ``workdir``, open: its descriptor."""
         import tempfile
 
         fd, name = tempfile.mkstemp(dir=workdir, prefix="coarse_voices_", suffix=".f32")
+        os.unlink(name)  # the descriptor (then the mapping) keeps it: nothing is left behind
         try:
-            # Allocated now: a full disk is an OSError here, not a SIGBUS when a page is written.
+            # Allocated now: a full disk is an OSError here, not a SIGBUS when a page is read.
             os.posix_fallocate(fd, 0, max(1, 4 * n))
+        except BaseException:
+            os.close(fd)
+            raise
+        return fd
+
+    def _map(self, fd: int, n: int) -> np.ndarray:
+        """The written file ``fd`` mapped into memory as ``n`` float32 (the descriptor closed)."""
+        import mmap
+
+        try:
             m = mmap.mmap(fd, max(1, 4 * n))
-            # A block reads a few coarse rows of every voice: fewer pages mapped around each
-            # fault (one pass over a 768 x 768 field's 116 MB of voices: 87 -> 57 MB resident).
-            m.madvise(mmap.MADV_RANDOM)
         finally:
             os.close(fd)
-            os.unlink(name)  # the mapping keeps the file: nothing is left behind, even if killed
+        # A block reads a few coarse rows of every voice of its band: no read-ahead around it.
+        m.madvise(mmap.MADV_RANDOM)
         self._maps.append(m)
         return np.frombuffer(m, np.float32, count=n)
 
@@ -333,12 +376,21 @@ class BandLimitedVoices:
                 m.madvise(mmap.MADV_DONTNEED, start, stop - start)
 
     def coarse_voice(self, i: int, j: int) -> np.ndarray:
-        """Voice ``(ky[i], kx[j])`` on its coarse grid, complex64 ``(My, Mx)``."""
+        """Voice ``(ky[i], kx[j])`` on its coarse grid, complex64 ``(My, Mx)`` (gathered from
+        the bands' rows when laid out band-major)."""
         v = i * self.kx_index.size + j
-        o, m, n = self._offset[v], self._height[v], self._width[v]
+        m, n = int(self._height[v]), int(self._width[v])
         c = np.empty((m, n), np.complex64)
-        c.real = self._re[o:o + m * n].reshape(m, n)
-        c.imag = self._im[o:o + m * n].reshape(m, n)
+        for band in range(self._base.shape[0]):
+            o, lo = self._base[band, v], self._first[band, v]
+            if lo < 0:  # stored whole
+                c.real = self._re[o:o + m * n].reshape(m, n)
+                c.imag = self._im[o:o + m * n].reshape(m, n)
+                return c
+            hi = int(self._ytaps[0][v, self._band_edges[band + 1] - 1]) + 1
+            rows = np.arange(lo, hi + 1) % m
+            c.real[rows] = self._re[o:o + rows.size * n].reshape(-1, n)
+            c.imag[rows] = self._im[o:o + rows.size * n].reshape(-1, n)
         return c
 
     @property
@@ -358,16 +410,17 @@ class BandLimitedVoices:
         n = nky * nkx * r * nx
         block = (np.empty(n, np.float32) if out is None else out.reshape(-1)[:n]).reshape(
             nky, nkx, r, nx)
+        if self._maps and r:  # the bands above this block are read: their pages go back
+            band = int(self._band_of_row[y0])
+            if band > self._released_below:
+                self._release(0, int(self._band_start[band]))
+                self._released_below = band
         if _rows_compiled is not None:  # both passes of every voice in one compiled call
-            _rows_compiled(self._re, self._im, self._offset, self._width, *self._ytaps,
-                           *self._xtaps, y0, y1, block.reshape(nky * nkx, r, nx))
+            _rows_compiled(self._re, self._im, self._base, self._first, self._band_of_row,
+                           self._width, *self._ytaps, *self._xtaps, y0, y1,
+                           block.reshape(nky * nkx, r, nx))
         else:
             self._rows_numpy(y0, y1, block)
-        if self._maps:  # pages given back every 1/16 of the image: ~1/16 of the voices held
-            self._rows_read += r
-            if self._rows_read * RELEASE_PARTS >= self.image_shape[0]:
-                self._release()
-                self._rows_read = 0
         return block
 
     def _rows_numpy(self, y0: int, y1: int, block: np.ndarray) -> np.ndarray:
@@ -400,11 +453,45 @@ def _columns_abs_kernel(part, b0, b1, fx, out):  # pragma: no cover - compiled
             out[y, x] = math.sqrt(v.real * v.real + v.imag * v.imag)
 
 
-def _rows_kernel(re, im, offset, width, ya0, ya1, yf, xb0, xb1, xf, y0, y1,
+def _pwrite_all(fd: int, data: np.ndarray, offset: int) -> None:
+    """Write the bytes of the contiguous array ``data`` at ``offset`` of file ``fd``, all of
+    them (``os.pwrite`` may write fewer)."""
+    view = memoryview(data).cast("B")
+    while view.nbytes:
+        n = os.pwrite(fd, view, offset)
+        view, offset = view[n:], offset + n
+
+
+def _band_layout(ya0: np.ndarray, height: np.ndarray, width: np.ndarray,
+                 band_edges: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Where each voice's coarse rows go in :class:`BandLimitedVoices`' buffers, band-major.
+
+    ``ya0`` (nvoices, Ny) the first interpolation tap of every image row (non-decreasing in
+    the row; the second is the next coarse row, periodically); ``band_edges`` (bands + 1,)
+    image rows.  Band ``b`` of voice ``v`` stores coarse rows ``first[b, v] ..`` (``stored[b,
+    v]`` rows, periodically: the last band's second tap of the last row is row 0), or the
+    whole voice (``first = -1``) where the band reads all its rows; ``base[b, v]`` is its
+    first sample.  One band: every voice whole, voice after voice.
+    Returns ``base`` (int64), ``first`` (int64), ``stored`` (int64), each (bands, nvoices).
+    """
+    nb = band_edges.size - 1
+    lo = ya0[:, band_edges[:-1]].T.astype(np.int64)  # (bands, nvoices): taps non-decreasing
+    hi = ya0[:, band_edges[1:] - 1].T.astype(np.int64) + 1
+    rows = hi - lo + 1
+    whole = rows >= height[None, :]
+    first = np.where(whole, -1, lo)
+    stored = np.where(whole, height[None, :], rows)
+    sizes = (stored * width[None, :]).ravel()  # band-major
+    base = np.concatenate([[0], np.cumsum(sizes)[:-1]]).reshape(nb, -1).astype(np.int64)
+    return base, first, stored
+
+
+def _rows_kernel(re, im, base, first, band_of_row, width, ya0, ya1, yf, xb0, xb1, xf, y0, y1,
                  out):  # pragma: no cover - compiled
     # BandLimitedVoices.rows for every voice v: out[v, y - y0, x] = |W_y c_v W_x^T| by two
     # taps per axis, real and imaginary parts apart (the same products and sums as complex
-    # times a real weight, bit for bit) so the x pass is SIMD.
+    # times a real weight, bit for bit) so the x pass is SIMD.  Row y's taps are read from
+    # its band's copy of the voice (_band_layout): the whole voice, or its rows from first on.
     nv, _, nx = out.shape
     f32 = np.float32
     one = f32(1.0)
@@ -417,13 +504,19 @@ def _rows_kernel(re, im, offset, width, ya0, ya1, yf, xb0, xb1, xf, y0, y1,
     ai = np.empty(nx, np.float32)
     bi = np.empty(nx, np.float32)
     for v in range(nv):
-        o = offset[v]
         m = width[v]
         for y in range(y0, y1):
             w = yf[v, y]
             w1 = one - w
-            r0 = o + ya0[v, y] * m
-            r1 = o + ya1[v, y] * m
+            band = band_of_row[y]
+            o = base[band, v]
+            lo = first[band, v]
+            if lo < 0:
+                r0 = o + ya0[v, y] * m
+                r1 = o + ya1[v, y] * m
+            else:
+                r0 = o + (ya0[v, y] - lo) * m
+                r1 = r0 + m
             for q in range(m):
                 pr[q] = re[r0 + q] * w1 + re[r1 + q] * w
                 pi[q] = im[r0 + q] * w1 + im[r1 + q] * w

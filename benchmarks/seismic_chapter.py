@@ -18,6 +18,39 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
+Fourth round of 2026-12-24 (what changed: the surrogate tiles' memory; the layer test's
+outputs byte for byte the last round's on F3 and Penobscot, and one 2048 x 2048 surrogate's
+maps byte for byte the old code's):
+
+* the band-limited voices of a surrogate are held in memory only where the job's resident set,
+  read once numba's kernels are loaded (a 16 x 16 warm-up through the same path: 62 MB after
+  the imports, ~170 MB with the kernels), plus the voices and the pick's working set fit
+  ``memory_mb``; else on disk.  On disk they are laid out band-major (16 bands of image rows,
+  each with the coarse rows of every voice it reads, ~11% more file) and written by positioned
+  writes, then mapped: the kernel maps 64 KB around each page fault, so voice-major a block of
+  a few rows mapped a third of Penobscot's voices (+54 MB); now one band (+11 MB).  A 768 x 768
+  field's 116 MB of voices are read in 26 MB (tests/seismic/test_sparse.py; 57 MB before).
+* the rest of a surrogate job's peak: the attribute maps held as float32 (the precision stored),
+  a pick block of memory_mb / 32 (4 MB: the pick 5.0-5.6 s against 4.8-5.4 s with 16 MB on
+  Penobscot), int32 interpolation taps, the trace attributes in bands of traces (the same bits;
+  F3 0.05 s and 14 MB traced peak against 0.05-0.10 s and 31 MB), the maps written in two
+  parts (no float64 six-field concatenation, 43 MB on Penobscot) and not held while the next
+  surrogate runs.
+* one surrogate tile (4 surrogates), old and new code alternating: F3 346 -> 207-220 MB,
+  11.3-12.8 -> 12.8-14.4 CPU s (the voices written to and read from disk ~0.1-0.3 s a
+  surrogate, the smaller block ~0.1 s); Penobscot 504 -> 249-269 MB, 23.4 -> 26.3 s.  One
+  2048 x 2048 surrogate in a fresh process (with the section's simulation): 771 -> 447 MB,
+  32.6 -> 30.0 CPU s.  The surrogate tiles' mem_mb is now the other tiles' (1.2 memory_mb + 80
+  bytes a pixel: 341 / 376 / 627 MB on F3 / Penobscot / 2048^2; it was 663 / 769 / 1524).
+* F3, the whole chapter: wall 147 s; transform 5.6 CPU s; peaks 8.8 s = 1.56x; 19 surrogates
+  65.0 s = 11.5x (51.2-70.8 s in the last round's runs); chapter without the experiments
+  120.4 s = 21.4x (goal 12x: not met).  Every tile job within memory_mb 256 (surrogate tiles
+  216 MB, peak tiles 175, band-limited 185), every job within its declared mem_mb.
+* Penobscot: wall 258 s; transform 12.1 CPU s; peaks 18.3 s = 1.52x; surrogates 130.3 s =
+  10.8x; chapter without the experiments 222.9 s = 18.5x.  The surrogate tiles 248-261 MB:
+  two of the four (5 surrogates each) 4-5 MB over memory_mb 256, the glibc heap growing by a
+  few MB a surrogate; every job within its declared mem_mb.
+
 Third round of 2026-12-24 (what changed: the peaks' gather and the figures' saving):
 
 * the peaks' gather builds no DataFrame: the tiles' peaks go from numpy columns

@@ -24,8 +24,9 @@ SEIS_MB = SEIS["transform"]["memory_mb"]
 # voice buffers stay within transform.memory_mb; what grows with the section is the per-pixel
 # output (peaks, attribute maps) and the interpreter's numpy/pandas/numba (~150 MB) is fixed.
 SEIS_TILE_MB = int(SEIS_MB * 1.2)
-# Surrogate tiles: their band-limited voices may also take memory_mb in memory.
-SEIS_NULL_MB = SEIS_TILE_MB + int(SEIS_MB)
+# Surrogate tiles as the other tiles: their band-limited voices are held in memory only where
+# they fit memory_mb beside the job's resident set, else on disk (measured 2026-12-24, 4 tiles
+# of 19 surrogates: F3 216 MB, Penobscot 248-261 MB, one 2048 x 2048 surrogate 447 MB).
 
 
 wildcard_constraints:
@@ -238,7 +239,7 @@ rule layers_null_seismic:
     benchmark:
         bench_path("seismic", "layers_null_seismic_{tile}")
     resources:
-        mem_mb=mem_for_section(SEIS_NULL_MB, 240),
+        mem_mb=mem_for_section(SEIS_TILE_MB, 80),
     params:
         run=step("seismic/layers_null.py"),
         files=files(),

@@ -117,8 +117,9 @@ properties:
       surrogate_voices:
         description: >
           local spectra of the surrogates: "band_limited" (section 3.6's band-limited voices on
-          their coarse grids, interpolated while picked, no cube written while they fit
-          transform.memory_mb; about half the cost of "full", the same null) or "full" (the
+          their coarse grids, interpolated while picked, no cube written; held in memory where
+          they fit transform.memory_mb beside the job's own resident set, else in a temporary
+          file; about half the cost of "full", the same null) or "full" (the
           data's transform, each surrogate's cube on disk)
         type: string
         enum: ["band_limited", "full"]

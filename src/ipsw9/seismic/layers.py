@@ -35,7 +35,13 @@ from ipsw9.seismic.peaks import (
     peak_blocks,
     pick_gaus1,
 )
-from ipsw9.seismic.stransform import open_cube, resident_set_bytes, stransform_stack, write_cube
+from ipsw9.seismic.stransform import (
+    open_cube,
+    release_free_heap,
+    resident_set_bytes,
+    stransform_stack,
+    write_cube,
+)
 
 if TYPE_CHECKING:  # pandas only where a table is made (ipsw9.io says why)
     import pandas as pd
@@ -138,12 +144,14 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
         # (F3, Penobscot, 2048 x 2048 at the default 256 MB), the same amplitudes.
         _load_surrogate_kernels(gamma=gamma, method=method, sig=sig,
                                 derived_widths=derived_widths)
+        release_free_heap()  # the last surrogate's freed temporaries out of the resident set
         coarse_bytes = 8 * redundancy(sur.shape, ky, kx, gamma, n_sd=n_sd)["sparse_samples"]
         on_disk = None
         if resident_set_bytes() + coarse_bytes + _surrogate_working_bytes(sur.shape, memory_mb) > (
                 memory_mb * 2**20):
             on_disk = tempfile.gettempdir() if workdir is None else workdir
         bl = BandLimitedVoices(sur, ky, kx, gamma, n_sd=n_sd, workdir=on_disk)
+        release_free_heap()  # the voices' temporaries too, before the pick's peak
         maps = _attribute_maps_of_cube(bl, method=method, sig=sig,
                                        memory_mb=memory_mb / SURROGATE_BLOCK_PARTS,
                                        derived_widths=derived_widths)

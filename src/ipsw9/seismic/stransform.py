@@ -54,6 +54,7 @@ sfft = _SciPyFFT()
 __all__ = [
     "STCube",
     "open_cube",
+    "release_free_heap",
     "resident_set_bytes",
     "split_voices",
     "stransform1d",
@@ -348,6 +349,32 @@ def resident_set_bytes() -> int:
             return int(fh.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
     except OSError:  # pragma: no cover - non-Linux
         return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+
+
+@lru_cache(maxsize=1)
+def _malloc_trim() -> Any:
+    import ctypes
+
+    try:
+        return getattr(ctypes.CDLL(None), "malloc_trim", None)
+    except OSError:  # pragma: no cover - no C library to load
+        return None
+
+
+def release_free_heap() -> bool:
+    """Give the C heap's free pages back to the system (glibc's ``malloc_trim(0)``).
+
+    numpy's freed temporaries below the mmap threshold (which glibc raises to the largest array
+    freed so far) stay in the process's resident set wherever a live block sits above them in
+    the heap; a surrogate job's heap so grew by ~25 MB a surrogate on Penobscot (266 MB against
+    240 with the trim before each pick).  Returns whether it ran: False without glibc, where
+    there is nothing of the kind to call.
+    """
+    trim = _malloc_trim()
+    if trim is None:
+        return False
+    trim(0)
+    return True
 
 
 def _batch_size(shape: tuple[int, int], precision: str, phase: bool, memory_mb: float) -> int:

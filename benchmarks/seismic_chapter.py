@@ -36,20 +36,28 @@ maps byte for byte the old code's):
   F3 0.05 s and 14 MB traced peak against 0.05-0.10 s and 31 MB), the maps written in two
   parts (no float64 six-field concatenation, 43 MB on Penobscot) and not held while the next
   surrogate runs.
+* the C heap's free pages are given back (``release_free_heap``, glibc's ``malloc_trim``)
+  before a surrogate's budget check and before its pick: numpy's freed temporaries under a
+  live block had stayed resident, ~5-25 MB more a surrogate (Penobscot tile 261 -> 234 MB).
 * one surrogate tile (4 surrogates), old and new code alternating: F3 346 -> 207-220 MB,
-  11.3-12.8 -> 12.8-14.4 CPU s (the voices written to and read from disk ~0.1-0.3 s a
-  surrogate, the smaller block ~0.1 s); Penobscot 504 -> 249-269 MB, 23.4 -> 26.3 s.  One
-  2048 x 2048 surrogate in a fresh process (with the section's simulation): 771 -> 447 MB,
-  32.6 -> 30.0 CPU s.  The surrogate tiles' mem_mb is now the other tiles' (1.2 memory_mb + 80
-  bytes a pixel: 341 / 376 / 627 MB on F3 / Penobscot / 2048^2; it was 663 / 769 / 1524).
-* F3, the whole chapter: wall 147 s; transform 5.6 CPU s; peaks 8.8 s = 1.56x; 19 surrogates
-  65.0 s = 11.5x (51.2-70.8 s in the last round's runs); chapter without the experiments
-  120.4 s = 21.4x (goal 12x: not met).  Every tile job within memory_mb 256 (surrogate tiles
-  216 MB, peak tiles 175, band-limited 185), every job within its declared mem_mb.
-* Penobscot: wall 258 s; transform 12.1 CPU s; peaks 18.3 s = 1.52x; surrogates 130.3 s =
-  10.8x; chapter without the experiments 222.9 s = 18.5x.  The surrogate tiles 248-261 MB:
-  two of the four (5 surrogates each) 4-5 MB over memory_mb 256, the glibc heap growing by a
-  few MB a surrogate; every job within its declared mem_mb.
+  11.3-12.8 -> 12.8-14.4 CPU s; Penobscot 504-505 -> 234-237 MB, 27.3-29.5 -> 31.2-33.7 s
+  (this hour; 23.4 -> 26.3 s in a quieter one): 10-15% slower, from the voices' trips to disk
+  and the smaller pick block (in-process on F3 ~0.1-0.3 s and ~0.1 s of ~2.7 s a surrogate,
+  within this machine's noise).  A larger ``memory_mb`` keeps the voices in memory, as
+  before.  One 2048 x 2048 surrogate in a fresh process (with the section's simulation):
+  771 -> 447 MB, 32.6 -> 30.0 CPU s.  The surrogate tiles' mem_mb is now the other tiles'
+  (1.2 memory_mb + 80 bytes a pixel: 340 / 375 / 627 MB on F3 / Penobscot / 2048^2; it was
+  663 / 769 / 1524).
+* F3, the whole chapter, two runs (before / after the heap trim): wall 147 / 169 s; transform
+  5.6 / 7.2 CPU s; peaks 8.8 / 10.0 s = 1.56x / 1.40x; 19 surrogates 65.0 / 78.1 s = 11.5x /
+  10.9x (51.2-70.8 s in the last round's runs); chapter without the experiments 120.4 /
+  146.0 s = 21.4x / 20.4x (goal 12x: not met).  Every tile job within memory_mb 256 in both
+  (surrogate tiles 216 / 205 MB, peak tiles 175, band-limited 185), every job within its
+  declared mem_mb.
+* Penobscot, the same two runs: wall 258 / 272 s; transform 12.1 / 12.2 CPU s; peaks 1.52x /
+  1.55x; surrogates 130.3 / 141.9 s = 10.8x / 11.6x; chapter without the experiments 18.5x /
+  19.0x.  Surrogate tiles 248-261 / 234-235 MB: every tile job within memory_mb 256 after the
+  heap trim; every job within its declared mem_mb.
 
 Third round of 2026-12-24 (what changed: the peaks' gather and the figures' saving):
 

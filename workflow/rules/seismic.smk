@@ -26,7 +26,7 @@ SEIS_MB = SEIS["transform"]["memory_mb"]
 SEIS_TILE_MB = int(SEIS_MB * 1.2)
 # Surrogate tiles as the other tiles: their band-limited voices are held in memory only where
 # they fit memory_mb beside the job's resident set, else on disk (measured 2026-12-24, 4 tiles
-# of 19 surrogates: F3 216 MB, Penobscot 248-261 MB, one 2048 x 2048 surrogate 447 MB).
+# of 19 surrogates: F3 205-216 MB, Penobscot 234-235 MB, one 2048 x 2048 surrogate 447 MB).
 
 
 wildcard_constraints:

@@ -247,9 +247,11 @@ class BandLimitedVoices:
     :class:`~ipsw9.seismic.stransform.STCube` (``shape``, ``rows``, ``ky_cps``, ``kx_cps``,
     ``meta["gamma"]``), so the peaks of a field are picked without its cube ever being written:
     the layer test's surrogates (:func:`~ipsw9.seismic.layers.surrogate_attributes`).
-    With ``workdir`` the coarse voices are held in a deleted temporary file there, mapped into
-    memory and given back to the file as the blocks move down the image (fields whose coarse
-    voices exceed a job's memory: 790 MB at 2048 x 2048 with 41 x 9 voices); the same bits.
+    With ``workdir`` the coarse voices are held in a deleted temporary file there, laid out by
+    bands of image rows (each band the coarse rows of every voice it reads), mapped into memory
+    and given back to the file band by band as the blocks move down the image (fields whose
+    coarse voices exceed a job's memory: 790 MB at 2048 x 2048 with 41 x 9 voices); the same
+    bits.
     """
 
     def __init__(self, image: np.ndarray, ky: Sequence[int], kx: Sequence[int], gamma: float,
@@ -299,7 +301,7 @@ class BandLimitedVoices:
         total = int((stored_rows * self._width[None, :]).sum())
         self._maps: list[Any] = []
         self._released_below = 0  # bands whose pages were given back
-        # On disk the voices go in by positioned writes, a group of voices (1/DISK_BANDS of
+        # On disk the voices go in by positioned writes, a group of voices (1/WRITE_GROUPS of
         # them) at a time: a band's rows of consecutive voices are consecutive in the file, so
         # a group is one write per band; the file is mapped once written.  Writing through the
         # mapping instead costs a page fault a page (+0.35 s a F3 surrogate).
@@ -307,6 +309,21 @@ class BandLimitedVoices:
         if not files:
             self._re, self._im = (np.empty(total, np.float32) for _ in range(2))
         group = max(1, nv // WRITE_GROUPS) if files else nv
+        try:
+            self._fill(spec, gamma, n_sd, bands, stored_rows, files, group)
+        except BaseException:
+            for fd in files:  # not yet mapped: the descriptors are all that hold the files
+                os.close(fd)
+            raise
+        if files:
+            self._re, self._im = (self._map(fd, total) for fd in files)
+
+    def _fill(self, spec: np.ndarray, gamma: float, n_sd: float, bands: int,
+              stored_rows: np.ndarray, files: list[int], group: int) -> None:
+        """Compute every coarse voice from the image's spectrum ``spec`` and put its bands'
+        rows in place: into the buffers in memory, or written to ``files`` (real, imaginary)
+        ``group`` voices at a time."""
+        nv = self._height.size
         pending: list[list[np.ndarray]] = []
         v = 0
         for a in self.ky_index:
@@ -322,7 +339,8 @@ class BandLimitedVoices:
                     else:
                         self._re[o:o + part.size] = part.real.ravel()
                         self._im[o:o + part.size] = part.imag.ravel()
-                pending.append(parts)
+                if files:
+                    pending.append(parts)
                 v += 1
                 if files and (v % group == 0 or v == nv):
                     v0 = v - len(pending)
@@ -332,8 +350,6 @@ class BandLimitedVoices:
                         for fd, plane in zip(files, (chunk.real, chunk.imag)):
                             _pwrite_all(fd, np.ascontiguousarray(plane), at)
                     pending = []
-        if files:
-            self._re, self._im = (self._map(fd, total) for fd in files)
 
     @staticmethod
     def _file(n: int, workdir: str | os.PathLike[str]) -> int:

@@ -44,3 +44,29 @@ def test_window_memory_counts_the_window_not_the_section(tmp_path):
     fn = mem_for_window(400, 24000, [256, 256])
     assert fn(None, {"image": str(big)}) == section_mem_mb(400, 24000, (256, 256))
     assert fn(None, {"image": str(small)}) == section_mem_mb(400, 24000, (160, 200))
+
+
+def test_release_free_heap_gives_freed_arrays_back_to_the_system():
+    # numpy arrays below glibc's mmap threshold live on the heap; freed under a live one they
+    # stay resident until malloc_trim.  In a fresh process: 2000 arrays of 100 kB (200 MB)
+    # freed but the last, then release_free_heap: the resident set falls by most of them.
+    import subprocess
+    import sys
+
+    probe = """
+import numpy as np
+from ipsw9.seismic.resources import release_free_heap, resident_set_bytes
+arrays = [np.ones(12_500) for _ in range(2000)]
+last = arrays[-1]
+del arrays
+before = resident_set_bytes()
+ran = release_free_heap()
+print(int(ran), before - resident_set_bytes())
+"""
+    run = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                         timeout=120)
+    assert run.returncode == 0, run.stderr[-2000:]
+    ran, freed = map(int, run.stdout.split())
+    if not ran:
+        pytest.skip("no malloc_trim in this C library")
+    assert freed > 150e6, freed

@@ -35,13 +35,8 @@ from ipsw9.seismic.peaks import (
     peak_blocks,
     pick_gaus1,
 )
-from ipsw9.seismic.stransform import (
-    open_cube,
-    release_free_heap,
-    resident_set_bytes,
-    stransform_stack,
-    write_cube,
-)
+from ipsw9.seismic.resources import release_free_heap, resident_set_bytes
+from ipsw9.seismic.stransform import open_cube, stransform_stack, write_cube
 
 if TYPE_CHECKING:  # pandas only where a table is made (ipsw9.io says why)
     import pandas as pd

@@ -5,18 +5,23 @@ bounded by ``seismic.transform.memory_mb``) plus what grows with the section (pe
 attribute maps, gathered tables).  ``workflow/rules/seismic.smk`` declares each rule's
 ``base_mb`` and ``bytes_per_pixel`` from measured peak RSS (benchmarks/seismic_chapter.py, whole
 F3 and the 2048 x 2048 synthetic); the shape is read from the job's input when it runs, so the
-declaration follows the section actually prepared (crop, decimation).
+declaration follows the section actually prepared (crop, decimation).  A job checks its own
+buffers against its budget with :func:`resident_set_bytes` and gives freed heap pages back with
+:func:`release_free_heap`.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import resource
 from collections.abc import Callable, Mapping, Sequence
+from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
-__all__ = ["central_window", "mem_for_section", "mem_for_window", "section_mem_mb",
-           "section_shape"]
+__all__ = ["central_window", "mem_for_section", "mem_for_window", "release_free_heap",
+           "resident_set_bytes", "section_mem_mb", "section_shape"]
 
 
 def section_shape(image: str | os.PathLike[str] | None = None,
@@ -87,3 +92,39 @@ def central_window(shape: Sequence[int], max_shape: Sequence[int]) -> tuple[slic
     hy, hx = min(ny, my), min(nx, mx)
     y0, x0 = (ny - hy) // 2, (nx - hx) // 2
     return slice(y0, y0 + hy), slice(x0, x0 + hx)
+
+
+def resident_set_bytes() -> int:
+    """This process's current resident set size in bytes (Linux /proc; elsewhere the peak
+    from getrusage): what a job's memory budget is checked against."""
+    try:
+        with open("/proc/self/statm") as fh:
+            return int(fh.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+    except OSError:  # pragma: no cover - non-Linux
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+
+
+@lru_cache(maxsize=1)
+def _malloc_trim() -> Any:
+    import ctypes
+
+    try:
+        return getattr(ctypes.CDLL(None), "malloc_trim", None)
+    except OSError:  # pragma: no cover - no C library to load
+        return None
+
+
+def release_free_heap() -> bool:
+    """Give the C heap's free pages back to the system (glibc's ``malloc_trim(0)``).
+
+    numpy's freed temporaries below the mmap threshold (which glibc raises to the largest array
+    freed so far) stay in the process's resident set wherever a live block sits above them in
+    the heap; a surrogate job's heap so grew by ~25 MB a surrogate on Penobscot (266 MB against
+    240 with the trim before each pick).  Returns whether it ran: False without glibc, where
+    there is nothing of the kind to call.
+    """
+    trim = _malloc_trim()
+    if trim is None:
+        return False
+    trim(0)
+    return True

@@ -297,7 +297,6 @@ class BandLimitedVoices:
                              - 1).astype(np.int32)
         self._base, self._first, stored_rows = _band_layout(self._ytaps[0], self._height,
                                                             self._width, self._band_edges)
-        self._band_start = self._base[:, 0].copy()
         total = int((stored_rows * self._width[None, :]).sum())
         self._maps: list[Any] = []
         self._released_below = 0  # bands whose pages were given back
@@ -429,7 +428,7 @@ class BandLimitedVoices:
         if self._maps and r:  # the bands above this block are read: their pages go back
             band = int(self._band_of_row[y0])
             if band > self._released_below:
-                self._release(0, int(self._band_start[band]))
+                self._release(0, int(self._base[band, 0]))
                 self._released_below = band
         if _rows_compiled is not None:  # both passes of every voice in one compiled call
             _rows_compiled(self._re, self._im, self._base, self._first, self._band_of_row,

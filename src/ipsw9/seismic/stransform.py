@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import contextlib
 import os
-import resource
 import time
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
@@ -37,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from ipsw9.io import atomic_path, read_json, write_json
+from ipsw9.seismic.resources import resident_set_bytes
 
 
 class _SciPyFFT:
@@ -54,8 +54,6 @@ sfft = _SciPyFFT()
 __all__ = [
     "STCube",
     "open_cube",
-    "release_free_heap",
-    "resident_set_bytes",
     "split_voices",
     "stransform1d",
     "stransform2d",
@@ -339,42 +337,6 @@ def split_voices(n_ky: int, n_tiles: int) -> list[np.ndarray]:
     if n_tiles < 1:
         raise ValueError(f"n_tiles must be >= 1, got {n_tiles}")
     return list(np.array_split(np.arange(n_ky), n_tiles))
-
-
-def resident_set_bytes() -> int:
-    """This process's current resident set size in bytes (Linux /proc; elsewhere the peak
-    from getrusage): what a job's memory budget is checked against."""
-    try:
-        with open("/proc/self/statm") as fh:
-            return int(fh.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
-    except OSError:  # pragma: no cover - non-Linux
-        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-
-
-@lru_cache(maxsize=1)
-def _malloc_trim() -> Any:
-    import ctypes
-
-    try:
-        return getattr(ctypes.CDLL(None), "malloc_trim", None)
-    except OSError:  # pragma: no cover - no C library to load
-        return None
-
-
-def release_free_heap() -> bool:
-    """Give the C heap's free pages back to the system (glibc's ``malloc_trim(0)``).
-
-    numpy's freed temporaries below the mmap threshold (which glibc raises to the largest array
-    freed so far) stay in the process's resident set wherever a live block sits above them in
-    the heap; a surrogate job's heap so grew by ~25 MB a surrogate on Penobscot (266 MB against
-    240 with the trim before each pick).  Returns whether it ran: False without glibc, where
-    there is nothing of the kind to call.
-    """
-    trim = _malloc_trim()
-    if trim is None:
-        return False
-    trim(0)
-    return True
 
 
 def _batch_size(shape: tuple[int, int], precision: str, phase: bool, memory_mb: float) -> int:

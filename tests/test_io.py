@@ -10,6 +10,8 @@ from ipsw9.io import (
     Column,
     TableSchema,
     atomic_path,
+    pread_exact,
+    read_mapped,
     read_table,
     save_npy,
     validate_columns,
@@ -267,3 +269,20 @@ def test_arrow_table_is_the_columns_without_pandas(tmp_path):
         from ipsw9.io import arrow_table
 
         arrow_table({"s": np.arange(3, dtype=np.int32)})
+
+
+def test_read_mapped_gives_the_maps_bytes_and_names_a_truncated_file(tmp_path):
+    ref = np.arange(3 * 5 * 7, dtype="<f4").reshape(3, 5, 7)
+    np.save(tmp_path / "a.npy", ref)
+    mapped = np.load(tmp_path / "a.npy", mmap_mode="r")
+    for k in range(3):  # each plane, from its byte offset in the data
+        out = read_mapped(mapped, k * 35 * 4, np.empty((5, 7), "<f4"))
+        np.testing.assert_array_equal(out, ref[k])
+    tail = read_mapped(mapped, 100 * 4, np.empty(5, "<f4"))
+    np.testing.assert_array_equal(tail, ref.ravel()[100:])
+    with pytest.raises(OSError, match=r"a\.npy: truncated \(24 bytes at"):
+        read_mapped(mapped, 100 * 4, np.empty(6, "<f4"))  # one value past the end
+    with open(tmp_path / "a.npy", "rb") as fh:
+        assert pread_exact(fh.fileno(), 4, mapped.offset + 8, "a.npy") == ref.ravel()[2].tobytes()
+        with pytest.raises(OSError, match=r"a\.npy: truncated \(8 bytes at \d+ asked, 4 there\)"):
+            pread_exact(fh.fileno(), 8, mapped.offset + 104 * 4, "a.npy")

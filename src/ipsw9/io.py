@@ -51,7 +51,9 @@ __all__ = [
     "date_order_problem",
     "digest_key",
     "expected_digest",
+    "pread_exact",
     "read_csv_checked",
+    "read_mapped",
     "read_parquet_checked",
     "read_table",
     "save_npy",
@@ -743,3 +745,31 @@ def save_npy(array: np.ndarray, path: str | os.PathLike[str]) -> Path:
     with atomic_path(p) as tmp, open(tmp, "wb") as fh:
         np.save(fh, np.asarray(array))
     return p
+
+
+def pread_exact(fd: int, n: int, offset: int, name: str | os.PathLike[str]) -> bytes:
+    """``n`` bytes at byte ``offset`` of the open file ``fd`` (called ``name`` in the error),
+    or an ``OSError`` if the file ends before them."""
+    data = os.pread(fd, n, offset)
+    if len(data) != n:
+        raise OSError(f"{name}: truncated ({n} bytes at {offset} asked, {len(data)} there)")
+    return data
+
+
+def read_mapped(source: np.memmap, byte_offset: int, out: np.ndarray) -> np.ndarray:
+    """Fill C-contiguous ``out`` with the bytes of the memory-mapped array ``source`` from
+    ``byte_offset`` (counted from its data's start), by positioned reads of its file.
+
+    What a slice of the map would give, without the map's pages: those stay in the process's
+    resident set once touched (and the kernel maps 64 KB or more around each fault), so a job
+    that reads a large file piece by piece through a map ends up holding the file."""
+    view = memoryview(out).cast("B")
+    with open(source.filename, "rb", buffering=0) as fh:
+        at, got = source.offset + byte_offset, 0
+        while got < view.nbytes:  # a regular file gives it all at once; a short read goes on
+            n = os.preadv(fh.fileno(), [view[got:]], at + got)
+            if n == 0:
+                raise OSError(f"{source.filename}: truncated ({view.nbytes} bytes at {at} "
+                              f"asked, {got} there)")
+            got += n
+    return out

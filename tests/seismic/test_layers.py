@@ -18,6 +18,7 @@ from ipsw9.seismic.layers import (
     neighbour_correlation,
     phase_surrogate,
     surrogate_attributes,
+    surrogate_maps,
     surrogate_rng,
     trace_attributes,
 )
@@ -243,6 +244,23 @@ def test_trace_attributes_in_bands_of_traces_are_the_whole_sections(monkeypatch)
         np.stack([np.log(env + 1e-12 * env.max()), np.abs(np.vstack([dphi[:1], dphi]))]), 5,
         axis=1, mode="nearest")
     np.testing.assert_allclose(whole, want, rtol=1e-12, atol=1e-12)
+
+
+def test_surrogate_maps_are_the_files_surrogates_in_order(tmp_path):
+    # Read by positioned reads (not a memory map that would stay resident): the files' float32
+    # maps in file order, as float64, an empty tile's none; a file of another shape is named.
+    rng = np.random.default_rng(3)
+    tiles = [rng.standard_normal((n, 6, 5, 7)).astype(np.float32) for n in (2, 0, 3)]
+    for t, a in enumerate(tiles):
+        np.save(tmp_path / f"tile_{t}.npy", a)
+    got = list(surrogate_maps(tmp_path / f"tile_{t}.npy" for t in range(3)))
+    want = [m for a in tiles for m in a]
+    assert len(got) == 5 and all(g.dtype == np.float64 for g in got)
+    for g, w in zip(got, want):
+        np.testing.assert_array_equal(g, w)
+    np.save(tmp_path / "bad.npy", np.zeros((2, 5, 5, 7), np.float32))
+    with pytest.raises(ValueError, match=r"bad\.npy: shape \(2, 5, 5, 7\), expected \(n, 6"):
+        list(surrogate_maps([tmp_path / "bad.npy"]))
 
 
 def test_combined_contrast_is_the_attribute_weighted_rms_of_its_parts():

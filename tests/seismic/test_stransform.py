@@ -161,6 +161,62 @@ def test_tiles_gather_to_the_same_cube(tmp_path):
     np.testing.assert_allclose(cube.pixel(5, 6), ref[:, :, 5, 6], rtol=1e-5, atol=1e-6)
 
 
+def test_cube_pixels_and_voices_equal_the_map_and_leave_none_of_it_resident(tmp_path):
+    # pixel() and voice() read by positioned reads: what the memory map holds, and a pass
+    # over the cube (200 pixels, every voice) leaves none of its pages in the resident set,
+    # where the same reads through the map hold most of the file (the kernel maps the pages
+    # around each fault).  In a fresh process, on a 64 MB cube.
+    import subprocess
+    import sys
+
+    amp = np.lib.format.open_memmap(tmp_path / "c.npy", mode="w+", dtype=np.float32,
+                                    shape=(16, 4, 512, 512))
+    amp[:] = RNG.random(amp.shape[1:], dtype=np.float32)[None] + np.arange(16)[:, None, None,
+                                                                           None]
+    amp.flush()
+    del amp
+    probe = """
+import sys
+import numpy as np
+from ipsw9.seismic.resources import resident_set_bytes
+from ipsw9.seismic.stransform import STCube
+a = np.load(sys.argv[1], mmap_mode="r")
+cube = STCube(meta={}, amps=[a], phases=None,
+              ky_cps=np.zeros(16), kx_cps=np.zeros(4))
+pts = np.random.default_rng(0).integers(0, 512, size=(200, 2))
+def grown(read):
+    base = resident_set_bytes()
+    for y, x in pts:
+        read("pixel", y, x)
+    for i in range(16):
+        for j in range(4):
+            read("voice", i, j)
+    return resident_set_bytes() - base
+positioned = grown(lambda k, i, j: cube.pixel(i, j) if k == "pixel" else cube.voice(i, j))
+mapped = grown(lambda k, i, j: np.array(a[:, :, i, j] if k == "pixel" else a[i, j]))
+# (compared last: reading through the map first would have mapped it)
+same = all(np.array_equal(cube.pixel(y, x), a[:, :, y, x]) for y, x in pts[:5])
+same &= np.array_equal(cube.voice(7, 3), a[7, 3])
+print(int(same), positioned, mapped)
+"""
+    run = subprocess.run([sys.executable, "-c", probe, str(tmp_path / "c.npy")],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr[-2000:]
+    same, positioned, mapped = map(int, run.stdout.split())
+    assert same
+    assert positioned < 16e6, positioned
+    assert mapped > 32e6, mapped  # the probe sees what the map would have cost
+
+
+def test_cube_pixel_outside_the_image_is_an_index_error(tmp_path):
+    write_cube(RNG.standard_normal((12, 10)), tmp_path / "c.npy", np.arange(-2, 3), [0, 1])
+    cube = open_cube(tmp_path / "c.json")
+    with pytest.raises(IndexError, match=r"pixel \(12, 0\) outside the image's 12 x 10"):
+        cube.pixel(12, 0)
+    with pytest.raises(IndexError, match="outside"):
+        cube.pixel(0, -1)
+
+
 def test_cube_writer_rejects_negative_kx_and_leaves_nothing(tmp_path):
     with pytest.raises(ValueError, match="half plane"):
         write_cube(IMG, tmp_path / "c.npy", [1], [-1])

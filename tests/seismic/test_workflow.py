@@ -56,3 +56,21 @@ def test_chapter_on_f3_crop(tmp_path):
     assert summary["headline"]["image_shape"] == [96, 128]
     assert summary["headline"]["boundary_scores"] is None
     assert "data/raw/f3_inline362/export_inline362.ascii" in summary["provenance"]["inputs"]
+
+
+def test_surrogates_scatter_over_their_own_tiles(smk, tmp_path):
+    """``layers.n_tiles`` surrogate jobs, whatever the transform's tiles, and the layer test
+    gathers every one of them (surrogate i in job i mod n_tiles: tests/seismic/test_scripts.py
+    checks which went where)."""
+    import re
+
+    cfg = {"seismic": {"transform": {"n_tiles": 2}, "layers": {"n_surrogates": 5, "n_tiles": 3}}}
+    (tmp_path / "tiles.yaml").write_text(yaml.safe_dump(cfg))
+    proc = smk(tmp_path, "--configfile", str(ROOT / "config" / "test.yaml"),
+               str(tmp_path / "tiles.yaml"), "-n", "results/seismic/layers.json")
+    jobs = re.findall(r"^\s*rule (\w+):", proc.stdout + proc.stderr, re.MULTILINE)
+    assert jobs.count("transform_tile_seismic") == 2
+    assert jobs.count("layers_null_seismic") == 3
+    assert jobs.count("layers_seismic") == 1
+    nulls = re.findall(r"layers_null/tile_(\d+)\.npy", proc.stdout)
+    assert set(nulls) == {"0", "1", "2"}

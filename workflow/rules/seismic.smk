@@ -16,6 +16,7 @@ SEIS_OUT = f"{RESULTS}/seismic"
 SEIS_SYNTH = SEIS["image"] is None
 SEIS_TILES = list(range(SEIS["transform"]["n_tiles"]))
 SEIS_PEAK_TILES = list(range(SEIS["peaks"]["n_tiles"]))
+SEIS_NULL_TILES = list(range(SEIS["layers"]["n_tiles"]))
 SEIS_RAW = SEIS["image"] if not SEIS_SYNTH else f"{SEIS_OUT}/synthetic/section.npy"
 SEIS_MB = SEIS["transform"]["memory_mb"]
 # Memory declared from measurement (benchmarks/seismic_chapter.py: each job's peak RSS on the
@@ -244,7 +245,7 @@ rule layers_null_seismic:
         run=step("seismic/layers_null.py"),
         files=files(),
         cfg=as_json(SEIS["layers"]),
-        n_tiles=len(SEIS_TILES),
+        n_tiles=len(SEIS_NULL_TILES),
         memory_mb=SEIS_MB,
     shell:
         "{params.run} {params.files} --params {params.cfg:q} --tile {wildcards.tile}"
@@ -256,7 +257,7 @@ rule layers_seismic:
     input:
         image=rules.prepare_seismic.output.section,
         peaks=rules.peaks_seismic.output.peaks,
-        nulls=each_tile(rules.layers_null_seismic.output.maps, SEIS_TILES),
+        nulls=each_tile(rules.layers_null_seismic.output.maps, SEIS_NULL_TILES),
         truth=[rules.simulate_seismic.output.boundaries] if SEIS_SYNTH else [],
     output:
         boundaries=f"{SEIS_OUT}/boundaries.npy",

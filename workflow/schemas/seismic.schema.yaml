@@ -109,11 +109,21 @@ properties:
       n_surrogates:
         description: >
           phase-randomised surrogates (19 lets the Monte-Carlo p (1 + #)/(1 + n) reach 0.05),
-          scattered over transform.n_tiles jobs
+          scattered over layers.n_tiles jobs
         type: integer
         minimum: 1
         maximum: 1000
         default: 19
+      n_tiles:
+        description: >
+          jobs the surrogates are scattered over (surrogate i in job i mod n_tiles, the same
+          null for any number); each job holds one surrogate at a time within
+          transform.memory_mb, so fewer, bigger jobs cost only fewer interpreter and compiled-
+          kernel start-ups (about 1.2 CPU s a job), more use more cores or cluster nodes
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 2
       surrogate_voices:
         description: >
           local spectra of the surrogates: "band_limited" (section 3.6's band-limited voices on

@@ -559,14 +559,21 @@ def write_surrogate_maps(image: np.ndarray, path: str | os.PathLike[str], ky: np
 
 def surrogate_maps(paths: Iterable[str | os.PathLike[str]]) -> Iterator[np.ndarray]:
     """Every surrogate's ``(6, Ny, Nx)`` maps from the files of :func:`write_surrogate_maps`,
-    in file order, one at a time (memory maps: one surrogate in memory)."""
+    in file order, one at a time (float64; memory of one surrogate).
+
+    Each is read by a positioned read of its bytes, not through a memory map: the map's pages
+    would stay in the process's resident set after use (19 surrogates of a 2048 x 2048 section
+    are 1.9 GB of them)."""
+    from ipsw9.io import read_mapped
+
     for path in paths:
-        maps = np.load(path, mmap_mode="r")
+        maps = np.load(path, mmap_mode="r")  # the header: shape, dtype, where the data start
         if maps.ndim != 4 or maps.shape[1] != SURROGATE_FIELDS:
             raise ValueError(f"{path}: shape {maps.shape}, expected (n, {SURROGATE_FIELDS}, "
                              "Ny, Nx)")
-        for m in maps:
-            yield np.asarray(m, dtype=float)
+        one = np.empty(maps.shape[1:], dtype=maps.dtype)
+        for k in range(maps.shape[0]):
+            yield read_mapped(maps, k * one.nbytes, one).astype(float)
         del maps
 
 

@@ -35,7 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from ipsw9.io import atomic_path, read_json, write_json
+from ipsw9.io import atomic_path, pread_exact, read_json, read_mapped, write_json
 from ipsw9.seismic.resources import resident_set_bytes
 
 
@@ -528,16 +528,38 @@ class STCube:
         raise IndexError("ky voice index out of range")
 
     def voice(self, iky: int, ikx: int, *, phase: bool = False) -> np.ndarray:
-        """Amplitude (or phase) of one voice over the whole image, shape ``(Ny, Nx)``."""
+        """Amplitude (or phase) of one voice over the whole image, shape ``(Ny, Nx)``.
+
+        Read by one positioned read, not through the memory map: the map's pages would stay
+        in the process's resident set (a pass over every voice of a 2048 x 2048 cube, the
+        explorer's, held all of its 6.2 GB)."""
         t, i = self._locate(int(iky))
         src = self.amps if not phase else self.phases
         if src is None:
             raise ValueError("this cube was written without phase")
-        return np.array(src[t][i, ikx])
+        a = src[t]
+        out = np.empty(a.shape[2:], dtype=a.dtype)
+        read_mapped(a, ((i * a.shape[1] + int(ikx)) * out.size) * a.dtype.itemsize, out)
+        return out
 
     def pixel(self, y: int, x: int) -> np.ndarray:
-        """One pixel's local amplitude spectrum on the voice grid, shape ``(nky, nkx)``."""
-        return np.concatenate([np.array(a[:, :, y, x]) for a in self.amps], axis=0)
+        """One pixel's local amplitude spectrum on the voice grid, shape ``(nky, nkx)``.
+
+        One positioned read of a value per voice, not through the memory map: a mapped read
+        faults in the pages around each value (64 KB and more) and they stay resident (256
+        pixels of a 2048 x 2048 cube, the claims', held 4.7 GB)."""
+        _, nkx, ny, nx = self.shape
+        if not (0 <= y < ny and 0 <= x < nx):
+            raise IndexError(f"pixel ({y}, {x}) outside the image's {ny} x {nx}")
+        parts = []
+        for a in self.amps:
+            size = a.dtype.itemsize
+            at = a.offset + size * (int(y) * nx + int(x))  # voice 0's value at (y, x)
+            with open(a.filename, "rb", buffering=0) as fh:
+                raw = b"".join(pread_exact(fh.fileno(), size, at + size * v * ny * nx,
+                                           a.filename) for v in range(a.shape[0] * nkx))
+            parts.append(np.frombuffer(raw, dtype=a.dtype).reshape(a.shape[0], nkx))
+        return np.concatenate(parts, axis=0)
 
     def rows(self, y0: int, y1: int, out: np.ndarray | None = None) -> np.ndarray:
         """Local spectra of image rows ``y0:y1``: shape ``(nky, nkx, y1 - y0, Nx)`` float32.

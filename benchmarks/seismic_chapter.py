@@ -18,6 +18,45 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
+Fifth round of 2026-12-24 (what changed: reads through memory maps, the surrogates' jobs; every
+output byte for byte the same, the explorer's page but for Bokeh's random element ids):
+
+* synthetic 2048 x 2048 end to end with the fourth round's code (wall 956 s; transform 32.9 CPU
+  s, peaks 1.93x, 19 surrogates 15.9x, the chapter without the experiments 25.1x): surrogate
+  tiles 387-393 MB within their declared 627 (one surrogate's fields at 2048^2 - the image, the
+  surrogate, its spectrum, six attribute maps - are ~170 MB beside the ~170 MB interpreter and
+  kernels, so no tile of that section fits memory_mb 256: the sparse tiles 387, the denoising
+  362, the transform 261 MB).  One job over its declaration: claims_seismic, 5246 MB against
+  4800.  Its 256 sampled local spectra were read through the cube's memory map, and each value
+  read mapped the pages around it (64 KB and more) into the job's resident set; the explorer's
+  pass over every voice so held all 6.2 GB of the cube (8237 MB).
+* ``STCube.pixel`` and ``STCube.voice`` (and the layer test's ``surrogate_maps``) now read by
+  positioned reads (``ipsw9.io.read_mapped``, ``pread_exact``): the same values, none of the
+  file left resident (tests/seismic/test_stransform.py measures it in a fresh process against
+  the map).  At 2048 x 2048, the same inputs, alone: claims 5371 -> 820 MB (the same
+  ``claims.parquet``), explorer 8436 -> 2434 MB and 7.0 -> 3.8 CPU s.  In the runs below: claims
+  829 -> 215 MB (F3) and 1478 -> 215 (Penobscot), explorer 1087 -> 467 and 1949 -> 686, the
+  peaks' gather (Figure 3.3's pixel) 589 -> 175 and 703 -> 223; their mem_mb declarations
+  refitted (claims 300 MB + 160 B a pixel, explorer 300 + 620).  The layer gather's 840 / 1576
+  MB did not move: its surrogates' maps were never the bulk of it.
+* ``layers.n_tiles`` (default 2): the surrogates scatter over their own jobs instead of the
+  transform's four (each job's start-up, interpreter and compiled kernels, is ~1.2 CPU s).
+  The surrogate tiles with 10 surrogates each: 205 MB (F3), 237 (Penobscot), as with 5.
+* F3, whole chapter, one run (a quieter hour than the last round's second run: transform 5.5
+  CPU s against 5.6 / 7.2): wall 119 s; peaks 7.5 CPU s = 1.37x; 19 surrogates 49.0 s =
+  8.87x; the chapter without the experiments 95.6 s = 17.3x (goal 12x: not met; 21.4x / 20.4x
+  in the last round's runs).  Every tile job within memory_mb 256, every job within its mem_mb.
+* Penobscot, the same run: wall 212 s; transform 10.6 CPU s; peaks 1.34x; surrogates 9.72x;
+  chapter without the experiments 16.9x (19.0x last round).  Every tile job within memory_mb,
+  every job within its mem_mb.
+* what 12x would take: in the F3 run the rules other than the surrogates are 46.6 CPU s
+  (8.5x) alone, so the 19 surrogates would have to fit 3.5x, 1.0 CPU s each; one costs 2.6-2.7
+  s alone (pick 1.4, interpolation 0.55-0.67, coarse voices 0.46), so even a free pick leaves
+  it above that.  Tried this round and not kept: the widths' reductions of the pick
+  interleaved (the same bits, 16% slower); the interpolation's second pass in float32 (9%
+  faster, amplitudes up to 1.2e-5 apart).  The exps are 40% of the pick kernel (measured by
+  replacing them); no SIMD exp (SVML) is available to numba here.
+
 Fourth round of 2026-12-24 (what changed: the surrogate tiles' memory; the layer test's
 outputs byte for byte the last round's on F3 and Penobscot, and one 2048 x 2048 surrogate's
 maps byte for byte the old code's):

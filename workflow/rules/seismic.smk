@@ -427,8 +427,10 @@ rule claims_seismic:
     benchmark:
         bench_path("seismic", "claims_seismic")
     resources:
-        # 861 / 1511 / 4059 MB measured on F3 / Penobscot / 2048 x 2048
-        mem_mb=mem_for_section(800, 1000),
+        # 215 / 215 / 820 MB measured on F3 / Penobscot / 2048 x 2048 (2026-12-24; the cube's
+        # pixels read by positioned reads: 861 / 1511 / 5371 through its memory map); what grows
+        # is the k-means baseline of the ARI, on synthetic sections only
+        mem_mb=mem_for_section(300, 160),
     params:
         run=step("seismic/claims.py"),
         files=files(skip=("amps",)),
@@ -459,7 +461,9 @@ rule explorer_seismic:
     benchmark:
         bench_path("seismic", "explorer_seismic")
     resources:
-        mem_mb=mem_for_section(450, 2200),
+        # 467 / 686 / 2434 MB measured on F3 / Penobscot / 2048 x 2048 (2026-12-24; the voices
+        # read by positioned reads: 1087 / 1949 / 8436 through the cube's memory map)
+        mem_mb=mem_for_section(300, 620),
     params:
         run=step("seismic/explorer.py"),
         files=files(skip=("amps",)),

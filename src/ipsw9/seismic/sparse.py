@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 import scipy.fft as sfft
 
-from ipsw9.io import atomic_path
+from ipsw9.io import atomic_path, read_mapped
 from ipsw9.seismic.stransform import window
 
 DISK_BANDS = 16  # bands of image rows of the coarse voices held on disk (BandLimitedVoices)
@@ -146,8 +146,7 @@ def write_sparse_tile(image: np.ndarray, path: str | os.PathLike[str], ky: Seque
         offset = mm.offset
         del mm  # header on disk; voices go in by positioned writes (not in RSS)
         ref = np.empty((ny, nx), dtype=np.float32)
-        full_offset = full_amplitude.offset
-        with open(tmp, "r+b") as fh, open(full_amplitude.filename, "rb") as src:
+        with open(tmp, "r+b") as fh:
             for i, a in enumerate(ky):
                 for j, b in enumerate(kx):  # one voice at a time: memory O(Ny Nx)
                     c0 = time.process_time()
@@ -158,8 +157,7 @@ def write_sparse_tile(image: np.ndarray, path: str | os.PathLike[str], ky: Seque
                     t_interp += time.process_time() - c1
                     os.pwrite(fh.fileno(), memoryview(amp).cast("B"),
                               offset + 4 * ny * nx * (i * len(kx) + j))
-                    src.seek(full_offset + 4 * ny * nx * (i * len(kx) + j))
-                    src.readinto(memoryview(ref).cast("B"))
+                    read_mapped(full_amplitude, 4 * ny * nx * (i * len(kx) + j), ref)
                     max_diff = max(max_diff, float(np.abs(ref - amp).max()))
                     max_amp = max(max_amp, float(ref.max()))
     return {"cpu_seconds_coarse": t_coarse, "cpu_seconds_interpolation": t_interp,

@@ -37,8 +37,9 @@ output byte for byte the same, the explorer's page but for Bokeh's random elemen
   ``claims.parquet``), explorer 8436 -> 2434 MB and 7.0 -> 3.8 CPU s.  In the runs below: claims
   829 -> 215 MB (F3) and 1478 -> 215 (Penobscot), explorer 1087 -> 467 and 1949 -> 686, the
   peaks' gather (Figure 3.3's pixel) 589 -> 175 and 703 -> 223; their mem_mb declarations
-  refitted (claims 300 MB + 160 B a pixel, explorer 300 + 620).  The layer gather's 840 / 1576
-  MB did not move: its surrogates' maps were never the bulk of it.
+  refitted (claims 300 MB + 160 B a pixel; explorer 210 MB + 4.5 x max_mb + 620 B a pixel:
+  it holds ~3.8 MB more a MB of its page, 480 -> 785 MB on F3 from 20 to 100).  The layer
+  gather's 840 / 1576 MB did not move: its surrogates' maps were never the bulk of it.
 * ``layers.n_tiles`` (default 2): the surrogates scatter over their own jobs instead of the
   transform's four (each job's start-up, interpreter and compiled kernels, is ~1.2 CPU s).
   The surrogate tiles with 10 surrogates each: 205 MB (F3), 237 (Penobscot), as with 5.

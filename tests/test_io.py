@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -280,9 +282,14 @@ def test_read_mapped_gives_the_maps_bytes_and_names_a_truncated_file(tmp_path):
         np.testing.assert_array_equal(out, ref[k])
     tail = read_mapped(mapped, 100 * 4, np.empty(5, "<f4"))
     np.testing.assert_array_equal(tail, ref.ravel()[100:])
-    with pytest.raises(OSError, match=r"a\.npy: truncated \(24 bytes at"):
-        read_mapped(mapped, 100 * 4, np.empty(6, "<f4"))  # one value past the end
     with open(tmp_path / "a.npy", "rb") as fh:
         assert pread_exact(fh.fileno(), 4, mapped.offset + 8, "a.npy") == ref.ravel()[2].tobytes()
         with pytest.raises(OSError, match=r"a\.npy: truncated \(8 bytes at \d+ asked, 4 there\)"):
             pread_exact(fh.fileno(), 8, mapped.offset + 104 * 4, "a.npy")
+    with pytest.raises(ValueError, match=r"a\.npy: bytes 400-424 asked of an array of 420"):
+        read_mapped(mapped, 100 * 4, np.empty(6, "<f4"))  # one value past the end
+    with pytest.raises(ValueError, match="whole C-ordered memory map"):
+        read_mapped(mapped[1:], 0, np.empty(5, "<f4"))  # a view keeps its parent's offset
+    os.truncate(tmp_path / "a.npy", mapped.offset + 50 * 4)  # shorter than its header says
+    with pytest.raises(OSError, match=r"a\.npy: truncated \(80 bytes at \d+ asked, 40 there\)"):
+        read_mapped(mapped, 40 * 4, np.empty(20, "<f4"))

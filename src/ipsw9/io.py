@@ -749,7 +749,8 @@ def save_npy(array: np.ndarray, path: str | os.PathLike[str]) -> Path:
 
 def pread_exact(fd: int, n: int, offset: int, name: str | os.PathLike[str]) -> bytes:
     """``n`` bytes at byte ``offset`` of the open file ``fd`` (called ``name`` in the error),
-    or an ``OSError`` if the file ends before them."""
+    or an ``OSError`` if the file ends before them (one read: for the few bytes of a value,
+    which a regular file returns whole)."""
     data = os.pread(fd, n, offset)
     if len(data) != n:
         raise OSError(f"{name}: truncated ({n} bytes at {offset} asked, {len(data)} there)")
@@ -762,8 +763,18 @@ def read_mapped(source: np.memmap, byte_offset: int, out: np.ndarray) -> np.ndar
 
     What a slice of the map would give, without the map's pages: those stay in the process's
     resident set once touched (and the kernel maps 64 KB or more around each fault), so a job
-    that reads a large file piece by piece through a map ends up holding the file."""
+    that reads a large file piece by piece through a map ends up holding the file.
+    ``source`` must be a whole C-ordered map (``np.load(..., mmap_mode="r")``), not a view of
+    one: a view keeps its parent's offset."""
+    import mmap
+
+    if not isinstance(source.base, mmap.mmap) or not source.flags.c_contiguous:
+        raise ValueError(f"{source.filename}: read_mapped needs a whole C-ordered memory map, "
+                         "not a view or a Fortran-ordered array")
     view = memoryview(out).cast("B")
+    if byte_offset < 0 or byte_offset + view.nbytes > source.nbytes:
+        raise ValueError(f"{source.filename}: bytes {byte_offset}-{byte_offset + view.nbytes} "
+                         f"asked of an array of {source.nbytes}")
     with open(source.filename, "rb", buffering=0) as fh:
         at, got = source.offset + byte_offset, 0
         while got < view.nbytes:  # a regular file gives it all at once; a short read goes on

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import re
 import threading
 import time
@@ -137,6 +138,29 @@ def test_server_answers_full_resolution_pixels_and_voices(explorer_dir, explorer
     with pytest.raises(urllib.error.HTTPError) as e:
         urllib.request.urlopen(explorer_server + "../etc/passwd", timeout=10)
     assert e.value.code == 404
+
+
+def test_server_says_when_the_cubes_files_changed_under_it(explorer_dir, tmp_path):
+    # The values are read from the files on request: a cube cut short by a rerun is a 500
+    # naming the file, not a dropped connection.
+    import shutil
+
+    d = tmp_path / "seismic"
+    shutil.copytree(explorer_dir, d)
+    srv = make_server(d, "127.0.0.1", 0)
+    th = threading.Thread(target=srv.serve_forever, daemon=True)
+    th.start()
+    try:
+        url = f"http://127.0.0.1:{srv.server_address[1]}/"
+        assert _get_json(url + "voice?v=0")["v"] == 0
+        os.truncate(d / "cube" / "cube.npy", 256)
+        with pytest.raises(urllib.error.HTTPError) as e:
+            urllib.request.urlopen(url + "voice?v=3", timeout=10)
+        assert e.value.code == 500
+        assert b"cube.npy: truncated" in e.value.read()
+    finally:
+        srv.shutdown()
+        srv.server_close()
 
 
 def test_server_binds_loopback_only(explorer_dir):

@@ -171,13 +171,17 @@ def test_cube_pixels_and_voices_equal_the_map_and_leave_none_of_it_resident(tmp_
 
     amp = np.lib.format.open_memmap(tmp_path / "c.npy", mode="w+", dtype=np.float32,
                                     shape=(16, 4, 512, 512))
-    amp[:] = RNG.random(amp.shape[1:], dtype=np.float32)[None] + np.arange(16)[:, None, None,
+    rng = np.random.default_rng(5)  # (not the module's RNG: later tests' data stay as they are)
+    amp[:] = rng.random(amp.shape[1:], dtype=np.float32)[None] + np.arange(16)[:, None, None,
                                                                            None]
     amp.flush()
     del amp
+    # The layer test's surrogate maps are read the same way: a 53 MB file of 64 of them.
+    np.save(tmp_path / "maps.npy", np.zeros((64, 6, 256, 136), np.float32))
     probe = """
 import sys
 import numpy as np
+from ipsw9.seismic.layers import surrogate_maps
 from ipsw9.seismic.resources import resident_set_bytes
 from ipsw9.seismic.stransform import STCube
 a = np.load(sys.argv[1], mmap_mode="r")
@@ -193,13 +197,17 @@ def grown(read):
             read("voice", i, j)
     return resident_set_bytes() - base
 positioned = grown(lambda k, i, j: cube.pixel(i, j) if k == "pixel" else cube.voice(i, j))
+base = resident_set_bytes()
+for m in surrogate_maps([sys.argv[2]]):  # (a map would be held until its file is read)
+    positioned = max(positioned, resident_set_bytes() - base)
 mapped = grown(lambda k, i, j: np.array(a[:, :, i, j] if k == "pixel" else a[i, j]))
 # (compared last: reading through the map first would have mapped it)
 same = all(np.array_equal(cube.pixel(y, x), a[:, :, y, x]) for y, x in pts[:5])
 same &= np.array_equal(cube.voice(7, 3), a[7, 3])
 print(int(same), positioned, mapped)
 """
-    run = subprocess.run([sys.executable, "-c", probe, str(tmp_path / "c.npy")],
+    run = subprocess.run([sys.executable, "-c", probe, str(tmp_path / "c.npy"),
+                          str(tmp_path / "maps.npy")],
                          capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr[-2000:]
     same, positioned, mapped = map(int, run.stdout.split())
@@ -208,13 +216,22 @@ print(int(same), positioned, mapped)
     assert mapped > 32e6, mapped  # the probe sees what the map would have cost
 
 
-def test_cube_pixel_outside_the_image_is_an_index_error(tmp_path):
-    write_cube(RNG.standard_normal((12, 10)), tmp_path / "c.npy", np.arange(-2, 3), [0, 1])
+def test_cube_pixel_or_voice_outside_the_cube_is_an_index_error(tmp_path):
+    img = np.random.default_rng(6).standard_normal((12, 10))
+    write_cube(img, tmp_path / "c.npy", np.arange(-2, 3), [0, 1])
     cube = open_cube(tmp_path / "c.json")
     with pytest.raises(IndexError, match=r"pixel \(12, 0\) outside the image's 12 x 10"):
         cube.pixel(12, 0)
     with pytest.raises(IndexError, match="outside"):
         cube.pixel(0, -1)
+    with pytest.raises(TypeError):
+        cube.pixel(1.5, 2)  # not silently row 1
+    assert cube.pixel(np.int32(3), np.uint8(4)).shape == (5, 2)
+    for iky, ikx in ((5, 0), (-1, 0), (0, 2), (0, -1)):
+        with pytest.raises(IndexError, match="voice index"):
+            cube.voice(iky, ikx)
+    with pytest.raises(TypeError):
+        cube.voice(0, 1.0)
 
 
 def test_cube_writer_rejects_negative_kx_and_leaves_nothing(tmp_path):

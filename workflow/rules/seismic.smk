@@ -26,8 +26,8 @@ SEIS_MB = SEIS["transform"]["memory_mb"]
 # output (peaks, attribute maps) and the interpreter's numpy/pandas/numba (~150 MB) is fixed.
 SEIS_TILE_MB = int(SEIS_MB * 1.2)
 # Surrogate tiles as the other tiles: their band-limited voices are held in memory only where
-# they fit memory_mb beside the job's resident set, else on disk (measured 2026-12-24, 4 tiles
-# of 19 surrogates: F3 205-216 MB, Penobscot 234-235 MB, one 2048 x 2048 surrogate 447 MB).
+# they fit memory_mb beside the job's resident set, else on disk (measured 2026-12-24, 19
+# surrogates in 2 tiles: F3 205 MB, Penobscot 237 MB; 4 tiles at 2048 x 2048: 387-393 MB).
 
 
 wildcard_constraints:
@@ -461,9 +461,10 @@ rule explorer_seismic:
     benchmark:
         bench_path("seismic", "explorer_seismic")
     resources:
-        # 467 / 686 / 2434 MB measured on F3 / Penobscot / 2048 x 2048 (2026-12-24; the voices
-        # read by positioned reads: 1087 / 1949 / 8436 through the cube's memory map)
-        mem_mb=mem_for_section(300, 620),
+        # 467 / 686 / 2434 MB measured on F3 / Penobscot / 2048 x 2048 at max_mb 20 (2026-12-24;
+        # the voices read by positioned reads: 1087 / 1949 / 8436 through the cube's memory map),
+        # and ~3.8 MB more a MB of max_mb (F3: 480 MB at 20, 785 at 100)
+        mem_mb=mem_for_section(210 + 4.5 * SEIS["explorer"]["max_mb"], 620),
     params:
         run=step("seismic/explorer.py"),
         files=files(skip=("amps",)),

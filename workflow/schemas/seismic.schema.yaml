@@ -117,9 +117,9 @@ properties:
       n_tiles:
         description: >
           jobs the surrogates are scattered over (surrogate i in job i mod n_tiles, the same
-          null for any number); each job holds one surrogate at a time within
-          transform.memory_mb, so fewer, bigger jobs cost only fewer interpreter and compiled-
-          kernel start-ups (about 1.2 CPU s a job), more use more cores or cluster nodes
+          null for any number); each job holds one surrogate at a time (its band-limited
+          voices within transform.memory_mb), so fewer, bigger jobs cost only fewer interpreter
+          and compiled-kernel start-ups (about 1.2 CPU s a job), more use more cores or nodes
         type: integer
         minimum: 1
         maximum: 1000

@@ -14,7 +14,7 @@ Two modes share one page:
   the size budget is used (:func:`choose_stride`) and the page states it.  A click snaps to the
   nearest kept pixel.
 * **server** (:func:`serve`, ``python -m ipsw9.seismic.explore results/seismic``): a small
-  HTTP server on the loopback interface that reads the full-resolution memory-mapped cube, one
+  HTTP server on the loopback interface that reads the full-resolution cube's files, one
   pixel's spectrum (``nky nkx`` values) or one voice per request, for sections too big to embed.
 
 Wavenumbers are in cycles/sample (ky, along the samples) and cycles/trace (kx), as in the cube;
@@ -196,8 +196,8 @@ _Path = str | os.PathLike[str]
 
 def load_explorer_files(image: _Path, meta: _Path, classes: _Path, peaks: _Path, cube: _Path
                         ) -> ExplorerData:
-    """Read the explorer's inputs; the cube (its ``.json`` sidecar or tile index) stays
-    memory-mapped and only the peaks' position, ky, kx and amplitude columns are read."""
+    """Read the explorer's inputs; the cube (its ``.json`` sidecar or tile index) is
+    opened, not read (values are read on request), and only the peaks' position, ky, kx and amplitude columns are read."""
     cols = ["y", "x", "rank", "ky", "kx", "amplitude"]
     return ExplorerData(
         section=np.load(image), classes=np.load(classes), cube=open_cube(cube),
@@ -533,7 +533,7 @@ def write_explorer(data: ExplorerData, out: _Path, max_mb: float = 20.0) -> Deci
 # ------------------------------------------------------------------------------------- server
 
 class _Explorer:
-    """Full-resolution state behind the server: cube (memory-mapped), peaks per pixel."""
+    """Full-resolution state behind the server: cube (read on request), peaks per pixel."""
 
     def __init__(self, data: ExplorerData, budget_mb: float = 20.0):
         self.data = data
@@ -545,7 +545,7 @@ class _Explorer:
         v0 = _initial_voice(data.cube, data.peaks)
         shell = _page_shell(data, section_stride=self.section_stride, voice0=v0)
         self.page = _fill(shell, data, mode="server", stride=1, voice0=v0, kept=None, peaks=None,
-                          how="Served at full resolution from the memory-mapped cube by a "
+                          how="Served at full resolution from the cube's files by a "
                               "local server (pixels and voices read on request).").encode()
 
     def pixel(self, y: int, x: int) -> dict[str, Any]:
@@ -598,6 +598,9 @@ def _handler(ex: _Explorer) -> type[BaseHTTPRequestHandler]:
             except (KeyError, ValueError, IndexError) as e:
                 self._send(400, str(e).encode(), "text/plain")
                 return
+            except OSError as e:  # the cube's files changed under the server (a rerun)
+                self._send(500, f"cannot read the cube: {e}".encode(), "text/plain")
+                return
             self._send(200, json.dumps(out).encode(), "application/json")
 
     return Handler
@@ -641,7 +644,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(
         prog="python -m ipsw9.seismic.explore",
         description="Serve the local-spectrum explorer at full resolution from a seismic results "
-                    "folder (reads the memory-mapped cube; binds to 127.0.0.1).")
+                    "folder (reads the cube's files on request; binds to 127.0.0.1).")
     ap.add_argument("seismic_dir", help="e.g. results/seismic")
     ap.add_argument("--port", type=int, default=8765)
     ap.add_argument("--host", default="127.0.0.1", help="a loopback address")

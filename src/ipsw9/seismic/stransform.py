@@ -25,6 +25,7 @@ chapter's issue 3 (section 3.6) about position grids that change with the waveve
 from __future__ import annotations
 
 import contextlib
+import operator
 import os
 import time
 from collections.abc import Iterator, Mapping, Sequence
@@ -503,7 +504,10 @@ def write_tile_index(tile_sidecars: Sequence[str | os.PathLike[str]],
 
 @dataclass
 class STCube:
-    """Read-only view of a cube (one tile or a gathered index of tiles), memory-mapped.
+    """Read-only view of a cube (one tile or a gathered index of tiles) on disk.
+
+    The tiles are opened as memory maps for their shapes and offsets; their values are read by
+    positioned reads of the files (pages of a map would stay in the resident set).
 
     Attributes: ``ky_cps``, ``kx_cps`` (cycles/sample), ``shape = (nky, nkx, Ny, Nx)``, ``meta``.
     Nothing is read until asked: :meth:`pixel` touches ``nky * nkx`` values, :meth:`voice` one
@@ -521,10 +525,12 @@ class STCube:
         return (int(self.ky_cps.size), int(self.kx_cps.size), *self.amps[0].shape[2:])
 
     def _locate(self, iky: int) -> tuple[int, int]:
-        for t, a in enumerate(self.amps):
-            if iky < a.shape[0]:
-                return t, iky
-            iky -= a.shape[0]
+        iky = operator.index(iky)
+        if iky >= 0:
+            for t, a in enumerate(self.amps):
+                if iky < a.shape[0]:
+                    return t, iky
+                iky -= a.shape[0]
         raise IndexError("ky voice index out of range")
 
     def voice(self, iky: int, ikx: int, *, phase: bool = False) -> np.ndarray:
@@ -533,13 +539,16 @@ class STCube:
         Read by one positioned read, not through the memory map: the map's pages would stay
         in the process's resident set (a pass over every voice of a 2048 x 2048 cube, the
         explorer's, held all of its 6.2 GB)."""
-        t, i = self._locate(int(iky))
+        t, i = self._locate(iky)
+        ikx = operator.index(ikx)
+        if not 0 <= ikx < self.kx_cps.size:
+            raise IndexError(f"kx voice index {ikx} outside 0..{self.kx_cps.size - 1}")
         src = self.amps if not phase else self.phases
         if src is None:
             raise ValueError("this cube was written without phase")
         a = src[t]
         out = np.empty(a.shape[2:], dtype=a.dtype)
-        read_mapped(a, ((i * a.shape[1] + int(ikx)) * out.size) * a.dtype.itemsize, out)
+        read_mapped(a, ((i * a.shape[1] + ikx) * out.size) * a.dtype.itemsize, out)
         return out
 
     def pixel(self, y: int, x: int) -> np.ndarray:
@@ -549,12 +558,13 @@ class STCube:
         faults in the pages around each value (64 KB and more) and they stay resident (256
         pixels of a 2048 x 2048 cube, the claims', held 4.7 GB)."""
         _, nkx, ny, nx = self.shape
+        y, x = operator.index(y), operator.index(x)
         if not (0 <= y < ny and 0 <= x < nx):
             raise IndexError(f"pixel ({y}, {x}) outside the image's {ny} x {nx}")
         parts = []
         for a in self.amps:
             size = a.dtype.itemsize
-            at = a.offset + size * (int(y) * nx + int(x))  # voice 0's value at (y, x)
+            at = a.offset + size * (y * nx + x)  # voice 0's value at (y, x)
             with open(a.filename, "rb", buffering=0) as fh:
                 raw = b"".join(pread_exact(fh.fileno(), size, at + size * v * ny * nx,
                                            a.filename) for v in range(a.shape[0] * nkx))
@@ -582,7 +592,10 @@ class STCube:
                 for i in range(nky):
                     for j in range(nkx):  # one contiguous read per voice
                         fh.seek(a.offset + 4 * (((i * nkx + j) * ny + y0) * nx))
-                        fh.readinto(memoryview(buf[k0 + i, j]).cast("B"))
+                        part = memoryview(buf[k0 + i, j]).cast("B")
+                        if fh.readinto(part) != part.nbytes:  # (buffered: whole unless at EOF)
+                            raise OSError(f"{a.filename}: truncated (rows {y0}-{y1} of voice "
+                                          f"{k0 + i}, {j} asked)")
             k0 += nky
         return buf
 

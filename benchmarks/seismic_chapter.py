@@ -50,6 +50,11 @@ output byte for byte the same, the explorer's page but for Bokeh's random elemen
 * Penobscot, the same run: wall 212 s; transform 10.6 CPU s; peaks 1.34x; surrogates 9.72x;
   chapter without the experiments 16.9x (19.0x last round).  Every tile job within memory_mb,
   every job within its mem_mb.
+* synthetic 2048 x 2048 end to end with this round's code (wall 1231 s in a busier hour: the
+  one-pass floor 3.38 CPU s against 1.59 in the first run, the transform 42.2 s against 32.9):
+  every job within its declared mem_mb (claims 800 MB of 940, explorer 2369 of 2780, the
+  peaks' gather 805 -> 480, the layer gather 6324 -> 6066 of 7200; the two surrogate tiles 397
+  MB of 627).  Peaks 2.00x, 19 surrogates 18.6x, the chapter without the experiments 28.4x.
 * what 12x would take: in the F3 run the rules other than the surrogates are 46.6 CPU s
   (8.5x) alone, so the 19 surrogates would have to fit 3.5x, 1.0 CPU s each; one costs 2.6-2.7
   s alone (pick 1.4, interpolation 0.55-0.67, coarse voices 0.46), so even a free pick leaves

@@ -196,8 +196,9 @@ _Path = str | os.PathLike[str]
 
 def load_explorer_files(image: _Path, meta: _Path, classes: _Path, peaks: _Path, cube: _Path
                         ) -> ExplorerData:
-    """Read the explorer's inputs; the cube (its ``.json`` sidecar or tile index) is
-    opened, not read (values are read on request), and only the peaks' position, ky, kx and amplitude columns are read."""
+    """Read the explorer's inputs; the cube (its ``.json`` sidecar or tile index) is opened,
+    not read (its values are read on request), and of the peaks only the position, ky, kx and
+    amplitude columns."""
     cols = ["y", "x", "rank", "ky", "kx", "amplitude"]
     return ExplorerData(
         section=np.load(image), classes=np.load(classes), cube=open_cube(cube),

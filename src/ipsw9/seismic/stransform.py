@@ -588,14 +588,9 @@ class STCube:
         k0 = 0
         for a in self.amps:
             nky, _, ny, _ = a.shape
-            with open(a.filename, "rb") as fh:
-                for i in range(nky):
-                    for j in range(nkx):  # one contiguous read per voice
-                        fh.seek(a.offset + 4 * (((i * nkx + j) * ny + y0) * nx))
-                        part = memoryview(buf[k0 + i, j]).cast("B")
-                        if fh.readinto(part) != part.nbytes:  # (buffered: whole unless at EOF)
-                            raise OSError(f"{a.filename}: truncated (rows {y0}-{y1} of voice "
-                                          f"{k0 + i}, {j} asked)")
+            for i in range(nky):
+                for j in range(nkx):  # one contiguous read per voice
+                    read_mapped(a, 4 * (((i * nkx + j) * ny + y0) * nx), buf[k0 + i, j])
             k0 += nky
         return buf
 

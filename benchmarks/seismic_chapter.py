@@ -18,6 +18,33 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
+Sixth round of 2026-12-24 (what changed: the transform's second FFT pass in place, byte for
+byte the same cube; the 12x arithmetic printed by this benchmark):
+
+* the report now ends with what issue 15's 12x leaves each surrogate and what one costs, by
+  part, measured in this process (:func:`surrogate_cost`: ``surrogate_attributes`` with the run's
+  settings, each part timed where it is called).  From the fifth round's F3 and Penobscot runs
+  (``--report-only``): 12x the transform is 66.2 CPU s on F3; the rules other than the
+  surrogates take 46.6 (8.4x), leaving 1.03 CPU s a surrogate; one costs 3.30 (the field 0.09,
+  band-limited voices 0.52, their interpolation 0.76, the pick 1.75, trace attributes 0.07, the
+  rest 0.12): 3.2 times too much, and 1.56 s without its pick.  Penobscot: 2.70 s left a
+  surrogate, one costs 5.64 (pick 3.05): 2.1 times.  So 12x on F3 needs both a faster pick
+  and faster rules besides the surrogates; no change to the pick alone can reach it.
+* tried and not kept: the pick kernel across 8 pixels at once (each pixel's sums in their order
+  in its own lane, bit for bit the kernel's peaks on one F3 surrogate for 2 and 4 peaks) ran
+  1.8-1.9x slower: numba vectorised few of the lane loops (its working arrays may alias, as far
+  as LLVM can tell).  A call-free polynomial ``exp`` for the width fit: the pick 5-6% faster,
+  the Gaussians 1 ulp apart in 0.03% of factors; gathering 16 pixels' spectra at a time, and
+  the energy pass fused into the gather: no faster, or slower.  The pick's first pass (gather,
+  energy, highest point) is 0.9 us of its ~3.4 us a pixel; each of the six widths ~0.35 us.
+* the second 1D pass of each voice's inverse FFT runs in place (``overwrite_x``; the same
+  bytes in every tile of the F3 and 2048 x 2048 cubes): a batch holds no second full-size
+  complex array.  2048 x 2048 transform tiles, run alone: 218-267 -> 186-235 MB, every one
+  now within memory_mb 256 (the tracemalloc peak of a voice: 3.03 -> 2.03 complex images,
+  tests/seismic/test_stransform.py).  The band-limited, denoising and surrogate tiles at
+  2048 x 2048 stay over 256 MB (397, 362, 397 MB: their float64 and complex128 per-pixel
+  fields beside the ~170 MB of interpreter and compiled kernels).
+
 Fifth round of 2026-12-24 (what changed: reads through memory maps, the surrogates' jobs; every
 output byte for byte the same, the explorer's page but for Bokeh's random element ids):
 
@@ -541,6 +568,62 @@ def one_pass_floor(cube_json: Path) -> float:
     return time.process_time() - c0
 
 
+def surrogate_cost(workdir: Path) -> dict[str, float]:
+    """CPU seconds of one surrogate of the run's layer test, in this process, by part: the
+    phase-randomised field, its band-limited voices, their interpolation (the pick's row
+    blocks), the pick kernel, the trace attributes, the rest.  The same call as a surrogate
+    job's (:func:`~ipsw9.seismic.layers.surrogate_attributes` with the job's settings, read
+    from its command line in the run's rusage log; surrogate 0), each part timed where it is
+    called; the compiled kernels loaded first, as a job has after its first surrogate."""
+    import ipsw9.seismic.layers as layers
+    import ipsw9.seismic.peaks_fast as peaks_fast
+    from ipsw9.seismic.sparse import BandLimitedVoices
+    from ipsw9.seismic.stransform import open_cube
+
+    res = workdir / "results" / "seismic"
+    argv = next(json.loads(line)["argv"] for line in (workdir / "rusage.jsonl").read_text()
+                .splitlines() if json.loads(line)["argv"][0].endswith("/layers_null.py"))
+    params = json.loads(argv[argv.index("--params") + 1])
+    memory_mb = float(argv[argv.index("--memory-mb") + 1])
+    picked = json.loads((res / "peaks_stats.json").read_text())
+    meta = open_cube(res / "cube" / "cube.json").meta
+    img = np.load(res / "image.npy").astype(float)
+    parts: dict[str, float] = defaultdict(float)
+
+    def timed(part, fn):
+        def run(*args, **kw):
+            c0 = time.process_time()
+            try:
+                return fn(*args, **kw)
+            finally:
+                parts[part] += time.process_time() - c0
+        return run
+
+    patches = [(layers, "phase_surrogate", "field"), (layers, "trace_attributes", "trace"),
+               (BandLimitedVoices, "__init__", "voices"), (BandLimitedVoices, "rows",
+                                                           "interpolation"),
+               (peaks_fast, "gaussian_subtraction_fast", "pick")]
+    saved = [(obj, attr, getattr(obj, attr)) for obj, attr, _ in patches]
+    kw = {"gamma": meta["gamma"], "method": picked["method"], "sig": picked["pick_sig"]}
+    layers._load_surrogate_kernels(**kw, derived_widths=True)
+    try:
+        for obj, attr, part in patches:
+            setattr(obj, attr, timed(part, getattr(obj, attr)))
+        with tempfile.TemporaryDirectory(dir=workdir) as tmp:
+            c0 = time.process_time()
+            layers.surrogate_attributes(
+                img, np.asarray(meta["ky_index"]), np.asarray(meta["kx_index"]),
+                params["seed"], 0, **kw, memory_mb=memory_mb,
+                voices=params["surrogate_voices"], n_sd=params["surrogate_n_sd"], workdir=tmp)
+            total = time.process_time() - c0
+    finally:
+        for obj, attr, fn in saved:
+            setattr(obj, attr, fn)
+    parts["rest"] = total - sum(parts.values())
+    parts["total"] = total
+    return dict(parts)
+
+
 def report(name: str, workdir: Path, wall: float, failed: list[str]) -> None:
     res = workdir / "results"
     table = rule_table(workdir / "rusage.jsonl")
@@ -575,6 +658,19 @@ def report(name: str, workdir: Path, wall: float, failed: list[str]) -> None:
           f"(issue 15's goal <= 12x); whole chapter with them {total:.1f} CPU s = "
           f"{total / t_tr:.1f}x; tile jobs over memory_mb: {over or 'none'}; jobs over their "
           f"declared mem_mb: {over_declared or 'none'}")
+    # What 12x leaves the surrogates, against what one costs: the goal's arithmetic, computed.
+    n_sur = json.loads((res / "seismic" / "layers.json").read_text())["n_surrogates"]
+    other = core - null
+    each = (12 * t_tr - other) / n_sur
+    cost = surrogate_cost(workdir)
+    parts = ", ".join(f"{k} {v:.2f}" for k, v in cost.items() if k != "total")
+    print(f"\n12x the transform is {12 * t_tr:.1f} CPU s; the rules other than the surrogates "
+          f"take {other:.1f} s ({other / t_tr:.1f}x), which leaves {each:.2f} CPU s for each of "
+          f"the {n_sur} surrogates (job start-up included). One surrogate in this process: "
+          f"{cost['total']:.2f} CPU s ({parts}); "
+          + (f"12x needs it {cost['total'] / each:.1f} times cheaper; without its pick it "
+             f"costs {cost['total'] - cost['pick']:.2f} s" if each > 0 else
+             "no surrogate budget is left"))
 
 
 def main(argv: list[str] | None = None) -> int:

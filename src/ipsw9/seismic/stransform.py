@@ -122,6 +122,18 @@ def _check_image(image: np.ndarray) -> np.ndarray:
     return arr
 
 
+def _into(out: np.ndarray, result: np.ndarray) -> None:
+    """``out[...] = result``, skipped where ``result`` is ``out`` itself: the second pass of a
+    voice's inverse FFT runs in place (``overwrite_x``; pocketfft then transforms ``out``'s
+    memory, the same values as out of place, tests/seismic/test_stransform.py), so the batch
+    holds no second full-size complex array (33.5 MB a voice at 2048 x 2048 in single
+    precision: the transform tiles there 218-267 -> 186-235 MB, within memory_mb 256)."""
+    same = (result.__array_interface__["data"][0] == out.__array_interface__["data"][0]
+            and result.strides == out.strides and result.shape == out.shape)
+    if not same:
+        out[...] = result
+
+
 def _voice_batches(image: np.ndarray, kyv: np.ndarray, kxv: np.ndarray, gamma: float,
                    precision: str, batch: int, workers: int
                    ) -> Iterator[tuple[int, np.ndarray]]:
@@ -167,12 +179,12 @@ def _voice_batches(image: np.ndarray, kyv: np.ndarray, kxv: np.ndarray, gamma: f
                 part = np.zeros((*lead, rsel.size, nx), dtype=cdt)
                 part[..., csel] = blk
                 full[..., rsel, :] = sfft.ifft(part, axis=-1, overwrite_x=True, workers=workers)
-                full[...] = sfft.ifft(full, axis=-2, workers=workers)
+                _into(full, sfft.ifft(full, axis=-2, overwrite_x=True, workers=workers))
             else:
                 part = np.zeros((*lead, ny, csel.size), dtype=cdt)
                 part[..., rsel, :] = blk
                 full[..., csel] = sfft.ifft(part, axis=-2, overwrite_x=True, workers=workers)
-                full[...] = sfft.ifft(full, axis=-1, workers=workers)
+                _into(full, sfft.ifft(full, axis=-1, overwrite_x=True, workers=workers))
         yield start, out[: stop - start]
 
 

@@ -21,24 +21,31 @@ crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section a
 Sixth round of 2026-12-24 (what changed: the transform's second FFT pass in place, byte for
 byte the same cube; the 12x arithmetic printed by this benchmark):
 
-* the report now ends with what issue 15's 12x leaves each surrogate and what one costs, by
-  part, measured in this process (:func:`surrogate_cost`: ``surrogate_attributes`` with the run's
-  settings, each part timed where it is called).  From the fifth round's F3 and Penobscot runs
-  (``--report-only``): 12x the transform is 66.2 CPU s on F3; the rules other than the
-  surrogates take 46.6 (8.4x), leaving 1.03 CPU s a surrogate; one costs 3.30 (the field 0.09,
-  band-limited voices 0.52, their interpolation 0.76, the pick 1.75, trace attributes 0.07, the
-  rest 0.12): 3.2 times too much, and 1.56 s without its pick.  Penobscot: 2.70 s left a
-  surrogate, one costs 5.64 (pick 3.05): 2.1 times.  So 12x on F3 needs both a faster pick
-  and faster rules besides the surrogates; no change to the pick alone can reach it.
+* the report now ends with issue 15's arithmetic (:func:`twelve_x_budget`): what 12x the
+  transform leaves each surrogate once the other rules are paid, against what the run's
+  surrogate jobs spent a surrogate, and the shares of one surrogate's parts, measured apart in
+  this process (:func:`surrogate_cost`: ``surrogate_attributes`` with the run's settings, each
+  part timed where it is called).  On the fifth round's runs (``--report-only``), F3: 12x is
+  66.2 CPU s, the other rules take 46.6 (8.4x), leaving 1.03 s a surrogate; the jobs spent
+  2.58 s a surrogate, 2.5 times that; the pick is 52% of a surrogate, the band-limited voices
+  16%, their interpolation 23%, so even a free pick leaves 1.24 s.  Penobscot: 2.70 s left,
+  5.42 spent (2.0 times), 2.47 without the pick.  So 12x on F3 needs both a faster pick and
+  faster rules besides the surrogates.  This round's run (r16, a busier hour: the one-pass
+  floor 0.34 CPU s against 0.13, the surrogates 81.9 CPU s against 49.0 for the same code):
+  F3 22.8x, 7.4 times over the surrogates' budget; Penobscot 16.1x, 1.8 times.  Every tile job
+  within memory_mb 256 and every job within its mem_mb on both.
 * tried and not kept: the pick kernel across 8 pixels at once (each pixel's sums in their order
   in its own lane, bit for bit the kernel's peaks on one F3 surrogate for 2 and 4 peaks) ran
-  1.8-1.9x slower: numba vectorised few of the lane loops (its working arrays may alias, as far
-  as LLVM can tell).  A call-free polynomial ``exp`` for the width fit: the pick 5-6% faster,
+  1.8-1.9x slower: numba left most of the fixed 8-lane loops scalar (a bilinear form alone, in a
+  micro-benchmark, 4-5x slower across lanes than pixel by pixel: the arrays' strides are known
+  only at run time and their memory may alias, as far as LLVM can tell).  A call-free polynomial ``exp`` for the width fit: the pick 5-6% faster,
   the Gaussians 1 ulp apart in 0.03% of factors; gathering 16 pixels' spectra at a time, and
   the energy pass fused into the gather: no faster, or slower.  The pick's first pass (gather,
-  energy, highest point) is 0.9 us of its ~3.4 us a pixel; each of the six widths ~0.35 us.
+  energy, highest point) is ~0.9 us of its 3.4-4.0 us a pixel (1.5-1.75 s a F3 surrogate);
+  each of the six widths ~0.35 us.
 * the second 1D pass of each voice's inverse FFT runs in place (``overwrite_x``; the same
-  bytes in every tile of the F3 and 2048 x 2048 cubes): a batch holds no second full-size
+  bytes in every tile of the F3 and 2048 x 2048 cubes, and in an F3 denoising tile, which
+  transforms its windows in stacks through the same code): a batch holds no second full-size
   complex array.  2048 x 2048 transform tiles, run alone: 218-267 -> 186-235 MB, every one
   now within memory_mb 256 (the tracemalloc peak of a voice: 3.03 -> 2.03 complex images,
   tests/seismic/test_stransform.py).  The band-limited, denoising and surrogate tiles at
@@ -569,16 +576,20 @@ def one_pass_floor(cube_json: Path) -> float:
 
 
 def surrogate_cost(workdir: Path) -> dict[str, float]:
-    """CPU seconds of one surrogate of the run's layer test, in this process, by part: the
-    phase-randomised field, its band-limited voices, their interpolation (the pick's row
-    blocks), the pick kernel, the trace attributes, the rest.  The same call as a surrogate
-    job's (:func:`~ipsw9.seismic.layers.surrogate_attributes` with the job's settings, read
-    from its command line in the run's rusage log; surrogate 0), each part timed where it is
-    called; the compiled kernels loaded first, as a job has after its first surrogate."""
+    """CPU seconds of one surrogate of the run's layer test, measured apart in this process, by
+    part: ``field`` (the phase-randomised field), ``voices`` (its band-limited voices, or its
+    cube written with ``voices="full"``), ``rows`` (the blocks of rows the pick reads: the
+    voices' interpolation, or the cube's reads), ``pick`` (Gaussian subtraction or ``pick``),
+    ``trace`` (the trace attributes) and ``rest``; ``total``.  The same call as a surrogate
+    job's (:func:`~ipsw9.seismic.layers.surrogate_attributes` with the job's settings, read from
+    its command line in the run's rusage log; surrogate 0), each part timed where it is called,
+    the compiled kernels loaded first.  Measured at another time than the run, under another
+    load: the report uses its shares, beside the run's own CPU seconds a surrogate."""
     import ipsw9.seismic.layers as layers
+    import ipsw9.seismic.peaks as peaks
     import ipsw9.seismic.peaks_fast as peaks_fast
     from ipsw9.seismic.sparse import BandLimitedVoices
-    from ipsw9.seismic.stransform import open_cube
+    from ipsw9.seismic.stransform import STCube, open_cube
 
     res = workdir / "results" / "seismic"
     argv = next(json.loads(line)["argv"] for line in (workdir / "rusage.jsonl").read_text()
@@ -599,10 +610,11 @@ def surrogate_cost(workdir: Path) -> dict[str, float]:
                 parts[part] += time.process_time() - c0
         return run
 
+    # Where each part is called (none of them calls another).
     patches = [(layers, "phase_surrogate", "field"), (layers, "trace_attributes", "trace"),
-               (BandLimitedVoices, "__init__", "voices"), (BandLimitedVoices, "rows",
-                                                           "interpolation"),
-               (peaks_fast, "gaussian_subtraction_fast", "pick")]
+               (BandLimitedVoices, "__init__", "voices"), (layers, "write_cube", "voices"),
+               (BandLimitedVoices, "rows", "rows"), (STCube, "rows", "rows"),
+               (peaks_fast, "gaussian_subtraction_fast", "pick"), (peaks, "pick_gaus1", "pick")]
     saved = [(obj, attr, getattr(obj, attr)) for obj, attr, _ in patches]
     kw = {"gamma": meta["gamma"], "method": picked["method"], "sig": picked["pick_sig"]}
     layers._load_surrogate_kernels(**kw, derived_widths=True)
@@ -622,6 +634,33 @@ def surrogate_cost(workdir: Path) -> dict[str, float]:
     parts["rest"] = total - sum(parts.values())
     parts["total"] = total
     return dict(parts)
+
+
+def twelve_x_budget(workdir: Path, table: dict[str, dict[str, float]], core: float) -> str:
+    """Issue 15's arithmetic for a run: what 12x the transform leaves each surrogate once the
+    other rules are paid, against what the run's surrogate jobs spent a surrogate (start-up
+    included), and the shares of one surrogate's parts (:func:`surrogate_cost`)."""
+    layers_json = workdir / "results" / "seismic" / "layers.json"
+    if "layers_null_seismic" not in table or not layers_json.exists():
+        return "no layer test in this run: no surrogate budget to compute"
+    t_tr = table["transform_tile_seismic"]["cpu"]
+    null = table["layers_null_seismic"]["cpu"]
+    n_sur = json.loads(layers_json.read_text())["n_surrogates"]
+    other = core - null
+    each = (12 * t_tr - other) / n_sur
+    spent = null / n_sur
+    head = (f"12x the transform is {12 * t_tr:.1f} CPU s; the rules other than the surrogates "
+            f"take {other:.1f} s ({other / t_tr:.1f}x)")
+    if not each > 0:
+        return f"{head}: already over 12x without the surrogates"
+    cost = surrogate_cost(workdir)
+    share = {k: v / cost["total"] for k, v in cost.items() if k != "total"}
+    shares = ", ".join(f"{k} {100 * v:.0f}%" for k, v in share.items())
+    return (f"{head}, which leaves {each:.2f} CPU s for each of the {n_sur} surrogates; their "
+            f"jobs spent {spent:.2f} s a surrogate (start-up included): 12x needs them "
+            f"{spent / each:.1f} times cheaper. One surrogate measured apart in this process "
+            f"({cost['total']:.2f} CPU s): {shares}; at the run's cost a surrogate without its "
+            f"pick would still take {spent * (1 - share['pick']):.2f} s")
 
 
 def report(name: str, workdir: Path, wall: float, failed: list[str]) -> None:
@@ -659,18 +698,7 @@ def report(name: str, workdir: Path, wall: float, failed: list[str]) -> None:
           f"{total / t_tr:.1f}x; tile jobs over memory_mb: {over or 'none'}; jobs over their "
           f"declared mem_mb: {over_declared or 'none'}")
     # What 12x leaves the surrogates, against what one costs: the goal's arithmetic, computed.
-    n_sur = json.loads((res / "seismic" / "layers.json").read_text())["n_surrogates"]
-    other = core - null
-    each = (12 * t_tr - other) / n_sur
-    cost = surrogate_cost(workdir)
-    parts = ", ".join(f"{k} {v:.2f}" for k, v in cost.items() if k != "total")
-    print(f"\n12x the transform is {12 * t_tr:.1f} CPU s; the rules other than the surrogates "
-          f"take {other:.1f} s ({other / t_tr:.1f}x), which leaves {each:.2f} CPU s for each of "
-          f"the {n_sur} surrogates (job start-up included). One surrogate in this process: "
-          f"{cost['total']:.2f} CPU s ({parts}); "
-          + (f"12x needs it {cost['total'] / each:.1f} times cheaper; without its pick it "
-             f"costs {cost['total'] - cost['pick']:.2f} s" if each > 0 else
-             "no surrogate budget is left"))
+    print(f"\n{twelve_x_budget(workdir, table, core)}")
 
 
 def main(argv: list[str] | None = None) -> int:

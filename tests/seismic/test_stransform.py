@@ -260,20 +260,20 @@ def test_stack_transform_is_each_image_alone_bit_for_bit(precision):
     assert np.abs(st[:, :, 1, 2] - ref).max() < tol * np.abs(ref).max()
 
 
-
-@pytest.mark.parametrize("voice", [(2, 1), (1, 3)], ids=["rows_first", "columns_first"])
-def test_voice_second_pass_runs_in_place_with_the_same_values(voice):
+@pytest.mark.parametrize("shape", [(256, 320), (320, 256)], ids=["rows_first", "columns_first"])
+def test_voice_second_pass_runs_in_place_with_the_same_values(shape):
     # The second 1D pass of a voice's pruned inverse FFT overwrites the voice's buffer
     # (overwrite_x): no second full-size complex array in the batch (33.5 MB a voice at
-    # 2048 x 2048), the values those of the out-of-place 2D inverse FFT of the windowed,
-    # shifted spectrum (the definition, eq. 3.1) to single precision.
+    # 2048 x 2048), the values those of the definition (eq. 3.1, explicit DFT matrices) to
+    # single precision.  The window is isotropic, so the pruned first pass runs over rows
+    # where Ny <= Nx and over columns where Ny > Nx: both branches.
     import tracemalloc
 
     from ipsw9.seismic.stransform import _voice_batches
 
     rng = np.random.default_rng(11)
-    img = rng.standard_normal((256, 320))
-    ky, kx = np.array([voice[0]]), np.array([voice[1]])
+    img = rng.standard_normal(shape)
+    ky, kx = np.array([2]), np.array([1])
     n = img.size * 8  # bytes of one complex64 image
     next(_voice_batches(img, ky, kx, 1.0, "single", 1, 1))  # scipy.fft's lazy imports, not traced
     tracemalloc.start()
@@ -284,7 +284,7 @@ def test_voice_second_pass_runs_in_place_with_the_same_values(voice):
         tracemalloc.stop()
     # The spectrum and the voice's buffer (2 n; the image's float32 copy, n / 2, is gone by
     # then) and the pruned first pass's few rows or columns: 2.03 n; an out-of-place second
-    # pass holds n more (3.03 n measured with it).
+    # pass holds n more (3.02-3.04 n measured with it, in both branches).
     assert peak < 2.5 * n, f"{peak / n:.2f} complex images traced"
-    expected = stransform2d(img, ky, kx, 1.0, precision="double")[0, 0]
+    expected = stransform2d_reference(img, ky, kx, 1.0)[0, 0]
     np.testing.assert_allclose(s[0], expected, rtol=0, atol=2e-5 * np.abs(expected).max())

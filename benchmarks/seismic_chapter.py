@@ -18,6 +18,28 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
+Seventh round of 2026-12-24 (what changed: the numba kernels are compiled once, by
+``kernels_seismic``, before the jobs that run them; the report says where they were compiled,
+:func:`kernel_compiles`):
+
+* before it, on a fresh checkout (an empty numba cache), every tile job compiled the kernels it
+  ran, both surrogate jobs at once: F3 (r17, the code before this round, a slower machine: the
+  transform 9.8 CPU s) surrogates 126.4 CPU s = 12.9x and their tiles 292 MB, over memory_mb
+  256; the same code with a warm cache (r18): 110.9 s = 11.4x, 250 MB.  Loading the
+  surrogates' kernels measured alone: 10.1 CPU s and 266 MB peak RSS compiled, 1.3 s and 209 MB
+  loaded.
+* with it (this round's code, a faster machine; ``NUMBA_CACHE_DIR`` an empty folder for r19,
+  the same folder filled for r20): ``kernels_seismic`` compiles the 5 signatures in 14.4 CPU s
+  at 277 MB peak RSS (within its 500 MB) on the empty cache and loads them in 0.3 CPU s (1.1 s
+  with its start-up) on the warm one; no tile job compiled a kernel in either run, and every
+  tile job is within memory_mb 256 in both (surrogate tiles 232 / 220 MB, peak tiles 203 / 190,
+  band-limited tiles 212 / 200).  r19 (cold): peaks 1.72x, surrogates 69.8 s = 12.0x, chapter
+  without the experiments 25.0x (the compile's 15.0 s = 2.6x in it); r20 (warm): peaks 1.52x,
+  surrogates 55.2 s = 8.8x, chapter 17.7x.  The surrogates' 14.6 s between the two runs,
+  minutes apart, is not compiling (their timing files list none): the same code's CPU seconds
+  moved by as much between earlier rounds' runs.
+  12x (r20) leaves 1.03 CPU s a surrogate against 2.91 s spent: 2.8 times over.
+
 Sixth round of 2026-12-24 (what changed: the transform's second FFT pass in place, byte for
 byte the same cube; the 12x arithmetic printed by this benchmark):
 
@@ -663,6 +685,23 @@ def twelve_x_budget(workdir: Path, table: dict[str, dict[str, float]], core: flo
             f"pick would still take {spent * (1 - share['pick']):.2f} s")
 
 
+def kernel_compiles(workdir: Path) -> str:
+    """Where the run's numba kernels were compiled: ``kernels_seismic``'s compiled and loaded
+    signatures, and the tile jobs whose timing files say they compiled one themselves."""
+    res = workdir / "results" / "seismic"
+    timing = res / "kernels.timing.json"
+    if not timing.exists():
+        return "no kernels_seismic in this run"
+    k = json.loads(timing.read_text())
+    compiled = sum(v["compiled"] for v in k["kernels"].values())
+    loaded = sum(v["loaded"] for v in k["kernels"].values())
+    jobs = sorted(str(f.relative_to(res)) for f in res.glob("*/tile_*.timing.json")
+                  if json.loads(f.read_text()).get("numba_compiled"))
+    return (f"kernels_seismic compiled {compiled} and loaded {loaded} kernel signatures in "
+            f"{k['cpu_seconds']:.1f} CPU s (peak RSS {k['peak_rss_mb']:.0f} MB); tile jobs that "
+            f"compiled a kernel themselves: {jobs or 'none'}")
+
+
 def report(name: str, workdir: Path, wall: float, failed: list[str]) -> None:
     res = workdir / "results"
     table = rule_table(workdir / "rusage.jsonl")
@@ -697,6 +736,7 @@ def report(name: str, workdir: Path, wall: float, failed: list[str]) -> None:
           f"(issue 15's goal <= 12x); whole chapter with them {total:.1f} CPU s = "
           f"{total / t_tr:.1f}x; tile jobs over memory_mb: {over or 'none'}; jobs over their "
           f"declared mem_mb: {over_declared or 'none'}")
+    print(f"\n{kernel_compiles(workdir)}")
     # What 12x leaves the surrogates, against what one costs: the goal's arithmetic, computed.
     print(f"\n{twelve_x_budget(workdir, table, core)}")
 

@@ -54,3 +54,19 @@ def test_budget_without_a_layer_test_or_a_budget_left(bench, tmp_path, monkeypat
     # The other rules alone 70 s > 60 s: nothing left for the surrogates, nothing measured.
     line = bench.twelve_x_budget(tmp_path, _table(5.0, 10.0, 65.0), core=80.0)
     assert line.endswith("already over 12x without the surrogates")
+
+
+def test_kernel_compiles_names_the_jobs_that_compiled(bench, tmp_path):
+    res = tmp_path / "results" / "seismic"
+    assert bench.kernel_compiles(tmp_path) == "no kernels_seismic in this run"
+    for d in ("peaks", "layers_null"):
+        (res / d).mkdir(parents=True)
+    (res / "kernels.timing.json").write_text(json.dumps({
+        "kernels": {"a": {"compiled": 3, "loaded": 0}, "b": {"compiled": 1, "loaded": 1}},
+        "cpu_seconds": 12.34, "peak_rss_mb": 276.4}))
+    (res / "peaks" / "tile_0.timing.json").write_text(json.dumps({"numba_compiled": []}))
+    (res / "layers_null" / "tile_1.timing.json").write_text(
+        json.dumps({"numba_compiled": ["sparse._rows_compiled (int64)"]}))
+    line = bench.kernel_compiles(tmp_path)
+    assert "compiled 4 and loaded 1 kernel signatures in 12.3 CPU s (peak RSS 276 MB)" in line
+    assert line.endswith("['layers_null/tile_1.timing.json']")

@@ -17,6 +17,7 @@ import numpy as np
 from ipsw9.cli import configure_logging, params_arg
 from ipsw9.io import read_json, write_json
 from ipsw9.seismic.layers import write_surrogate_maps
+from ipsw9.seismic.resources import compiled_here
 from ipsw9.seismic.stransform import open_cube
 
 
@@ -45,8 +46,8 @@ def main(argv: list[str] | None = None) -> int:
                          sig=picked["pick_sig"], memory_mb=a.memory_mb,
                          voices=p["surrogate_voices"], n_sd=p["surrogate_n_sd"])
     write_json({"tile": a.tile, "surrogates": mine}, a.stats)
-    write_json({"seconds": time.perf_counter() - t0, "cpu_seconds": time.process_time() - c0},
-               a.timing)
+    write_json({"seconds": time.perf_counter() - t0, "cpu_seconds": time.process_time() - c0,
+                "numba_compiled": compiled_here()}, a.timing)
     log.info("surrogates %s done", mine)
     return 0
 

@@ -13,6 +13,7 @@ import time
 from ipsw9.cli import configure_logging, params_arg
 from ipsw9.io import write_json
 from ipsw9.seismic.peaks import row_tiles, write_peak_tile
+from ipsw9.seismic.resources import compiled_here
 from ipsw9.seismic.stransform import open_cube
 
 
@@ -39,7 +40,7 @@ def main(argv: list[str] | None = None) -> int:
                     sig=p["pick_sig"], memory_mb=a.memory_mb / 8)
     dt, cpu = time.perf_counter() - t0, time.process_time() - c0
     write_json({"rows": [y0, y1], "pixels": (y1 - y0) * nx}, a.stats)
-    write_json({"seconds": dt, "cpu_seconds": cpu}, a.timing)
+    write_json({"seconds": dt, "cpu_seconds": cpu, "numba_compiled": compiled_here()}, a.timing)
     log.info("tile %d rows %d-%d: %d pixels in %.2f s", a.tile, y0, y1, (y1 - y0) * nx, dt)
     return 0
 

@@ -9,6 +9,7 @@ import numpy as np
 
 from ipsw9.cli import configure_logging, params_arg
 from ipsw9.io import read_json, write_json
+from ipsw9.seismic.resources import compiled_here
 from ipsw9.seismic.sparse import write_sparse_tile
 
 
@@ -36,7 +37,7 @@ def main(argv: list[str] | None = None) -> int:
     # The full tile's sidecar, pointing at these voices: the gather opens them as a cube.
     write_json({**side, "amplitude": amp.name, "phase": None,
                 "band_limited": {"n_sd": p["n_sd"], **res}}, a.side)
-    write_json(timing, a.timing)
+    write_json({**timing, "numba_compiled": compiled_here()}, a.timing)
     log.info("band-limited tile %s: %s, %s", amp.name, res, timing)
     return 0
 

@@ -352,3 +352,50 @@ def test_tile_jobs_load_no_table_library_and_write_the_same_bytes(chapter_dir, t
         for k in arrays:
             assert outputs[k].read_bytes() == chapters[name][2][k].read_bytes(), \
                 f"{name}: {k} differs"
+
+
+@pytest.mark.slow
+def test_tile_jobs_load_the_kernels_that_kernels_seismic_compiled(chapter_dir, tmp_path):
+    """On an empty numba cache each tile job compiles kernels itself (~10 CPU s and ~60 MB
+    of RSS over loading, measured on F3), so the check is sensitive; after kernels_seismic's
+    script has filled the cache they compile nothing, every signature they compiled is in its
+    kernels.json, and they write the same bytes."""
+    import os
+    import subprocess
+    import sys
+
+    d, p = chapter_dir, _params()
+    jobs = ("peaks_tile", "layers_null", "sparse_tile")
+
+    def run(script: str, cache: Path, argv: list[str]) -> None:
+        env = {**os.environ, "NUMBA_CACHE_DIR": str(cache),
+               "PYTHONPATH": str(ROOT / "src")}
+        proc = subprocess.run([sys.executable, str(ROOT / "scripts" / "seismic" / script),
+                               *argv], capture_output=True, text=True, timeout=300, env=env)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+
+    def tile_jobs(cache: Path, out: Path) -> dict[str, tuple[list[str], dict]]:
+        done = {}
+        for name, (params, inputs, outputs) in _tile_steps(d, p, 0, out=out).items():
+            if name in jobs:
+                run(f"{name}.py", cache, _argv(params, **inputs, **outputs))
+                done[name] = (json.loads(outputs["timing"].read_text())["numba_compiled"],
+                              outputs)
+        return done
+
+    cold = tile_jobs(tmp_path / "empty_cache", tmp_path / "cold")
+    assert all(compiled for compiled, _ in cold.values()), {k: v[0] for k, v in cold.items()}
+    cache = tmp_path / "cache"
+    run("kernels.py", cache, ["--kernels", str(tmp_path / "kernels.json"),
+                                      "--timing", str(tmp_path / "kernels.timing.json")])
+    listed = json.loads((tmp_path / "kernels.json").read_text())["kernels"]
+    compiled = json.loads((tmp_path / "kernels.timing.json").read_text())["kernels"]
+    assert {k: v["compiled"] for k, v in compiled.items()} == {k: len(v) for k, v in listed.items()}
+    signatures = {f"{name} {sig}" for name, sigs in listed.items() for sig in sigs}
+    assert {s for c, _ in cold.values() for s in c} <= signatures
+    warm = tile_jobs(cache, tmp_path / "warm")
+    assert {k: v[0] for k, v in warm.items()} == {key: [] for key in jobs}
+    for name in jobs:
+        for key, path in cold[name][1].items():
+            if path.suffix == ".npy":
+                assert path.read_bytes() == warm[name][1][key].read_bytes(), (name, key)

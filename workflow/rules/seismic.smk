@@ -126,11 +126,31 @@ rule gather_seismic:
         "{params.run} {params.files} > {log} 2>&1"
 
 
+rule kernels_seismic:
+    """Compile the numba kernels once, so the tile jobs load them instead of each compiling."""
+    output:
+        kernels=f"{SEIS_OUT}/kernels.json",
+        timing=f"{SEIS_OUT}/kernels.timing.json",
+    log:
+        log_path("seismic", "kernels_seismic"),
+    benchmark:
+        bench_path("seismic", "kernels_seismic")
+    resources:
+        # measured 296 MB peak RSS compiling from an empty cache
+        mem_mb=500,
+    params:
+        run=step("seismic/kernels.py"),
+        files=files(),
+    shell:
+        "{params.run} {params.files} > {log} 2>&1"
+
+
 rule peaks_tile_seismic:
     """Scatter: Gaussian subtraction (or the appendix's pick) at every pixel of one row tile."""
     input:
         cube=rules.gather_seismic.output.cube,
         amps=each_tile(rules.transform_tile_seismic.output.amp, SEIS_TILES),
+        kernels=rules.kernels_seismic.output.kernels,
     output:
         peaks=temp(f"{SEIS_OUT}/peaks/tile_{{tile}}.npy"),
         stats=f"{SEIS_OUT}/peaks/tile_{{tile}}.json",
@@ -143,7 +163,7 @@ rule peaks_tile_seismic:
         mem_mb=mem_for_section(SEIS_TILE_MB, 80),
     params:
         run=step("seismic/peaks_tile.py"),
-        files=files(skip=("amps",)),
+        files=files(skip=("amps", "kernels")),
         cfg=as_json(SEIS["peaks"]),
         n_tiles=len(SEIS_PEAK_TILES),
         memory_mb=SEIS_MB,
@@ -231,6 +251,7 @@ rule layers_null_seismic:
         image=rules.prepare_seismic.output.section,
         cube=rules.gather_seismic.output.cube,
         peak_stats=rules.peaks_seismic.output.stats,
+        kernels=rules.kernels_seismic.output.kernels,
     output:
         maps=temp(f"{SEIS_OUT}/layers_null/tile_{{tile}}.npy"),
         stats=f"{SEIS_OUT}/layers_null/tile_{{tile}}.json",
@@ -243,7 +264,7 @@ rule layers_null_seismic:
         mem_mb=mem_for_section(SEIS_TILE_MB, 80),
     params:
         run=step("seismic/layers_null.py"),
-        files=files(),
+        files=files(skip=("kernels",)),
         cfg=as_json(SEIS["layers"]),
         n_tiles=len(SEIS_NULL_TILES),
         memory_mb=SEIS_MB,
@@ -283,6 +304,7 @@ rule sparse_tile_seismic:
         image=rules.prepare_seismic.output.section,
         full_side=rules.transform_tile_seismic.output.side,
         full_amp=rules.transform_tile_seismic.output.amp,
+        kernels=rules.kernels_seismic.output.kernels,
     output:
         amp=temp(f"{SEIS_OUT}/sparse/tile_{{tile}}.npy"),
         side=temp(f"{SEIS_OUT}/sparse/tile_{{tile}}.json"),
@@ -295,7 +317,7 @@ rule sparse_tile_seismic:
         mem_mb=mem_for_section(SEIS_TILE_MB, 80),
     params:
         run=step("seismic/sparse_tile.py"),
-        files=files(),
+        files=files(skip=("kernels",)),
         cfg=as_json(SEIS["sparse"]),
     shell:
         "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
@@ -591,6 +613,7 @@ rule transform_comparison_seismic:
     input:
         image=rules.simulate_seismic.output.image,
         boundaries=rules.simulate_seismic.output.boundaries,
+        kernels=rules.kernels_seismic.output.kernels,
     output:
         table=f"{SEIS_OUT}/transform_comparison.parquet",
         timing=f"{SEIS_OUT}/transform_comparison_timing.parquet",
@@ -605,7 +628,7 @@ rule transform_comparison_seismic:
         mem_mb=mem_for_window(400, 24000, SEIS["transforms"]["max_shape"]),
     params:
         run=step("seismic/transform_comparison.py"),
-        files=files(),
+        files=files(skip=("kernels",)),
         cfg=as_json(
             {
                 **SEIS["transforms"],

@@ -15,13 +15,15 @@ from __future__ import annotations
 import json
 import os
 import resource
+import sys
 from collections.abc import Callable, Mapping, Sequence
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-__all__ = ["central_window", "mem_for_section", "mem_for_window", "release_free_heap",
-           "resident_set_bytes", "section_mem_mb", "section_shape"]
+__all__ = ["NUMBA_KERNELS", "central_window", "compiled_here", "mem_for_section",
+           "mem_for_window", "numba_dispatchers", "release_free_heap", "resident_set_bytes",
+           "section_mem_mb", "section_shape"]
 
 
 def section_shape(image: str | os.PathLike[str] | None = None,
@@ -128,3 +130,37 @@ def release_free_heap() -> bool:
         return False
     trim(0)
     return True
+
+
+# The chapter's numba kernels that Python calls, by the name the reports give them: (module,
+# attribute).  peaks_fast._interp is compiled into peaks_fast._kernel (and loaded with it, so a
+# process that loads the pick from the cache never shows it): it is not listed.
+NUMBA_KERNELS = {"peaks_fast._kernel": ("ipsw9.seismic.peaks_fast", "_kernel"),
+                 "sparse._columns_abs": ("ipsw9.seismic.sparse", "_columns_abs"),
+                 "sparse._rows_compiled": ("ipsw9.seismic.sparse", "_rows_compiled")}
+
+
+def numba_dispatchers() -> dict[str, Any]:
+    """The numba dispatchers of :data:`NUMBA_KERNELS` whose modules this process has imported
+    (none without numba, whose fallbacks are plain functions).  Nothing is imported: a job
+    reports on what it ran, and one that picked without numba does not load it to say so."""
+    out = {}
+    for name, (module, attr) in NUMBA_KERNELS.items():
+        d = getattr(sys.modules.get(module), attr, None)
+        if hasattr(d, "stats"):
+            out[name] = d
+    return out
+
+
+def signature_text(sig: tuple) -> str:
+    """A numba type signature as numba prints its types: ``(array(float32, 3d, A), int64)``."""
+    return "(" + ", ".join(str(t) for t in sig) + ")"
+
+
+def compiled_here() -> list[str]:
+    """``"<kernel> <signature>"`` of every kernel this process compiled because numba's cache
+    did not hold it, sorted: empty in a tile job once ``kernels_seismic``
+    (:func:`ipsw9.seismic.kernels.compile_kernels`) has filled the cache.  A job's compile
+    costs ~10 CPU s and ~60 MB of peak RSS over loading (measured on F3's surrogates)."""
+    return sorted(f"{name} {signature_text(sig)}" for name, d in numba_dispatchers().items()
+                  for sig in d.stats.cache_misses)

@@ -7,13 +7,14 @@ import argparse
 import tempfile
 from pathlib import Path
 
-from ipsw9.cli import configure_logging
+from ipsw9.cli import configure_logging, params_arg
 from ipsw9.io import write_json
 from ipsw9.seismic.kernels import compile_kernels
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    params_arg(ap)
     ap.add_argument("--kernels", required=True, help="versions and signatures (JSON)")
     ap.add_argument("--timing", required=True, help="compiled/loaded, CPU s, peak RSS (JSON)")
     a = ap.parse_args(argv)
@@ -21,7 +22,7 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(a.kernels)
     out.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(dir=out.parent, prefix=".kernels_") as wd:
-        kernels, timing = compile_kernels(wd)
+        kernels, timing = compile_kernels(wd, n_ky=a.params["n_ky"], n_kx=a.params["n_kx"])
     write_json(kernels, out)
     write_json(timing, a.timing)
     for name, k in timing["kernels"].items():

@@ -5,48 +5,86 @@ from __future__ import annotations
 import pytest
 
 from ipsw9.seismic import peaks_fast
-from ipsw9.seismic.kernels import compile_kernels
 from ipsw9.seismic.resources import NUMBA_KERNELS
 
 pytestmark = pytest.mark.skipif(not peaks_fast.HAVE_NUMBA, reason="numba not installed")
 
 
-def test_compiles_the_signatures_the_jobs_call_and_leaves_nothing(tmp_path):
-    kernels, timing = compile_kernels(tmp_path)
-    assert list(tmp_path.iterdir()) == []  # its tiny section's files are gone
-    assert set(kernels["kernels"]) == set(NUMBA_KERNELS) == set(timing["kernels"])
-    pick = kernels["kernels"]["peaks_fast._kernel"]
-    # the data's peaks (a cube's row block: a strided view, no width plan), the surrogates'
-    # derived widths (int64 plans) and the planted spectra (C order, no plan)
-    plan = "array(int64, 1d, C), array(int64, 1d, C), array(int64, 1d, C)"
-    assert any("float32, 3d, A" in s and "none, none, none" in s for s in pick)
-    assert any("float32, 3d, A" in s and plan in s for s in pick)
-    assert any("float32, 3d, C" in s and "none, none, none" in s for s in pick)
-    assert kernels["kernels"]["sparse._columns_abs"] and kernels["kernels"]["sparse._rows_compiled"]
-
-
-def _compile_in_fresh_process(cache, workdir) -> tuple[dict, dict]:
+def _in_fresh_process(code: str, *args, cache=None) -> object:
+    """Run ``code`` (it prints one JSON line last) in a new interpreter, numba's cache at
+    ``cache`` (default: the package's own), and return what it printed.  A fresh process: the
+    dispatchers' signatures and counters are the process's, so nothing an earlier test
+    compiled in this one can make an assertion pass."""
     import json
     import os
     import subprocess
     import sys
 
-    code = ("import json, sys\n"
-            "from ipsw9.seismic.kernels import compile_kernels\n"
-            "print(json.dumps(compile_kernels(sys.argv[1])))\n")
-    proc = subprocess.run([sys.executable, "-c", code, str(workdir)], capture_output=True,
-                          text=True, timeout=300, env={**os.environ, "NUMBA_CACHE_DIR": str(cache)})
+    env = dict(os.environ)
+    if cache is not None:
+        env["NUMBA_CACHE_DIR"] = str(cache)
+    proc = subprocess.run([sys.executable, "-c", code, *map(str, args)], capture_output=True,
+                          text=True, timeout=300, env=env)
     assert proc.returncode == 0, proc.stderr[-2000:]
-    return tuple(json.loads(proc.stdout.splitlines()[-1]))
+    return json.loads(proc.stdout.splitlines()[-1])
+
+
+COMPILE = ("import json, sys\n"
+           "from ipsw9.seismic.kernels import compile_kernels\n"
+           "print(json.dumps(compile_kernels(sys.argv[1], n_ky=int(sys.argv[2]),"
+           " n_kx=int(sys.argv[3]))))\n")
+
+
+def _compile_in_fresh_process(workdir, *, cache=None, n_ky: int = 41,
+                              n_kx: int = 9) -> tuple[dict, dict]:
+    return tuple(_in_fresh_process(COMPILE, workdir, n_ky, n_kx, cache=cache))
+
+
+PLAN = "array(int64, 1d, C), array(int64, 1d, C), array(int64, 1d, C)"
+
+
+def test_compiles_the_signatures_the_jobs_call_and_leaves_nothing(tmp_path):
+    kernels, timing = _compile_in_fresh_process(tmp_path)
+    assert list(tmp_path.iterdir()) == []  # its tiny section's files are gone
+    assert set(kernels["kernels"]) == set(NUMBA_KERNELS) == set(timing["kernels"])
+    pick = kernels["kernels"]["peaks_fast._kernel"]
+    # the data's peaks (a cube's row block: a strided view, no width plan), the surrogates'
+    # derived widths (int64 plans) and the planted spectra (C order, no plan)
+    assert len(pick) == 3
+    assert any("float32, 3d, A" in s and "none, none, none" in s for s in pick)
+    assert any("float32, 3d, A" in s and PLAN in s for s in pick)
+    assert any("float32, 3d, C" in s and "none, none, none" in s for s in pick)
+    assert len(kernels["kernels"]["sparse._columns_abs"]) == 1
+    assert len(kernels["kernels"]["sparse._rows_compiled"]) == 1
+
+
+def test_every_compiled_kernel_of_the_chapter_is_reported():
+    """A numba kernel missing from NUMBA_KERNELS would compile unseen by compiled_here (and
+    by the tile jobs' test): every dispatcher at module level in ipsw9.seismic is listed, but
+    the two that are compiled into the pick (its callees, loaded with it)."""
+    import importlib
+    import pkgutil
+
+    import ipsw9.seismic
+
+    found = set()
+    for info in pkgutil.iter_modules(ipsw9.seismic.__path__):
+        mod = importlib.import_module(f"ipsw9.seismic.{info.name}")
+        for attr, value in vars(mod).items():
+            if hasattr(value, "stats") and hasattr(value, "py_func"):
+                found.add((mod.__name__, attr))
+    callees = {("ipsw9.seismic.peaks_fast", "_interp"), ("ipsw9.seismic.peaks_fast", "_derived")}
+    assert found - callees == set(NUMBA_KERNELS.values())
+    assert callees <= found
 
 
 @pytest.mark.slow
 def test_the_same_kernels_json_compiled_and_loaded(tmp_path):
     """On an empty cache every signature is compiled, on the next run every one is loaded and
     none compiled, and kernels.json is the same either way (no callee kernel that shows only
-    when compiled): a rerun of kernels_seismic changes no input of the jobs downstream."""
-    cold, cold_timing = _compile_in_fresh_process(tmp_path / "cache", tmp_path)
-    warm, warm_timing = _compile_in_fresh_process(tmp_path / "cache", tmp_path)
+    when compiled)."""
+    cold, cold_timing = _compile_in_fresh_process(tmp_path, cache=tmp_path / "cache")
+    warm, warm_timing = _compile_in_fresh_process(tmp_path, cache=tmp_path / "cache")
     assert cold == warm
     n = {k: len(v) for k, v in cold["kernels"].items()}
     assert {k: v["compiled"] for k, v in cold_timing["kernels"].items()} == n
@@ -56,33 +94,61 @@ def test_the_same_kernels_json_compiled_and_loaded(tmp_path):
     assert warm_timing["cpu_seconds"] < cold_timing["cpu_seconds"] / 3
 
 
+COLUMNS_PROBE = """\
+import json, sys
+import numpy as np
+from ipsw9.seismic.resources import compiled_here
+if sys.argv[1] == "call":
+    from ipsw9.seismic.sparse import _columns_abs
+    out = np.zeros((1, 3), np.float32)
+    _columns_abs(np.ones((1, 2), np.complex64), np.zeros(3, np.int64), np.ones(3, np.int64),
+                 np.full(3, 0.5, np.float32), out)
+    assert np.allclose(out, 1.0), out
+print(json.dumps([compiled_here(), "numba" in sys.modules]))
+"""
+
+
 def test_compiled_here_lists_what_the_cache_did_not_hold(tmp_path):
     """A fresh process on an empty cache compiles the band-limited voices' column kernel and
-    says so; the
-    next process on that cache loads it and lists nothing; one that never imported the
-    kernels' modules lists nothing and imports no numba."""
-    import json
-    import os
-    import subprocess
-    import sys
+    says so; the next process on that cache loads it and lists nothing; one that never
+    imported the kernels' modules lists nothing and imports no numba."""
+    columns = ("sparse._columns_abs (array(complex64, 2d, C), array(int64, 1d, C), "
+               "array(int64, 1d, C), array(float32, 1d, C), array(float32, 2d, C))")
+    assert _in_fresh_process(COLUMNS_PROBE, "call", cache=tmp_path) == [[columns], True]
+    assert _in_fresh_process(COLUMNS_PROBE, "call", cache=tmp_path) == [[], True]
+    assert _in_fresh_process(COLUMNS_PROBE, "none", cache=tmp_path) == [[], False]
 
-    probe = ("import json, sys, numpy as np\n"
-             "from ipsw9.seismic.resources import compiled_here\n"
-             "if sys.argv[1] == 'call':\n"
-             "    from ipsw9.seismic.sparse import _columns_abs\n"
-             "    out = np.zeros((1, 3), np.float32)\n"
-             "    _columns_abs(np.ones((1, 2), np.complex64), np.zeros(3, np.int64),\n"
-             "                 np.ones(3, np.int64), np.full(3, 0.5, np.float32), out)\n"
-             "    assert np.allclose(out, 1.0), out\n"
-             "print(json.dumps([compiled_here(), 'numba' in sys.modules]))\n")
 
-    def run(mode: str) -> list:
-        env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
-        proc = subprocess.run([sys.executable, "-c", probe, mode], capture_output=True,
-                              text=True, timeout=120, env=env)
-        assert proc.returncode == 0, proc.stderr[-2000:]
-        return json.loads(proc.stdout.splitlines()[-1])
+PICK_ONE_KX = """\
+import json, sys
+import numpy as np
+from ipsw9.seismic.peaks import peak_blocks
+from ipsw9.seismic.resources import compiled_here
+from ipsw9.seismic.stransform import open_cube, write_cube
+img = np.cos(np.arange(24.0)[:, None] * 0.8) * np.ones((1, 32))
+write_cube(img, sys.argv[1] + "/cube.npy", np.arange(-4, 5), [0], memory_mb=64)
+cube = open_cube(sys.argv[1] + "/cube.json")
+for derived in (False, True):
+    for _ in peak_blocks(cube, 2, method="subtraction", memory_mb=1.0, derived_widths=derived):
+        pass
+print(json.dumps(compiled_here()))
+"""
 
-    assert run("call") == [["sparse._columns_abs (array(complex64, 2d, C), array(int64, 1d, C), array(int64, 1d, C), array(float32, 1d, C), array(float32, 2d, C))"], True]
-    assert run("call") == [[], True]
-    assert run("none") == [[], False]
+
+@pytest.mark.slow
+def test_a_one_voice_axis_is_compiled_too(tmp_path):
+    """With one kx voice (``transform.n_kx: 1``) the pick's view of a block is Fortran-ordered,
+    a signature of its own: compiled with the run's voice counts, the jobs' pick of such a cube
+    compiles nothing; the default counts' signatures hold no such layout."""
+    default, _ = _compile_in_fresh_process(tmp_path)
+    assert not any("3d, F" in s for s in default["kernels"]["peaks_fast._kernel"])
+    cache = tmp_path / "cache"
+    one_kx, _ = _compile_in_fresh_process(tmp_path, cache=cache, n_kx=1)
+    assert sum("float32, 3d, F" in s for s in one_kx["kernels"]["peaks_fast._kernel"]) == 2
+    work = tmp_path / "work"
+    work.mkdir()
+    assert _in_fresh_process(PICK_ONE_KX, work, cache=cache) == []
+    fresh = tmp_path / "fresh"
+    fresh.mkdir()
+    # the same job on an empty cache compiles: the check above is sensitive
+    assert _in_fresh_process(PICK_ONE_KX, fresh, cache=tmp_path / "empty")

@@ -386,8 +386,10 @@ def test_tile_jobs_load_the_kernels_that_kernels_seismic_compiled(chapter_dir, t
     cold = tile_jobs(tmp_path / "empty_cache", tmp_path / "cold")
     assert all(compiled for compiled, _ in cold.values()), {k: v[0] for k, v in cold.items()}
     cache = tmp_path / "cache"
-    run("kernels.py", cache, ["--kernels", str(tmp_path / "kernels.json"),
-                                      "--timing", str(tmp_path / "kernels.timing.json")])
+    voices = {k: p["transform"][k] for k in ("n_ky", "n_kx")}
+    run("kernels.py", cache, ["--params", json.dumps(voices),
+                              "--kernels", str(tmp_path / "kernels.json"),
+                              "--timing", str(tmp_path / "kernels.timing.json")])
     listed = json.loads((tmp_path / "kernels.json").read_text())["kernels"]
     compiled = json.loads((tmp_path / "kernels.timing.json").read_text())["kernels"]
     assert {k: v["compiled"] for k, v in compiled.items()} == {k: len(v) for k, v in listed.items()}

@@ -127,7 +127,7 @@ rule gather_seismic:
 
 
 rule kernels_seismic:
-    """Compile the numba kernels once, so the tile jobs load them instead of each compiling."""
+    """Compile the numba kernels once, so the jobs that run them load them (none compiles)."""
     output:
         kernels=f"{SEIS_OUT}/kernels.json",
         timing=f"{SEIS_OUT}/kernels.timing.json",
@@ -136,13 +136,14 @@ rule kernels_seismic:
     benchmark:
         bench_path("seismic", "kernels_seismic")
     resources:
-        # measured 296 MB peak RSS compiling from an empty cache
+        # measured 277-296 MB peak RSS compiling from an empty cache
         mem_mb=500,
     params:
         run=step("seismic/kernels.py"),
         files=files(),
+        cfg=as_json({k: SEIS["transform"][k] for k in ("n_ky", "n_kx")}),
     shell:
-        "{params.run} {params.files} > {log} 2>&1"
+        "{params.run} {params.files} --params {params.cfg:q} > {log} 2>&1"
 
 
 rule peaks_tile_seismic:
@@ -332,6 +333,7 @@ rule sparse_seismic:
         sides=each_tile(rules.sparse_tile_seismic.output.side, SEIS_TILES),
         timings=each_tile(rules.sparse_tile_seismic.output.timing, SEIS_TILES),
         full_timings=each_tile(rules.transform_tile_seismic.output.timing, SEIS_TILES),
+        kernels=rules.kernels_seismic.output.kernels,
     output:
         stats=f"{SEIS_OUT}/sparse.json",
         timing=f"{SEIS_OUT}/sparse.timing.json",
@@ -345,7 +347,7 @@ rule sparse_seismic:
         mem_mb=mem_for_section(500, 260),
     params:
         run=step("seismic/sparse.py"),
-        files=files(skip=("amps",)),
+        files=files(skip=("amps", "kernels")),
         cfg=as_json(SEIS["sparse"]),
         memory_mb=SEIS_MB,
     shell:

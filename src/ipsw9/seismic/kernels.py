@@ -7,12 +7,16 @@ otherwise compile the kernels itself, at once with its neighbours: measured on t
 section (2-core machine), loading the surrogates' kernels cost 10.1 CPU s and 266 MB peak RSS
 compiled against 1.3 s and 209 MB loaded from the cache, and the two surrogate tiles reached
 292 MB, over ``seismic.transform.memory_mb`` (256).  :func:`compile_kernels` runs the jobs' own
-functions (the peaks tile, the surrogates' pick of band-limited voices in memory and in a
-file and of a cube, the band-limited tile, the planted spectra's pick) on a tiny section, so it compiles every
-signature they call; the tile jobs then load them
+functions (the peaks tile, the surrogates' pick of band-limited voices and of a cube, the
+band-limited tile, the planted spectra's pick) on a tiny section with the run's voice counts,
+so it compiles every signature they call; the tile jobs then load them
 (:func:`~ipsw9.seismic.resources.compiled_here` is empty in their timing files,
-``tests/seismic/test_kernels.py``).  A cache emptied later, or a numba upgrade, costs only the
-compile again, in the jobs: their timing files say so.
+``tests/seismic/test_scripts.py``).
+
+numba discards a kernel's cached code when its source file changes, by content or only by
+modification time (a ``git checkout``, a ``touch``), and when numba is upgraded; the rule's
+rerun digest sees content only.  After such a change the jobs compile what they call again,
+correctly but at the old cost, and their timing files (``numba_compiled``) say so.
 
 Without numba the jobs take the numpy paths and there is nothing to compile.
 """
@@ -37,24 +41,29 @@ def _tiny_section(ny: int = 24, nx: int = 32) -> np.ndarray:
             + 0.3 * np.sin(2 * np.pi * (0.2 * y - 0.1 * x)))
 
 
-def compile_kernels(workdir: str | os.PathLike[str], *, gamma: float = 1.0,
-                    n_sd: float = 5.0) -> tuple[dict[str, Any], dict[str, Any]]:
+def compile_kernels(workdir: str | os.PathLike[str], *, n_ky: int = 9, n_kx: int = 5,
+                    gamma: float = 1.0, n_sd: float = 5.0
+                    ) -> tuple[dict[str, Any], dict[str, Any]]:
     """Compile (or load) every kernel signature the chapter's jobs call, through their own
     functions on a 24 x 32 section, in ``workdir`` (its files removed afterwards).
 
     The kernels are typed by the arrays' dtypes, ranks and layouts, not by their sizes or by
-    ``gamma``, so the tiny section's calls are the whole section's.
+    ``gamma``, so the tiny section's calls are the whole section's, with one exception: a
+    grid of one ky or one kx voice makes the pick's view of a block of spectra Fortran-ordered
+    (``seismic.transform.n_ky`` or ``n_kx`` 1).  So the voices here are 1 where the run's
+    ``n_ky`` / ``n_kx`` are 1, else 9 and 5.
 
     Returns
     -------
     kernels : the numba and llvmlite versions and each kernel's signatures (sorted): the same
-        on every run with the same code and numba, so a rerun leaves the jobs downstream alone.
+        whether they were compiled or loaded.
     timing : per kernel how many signatures were compiled (not in the cache) and loaded, its
         cache folder, and the process's CPU seconds, wall seconds and peak RSS (MB).
     """
-    # Imported here are only modules the tile jobs import too (layers.py is not: its
-    # surrogates' pick is peak_blocks over BandLimitedVoices or a cube, called directly), so
-    # that editing the layer test does not rerun this rule and, after it, every tile job.
+    # Snakemake reruns every job downstream of a job it runs, so a rerun of this rule reruns
+    # every tile job: it imports no module the surrogate and band-limited tiles do not import
+    # (layers.py is not imported: the surrogates' pick is peak_blocks over BandLimitedVoices or
+    # a cube, called directly); the peak tiles do not import sparse.py.
     from ipsw9.seismic import peaks_fast
     from ipsw9.seismic.peaks import peak_blocks, write_peak_tile
     from ipsw9.seismic.resources import numba_dispatchers, signature_text
@@ -68,7 +77,8 @@ def compile_kernels(workdir: str | os.PathLike[str], *, gamma: float = 1.0,
         wd = Path(workdir)
         wd.mkdir(parents=True, exist_ok=True)
         img = _tiny_section()
-        ky, kx = np.arange(-4, 5), np.arange(0, 5)
+        ky = np.arange(-4, 5) if n_ky > 1 else np.array([2])
+        kx = np.arange(0, 5) if n_kx > 1 else np.array([1])
         tile, index = wd / "tile_0.npy", wd / "cube.json"
         made = [tile, tile.with_suffix(".json"), index, wd / "peaks.npy", wd / "sparse.npy"]
         try:
@@ -80,7 +90,8 @@ def compile_kernels(workdir: str | os.PathLike[str], *, gamma: float = 1.0,
                             memory_mb=1.0)
             # layers_null_seismic (ipsw9.seismic.layers.surrogate_attributes): the first peak
             # and the second's height with derived widths, of band-limited voices held in
-            # memory and in a file, and of a cube ("full" surrogate voices)
+            # memory and in a file (the same types, different code paths) and of a cube
+            # ("full" surrogate voices)
             for voices in (BandLimitedVoices(img, ky, kx, gamma, n_sd=n_sd),
                            BandLimitedVoices(img, ky, kx, gamma, n_sd=n_sd, workdir=wd), cube):
                 for _ in peak_blocks(voices, 2, method="subtraction", memory_mb=1.0,

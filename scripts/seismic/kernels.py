@@ -4,7 +4,6 @@ them from numba's cache): their signatures, and what was compiled or loaded, in 
 from __future__ import annotations
 
 import argparse
-import tempfile
 from pathlib import Path
 
 from ipsw9.cli import configure_logging, params_arg
@@ -19,11 +18,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--timing", required=True, help="compiled/loaded, CPU s, peak RSS (JSON)")
     a = ap.parse_args(argv)
     log = configure_logging()
-    out = Path(a.kernels)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(dir=out.parent, prefix=".kernels_") as wd:
-        kernels, timing = compile_kernels(wd, n_ky=a.params["n_ky"], n_kx=a.params["n_kx"])
-    write_json(kernels, out)
+    kernels, timing = compile_kernels(Path(a.kernels).parent, n_ky=a.params["n_ky"],
+                                      n_kx=a.params["n_kx"])
+    write_json(kernels, a.kernels)
     write_json(timing, a.timing)
     for name, k in timing["kernels"].items():
         log.info("%s: %d compiled, %d loaded", name, k["compiled"], k["loaded"])

@@ -4,6 +4,10 @@ cube on disk, the peaks picked from it and a two-class pseudosection."""
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,6 +15,27 @@ import pytest
 from ipsw9.io import write_table
 from ipsw9.seismic.peaks import PEAKS_SCHEMA, PEAKSET_FIELDS, PeakSet, peak_blocks, peaks_from_cube
 from ipsw9.seismic.stransform import open_cube, voice_grid, write_cube
+
+
+@pytest.fixture(scope="session")
+def fresh_python():
+    """``fresh_python(*argv, numba_cache=None) -> stdout``: ``python *argv`` in a new
+    interpreter, as a job runs (the package from ``src/``), numba's cache at ``numba_cache``
+    when given (else the package's own).  Its dispatchers' signatures and counters are its
+    own, so nothing this process compiled can make an assertion on them pass.  A failure
+    fails the test with its stderr."""
+    src = Path(__file__).resolve().parents[2] / "src"
+
+    def run(*argv, numba_cache=None) -> str:
+        env = {**os.environ, "PYTHONPATH": str(src)}
+        if numba_cache is not None:
+            env["NUMBA_CACHE_DIR"] = str(numba_cache)
+        proc = subprocess.run([sys.executable, *map(str, argv)], capture_output=True,
+                              text=True, timeout=300, env=env)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        return proc.stdout
+
+    return run
 
 
 @pytest.fixture(scope="session")

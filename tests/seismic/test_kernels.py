@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
 from ipsw9.seismic import peaks_fast
@@ -10,41 +12,27 @@ from ipsw9.seismic.resources import NUMBA_KERNELS
 pytestmark = pytest.mark.skipif(not peaks_fast.HAVE_NUMBA, reason="numba not installed")
 
 
-def _in_fresh_process(code: str, *args, cache=None) -> object:
-    """Run ``code`` (it prints one JSON line last) in a new interpreter, numba's cache at
-    ``cache`` (default: the package's own), and return what it printed.  A fresh process: the
-    dispatchers' signatures and counters are the process's, so nothing an earlier test
-    compiled in this one can make an assertion pass."""
-    import json
-    import os
-    import subprocess
-    import sys
-
-    env = dict(os.environ)
-    if cache is not None:
-        env["NUMBA_CACHE_DIR"] = str(cache)
-    proc = subprocess.run([sys.executable, "-c", code, *map(str, args)], capture_output=True,
-                          text=True, timeout=300, env=env)
-    assert proc.returncode == 0, proc.stderr[-2000:]
-    return json.loads(proc.stdout.splitlines()[-1])
-
-
 COMPILE = ("import json, sys\n"
            "from ipsw9.seismic.kernels import compile_kernels\n"
            "print(json.dumps(compile_kernels(sys.argv[1], n_ky=int(sys.argv[2]),"
            " n_kx=int(sys.argv[3]))))\n")
 
 
-def _compile_in_fresh_process(workdir, *, cache=None, n_ky: int = 41,
+def _last_json(stdout: str):
+    return json.loads(stdout.splitlines()[-1])
+
+
+def _compile_in_fresh_process(fresh_python, workdir, *, cache=None, n_ky: int = 41,
                               n_kx: int = 9) -> tuple[dict, dict]:
-    return tuple(_in_fresh_process(COMPILE, workdir, n_ky, n_kx, cache=cache))
+    return tuple(_last_json(fresh_python("-c", COMPILE, workdir, n_ky, n_kx,
+                                         numba_cache=cache)))
 
 
 PLAN = "array(int64, 1d, C), array(int64, 1d, C), array(int64, 1d, C)"
 
 
-def test_compiles_the_signatures_the_jobs_call_and_leaves_nothing(tmp_path):
-    kernels, timing = _compile_in_fresh_process(tmp_path)
+def test_compiles_the_signatures_the_jobs_call_and_leaves_nothing(fresh_python, tmp_path):
+    kernels, timing = _compile_in_fresh_process(fresh_python, tmp_path)
     assert list(tmp_path.iterdir()) == []  # its tiny section's files are gone
     assert set(kernels["kernels"]) == set(NUMBA_KERNELS) == set(timing["kernels"])
     pick = kernels["kernels"]["peaks_fast._kernel"]
@@ -79,12 +67,12 @@ def test_every_compiled_kernel_of_the_chapter_is_reported():
 
 
 @pytest.mark.slow
-def test_the_same_kernels_json_compiled_and_loaded(tmp_path):
+def test_the_same_kernels_json_compiled_and_loaded(fresh_python, tmp_path):
     """On an empty cache every signature is compiled, on the next run every one is loaded and
     none compiled, and kernels.json is the same either way (no callee kernel that shows only
     when compiled)."""
-    cold, cold_timing = _compile_in_fresh_process(tmp_path, cache=tmp_path / "cache")
-    warm, warm_timing = _compile_in_fresh_process(tmp_path, cache=tmp_path / "cache")
+    cold, cold_timing = _compile_in_fresh_process(fresh_python, tmp_path, cache=tmp_path / "cache")
+    warm, warm_timing = _compile_in_fresh_process(fresh_python, tmp_path, cache=tmp_path / "cache")
     assert cold == warm
     n = {k: len(v) for k, v in cold["kernels"].items()}
     assert {k: v["compiled"] for k, v in cold_timing["kernels"].items()} == n
@@ -108,15 +96,18 @@ print(json.dumps([compiled_here(), "numba" in sys.modules]))
 """
 
 
-def test_compiled_here_lists_what_the_cache_did_not_hold(tmp_path):
+def test_compiled_here_lists_what_the_cache_did_not_hold(fresh_python, tmp_path):
     """A fresh process on an empty cache compiles the band-limited voices' column kernel and
     says so; the next process on that cache loads it and lists nothing; one that never
     imported the kernels' modules lists nothing and imports no numba."""
     columns = ("sparse._columns_abs (array(complex64, 2d, C), array(int64, 1d, C), "
                "array(int64, 1d, C), array(float32, 1d, C), array(float32, 2d, C))")
-    assert _in_fresh_process(COLUMNS_PROBE, "call", cache=tmp_path) == [[columns], True]
-    assert _in_fresh_process(COLUMNS_PROBE, "call", cache=tmp_path) == [[], True]
-    assert _in_fresh_process(COLUMNS_PROBE, "none", cache=tmp_path) == [[], False]
+    def probe(mode: str) -> list:
+        return _last_json(fresh_python("-c", COLUMNS_PROBE, mode, numba_cache=tmp_path))
+
+    assert probe("call") == [[columns], True]
+    assert probe("call") == [[], True]
+    assert probe("none") == [[], False]
 
 
 PICK_ONE_KX = """\
@@ -136,19 +127,19 @@ print(json.dumps(compiled_here()))
 
 
 @pytest.mark.slow
-def test_a_one_voice_axis_is_compiled_too(tmp_path):
+def test_a_one_voice_axis_is_compiled_too(fresh_python, tmp_path):
     """With one kx voice (``transform.n_kx: 1``) the pick's view of a block is Fortran-ordered,
     a signature of its own: compiled with the run's voice counts, the jobs' pick of such a cube
     compiles nothing; the default counts' signatures hold no such layout."""
-    default, _ = _compile_in_fresh_process(tmp_path)
+    default, _ = _compile_in_fresh_process(fresh_python, tmp_path)
     assert not any("3d, F" in s for s in default["kernels"]["peaks_fast._kernel"])
     cache = tmp_path / "cache"
-    one_kx, _ = _compile_in_fresh_process(tmp_path, cache=cache, n_kx=1)
+    one_kx, _ = _compile_in_fresh_process(fresh_python, tmp_path, cache=cache, n_kx=1)
     assert sum("float32, 3d, F" in s for s in one_kx["kernels"]["peaks_fast._kernel"]) == 2
     work = tmp_path / "work"
     work.mkdir()
-    assert _in_fresh_process(PICK_ONE_KX, work, cache=cache) == []
+    assert _last_json(fresh_python("-c", PICK_ONE_KX, work, numba_cache=cache)) == []
     fresh = tmp_path / "fresh"
     fresh.mkdir()
     # the same job on an empty cache compiles: the check above is sensitive
-    assert _in_fresh_process(PICK_ONE_KX, fresh, cache=tmp_path / "empty")
+    assert _last_json(fresh_python("-c", PICK_ONE_KX, fresh, numba_cache=tmp_path / "empty"))

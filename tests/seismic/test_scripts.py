@@ -355,24 +355,17 @@ def test_tile_jobs_load_no_table_library_and_write_the_same_bytes(chapter_dir, t
 
 
 @pytest.mark.slow
-def test_tile_jobs_load_the_kernels_that_kernels_seismic_compiled(chapter_dir, tmp_path):
+def test_tile_jobs_load_the_kernels_that_kernels_seismic_compiled(chapter_dir, tmp_path,
+                                                                  fresh_python):
     """On an empty numba cache each tile job compiles kernels itself (~10 CPU s and ~60 MB
     of RSS over loading, measured on F3), so the check is sensitive; after kernels_seismic's
     script has filled the cache they compile nothing, every signature they compiled is in its
     kernels.json, and they write the same bytes."""
-    import os
-    import subprocess
-    import sys
-
     d, p = chapter_dir, _params()
     jobs = ("peaks_tile", "layers_null", "sparse_tile")
 
     def run(script: str, cache: Path, argv: list[str]) -> None:
-        env = {**os.environ, "NUMBA_CACHE_DIR": str(cache),
-               "PYTHONPATH": str(ROOT / "src")}
-        proc = subprocess.run([sys.executable, str(ROOT / "scripts" / "seismic" / script),
-                               *argv], capture_output=True, text=True, timeout=300, env=env)
-        assert proc.returncode == 0, proc.stderr[-2000:]
+        fresh_python(ROOT / "scripts" / "seismic" / script, *argv, numba_cache=cache)
 
     def tile_jobs(cache: Path, out: Path) -> dict[str, tuple[list[str], dict]]:
         done = {}

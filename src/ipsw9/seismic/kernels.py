@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import os
 import resource
+import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -45,7 +46,7 @@ def compile_kernels(workdir: str | os.PathLike[str], *, n_ky: int = 9, n_kx: int
                     gamma: float = 1.0, n_sd: float = 5.0
                     ) -> tuple[dict[str, Any], dict[str, Any]]:
     """Compile (or load) every kernel signature the chapter's jobs call, through their own
-    functions on a 24 x 32 section, in ``workdir`` (its files removed afterwards).
+    functions on a 24 x 32 section, in a temporary folder under ``workdir`` (removed after).
 
     The kernels are typed by the arrays' dtypes, ranks and layouts, not by their sizes or by
     ``gamma``, so the tiny section's calls are the whole section's, with one exception: a
@@ -74,20 +75,19 @@ def compile_kernels(workdir: str | os.PathLike[str], *, n_ky: int = 9, n_kx: int
     kernels: dict[str, Any] = {"numba": None, "llvmlite": None, "kernels": {}}
     timing: dict[str, Any] = {"kernels": {}}
     if peaks_fast.HAVE_NUMBA:
-        wd = Path(workdir)
-        wd.mkdir(parents=True, exist_ok=True)
         img = _tiny_section()
         ky = np.arange(-4, 5) if n_ky > 1 else np.array([2])
         kx = np.arange(0, 5) if n_kx > 1 else np.array([1])
-        tile, index = wd / "tile_0.npy", wd / "cube.json"
-        made = [tile, tile.with_suffix(".json"), index, wd / "peaks.npy", wd / "sparse.npy"]
-        try:
+        Path(workdir).mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryDirectory(dir=workdir, prefix=".kernels_") as d:
+            wd = Path(d)
+            tile, index = wd / "tile_0.npy", wd / "cube.json"
             write_cube(img, tile, ky, kx, gamma=gamma, memory_mb=64.0)
             write_tile_index([tile.with_suffix(".json")], index)
             cube = open_cube(index)
             # peaks_tile_seismic: Gaussian subtraction of row blocks read from the cube
-            write_peak_tile(cube, made[3], 4, rows=(0, img.shape[0]), method="subtraction",
-                            memory_mb=1.0)
+            write_peak_tile(cube, wd / "peaks.npy", 4, rows=(0, img.shape[0]),
+                            method="subtraction", memory_mb=1.0)
             # layers_null_seismic (ipsw9.seismic.layers.surrogate_attributes): the first peak
             # and the second's height with derived widths, of band-limited voices held in
             # memory and in a file (the same types, different code paths) and of a cube
@@ -98,17 +98,14 @@ def compile_kernels(workdir: str | os.PathLike[str], *, n_ky: int = 9, n_kx: int
                                      second_amplitude_only=True, derived_widths=True):
                     pass
             # sparse_tile_seismic: band-limited voices beside the transform's tile
-            write_sparse_tile(img, made[4], ky, kx, np.load(tile, mmap_mode="r"), gamma,
-                              n_sd=n_sd)
+            write_sparse_tile(img, wd / "sparse.npy", ky, kx, np.load(tile, mmap_mode="r"),
+                              gamma, n_sd=n_sd)
             # transform_comparison_seismic: planted spectra (C order)
             amp = np.load(tile)
             spectra = np.ascontiguousarray(np.moveaxis(amp.reshape(len(ky), len(kx), -1), 2, 0))
             peaks_fast.gaussian_subtraction_fast(spectra, ky / img.shape[0], kx / img.shape[1],
                                                  4, gamma=gamma)
             del cube, voices, amp
-        finally:
-            for f in made:
-                f.unlink(missing_ok=True)
         import llvmlite
         import numba
 

@@ -57,3 +57,76 @@ def test_the_layout_is_solved_once_and_the_png_is_matplotlibs_own(tmp_path, monk
     assert len(calls) == solves_alone > 0  # the SVG twin solves no layout of its own
     assert (tmp_path / "fig.png").read_bytes() == alone.read_bytes()
     assert "<svg" in (tmp_path / "fig.svg").read_text()
+
+
+def _tight_with_outside_legend():
+    fig, ax = plt.subplots(layout="tight")
+    ax.plot(np.arange(5), label="a series with a long name")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    return fig
+
+
+def _overhanging_suptitle():
+    fig, ax = plt.subplots(1, 2, figsize=(4, 2.5))
+    ax[0].imshow(np.outer(np.arange(40.0), np.arange(60.0)), aspect="auto")
+    ax[1].plot(np.arange(5), ".")
+    fig.suptitle("a suptitle much wider than the figure it sits on, hanging over both edges")
+    return fig
+
+
+def _constrained_suptitle_and_image():
+    fig, ax = plt.subplots(2, 1, figsize=(4, 4), constrained_layout=True)
+    im = ax[0].imshow(np.sin(np.arange(600.0)).reshape(20, 30), aspect="auto")
+    fig.colorbar(im, ax=ax[0])
+    ax[1].bar(np.arange(3), [1, 10, 100])
+    ax[1].set_yscale("log")
+    ax[1].set_xticks(np.arange(3), ["one", "two", "three"], rotation=30, ha="right")
+    fig.suptitle("constrained, with a suptitle")
+    return fig
+
+
+def _other_dpi():
+    fig, ax = plt.subplots(dpi=72)
+    ax.plot(np.arange(3))
+    ax.set_title("drawn at 72 dpi, saved at savefig.dpi")
+    return fig
+
+
+FIGURES = [_draw, _constrained_with_colorbar, _tight_with_outside_legend,
+           _overhanging_suptitle, _constrained_suptitle_and_image, _other_dpi]
+
+
+def test_the_png_is_matplotlibs_own_tight_save_byte_for_byte(tmp_path):
+    from PIL import Image
+
+    for make in FIGURES:
+        own = tmp_path / f"{make.__name__}_own.png"
+        fig = make()
+        fig.savefig(own, format="png", bbox_inches="tight", metadata={"Software": None})
+        plt.close(fig)
+        ours = save_figure(make(), tmp_path / f"{make.__name__}.png")
+        assert ours.read_bytes() == own.read_bytes(), make.__name__
+        # The twin covers the same box: its size in points is the PNG's in pixels at 72/dpi.
+        svg = ours.with_suffix(".svg").read_text()
+        w_pt, h_pt = (float(svg.split(f'{k}="', 1)[1].split("pt", 1)[0])
+                      for k in ("width", "height"))
+        w_px, h_px = Image.open(ours).size
+        dpi = plt.rcParams["savefig.dpi"]
+        if make is not _other_dpi:  # (matplotlib's own path: the SVG measures itself)
+            assert abs(w_pt - w_px * 72 / dpi) < 1 and abs(h_pt - h_px * 72 / dpi) < 1, make
+
+
+def test_each_file_is_drawn_once(tmp_path, monkeypatch):
+    import matplotlib.figure
+
+    draws = []
+    draw = matplotlib.figure.Figure.draw
+    monkeypatch.setattr(matplotlib.figure.Figure, "draw",
+                        lambda self, renderer: draws.append(1) or draw(self, renderer))
+    fig = _constrained_suptitle_and_image()
+    fig.savefig(tmp_path / "own.png", format="png", bbox_inches="tight")
+    plt.close(fig)
+    assert len(draws) == 2  # matplotlib's tight save: a measuring draw, then the PNG's
+    draws.clear()
+    save_figure(_constrained_suptitle_and_image(), tmp_path / "fig.png")
+    assert len(draws) == 2  # the PNG's and the SVG's, nothing drawn to measure

@@ -9,6 +9,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+from matplotlib.transforms import Bbox
 
 from ipsw9.io import atomic_path
 
@@ -31,16 +32,44 @@ def save_figure(fig: matplotlib.figure.Figure, path: str | os.PathLike[str]) -> 
     (the report offers both: PNG to look at, SVG to zoom and reuse).  Metadata that would
     change between reruns is stripped, so reruns give identical bytes.
 
-    The layout (constrained or tight) is solved once, for the first file: the twin is drawn
-    with the axes where the PNG has them instead of solving it again at the SVG's 72 dpi (a
-    fifth of the seismic figures' saving time on F3, tests/test_plotting.py)."""
+    The layout (constrained or tight) and the tight box are solved once, without a draw
+    (:func:`_solved_tight_bbox`), and each file is drawn once with them:
+    ``savefig(bbox_inches="tight")`` draws the whole figure to measure it (images resampled,
+    markers placed) before drawing it for real, and again for the twin; the seismic figures'
+    saving took about half as long without those draws (F3, benchmarks/seismic_chapter.py).
+    The PNG is byte for byte matplotlib's own ``savefig(bbox_inches="tight")``
+    (tests/test_plotting.py); the SVG is cropped to the PNG's box in inches (measured by itself
+    with 72-dpi text, its box was up to 2% narrower).
+    """
     p = Path(path)
     fmt = p.suffix.lstrip(".") or "png"
     targets = [(p, fmt)] + ([(p.with_suffix(".svg"), "svg")] if fmt == "png" else [])
+    bbox = _solved_tight_bbox(fig) if fmt == "png" else "tight"
     for target, kind in targets:
         with atomic_path(target) as tmp:
-            fig.savefig(tmp, format=kind, bbox_inches="tight", metadata=_NO_METADATA.get(kind))
-        # Keep the solved layout (a placeholder engine keeps the colorbars' compatibility).
-        fig.set_layout_engine("none")
+            fig.savefig(tmp, format=kind, bbox_inches=bbox, metadata=_NO_METADATA.get(kind))
+        if isinstance(bbox, str):
+            # Keep the solved layout (a placeholder engine keeps the colorbars' compatibility).
+            fig.set_layout_engine("none")
     plt.close(fig)
     return p
+
+
+def _solved_tight_bbox(fig: matplotlib.figure.Figure) -> Bbox | str:
+    """The figure's layout solved and its padded tight box (inches) measured as
+    ``savefig(bbox_inches="tight")`` measures them for a PNG, but without its draw; the layout
+    engine is then removed, so a save draws the figure once and solves nothing.  ``"tight"``
+    (matplotlib's own path) where the canvas has no Agg renderer, the figure's dpi is not the
+    PNG's (``savefig.dpi``: text is measured at the dpi it is drawn at) or rcParams would put a
+    layout engine back."""
+    get_renderer = getattr(fig.canvas, "get_renderer", None)
+    rc = plt.rcParams
+    if get_renderer is None or rc["savefig.dpi"] not in ("figure", fig.dpi) or (
+            rc["figure.autolayout"] or rc["figure.constrained_layout.use"]):
+        return "tight"
+    renderer = get_renderer()  # Agg at the figure's dpi, the PNG's
+    engine = fig.get_layout_engine()
+    if engine is not None and fig.axes:
+        engine.execute(fig)  # what Figure.draw does first
+    fig.set_layout_engine(None)  # the solved axes positions stay
+    return fig.get_tightbbox(renderer).padded(plt.rcParams["savefig.pad_inches"])

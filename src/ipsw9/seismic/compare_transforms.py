@@ -21,6 +21,10 @@ Scores (one row per transform, :data:`TRANSFORM_SCHEMA`):
 * the chapter's issue 3: how far each local spectrum agrees with the full S-transform's on the
   section (median per-pixel correlation and relative L2 difference, share of pixels whose
   dominant peak lies within half a peak width of the S-transform's).
+
+The compiled picker (numba) is imported where a cube is picked: the figure and claim jobs import
+this module for its labels and schemas only, and loading numba cost each of them ~0.2 CPU s and
+~40 MB.
 """
 
 from __future__ import annotations
@@ -45,7 +49,6 @@ from ipsw9.seismic.layers import (
 )
 from ipsw9.seismic.peak_methods import score_peaks, wilson_interval
 from ipsw9.seismic.peaks import PeakSet
-from ipsw9.seismic.peaks_fast import gaussian_subtraction_fast
 from ipsw9.seismic.resources import central_window
 from ipsw9.seismic.transforms import TRANSFORMS, local_amplitude_cube, representation_values
 
@@ -151,6 +154,8 @@ def planted_images(n: int, size: int, *, seed: int = 0, noise: float = 0.05,
 def pick(cube: np.ndarray, ky_cps: np.ndarray, kx_cps: np.ndarray, n_peaks: int,
          gamma: float = 1.0) -> PeakSet:
     """The chapter's Gaussian subtraction at every pixel of a cube ``(nky, nkx, Ny, Nx)``."""
+    from ipsw9.seismic.peaks_fast import gaussian_subtraction_fast  # (module docstring: why)
+
     nky, nkx = cube.shape[:2]
     spec = np.moveaxis(cube.reshape(nky, nkx, -1), 2, 0)
     return gaussian_subtraction_fast(spec, ky_cps, kx_cps, n_peaks, gamma=gamma)
@@ -218,6 +223,8 @@ def compare_transforms(section: np.ndarray, truth: np.ndarray, ky: np.ndarray, k
     transforms' settings (:func:`~ipsw9.seismic.transforms.local_amplitude_cube`).  Returns the
     :data:`TRANSFORM_SCHEMA` table.
     """
+    from ipsw9.seismic.peaks_fast import gaussian_subtraction_fast
+
     lay = {k: layers[k] for k in ("half_window", "lateral", "alpha", "tolerance", "correction")}
     ny, nx = section.shape
     ky_cps, kx_cps = np.asarray(ky) / ny, np.asarray(kx) / nx

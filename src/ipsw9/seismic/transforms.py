@@ -35,7 +35,6 @@ import numpy as np
 import scipy.fft as sfft
 
 from ipsw9.seismic.dost import dost2d_voices
-from ipsw9.seismic.sparse import sparse_stransform2d
 from ipsw9.seismic.stransform import stransform2d
 
 __all__ = [
@@ -148,6 +147,8 @@ def local_amplitude_cube(name: str, image: np.ndarray, ky: Sequence[int], kx: Se
     if name == "stransform":
         return np.abs(stransform2d(image, ky, kx, gamma, precision="single"))
     if name == "band_limited":
+        from ipsw9.seismic.sparse import sparse_stransform2d  # (numba: where it is run only)
+
         return sparse_stransform2d(image, ky, kx, gamma, n_sd=p["n_sd"])
     if name == "dost":
         return dost2d_voices(image, ky, kx)

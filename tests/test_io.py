@@ -13,6 +13,7 @@ from ipsw9.io import (
     TableSchema,
     atomic_path,
     pread_exact,
+    read_columns,
     read_mapped,
     read_table,
     save_npy,
@@ -232,6 +233,124 @@ def test_validate_columns_refuses_what_numpy_cannot_hold():
                          TableSchema(columns=(Column("n", "int", nullable=True),)))
     with pytest.raises(ValueError, match="one length"):
         validate_columns({"y": np.arange(3), "x": np.arange(4)}, NUMERIC)
+
+
+CASES = ["good", "negative_y", "float_y_fraction", "float_y_integral", "nan_in_int",
+         "inf_value", "nan_value", "check_value", "allowed_level", "nullable_check",
+         "sorted_duplicate", "shuffled_duplicate", "missing_column", "undeclared_column",
+         "booleans", "extra_optional"]
+
+
+def _case_columns(case):
+    return {
+        "good": lambda c: c,
+        "negative_y": lambda c: _set(c, "y", 5, -1),
+        "float_y_fraction": lambda c: _set(c, "y", 3, 0.5, float),
+        "float_y_integral": lambda c: {**c, "y": c["y"].astype(float)},
+        "nan_in_int": lambda c: _set(c, "x", 6, np.nan, float),
+        "inf_value": lambda c: _set(c, "value", 4, np.inf),
+        "nan_value": lambda c: _set(c, "value", 9, np.nan),
+        "check_value": lambda c: _set(c, "value", 10, 1.5),
+        "allowed_level": lambda c: _set(c, "level", 8, 7),
+        "nullable_check": lambda c: _set(c, "weight", 2, -3.0),
+        "sorted_duplicate": lambda c: _set(c, "x", 9, 0),
+        "shuffled_duplicate": _shuffled_duplicate,
+        "missing_column": lambda c: {k: v for k, v in c.items() if k != "level"},
+        "undeclared_column": lambda c: {**c, "extra": np.zeros(12)},
+        "booleans": lambda c: {**c, "value": np.ones(12, dtype=bool)},
+        "extra_optional": lambda c: {**c, "note": np.arange(12)},
+    }[case](numeric_columns())
+
+
+def _same_as_read_table(path, schema, **kw):
+    """read_columns gives read_table's columns (values and dtypes) or its error message."""
+    try:
+        expected = read_table(path, schema, **kw)
+    except ValueError as err:
+        with pytest.raises(ValueError) as got:
+            read_columns(path, schema, **kw)
+        assert str(got.value) == str(err)
+        return None
+    got = read_columns(path, schema, **kw)
+    assert list(got) == list(expected.columns)
+    for name, values in got.items():
+        want = expected[name].to_numpy()  # (object arrays for text and nullable integers)
+        np.testing.assert_array_equal(values, want)
+        assert values.dtype == want.dtype, name
+        assert values.flags.writeable, name
+    return got
+
+
+@pytest.mark.parametrize("row_group_size", [None, 5])
+@pytest.mark.parametrize("case", CASES)
+def test_read_columns_agrees_with_read_table(tmp_path, case, row_group_size):
+    """Every validate_columns case written to Parquet (missing floats stored as nulls, several
+    row groups: several chunks) reads as through pandas, or fails with its message."""
+    cols = _case_columns(case)
+    path = tmp_path / "t.parquet"
+    pd.DataFrame(cols).to_parquet(path, index=False, row_group_size=row_group_size)
+    _same_as_read_table(path, NUMERIC, columns=list(cols))
+    _same_as_read_table(path, NUMERIC)  # every column of the file
+
+
+def test_read_columns_falls_back_to_pandas_where_numpy_cannot_hold_the_table(tmp_path):
+    path = tmp_path / "t.parquet"
+    df = pd.DataFrame({"taxon": ["a", "b"], "group": ["biped", "quadruped"],
+                       "length_m": [1.0, 2.0], "count": [1, 2]})
+    df.to_parquet(path)  # text columns
+    assert _same_as_read_table(path, SCHEMA)["taxon"].tolist() == ["a", "b"]
+    nullable = TableSchema(columns=(Column("n", "int", nullable=True),))
+    pd.DataFrame({"n": pd.array([1, None, 3], dtype="Int64")}).to_parquet(path)
+    _same_as_read_table(path, nullable)  # an integer column with a missing value
+    stored_index = pd.DataFrame({"y": [0, 1], "x": [3, 4], "level": [1, 2], "value": [0.0, 0.5],
+                                 "weight": [1.0, 2.0]}, index=[10, 20])
+    stored_index.to_parquet(path)  # the index is stored as a column, not read as one
+    assert list(_same_as_read_table(path, NUMERIC)) == ["y", "x", "level", "value", "weight"]
+
+
+def test_read_columns_names_a_bad_file_as_read_table_does(tmp_path):
+    bad = tmp_path / "t.parquet"
+    for content in (b"", b"y,x\n1,2\n", b"PAR1" + b"\0" * 20):
+        bad.write_bytes(content)
+        with pytest.raises(ValueError) as err:
+            read_table(bad, NUMERIC)
+        with pytest.raises(ValueError) as got:
+            read_columns(bad, NUMERIC)
+        assert str(got.value) == str(err.value)
+
+
+def test_numpy_column_is_pyarrows_conversion():
+    import pyarrow as pa
+
+    from ipsw9.io import _numpy_column
+
+    for values, typ in [([1.5, None, 3.0, None, 5.0, 6.0, 7.0, 8.0, 9.0], pa.float64()),
+                        ([1.0, 2.0, None], pa.float32()), ([1, -2, 3, 4], pa.int32()),
+                        ([1, 2, 3], pa.uint16()), ([True, False, True, True] * 3, pa.bool_())]:
+        whole = pa.chunked_array([pa.array(values, typ), pa.array(values[:2], typ)])
+        for col in (whole, whole.slice(1, len(values) - 1), whole.slice(3)):  # offsets
+            expected = np.concatenate([c.to_numpy(zero_copy_only=False) for c in col.chunks])
+            got = _numpy_column(col)
+            np.testing.assert_array_equal(got, expected)
+            assert got.dtype == expected.dtype
+    assert _numpy_column(pa.chunked_array([], pa.int64())).dtype == np.int64
+
+
+def test_read_columns_imports_no_pandas(tmp_path):
+    import subprocess
+    import sys
+
+    pd.DataFrame(numeric_columns()).to_parquet(tmp_path / "t.parquet", index=False)
+    code = ("import sys\n"
+            "from ipsw9.io import Column, TableSchema, read_columns\n"
+            f"cols = read_columns({str(tmp_path / 't.parquet')!r}, TableSchema(columns=(\n"
+            "    Column('y', 'int'), Column('weight', 'float', nullable=True)),\n"
+            "    allow_extra=True), columns=['y', 'weight'])\n"
+            "print(int(cols['y'].sum()), int((cols['weight'] != cols['weight']).sum()),\n"
+            "      'pandas' in sys.modules)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == ["12", "3", "False"]
 
 
 def test_first_duplicate_is_pandas_duplicated():

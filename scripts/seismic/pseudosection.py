@@ -6,9 +6,9 @@ import argparse
 import time
 
 from ipsw9.cli import configure_logging, params_arg
-from ipsw9.io import read_json, read_table, save_npy, write_json
+from ipsw9.io import read_json, save_npy, write_json
 from ipsw9.seismic.classify import pseudosection
-from ipsw9.seismic.peaks import PEAKS_SCHEMA, peakset_from_frame
+from ipsw9.seismic.peaks import peakset_from_table
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -23,7 +23,7 @@ def main(argv: list[str] | None = None) -> int:
     log = configure_logging()
     p = a.params
     shape = tuple(read_json(a.meta)["shape"])
-    ps = peakset_from_frame(read_table(a.peaks, PEAKS_SCHEMA), shape)
+    ps = peakset_from_table(a.peaks, shape)
     t0 = time.perf_counter()
     res = pseudosection(ps, shape, p["n_classes"], seed=p["seed"])
     dt = time.perf_counter() - t0

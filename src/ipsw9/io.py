@@ -52,6 +52,7 @@ __all__ = [
     "digest_key",
     "expected_digest",
     "pread_exact",
+    "read_columns",
     "read_csv_checked",
     "read_mapped",
     "read_parquet_checked",
@@ -602,13 +603,9 @@ def read_csv_checked(path: str | os.PathLike[str], *, encoding: str = "utf-8",
         raise InputError(f"{p}: not readable as CSV: {_first_line(e)}") from None
 
 
-def read_parquet_checked(path: str | os.PathLike[str],
-                         columns: Sequence[str] | None = None) -> pd.DataFrame:
-    """``pandas.read_parquet`` of a user's file, with one-line :class:`InputError` s naming it
-    (empty, another format, truncated or corrupt, a column name twice)."""
-    import pandas as pd
-
-    p = Path(path)
+def _check_parquet_file(p: Path) -> None:
+    """One-line :class:`InputError` s for a file that cannot be Parquet: empty, another
+    format, no footer; and its recorded digest, where ``data/sources.yaml`` has one."""
     with open(p, "rb") as fh:
         head = fh.read(8)
         fh.seek(0, os.SEEK_END)
@@ -626,14 +623,118 @@ def read_parquet_checked(path: str | os.PathLike[str],
         raise InputError(f"{p}: truncated Parquet file (no footer)")
     if expected_digest(p) is not None:
         check_input_digest(p)
+
+
+def _duplicate_name_error(p: Path, names: Sequence[Any]) -> InputError | None:
+    seen: set[str] = set()
+    for name in map(str, names):
+        if name in seen:
+            return InputError(f"{p}: header: column name '{name[:60]}' appears more than once")
+        seen.add(name)
+    return None
+
+
+def read_parquet_checked(path: str | os.PathLike[str],
+                         columns: Sequence[str] | None = None) -> pd.DataFrame:
+    """``pandas.read_parquet`` of a user's file, with one-line :class:`InputError` s naming it
+    (empty, another format, truncated or corrupt, a column name twice)."""
+    import pandas as pd
+
+    p = Path(path)
+    _check_parquet_file(p)
     try:
         df = pd.read_parquet(p, columns=list(columns) if columns else None)
     except Exception as e:  # pyarrow raises many types (ArrowInvalid, OSError, ...)
         raise InputError(f"{p}: corrupt Parquet file: {_first_line(e)}") from None
-    dup = df.columns[df.columns.duplicated()]
-    if len(dup):
-        raise InputError(f"{p}: header: column name '{str(dup[0])[:60]}' appears more than once")
+    err = _duplicate_name_error(p, df.columns)
+    if err is not None:
+        raise err
     return df
+
+
+def read_columns(path: str | os.PathLike[str], schema: TableSchema, *,
+                 columns: Sequence[str] | None = None) -> dict[str, np.ndarray]:
+    """``columns`` (default: all, as pandas reads them: a stored index is not a column) of a
+    Parquet table as validated numpy columns (:func:`validate_columns`), without pandas.
+
+    What :func:`read_table` gives for those columns, the same values, dtypes and error
+    messages (tests/test_io.py), without a DataFrame: the seismic chapter's jobs read
+    ``peaks.parquet`` (1.8 million rows on F3) this way, ~0.5-0.8 CPU s less each than through
+    pandas (its import, the frame's copies, ``duplicated``).  Read by ``pyarrow.parquet.
+    ParquetFile`` and turned into numpy from the Arrow buffers (:func:`_numpy_column`):
+    pyarrow's ``read_table`` and ``to_numpy`` import pandas.  Where a column is not numeric or
+    an integer column has missing values (which numpy cannot hold), the table is read and
+    checked by :func:`read_table`, for its messages, and its columns are what pandas'
+    ``to_numpy`` gives (object arrays for text and for integers with missing values).
+    """
+    import pyarrow.parquet as pq
+
+    p = Path(path)
+    if not p.exists():
+        raise FileNotFoundError(f"{p}: no such file")
+    if p.suffix.lower() not in (".parquet", ".pq"):
+        raise InputError(f"{p}: read_columns reads Parquet tables; use read_table")
+    _check_parquet_file(p)
+    try:
+        with pq.ParquetFile(p) as pf:
+            if columns is None:
+                index = (pf.schema_arrow.pandas_metadata or {}).get("index_columns", [])
+                columns = [n for n in pf.schema_arrow.names if n not in index]
+            table = pf.read(columns=list(columns))
+    except Exception as e:  # as read_parquet_checked
+        raise InputError(f"{p}: corrupt Parquet file: {_first_line(e)}") from None
+    err = _duplicate_name_error(p, table.column_names)
+    if err is not None:
+        raise err
+    if all(_numpy_holds(c.type, c.null_count) for c in table.columns):
+        cols = {name: _numpy_column(table.column(i)) for i, name in enumerate(table.column_names)}
+        del table
+        try:
+            return validate_columns(cols, schema, source=str(p))
+        except TypeError:  # (what validate_columns leaves to validate_table)
+            pass
+    df = read_table(p, schema, columns=columns)
+    return {name: df[name].to_numpy(copy=True) for name in df.columns}
+
+
+def _numpy_column(column: Any) -> np.ndarray:
+    """A numeric Arrow column (chunked; floats, integers, booleans: :func:`_numpy_holds`) as
+    the numpy array pandas reads it as (missing floats NaN), from its buffers."""
+    import pyarrow as pa
+
+    typ = column.type
+    if pa.types.is_boolean(typ):
+        dtype = np.dtype(bool)
+    else:
+        kind = "f" if pa.types.is_floating(typ) else "i" if pa.types.is_signed_integer(typ) else "u"
+        dtype = np.dtype(f"<{kind}{typ.bit_width // 8}")
+    parts = [np.empty(0, dtype)]
+    for chunk in column.chunks:
+        n, at = len(chunk), chunk.offset
+        if n == 0:
+            continue
+        validity, data = chunk.buffers()[:2]
+        if dtype.kind == "b":  # bit-packed, least significant bit first
+            bits = np.unpackbits(np.frombuffer(data, np.uint8), bitorder="little")
+            parts.append(bits[at:at + n].astype(bool))
+            continue
+        values = np.frombuffer(data, dtype, count=n, offset=at * dtype.itemsize)
+        if chunk.null_count:  # floats only (_numpy_holds): NaN where the validity bit is 0
+            valid = np.unpackbits(np.frombuffer(validity, np.uint8), bitorder="little")
+            values = np.where(valid[at:at + n].astype(bool), values, np.nan).astype(dtype)
+        parts.append(values)
+    return np.concatenate(parts)  # (a copy: writable, as pandas' columns are)
+
+
+def _numpy_holds(arrow_type: Any, null_count: int) -> bool:
+    """Whether an Arrow column converts to a numeric numpy array as pandas reads it: floats
+    (missing values NaN), and integers and booleans without missing values."""
+    import pyarrow as pa
+
+    if pa.types.is_floating(arrow_type):
+        return True
+    return (pa.types.is_integer(arrow_type) or pa.types.is_boolean(arrow_type)) and (
+        null_count == 0)
 
 
 @contextlib.contextmanager

@@ -162,3 +162,28 @@ def test_peaks_table_gather_does_not_import_pandas(tmp_path):
             "if m in sys.modules))\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_peakset_and_first_peaks_from_the_table_equal_the_frames(tmp_path):
+    """peakset_from_table and first_peaks_from_table (numpy columns, placed without a sort)
+    give what the pandas path gives on a table in any row order; a missing row is refused."""
+    from ipsw9.io import read_table, write_table
+    from ipsw9.seismic.peaks import first_peaks_from_table, peakset_from_table
+
+    ny, nx = 3, 4
+    spec, _, _ = planted_spectra(ny * nx, KY, KX, seed=2)
+    ps = gaussian_subtraction(spec, KY, KX, 3)
+    yy, xx = np.divmod(np.arange(ny * nx), nx)
+    frame = ps.to_frame(yy, xx).sample(frac=1.0, random_state=1)  # any row order
+    write_table(frame, tmp_path / "p.parquet", PEAKS_SCHEMA)
+    want = peakset_from_frame(read_table(tmp_path / "p.parquet", PEAKS_SCHEMA), (ny, nx))
+    got = peakset_from_table(tmp_path / "p.parquet", (ny, nx))
+    for f in PEAKSET_FIELDS:
+        np.testing.assert_array_equal(getattr(got, f), getattr(want, f))
+    first = first_peaks_from_table(tmp_path / "p.parquet", (ny, nx))
+    np.testing.assert_array_equal(first, np.stack([want.ky[:, 0], want.kx[:, 0]]).reshape(2, ny, nx))
+    write_table(frame.iloc[1:], tmp_path / "q.parquet", PEAKS_SCHEMA)
+    with pytest.raises(ValueError, match="rows; expected 12 pixels x 3 peaks"):
+        peakset_from_table(tmp_path / "q.parquet", (ny, nx))
+    with pytest.raises(ValueError, match="pixels"):
+        first_peaks_from_table(tmp_path / "q.parquet", (ny + 1, nx))

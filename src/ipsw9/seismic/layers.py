@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy import ndimage
 
-from ipsw9.io import TableSchema, read_table
+from ipsw9.io import TableSchema, read_columns
 from ipsw9.seismic.peaks import (
     PEAKS_SCHEMA,
     PeakSet,
@@ -235,25 +235,26 @@ def peak_attributes_from_table(path, shape: tuple[int, int]) -> np.ndarray:
     ``dip_deg`` are those of :class:`~ipsw9.seismic.peaks.PeakSet`), and only ranks 0 and 1 are
     kept; pixels are placed by ``y Nx + x`` (no sort).  Same result as
     ``attribute_maps(peakset_from_frame(read_table(path, PEAKS_SCHEMA), shape), shape)``.
+    Read into numpy columns (:func:`ipsw9.io.read_columns`: the same checks, no DataFrame).
     """
     ny, nx = shape
     schema = TableSchema(columns=tuple(c for c in PEAKS_SCHEMA.columns
                                        if c.name in _ATTRIBUTE_COLUMNS),
                          allow_extra=False, unique=("y", "x", "rank"))
-    df = read_table(path, schema, columns=_ATTRIBUTE_COLUMNS)
+    cols = read_columns(path, schema, columns=_ATTRIBUTE_COLUMNS)
     out = np.full((4, ny * nx), np.nan)
     amp = np.full((2, ny * nx), np.nan)
     for rank in (0, 1):
-        d = df[df["rank"] == rank]
-        y, x = d["y"].to_numpy(), d["x"].to_numpy()
-        if len(d) != ny * nx or y.max(initial=0) >= ny or x.max(initial=0) >= nx:
-            raise ValueError(f"{path}: rank {rank} holds {len(d)} pixels; expected {ny} x {nx}")
+        keep = cols["rank"] == rank
+        y, x = cols["y"][keep], cols["x"][keep]
+        if y.size != ny * nx or y.max(initial=0) >= ny or x.max(initial=0) >= nx:
+            raise ValueError(f"{path}: rank {rank} holds {y.size} pixels; expected {ny} x {nx}")
         idx = y * nx + x  # unique (validated), in range, as many as pixels: every pixel once
-        amp[rank, idx] = d["amplitude"].to_numpy()
+        amp[rank, idx] = cols["amplitude"][keep]
         if rank == 0:
-            out[0, idx] = d["wavenumber"].to_numpy()
-            out[1, idx] = d["dip_deg"].to_numpy()
-    del df
+            out[0, idx] = cols["wavenumber"][keep]
+            out[1, idx] = cols["dip_deg"][keep]
+    del cols
     a1 = np.maximum(amp[0], np.finfo(float).tiny)
     out[2] = np.log(a1)
     out[3] = amp[1] / a1

@@ -44,6 +44,7 @@ __all__ = [
     "peak_blocks",
     "peaks_from_cube",
     "peakset_from_frame",
+    "peakset_from_table",
     "pick_gaus1",
     "row_tiles",
     "subtraction_example",
@@ -450,25 +451,47 @@ def subtraction_example(cube, n_peaks: int, *, gamma: float,
 def first_peaks_from_table(path, shape: tuple[int, int]) -> np.ndarray:
     """Rank-0 ``ky, kx`` (cycles/sample) of every pixel of a ``peaks.parquet``, ``(2, Ny, Nx)``.
 
-    Only those columns and rows are read (filtered while reading: a quarter of the table), and
-    validated against their ``PEAKS_SCHEMA`` declarations; pixels are placed by ``y Nx + x``.
+    Only those columns are read, into numpy columns validated against their ``PEAKS_SCHEMA``
+    declarations (:func:`ipsw9.io.read_columns`: no DataFrame; an error names the row of the
+    file), then rank 0 is kept; pixels are placed by ``y Nx + x``.
     """
-    import pandas as pd
-
-    from ipsw9.io import validate_table
+    from ipsw9.io import read_columns
 
     ny, nx = shape
-    cols = ("y", "x", "rank", "ky", "kx")
-    first = validate_table(
-        pd.read_parquet(path, columns=list(cols), filters=[("rank", "==", 0)]),
-        TableSchema(columns=tuple(c for c in PEAKS_SCHEMA.columns if c.name in cols),
-                    allow_extra=False, unique=("y", "x", "rank")), source=str(path))
-    if len(first) != ny * nx:
-        raise ValueError(f"{path}: rank 0 holds {len(first)} pixels; expected {ny} x {nx}")
-    idx = first["y"].to_numpy() * nx + first["x"].to_numpy()
+    names = ("y", "x", "rank", "ky", "kx")
+    cols = read_columns(
+        path, TableSchema(columns=tuple(c for c in PEAKS_SCHEMA.columns if c.name in names),
+                          allow_extra=False, unique=("y", "x", "rank")), columns=names)
+    keep = cols["rank"] == 0
+    y, x = cols["y"][keep], cols["x"][keep]
+    if y.size != ny * nx or y.max(initial=0) >= ny or x.max(initial=0) >= nx:
+        raise ValueError(f"{path}: rank 0 holds {y.size} pixels; expected {ny} x {nx}")
+    idx = y * nx + x  # unique (validated), in range, as many as pixels: every pixel once
     out = np.empty((2, ny * nx))
-    out[0, idx], out[1, idx] = first["ky"].to_numpy(), first["kx"].to_numpy()
+    out[0, idx], out[1, idx] = cols["ky"][keep], cols["kx"][keep]
     return out.reshape(2, ny, nx)
+
+
+def peakset_from_table(path, shape: tuple[int, int]) -> PeakSet:
+    """The :class:`PeakSet` of a ``peaks.parquet`` (pixels in row-major order): what
+    ``peakset_from_frame(read_table(path, PEAKS_SCHEMA), shape)`` gives, read into validated
+    numpy columns (:func:`ipsw9.io.read_columns`) and placed by ``(y Nx + x, rank)``, with no
+    DataFrame and no sort."""
+    from ipsw9.io import read_columns
+
+    ny, nx = shape
+    cols = read_columns(path, PEAKS_SCHEMA)
+    y, x, rank = cols["y"], cols["x"], cols["rank"]
+    n = int(rank.max(initial=-1)) + 1
+    if y.size != ny * nx * n or y.max(initial=0) >= ny or x.max(initial=0) >= nx:
+        raise ValueError(f"peaks table has {y.size} rows; expected {ny * nx} pixels x {n} peaks")
+    at = (y * nx + x) * n + rank  # unique (validated), in range, as many as slots: each once
+    get = {}
+    for c in ("ky", "kx", "amplitude", "sigma", "energy_fraction"):
+        v = np.empty(ny * nx * n)
+        v[at] = cols[c]
+        get[c] = v.reshape(ny * nx, n)
+    return PeakSet(get["ky"], get["kx"], get["amplitude"], get["sigma"], get["energy_fraction"])
 
 
 #: Pixels per row group of ``peaks.parquet`` (~100 MB of table in pandas).

@@ -18,6 +18,35 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
+Eighth round of 2026-12-24 (what changed: the jobs around the surrogates, their imports, reads
+and figure saving; every array output the same, the PNGs byte for byte, the SVG twins cropped
+to their PNG's box):
+
+* where the other rules' time went (pyinstrument, F3): each job that reads ``peaks.parquet``
+  (the layer gather, the pseudosection, the figures, the band-limited gather) spent ~1 CPU s on
+  it, mostly pandas (its import, the frame's copies, ``duplicated``); the figure, claim and
+  summary jobs loaded numba (~0.2 s) without running a kernel; the figures job spent half its
+  saving on matplotlib's measuring draws (``bbox_inches="tight"`` draws a figure once to
+  measure it, for the PNG and again for the SVG twin).
+* ``peaks.parquet`` is read into validated numpy columns by ``ipsw9.io.read_columns``
+  (pyarrow's ``ParquetFile``, the columns' buffers, ``validate_columns``: read_table's values,
+  dtypes and messages, tests/test_io.py; pandas is not loaded), the same arrays on F3;
+  ``save_figure`` solves the layout and the tight box once without a draw and draws each file
+  once (the PNGs byte for byte matplotlib's own tight save); compare_transforms and transforms
+  import the picker and the band-limited voices where they run them.  Each job alone, old and
+  new code alternating, two or three runs each (a slower hour than r20's): the layer gather
+  6.8-7.1 -> 5.4-5.8 CPU s (838 -> 702 MB), the pseudosection 5.4-5.6 -> 4.3-4.6 (856 -> 651
+  MB), the band-limited gather 4.6-5.5 -> 4.0 (437 -> 368 MB), the figures 11.2-15.4 ->
+  9.0-10.2 (659 -> 449 MB).
+* F3, the whole chapter (r21, this round's code, the warm kernel cache of r20's; the transform
+  6.8 CPU s against 6.3): the rules other than the surrogates 51.4 CPU s = 7.6x (r20: 55.5 s =
+  8.9x); peaks 1.40x (1.52x); 19 surrogates 63.1 s = 9.3x (the same code as r20's 55.2 s:
+  their jobs share the two cores with the denoising tiles, and their CPU seconds have moved by
+  this much between runs before); the chapter without the experiments 114.5 s = 17.0x (17.7x;
+  goal 12x: not met).  Every tile job within memory_mb 256, every job within its mem_mb.  12x
+  leaves 1.56 CPU s a surrogate against the 3.32 s their jobs spent (2.1 times over; one
+  surrogate measured apart took 2.52 s, its pick 53%).
+
 Seventh round of 2026-12-24 (what changed: the numba kernels are compiled once, by
 ``kernels_seismic``, before the jobs that run them; the report says where they were compiled,
 :func:`kernel_compiles`):

@@ -13,7 +13,14 @@ ESTIMATORS = ("sklearn", "scipy.optimize")
 # imported by that function).
 LIGHT_JOBS = {
     "equity/claims.py": ESTIMATORS,
-    "seismic/summary.py": ("sklearn",),
+    "seismic/summary.py": ("sklearn", "numba"),
+    # The seismic jobs that run no compiled kernel: numba (~0.2 CPU s, ~40 MB) is loaded by
+    # the functions that pick peaks or interpolate band-limited voices.
+    "seismic/figures.py": ("numba",),
+    "seismic/claims.py": ("numba",),
+    "seismic/explorer.py": ("numba",),
+    "seismic/experiment_figures.py": ("numba",),
+    "seismic/layers.py": ("numba",),
     "seismic/denoise_tile.py": ("sklearn", "scipy.stats", "pandas"),
     "seismic/denoise_section.py": ("sklearn", "scipy.stats", "pandas"),
     "reservoir/prepare.py": ("sklearn", "scipy.signal"),

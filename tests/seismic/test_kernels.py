@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import pytest
 
@@ -109,27 +108,6 @@ def test_compiled_here_lists_what_the_cache_did_not_hold(fresh_python, tmp_path)
     assert probe("call") == [[columns], True]
     assert probe("call") == [[], True]
     assert probe("none") == [[], False]
-
-
-IMPORT_SCRIPTS = """\
-import importlib.util, json, sys
-for path in sys.argv[1:]:
-    spec = importlib.util.spec_from_file_location(path, path)
-    spec.loader.exec_module(importlib.util.module_from_spec(spec))
-print(json.dumps(sorted(m for m in ("numba", "llvmlite") if m in sys.modules)))
-"""
-
-
-def test_jobs_that_pick_nothing_load_no_numba(fresh_python):
-    """The figure, claim and summary jobs import the chapter's modules for labels, schemas and
-    numpy helpers; numba (~0.2 CPU s, ~40 MB a job) is loaded only where a kernel runs."""
-    scripts = Path(__file__).resolve().parents[2] / "scripts" / "seismic"
-    names = ("figures", "claims", "summary", "experiment_figures", "explorer")
-    assert _last_json(fresh_python("-c", IMPORT_SCRIPTS,
-                                   *(scripts / f"{n}.py" for n in names))) == []
-    # ... and the check sees numba where a job's modules do import it:
-    assert _last_json(fresh_python("-c", IMPORT_SCRIPTS, scripts / "sparse_tile.py")) == [
-        "llvmlite", "numba"]
 
 
 PICK_ONE_KX = """\

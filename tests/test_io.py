@@ -308,9 +308,38 @@ def test_read_columns_falls_back_to_pandas_where_numpy_cannot_hold_the_table(tmp
     assert list(_same_as_read_table(path, NUMERIC)) == ["y", "x", "level", "value", "weight"]
 
 
+def test_read_columns_asked_for_odd_columns_answers_as_read_table(tmp_path):
+    """Columns the file lacks, asked twice, none (all), a stored index's name, a name twice in
+    the file: read_table's answer, value for value or message for message."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    open_schema = TableSchema(columns=(Column("y", "int"),), allow_extra=True)
+    path = tmp_path / "t.parquet"
+    pd.DataFrame(numeric_columns()).to_parquet(path, index=False)
+    for cols in (["y", "zz"], ["y", "y"], [], ["zz"]):
+        _same_as_read_table(path, open_schema, columns=cols)
+    indexed = tmp_path / "i.parquet"
+    pd.DataFrame({"v": [1.0, 2.0]}, index=pd.Index([3, 4], name="y")).to_parquet(indexed)
+    _same_as_read_table(indexed, open_schema, columns=["y"])
+    _same_as_read_table(indexed, TableSchema(columns=(Column("v", "float"),)))
+    twice = tmp_path / "d.parquet"
+    pq.write_table(pa.table([pa.array([1, 2]), pa.array([3, 4])], names=["y", "y"]), twice)
+    _same_as_read_table(twice, open_schema)
+
+
+def test_read_columns_keeps_large_integers_exact(tmp_path):
+    # validate_table passes integers through float64 (2**53 + 1 -> 2**53); numpy columns are
+    # checked as they are.
+    path = tmp_path / "t.parquet"
+    pd.DataFrame({"y": np.array([2**53 + 1, 0], dtype=np.int64)}).to_parquet(path, index=False)
+    got = read_columns(path, TableSchema(columns=(Column("y", "int"),)))
+    assert got["y"].tolist() == [2**53 + 1, 0]
+
+
 def test_read_columns_names_a_bad_file_as_read_table_does(tmp_path):
     bad = tmp_path / "t.parquet"
-    for content in (b"", b"y,x\n1,2\n", b"PAR1" + b"\0" * 20):
+    for content in (b"", b"y,x\n1,2\n", b"PAR1" + b"\0" * 20, b"PAR1" + b"\1" * 20 + b"PAR1"):
         bad.write_bytes(content)
         with pytest.raises(ValueError) as err:
             read_table(bad, NUMERIC)

@@ -92,8 +92,71 @@ def _other_dpi():
     return fig
 
 
+def _polar_sector():
+    fig = plt.figure()
+    ax = fig.add_subplot(projection="polar")
+    ax.plot(np.linspace(0, np.pi / 2, 20), np.linspace(0, 1, 20))
+    ax.set_thetamax(90)  # the sector takes its size when drawn
+    return fig
+
+
+def _expanded_legends():
+    fig, ax = plt.subplots(figsize=(4, 3))
+    ax.plot([0, 1], label="a")
+    ax.plot([1, 0], label="b")
+    ax.legend(mode="expand", bbox_to_anchor=(-0.3, 1.02, 1.6, 0.1), loc="lower left", ncols=2)
+    fig.legend(mode="expand", bbox_to_anchor=(0, 1.2, 1, 0.1), loc="lower left", ncols=2)
+    return fig
+
+
+def _secondary_axis_of_a_rescaled_one():
+    fig, ax = plt.subplots()
+    ax.plot([1, 10, 100], [1, 2, 3])
+    ax.secondary_xaxis("top", functions=(lambda x: x * 1000, lambda x: x / 1000))
+    ax.set_xscale("log")
+    return fig
+
+
+def _subfigures_compressed_and_outside_legend():
+    fig = plt.figure(layout="constrained")
+    left, right = fig.subfigures(1, 2)
+    left.subplots().plot([0, 1], label="a long long label")
+    axs = right.subplots(2, 1)
+    im = axs[0].imshow(np.arange(100.0).reshape(10, 10))
+    right.colorbar(im, ax=axs, extend="both", label="cb")
+    left.suptitle("left")
+    right.supxlabel("right x")
+    fig.legend(loc="outside right upper")
+    return fig
+
+
+def _artists_beside_the_axes():
+    from matplotlib.offsetbox import AnchoredText
+    from mpl_toolkits.axes_grid1 import make_axes_locatable
+
+    fig, ax = plt.subplots(layout="compressed")
+    im = ax.imshow(np.arange(100.0).reshape(10, 10))
+    fig.colorbar(im, cax=make_axes_locatable(ax).append_axes("right", size="5%", pad=0.05))
+    ax.add_artist(AnchoredText("anchored", loc="upper left", bbox_to_anchor=(1.2, 1.0),
+                               bbox_transform=ax.transAxes))
+    ax.table(cellText=[["a", "b" * 40]], loc="bottom")
+    fig.add_artist(plt.Text(1.1, 0.5, "text outside", transform=fig.transFigure))
+    fig.supylabel("a supylabel")
+    return fig
+
+
+def _three_d_and_empty():
+    fig = plt.figure()
+    fig.add_subplot(1, 2, 1, projection="3d").plot([0, 1], [0, 1], [0, 1])
+    fig.text(0.7, 0.5, "no axes here")
+    return fig
+
+
 FIGURES = [_draw, _constrained_with_colorbar, _tight_with_outside_legend,
-           _overhanging_suptitle, _constrained_suptitle_and_image, _other_dpi]
+           _overhanging_suptitle, _constrained_suptitle_and_image, _other_dpi, _polar_sector,
+           _expanded_legends, _secondary_axis_of_a_rescaled_one,
+           _subfigures_compressed_and_outside_legend, _artists_beside_the_axes,
+           _three_d_and_empty, plt.figure]
 
 
 def test_the_png_is_matplotlibs_own_tight_save_byte_for_byte(tmp_path):
@@ -130,3 +193,6 @@ def test_each_file_is_drawn_once(tmp_path, monkeypatch):
     draws.clear()
     save_figure(_constrained_suptitle_and_image(), tmp_path / "fig.png")
     assert len(draws) == 2  # the PNG's and the SVG's, nothing drawn to measure
+    draws.clear()
+    save_figure(_expanded_legends(), tmp_path / "legends.png")
+    assert len(draws) == 3  # the legends took their width when drawn: the PNG drawn again

@@ -654,18 +654,21 @@ def read_parquet_checked(path: str | os.PathLike[str],
 
 def read_columns(path: str | os.PathLike[str], schema: TableSchema, *,
                  columns: Sequence[str] | None = None) -> dict[str, np.ndarray]:
-    """``columns`` (default: all, as pandas reads them: a stored index is not a column) of a
-    Parquet table as validated numpy columns (:func:`validate_columns`), without pandas.
+    """``columns`` (default or empty: all, as pandas reads them: a stored index is not a
+    column) of a Parquet table as validated numpy columns (:func:`validate_columns`), without
+    pandas.
 
     What :func:`read_table` gives for those columns, the same values, dtypes and error
-    messages (tests/test_io.py), without a DataFrame: the seismic chapter's jobs read
-    ``peaks.parquet`` (1.8 million rows on F3) this way, ~0.5-0.8 CPU s less each than through
+    messages (tests/test_io.py; integers beyond 2**53, which ``validate_table`` passes through
+    float64, come back exact), without a DataFrame: the seismic chapter's jobs read
+    ``peaks.parquet`` (1.8 million rows on F3) this way, 0.5-1 CPU s less each than through
     pandas (its import, the frame's copies, ``duplicated``).  Read by ``pyarrow.parquet.
     ParquetFile`` and turned into numpy from the Arrow buffers (:func:`_numpy_column`):
-    pyarrow's ``read_table`` and ``to_numpy`` import pandas.  Where a column is not numeric or
-    an integer column has missing values (which numpy cannot hold), the table is read and
-    checked by :func:`read_table`, for its messages, and its columns are what pandas'
-    ``to_numpy`` gives (object arrays for text and for integers with missing values).
+    pyarrow's ``read_table`` and ``to_numpy`` import pandas.  Everything else goes through
+    :func:`read_table`, for its messages: a file pyarrow cannot open, a column name twice in
+    the file or in ``columns``, a column asked for that the file lacks, a column that is not
+    numeric or an integer column with missing values (which numpy cannot hold; the columns are
+    then what pandas' ``to_numpy`` gives: object arrays for text and such integers).
     """
     import pyarrow.parquet as pq
 
@@ -675,25 +678,26 @@ def read_columns(path: str | os.PathLike[str], schema: TableSchema, *,
     if p.suffix.lower() not in (".parquet", ".pq"):
         raise InputError(f"{p}: read_columns reads Parquet tables; use read_table")
     _check_parquet_file(p)
+    asked = list(columns) if columns else None
+    table = None
     try:
         with pq.ParquetFile(p) as pf:
-            if columns is None:
-                index = (pf.schema_arrow.pandas_metadata or {}).get("index_columns", [])
-                columns = [n for n in pf.schema_arrow.names if n not in index]
-            table = pf.read(columns=list(columns))
-    except Exception as e:  # as read_parquet_checked
-        raise InputError(f"{p}: corrupt Parquet file: {_first_line(e)}") from None
-    err = _duplicate_name_error(p, table.column_names)
-    if err is not None:
-        raise err
-    if all(_numpy_holds(c.type, c.null_count) for c in table.columns):
+            index = [c for c in (pf.schema_arrow.pandas_metadata or {}).get("index_columns", [])
+                     if isinstance(c, str)]  # (a range index is stored as metadata only)
+            names = [n for n in pf.schema_arrow.names if n not in index]
+            if len(set(names)) == len(names) and (asked is None or (
+                    len(set(asked)) == len(asked) and set(asked) <= set(names))):
+                table = pf.read(columns=asked or names)
+    except Exception:  # pyarrow raises many types: read_table names the problem
+        table = None
+    if table is not None and all(_numpy_holds(c.type, c.null_count) for c in table.columns):
         cols = {name: _numpy_column(table.column(i)) for i, name in enumerate(table.column_names)}
         del table
         try:
             return validate_columns(cols, schema, source=str(p))
         except TypeError:  # (what validate_columns leaves to validate_table)
             pass
-    df = read_table(p, schema, columns=columns)
+    df = read_table(p, schema, columns=asked)
     return {name: df[name].to_numpy(copy=True) for name in df.columns}
 
 

@@ -6,6 +6,7 @@ import os
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
@@ -38,8 +39,10 @@ def save_figure(fig: matplotlib.figure.Figure, path: str | os.PathLike[str]) -> 
     markers placed) before drawing it for real, and again for the twin; the seismic figures'
     saving took about half as long without those draws (F3, benchmarks/seismic_chapter.py).
     The PNG is byte for byte matplotlib's own ``savefig(bbox_inches="tight")``
-    (tests/test_plotting.py); the SVG is cropped to the PNG's box in inches (measured by itself
-    with 72-dpi text, its box was up to 2% narrower).
+    (tests/test_plotting.py, on figures of 30 kinds); where the drawn figure's box is not the
+    one measured before (artists that take their size when drawn) it is drawn again.  The SVG
+    is cropped to the PNG's box in inches (measured by itself with 72-dpi text, its box was up
+    to 2% narrower).
     """
     p = Path(path)
     fmt = p.suffix.lstrip(".") or "png"
@@ -48,11 +51,26 @@ def save_figure(fig: matplotlib.figure.Figure, path: str | os.PathLike[str]) -> 
     for target, kind in targets:
         with atomic_path(target) as tmp:
             fig.savefig(tmp, format=kind, bbox_inches=bbox, metadata=_NO_METADATA.get(kind))
+            if kind == "png" and not isinstance(bbox, str):
+                # Some artists take their size only when drawn (an expanded legend, a polar
+                # sector, a secondary axis of a rescaled one): measured again after the draw,
+                # as matplotlib measures, a box that moved is drawn again with it.
+                drawn = _tight_bbox(fig)
+                if not np.array_equal(drawn.get_points(), bbox.get_points()):
+                    bbox = drawn
+                    fig.savefig(tmp, format=kind, bbox_inches=bbox,
+                                metadata=_NO_METADATA.get(kind))
         if isinstance(bbox, str):
             # Keep the solved layout (a placeholder engine keeps the colorbars' compatibility).
             fig.set_layout_engine("none")
     plt.close(fig)
     return p
+
+
+def _tight_bbox(fig: matplotlib.figure.Figure) -> Bbox:
+    """The figure's padded tight box (inches), measured with its Agg renderer as
+    ``savefig(bbox_inches="tight")`` measures it."""
+    return fig.get_tightbbox(fig.canvas.get_renderer()).padded(plt.rcParams["savefig.pad_inches"])
 
 
 def _solved_tight_bbox(fig: matplotlib.figure.Figure) -> Bbox | str:
@@ -62,14 +80,15 @@ def _solved_tight_bbox(fig: matplotlib.figure.Figure) -> Bbox | str:
     (matplotlib's own path) where the canvas has no Agg renderer, the figure's dpi is not the
     PNG's (``savefig.dpi``: text is measured at the dpi it is drawn at) or rcParams would put a
     layout engine back."""
-    get_renderer = getattr(fig.canvas, "get_renderer", None)
     rc = plt.rcParams
-    if get_renderer is None or rc["savefig.dpi"] not in ("figure", fig.dpi) or (
+    if not hasattr(fig.canvas, "get_renderer") or rc["savefig.dpi"] not in ("figure", fig.dpi) or (
             rc["figure.autolayout"] or rc["figure.constrained_layout.use"]):
         return "tight"
-    renderer = get_renderer()  # Agg at the figure's dpi, the PNG's
     engine = fig.get_layout_engine()
     if engine is not None and fig.axes:
-        engine.execute(fig)  # what Figure.draw does first
+        try:
+            engine.execute(fig)  # what Figure.draw does first, with its Agg renderer
+        except ValueError:  # (as Figure.draw: a layout that cannot be solved is left)
+            pass
     fig.set_layout_engine(None)  # the solved axes positions stay
-    return fig.get_tightbbox(renderer).padded(plt.rcParams["savefig.pad_inches"])
+    return _tight_bbox(fig)

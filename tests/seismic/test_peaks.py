@@ -183,7 +183,16 @@ def test_peakset_and_first_peaks_from_the_table_equal_the_frames(tmp_path):
     first = first_peaks_from_table(tmp_path / "p.parquet", (ny, nx))
     np.testing.assert_array_equal(first, np.stack([want.ky[:, 0], want.kx[:, 0]]).reshape(2, ny, nx))
     write_table(frame.iloc[1:], tmp_path / "q.parquet", PEAKS_SCHEMA)
-    with pytest.raises(ValueError, match="rows; expected 12 pixels x 3 peaks"):
+    with pytest.raises(ValueError, match="35 rows; expected 12 pixels x 3 peaks"):
         peakset_from_table(tmp_path / "q.parquet", (ny, nx))
-    with pytest.raises(ValueError, match="pixels"):
-        first_peaks_from_table(tmp_path / "q.parquet", (ny + 1, nx))
+    with pytest.raises(ValueError, match="rank 0 holds 12 pixels; expected 4 x 4"):
+        first_peaks_from_table(tmp_path / "p.parquet", (ny + 1, nx))
+    # The right number of pixels, not the image's (4 x 3 read as 3 x 4): refused by name,
+    # where the frame's sort placed them silently.
+    with pytest.raises(ValueError, match=r"pixel \(\d, 3\) outside the image's 4 x 3"):
+        peakset_from_table(tmp_path / "p.parquet", (nx, ny))
+    with pytest.raises(ValueError, match=r"rank 0: pixel \(\d, 3\) outside"):
+        first_peaks_from_table(tmp_path / "p.parquet", (nx, ny))
+    write_table(frame.iloc[:0], tmp_path / "e.parquet", PEAKS_SCHEMA)
+    with pytest.raises(ValueError, match="no peaks"):
+        peakset_from_table(tmp_path / "e.parquet", (ny, nx))

@@ -34,6 +34,7 @@ from ipsw9.seismic.peaks import (
     gaussian_subtraction,
     peak_blocks,
     pick_gaus1,
+    pixel_index,
 )
 from ipsw9.seismic.resources import release_free_heap, resident_set_bytes
 from ipsw9.seismic.stransform import open_cube, stransform_stack, write_cube
@@ -246,10 +247,7 @@ def peak_attributes_from_table(path, shape: tuple[int, int]) -> np.ndarray:
     amp = np.full((2, ny * nx), np.nan)
     for rank in (0, 1):
         keep = cols["rank"] == rank
-        y, x = cols["y"][keep], cols["x"][keep]
-        if y.size != ny * nx or y.max(initial=0) >= ny or x.max(initial=0) >= nx:
-            raise ValueError(f"{path}: rank {rank} holds {y.size} pixels; expected {ny} x {nx}")
-        idx = y * nx + x  # unique (validated), in range, as many as pixels: every pixel once
+        idx = pixel_index(path, cols["y"][keep], cols["x"][keep], shape, f"rank {rank}")
         amp[rank, idx] = cols["amplitude"][keep]
         if rank == 0:
             out[0, idx] = cols["wavenumber"][keep]

@@ -46,6 +46,7 @@ __all__ = [
     "peakset_from_frame",
     "peakset_from_table",
     "pick_gaus1",
+    "pixel_index",
     "row_tiles",
     "subtraction_example",
     "write_peak_tile",
@@ -463,10 +464,7 @@ def first_peaks_from_table(path, shape: tuple[int, int]) -> np.ndarray:
         path, TableSchema(columns=tuple(c for c in PEAKS_SCHEMA.columns if c.name in names),
                           allow_extra=False, unique=("y", "x", "rank")), columns=names)
     keep = cols["rank"] == 0
-    y, x = cols["y"][keep], cols["x"][keep]
-    if y.size != ny * nx or y.max(initial=0) >= ny or x.max(initial=0) >= nx:
-        raise ValueError(f"{path}: rank 0 holds {y.size} pixels; expected {ny} x {nx}")
-    idx = y * nx + x  # unique (validated), in range, as many as pixels: every pixel once
+    idx = pixel_index(path, cols["y"][keep], cols["x"][keep], shape, "rank 0")
     out = np.empty((2, ny * nx))
     out[0, idx], out[1, idx] = cols["ky"][keep], cols["kx"][keep]
     return out.reshape(2, ny, nx)
@@ -476,22 +474,43 @@ def peakset_from_table(path, shape: tuple[int, int]) -> PeakSet:
     """The :class:`PeakSet` of a ``peaks.parquet`` (pixels in row-major order): what
     ``peakset_from_frame(read_table(path, PEAKS_SCHEMA), shape)`` gives, read into validated
     numpy columns (:func:`ipsw9.io.read_columns`) and placed by ``(y Nx + x, rank)``, with no
-    DataFrame and no sort."""
+    DataFrame and no sort; stricter at the edges: an empty table, and rows of pixels outside
+    the image (which the frame's sort would place silently where their count is right), are
+    refused by name."""
     from ipsw9.io import read_columns
 
     ny, nx = shape
     cols = read_columns(path, PEAKS_SCHEMA)
     y, x, rank = cols["y"], cols["x"], cols["rank"]
-    n = int(rank.max(initial=-1)) + 1
-    if y.size != ny * nx * n or y.max(initial=0) >= ny or x.max(initial=0) >= nx:
-        raise ValueError(f"peaks table has {y.size} rows; expected {ny * nx} pixels x {n} peaks")
-    at = (y * nx + x) * n + rank  # unique (validated), in range, as many as slots: each once
+    if y.size == 0:
+        raise ValueError(f"{path}: no peaks (an empty table)")
+    n = int(rank.max()) + 1
+    if y.size != ny * nx * n:
+        raise ValueError(f"{path}: {y.size} rows; expected {ny * nx} pixels x {n} peaks")
+    at = pixel_index(path, y, x, shape, "the table", count=False) * n + rank  # each slot once
     get = {}
     for c in ("ky", "kx", "amplitude", "sigma", "energy_fraction"):
         v = np.empty(ny * nx * n)
         v[at] = cols[c]
         get[c] = v.reshape(ny * nx, n)
     return PeakSet(get["ky"], get["kx"], get["amplitude"], get["sigma"], get["energy_fraction"])
+
+
+def pixel_index(path, y: np.ndarray, x: np.ndarray, shape: tuple[int, int], what: str, *,
+                count: bool = True) -> np.ndarray:
+    """``y Nx + x`` of a table's rows, checked to hold every pixel of ``shape`` once: as many
+    rows as pixels (``count``; ``what`` names the rows in the message) and each ``(y, x)``
+    inside the image.  With their keys unique (the schema's ``unique``, validated) that makes
+    the index a permutation of the pixels."""
+    ny, nx = shape
+    if count and y.size != ny * nx:
+        raise ValueError(f"{path}: {what} holds {y.size} pixels; expected {ny} x {nx}")
+    outside = (y >= ny) | (x >= nx)
+    if outside.any():
+        i = int(np.argmax(outside))
+        raise ValueError(f"{path}: {what}: pixel ({int(y[i])}, {int(x[i])}) outside the "
+                         f"image's {ny} x {nx}")
+    return y * nx + x
 
 
 #: Pixels per row group of ``peaks.parquet`` (~100 MB of table in pandas).

@@ -45,7 +45,15 @@ to their PNG's box):
   this much between runs before); the chapter without the experiments 114.5 s = 17.0x (17.7x;
   goal 12x: not met).  Every tile job within memory_mb 256, every job within its mem_mb.  12x
   leaves 1.56 CPU s a surrogate against the 3.32 s their jobs spent (2.1 times over; one
-  surrogate measured apart took 2.52 s, its pick 53%).
+  surrogate measured apart took 2.52 s, its pick 53%; without its pick it would take 1.54 s,
+  so only a pick that cost nothing would fit).
+* Penobscot, the same code (r22, the first Penobscot run since the kernels are compiled by
+  ``kernels_seismic``: it loaded all 5 signatures in 0.3 CPU s, no tile job compiled one):
+  wall 265 s; transform 11.9 CPU s; peaks 1.57x (1.24-1.55x before); 19 surrogates 122.0 s =
+  10.2x (9.7-11.6x before); the other rules 84.0 s = 7.0x; the chapter without the experiments
+  206.0 s = 17.3x (15.7-19.0x before).  Every tile job within memory_mb 256 (surrogate tiles
+  239 MB, band-limited 211, peaks 176), every job within its declared mem_mb.  12x leaves 3.11
+  s a surrogate against 6.42 spent (2.1 times over).
 
 Seventh round of 2026-12-24 (what changed: the numba kernels are compiled once, by
 ``kernels_seismic``, before the jobs that run them; the report says where they were compiled,

@@ -185,14 +185,14 @@ def _shuffled_duplicate(cols):
     return out
 
 
-@pytest.mark.parametrize("case", [
-    "good", "negative_y", "float_y_fraction", "float_y_integral", "nan_in_int", "inf_value",
-    "nan_value", "check_value", "allowed_level", "nullable_check", "sorted_duplicate",
-    "shuffled_duplicate", "missing_column", "undeclared_column", "booleans", "extra_optional",
-])
-def test_validate_columns_agrees_with_validate_table(case):
-    cols = numeric_columns()
-    cols = {
+CASES = ["good", "negative_y", "float_y_fraction", "float_y_integral", "nan_in_int",
+         "inf_value", "nan_value", "check_value", "allowed_level", "nullable_check",
+         "sorted_duplicate", "shuffled_duplicate", "missing_column", "undeclared_column",
+         "booleans", "extra_optional"]
+
+
+def _case_columns(case):
+    return {
         "good": lambda c: c,
         "negative_y": lambda c: _set(c, "y", 5, -1),
         "float_y_fraction": lambda c: _set(c, "y", 3, 0.5, float),
@@ -209,7 +209,12 @@ def test_validate_columns_agrees_with_validate_table(case):
         "undeclared_column": lambda c: {**c, "extra": np.zeros(12)},
         "booleans": lambda c: {**c, "value": np.ones(12, dtype=bool)},
         "extra_optional": lambda c: {**c, "note": np.arange(12)},
-    }[case](cols)
+    }[case](numeric_columns())
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_validate_columns_agrees_with_validate_table(case):
+    cols = _case_columns(case)
     try:
         expected = validate_table(pd.DataFrame(cols), NUMERIC, source="t.parquet")
     except ValueError as err:
@@ -233,33 +238,6 @@ def test_validate_columns_refuses_what_numpy_cannot_hold():
                          TableSchema(columns=(Column("n", "int", nullable=True),)))
     with pytest.raises(ValueError, match="one length"):
         validate_columns({"y": np.arange(3), "x": np.arange(4)}, NUMERIC)
-
-
-CASES = ["good", "negative_y", "float_y_fraction", "float_y_integral", "nan_in_int",
-         "inf_value", "nan_value", "check_value", "allowed_level", "nullable_check",
-         "sorted_duplicate", "shuffled_duplicate", "missing_column", "undeclared_column",
-         "booleans", "extra_optional"]
-
-
-def _case_columns(case):
-    return {
-        "good": lambda c: c,
-        "negative_y": lambda c: _set(c, "y", 5, -1),
-        "float_y_fraction": lambda c: _set(c, "y", 3, 0.5, float),
-        "float_y_integral": lambda c: {**c, "y": c["y"].astype(float)},
-        "nan_in_int": lambda c: _set(c, "x", 6, np.nan, float),
-        "inf_value": lambda c: _set(c, "value", 4, np.inf),
-        "nan_value": lambda c: _set(c, "value", 9, np.nan),
-        "check_value": lambda c: _set(c, "value", 10, 1.5),
-        "allowed_level": lambda c: _set(c, "level", 8, 7),
-        "nullable_check": lambda c: _set(c, "weight", 2, -3.0),
-        "sorted_duplicate": lambda c: _set(c, "x", 9, 0),
-        "shuffled_duplicate": _shuffled_duplicate,
-        "missing_column": lambda c: {k: v for k, v in c.items() if k != "level"},
-        "undeclared_column": lambda c: {**c, "extra": np.zeros(12)},
-        "booleans": lambda c: {**c, "value": np.ones(12, dtype=bool)},
-        "extra_optional": lambda c: {**c, "note": np.arange(12)},
-    }[case](numeric_columns())
 
 
 def _same_as_read_table(path, schema, **kw):

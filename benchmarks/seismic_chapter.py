@@ -30,7 +30,8 @@ to their PNG's box):
   measure it, for the PNG and again for the SVG twin).
 * ``peaks.parquet`` is read into validated numpy columns by ``ipsw9.io.read_columns``
   (pyarrow's ``ParquetFile``, the columns' buffers, ``validate_columns``: read_table's values,
-  dtypes and messages, tests/test_io.py; pandas is not loaded), the same arrays on F3;
+  dtypes and messages, tests/test_io.py; for a numeric table pandas is not loaded), the same
+  arrays on F3;
   ``save_figure`` solves the layout and the tight box once without a draw and draws each file
   once (the PNGs byte for byte matplotlib's own tight save); compare_transforms and transforms
   import the picker and the band-limited voices where they run them.  Each job alone, old and
@@ -43,10 +44,11 @@ to their PNG's box):
   8.9x); peaks 1.40x (1.52x); 19 surrogates 63.1 s = 9.3x (the same code as r20's 55.2 s:
   their jobs share the two cores with the denoising tiles, and their CPU seconds have moved by
   this much between runs before); the chapter without the experiments 114.5 s = 17.0x (17.7x;
-  goal 12x: not met).  Every tile job within memory_mb 256, every job within its mem_mb.  12x
-  leaves 1.56 CPU s a surrogate against the 3.32 s their jobs spent (2.1 times over; one
-  surrogate measured apart took 2.52 s, its pick 53%; without its pick it would take 1.54 s,
-  so only a pick that cost nothing would fit).
+  goal 12x: not met).  Every tile job within memory_mb 256 (surrogate tiles 204 MB, peaks
+  175, band-limited 185), every job within its mem_mb.  12x leaves 1.56 CPU s a surrogate
+  against the 3.32 s their jobs spent (2.1 times over; one surrogate measured apart took 2.52
+  s, its pick 53%; without its pick it would take 1.54 s, so only a pick that cost nothing
+  would fit).
 * Penobscot, the same code (r22, the first Penobscot run since the kernels are compiled by
   ``kernels_seismic``: it loaded all 5 signatures in 0.3 CPU s, no tile job compiled one):
   wall 265 s; transform 11.9 CPU s; peaks 1.57x (1.24-1.55x before); 19 surrogates 122.0 s =

@@ -295,8 +295,9 @@ def test_read_columns_asked_for_odd_columns_answers_as_read_table(tmp_path):
     open_schema = TableSchema(columns=(Column("y", "int"),), allow_extra=True)
     path = tmp_path / "t.parquet"
     pd.DataFrame(numeric_columns()).to_parquet(path, index=False)
-    for cols in (["y", "zz"], ["y", "y"], [], ["zz"]):
+    for cols in (["y", "zz"], ["y", "y"], [], ["zz"], ["value", "x", "y"]):
         _same_as_read_table(path, open_schema, columns=cols)
+    assert list(read_columns(path, open_schema, columns=["value", "y"])) == ["value", "y"]
     indexed = tmp_path / "i.parquet"
     pd.DataFrame({"v": [1.0, 2.0]}, index=pd.Index([3, 4], name="y")).to_parquet(indexed)
     _same_as_read_table(indexed, open_schema, columns=["y"])

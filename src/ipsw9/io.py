@@ -688,15 +688,20 @@ def read_columns(path: str | os.PathLike[str], schema: TableSchema, *,
             if len(set(names)) == len(names) and (asked is None or (
                     len(set(asked)) == len(asked) and set(asked) <= set(names))):
                 table = pf.read(columns=asked or names)
+    except MemoryError:
+        raise
     except Exception:  # pyarrow raises many types: read_table names the problem
         table = None
     if table is not None and all(_numpy_holds(c.type, c.null_count) for c in table.columns):
         cols = {name: _numpy_column(table.column(i)) for i, name in enumerate(table.column_names)}
         del table
         try:
-            return validate_columns(cols, schema, source=str(p))
+            out = validate_columns(cols, schema, source=str(p))
         except TypeError:  # (what validate_columns leaves to validate_table)
             pass
+        else:
+            return {name: out[name] for name in cols}  # the table's order, as read_table's
+
     df = read_table(p, schema, columns=asked)
     return {name: df[name].to_numpy(copy=True) for name in df.columns}
 

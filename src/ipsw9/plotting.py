@@ -39,7 +39,7 @@ def save_figure(fig: matplotlib.figure.Figure, path: str | os.PathLike[str]) -> 
     markers placed) before drawing it for real, and again for the twin; the seismic figures'
     saving took about half as long without those draws (F3, benchmarks/seismic_chapter.py).
     The PNG is byte for byte matplotlib's own ``savefig(bbox_inches="tight")``
-    (tests/test_plotting.py, on figures of 30 kinds); where the drawn figure's box is not the
+    (13 kinds of figure in tests/test_plotting.py, 31 checked); where the drawn figure's box is not the
     one measured before (artists that take their size when drawn) it is drawn again.  The SVG
     is cropped to the PNG's box in inches (measured by itself with 72-dpi text, its box was up
     to 2% narrower).

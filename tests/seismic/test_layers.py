@@ -164,8 +164,10 @@ def test_attributes_from_the_table_equal_attribute_maps(tmp_path):
                                              (ny, nx)), (ny, nx))
     np.testing.assert_array_equal(got, want)
     write_table(frame.iloc[3:], tmp_path / "q.parquet", PEAKS_SCHEMA)
-    with pytest.raises(ValueError, match="pixels"):
+    with pytest.raises(ValueError, match=r"rank \d holds 4\d pixels; expected 6 x 7"):
         peak_attributes_from_table(tmp_path / "q.parquet", (ny, nx))
+    with pytest.raises(ValueError, match=r"rank 0: pixel \(\d, 6\) outside the image's 7 x 6"):
+        peak_attributes_from_table(tmp_path / "p.parquet", (nx, ny))  # 6 x 7 read as 7 x 6
 
 
 def test_band_limited_surrogates_on_disk_equal_those_in_memory(tmp_path, monkeypatch):

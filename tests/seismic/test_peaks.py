@@ -14,6 +14,7 @@ from ipsw9.seismic.peaks import (
     gaussian_subtraction,
     peakset_from_frame,
     pick_gaus1,
+    pixel_index,
     write_peaks_table,
 )
 
@@ -193,6 +194,8 @@ def test_peakset_and_first_peaks_from_the_table_equal_the_frames(tmp_path):
         peakset_from_table(tmp_path / "p.parquet", (nx, ny))
     with pytest.raises(ValueError, match=r"rank 0: pixel \(\d, 3\) outside"):
         first_peaks_from_table(tmp_path / "p.parquet", (nx, ny))
+    with pytest.raises(ValueError, match=r"pixel \(-1, 0\) outside"):
+        pixel_index("t", np.array([-1, 0]), np.array([0, 1]), (1, 2), "t")
     write_table(frame.iloc[:0], tmp_path / "e.parquet", PEAKS_SCHEMA)
     with pytest.raises(ValueError, match="no peaks"):
         peakset_from_table(tmp_path / "e.parquet", (ny, nx))

@@ -474,9 +474,9 @@ def peakset_from_table(path, shape: tuple[int, int]) -> PeakSet:
     """The :class:`PeakSet` of a ``peaks.parquet`` (pixels in row-major order): what
     ``peakset_from_frame(read_table(path, PEAKS_SCHEMA), shape)`` gives, read into validated
     numpy columns (:func:`ipsw9.io.read_columns`) and placed by ``(y Nx + x, rank)``, with no
-    DataFrame and no sort; stricter at the edges: an empty table, and rows of pixels outside
-    the image (which the frame's sort would place silently where their count is right), are
-    refused by name."""
+    DataFrame and no sort.  An empty table is refused with its own message, and so are rows
+    of pixels outside the image, which the frame's sort placed silently where their count was
+    right."""
     from ipsw9.io import read_columns
 
     ny, nx = shape
@@ -498,14 +498,15 @@ def peakset_from_table(path, shape: tuple[int, int]) -> PeakSet:
 
 def pixel_index(path, y: np.ndarray, x: np.ndarray, shape: tuple[int, int], what: str, *,
                 count: bool = True) -> np.ndarray:
-    """``y Nx + x`` of a table's rows, checked to hold every pixel of ``shape`` once: as many
-    rows as pixels (``count``; ``what`` names the rows in the message) and each ``(y, x)``
-    inside the image.  With their keys unique (the schema's ``unique``, validated) that makes
-    the index a permutation of the pixels."""
+    """``y Nx + x`` of a table's rows, each ``(y, x)`` checked to lie inside the image of
+    ``shape``, and with ``count`` the rows checked to be as many as its pixels (``what`` names
+    the rows in the messages).  With their keys unique (the schema's ``unique``, validated)
+    the counted index is a permutation of the pixels; uncounted, the caller checks the count
+    of its slots."""
     ny, nx = shape
     if count and y.size != ny * nx:
         raise ValueError(f"{path}: {what} holds {y.size} pixels; expected {ny} x {nx}")
-    outside = (y >= ny) | (x >= nx)
+    outside = (y < 0) | (y >= ny) | (x < 0) | (x >= nx)
     if outside.any():
         i = int(np.argmax(outside))
         raise ValueError(f"{path}: {what}: pixel ({int(y[i])}, {int(x[i])}) outside the "

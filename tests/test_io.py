@@ -229,6 +229,19 @@ def test_validate_columns_agrees_with_validate_table(case):
         assert values.dtype == expected[name].dtype, name
 
 
+def test_schema_select_keeps_the_declarations_and_a_whole_key():
+    part = NUMERIC.select(["value", "x", "y"])
+    assert part.names == ["y", "x", "value"]  # the schema's order
+    assert part["value"] is NUMERIC["value"] and part.allow_extra is False
+    assert part.unique == ("y", "x")
+    assert NUMERIC.select(["y", "value"]).unique == ()  # no key without x
+    cols = numeric_columns()
+    cols["x"][3] = cols["x"][2]
+    cols["y"][3] = cols["y"][2]  # a duplicated (y, x) that the selected key still sees
+    with pytest.raises(ValueError, match="duplicated key"):
+        validate_columns({k: cols[k] for k in ("y", "x", "value")}, part)
+
+
 def test_validate_columns_refuses_what_numpy_cannot_hold():
     with pytest.raises(TypeError, match="use validate_table"):
         validate_columns({"taxon": np.array(["a", "b"])},

@@ -113,6 +113,15 @@ class TableSchema:
                 return c
         raise KeyError(name)
 
+    def select(self, names: Sequence[str]) -> TableSchema:
+        """The declarations of ``names`` (in this schema's order), for a table read with only
+        those columns; ``unique`` is kept where all its keys are among them (a key without
+        one of its columns is not one)."""
+        keep = set(names)
+        return TableSchema(columns=tuple(c for c in self.columns if c.name in keep),
+                           allow_extra=self.allow_extra,
+                           unique=self.unique if set(self.unique) <= keep else ())
+
 
 class InputError(ValueError):
     """A user's file is unreadable or invalid; the one-line message names the file (and the row
@@ -577,12 +586,9 @@ def read_csv_checked(path: str | os.PathLike[str], *, encoding: str = "utf-8",
         records = csv.reader(_io.StringIO(text, newline=None), delimiter=sep)
         try:
             names = [n.strip() for n in next(records, [])]
-            seen: set[str] = set()
-            for n in names:
-                if n in seen and n:
-                    raise InputError(f"{p}: header: column name '{n[:60]}' appears more than "
-                                     "once")
-                seen.add(n)
+            err = _duplicate_name_error(p, [n for n in names if n])  # (pandas names blanks)
+            if err is not None:
+                raise err
             for rec in records:
                 if rec and len(rec) != len(names):
                     raise InputError(f"{p}: line {records.line_num}: {len(rec)} fields where the "
@@ -626,6 +632,8 @@ def _check_parquet_file(p: Path) -> None:
 
 
 def _duplicate_name_error(p: Path, names: Sequence[Any]) -> InputError | None:
+    """The one-line error of a header that names a column twice (the first name seen twice),
+    shared by the CSV and Parquet readers; None where every name is unique."""
     seen: set[str] = set()
     for name in map(str, names):
         if name in seen:

@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy import ndimage
 
-from ipsw9.io import TableSchema, read_columns
+from ipsw9.io import read_columns
 from ipsw9.seismic.peaks import (
     PEAKS_SCHEMA,
     PeakSet,
@@ -239,10 +239,8 @@ def peak_attributes_from_table(path, shape: tuple[int, int]) -> np.ndarray:
     Read into numpy columns (:func:`ipsw9.io.read_columns`: the same checks, no DataFrame).
     """
     ny, nx = shape
-    schema = TableSchema(columns=tuple(c for c in PEAKS_SCHEMA.columns
-                                       if c.name in _ATTRIBUTE_COLUMNS),
-                         allow_extra=False, unique=("y", "x", "rank"))
-    cols = read_columns(path, schema, columns=_ATTRIBUTE_COLUMNS)
+    cols = read_columns(path, PEAKS_SCHEMA.select(_ATTRIBUTE_COLUMNS),
+                        columns=_ATTRIBUTE_COLUMNS)
     out = np.full((4, ny * nx), np.nan)
     amp = np.full((2, ny * nx), np.nan)
     for rank in (0, 1):

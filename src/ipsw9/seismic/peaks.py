@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ipsw9.io import Column, TableSchema
+from ipsw9.io import Column, TableSchema, read_columns
 
 if TYPE_CHECKING:  # pandas is loaded by the functions that make or read tables, not by the
     import pandas as pd  # tile jobs that only pick (ipsw9.io says why)
@@ -456,13 +456,9 @@ def first_peaks_from_table(path, shape: tuple[int, int]) -> np.ndarray:
     declarations (:func:`ipsw9.io.read_columns`: no DataFrame; an error names the row of the
     file), then rank 0 is kept; pixels are placed by ``y Nx + x``.
     """
-    from ipsw9.io import read_columns
-
     ny, nx = shape
     names = ("y", "x", "rank", "ky", "kx")
-    cols = read_columns(
-        path, TableSchema(columns=tuple(c for c in PEAKS_SCHEMA.columns if c.name in names),
-                          allow_extra=False, unique=("y", "x", "rank")), columns=names)
+    cols = read_columns(path, PEAKS_SCHEMA.select(names), columns=names)
     keep = cols["rank"] == 0
     idx = pixel_index(path, cols["y"][keep], cols["x"][keep], shape, "rank 0")
     out = np.empty((2, ny * nx))
@@ -477,8 +473,6 @@ def peakset_from_table(path, shape: tuple[int, int]) -> PeakSet:
     DataFrame and no sort.  An empty table is refused with its own message, and so are rows
     of pixels outside the image, which the frame's sort placed silently where their count was
     right."""
-    from ipsw9.io import read_columns
-
     ny, nx = shape
     cols = read_columns(path, PEAKS_SCHEMA)
     y, x, rank = cols["y"], cols["x"], cols["rank"]

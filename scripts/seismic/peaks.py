@@ -32,7 +32,8 @@ def main(argv: list[str] | None = None) -> int:
     write_peaks_table(a.tiles, [t["rows"] for t in tiles], (ny, nx), p["n_peaks"], a.peaks)
     # How the peaks were picked: read by the layer test (the same picker on its surrogates).
     write_json({"pixels": ny * nx, "voices": nky * nkx, "n_tiles": len(tiles),
-                "method": p["method"], "pick_sig": p["pick_sig"], "n_peaks": p["n_peaks"]},
+                "method": p["method"], "pick_sig": p["pick_sig"], "n_peaks": p["n_peaks"],
+                "derived_widths": p["derived_widths"]},
                a.stats)
     clocks = [read_json(t) for t in a.tile_timings]
     dt = sum(t["seconds"] for t in clocks)

@@ -37,7 +37,8 @@ def main(argv: list[str] | None = None) -> int:
     # An eighth of the budget for the block of spectra: the interpreter with numpy, scipy,
     # pandas (ipsw9.io) and numba takes most of it.  The peaks go to disk block by block.
     write_peak_tile(cube, a.peaks, p["n_peaks"], rows=(y0, y1), method=p["method"],
-                    sig=p["pick_sig"], memory_mb=a.memory_mb / 8)
+                    sig=p["pick_sig"], memory_mb=a.memory_mb / 8,
+                    derived_widths=p["derived_widths"])
     dt, cpu = time.perf_counter() - t0, time.process_time() - c0
     write_json({"rows": [y0, y1], "pixels": (y1 - y0) * nx}, a.stats)
     write_json({"seconds": dt, "cpu_seconds": cpu, "numba_compiled": compiled_here()}, a.timing)

@@ -237,15 +237,31 @@ def test_derived_widths_on_f3_crop_and_the_data_path_stays_exact(f3_crop_cube, t
     ok = _surrogate_variant_agrees(exact, fast)
     assert ok.mean() >= 0.999, f"{(~ok).sum()} of {ok.size} F3 pixels differ"
     _same_width_same_second_height(exact, fast)
-    # The data's peaks (the peaks_tile job: write_peak_tile, 4 peaks, default) are the exact
-    # kernel's, bit for bit, and not the derived widths' (which differ in the last bits).
+    # The data's peaks (the peaks_tile job: write_peak_tile, 4 peaks) follow
+    # peaks.derived_widths: without it the exact kernel's, bit for bit; with it (the
+    # pipeline's default) the derived widths', bit for bit, which differ in the last bits.
     rows = (0, cube.shape[2])
-    write_peak_tile(cube, tmp_path / "tile.npy", 4, rows=rows, method="subtraction",
-                    memory_mb=1)
-    tile = np.load(tmp_path / "tile.npy")
     direct = peaks_from_cube(cube, 4, method="subtraction", memory_mb=64)
     derived = surrogate_peaks(cube, 4, method="subtraction", memory_mb=64)
-    for k, f in enumerate(PEAKSET_FIELDS):
-        np.testing.assert_array_equal(tile[k], getattr(direct, f))
-    assert not np.array_equal(tile[PEAKSET_FIELDS.index("energy_fraction")],
-                              derived.energy_fraction)
+    for flag, want in ((False, direct), (True, derived)):
+        write_peak_tile(cube, tmp_path / "tile.npy", 4, rows=rows, method="subtraction",
+                        memory_mb=1, derived_widths=flag)
+        tile = np.load(tmp_path / "tile.npy")
+        for k, f in enumerate(PEAKSET_FIELDS):
+            np.testing.assert_array_equal(tile[k], getattr(want, f))
+    assert not np.array_equal(direct.energy_fraction, derived.energy_fraction)
+
+
+@needs_numba
+def test_derived_widths_keep_the_data_peaks_on_f3_crop(f3_crop_cube, surrogate_peaks):
+    """peaks.derived_widths on the data's four peaks: every pick chooses the same width as
+    the direct exps, every field agrees to float32 rounding, and a ky that changes at all
+    changes only its sign, on the kx = 0 line (a peak and its mirror, equal: a tie)."""
+    cube = f3_crop_cube
+    direct = peaks_from_cube(cube, 4, method="subtraction", memory_mb=64)
+    derived = surrogate_peaks(cube, 4, method="subtraction", memory_mb=64)
+    np.testing.assert_allclose(derived.sigma / direct.sigma, 1.0, rtol=1e-5)  # same factor
+    assert _agree(direct, derived, rtol=2e-5).all()
+    moved = ~np.isclose(derived.ky, direct.ky, rtol=2e-5, atol=1e-7)
+    assert (direct.kx[moved] < 1e-12).all()
+    np.testing.assert_allclose(derived.ky[moved], -direct.ky[moved], rtol=2e-5)

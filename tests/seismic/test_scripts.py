@@ -13,7 +13,7 @@ import pytest
 
 from ipsw9.config import validate_config
 from ipsw9.seismic.layers import surrogate_attributes
-from ipsw9.seismic.peaks import peaks_from_cube
+from ipsw9.seismic.peaks import peak_blocks
 from ipsw9.seismic.stransform import open_cube
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -294,10 +294,14 @@ def test_rerun_gives_the_same_bytes(chapter_dir, run_script):
 def test_peaks_step_equals_the_library_and_the_null_uses_the_picked_method(chapter_dir):
     d = chapter_dir
     cube = open_cube(d / "cube" / "cube.json")
-    direct = peaks_from_cube(cube, 4, method="subtraction", memory_mb=64)
+    # The library's pick with the config's peaks.derived_widths (on by default), bit for bit.
+    assert _params()["peaks"]["derived_widths"] is True
+    blocks = [ps for _, ps in peak_blocks(cube, 4, method="subtraction", memory_mb=64,
+                                          derived_widths=True)]
     table = pd.read_parquet(d / "peaks.parquet").sort_values(["y", "x", "rank"])
-    np.testing.assert_allclose(table["ky"].to_numpy().reshape(-1, 4), direct.ky)
-    np.testing.assert_allclose(table["amplitude"].to_numpy().reshape(-1, 4), direct.amplitude)
+    for f in ("ky", "kx", "amplitude", "sigma"):
+        np.testing.assert_array_equal(table[f].to_numpy().reshape(-1, 4),
+                                      np.concatenate([getattr(ps, f) for ps in blocks]))
     # Surrogate 1 went to tile 1 (1 mod 2) and is what the library gives for it.
     maps = np.load(d / "layers_null" / "tile_1.npy")
     assert json.loads((d / "layers_null" / "tile_1.json").read_text())["surrogates"] == [1]

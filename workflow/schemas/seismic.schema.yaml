@@ -77,6 +77,14 @@ properties:
       n_peaks: {type: integer, minimum: 2, maximum: 10, default: 4}
       method: {type: string, enum: ["subtraction", "pick"], default: "subtraction"}
       pick_sig: {type: number, exclusiveMinimum: 0, default: 1.5}
+      derived_widths:
+        description: >
+          Gaussian subtraction: the Gaussians of the width factors f/2 and 2f computed as the
+          4th power and the 4th root of the factor f's instead of by exp (the peaks the same to
+          float32 rounding; the ky sign of a peak on the kx = 0 line, where a peak and its
+          mirror are equal, can flip; ~20% faster); false: every width by exp
+        type: boolean
+        default: true
       n_tiles:
         description: >
           row tiles picked by separate jobs; each job holds one block of rows in memory

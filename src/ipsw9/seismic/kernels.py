@@ -85,9 +85,11 @@ def compile_kernels(workdir: str | os.PathLike[str], *, n_ky: int = 9, n_kx: int
             write_cube(img, tile, ky, kx, gamma=gamma, memory_mb=64.0)
             write_tile_index([tile.with_suffix(".json")], index)
             cube = open_cube(index)
-            # peaks_tile_seismic: Gaussian subtraction of row blocks read from the cube
-            write_peak_tile(cube, wd / "peaks.npy", 4, rows=(0, img.shape[0]),
-                            method="subtraction", memory_mb=1.0)
+            # peaks_tile_seismic: Gaussian subtraction of row blocks read from the cube, with
+            # and without peaks.derived_widths (each a signature of its own)
+            for derived in (True, False):
+                write_peak_tile(cube, wd / "peaks.npy", 4, rows=(0, img.shape[0]),
+                                method="subtraction", memory_mb=1.0, derived_widths=derived)
             # layers_null_seismic (ipsw9.seismic.layers.surrogate_attributes): the first peak
             # and the second's height with derived widths, of band-limited voices held in
             # memory and in a file (the same types, different code paths) and of a cube

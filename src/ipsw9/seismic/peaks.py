@@ -336,8 +336,9 @@ def peak_blocks(cube, n_peaks: int, *, method: str, memory_mb: float,
                 derived_widths: bool = False) -> Iterator[tuple[int, PeakSet]]:
     """The peaks of :func:`peaks_from_cube` block by block: ``(first pixel, PeakSet)`` of each
     block of image rows, the first pixel counted from the start of ``rows``; memory of one
-    block of spectra and its peaks.  ``derived_widths`` (subtraction only, the layer test's
-    surrogates): see :func:`~ipsw9.seismic.peaks_fast.gaussian_subtraction_fast`."""
+    block of spectra and its peaks.  ``derived_widths`` (subtraction only; the pipeline's
+    ``peaks.derived_widths`` and the layer test's surrogates): see
+    :func:`~ipsw9.seismic.peaks_fast.gaussian_subtraction_fast`."""
     from ipsw9.seismic.peaks_fast import gaussian_subtraction_fast
 
     nky, nkx, ny, nx = cube.shape
@@ -402,11 +403,14 @@ def peaks_from_cube(cube, n_peaks: int, *, method: str, memory_mb: float,
 
 
 def write_peak_tile(cube, path, n_peaks: int, *, rows: tuple[int, int], method: str,
-                    memory_mb: float, sig: float | None = None, engine: str = "auto") -> int:
+                    memory_mb: float, sig: float | None = None, engine: str = "auto",
+                    derived_widths: bool = False) -> int:
     """The peaks of image rows ``rows`` as a ``(5, pixels, n_peaks)`` float64 ``.npy`` at
     ``path`` (``PEAKSET_FIELDS`` in order, pixels row-major): the same file as saving
-    :func:`peaks_from_cube`'s arrays stacked, written block by block by positioned writes, so
-    the job holds one block (memory bounded by ``memory_mb``, not by the section's size).
+    :func:`peak_blocks`' arrays stacked (:func:`peaks_from_cube`'s without
+    ``derived_widths``), written block by block by positioned writes, so the job holds one
+    block (memory bounded by ``memory_mb``, not by the section's size).  ``derived_widths``
+    (subtraction): see :func:`~ipsw9.seismic.peaks_fast.gaussian_subtraction_fast`.
     Returns the number of pixels."""
     import os
 
@@ -422,7 +426,8 @@ def write_peak_tile(cube, path, n_peaks: int, *, rows: tuple[int, int], method: 
         field_bytes = npix * n_peaks * 8
         with open(tmp, "r+b") as fh:
             for p0, ps in peak_blocks(cube, n_peaks, method=method, memory_mb=memory_mb,
-                                      sig=sig, rows=rows, engine=engine):
+                                      sig=sig, rows=rows, engine=engine,
+                                      derived_widths=derived_widths):
                 for k, f in enumerate(PEAKSET_FIELDS):
                     arr = np.ascontiguousarray(getattr(ps, f), dtype=np.float64)
                     os.pwrite(fh.fileno(), memoryview(arr).cast("B"),

@@ -1,4 +1,9 @@
-"""Scatter: band-limited voices of one ky tile (issue 3), interpolated, beside the full tile."""
+"""Scatter: band-limited voices of consecutive ky tiles (issue 3), interpolated, beside them.
+
+The job takes one or more consecutive tiles of the transform (``sparse.n_tiles`` jobs share the
+``transform.n_tiles`` tiles) and writes their voices as one band-limited tile: each voice is
+computed alone, so the voices are the same bytes however the tiles are shared out.
+"""
 
 from __future__ import annotations
 
@@ -11,14 +16,17 @@ from ipsw9.cli import configure_logging, params_arg
 from ipsw9.io import read_json, write_json
 from ipsw9.seismic.resources import compiled_here
 from ipsw9.seismic.sparse import write_sparse_tile
+from ipsw9.seismic.stransform import merge_tile_sidecars
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     params_arg(ap)
     ap.add_argument("--image", required=True)
-    ap.add_argument("--full-side", required=True, help="the transform's tile sidecar (.json)")
-    ap.add_argument("--full-amp", required=True, help="the transform's tile amplitude (.npy)")
+    ap.add_argument("--full-side", nargs="+", required=True,
+                    help="the transform's tile sidecars (.json), consecutive tiles in order")
+    ap.add_argument("--full-amp", nargs="+", required=True,
+                    help="the transform's tile amplitudes (.npy), in the same order")
     ap.add_argument("--amp", required=True, help="band-limited tile amplitude .npy")
     ap.add_argument("--side", required=True, help="its sidecar (.json beside it)")
     ap.add_argument("--timing", required=True, help="CPU seconds of the coarse voices (JSON)")
@@ -28,13 +36,19 @@ def main(argv: list[str] | None = None) -> int:
     amp = Path(a.amp)
     if Path(a.side) != amp.with_suffix(".json"):
         raise ValueError(f"{a.side}: the band-limited cube's sidecar is {amp.with_suffix('.json')}")
+    if len(a.full_side) != len(a.full_amp):
+        raise ValueError(f"{len(a.full_side)} full tile sidecars for {len(a.full_amp)} "
+                         "amplitude files")
     img = np.load(a.image).astype(float)
-    side = read_json(a.full_side)
-    full = np.load(a.full_amp, mmap_mode="r")
+    sides = [read_json(f) for f in a.full_side]
+    held = [k for k, d in enumerate(sides) if d["shape"][0] > 0]  # surplus tiles are empty
+    side = (merge_tile_sidecars([sides[k] for k in held], [a.full_side[k] for k in held])
+            if held else sides[0])
+    full = [np.load(a.full_amp[k], mmap_mode="r") for k in held]
     ky, kx = np.asarray(side["ky_index"], dtype=np.int64), np.asarray(side["kx_index"])
     res = write_sparse_tile(img, amp, ky, kx, full, side["gamma"], n_sd=p["n_sd"])
     timing = {k: res.pop(k) for k in ("cpu_seconds_coarse", "cpu_seconds_interpolation")}
-    # The full tile's sidecar, pointing at these voices: the gather opens them as a cube.
+    # The full tiles' sidecar, pointing at these voices: the gather opens them as a cube.
     write_json({**side, "amplitude": amp.name, "phase": None,
                 "band_limited": {"n_sd": p["n_sd"], **res}}, a.side)
     write_json({**timing, "numba_compiled": compiled_here()}, a.timing)

@@ -13,6 +13,7 @@ from ipsw9.seismic.resources import (
     mem_for_window,
     section_mem_mb,
     section_shape,
+    tile_groups,
 )
 
 
@@ -70,3 +71,16 @@ print(int(ran), before - resident_set_bytes())
     if not ran:
         pytest.skip("no malloc_trim in this C library")
     assert freed > 150e6, freed
+
+
+def test_tile_groups_share_the_tiles_out_in_consecutive_runs():
+    for n_tiles in range(1, 30):
+        for n_jobs in range(1, 35):
+            groups = tile_groups(n_tiles, n_jobs)
+            assert len(groups) == min(n_tiles, n_jobs)
+            assert [t for g in groups for t in g] == list(range(n_tiles))  # each once, in order
+            sizes = [len(g) for g in groups]
+            assert min(sizes) >= 1 and max(sizes) - min(sizes) <= 1
+    assert tile_groups(4, 2) == [[0, 1], [2, 3]]
+    with pytest.raises(ValueError, match="must be >= 1"):
+        tile_groups(4, 0)

@@ -14,6 +14,7 @@ import pytest
 from ipsw9.config import validate_config
 from ipsw9.seismic.layers import surrogate_attributes
 from ipsw9.seismic.peaks import peak_blocks
+from ipsw9.seismic.resources import tile_groups
 from ipsw9.seismic.stransform import open_cube
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -23,12 +24,19 @@ OVERRIDES = {
     "transform": {"n_ky": 17, "n_kx": 5, "n_tiles": N_TILES, "memory_mb": 64},
     "comparison": {"n_spectra": 40, "n_lsq": 2},
     "layers": {"n_surrogates": 3, "half_window": 3, "lateral": 4, "lags": [1, 2, 4]},
+    # one band-limited job for both transform tiles: their voices merged into one tile
+    "sparse": {"n_tiles": 1},
     "denoise": {"shape": [24, 32], "snrs": [0.0], "n_seeds": 2, "n_calibration_seeds": 1,
                 "st_lambda": [3.0], "st_width": [2.0], "st_threshold_lambda": [1.0],
                 "fk_lambda": [2.0], "wavelet_lambda": [1.0], "curvelet_lambda": [1.0]},
     # max_shape below the section's 40 x 64: the comparison runs on the central window
     "transforms": {"n_planted": 10, "planted_size": 16, "n_surrogates": 1, "max_shape": [32, 48]},
 }
+
+
+def _sparse_groups(p: dict) -> list[list[int]]:
+    """The transform tiles of each band-limited job, as workflow/rules/seismic.smk shares them."""
+    return tile_groups(p["transform"]["n_tiles"], p["sparse"]["n_tiles"])
 
 
 def _voices(p: dict) -> dict:
@@ -85,12 +93,17 @@ def _run(run_script, name: str, params: dict | None, **files) -> None:
 
 
 def _tile_steps(d: Path, p: dict, t: int, out: Path | None = None) -> dict[str, tuple]:
-    """The five scatter steps of tile ``t`` as workflow/rules/seismic.smk runs them:
+    """The five scatter steps of tile ``t`` as workflow/rules/seismic.smk runs them (the
+    band-limited one of :func:`_sparse_groups`' job ``t``, or its last):
     ``{script: (params, inputs, outputs)}``.  The outputs go into the chapter's folders, or
     with ``out`` under ``out/<script>/`` by the same names (a tile's side is named after its
     array), the inputs staying the chapter's."""
     cube, peaks, nul, sp, den = (d / s for s in ("cube", "peaks", "layers_null", "sparse",
                                                  "denoise"))
+    # The band-limited job: tile t's, or the last where there are fewer of them (its group
+    # of transform tiles).
+    ts = min(t, len(_sparse_groups(p)) - 1)
+    group = _sparse_groups(p)[ts]
     steps = {
         "transform_tile": (
             p["transform"], {"image": d / "image.npy", "meta": d / "image.json", "tile": t,
@@ -109,10 +122,11 @@ def _tile_steps(d: Path, p: dict, t: int, out: Path | None = None) -> dict[str, 
             {"maps": nul / f"tile_{t}.npy", "stats": nul / f"tile_{t}.json",
              "timing": nul / f"tile_{t}.timing.json"}),
         "sparse_tile": (
-            p["sparse"], {"image": d / "image.npy", "full_side": cube / f"tile_{t}.json",
-                          "full_amp": cube / f"tile_{t}.npy"},
-            {"amp": sp / f"tile_{t}.npy", "side": sp / f"tile_{t}.json",
-             "timing": sp / f"tile_{t}.timing.json"}),
+            p["sparse"], {"image": d / "image.npy",
+                          "full_side": [cube / f"tile_{k}.json" for k in group],
+                          "full_amp": [cube / f"tile_{k}.npy" for k in group]},
+            {"amp": sp / f"tile_{ts}.npy", "side": sp / f"tile_{ts}.json",
+             "timing": sp / f"tile_{ts}.timing.json"}),
         "denoise_tile": (
             _denoise_section_params(p), {"image": d / "image.npy",
                                          "calibration": d / "denoise_calibration.json",
@@ -172,11 +186,12 @@ def _chapter(run_script, d: Path, p: dict, *, draw: bool = True) -> None:
          nulls=[nul / f"tile_{t}.npy" for t in tiles], truth=[syn / "truth_boundaries.npy"],
          boundaries=d / "boundaries.npy", stats=d / "layers.json",
          contrast=d / "layers_contrast.npy")
-    for t in tiles:
+    sparse_tiles = range(len(_sparse_groups(p)))
+    for t in sparse_tiles:
         _run_tile(run_script, d, p, "sparse_tile", t)
     _run(run_script, "sparse", p["sparse"], meta=d / "image.json", peaks=d / "peaks.parquet",
-         sides=[sp / f"tile_{t}.json" for t in tiles],
-         timings=[sp / f"tile_{t}.timing.json" for t in tiles],
+         sides=[sp / f"tile_{t}.json" for t in sparse_tiles],
+         timings=[sp / f"tile_{t}.timing.json" for t in sparse_tiles],
          full_timings=[cube / f"tile_{t}.timing.json" for t in tiles], memory_mb=64,
          stats=d / "sparse.json", timing=d / "sparse.timing.json", index=d / "sparse_cube.json",
          dominant=d / "sparse_dominant.npy")

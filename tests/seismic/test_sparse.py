@@ -60,6 +60,34 @@ def test_streamed_tile_equals_in_memory_band_limited_voices(tmp_path):
     assert res["max_amplitude"] == np.asarray(full).max()
 
 
+def test_a_tile_over_several_full_tiles_is_their_tiles_bytes_side_by_side(tmp_path):
+    """A band-limited job that takes consecutive transform tiles (sparse.n_tiles below
+    transform.n_tiles) writes each voice as the one-tile jobs do, byte for byte, and compares
+    it with the right full tile."""
+    from ipsw9.seismic.sparse import write_sparse_tile
+    from ipsw9.seismic.stransform import write_cube
+
+    rng = np.random.default_rng(4)
+    img = np.cumsum(rng.standard_normal((36, 44)), axis=1)
+    ky, kx = np.array([-8, -3, 0, 5, 9]), np.array([0, 2, 5])
+    parts = (slice(0, 2), slice(2, 5))
+    fulls, alone = [], []
+    for t, sel in enumerate(parts):
+        write_cube(img, tmp_path / f"full{t}.npy", ky[sel], kx, memory_mb=64)
+        fulls.append(np.load(tmp_path / f"full{t}.npy", mmap_mode="r"))
+        alone.append(write_sparse_tile(img, tmp_path / f"one{t}.npy", ky[sel], kx, fulls[t], 1.0,
+                                       n_sd=5.0))
+    both = write_sparse_tile(img, tmp_path / "both.npy", ky, kx, fulls, 1.0, n_sd=5.0)
+    got = np.load(tmp_path / "both.npy")
+    want = np.concatenate([np.load(tmp_path / f"one{t}.npy") for t in range(2)])
+    assert got.tobytes() == want.tobytes()
+    assert both["max_abs_difference"] == max(r["max_abs_difference"] for r in alone)
+    assert both["max_amplitude"] == max(r["max_amplitude"] for r in alone)
+    with pytest.raises(ValueError, match="do not hold the"):
+        write_sparse_tile(img, tmp_path / "bad.npy", ky, kx, fulls[:1], 1.0, n_sd=5.0)
+    assert not (tmp_path / "bad.npy").exists()
+
+
 def test_band_limited_voices_read_like_a_cube_and_equal_the_interpolated_transform():
     from ipsw9.seismic.sparse import BandLimitedVoices, _columns_abs, _columns_abs_numpy
 
@@ -159,3 +187,26 @@ print(held.nbytes, peak() - before)
     assert nbytes > 100e6 and grown["memory"] > nbytes, (nbytes, grown)
     # Band-major on disk: a block maps one band's pages, about 1/16 of the voices.
     assert grown["disk"] < grown["memory"] - 0.75 * nbytes, (nbytes, grown)
+
+
+def test_dominant_comparison_picks_the_first_peak_as_the_exact_kernel(tmp_path):
+    """The band-limited cube's dominant peak (derived widths: the width fitted after the
+    position is not used) is the exact pick's first peak, bit for bit, and a cube compared with
+    its own first peaks agrees everywhere."""
+    from ipsw9.seismic.peaks import peaks_from_cube
+    from ipsw9.seismic.sparse import dominant_comparison
+    from ipsw9.seismic.stransform import open_cube, voice_grid, write_cube
+
+    rng = np.random.default_rng(8)
+    img = np.cumsum(rng.standard_normal((40, 48)), axis=0)
+    ky, kx = voice_grid(img.shape, 0.25, 17, 0.1, 5)
+    write_cube(img, tmp_path / "c.npy", ky, kx, memory_mb=64)
+    cube = open_cube(tmp_path / "c.json")
+    exact = peaks_from_cube(cube, 1, method="subtraction", memory_mb=64)
+    first = np.stack([exact.ky[:, 0], exact.kx[:, 0]]).reshape(2, *img.shape)
+    stats, dominant = dominant_comparison(
+        cube, first, gamma=1.0, n_sd=5.0, memory_mb=1.0,
+        tiles=[{"max_abs_difference": 0.0, "max_amplitude": 1.0}])
+    assert dominant[2:4].tobytes() == first.tobytes()
+    assert stats["dominant_agreement_within_half_step"] == 1.0
+    assert np.all(dominant[4] == 0)

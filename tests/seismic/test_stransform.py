@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from ipsw9.seismic.peak_methods import plane_wave_local_spectrum
 from ipsw9.seismic.stransform import (
+    merge_tile_sidecars,
     open_cube,
     split_voices,
     stransform1d,
@@ -159,6 +160,33 @@ def test_tiles_gather_to_the_same_cube(tmp_path):
     assert cube.shape == ref.shape
     np.testing.assert_allclose(cube.rows(0, 32), ref, rtol=1e-5, atol=1e-6)
     np.testing.assert_allclose(cube.pixel(5, 6), ref[:, :, 5, 6], rtol=1e-5, atol=1e-6)
+
+
+def test_merged_tile_sidecars_describe_the_tiles_side_by_side(tmp_path):
+    """merge_tile_sidecars: consecutive tiles as one slab (the band-limited jobs' tiles), the
+    same ky voices, wavenumbers and shape as the gather's index of them; empty surplus tiles
+    add nothing; tiles the gather would refuse are refused."""
+    img = RNG.standard_normal((24, 30))
+    ky, kx = np.arange(-6, 7, 2), np.arange(0, 5, 2)
+    sides = []
+    for t, sel in enumerate([*split_voices(ky.size, 3), np.array([], dtype=int)]):
+        write_cube(img, tmp_path / f"t{t}.npy", ky[sel], kx)
+        sides.append(json.loads((tmp_path / f"t{t}.json").read_text()))
+        sides[-1]["provenance"] = {"image": "x.npy", "tile": t, "n_tiles": 4}
+    merged = merge_tile_sidecars(sides[1:])
+    index = write_tile_index([tmp_path / f"t{t}.json" for t in (1, 2, 3)], tmp_path / "i.json")
+    for key in ("ky_index", "ky_cycles_per_sample", "ky_cycles_per_unit", "shape",
+                "kx_index", "image_shape", "gamma"):
+        assert merged[key] == index[key], key
+    assert merged["provenance"] == {"image": "x.npy", "tiles": [1, 2], "n_tiles": 4}
+    assert merge_tile_sidecars([sides[0]])["ky_index"] == sides[0]["ky_index"]
+    with pytest.raises(ValueError, match="disjoint and ascending"):
+        merge_tile_sidecars([sides[1], sides[0]])
+    other = {**sides[1], "kx_index": [0, 1, 2]}
+    with pytest.raises(ValueError, match="b: tile disagrees with a on 'kx_index'"):
+        merge_tile_sidecars([sides[0], other], ["a", "b"])
+    with pytest.raises(ValueError, match="no non-empty tiles to merge"):
+        merge_tile_sidecars([sides[3]])
 
 
 def test_cube_pixels_and_voices_equal_the_map_and_leave_none_of_it_resident(tmp_path):

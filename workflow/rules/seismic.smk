@@ -9,6 +9,7 @@ from ipsw9.seismic.resources import (  # noqa: E402
     mem_for_section,
     mem_for_window,
     section_mem_mb,
+    tile_groups,
 )
 
 SEIS = config["seismic"]
@@ -17,6 +18,9 @@ SEIS_SYNTH = SEIS["image"] is None
 SEIS_TILES = list(range(SEIS["transform"]["n_tiles"]))
 SEIS_PEAK_TILES = list(range(SEIS["peaks"]["n_tiles"]))
 SEIS_NULL_TILES = list(range(SEIS["layers"]["n_tiles"]))
+# The band-limited jobs, each a run of consecutive transform tiles.
+SEIS_SPARSE_GROUPS = tile_groups(len(SEIS_TILES), SEIS["sparse"]["n_tiles"])
+SEIS_SPARSE_TILES = list(range(len(SEIS_SPARSE_GROUPS)))
 SEIS_RAW = SEIS["image"] if not SEIS_SYNTH else f"{SEIS_OUT}/synthetic/section.npy"
 SEIS_MB = SEIS["transform"]["memory_mb"]
 # Memory declared from measurement (benchmarks/seismic_chapter.py: each job's peak RSS on the
@@ -300,11 +304,15 @@ rule layers_seismic:
 
 
 rule sparse_tile_seismic:
-    """Scatter, issue 3: band-limited voices of one ky tile beside the transform's tile."""
+    """Scatter, issue 3: band-limited voices of a run of ky tiles beside the transform's tiles."""
     input:
         image=rules.prepare_seismic.output.section,
-        full_side=rules.transform_tile_seismic.output.side,
-        full_amp=rules.transform_tile_seismic.output.amp,
+        full_side=lambda w: each_tile(
+            rules.transform_tile_seismic.output.side, SEIS_SPARSE_GROUPS[int(w.tile)]
+        ),
+        full_amp=lambda w: each_tile(
+            rules.transform_tile_seismic.output.amp, SEIS_SPARSE_GROUPS[int(w.tile)]
+        ),
         kernels=rules.kernels_seismic.output.kernels,
     output:
         amp=temp(f"{SEIS_OUT}/sparse/tile_{{tile}}.npy"),
@@ -329,9 +337,9 @@ rule sparse_seismic:
     input:
         meta=rules.prepare_seismic.output.meta,
         peaks=rules.peaks_seismic.output.peaks,
-        amps=each_tile(rules.sparse_tile_seismic.output.amp, SEIS_TILES),
-        sides=each_tile(rules.sparse_tile_seismic.output.side, SEIS_TILES),
-        timings=each_tile(rules.sparse_tile_seismic.output.timing, SEIS_TILES),
+        amps=each_tile(rules.sparse_tile_seismic.output.amp, SEIS_SPARSE_TILES),
+        sides=each_tile(rules.sparse_tile_seismic.output.side, SEIS_SPARSE_TILES),
+        timings=each_tile(rules.sparse_tile_seismic.output.timing, SEIS_SPARSE_TILES),
         full_timings=each_tile(rules.transform_tile_seismic.output.timing, SEIS_TILES),
         kernels=rules.kernels_seismic.output.kernels,
     output:

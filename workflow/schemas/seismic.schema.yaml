@@ -170,6 +170,16 @@ properties:
     default: {}
     properties:
       n_sd: {type: number, exclusiveMinimum: 0, default: 5.0}
+      n_tiles:
+        description: >
+          jobs the band-limited voices scatter over, each taking a run of consecutive tiles
+          of the transform (at most transform.n_tiles jobs); the voices are the same bytes
+          however they are shared out, so fewer, bigger jobs cost only fewer interpreter
+          start-ups
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 2
   explorer:
     description: the self-contained local-spectrum explorer page (explorer.html)
     type: object

@@ -12,6 +12,7 @@ buffers against its budget with :func:`resident_set_bytes` and gives freed heap 
 
 from __future__ import annotations
 
+import itertools
 import json
 import os
 import resource
@@ -23,7 +24,18 @@ from typing import Any
 
 __all__ = ["NUMBA_KERNELS", "central_window", "compiled_here", "mem_for_section",
            "mem_for_window", "numba_dispatchers", "release_free_heap", "resident_set_bytes",
-           "section_mem_mb", "section_shape"]
+           "section_mem_mb", "section_shape", "tile_groups"]
+
+
+def tile_groups(n_tiles: int, n_jobs: int) -> list[list[int]]:
+    """Tiles ``0 .. n_tiles - 1`` shared out to ``min(n_jobs, n_tiles)`` jobs as runs of
+    consecutive tiles, in order, sizes differing by at most one (integer arithmetic, no
+    numpy: the workflow calls it when it is read)."""
+    if n_tiles < 1 or n_jobs < 1:
+        raise ValueError(f"n_tiles and n_jobs must be >= 1, got {n_tiles} and {n_jobs}")
+    n = min(n_jobs, n_tiles)
+    edges = [k * n_tiles // n for k in range(n + 1)]
+    return [list(range(a, b)) for a, b in itertools.pairwise(edges)]
 
 
 def section_shape(image: str | os.PathLike[str] | None = None,

@@ -124,18 +124,27 @@ def sparse_stransform2d(image: np.ndarray, ky: Sequence[int], kx: Sequence[int],
 
 
 def write_sparse_tile(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int],
-                      kx: Sequence[int], full_amplitude: np.ndarray, gamma: float, *,
-                      n_sd: float) -> dict[str, Any]:
+                      kx: Sequence[int], full_amplitude: np.ndarray | Sequence[np.ndarray],
+                      gamma: float, *, n_sd: float) -> dict[str, Any]:
     """One tile of band-limited voices, interpolated and streamed to a float32 ``.npy`` cube
     ``(len(ky), len(kx), Ny, Nx)`` (the transform's tile layout), voice by voice.
 
     ``full_amplitude`` is the full cube's tile of the same voices (``np.load(...,
-    mmap_mode="r")``), read one voice at a time by positioned reads (pages of a map would
-    count in the job's RSS) for the agreement.  Returns CPU seconds of the coarse voices and of the
-    interpolation, and the largest absolute difference and amplitude.
+    mmap_mode="r")``), or consecutive tiles whose ky voices together are ``ky`` (a job that
+    takes several of the transform's tiles), read one voice at a time by positioned reads
+    (pages of a map would count in the job's RSS) for the agreement.  Each voice is computed
+    alone, so its bytes do not depend on how the voices are split into tiles.  Returns CPU
+    seconds of the coarse voices and of the interpolation, and the largest absolute
+    difference and amplitude.
     """
     img = np.asarray(image, dtype=float)
     ny, nx = img.shape
+    fulls = [full_amplitude] if isinstance(full_amplitude, np.ndarray) else list(full_amplitude)
+    # Voice (i, j) of this tile is voice (k, j) of full tile ``slab``: (slab, k) per i.
+    full_voice = [(f, k) for f in fulls for k in range(f.shape[0])]
+    if len(full_voice) != len(ky) or any(f.shape[1:] != (len(kx), ny, nx) for f in fulls):
+        raise ValueError(f"the full tiles {[f.shape for f in fulls]} do not hold the "
+                         f"({len(ky)}, {len(kx)}, {ny}, {nx}) voices of this tile")
     spec = sfft.fft2(img)
     t_coarse = t_interp = 0.0
     max_diff = max_amp = 0.0
@@ -157,7 +166,8 @@ def write_sparse_tile(image: np.ndarray, path: str | os.PathLike[str], ky: Seque
                     t_interp += time.process_time() - c1
                     os.pwrite(fh.fileno(), memoryview(amp).cast("B"),
                               offset + 4 * ny * nx * (i * len(kx) + j))
-                    read_mapped(full_amplitude, 4 * ny * nx * (i * len(kx) + j), ref)
+                    full, k = full_voice[i]
+                    read_mapped(full, 4 * ny * nx * (k * len(kx) + j), ref)
                     max_diff = max(max_diff, float(np.abs(ref - amp).max()))
                     max_amp = max(max_amp, float(ref.max()))
     return {"cpu_seconds_coarse": t_coarse, "cpu_seconds_interpolation": t_interp,
@@ -192,11 +202,16 @@ def dominant_comparison(sparse_cube, first_full: np.ndarray, *, gamma: float, n_
     distance is sign-free.  Returns the agreement statistics and the array ``(5, Ny, Nx)``: full
     ``ky, kx``, band-limited ``ky, kx`` and their distance (cycles/sample).
     """
-    from ipsw9.seismic.peaks import peaks_from_cube
+    from ipsw9.seismic.peaks import peak_blocks
 
     ny, nx = sparse_cube.shape[2:]
-    ps = peaks_from_cube(sparse_cube, 1, method="subtraction", memory_mb=memory_mb)
-    d_sparse = np.stack([ps.ky[:, 0], ps.kx[:, 0]]).reshape(2, ny, nx)
+    # The first pick's position comes before any width is fitted, so the derived widths
+    # (cheaper Gaussians for the width that is not used here) leave it the same, bit for bit.
+    d_sparse = np.empty((2, ny * nx))
+    for p0, ps in peak_blocks(sparse_cube, 1, method="subtraction", memory_mb=memory_mb,
+                              derived_widths=True):
+        d_sparse[:, p0:p0 + ps.ky.shape[0]] = ps.ky[:, 0], ps.kx[:, 0]
+    d_sparse = d_sparse.reshape(2, ny, nx)
     d_full = np.asarray(first_full, dtype=float)
     ky = np.asarray(sparse_cube.meta["ky_index"])
     kx = np.asarray(sparse_cube.meta["kx_index"])

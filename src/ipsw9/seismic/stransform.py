@@ -54,6 +54,7 @@ sfft = _SciPyFFT()
 
 __all__ = [
     "STCube",
+    "merge_tile_sidecars",
     "open_cube",
     "split_voices",
     "stransform1d",
@@ -479,20 +480,9 @@ def write_tile_index(tile_sidecars: Sequence[str | os.PathLike[str]],
     disjoint and ascending; tiles are referenced relative to the index (nothing is copied).
     """
     path = Path(path)
-    docs = [(Path(p), read_json(p)) for p in tile_sidecars]
-    docs = [(p, d) for p, d in docs if d.get("shape", [1])[0] > 0]  # surplus empty tiles
-    if not docs:
-        raise ValueError("no non-empty tiles to gather")
+    docs = _checked_tiles([(Path(p), read_json(p)) for p in tile_sidecars], "gather")
     first = docs[0][1]
-    for p, d in docs:
-        if d.get("format") != CUBE_FORMAT:
-            raise ValueError(f"{p}: not an S-transform cube sidecar ({d.get('format')!r})")
-        for key in ("image_shape", "kx_index", "gamma", "sample_interval", "trace_spacing_m"):
-            if d[key] != first[key]:
-                raise ValueError(f"{p}: tile disagrees with {docs[0][0]} on '{key}'")
     ky = np.concatenate([d["ky_index"] for _, d in docs])
-    if np.any(np.diff(ky) <= 0):
-        raise ValueError("tiles' ky voices must be disjoint and ascending in tile order")
     base = path.parent.resolve()
     index = {
         "format": TILES_FORMAT,
@@ -512,6 +502,52 @@ def write_tile_index(tile_sidecars: Sequence[str | os.PathLike[str]],
     }
     write_json(index, path)
     return index
+
+
+def _checked_tiles(docs: Sequence[tuple[Any, Mapping[str, Any]]], what: str
+                   ) -> list[tuple[Any, Mapping[str, Any]]]:
+    """The non-empty tiles of ``docs`` (``(name, sidecar)`` pairs, surplus empty tiles
+    dropped), checked to share image shape, kx voices, gamma and axes and to hold disjoint
+    ascending ky voices in order."""
+    docs = [(p, d) for p, d in docs if d.get("shape", [1])[0] > 0]  # surplus empty tiles
+    if not docs:
+        raise ValueError(f"no non-empty tiles to {what}")
+    first = docs[0][1]
+    for p, d in docs:
+        if d.get("format") != CUBE_FORMAT:
+            raise ValueError(f"{p}: not an S-transform cube sidecar ({d.get('format')!r})")
+        for key in ("image_shape", "kx_index", "gamma", "sample_interval", "trace_spacing_m"):
+            if d[key] != first[key]:
+                raise ValueError(f"{p}: tile disagrees with {docs[0][0]} on '{key}'")
+    ky = np.concatenate([d["ky_index"] for _, d in docs])
+    if np.any(np.diff(ky) <= 0):
+        raise ValueError("tiles' ky voices must be disjoint and ascending in tile order")
+    return docs
+
+
+#: A tile sidecar's entries with one value per ky voice, concatenated when tiles are merged.
+_KY_KEYS = ("ky_index", "ky_cycles_per_sample", "ky_cycles_per_unit")
+
+
+def merge_tile_sidecars(sidecars: Sequence[Mapping[str, Any]],
+                        names: Sequence[str] | None = None) -> dict[str, Any]:
+    """One tile sidecar for consecutive ky tiles side by side (their voices in one
+    ``(nky, nkx, Ny, Nx)`` slab): the first tile's entries, the ky voices of all, the summed
+    ``shape[0]``; provenance lists the tiles merged (``provenance.tiles``).  The tiles are
+    checked as the gather checks them (:func:`write_tile_index`); empty surplus tiles add
+    nothing.  ``names`` (for the messages) default to the tiles' positions."""
+    names = [f"tile {i}" for i in range(len(sidecars))] if names is None else list(names)
+    docs = _checked_tiles(list(zip(names, sidecars, strict=True)), "merge")
+    merged = dict(docs[0][1])
+    for key in _KY_KEYS:
+        if key in merged:
+            merged[key] = [v for _, d in docs for v in d[key]]
+    merged["shape"] = [len(merged["ky_index"]), *docs[0][1]["shape"][1:]]
+    prov = dict(merged.get("provenance") or {})
+    prov.pop("tile", None)
+    prov["tiles"] = [d.get("provenance", {}).get("tile") for _, d in docs]
+    merged["provenance"] = prov
+    return merged
 
 
 @dataclass

@@ -224,6 +224,8 @@ def _kernel(spec, ky, kx, n_peaks, gamma, factors, how, src, order, floor, mirro
             o_amp[p, pk] = amp
             o_sig[p, pk] = max(factors[b] * base, factors[b] * floor)
             o_ef[p, pk] = min(max(a64 * a64 * gg[b] / total, 0.0), 1.0)
+            if pk == n_peaks - 1:
+                break  # no next pick: its residual would never be read
             # R <- max(R - A m, 0), its energy and row maxima for the next pick, in one pass.
             for i in range(nky):
                 acc[i] = 0.0

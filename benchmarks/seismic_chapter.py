@@ -18,6 +18,41 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
+Ninth round, 2026-12-24/25 (what changed: the data's pick and the band-limited scatter; on F3
+every output the same to rounding, the boundaries, classes, claims, sparse.json and the
+band-limited dominant peaks byte for byte):
+
+* where the peak tiles' time went (pyinstrument, one F3 tile, 3.6 s): the kernel 2.4 s, numba's
+  import and cache load 0.8 s (0.2 s of it scipy.linalg, which numba's BLAS check imports), the
+  cube read 0.17 s; the four band-limited tiles each spent ~0.8 s starting up beside 0.45-0.72
+  s of voices.
+* ``peaks.derived_widths`` (default true): the data's pick derives the f/2 and 2f widths'
+  Gaussians from the f width's, as the surrogates' did.  Whole F3 section, in-process: no chosen
+  width changed in 440,313 pixels x 4 peaks, every field within 1.3e-5 relative, and 225 peaks
+  (all on the kx = 0 line, where a peak and its mirror tie) came out as their mirror; half the
+  section 2.90-3.30 -> 2.33-2.43 CPU s.  The last pick no longer updates a residual nothing
+  reads (bit for bit the same peaks; 1.90 -> 1.77-1.83 s for that half, a quieter moment).
+* ``sparse.n_tiles`` (default 2): the band-limited voices scatter over their own jobs, each a
+  run of consecutive transform tiles written as one tile (every voice the bytes a one-tile job
+  writes); the band-limited gather picks its dominant peak with derived widths (the position
+  comes before any width: bit for bit).
+* F3, before (r23, this day's code before the round) / after (r25, r26): transform 4.6 / 4.0 /
+  4.0 CPU s; peak tiles 7.0 / 5.6 / 4.8 s, peaks with their gather 1.65x / 1.56x / 1.33x (goal
+  1.5x: the ratio moves with the transform's own 4.0-6.8 s between runs this day); band-limited
+  tiles 5.3 s in 4 jobs / 3.3 and 3.7 s in 2; the rules other than the surrogates 44.3 s = 9.7x
+  / 39.0 s = 9.8x / 33.5 s = 8.3x; 19 surrogates 10.2x / 11.2x / 10.0x (their code unchanged);
+  the chapter without the experiments 19.9x / 21.0x / 18.3x (goal 12x: not met).  Every tile job
+  within memory_mb 256, every job within its mem_mb.  12x (r26) leaves 0.77 CPU s a surrogate
+  against 2.11 s spent.
+* Penobscot, after (r25, r26): transform 7.2 / 7.5 CPU s (11.9 in r22); peaks 1.35x / 1.38x
+  (1.57x in r22); surrogates 10.9x / 9.9x; the other rules 7.4x / 7.7x; the chapter 18.3x /
+  17.6x (17.3x in r22, whose transform took 11.9 s).  Every tile job within memory_mb 256
+  (surrogate tiles 241-242 MB), every job within its mem_mb.
+* the transform's CPU seconds, the denominator of every ratio, were 4.0-6.8 s on F3 and 7.2-11.9
+  s on Penobscot in this day's runs of the same transform code; the per-job start-up that the
+  rules besides the surrogates pay (~0.3 s a plain job, ~0.8 s one that loads numba) does not
+  shrink with it.
+
 Eighth round of 2026-12-24 (what changed: the jobs around the surrogates, their imports, reads
 and figure saving; every array output the same, the PNGs byte for byte, the SVG twins cropped
 to their PNG's box):

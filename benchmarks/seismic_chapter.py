@@ -36,15 +36,17 @@ band-limited dominant peaks byte for byte):
   run of consecutive transform tiles written as one tile (every voice the bytes a one-tile job
   writes); the band-limited gather picks its dominant peak with derived widths (the position
   comes before any width: bit for bit).
-* F3, before (r23, this day's code before the round) / after (r25, r26): transform 4.6 / 4.0 /
+* F3, before (r23, this day's code before the round) / with derived widths and 2 band-limited
+  jobs (r25) / and the last pick's residual skipped (r26, the round's code): transform 4.6 / 4.0 /
   4.0 CPU s; peak tiles 7.0 / 5.6 / 4.8 s, peaks with their gather 1.65x / 1.56x / 1.33x (goal
   1.5x: the ratio moves with the transform's own 4.0-6.8 s between runs this day); band-limited
   tiles 5.3 s in 4 jobs / 3.3 and 3.7 s in 2; the rules other than the surrogates 44.3 s = 9.7x
   / 39.0 s = 9.8x / 33.5 s = 8.3x; 19 surrogates 10.2x / 11.2x / 10.0x (their code unchanged);
   the chapter without the experiments 19.9x / 21.0x / 18.3x (goal 12x: not met).  Every tile job
   within memory_mb 256, every job within its mem_mb.  12x (r26) leaves 0.77 CPU s a surrogate
-  against 2.11 s spent.
-* Penobscot, after (r25, r26): transform 7.2 / 7.5 CPU s (11.9 in r22); peaks 1.35x / 1.38x
+  against 2.11 s spent.  (r24, derived widths alone with 4 band-limited jobs: peaks 1.45x,
+  transform 5.0 CPU s, chapter 19.3x.)
+* Penobscot, the same two runs (r25, r26): transform 7.2 / 7.5 CPU s (11.9 in r22); peaks 1.35x / 1.38x
   (1.57x in r22); surrogates 10.9x / 9.9x; the other rules 7.4x / 7.7x; the chapter 18.3x /
   17.6x (17.3x in r22, whose transform took 11.9 s).  Every tile job within memory_mb 256
   (surrogate tiles 241-242 MB), every job within its mem_mb.

@@ -39,11 +39,18 @@ def main(argv: list[str] | None = None) -> int:
     if len(a.full_side) != len(a.full_amp):
         raise ValueError(f"{len(a.full_side)} full tile sidecars for {len(a.full_amp)} "
                          "amplitude files")
-    img = np.load(a.image).astype(float)
     sides = [read_json(f) for f in a.full_side]
+    for f, d, amp_path in zip(a.full_side, sides, a.full_amp, strict=True):
+        if Path(amp_path).name != d["amplitude"]:  # paired by position: check each pair
+            raise ValueError(f"{f}: its amplitude file is {d['amplitude']}, not {amp_path}")
+    img = np.load(a.image).astype(float)
     held = [k for k, d in enumerate(sides) if d["shape"][0] > 0]  # surplus tiles are empty
     side = (merge_tile_sidecars([sides[k] for k in held], [a.full_side[k] for k in held])
-            if held else sides[0])
+            if held else dict(sides[0]))
+    # Every transform tile of the job, the empty ones too (merge_tile_sidecars lists those it
+    # merged).
+    prov = {k: v for k, v in (sides[0].get("provenance") or {}).items() if k != "tile"}
+    side["provenance"] = {**prov, "tiles": [d.get("provenance", {}).get("tile") for d in sides]}
     full = [np.load(a.full_amp[k], mmap_mode="r") for k in held]
     ky, kx = np.asarray(side["ky_index"], dtype=np.int64), np.asarray(side["kx_index"])
     res = write_sparse_tile(img, amp, ky, kx, full, side["gamma"], n_sd=p["n_sd"])

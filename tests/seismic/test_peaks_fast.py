@@ -226,8 +226,8 @@ def test_derived_widths_numpy_fallback_is_the_numpy_path():
 
 
 @needs_numba
-def test_derived_widths_on_f3_crop_and_the_data_path_stays_exact(f3_crop_cube, tmp_path,
-                                                                 surrogate_peaks):
+def test_derived_widths_on_f3_crop_and_the_data_tile_follows_the_setting(
+        f3_crop_cube, tmp_path, surrogate_peaks):
     from ipsw9.seismic.peaks import PEAKSET_FIELDS, write_peak_tile
 
     cube = f3_crop_cube
@@ -263,5 +263,6 @@ def test_derived_widths_keep_the_data_peaks_on_f3_crop(f3_crop_cube, surrogate_p
     np.testing.assert_allclose(derived.sigma / direct.sigma, 1.0, rtol=1e-5)  # same factor
     assert _agree(direct, derived, rtol=2e-5).all()
     moved = ~np.isclose(derived.ky, direct.ky, rtol=2e-5, atol=1e-7)
+    assert moved.any()  # this crop holds such a tie (1 peak of 49,152), so the check bites
     assert (direct.kx[moved] < 1e-12).all()
     np.testing.assert_allclose(derived.ky[moved], -direct.ky[moved], rtol=2e-5)

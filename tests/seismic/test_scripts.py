@@ -413,3 +413,74 @@ def test_tile_jobs_load_the_kernels_that_kernels_seismic_compiled(chapter_dir, t
         for key, path in cold[name][1].items():
             if path.suffix == ".npy":
                 assert path.read_bytes() == warm[name][1][key].read_bytes(), (name, key)
+
+
+def test_band_limited_jobs_over_surplus_empty_tiles_gather_as_one_job(tmp_path, run_script):
+    """More transform tiles than ky voices (the surplus tiles are empty): the band-limited jobs
+    of sparse.n_tiles take a mixed group and an all-empty one, list every tile of their group,
+    refuse an amplitude file that is not its sidecar's, and gather to the bytes of one job."""
+    from ipsw9.seismic.stransform import open_cube, split_voices, write_cube, write_tile_index
+
+    rng = np.random.default_rng(3)
+    img = np.cumsum(rng.standard_normal((24, 32)), axis=1)
+    np.save(tmp_path / "image.npy", img.astype(np.float32))
+    ky, kx = np.array([-4, 0, 3]), np.array([0, 2])
+    full = tmp_path / "full"
+    full.mkdir()
+    n_tiles = 6
+    for t, sel in enumerate(split_voices(ky.size, n_tiles)):
+        write_cube(img.astype(np.float32).astype(float), full / f"tile_{t}.npy", ky[sel], kx,
+                   memory_mb=64)
+        side = json.loads((full / f"tile_{t}.json").read_text())
+        side["provenance"] = {"image": "image.npy", "tile": t, "n_tiles": n_tiles}
+        (full / f"tile_{t}.json").write_text(json.dumps(side))
+    sizes = [json.loads((full / f"tile_{t}.json").read_text())["shape"][0] for t in range(6)]
+    assert sizes.count(0) == 3
+
+    def job(groups: list[list[int]], out: Path) -> list[Path]:
+        out.mkdir()
+        sides = []
+        for j, group in enumerate(groups):
+            _run(run_script, "sparse_tile", {"n_sd": 5.0}, image=tmp_path / "image.npy",
+                 full_side=[full / f"tile_{t}.json" for t in group],
+                 full_amp=[full / f"tile_{t}.npy" for t in group],
+                 amp=out / f"tile_{j}.npy", side=out / f"tile_{j}.json",
+                 timing=out / f"tile_{j}.timing.json")
+            sides.append(out / f"tile_{j}.json")
+            assert json.loads(sides[-1].read_text())["provenance"]["tiles"] == group
+        return sides
+
+    groups = tile_groups(n_tiles, 3)
+    shared = job(groups, tmp_path / "three")
+    assert any(sizes[t] == 0 for t in groups[1]) and all(sizes[t] == 0 for t in groups[2])
+    one = job([list(range(n_tiles))], tmp_path / "one")
+    write_tile_index(shared, tmp_path / "three.json")
+    write_tile_index(one, tmp_path / "one.json")
+    a, b = open_cube(tmp_path / "three.json"), open_cube(tmp_path / "one.json")
+    assert a.shape == b.shape == (3, 2, 24, 32)
+    assert a.rows(0, 24).tobytes() == b.rows(0, 24).tobytes()
+    with pytest.raises(ValueError, match=r"its amplitude file is tile_0\.npy, not"):
+        run_script("seismic/sparse_tile.py", "--params", json.dumps({"n_sd": 5.0}),
+                   "--image", tmp_path / "image.npy",
+                   "--full-side", full / "tile_0.json", full / "tile_1.json",
+                   "--full-amp", full / "tile_1.npy", full / "tile_0.npy",
+                   "--amp", tmp_path / "bad.npy", "--side", tmp_path / "bad.json",
+                   "--timing", tmp_path / "bad.timing.json")
+    assert not (tmp_path / "bad.npy").exists()
+
+
+def test_peak_tile_without_derived_widths_is_the_exact_pick(chapter_dir, tmp_path, run_script):
+    """peaks.derived_widths false reaches the peak tile job: its tile is the exact kernel's
+    (every width by exp), bit for bit, and not the default's."""
+    from ipsw9.seismic.peaks import PEAKSET_FIELDS, peaks_from_cube, row_tiles
+
+    d, p = chapter_dir, _params()
+    cube = open_cube(d / "cube" / "cube.json")
+    rows = row_tiles(cube.shape[2], N_TILES)[1]
+    _, inputs, outputs = _tile_steps(d, p, 1, out=tmp_path)["peaks_tile"]
+    _run(run_script, "peaks_tile", {**p["peaks"], "derived_widths": False}, **inputs, **outputs)
+    tile = np.load(outputs["peaks"])
+    exact = peaks_from_cube(cube, 4, method="subtraction", memory_mb=64, rows=rows)
+    for k, f in enumerate(PEAKSET_FIELDS):
+        np.testing.assert_array_equal(tile[k], getattr(exact, f))
+    assert tile.tobytes() != np.load(d / "peaks" / "tile_1.npy").tobytes()

@@ -80,9 +80,10 @@ properties:
       derived_widths:
         description: >
           Gaussian subtraction: the Gaussians of the width factors f/2 and 2f computed as the
-          4th power and the 4th root of the factor f's instead of by exp (the peaks the same to
-          float32 rounding; the ky sign of a peak on the kx = 0 line, where a peak and its
-          mirror are equal, can flip; ~20% faster); false: every width by exp
+          4th power and the 4th root of the factor f's instead of by exp (on F3 the same widths
+          chosen and the peaks within 1.3e-5 relative; the ky sign of a peak on the kx = 0
+          line, where a peak and its mirror are equal, can flip; ~20% faster); false: every
+          width by exp
         type: boolean
         default: true
       n_tiles:

@@ -99,7 +99,8 @@ def compile_kernels(workdir: str | os.PathLike[str], *, n_ky: int = 9, n_kx: int
                 for _ in peak_blocks(voices, 2, method="subtraction", memory_mb=1.0,
                                      second_amplitude_only=True, derived_widths=True):
                     pass
-            # sparse_tile_seismic: band-limited voices beside the transform's tile
+            # sparse_tile_seismic: band-limited voices beside the transform's tiles (one
+            # here: a list of them reads through the same kernels, the same types)
             write_sparse_tile(img, wd / "sparse.npy", ky, kx, np.load(tile, mmap_mode="r"),
                               gamma, n_sd=n_sd)
             # transform_comparison_seismic: planted spectra (C order)

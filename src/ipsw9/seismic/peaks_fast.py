@@ -19,24 +19,25 @@ residual, which is exactly the ``amplitude`` the full pick reports; its position
 point, and ``sigma``/``energy_fraction`` are NaN.
 
 ``derived_widths`` (the layer test's surrogates, and the data's peaks under the pipeline's
-``peaks.derived_widths``, its default): the width factors ``0.5, 1.0, 2.0`` and ``0.7, 1.4, 2.8`` are ``f/2, f, 2f``
-exactly in binary, so (``sigma = f max(base, floor)``) the narrow and wide widths' exponents
-are exactly 4 and 1/4 times the middle one's: their Gaussians are the 4th power and the 4th
-root of its ``exp`` (:func:`derived_width_plan`; each width's own exponent still decides the
-floor; a wide factor whose middle one is floored is by ``exp``).  Per pixel of an F3 surrogate
-that is ~116 ``exp`` calls in place of ~271, the Gaussians within 7 and 2 units of float32
-roundoff of the direct ones; the chosen widths were the same in every pixel tried and the
-second heights within 6e-7, so the null is the exact kernel's (tests/seismic/test_layers.py).
-Measured (2-core shared machine, ``time.process_time``, best of 3, one F3 surrogate's
-band-limited voices, 463 x 951 pixels): kernel 3.64 us/pixel exact (3.68 before this
-change), 3.22 with derived widths (-11%, 0.18 s a surrogate); ``surrogate_attributes``
-2.69 s -> 2.60 s a surrogate.  The data's four peaks of the whole F3 section (440,313 pixels)
-with derived widths: 2.9-3.3 -> 2.3-2.4 CPU s a half of the section (-20 to -30%); no chosen
-width changed, every field within 1.3e-5 relative of the direct exps' (energy fractions;
-amplitudes 4.5e-6), and 225 of the 1.76 million peaks, all on the ``kx = 0`` line, came out
-as their mirror (the sign of ``ky``, where a peak and its mirror are equal, is a tie broken
-by rounding; wavenumber and dip are the same).  Order-free (split or float32 SIMD) width-fit sums were
-tried for the surrogates and measured no faster: they are kept serial, as the data's.
+``peaks.derived_widths``, its default): the width factors ``0.5, 1.0, 2.0`` and
+``0.7, 1.4, 2.8`` are ``f/2, f, 2f`` exactly in binary, so (``sigma = f max(base, floor)``)
+the narrow and wide widths' exponents are exactly 4 and 1/4 times the middle one's: their
+Gaussians are the 4th power and the 4th root of its ``exp`` (:func:`derived_width_plan`; each
+width's own exponent still decides the floor; a wide factor whose middle one is floored is by
+``exp``).  Per pixel of an F3 surrogate that is ~116 ``exp`` calls in place of ~271, the
+Gaussians within 7 and 2 units of float32 roundoff of the direct ones; the chosen widths were
+the same in every pixel tried and the second heights within 6e-7, so the null is the exact
+kernel's (tests/seismic/test_layers.py).  Measured (2-core shared machine,
+``time.process_time``, best of 3, one F3 surrogate's band-limited voices, 463 x 951 pixels):
+kernel 3.64 us/pixel exact (3.68 before this change), 3.22 with derived widths (-11%, 0.18 s
+a surrogate); ``surrogate_attributes`` 2.69 s -> 2.60 s a surrogate.  The data's four peaks
+of the whole F3 section (440,313 pixels) with derived widths: 2.9-3.3 -> 2.3-2.4 CPU s for
+half the section (-20 to -30%); no chosen width changed, every field within 1.3e-5 relative
+of the direct exps' (energy fractions; amplitudes 4.5e-6), and 225 of the 1.76 million peaks,
+all on the ``kx = 0`` line, came out as their mirror (the sign of ``ky``, where a peak and its
+mirror are equal, is a tie broken by rounding; wavenumber and dip are the same).  Order-free
+(split or float32 SIMD) width-fit sums were tried for the surrogates and measured no faster:
+they are kept serial, as the data's.
 
 Without numba installed, :func:`gaussian_subtraction_fast` falls back to the numpy path (for
 which ``derived_widths`` changes nothing).
@@ -335,7 +336,8 @@ def gaussian_subtraction_fast(spectra: np.ndarray, ky: np.ndarray, kx: np.ndarra
     derived_widths : the Gaussians of the widths ``f / 2`` and ``2 f`` as the 4th power and
         4th root of those of ``f`` (:func:`derived_width_plan`; factors without that structure
         by ``exp`` as without it): the same Gaussians to float32 rounding (relative 1e-6,
-        ``tests/seismic/test_peaks_fast.py``), not bit for bit.  The layer test's
+        ``tests/seismic/test_peaks_fast.py``), not bit for bit, and so the peaks within ~1e-5
+        relative (the module docstring's F3 numbers).  The layer test's
         surrogates use it, and the data's peaks under ``peaks.derived_widths`` (the
         pipeline's default); off here, so a call without it is the exact kernel's.  Without
         numba (``engine="numpy"``) it has no effect.

@@ -36,6 +36,11 @@ band-limited dominant peaks byte for byte):
   run of consecutive transform tiles written as one tile (every voice the bytes a one-tile job
   writes); the band-limited gather picks its dominant peak with derived widths (the position
   comes before any width: bit for bit).
+* after r26, measured alone: the layers figure's boundary dots are rasterized in its SVG twin
+  (the PNG the same bytes; its save 1.82-1.94 -> 1.25-1.37 CPU s, the SVG 3.3 -> 1.1 MB), and
+  the layer contrasts' box differences run in place (the layer gather's outputs the same bytes
+  on F3; ``contrast_map`` of a 3-attribute F3-sized field 38.7 -> 33.3 ms, ~0.2 s of the
+  gather's 40 calls).
 * F3, before (r23, this day's code before the round) / with derived widths and 2 band-limited
   jobs (r25) / and the last pick's residual skipped (r26, the round's code): transform 4.6 / 4.0 /
   4.0 CPU s; peak tiles 7.0 / 5.6 / 4.8 s, peaks with their gather 1.65x / 1.56x / 1.33x (goal

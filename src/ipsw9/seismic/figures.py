@@ -157,7 +157,10 @@ def layers_figure(image: np.ndarray, contrast: np.ndarray, boundaries: np.ndarra
     fig.colorbar(im, ax=axes[0, 1], fraction=0.03, label="E (robust SDs of the attributes)")
     axes[1, 0].imshow(image, cmap="gray", aspect="auto", vmin=-v, vmax=v)
     yy, xx = np.nonzero(boundaries)
-    axes[1, 0].plot(xx, yy, ".", color="yellow", ms=1.5)
+    # Thousands of dots over a raster image: rasterized in the SVG twin (one embedded image,
+    # not an element a dot; F3: the figure saved in 1.25-1.37 CPU s against 1.82-1.94, its
+    # SVG 1.1 MB against 3.3); the PNG is the same bytes (tests/seismic/test_figures.py).
+    axes[1, 0].plot(xx, yy, ".", color="yellow", ms=1.5, rasterized=True)
     ttl = f"{chosen} boundaries (p <= {stats['alpha']})"
     if "scores" in stats:
         sc, by = stats["scores"], stats["scores_by_features"]

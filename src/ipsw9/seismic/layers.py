@@ -330,18 +330,25 @@ def _side_difference_rms(f: np.ndarray, w: int, axis: int) -> np.ndarray:
     Box means by cumulative sums, O(size), computed only where both windows fit (a slab of
     slices: no index arrays, no NaN-filled intermediates)."""
     n = f.shape[axis]
-    c = np.cumsum(f, axis=axis)
-    c = np.concatenate([np.zeros_like(np.take(c, [0], axis=axis)), c], axis=axis)
 
     def along(lo: int, hi: int) -> tuple[slice, ...]:
         return tuple(slice(lo, hi) if d == axis else slice(None) for d in range(f.ndim))
 
+    # The cumulative sums after a row of zeros, summed in place (no copy to prepend it).
+    c = np.empty(tuple(n + 1 if d == axis else s for d, s in enumerate(f.shape)))
+    c[along(0, 1)] = 0.0
+    np.cumsum(f, axis=axis, out=c[along(1, n + 1)])
     out = np.full(f.shape[1:], np.nan)
     if n - 2 * w > 0:  # pixels i with w <= i < n - w: windows [i - w, i) and [i + 1, i + 1 + w)
-        before = (c[along(w, n - w)] - c[along(0, n - 2 * w)]) / w
-        after = (c[along(2 * w + 1, n + 1)] - c[along(w + 1, n - w + 1)]) / w
+        # The same operations in the same order as ((before - after) ** 2).mean(0), in place.
+        before = c[along(w, n - w)] - c[along(0, n - 2 * w)]
+        before /= w
+        after = c[along(2 * w + 1, n + 1)] - c[along(w + 1, n - w + 1)]
+        after /= w
+        before -= after
+        np.square(before, out=before)
         inner = tuple(slice(w, n - w) if d == axis - 1 else slice(None) for d in range(2))
-        out[inner] = np.sqrt(((before - after) ** 2).mean(0))
+        out[inner] = np.sqrt(before.mean(0))
     return out
 
 

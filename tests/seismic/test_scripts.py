@@ -13,7 +13,7 @@ import pytest
 
 from ipsw9.config import validate_config
 from ipsw9.seismic.layers import surrogate_attributes
-from ipsw9.seismic.peaks import peak_blocks
+from ipsw9.seismic.peaks import peaks_from_cube
 from ipsw9.seismic.resources import tile_groups
 from ipsw9.seismic.stransform import open_cube
 
@@ -311,12 +311,10 @@ def test_peaks_step_equals_the_library_and_the_null_uses_the_picked_method(chapt
     cube = open_cube(d / "cube" / "cube.json")
     # The library's pick with the config's peaks.derived_widths (on by default), bit for bit.
     assert _params()["peaks"]["derived_widths"] is True
-    blocks = [ps for _, ps in peak_blocks(cube, 4, method="subtraction", memory_mb=64,
-                                          derived_widths=True)]
+    picked = peaks_from_cube(cube, 4, method="subtraction", memory_mb=64, derived_widths=True)
     table = pd.read_parquet(d / "peaks.parquet").sort_values(["y", "x", "rank"])
     for f in ("ky", "kx", "amplitude", "sigma"):
-        np.testing.assert_array_equal(table[f].to_numpy().reshape(-1, 4),
-                                      np.concatenate([getattr(ps, f) for ps in blocks]))
+        np.testing.assert_array_equal(table[f].to_numpy().reshape(-1, 4), getattr(picked, f))
     # Surrogate 1 went to tile 1 (1 mod 2) and is what the library gives for it.
     maps = np.load(d / "layers_null" / "tile_1.npy")
     assert json.loads((d / "layers_null" / "tile_1.json").read_text())["surrogates"] == [1]
@@ -472,7 +470,7 @@ def test_band_limited_jobs_over_surplus_empty_tiles_gather_as_one_job(tmp_path, 
 def test_peak_tile_without_derived_widths_is_the_exact_pick(chapter_dir, tmp_path, run_script):
     """peaks.derived_widths false reaches the peak tile job: its tile is the exact kernel's
     (every width by exp), bit for bit, and not the default's."""
-    from ipsw9.seismic.peaks import PEAKSET_FIELDS, peaks_from_cube, row_tiles
+    from ipsw9.seismic.peaks import PEAKSET_FIELDS, row_tiles
 
     d, p = chapter_dir, _params()
     cube = open_cube(d / "cube" / "cube.json")

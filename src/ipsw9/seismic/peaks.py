@@ -374,7 +374,8 @@ def peak_blocks(cube, n_peaks: int, *, method: str, memory_mb: float,
 def peaks_from_cube(cube, n_peaks: int, *, method: str, memory_mb: float,
                     sig: float | None = None, gamma: float | None = None,
                     rows_per_block: int | None = None, rows: tuple[int, int] | None = None,
-                    engine: str = "auto", second_amplitude_only: bool = False) -> PeakSet:
+                    engine: str = "auto", second_amplitude_only: bool = False,
+                    derived_widths: bool = False) -> PeakSet:
     """Peaks of every pixel of an :class:`~ipsw9.seismic.stransform.STCube`, in row blocks.
 
     A block of image rows is read from the cube (``nky nkx rows Nx`` float32) and picked by
@@ -385,7 +386,8 @@ def peaks_from_cube(cube, n_peaks: int, *, method: str, memory_mb: float,
     pixels are returned in row-major order.  ``gamma`` is the cube's (its sidecar; a
     different value is an error); ``sig`` is the appendix's width, for ``"pick"`` only.
     ``second_amplitude_only`` (subtraction only): the last pick reports its height only (see
-    :mod:`ipsw9.seismic.peaks_fast`).
+    :mod:`ipsw9.seismic.peaks_fast`).  ``derived_widths`` (subtraction only): see
+    :func:`~ipsw9.seismic.peaks_fast.gaussian_subtraction_fast`.
     ``rows_per_block`` defaults to what fits ``memory_mb`` (the numpy paths hold about 10
     float64 copies of a block, the compiled one the block itself).  :func:`write_peak_tile` writes the same arrays to disk block by block.
     """
@@ -395,7 +397,8 @@ def peaks_from_cube(cube, n_peaks: int, *, method: str, memory_mb: float,
     out = [np.empty((npix, n_peaks)) for _ in PEAKSET_FIELDS]  # filled per block
     for p0, ps in peak_blocks(cube, n_peaks, method=method, memory_mb=memory_mb, sig=sig,
                               gamma=gamma, rows_per_block=rows_per_block, rows=rows,
-                              engine=engine, second_amplitude_only=second_amplitude_only):
+                              engine=engine, second_amplitude_only=second_amplitude_only,
+                              derived_widths=derived_widths):
         sl = slice(p0, p0 + ps.ky.shape[0])
         for arr, f in zip(out, PEAKSET_FIELDS):
             arr[sl] = getattr(ps, f)
@@ -407,11 +410,9 @@ def write_peak_tile(cube, path, n_peaks: int, *, rows: tuple[int, int], method: 
                     derived_widths: bool = False) -> int:
     """The peaks of image rows ``rows`` as a ``(5, pixels, n_peaks)`` float64 ``.npy`` at
     ``path`` (``PEAKSET_FIELDS`` in order, pixels row-major): the same file as saving
-    :func:`peak_blocks`' arrays stacked (:func:`peaks_from_cube`'s without
-    ``derived_widths``), written block by block by positioned writes, so the job holds one
-    block (memory bounded by ``memory_mb``, not by the section's size).  ``derived_widths``
-    (subtraction): see :func:`~ipsw9.seismic.peaks_fast.gaussian_subtraction_fast`.
-    Returns the number of pixels."""
+    :func:`peaks_from_cube`'s arrays stacked (the same arguments), written block by block by
+    positioned writes, so the job holds one block (memory bounded by ``memory_mb``, not by
+    the section's size).  Returns the number of pixels."""
     import os
 
     from ipsw9.io import atomic_path

@@ -12,7 +12,6 @@ buffers against its budget with :func:`resident_set_bytes` and gives freed heap 
 
 from __future__ import annotations
 
-import itertools
 import json
 import os
 import resource
@@ -29,13 +28,13 @@ __all__ = ["NUMBA_KERNELS", "central_window", "compiled_here", "mem_for_section"
 
 def tile_groups(n_tiles: int, n_jobs: int) -> list[list[int]]:
     """Tiles ``0 .. n_tiles - 1`` shared out to ``min(n_jobs, n_tiles)`` jobs as runs of
-    consecutive tiles, in order, sizes differing by at most one (integer arithmetic, no
-    numpy: the workflow calls it when it is read)."""
+    consecutive tiles, in order, sizes differing by at most one: the split of
+    :func:`~ipsw9.seismic.peaks.row_tiles`, with no job left empty."""
+    from ipsw9.seismic.peaks import row_tiles
+
     if n_tiles < 1 or n_jobs < 1:
         raise ValueError(f"n_tiles and n_jobs must be >= 1, got {n_tiles} and {n_jobs}")
-    n = min(n_jobs, n_tiles)
-    edges = [k * n_tiles // n for k in range(n + 1)]
-    return [list(range(a, b)) for a, b in itertools.pairwise(edges)]
+    return [list(range(a, b)) for a, b in row_tiles(n_tiles, min(n_jobs, n_tiles))]
 
 
 def section_shape(image: str | os.PathLike[str] | None = None,

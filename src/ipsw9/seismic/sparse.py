@@ -202,16 +202,14 @@ def dominant_comparison(sparse_cube, first_full: np.ndarray, *, gamma: float, n_
     distance is sign-free.  Returns the agreement statistics and the array ``(5, Ny, Nx)``: full
     ``ky, kx``, band-limited ``ky, kx`` and their distance (cycles/sample).
     """
-    from ipsw9.seismic.peaks import peak_blocks
+    from ipsw9.seismic.peaks import peaks_from_cube
 
     ny, nx = sparse_cube.shape[2:]
     # The first pick's position comes before any width is fitted, so the derived widths
     # (cheaper Gaussians for the width that is not used here) leave it the same, bit for bit.
-    d_sparse = np.empty((2, ny * nx))
-    for p0, ps in peak_blocks(sparse_cube, 1, method="subtraction", memory_mb=memory_mb,
-                              derived_widths=True):
-        d_sparse[:, p0:p0 + ps.ky.shape[0]] = ps.ky[:, 0], ps.kx[:, 0]
-    d_sparse = d_sparse.reshape(2, ny, nx)
+    ps = peaks_from_cube(sparse_cube, 1, method="subtraction", memory_mb=memory_mb,
+                         derived_widths=True)
+    d_sparse = np.stack([ps.ky[:, 0], ps.kx[:, 0]]).reshape(2, ny, nx)
     d_full = np.asarray(first_full, dtype=float)
     ky = np.asarray(sparse_cube.meta["ky_index"])
     kx = np.asarray(sparse_cube.meta["kx_index"])

@@ -71,6 +71,35 @@ def test_second_amplitude_only_is_exact_for_the_heights():
     assert np.isnan(short.sigma[:, 1]).all()
 
 
+@needs_numba
+@pytest.mark.parametrize("symmetric", [True, False])
+def test_a_block_is_picked_as_its_pixels_one_by_one(symmetric):
+    # The kernel picks LANES pixels at a time, one in each SIMD lane: every pixel's result
+    # must be what a call with that pixel alone gives, bit for bit, wherever it falls in a
+    # pass (first, last, the short last pass; two full passes and a remainder here), whatever
+    # its neighbours (planted spectra, a flat one, zeros, a NaN), for every variant.
+    from ipsw9.seismic.peaks_fast import LANES
+
+    ky = np.linspace(-0.25, 0.25, 41) if symmetric else np.linspace(-0.2, 0.25, 37)
+    kx = np.linspace(0.0, 0.1, 9)
+    n = 2 * LANES + 45
+    spec, _, _ = planted_spectra(n, ky, kx, seed=11)
+    spec[LANES - 1] = 1.0  # flat: every voice ties
+    spec[LANES] = 0.0  # no energy
+    spec[n - 1, 3, 2] = np.nan
+    view = np.moveaxis(np.ascontiguousarray(np.moveaxis(spec, 0, 2)), 2, 0)  # as a cube block
+    for n_peaks, amp_only, derived in ((4, False, False), (4, False, True), (2, True, True)):
+        kw = dict(engine="numba", second_amplitude_only=amp_only, derived_widths=derived)
+        block = gaussian_subtraction_fast(view, ky, kx, n_peaks, **kw)
+        alone = [gaussian_subtraction_fast(spec[p:p + 1], ky, kx, n_peaks, **kw)
+                 for p in range(n)]
+        for f in FIELDS:
+            np.testing.assert_array_equal(
+                getattr(block, f), np.concatenate([getattr(a, f) for a in alone]),
+                err_msg=f"{f}, {n_peaks} peaks, second_amplitude_only={amp_only}, "
+                        f"derived_widths={derived}")
+
+
 def test_row_tiles_cover_the_image_once():
     for ny, n in ((463, 4), (5, 8), (1, 1)):
         t = row_tiles(ny, n)
@@ -140,36 +169,39 @@ def test_derived_gaussians_equal_the_direct_exp_to_float32_rounding():
     # exp(e_f)^4 and exp(e_{2f}) = exp(e_f)^(1/4).  From a correctly rounded exp(e_f) (unit
     # roundoff u = 2^-24) the 4th power is within 7u of exp(e_{f/2}) (4u carried, 3 roundings),
     # the 4th root within 2u; floored factors (e <= -27.6) are the floor's constant exactly.
-    from ipsw9.seismic.peaks_fast import _derived
+    # All draws go through one call, each in a lane of its own (as the kernel's pixels).
+    from ipsw9.seismic.peaks_fast import _derived_lanes
 
     rng = np.random.default_rng(0)
     k32 = np.linspace(-0.25, 0.25, 41).astype(np.float32)
     floor, lo = 0.0125, np.float32(-27.6)
     tail = np.float32(np.exp(lo))
     u = 2.0**-24
+    n = 3000
+    k0 = rng.uniform(-0.25, 0.25, n).astype(np.float32)
+    base = rng.uniform(0.0, 0.05, n)
     worst = {1: 0.0, 2: 0.0}
     n_live = {1: 0, 2: 0}
 
-    def exponent(f, base, k0):
-        sig = max(f * base, f * floor)
-        inv = np.float32(-0.5 / (sig * sig))
-        return inv, (k32 - k0) * (k32 - k0) * inv
+    def exponent(f):  # (n,) inv and (41, n) exponents, as the kernel's
+        sig = np.maximum(f * base, f * floor)
+        inv = (-0.5 / (sig * sig)).astype(np.float32)
+        d = k32[:, None] - k0[None, :]
+        return inv, d * d * inv[None, :]
 
-    for _ in range(3000):
-        k0, base = np.float32(rng.uniform(-0.25, 0.25)), rng.uniform(0.0, 0.05)
-        for fm in (1.0, 1.4):
-            _, e_m = exponent(fm, base, k0)
-            src = np.where(e_m > lo, np.exp(e_m.astype(float)), tail).astype(np.float32)
-            for how, f in ((1, fm / 2), (2, 2 * fm)):
-                inv, e = exponent(f, base, k0)
-                np.testing.assert_array_equal(e, 4 * e_m if how == 1 else e_m / 4)
-                out = np.empty_like(k32)
-                _derived(out, src, k32, k0, False, inv, how, lo, tail)
-                live = e > lo
-                assert (out[~live] == tail).all()
-                rel = np.abs(out[live] / np.exp(e[live].astype(float)) - 1)
-                worst[how] = max(worst[how], rel.max(initial=0.0))
-                n_live[how] += live.sum()
+    for fm in (1.0, 1.4):
+        _, e_m = exponent(fm)
+        src = np.where(e_m > lo, np.exp(e_m.astype(float)), tail).astype(np.float32)
+        for how, f in ((1, fm / 2), (2, 2 * fm)):
+            inv, e = exponent(f)
+            np.testing.assert_array_equal(e, 4 * e_m if how == 1 else e_m / 4)
+            out = np.empty_like(e)
+            _derived_lanes(out, src, k32, k0, False, inv, how, lo, tail, n, np.empty_like(e))
+            live = e > lo
+            assert (out[~live] == tail).all()
+            rel = np.abs(out[live] / np.exp(e[live].astype(float)) - 1)
+            worst[how] = max(worst[how], rel.max(initial=0.0))
+            n_live[how] += live.sum()
     assert min(n_live.values()) > 10000
     assert worst[1] <= 7 * u and worst[2] <= 2 * u, worst  # both well inside 1e-6
 

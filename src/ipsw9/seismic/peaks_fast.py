@@ -2,11 +2,19 @@
 
 :func:`~ipsw9.seismic.peaks.gaussian_subtraction` (the pure-numpy path, kept as the reference)
 spends its time on temporaries: every pick builds ``(pixels, voices, widths)`` Gaussians and
-models in memory.  Here the same algorithm runs pixel by pixel in a numba kernel whose working
-set (one spectrum, its residual and the ``2 x widths`` separable Gaussians) stays in cache, with
-the same float32 residual / float64 sums as the numpy path, so the peaks agree to float32
-rounding (``tests/seismic/test_peaks_fast.py`` checks them against the numpy path on planted
-spectra and on a crop of F3).  Two exact savings:
+models in memory.  Here the same algorithm runs in a numba kernel, with the same float32
+residual / float64 sums as the numpy path, so the peaks agree to float32 rounding
+(``tests/seismic/test_peaks_fast.py`` checks them against the numpy path on planted spectra and
+on a crop of F3).  The kernel takes :data:`LANES` (128) pixels at a time, each pixel in a SIMD
+lane of every buffer: the loops over lanes are what the compiler vectorises, while each
+pixel's arithmetic, and the order of each of its sums, is that of picking it alone, so a block
+is picked as its pixels one by one, bit for bit (tested), and the peaks are bit for bit those
+of the kernel before it, which took one pixel at a time (checked on the whole F3 section: the
+data's four peaks with and without ``derived_widths``, two surrogates' picks, and a ky grid
+without the mirror symmetry; 22 arrays, all the same bytes).  Measured side by side
+(``time.process_time``, 2-core shared machine, per pixel): the data's four peaks with derived
+widths 11.6-12.3 -> 7.1-7.6 us, a surrogate's pick 3.1-3.5 -> 2.3-2.5 us on the F3 cube; the
+whole section's four peaks 5.1 -> 3.5 CPU s.  Two exact savings:
 
 * Gaussian factors whose exponent is below the floor ``-27.6`` are the floor's constant
   ``exp(-27.6)`` without calling ``exp`` (the numpy path computes and then floors them);
@@ -37,7 +45,8 @@ of the direct exps' (energy fractions; amplitudes 4.5e-6), and 225 of the 1.76 m
 all on the ``kx = 0`` line, came out as their mirror (the sign of ``ky``, where a peak and its
 mirror are equal, is a tie broken by rounding; wavenumber and dip are the same).  Order-free
 (split or float32 SIMD) width-fit sums were tried for the surrogates and measured no faster:
-they are kept serial, as the data's.
+each pixel's sums are kept serial, as the data's (the lanes run side by side, not into each
+other).
 
 Without numba installed, :func:`gaussian_subtraction_fast` falls back to the numpy path (for
 which ``derived_widths`` changes nothing).
@@ -65,8 +74,24 @@ __all__ = ["HAVE_NUMBA", "derived_width_plan", "gaussian_subtraction_fast"]
 _FLOOR32 = np.float32(-27.6)
 
 
+# Pixels per pass of the kernel, each in a SIMD lane.  LLVM vectorises the lane loops 16 wide
+# and interleaves them 4 times (64 pixels an iteration): with fewer lanes the vector body never
+# runs and the loops run scalar.  Measured on F3 (time.process_time, 2-core machine), per pixel:
+# the data's 4 peaks 7.3-8.2 us one pixel at a time, 6.1-6.4 with 16 lanes, 5.6-5.7 with 64,
+# 4.9-5.4 with 128, 5.2-5.5 with 256, 5.7-6.1 with 512; a surrogate's pick 2.1-2.3 us, 1.56-1.58
+# with 128.  The working set at 128 lanes (~0.5 MB: the spectra and residuals, six widths'
+# Gaussians) stays in the core's L2.
+LANES = 128
+
+
 def _kernel(spec, ky, kx, n_peaks, gamma, factors, how, src, order, floor, mirror_ky,
             amp_only_last, o_ky, o_kx, o_amp, o_sig, o_ef):  # pragma: no cover - compiled, tested via wrapper
+    # LANES pixels at a time, pixel q of the pass in lane q of every buffer (the last axis):
+    # the loops over lanes are contiguous and independent, so they run as SIMD, while each
+    # pixel's own arithmetic, its sums' order included, is that of picking it alone (the
+    # pick of a block is the pick of its pixels one by one, bit for bit:
+    # tests/seismic/test_peaks_fast.py).  Per lane: the residual (kx, ky), the Gaussians'
+    # separable factors per width, the sums of the width fit.
     npix, nky, nkx = spec.shape
     nf = factors.size
     f32 = np.float32
@@ -74,203 +99,281 @@ def _kernel(spec, ky, kx, n_peaks, gamma, factors, how, src, order, floor, mirro
     tail = math.exp(lo)  # the numpy path's floored value, exp(-27.6) in float32
     ky32 = ky.astype(np.float32)
     kx32 = kx.astype(np.float32)
-    # The residual is held transposed, (kx, ky): the loops over ky are then contiguous and
-    # independent (SIMD), while each ky row's sum over kx keeps its order.
-    r = np.empty((nkx, nky), np.float32)
-    gy = np.empty((nf, nky), np.float32)
-    my = np.empty((nf, nky), np.float32)
-    gx = np.empty((nf, nkx), np.float32)
-    mx = np.empty((nf, nkx), np.float32)
-    tg = np.empty(nky, np.float32)
-    tm = np.empty(nky, np.float32)
-    acc = np.empty(nky)
-    sse = np.empty(nf)
-    gg = np.empty(nf)
+    nlane = LANES
+    r = np.empty((nkx, nky, nlane), np.float32)
+    gy = np.empty((nf, nky, nlane), np.float32)
+    my = np.empty((nf, nky, nlane), np.float32)
+    gx = np.empty((nf, nkx, nlane), np.float32)
+    mx = np.empty((nf, nkx, nlane), np.float32)
+    gyb = np.empty((nky, nlane), np.float32)  # the chosen width's factors, for the residual
+    myb = np.empty((nky, nlane), np.float32)
+    gxb = np.empty((nkx, nlane), np.float32)
+    mxb = np.empty((nkx, nlane), np.float32)
+    tg = np.empty((nky, nlane), np.float32)
+    tm = np.empty((nky, nlane), np.float32)
+    expo = np.empty((nky, nlane), np.float32)  # exponents, before their exp (_exp_lanes)
+    acc = np.empty((nky, nlane))
+    cm = np.empty((nky, nlane), np.float32)  # each ky row's highest residual (over kx)
+    sse = np.empty((nf, nlane))
+    gg = np.empty((nf, nlane))
+    total = np.empty(nlane)
+    rr = np.empty(nlane)
+    amp = np.empty(nlane, np.float32)
+    iy = np.empty(nlane, np.int64)
+    ix = np.empty(nlane, np.int64)
+    best_width = np.empty(nlane, np.int64)
+    k0y = np.empty(nlane)
+    k0x = np.empty(nlane)
+    k0y32 = np.empty(nlane, np.float32)
+    k0x32 = np.empty(nlane, np.float32)
+    base = np.empty(nlane)
+    inv = np.empty(nlane, np.float32)
+    rg = np.empty(nlane)
+    syy = np.empty(nlane)
+    smm = np.empty(nlane)
+    sym = np.empty(nlane)
+    sxx = np.empty(nlane)
+    snn = np.empty(nlane)
+    sxn = np.empty(nlane)
     two_pi_gamma = 2.0 * np.pi * gamma
     half = f32(0.5)
     two = f32(2.0)
     zero = f32(0.0)
-    cm = np.empty(nky, np.float32)  # each ky row's highest residual (over kx)
-    for p in range(npix):
+    for p0 in range(0, npix, nlane):
+        nl = min(nlane, npix - p0)
         for j in range(nkx):
             for i in range(nky):
-                r[j, i] = f32(spec[p, i, j])
-        # Energy and row maxima in one contiguous (SIMD) pass; the sums keep their order.
+                for q in range(nl):
+                    r[j, i, q] = f32(spec[p0 + q, i, j])
+        # Energy and row maxima; each lane's sums over kx and then over ky in order.
         for i in range(nky):
-            acc[i] = 0.0
-            cm[i] = r[0, i]
+            for q in range(nl):
+                acc[i, q] = 0.0
+                cm[i, q] = r[0, i, q]
         for j in range(nkx):
             for i in range(nky):
-                v = r[j, i]
-                acc[i] += f32(v * v)
-                cm[i] = v if v > cm[i] else cm[i]
-        total = 0.0
+                for q in range(nl):
+                    v = r[j, i, q]
+                    acc[i, q] += f32(v * v)
+                    c = cm[i, q]
+                    cm[i, q] = v if v > c else c
+        for q in range(nl):
+            total[q] = 0.0
         for i in range(nky):
-            total += acc[i]
-        rr = total
-        if not total > 0:
-            total = 1.0
+            for q in range(nl):
+                total[q] += acc[i, q]
+        for q in range(nl):
+            rr[q] = total[q]
+            if not total[q] > 0:
+                total[q] = 1.0
         for pk in range(n_peaks):
             # Highest point, first in (ky, kx) row-major order as numpy's argmax: the first
             # ky row holding the highest row maximum, then the first kx in it that reaches it.
-            best = cm[0]
-            iy = 0
+            for q in range(nl):
+                amp[q] = cm[0, q]
+                iy[q] = 0
             for i in range(1, nky):
-                if cm[i] > best:
-                    best = cm[i]
-                    iy = i
-            ix = 0
-            while ix < nkx - 1 and r[ix, iy] != best:  # (NaN-safe bound)
-                ix += 1
-            amp = best
+                for q in range(nl):
+                    c = cm[i, q]
+                    higher = c > amp[q]
+                    amp[q] = c if higher else amp[q]
+                    iy[q] = i if higher else iy[q]
+            for q in range(nl):
+                x = 0
+                while x < nkx - 1 and r[x, iy[q], q] != amp[q]:  # (NaN-safe bound)
+                    x += 1
+                ix[q] = x
             if amp_only_last and pk == n_peaks - 1:
-                o_ky[p, pk] = ky[iy]
-                o_kx[p, pk] = abs(kx[ix])
-                o_amp[p, pk] = amp
-                o_sig[p, pk] = np.nan
-                o_ef[p, pk] = np.nan
+                for q in range(nl):
+                    p = p0 + q
+                    o_ky[p, pk] = ky[iy[q]]
+                    o_kx[p, pk] = abs(kx[ix[q]])
+                    o_amp[p, pk] = amp[q]
+                    o_sig[p, pk] = np.nan
+                    o_ef[p, pk] = np.nan
                 break
             # Sub-grid position: 3-point parabolas (as peaks._refine / _parabolic, float32).
-            oy = 0.0
-            if 0 < iy < nky - 1:
-                den = r[ix, iy - 1] - two * amp + r[ix, iy + 1]
-                if den < 0:
-                    off = half * (r[ix, iy - 1] - r[ix, iy + 1]) / den
-                    if np.isfinite(off):
-                        oy = min(max(float(off), -0.5), 0.5)
-            ox = 0.0
-            if 0 < ix < nkx - 1:
-                den = r[ix - 1, iy] - two * amp + r[ix + 1, iy]
-                if den < 0:
-                    off = half * (r[ix - 1, iy] - r[ix + 1, iy]) / den
-                    if np.isfinite(off):
-                        ox = min(max(float(off), -0.5), 0.5)
-            k0y = _interp(iy + oy, ky)
-            k0x = _interp(ix + ox, kx)
-            base = math.hypot(k0y, k0x) / two_pi_gamma
-            k0y32 = f32(k0y)
-            k0x32 = f32(k0x)
-            a64 = float(amp)
+            for q in range(nl):
+                y = iy[q]
+                x = ix[q]
+                a = amp[q]
+                oy = 0.0
+                if 0 < y < nky - 1:
+                    den = r[x, y - 1, q] - two * a + r[x, y + 1, q]
+                    if den < 0:
+                        off = half * (r[x, y - 1, q] - r[x, y + 1, q]) / den
+                        if np.isfinite(off):
+                            oy = min(max(float(off), -0.5), 0.5)
+                ox = 0.0
+                if 0 < x < nkx - 1:
+                    den = r[x - 1, y, q] - two * a + r[x + 1, y, q]
+                    if den < 0:
+                        off = half * (r[x - 1, y, q] - r[x + 1, y, q]) / den
+                        if np.isfinite(off):
+                            ox = min(max(float(off), -0.5), 0.5)
+                k0y[q] = _interp(y + oy, ky)
+                k0x[q] = _interp(x + ox, kx)
+                base[q] = math.hypot(k0y[q], k0x[q]) / two_pi_gamma
+                k0y32[q] = f32(k0y[q])
+                k0x32[q] = f32(k0x[q])
             # Widths in the order ``order``: those by exp (how = 0) before those derived from
-            # them (how = 1: 4th power, 2: 4th root of width src's Gaussians; _derived).
+            # them (how = 1: 4th power, 2: 4th root of width src's Gaussians; _derived_lanes).
             for t in range(nf):
                 f = t
                 h = 0
                 if how is not None:  # (None: compiled without the derived widths' code)
                     f = order[t]
                     h = how[f]
-                sig = max(factors[f] * base, factors[f] * floor)
-                inv = f32(-0.5 / (sig * sig))
+                fac = factors[f]
+                for q in range(nl):
+                    sig = max(fac * base[q], fac * floor)
+                    inv[q] = f32(-0.5 / (sig * sig))
                 if h != 0:
                     s = src[f]
-                    _derived(gy[f], gy[s], ky32, k0y32, False, inv, h, lo, tail)
+                    _derived_lanes(gy[f], gy[s], ky32, k0y32, False, inv, h, lo, tail, nl, expo)
                     if not mirror_ky:
-                        _derived(my[f], my[s], ky32, k0y32, True, inv, h, lo, tail)
-                    _derived(gx[f], gx[s], kx32, k0x32, False, inv, h, lo, tail)
-                    _derived(mx[f], mx[s], kx32, k0x32, True, inv, h, lo, tail)
+                        _derived_lanes(my[f], my[s], ky32, k0y32, True, inv, h, lo, tail, nl,
+                                       expo)
+                    _derived_lanes(gx[f], gx[s], kx32, k0x32, False, inv, h, lo, tail, nl, expo)
+                    _derived_lanes(mx[f], mx[s], kx32, k0x32, True, inv, h, lo, tail, nl, expo)
                 else:
-                    for i in range(nky):
-                        d = ky32[i] - k0y32
-                        e = d * d * inv
-                        gy[f, i] = math.exp(e) if e > lo else tail
+                    _exp_lanes(gy[f], ky32, k0y32, False, inv, lo, tail, nl, expo)
                     if not mirror_ky:
-                        for i in range(nky):
-                            d = ky32[i] + k0y32
-                            e = d * d * inv
-                            my[f, i] = math.exp(e) if e > lo else tail
-                    for j in range(nkx):
-                        d = kx32[j] - k0x32
-                        e = d * d * inv
-                        gx[f, j] = math.exp(e) if e > lo else tail
-                        d = kx32[j] + k0x32
-                        e = d * d * inv
-                        mx[f, j] = math.exp(e) if e > lo else tail
+                        _exp_lanes(my[f], ky32, k0y32, True, inv, lo, tail, nl, expo)
+                    _exp_lanes(gx[f], kx32, k0x32, False, inv, lo, tail, nl, expo)
+                    _exp_lanes(mx[f], kx32, k0x32, True, inv, lo, tail, nl, expo)
                 if mirror_ky:
                     for i in range(nky):
-                        my[f, i] = gy[f, nky - 1 - i]
+                        for q in range(nl):
+                            my[f, i, q] = gy[f, nky - 1 - i, q]
                 # Bilinear forms gy^T R gx + my^T R mx: (R gx)_i for all ky rows at once.
                 for i in range(nky):
-                    tg[i] = zero
-                    tm[i] = zero
+                    for q in range(nl):
+                        tg[i, q] = zero
+                        tm[i, q] = zero
                 for j in range(nkx):
-                    g = gx[f, j]
-                    m = mx[f, j]
                     for i in range(nky):
-                        tg[i] += r[j, i] * g
-                        tm[i] += r[j, i] * m
-                rg = 0.0
-                syy = 0.0
-                smm = 0.0
-                sym = 0.0
+                        for q in range(nl):
+                            rv = r[j, i, q]
+                            tg[i, q] += rv * gx[f, j, q]
+                            tm[i, q] += rv * mx[f, j, q]
+                for q in range(nl):
+                    rg[q] = 0.0
+                    syy[q] = 0.0
+                    smm[q] = 0.0
+                    sym[q] = 0.0
+                    sxx[q] = 0.0
+                    snn[q] = 0.0
+                    sxn[q] = 0.0
                 for i in range(nky):
-                    rg += float(f32(tg[i] * gy[f, i])) + float(f32(tm[i] * my[f, i]))
-                    syy += f32(gy[f, i] * gy[f, i])
-                    smm += f32(my[f, i] * my[f, i])
-                    sym += f32(gy[f, i] * my[f, i])
-                sxx = 0.0
-                snn = 0.0
-                sxn = 0.0
+                    for q in range(nl):
+                        g = gy[f, i, q]
+                        m = my[f, i, q]
+                        rg[q] += float(f32(tg[i, q] * g)) + float(f32(tm[i, q] * m))
+                        syy[q] += f32(g * g)
+                        smm[q] += f32(m * m)
+                        sym[q] += f32(g * m)
                 for j in range(nkx):
-                    sxx += f32(gx[f, j] * gx[f, j])
-                    snn += f32(mx[f, j] * mx[f, j])
-                    sxn += f32(gx[f, j] * mx[f, j])
-                gg[f] = syy * sxx + smm * snn + 2 * sym * sxn
-                sse[f] = rr - 2 * a64 * rg + a64 * a64 * gg[f]
-            b = 0
-            for f in range(1, nf):
-                if sse[f] < sse[b]:
-                    b = f
-            o_ky[p, pk] = k0y
-            o_kx[p, pk] = abs(k0x)
-            o_amp[p, pk] = amp
-            o_sig[p, pk] = max(factors[b] * base, factors[b] * floor)
-            o_ef[p, pk] = min(max(a64 * a64 * gg[b] / total, 0.0), 1.0)
+                    for q in range(nl):
+                        g = gx[f, j, q]
+                        m = mx[f, j, q]
+                        sxx[q] += f32(g * g)
+                        snn[q] += f32(m * m)
+                        sxn[q] += f32(g * m)
+                for q in range(nl):
+                    gg[f, q] = syy[q] * sxx[q] + smm[q] * snn[q] + 2 * sym[q] * sxn[q]
+                    # The height in float32: amp * amp is a float32 product (as numba types
+                    # float() of a float32), 2 * amp a float64 one.
+                    a = amp[q]
+                    sse[f, q] = rr[q] - 2 * a * rg[q] + a * a * gg[f, q]
+            for q in range(nl):
+                b = 0
+                for f in range(1, nf):
+                    if sse[f, q] < sse[b, q]:
+                        b = f
+                best_width[q] = b
+                p = p0 + q
+                a = amp[q]
+                o_ky[p, pk] = k0y[q]
+                o_kx[p, pk] = abs(k0x[q])
+                o_amp[p, pk] = a
+                o_sig[p, pk] = max(factors[b] * base[q], factors[b] * floor)
+                o_ef[p, pk] = min(max(a * a * gg[b, q] / total[q], 0.0), 1.0)
             if pk == n_peaks - 1:
                 break  # no next pick: its residual would never be read
             # R <- max(R - A m, 0), its energy and row maxima for the next pick, in one pass.
-            for i in range(nky):
-                acc[i] = 0.0
-                cm[i] = zero
-            for j in range(nkx):
-                g = gx[b, j]
-                m = mx[b, j]
+            for q in range(nl):
+                b = best_width[q]
                 for i in range(nky):
-                    v = gy[b, i] * g
-                    v = v + my[b, i] * m
-                    v = v * amp
-                    v = r[j, i] - v
-                    v = v if v > zero else zero
-                    r[j, i] = v
-                    acc[i] += f32(v * v)
-                    cm[i] = v if v > cm[i] else cm[i]
-            rr = 0.0
+                    gyb[i, q] = gy[b, i, q]
+                    myb[i, q] = my[b, i, q]
+                for j in range(nkx):
+                    gxb[j, q] = gx[b, j, q]
+                    mxb[j, q] = mx[b, j, q]
             for i in range(nky):
-                rr += acc[i]
+                for q in range(nl):
+                    acc[i, q] = 0.0
+                    cm[i, q] = zero
+            for j in range(nkx):
+                for i in range(nky):
+                    for q in range(nl):
+                        v = gyb[i, q] * gxb[j, q]
+                        v = v + myb[i, q] * mxb[j, q]
+                        v = v * amp[q]
+                        v = r[j, i, q] - v
+                        v = v if v > zero else zero
+                        r[j, i, q] = v
+                        acc[i, q] += f32(v * v)
+                        c = cm[i, q]
+                        cm[i, q] = v if v > c else c
+            for q in range(nl):
+                rr[q] = 0.0
+            for i in range(nky):
+                for q in range(nl):
+                    rr[q] += acc[i, q]
 
 
-def _derived(out, src_row, k, k0, plus, inv, how, lo, tail):  # pragma: no cover - compiled
-    """A derived width's Gaussian factor ``out[i] = exp(e_i)``, ``e_i = (k_i -+ k0)^2 inv``
-    (``+`` if ``plus``), ``exp(-27.6)`` where ``e_i <= -27.6`` (float32, as the direct one).
-    ``how = 1``, half the width of ``src_row``'s (``e_i`` is exactly 4 times its exponent):
-    ``src_row[i]^4``; ``how = 2``, twice the width (a quarter of its exponent):
-    ``sqrt(sqrt(src_row[i]))`` where ``src_row[i]`` is not floored, else by ``exp``."""
+def _exp_lanes(out, k, k0, plus, inv, lo, tail, nl, expo):  # pragma: no cover - compiled
+    """A width's Gaussian factor by exp, every lane: ``out[i, q] = exp(e)``,
+    ``e = (k_i -+ k0_q)^2 inv_q`` (``+`` if ``plus``), ``exp(-27.6)`` where ``e <= -27.6``
+    (float32).  The exponents go first in a loop of their own (SIMD; ``expo`` holds them),
+    then the calls."""
+    for i in range(k.size):
+        for q in range(nl):
+            d = k[i] + k0[q] if plus else k[i] - k0[q]
+            expo[i, q] = d * d * inv[q]
+    for i in range(k.size):
+        for q in range(nl):
+            e = expo[i, q]
+            out[i, q] = math.exp(e) if e > lo else tail
+
+
+def _derived_lanes(out, src, k, k0, plus, inv, how, lo, tail, nl, expo):  # pragma: no cover - compiled
+    """A derived width's Gaussian factor, every lane: ``out[i, q] = exp(e)``,
+    ``e = (k_i -+ k0_q)^2 inv_q`` (``+`` if ``plus``), ``exp(-27.6)`` where ``e <= -27.6``
+    (float32).  ``how = 1``, half the width of ``src``'s (``e`` is exactly 4 times its
+    exponent): ``src[i, q]^4``; ``how = 2``, twice the width (a quarter of its exponent):
+    ``sqrt(sqrt(src[i, q]))`` where ``src[i, q]`` is not floored, else by ``exp``."""
     four = np.float32(4.0)
     if how == 1:
         for i in range(k.size):  # no call in the loop
-            d = k[i] + k0 if plus else k[i] - k0
-            e = d * d * inv
-            b2 = src_row[i] * src_row[i]
-            out[i] = b2 * b2 if e > lo else tail
+            for q in range(nl):
+                d = k[i] + k0[q] if plus else k[i] - k0[q]
+                e = d * d * inv[q]
+                b2 = src[i, q] * src[i, q]
+                out[i, q] = b2 * b2 if e > lo else tail
     else:
-        for i in range(k.size):  # no call in the loop (measured faster than one loop)
-            d = k[i] + k0 if plus else k[i] - k0
-            e = d * d * inv
-            out[i] = math.sqrt(math.sqrt(src_row[i])) if e * four > lo else tail
-        for i in range(k.size):  # where src_row is floored and out is not: by exp
-            d = k[i] + k0 if plus else k[i] - k0
-            e = d * d * inv
-            if e > lo and not e * four > lo:
-                out[i] = math.exp(e)
+        for i in range(k.size):  # no call in the loop
+            for q in range(nl):
+                d = k[i] + k0[q] if plus else k[i] - k0[q]
+                e = d * d * inv[q]
+                expo[i, q] = e
+                out[i, q] = math.sqrt(math.sqrt(src[i, q])) if e * four > lo else tail
+        for i in range(k.size):  # where src is floored and out is not: by exp
+            for q in range(nl):
+                e = expo[i, q]
+                if e > lo and not e * four > lo:
+                    out[i, q] = math.exp(e)
 
 
 def _interp(pos, axis):  # pragma: no cover - compiled
@@ -287,7 +390,10 @@ def _interp(pos, axis):  # pragma: no cover - compiled
 
 if HAVE_NUMBA:
     _interp = numba.njit(cache=True, nogil=True)(_interp)
-    _derived = numba.njit(cache=True, nogil=True, inline="always")(_derived)
+    # The helpers are called, not inlined into the kernel by numba: measured as fast, and
+    # each signature compiles in less time (13.3 against 15.2 CPU s).
+    _exp_lanes = numba.njit(cache=True, nogil=True)(_exp_lanes)
+    _derived_lanes = numba.njit(cache=True, nogil=True)(_derived_lanes)
     _kernel = numba.njit(cache=True, nogil=True)(_kernel)
 
 

@@ -18,6 +18,50 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
+Tenth round, 2026-12-25 (what changed: the Gaussian-subtraction kernel and the band-limited
+voices; every output of both sections byte for byte r26's, peaks, boundaries, contrasts, classes,
+claims and the band-limited results included; only the provenance's commit differs):
+
+* the kernel takes 128 pixels at a time, each in a SIMD lane (``peaks_fast.LANES``): numba
+  vectorises the loops over lanes (16 wide, interleaved 4 times, so fewer than 64 lanes run them
+  scalar), while each pixel keeps the order of its own arithmetic and sums.  The peaks are bit
+  for bit the per-pixel kernel's.  That was checked on the whole F3 section in 22 arrays: the
+  data's four peaks with and without derived widths, two surrogates' picks, and a ky grid
+  without the mirror.  A test asserts that a block is picked as its pixels one by one.
+* each band-limited voice is windowed and scaled in place and cast straight into its float32
+  buffers: the same bits, in memory and on disk; an F3 surrogate's voices 0.25-0.29 ->
+  0.19-0.23 CPU s.
+* the measure of the change is the jobs run alone, old code (8945ae2) and new alternately on
+  the same inputs, twice each.  Their outputs were the same bytes.  F3, CPU s:
+
+  | job | old | new |
+  | --- | --- | --- |
+  | peak tile (half the section, 4 peaks) | 3.77, 3.84 | 2.15, 2.28 (-42%) |
+  | surrogate tile (10 surrogates) | 22.5, 21.5 | 16.1, 16.8 (-25%) |
+
+  In-process, two processes at once, per pixel: the data's four peaks 9.9-10.6 -> 6.5-7.0 us,
+  a surrogate's pick 2.7-2.9 -> 2.1 us.  On an empty numba cache ``kernels_seismic`` compiles
+  in 13.2 CPU s (9.8 before), peak RSS 260 MB (250).
+* the chapter runs, r27 (the kernel) and r28 (both changes); the same code's runs moved more
+  than the change between them, which is why the jobs above were timed side by side:
+
+  | F3 | r26 (before) | r27 | r28 |
+  | --- | --- | --- | --- |
+  | transform, CPU s | 4.0 | 5.4 | 5.4 |
+  | peaks | 1.33x | 0.86x | 0.93x |
+  | surrogates | 40.1 s = 10.0x | 36.5 s = 6.81x | 46.7 s = 8.62x |
+  | the rules other than the surrogates | 8.3x | 7.0x | 7.2x |
+  | chapter without the experiments | 18.3x | 13.8x | 15.9x |
+
+  Penobscot: transform 7.5 / 8.3 / 9.2 CPU s; peaks 1.38x / 0.87x / 0.96x; surrogates 9.9x /
+  10.3x / 7.8x; chapter 17.6x / 16.9x / 13.9x.  The transform tiles, the same code in all three
+  runs, took 0.9-1.2 CPU s each in r26 and 1.2-1.5 s in r27: the machine, not the code, moved
+  the denominator.  Every tile job within memory_mb 256, every job within its mem_mb.
+* 12x is still not met.  In r28 it leaves 1.36 CPU s a surrogate on F3 against 2.46 s spent,
+  and 2.86 against 3.78 on Penobscot.  One F3 surrogate measured apart (2.24 CPU s): the pick
+  42%, the interpolation of the voices to the pixels 34% (already a compiled kernel), the
+  voices 15%.
+
 Ninth round, 2026-12-24/25 (what changed: the data's pick and the band-limited scatter; on F3
 every output the same to rounding, the boundaries, classes, claims, sparse.json and the
 band-limited dominant peaks byte for byte):

@@ -35,12 +35,12 @@ width's own exponent still decides the floor; a wide factor whose middle one is 
 ``exp``).  Per pixel of an F3 surrogate that is ~116 ``exp`` calls in place of ~271, the
 Gaussians within 7 and 2 units of float32 roundoff of the direct ones; the chosen widths were
 the same in every pixel tried and the second heights within 6e-7, so the null is the exact
-kernel's (tests/seismic/test_layers.py).  Measured (2-core shared machine,
-``time.process_time``, best of 3, one F3 surrogate's band-limited voices, 463 x 951 pixels):
-kernel 3.64 us/pixel exact (3.68 before this change), 3.22 with derived widths (-11%, 0.18 s
-a surrogate); ``surrogate_attributes`` 2.69 s -> 2.60 s a surrogate.  The data's four peaks
-of the whole F3 section (440,313 pixels) with derived widths: 2.9-3.3 -> 2.3-2.4 CPU s for
-half the section (-20 to -30%); no chosen width changed, every field within 1.3e-5 relative
+kernel's (tests/seismic/test_layers.py).  Measured when they came in, with the kernel that
+took one pixel at a time (2-core shared machine, ``time.process_time``, best of 3, one F3
+surrogate's band-limited voices, 463 x 951 pixels): 3.64 us/pixel exact, 3.22 with derived
+widths (-11%, 0.18 s a surrogate); ``surrogate_attributes`` 2.69 s -> 2.60 s a surrogate.  The
+data's four peaks of the whole F3 section (440,313 pixels) with derived widths: 2.9-3.3 ->
+2.3-2.4 CPU s for half the section (-20 to -30%); no chosen width changed, every field within 1.3e-5 relative
 of the direct exps' (energy fractions; amplitudes 4.5e-6), and 225 of the 1.76 million peaks,
 all on the ``kx = 0`` line, came out as their mirror (the sign of ``ky``, where a peak and its
 mirror are equal, is a tie broken by rounding; wavenumber and dip are the same).  Order-free

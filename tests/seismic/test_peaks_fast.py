@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import os
 from pathlib import Path
 
 import numpy as np
@@ -71,22 +72,30 @@ def test_second_amplitude_only_is_exact_for_the_heights():
     assert np.isnan(short.sigma[:, 1]).all()
 
 
+GRIDS = {  # (ky, kx) voice grids, cycles/sample
+    "symmetric": (np.linspace(-0.25, 0.25, 41), np.linspace(0.0, 0.1, 9)),
+    "asymmetric": (np.linspace(-0.2, 0.25, 37), np.linspace(0.0, 0.1, 9)),
+    "more_kx_than_ky": (np.linspace(-0.25, 0.25, 5), np.linspace(0.0, 0.3, 12)),
+}
+
+
 @needs_numba
-@pytest.mark.parametrize("symmetric", [True, False])
-def test_a_block_is_picked_as_its_pixels_one_by_one(symmetric):
+@pytest.mark.parametrize("grid", sorted(GRIDS))
+def test_a_block_is_picked_as_its_pixels_one_by_one(grid):
     # The kernel picks LANES pixels at a time, one in each SIMD lane: every pixel's result
     # must be what a call with that pixel alone gives, bit for bit, wherever it falls in a
     # pass (first, last, the short last pass; two full passes and a remainder here), whatever
-    # its neighbours (planted spectra, a flat one, zeros, a NaN), for every variant.
+    # its neighbours (planted spectra, a flat one, zeros, NaNs: one where the search for the
+    # highest point starts), for every variant.
     from ipsw9.seismic.peaks_fast import LANES
 
-    ky = np.linspace(-0.25, 0.25, 41) if symmetric else np.linspace(-0.2, 0.25, 37)
-    kx = np.linspace(0.0, 0.1, 9)
+    ky, kx = GRIDS[grid]
     n = 2 * LANES + 45
     spec, _, _ = planted_spectra(n, ky, kx, seed=11)
     spec[LANES - 1] = 1.0  # flat: every voice ties
     spec[LANES] = 0.0  # no energy
     spec[n - 1, 3, 2] = np.nan
+    spec[n - 2, 0, 0] = np.nan
     view = np.moveaxis(np.ascontiguousarray(np.moveaxis(spec, 0, 2)), 2, 0)  # as a cube block
     for n_peaks, amp_only, derived in ((4, False, False), (4, False, True), (2, True, True)):
         kw = dict(engine="numba", second_amplitude_only=amp_only, derived_widths=derived)
@@ -98,6 +107,43 @@ def test_a_block_is_picked_as_its_pixels_one_by_one(symmetric):
                 getattr(block, f), np.concatenate([getattr(a, f) for a in alone]),
                 err_msg=f"{f}, {n_peaks} peaks, second_amplitude_only={amp_only}, "
                         f"derived_widths={derived}")
+
+
+@needs_numba
+@pytest.mark.slow
+def test_the_kernel_stays_within_its_buffers(tmp_path):
+    # numba does not check indices: a buffer sized by one axis and read along the other writes
+    # over the heap unseen.  Compiled with NUMBA_BOUNDSCHECK (a cache of its own), every grid
+    # of GRIDS and a 3 x 1 one, every variant, over a full and a short pass.
+    import subprocess
+    import sys
+
+    code = f"""
+import numpy as np
+from ipsw9.seismic.peak_methods import planted_spectra
+from ipsw9.seismic.peaks_fast import LANES, gaussian_subtraction_fast
+grids = {[(g[0].tolist(), g[1].tolist()) for g in GRIDS.values()]!r} + [([-0.2, 0.0, 0.2], [0.1])]
+for ky, kx in grids:
+    ky, kx = np.array(ky), np.array(kx)
+    spec, _, _ = planted_spectra(LANES + 7, ky, kx, seed=1)
+    for n, amp_only, derived in ((4, False, False), (4, False, True), (2, True, True)):
+        gaussian_subtraction_fast(spec, ky, kx, n, second_amplitude_only=amp_only,
+                                  derived_widths=derived)
+"""
+    env = {**os.environ, "NUMBA_BOUNDSCHECK": "1", "NUMBA_CACHE_DIR": str(tmp_path)}
+    run = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr[-2000:]
+
+
+@needs_numba
+def test_fast_equals_numpy_with_more_kx_than_ky_voices():
+    # The kernel's buffers are sized by both axes (the kx factors' exponents share one with
+    # the ky factors'): a grid wider in kx than in ky, against the numpy path.
+    ky, kx = GRIDS["more_kx_than_ky"]
+    spec, _, _ = planted_spectra(500, ky, kx, seed=5)
+    ref = gaussian_subtraction(spec, ky, kx, 3)
+    fast = gaussian_subtraction_fast(spec, ky, kx, 3, engine="numba")
+    assert _agree(ref, fast).mean() >= 0.995
 
 
 def test_row_tiles_cover_the_image_once():
@@ -126,7 +172,8 @@ def test_fast_equals_numpy_on_f3_crop_and_tiles_concatenate(f3_crop_cube):
     ok = _agree(ref, fast)
     assert ok.mean() >= 0.999, f"{(~ok).sum()} of {ok.size} F3 pixels differ"
     # Row tiles (the scatter jobs) put back together give the whole picture, pixel for pixel.
-    parts = [peaks_from_cube(cube, 4, method="subtraction", memory_mb=64, rows=r) for r in row_tiles(cube.shape[2], 3)]
+    parts = [peaks_from_cube(cube, 4, method="subtraction", memory_mb=64, rows=r)
+             for r in row_tiles(cube.shape[2], 3)]
     for f in FIELDS:
         np.testing.assert_array_equal(np.concatenate([getattr(p, f) for p in parts]),
                                       getattr(fast, f))

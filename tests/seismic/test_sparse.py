@@ -113,6 +113,40 @@ def test_band_limited_voices_read_like_a_cube_and_equal_the_interpolated_transfo
     np.testing.assert_allclose(a, b, rtol=1e-6)
 
 
+def test_coarse_voices_are_their_formula_bit_for_bit(tmp_path):
+    # _coarse_voice works in place on its gathered block; it must give the bytes of the plain
+    # formula (window products, the inverse FFT, times My Mx, divided by Ny Nx), and the
+    # held voices those of its complex64 cast, in memory and on disk.
+    import scipy.fft as sfft
+
+    from ipsw9.seismic.sparse import BandLimitedVoices, _coarse_shape, _coarse_voice
+    from ipsw9.seismic.stransform import window
+
+    rng = np.random.default_rng(12)
+    img = rng.standard_normal((120, 96))
+    spec = sfft.fft2(img)
+    ky, kx = np.array([-30, -7, 0, 5, 44]), np.array([0, 3, 20])
+    expect = []
+    for a in ky:
+        for b in kx:
+            ny, nx = spec.shape
+            nu2 = (a / ny) ** 2 + (b / nx) ** 2
+            my, mx = _coarse_shape(ny, nx, int(a), int(b), 1.0, 5.0)
+            py = sfft.fftfreq(my, 1.0 / my).astype(int)
+            px = sfft.fftfreq(mx, 1.0 / mx).astype(int)
+            gy = window(ny, nu2, 1.0)[py % ny]
+            gx = window(nx, nu2, 1.0)[px % nx]
+            block = spec[np.ix_((py + a) % ny, (px + b) % nx)] * gy[:, None] * gx[None, :]
+            want = sfft.ifft2(block) * (my * mx) / (ny * nx)
+            got = _coarse_voice(spec, int(a), int(b), 1.0, 5.0)
+            assert got.dtype == want.dtype and got.tobytes() == want.tobytes(), (a, b)
+            expect.append(want.astype(np.complex64))
+    for workdir in (None, tmp_path):  # in memory; in files laid out by bands of rows
+        bl = BandLimitedVoices(img, ky, kx, 1.0, n_sd=5.0, workdir=workdir)
+        held = [bl.coarse_voice(i, j) for i in range(ky.size) for j in range(kx.size)]
+        assert all(h.tobytes() == e.tobytes() for h, e in zip(held, expect)), workdir
+
+
 def test_compiled_voice_reader_equals_the_numpy_one_bit_for_bit():
     from ipsw9.seismic.sparse import BandLimitedVoices, _rows_compiled
 

@@ -13,8 +13,12 @@ of the kernel before it, which took one pixel at a time (checked on the whole F3
 data's four peaks with and without ``derived_widths``, two surrogates' picks, and a ky grid
 without the mirror symmetry; 22 arrays, all the same bytes).  Measured side by side
 (``time.process_time``, 2-core shared machine, per pixel): the data's four peaks with derived
-widths 11.6-12.3 -> 7.1-7.6 us, a surrogate's pick 3.1-3.5 -> 2.3-2.5 us on the F3 cube; the
-whole section's four peaks 5.1 -> 3.5 CPU s.  Two exact savings:
+widths 11.6-12.3 -> 7.1-7.6 us, a surrogate-style pick (2 peaks, the second's height only)
+3.1-3.5 -> 2.3-2.5 us, on 32 rows of the F3 cube in one process (9.9-10.6 -> 6.5-7.0 and
+2.7-2.9 -> 2.1 us at another moment, with a second copy of the comparison beside it: the
+machine's speed moved more than the second process did); the whole section's
+four peaks 5.09 -> 3.51 CPU s (one process each, one after the other, the cube's reads
+included).  Two exact savings:
 
 * Gaussian factors whose exponent is below the floor ``-27.6`` are the floor's constant
   ``exp(-27.6)`` without calling ``exp`` (the numpy path computes and then floors them);
@@ -40,13 +44,21 @@ took one pixel at a time (2-core shared machine, ``time.process_time``, best of 
 surrogate's band-limited voices, 463 x 951 pixels): 3.64 us/pixel exact, 3.22 with derived
 widths (-11%, 0.18 s a surrogate); ``surrogate_attributes`` 2.69 s -> 2.60 s a surrogate.  The
 data's four peaks of the whole F3 section (440,313 pixels) with derived widths: 2.9-3.3 ->
-2.3-2.4 CPU s for half the section (-20 to -30%); no chosen width changed, every field within 1.3e-5 relative
-of the direct exps' (energy fractions; amplitudes 4.5e-6), and 225 of the 1.76 million peaks,
+2.3-2.4 CPU s for half the section (-20 to -30%); no chosen width changed, every field within
+1.3e-5 relative of the direct exps' (energy fractions; amplitudes 4.5e-6), and 225 of the 1.76
+million peaks,
 all on the ``kx = 0`` line, came out as their mirror (the sign of ``ky``, where a peak and its
 mirror are equal, is a tie broken by rounding; wavenumber and dip are the same).  Order-free
 (split or float32 SIMD) width-fit sums were tried for the surrogates and measured no faster:
-each pixel's sums are kept serial, as the data's (the lanes run side by side, not into each
-other).
+each pixel's sums are kept serial, as the data's (the SIMD lanes hold different pixels, never
+parts of one pixel's sum).
+
+The bits depend on ``exp`` being libm's scalar one in every lane.  numba vectorises ``exp``
+only with Intel's SVML (the ``icc_rt`` package; not installed by this project, and
+``numba.config.USING_SVML`` is False without it), whose results may differ from libm's in the
+last bit: with SVML a pixel's peaks could depend on where it falls in a pass
+(``tests/seismic/test_peaks_fast.py`` would then fail; ``NUMBA_DISABLE_INTEL_SVML=1`` turns it
+off).
 
 Without numba installed, :func:`gaussian_subtraction_fast` falls back to the numpy path (for
 which ``derived_widths`` changes nothing).
@@ -75,17 +87,19 @@ _FLOOR32 = np.float32(-27.6)
 
 
 # Pixels per pass of the kernel, each in a SIMD lane.  LLVM vectorises the lane loops 16 wide
-# and interleaves them 4 times (64 pixels an iteration): with fewer lanes the vector body never
-# runs and the loops run scalar.  Measured on F3 (time.process_time, 2-core machine), per pixel:
-# the data's 4 peaks 7.3-8.2 us one pixel at a time, 6.1-6.4 with 16 lanes, 5.6-5.7 with 64,
-# 4.9-5.4 with 128, 5.2-5.5 with 256, 5.7-6.1 with 512; a surrogate's pick 2.1-2.3 us, 1.56-1.58
-# with 128.  The working set at 128 lanes (~0.5 MB: the spectra and residuals, six widths'
-# Gaussians) stays in the core's L2.
+# (float32, AVX-512) and interleaves them 4 times, 64 pixels an iteration: with fewer lanes the
+# vector body never runs and the loops run scalar.  Measured on 32 rows of the F3 cube, one
+# process, best of 2 (time.process_time, 2-core machine), per pixel: the data's 4 peaks 7.3-8.2
+# us with the kernel before, which took one pixel at a time, 6.1-6.4 with 16 lanes, 5.6-5.7 with
+# 64, 4.9-5.4 with 128, 5.2-5.5 with 256, 5.7-6.1 with 512; a surrogate-style pick (2 peaks, the
+# second's height only) 2.1-2.3 us before, 1.56-1.58 with 128.  The working set at 128 lanes
+# (~0.5 MB: the spectra and residuals, six widths' Gaussians) stays in the core's L2.
 LANES = 128
 
 
 def _kernel(spec, ky, kx, n_peaks, gamma, factors, how, src, order, floor, mirror_ky,
-            amp_only_last, o_ky, o_kx, o_amp, o_sig, o_ef):  # pragma: no cover - compiled, tested via wrapper
+            amp_only_last, o_ky, o_kx, o_amp, o_sig,
+            o_ef):  # pragma: no cover - compiled, tested via wrapper
     # LANES pixels at a time, pixel q of the pass in lane q of every buffer (the last axis):
     # the loops over lanes are contiguous and independent, so they run as SIMD, while each
     # pixel's own arithmetic, its sums' order included, is that of picking it alone (the
@@ -111,7 +125,8 @@ def _kernel(spec, ky, kx, n_peaks, gamma, factors, how, src, order, floor, mirro
     mxb = np.empty((nkx, nlane), np.float32)
     tg = np.empty((nky, nlane), np.float32)
     tm = np.empty((nky, nlane), np.float32)
-    expo = np.empty((nky, nlane), np.float32)  # exponents, before their exp (_exp_lanes)
+    # exponents before their exp (_exp_lanes, _derived_lanes), of the ky and the kx factors
+    expo = np.empty((max(nky, nkx), nlane), np.float32)
     acc = np.empty((nky, nlane))
     cm = np.empty((nky, nlane), np.float32)  # each ky row's highest residual (over kx)
     sse = np.empty((nf, nlane))
@@ -282,8 +297,9 @@ def _kernel(spec, ky, kx, n_peaks, gamma, factors, how, src, order, floor, mirro
                         sxn[q] += f32(g * m)
                 for q in range(nl):
                     gg[f, q] = syy[q] * sxx[q] + smm[q] * snn[q] + 2 * sym[q] * sxn[q]
-                    # The height in float32: amp * amp is a float32 product (as numba types
-                    # float() of a float32), 2 * amp a float64 one.
+                    # ``a`` is float32, as the one-pixel kernel's ``float(amp)`` was (numba
+                    # keeps float() of a float32 as float32): a * a is a float32 product,
+                    # 2 * a a float64 one.
                     a = amp[q]
                     sse[f, q] = rr[q] - 2 * a * rg[q] + a * a * gg[f, q]
             for q in range(nl):
@@ -334,10 +350,11 @@ def _kernel(spec, ky, kx, n_peaks, gamma, factors, how, src, order, floor, mirro
 
 
 def _exp_lanes(out, k, k0, plus, inv, lo, tail, nl, expo):  # pragma: no cover - compiled
-    """A width's Gaussian factor by exp, every lane: ``out[i, q] = exp(e)``,
+    """A width's Gaussian factor by exp, lanes ``0 .. nl - 1``: ``out[i, q] = exp(e)``,
     ``e = (k_i -+ k0_q)^2 inv_q`` (``+`` if ``plus``), ``exp(-27.6)`` where ``e <= -27.6``
-    (float32).  The exponents go first in a loop of their own (SIMD; ``expo`` holds them),
-    then the calls."""
+    (float32).  ``out`` (n, LANES) float32 for the ``n = k.size`` voices of ``k``; ``k0``,
+    ``inv`` (LANES,) float32; ``expo`` (>= n, LANES) float32 scratch.  The exponents go first
+    in a loop of their own (SIMD), then the calls."""
     for i in range(k.size):
         for q in range(nl):
             d = k[i] + k0[q] if plus else k[i] - k0[q]
@@ -348,19 +365,21 @@ def _exp_lanes(out, k, k0, plus, inv, lo, tail, nl, expo):  # pragma: no cover -
             out[i, q] = math.exp(e) if e > lo else tail
 
 
-def _derived_lanes(out, src, k, k0, plus, inv, how, lo, tail, nl, expo):  # pragma: no cover - compiled
-    """A derived width's Gaussian factor, every lane: ``out[i, q] = exp(e)``,
+def _derived_lanes(out, src_rows, k, k0, plus, inv, how, lo,
+                   tail, nl, expo):  # pragma: no cover - compiled
+    """A derived width's Gaussian factor, lanes ``0 .. nl - 1``: ``out[i, q] = exp(e)``,
     ``e = (k_i -+ k0_q)^2 inv_q`` (``+`` if ``plus``), ``exp(-27.6)`` where ``e <= -27.6``
-    (float32).  ``how = 1``, half the width of ``src``'s (``e`` is exactly 4 times its
-    exponent): ``src[i, q]^4``; ``how = 2``, twice the width (a quarter of its exponent):
-    ``sqrt(sqrt(src[i, q]))`` where ``src[i, q]`` is not floored, else by ``exp``."""
+    (float32), shapes as :func:`_exp_lanes` (``src_rows`` as ``out``).  ``how = 1``, half the
+    width of ``src_rows``' (``e`` is exactly 4 times its exponent): ``src_rows[i, q]^4``;
+    ``how = 2``, twice the width (a quarter of its exponent): ``sqrt(sqrt(src_rows[i, q]))``
+    where ``src_rows[i, q]`` is not floored, else by ``exp``."""
     four = np.float32(4.0)
     if how == 1:
         for i in range(k.size):  # no call in the loop
             for q in range(nl):
                 d = k[i] + k0[q] if plus else k[i] - k0[q]
                 e = d * d * inv[q]
-                b2 = src[i, q] * src[i, q]
+                b2 = src_rows[i, q] * src_rows[i, q]
                 out[i, q] = b2 * b2 if e > lo else tail
     else:
         for i in range(k.size):  # no call in the loop
@@ -368,8 +387,8 @@ def _derived_lanes(out, src, k, k0, plus, inv, how, lo, tail, nl, expo):  # prag
                 d = k[i] + k0[q] if plus else k[i] - k0[q]
                 e = d * d * inv[q]
                 expo[i, q] = e
-                out[i, q] = math.sqrt(math.sqrt(src[i, q])) if e * four > lo else tail
-        for i in range(k.size):  # where src is floored and out is not: by exp
+                out[i, q] = math.sqrt(math.sqrt(src_rows[i, q])) if e * four > lo else tail
+        for i in range(k.size):  # where src_rows is floored and out is not: by exp
             for q in range(nl):
                 e = expo[i, q]
                 if e > lo and not e * four > lo:
@@ -390,8 +409,8 @@ def _interp(pos, axis):  # pragma: no cover - compiled
 
 if HAVE_NUMBA:
     _interp = numba.njit(cache=True, nogil=True)(_interp)
-    # The helpers are called, not inlined into the kernel by numba: measured as fast, and
-    # each signature compiles in less time (13.3 against 15.2 CPU s).
+    # The helpers are called, not inlined into the kernel by numba: measured as fast, and the
+    # kernel's first compile took 13.3 CPU s against 15.2 inlined (a busy machine).
     _exp_lanes = numba.njit(cache=True, nogil=True)(_exp_lanes)
     _derived_lanes = numba.njit(cache=True, nogil=True)(_derived_lanes)
     _kernel = numba.njit(cache=True, nogil=True)(_kernel)

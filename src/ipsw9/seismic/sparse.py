@@ -80,7 +80,8 @@ def _coarse_voice(spec: np.ndarray, a: int, b: int, gamma: float, n_sd: float) -
     block *= gy[:, None]
     block *= gx[None, :]
     out = sfft.ifft2(block, overwrite_x=True)
-    out *= (my * mx) / (ny * nx)
+    out *= my * mx  # then the division: the two roundings of ``* (my * mx) / (ny * nx)``
+    out /= ny * nx
     return out
 
 

@@ -19,8 +19,10 @@ Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Pe
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
 Tenth round, 2026-12-25 (what changed: the Gaussian-subtraction kernel and the band-limited
-voices; every output of both sections byte for byte r26's, peaks, boundaries, contrasts, classes,
-claims and the band-limited results included; only the provenance's commit differs):
+voices; every data output of both sections byte for byte r26's: peaks, boundaries, layer
+contrasts, classes, claims, ``layers.json``, ``sparse.json``, the band-limited dominant peaks;
+``summary.json`` differs in its provenance's commit only; figures and HTML pages carry timings,
+ids and, since 9a3ce8a, the layers figure's rasterized dots; r26 ran 2b51374):
 
 * the kernel takes 128 pixels at a time, each in a SIMD lane (``peaks_fast.LANES``): numba
   vectorises the loops over lanes (16 wide, interleaved 4 times, so fewer than 64 lanes run them
@@ -32,15 +34,20 @@ claims and the band-limited results included; only the provenance's commit diffe
   buffers: the same bits, in memory and on disk; an F3 surrogate's voices 0.25-0.29 ->
   0.19-0.23 CPU s.
 * the measure of the change is the jobs run alone, old code (8945ae2) and new alternately on
-  the same inputs, twice each.  Their outputs were the same bytes.  F3, CPU s:
+  the same inputs, five times each (two runs, then three).  Their outputs were the same bytes.
+  F3, CPU s, range and median:
 
   | job | old | new |
   | --- | --- | --- |
-  | peak tile (half the section, 4 peaks) | 3.77, 3.84 | 2.15, 2.28 (-42%) |
-  | surrogate tile (10 surrogates) | 22.5, 21.5 | 16.1, 16.8 (-25%) |
+  | peak tile (half the section, 4 peaks) | 2.75-3.84, 3.49 | 2.02-2.73, 2.16 (-38%) |
+  | surrogate tile (10 surrogates) | 18.8-22.5, 20.4 | 16.1-19.2, 16.8 (-18%) |
 
-  In-process, two processes at once, per pixel: the data's four peaks 9.9-10.6 -> 6.5-7.0 us,
-  a surrogate's pick 2.7-2.9 -> 2.1 us.  On an empty numba cache ``kernels_seismic`` compiles
+  In the chapter runs below the peak tiles took 2.39 and 2.46 CPU s in r26 and 1.87-2.21 in
+  r27 and r28: the machine's speed moved by as much between runs.
+
+  In-process, two copies of the comparison at once, per pixel of 32 rows of the F3 cube: the
+  data's four peaks 9.9-10.6 -> 6.5-7.0 us, a surrogate-style pick (2 peaks, the second's
+  height only) 2.7-2.9 -> 2.1 us.  On an empty numba cache ``kernels_seismic`` compiles
   in 13.2 CPU s (9.8 before), peak RSS 260 MB (250).
 * the chapter runs, r27 (the kernel) and r28 (both changes); the same code's runs moved more
   than the change between them, which is why the jobs above were timed side by side:
@@ -53,10 +60,13 @@ claims and the band-limited results included; only the provenance's commit diffe
   | the rules other than the surrogates | 8.3x | 7.0x | 7.2x |
   | chapter without the experiments | 18.3x | 13.8x | 15.9x |
 
-  Penobscot: transform 7.5 / 8.3 / 9.2 CPU s; peaks 1.38x / 0.87x / 0.96x; surrogates 9.9x /
-  10.3x / 7.8x; chapter 17.6x / 16.9x / 13.9x.  The transform tiles, the same code in all three
-  runs, took 0.9-1.2 CPU s each in r26 and 1.2-1.5 s in r27: the machine, not the code, moved
-  the denominator.  Every tile job within memory_mb 256, every job within its mem_mb.
+  In CPU seconds, F3's surrogates took 40.1 / 36.5 / 46.7 and the chapter 73.6 / 74.1 / 85.9:
+  the ratios fell mostly because the transform's own seconds rose.  F3's transform tiles, the
+  same code in all three runs, took 0.9-1.2 CPU s each in r26 and 1.2-1.5 s in r27: the machine,
+  not the code, moved the denominator.  Penobscot: transform 7.5 / 8.3 / 9.2 CPU s; peaks 1.38x /
+  0.87x / 0.96x; surrogates 74.4 / 86.1 / 71.8 CPU s = 9.9x / 10.3x / 7.8x; chapter 131.9 / 140.9
+  / 127.5 CPU s = 17.6x / 16.9x / 13.9x.  Every tile job within memory_mb 256, every job within
+  its mem_mb.
 * 12x is still not met.  In r28 it leaves 1.36 CPU s a surrogate on F3 against 2.46 s spent,
   and 2.86 against 3.78 on Penobscot.  One F3 surrogate measured apart (2.24 CPU s): the pick
   42%, the interpolation of the voices to the pixels 34% (already a compiled kernel), the

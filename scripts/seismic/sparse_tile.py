@@ -45,8 +45,8 @@ def main(argv: list[str] | None = None) -> int:
             raise ValueError(f"{f}: its amplitude file is {d['amplitude']}, not {amp_path}")
     img = np.load(a.image).astype(float)
     held = [k for k, d in enumerate(sides) if d["shape"][0] > 0]  # surplus tiles are empty
-    side = (merge_tile_sidecars([sides[k] for k in held], [a.full_side[k] for k in held])
-            if held else dict(sides[0]))
+    # merge_tile_sidecars drops the empty tiles itself; with none held, the first's entries.
+    side = merge_tile_sidecars(sides, a.full_side) if held else dict(sides[0])
     # Every transform tile of the job, the empty ones too (merge_tile_sidecars lists those it
     # merged).
     prov = {k: v for k, v in (sides[0].get("provenance") or {}).items() if k != "tile"}

@@ -349,16 +349,21 @@ def _kernel(spec, ky, kx, n_peaks, gamma, factors, how, src, order, floor, mirro
                     rr[q] += acc[i, q]
 
 
-def _exp_lanes(out, k, k0, plus, inv, lo, tail, nl, expo):  # pragma: no cover - compiled
-    """A width's Gaussian factor by exp, lanes ``0 .. nl - 1``: ``out[i, q] = exp(e)``,
-    ``e = (k_i -+ k0_q)^2 inv_q`` (``+`` if ``plus``), ``exp(-27.6)`` where ``e <= -27.6``
-    (float32).  ``out`` (n, LANES) float32 for the ``n = k.size`` voices of ``k``; ``k0``,
-    ``inv`` (LANES,) float32; ``expo`` (>= n, LANES) float32 scratch.  The exponents go first
-    in a loop of their own (SIMD), then the calls."""
+def _exponents_lanes(expo, k, k0, plus, inv, nl):  # pragma: no cover - compiled
+    """A width's Gaussian exponents, lanes ``0 .. nl - 1``: ``expo[i, q] = (k_i -+ k0_q)^2
+    inv_q`` (``+`` if ``plus``), float32.  ``expo`` (>= n, LANES) for the ``n = k.size`` voices
+    of ``k``; ``k0``, ``inv`` (LANES,) float32.  One loop without calls (SIMD)."""
     for i in range(k.size):
         for q in range(nl):
             d = k[i] + k0[q] if plus else k[i] - k0[q]
             expo[i, q] = d * d * inv[q]
+
+
+def _exp_lanes(out, k, k0, plus, inv, lo, tail, nl, expo):  # pragma: no cover - compiled
+    """A width's Gaussian factor by exp, lanes ``0 .. nl - 1``: ``out[i, q] = exp(e)`` for the
+    exponents ``e`` of :func:`_exponents_lanes` (held in ``expo``), ``exp(-27.6)`` where
+    ``e <= -27.6`` (float32).  ``out`` (n, LANES) float32."""
+    _exponents_lanes(expo, k, k0, plus, inv, nl)
     for i in range(k.size):
         for q in range(nl):
             e = expo[i, q]
@@ -367,27 +372,23 @@ def _exp_lanes(out, k, k0, plus, inv, lo, tail, nl, expo):  # pragma: no cover -
 
 def _derived_lanes(out, src_rows, k, k0, plus, inv, how, lo,
                    tail, nl, expo):  # pragma: no cover - compiled
-    """A derived width's Gaussian factor, lanes ``0 .. nl - 1``: ``out[i, q] = exp(e)``,
-    ``e = (k_i -+ k0_q)^2 inv_q`` (``+`` if ``plus``), ``exp(-27.6)`` where ``e <= -27.6``
-    (float32), shapes as :func:`_exp_lanes` (``src_rows`` as ``out``).  ``how = 1``, half the
-    width of ``src_rows``' (``e`` is exactly 4 times its exponent): ``src_rows[i, q]^4``;
-    ``how = 2``, twice the width (a quarter of its exponent): ``sqrt(sqrt(src_rows[i, q]))``
-    where ``src_rows[i, q]`` is not floored, else by ``exp``."""
+    """A derived width's Gaussian factor, lanes ``0 .. nl - 1``: ``out[i, q] = exp(e)``, as
+    :func:`_exp_lanes` (``src_rows`` shaped as ``out``).  ``how = 1``, half the width of
+    ``src_rows``' (``e`` is exactly 4 times its exponent): ``src_rows[i, q]^4``; ``how = 2``,
+    twice the width (a quarter of its exponent): ``sqrt(sqrt(src_rows[i, q]))`` where
+    ``src_rows[i, q]`` is not floored, else by ``exp``."""
     four = np.float32(4.0)
+    _exponents_lanes(expo, k, k0, plus, inv, nl)
     if how == 1:
         for i in range(k.size):  # no call in the loop
             for q in range(nl):
-                d = k[i] + k0[q] if plus else k[i] - k0[q]
-                e = d * d * inv[q]
                 b2 = src_rows[i, q] * src_rows[i, q]
-                out[i, q] = b2 * b2 if e > lo else tail
+                out[i, q] = b2 * b2 if expo[i, q] > lo else tail
     else:
         for i in range(k.size):  # no call in the loop
             for q in range(nl):
-                d = k[i] + k0[q] if plus else k[i] - k0[q]
-                e = d * d * inv[q]
-                expo[i, q] = e
-                out[i, q] = math.sqrt(math.sqrt(src_rows[i, q])) if e * four > lo else tail
+                live = expo[i, q] * four > lo
+                out[i, q] = math.sqrt(math.sqrt(src_rows[i, q])) if live else tail
         for i in range(k.size):  # where src_rows is floored and out is not: by exp
             for q in range(nl):
                 e = expo[i, q]
@@ -411,6 +412,7 @@ if HAVE_NUMBA:
     _interp = numba.njit(cache=True, nogil=True)(_interp)
     # The helpers are called, not inlined into the kernel by numba: measured as fast, and the
     # kernel's first compile took 13.3 CPU s against 15.2 inlined (a busy machine).
+    _exponents_lanes = numba.njit(cache=True, nogil=True)(_exponents_lanes)
     _exp_lanes = numba.njit(cache=True, nogil=True)(_exp_lanes)
     _derived_lanes = numba.njit(cache=True, nogil=True)(_derived_lanes)
     _kernel = numba.njit(cache=True, nogil=True)(_kernel)

@@ -144,9 +144,9 @@ def release_free_heap() -> bool:
 
 
 # The chapter's numba kernels that Python calls, by the name the reports give them: (module,
-# attribute).  peaks_fast._interp, _exp_lanes and _derived_lanes are compiled into
-# peaks_fast._kernel (and loaded with it, so a process that loads the pick from the cache never
-# shows them): they are not listed.
+# attribute).  peaks_fast._interp, _exponents_lanes, _exp_lanes and _derived_lanes are
+# compiled into peaks_fast._kernel (and loaded with it, so a process that loads the pick from
+# the cache never shows them): they are not listed.
 NUMBA_KERNELS = {"peaks_fast._kernel": ("ipsw9.seismic.peaks_fast", "_kernel"),
                  "sparse._columns_abs": ("ipsw9.seismic.sparse", "_columns_abs"),
                  "sparse._rows_compiled": ("ipsw9.seismic.sparse", "_rows_compiled")}

@@ -49,7 +49,7 @@ def test_compiles_the_signatures_the_jobs_call_and_leaves_nothing(fresh_python, 
 def test_every_compiled_kernel_of_the_chapter_is_reported():
     """A numba kernel missing from NUMBA_KERNELS would compile unseen by compiled_here (and
     by the tile jobs' test): every dispatcher at module level in ipsw9.seismic is listed, but
-    the four that are compiled into the pick (its callees, loaded with it)."""
+    the five that are compiled into the pick (its callees, loaded with it)."""
     import importlib
     import pkgutil
 
@@ -62,7 +62,8 @@ def test_every_compiled_kernel_of_the_chapter_is_reported():
             if hasattr(value, "stats") and hasattr(value, "py_func"):
                 found.add((mod.__name__, attr))
     callees = {("ipsw9.seismic.peaks_fast", name)
-               for name in ("_interp", "_exponents_lanes", "_exp_lanes", "_derived_lanes")}
+               for name in ("_interp", "_expf", "_exponents_lanes", "_exp_lanes",
+                            "_derived_lanes")}
     assert found - callees == set(NUMBA_KERNELS.values())
     assert callees <= found
 

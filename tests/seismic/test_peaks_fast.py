@@ -253,6 +253,72 @@ def test_derived_gaussians_equal_the_direct_exp_to_float32_rounding():
     assert worst[1] <= 7 * u and worst[2] <= 2 * u, worst  # both well inside 1e-6
 
 
+
+def _expf_against_libm(step: int) -> tuple[int, int]:
+    """Every ``step``-th float32 of the kernel's exp domain [-27.6, -0] (by bit pattern, -0
+    and the subnormals included, and -27.6 itself) through ``peaks_fast._expf`` and the libm
+    ``expf`` numba calls for ``math.exp`` of a float32.  Returns the values tried and those
+    that differ (made one at a time: the whole domain is 1.1e9 of them)."""
+    import math
+
+    import numba
+
+    from ipsw9.seismic.peaks_fast import _expf
+
+    last = int(np.array([-27.6], np.float32).view(np.uint32)[0] & 0x7FFFFFFF)
+
+    @numba.njit
+    def differ(step, last):  # (a loop: libm's expf is a call, one value at a time)
+        word = np.empty(1, np.uint32)
+        value = word.view(np.float32)
+        n = tried = 0
+        m = 0
+        while m <= last:
+            word[0] = np.uint32(0x80000000 | m)
+            n += math.exp(value[0]) != _expf(value[0])
+            tried += 1
+            m = m + step if m + step <= last or m == last else last
+        return tried, n
+
+    tried, n = differ(step, last)
+    return int(tried), int(n)
+
+
+def _glibc_expf() -> bool:
+    """Whether libm here is glibc's, 2.27 or later (the expf that _expf writes out)."""
+    import platform
+
+    name, version = platform.libc_ver()
+    return name == "glibc" and tuple(int(p) for p in version.split(".")[:2]) >= (2, 27)
+
+
+@needs_numba
+def test_expf_is_libm_expf_and_correctly_rounded_but_rarely():
+    # The kernel's exp is written out (so that it vectorises over the lanes).  On glibc it is
+    # libm's expf bit for bit, which keeps the peaks those of the kernel that called libm; on
+    # any platform it is within one unit in the last place of the correctly rounded exp (an
+    # independent reference: float64 exp rounded to float32), and rarely off it.
+    from ipsw9.seismic.peaks_fast import _expf
+
+    n, differ = _expf_against_libm(step=97)
+    assert n > 11_000_000
+    if _glibc_expf():
+        assert differ == 0
+    x = (np.arange(0, 0x41DCCCCD, 4999, dtype=np.uint32) | np.uint32(0x80000000)).view(
+        np.float32)
+    got = np.array([_expf(v) for v in x], dtype=np.float32)
+    ref = np.exp(x.astype(np.float64)).astype(np.float32)
+    ulps = np.abs(got.view(np.int32).astype(np.int64) - ref.view(np.int32))
+    assert ulps.max() <= 1 and (ulps > 0).mean() < 1e-3
+
+
+@needs_numba
+@pytest.mark.slow
+@pytest.mark.skipif(not _glibc_expf(), reason="libm is not glibc >= 2.27")
+def test_expf_is_libm_expf_on_every_float32_of_the_kernels_domain():
+    n, differ = _expf_against_libm(step=1)
+    assert n == 0x41DCCCCD + 1 and differ == 0
+
 def _surrogate_variant_agrees(exact: PeakSet, fast: PeakSet) -> np.ndarray:
     """Pixels where the surrogate variant's first peak (every field) and second height agree
     with the exact kernel's (to 1e-5 relative)."""

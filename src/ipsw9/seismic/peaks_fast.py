@@ -53,12 +53,18 @@ mirror are equal, is a tie broken by rounding; wavenumber and dip are the same).
 each pixel's sums are kept serial, as the data's (the SIMD lanes hold different pixels, never
 parts of one pixel's sum).
 
-The bits depend on ``exp`` being libm's scalar one in every lane.  numba vectorises ``exp``
-only with Intel's SVML (the ``icc_rt`` package; not installed by this project, and
-``numba.config.USING_SVML`` is False without it), whose results may differ from libm's in the
-last bit: with SVML a pixel's peaks could depend on where it falls in a pass
-(``tests/seismic/test_peaks_fast.py`` would then fail; ``NUMBA_DISABLE_INTEL_SVML=1`` turns it
-off).
+The Gaussians' ``exp`` is :func:`_expf`, glibc's ``expf`` written out in double precision
+(a cubic and two table gathers) so that the compiler vectorises it over the lanes; libm's is a
+call, one lane at a time.  On every float32 the kernel passes it (``[-27.6, 0]``, 1.1e9
+values) it is libm's ``expf`` bit for bit on glibc (tests/seismic/test_peaks_fast.py), so
+the peaks are those of the kernel that called libm: the whole-F3 check above was rerun with
+it, 22 arrays, the same bytes.  Elsewhere it is within one unit in the last place of the
+correctly rounded exp (tested), and the same on every platform.  Measured in one process
+(``time.process_time``, 2-core shared machine), per pixel of 64 rows of an F3 surrogate's
+band-limited voices and 32 rows of the F3 cube, six alternations, medians: a surrogate-style
+pick 1.57 -> 1.35 us, the data's four peaks with derived widths 4.9 -> 3.7 us.  Without it
+an ablation (``exp(e)`` replaced by ``e``) measured 2.0 -> 1.5 us for the surrogate pick:
+libm's calls were a quarter of the pick.
 
 Without numba installed, :func:`gaussian_subtraction_fast` falls back to the numpy path (for
 which ``derived_widths`` changes nothing).
@@ -110,7 +116,7 @@ def _kernel(spec, ky, kx, n_peaks, gamma, factors, how, src, order, floor, mirro
     nf = factors.size
     f32 = np.float32
     lo = f32(-27.6)
-    tail = math.exp(lo)  # the numpy path's floored value, exp(-27.6) in float32
+    tail = _expf(lo)  # the numpy path's floored value, exp(-27.6) in float32
     ky32 = ky.astype(np.float32)
     kx32 = kx.astype(np.float32)
     nlane = LANES
@@ -362,12 +368,15 @@ def _exponents_lanes(expo, k, k0, plus, inv, nl):  # pragma: no cover - compiled
 def _exp_lanes(out, k, k0, plus, inv, lo, tail, nl, expo):  # pragma: no cover - compiled
     """A width's Gaussian factor by exp, lanes ``0 .. nl - 1``: ``out[i, q] = exp(e)`` for the
     exponents ``e`` of :func:`_exponents_lanes` (held in ``expo``), ``exp(-27.6)`` where
-    ``e <= -27.6`` (float32).  ``out`` (n, LANES) float32."""
+    ``e <= -27.6`` (float32).  ``out`` (n, LANES) float32.  ``exp`` is :func:`_expf`, which
+    the compiler vectorises across the lanes (libm's ``expf`` is a call it cannot)."""
     _exponents_lanes(expo, k, k0, plus, inv, nl)
     for i in range(k.size):
         for q in range(nl):
             e = expo[i, q]
-            out[i, q] = math.exp(e) if e > lo else tail
+            live = e > lo
+            g = _expf(e if live else lo)  # (clamped: a floored or NaN lane stays in the tables)
+            out[i, q] = g if live else tail
 
 
 def _derived_lanes(out, src_rows, k, k0, plus, inv, how, lo,
@@ -376,7 +385,7 @@ def _derived_lanes(out, src_rows, k, k0, plus, inv, how, lo,
     :func:`_exp_lanes` (``src_rows`` shaped as ``out``).  ``how = 1``, half the width of
     ``src_rows``' (``e`` is exactly 4 times its exponent): ``src_rows[i, q]^4``; ``how = 2``,
     twice the width (a quarter of its exponent): ``sqrt(sqrt(src_rows[i, q]))`` where
-    ``src_rows[i, q]`` is not floored, else by ``exp``."""
+    ``src_rows[i, q]`` is not floored, else by ``exp`` (:func:`_expf`)."""
     four = np.float32(4.0)
     _exponents_lanes(expo, k, k0, plus, inv, nl)
     if how == 1:
@@ -393,7 +402,55 @@ def _derived_lanes(out, src_rows, k, k0, plus, inv, how, lo,
             for q in range(nl):
                 e = expo[i, q]
                 if e > lo and not e * four > lo:
-                    out[i, q] = math.exp(e)
+                    out[i, q] = _expf(e)
+
+
+# expf as glibc computes it (since 2.27; the algorithm of Arm's optimized-routines, MIT):
+# exp(x) = 2^(k/N) 2^(r/N), N = 32, k = round(x N / ln 2), r the remainder, 2^(r/N) a cubic
+# in double precision, the product rounded once to float32.  Written out so that the compiler
+# can vectorise it over the kernel's lanes: the two factors of 2^(k/N) are table gathers.
+# The tables are computed here from their definition (2^(j/N) rounded to double, 60 digits
+# first); the four constants are the algorithm's.  On every float32 of the kernel's domain
+# [-27.6, 0] this is bit for bit the libm ``expf`` numba calls on glibc, checked on all 1.1e9
+# of them (tests/seismic/test_peaks_fast.py samples them; a slow test takes them all).
+_EXP2F_N = 32
+
+
+def _exp2_fraction_table(n: int) -> np.ndarray:
+    """``2^(j / n)`` for ``j = 0 .. n - 1``, each rounded to the nearest double."""
+    from decimal import Decimal, localcontext
+
+    with localcontext() as ctx:
+        ctx.prec = 60
+        ln2 = Decimal(2).ln()
+        return np.array([float((Decimal(j) / n * ln2).exp()) for j in range(n)])
+
+
+_EXP2F_FRACTIONS = _exp2_fraction_table(_EXP2F_N)
+_EXP2F_POWERS = np.array([2.0**e for e in range(-64, 1)])  # 2^(k >> 5), k >> 5 in [-64, 0]
+_EXPF_INV_LN2_N = float.fromhex("0x1.71547652b82fep+0") * _EXP2F_N
+_EXPF_SHIFT = float.fromhex("0x1.8p+52")  # adding it rounds to an integer, ties to even
+_EXPF_C0 = float.fromhex("0x1.c6af84b912394p-5") / _EXP2F_N / _EXP2F_N / _EXP2F_N
+_EXPF_C1 = float.fromhex("0x1.ebfce50fac4f3p-3") / _EXP2F_N / _EXP2F_N
+_EXPF_C2 = float.fromhex("0x1.62e42ff0c52d6p-1") / _EXP2F_N
+
+
+def _expf(x):  # pragma: no cover - compiled, tested against libm
+    """``exp(x)`` of a float32 ``x`` in ``[-64 ln 2, 0]`` (the kernel's ``[-27.6, 0]``),
+    float32, glibc's ``expf`` bit for bit (see above); no branch, no call."""
+    xd = np.float64(x)
+    z = _EXPF_INV_LN2_N * xd
+    kd = z + _EXPF_SHIFT
+    kd = kd - _EXPF_SHIFT  # round(z): the two roundings are the algorithm's, kept apart
+    r = z - kd
+    k = np.int64(kd)
+    # 2^(k/N) = 2^((k mod N)/N) 2^floor(k/N): the second factor a power of two, exact
+    s = _EXP2F_FRACTIONS[k & (_EXP2F_N - 1)] * _EXP2F_POWERS[(k >> 5) + 64]
+    c = _EXPF_C0 * r + _EXPF_C1
+    r2 = r * r
+    y = _EXPF_C2 * r + 1.0
+    y = c * r2 + y
+    return np.float32(y * s)
 
 
 def _interp(pos, axis):  # pragma: no cover - compiled
@@ -410,6 +467,7 @@ def _interp(pos, axis):  # pragma: no cover - compiled
 
 if HAVE_NUMBA:
     _interp = numba.njit(cache=True, nogil=True)(_interp)
+    _expf = numba.njit(cache=True, nogil=True)(_expf)
     # The helpers are called, not inlined into the kernel by numba: measured as fast, and the
     # kernel's first compile took 13.3 CPU s against 15.2 inlined (a busy machine).
     _exponents_lanes = numba.njit(cache=True, nogil=True)(_exponents_lanes)

@@ -144,7 +144,7 @@ def release_free_heap() -> bool:
 
 
 # The chapter's numba kernels that Python calls, by the name the reports give them: (module,
-# attribute).  peaks_fast._interp, _exponents_lanes, _exp_lanes and _derived_lanes are
+# attribute).  peaks_fast._interp, _expf, _exponents_lanes, _exp_lanes and _derived_lanes are
 # compiled into peaks_fast._kernel (and loaded with it, so a process that loads the pick from
 # the cache never shows them): they are not listed.
 NUMBA_KERNELS = {"peaks_fast._kernel": ("ipsw9.seismic.peaks_fast", "_kernel"),

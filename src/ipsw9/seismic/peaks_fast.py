@@ -62,7 +62,7 @@ it, 22 arrays, the same bytes.  Elsewhere it is within one unit in the last plac
 correctly rounded exp (tested), and the same on every platform.  Measured in one process
 (``time.process_time``, 2-core shared machine), per pixel of 64 rows of an F3 surrogate's
 band-limited voices and 32 rows of the F3 cube, six alternations, medians: a surrogate-style
-pick 1.57 -> 1.35 us, the data's four peaks with derived widths 4.9 -> 3.7 us.  Without it
+pick 1.57 -> 1.35 us, the data's four peaks with derived widths 5.0 -> 3.7 us.  Without it
 an ablation (``exp(e)`` replaced by ``e``) measured 2.0 -> 1.5 us for the surrogate pick:
 libm's calls were a quarter of the pick.
 

@@ -285,10 +285,10 @@ class BandLimitedVoices:
         self.meta = {"gamma": gamma, "n_sd": n_sd, "ky_index": self.ky_index.tolist(),
                      "kx_index": self.kx_index.tolist()}
         # Every voice's complex64 samples as real and imaginary parts in two flat float32
-        # buffers, filled voice by voice: memory of the coarse voices once.  Each voice's two
-        # interpolation taps per axis are packed (nvoices, N) for the compiled reader; tap
-        # indices as int32 (coarse grids are far below 2**31 samples): 40% less memory for the
-        # packed taps, 6 MB of a Penobscot surrogate job's budget, the same taps.
+        # buffers, filled voice by voice: memory of the coarse voices once.  Each voice's
+        # interpolation taps are packed (nvoices, N) for the compiled reader (both per row, the
+        # first per column); tap indices as int32 (coarse grids are far below 2**31 samples):
+        # 40% less memory for the packed taps, 6 MB of a Penobscot surrogate job's budget.
         shapes = [_coarse_shape(ny, nx, int(a), int(b), gamma, n_sd)
                   for a in self.ky_index for b in self.kx_index]
         nv = len(shapes)
@@ -299,8 +299,10 @@ class BandLimitedVoices:
         tap_type = (np.int32, np.int32, np.float32)
         self._ytaps = tuple(np.array([t[k] for t in ty], dtype=tap_type[k]).reshape(nv, ny)
                             for k in range(3))
+        # The x pass needs each pixel's first tap and weight only: the second tap is the next
+        # coarse sample, periodically (_taps), which the compiled reader pairs with the first.
         self._xtaps = tuple(np.array([t[k] for t in tx], dtype=tap_type[k]).reshape(nv, nx)
-                            for k in range(3))
+                            for k in (0, 2))
         # The layout (:func:`_band_layout`): in memory, voice after voice, each whole; with
         # ``workdir`` (fields whose coarse voices exceed the job's memory) the buffers are
         # unlinked temporary files mapped into memory and laid out band-major: for each of
@@ -521,23 +523,32 @@ def _band_layout(ya0: np.ndarray, height: np.ndarray, width: np.ndarray,
     return base, first, stored
 
 
-def _rows_kernel(re, im, base, first, band_of_row, width, ya0, ya1, yf, xb0, xb1, xf, y0, y1,
+def _rows_kernel(re, im, base, first, band_of_row, width, ya0, ya1, yf, xb0, xf, y0, y1,
                  out):  # pragma: no cover - compiled
     # BandLimitedVoices.rows for every voice v: out[v, y - y0, x] = |W_y c_v W_x^T| by two
     # taps per axis, real and imaginary parts apart (the same products and sums as complex
     # times a real weight, bit for bit) so the x pass is SIMD.  Row y's taps are read from
     # its band's copy of the voice (_band_layout): the whole voice, or its rows from first on.
+    # The x pass's second tap is the first's next coarse sample, periodically (_taps: xb1 =
+    # (xb0 + 1) mod Mx), so it is not passed.
     nv, _, nx = out.shape
     f32 = np.float32
     one = f32(1.0)
     pr = np.empty(width.max(), np.float32)
     pi = np.empty(width.max(), np.float32)
     # Each row's two taps gathered into contiguous rows first, so that the arithmetic below
-    # runs over contiguous memory (SIMD): 15% less time for the same bits.
-    ar = np.empty(nx, np.float32)
-    br = np.empty(nx, np.float32)
-    ai = np.empty(nx, np.float32)
-    bi = np.empty(nx, np.float32)
+    # runs over contiguous memory (SIMD): 15% less time for the same bits.  The taps are
+    # gathered as pairs: the row's samples are laid out (c[q], c[q + 1 mod Mx]) for every q,
+    # so that one 64-bit gather fetches both taps of a pixel (half the gathered elements:
+    # the F3 surrogate's rows 0.34-0.39 -> 0.26-0.29 CPU s, the same bits).
+    pair_r = np.empty(2 * width.max(), np.float32)
+    pair_i = np.empty(2 * width.max(), np.float32)
+    pair_r64 = pair_r.view(np.uint64)
+    pair_i64 = pair_i.view(np.uint64)
+    tap_r = np.empty(2 * nx, np.float32)  # (c[a], c[a + 1]) of each pixel, real parts
+    tap_i = np.empty(2 * nx, np.float32)
+    tap_r64 = tap_r.view(np.uint64)
+    tap_i64 = tap_i.view(np.uint64)
     for v in range(nv):
         m = width[v]
         for y in range(y0, y1):
@@ -555,18 +566,24 @@ def _rows_kernel(re, im, base, first, band_of_row, width, ya0, ya1, yf, xb0, xb1
             for q in range(m):
                 pr[q] = re[r0 + q] * w1 + re[r1 + q] * w
                 pi[q] = im[r0 + q] * w1 + im[r1 + q] * w
+            for q in range(m - 1):
+                pair_r[2 * q] = pr[q]
+                pair_r[2 * q + 1] = pr[q + 1]
+                pair_i[2 * q] = pi[q]
+                pair_i[2 * q + 1] = pi[q + 1]
+            pair_r[2 * m - 2] = pr[m - 1]  # the last sample's next one is the first
+            pair_r[2 * m - 1] = pr[0]
+            pair_i[2 * m - 2] = pi[m - 1]
+            pair_i[2 * m - 1] = pi[0]
             for x in range(nx):
                 a = xb0[v, x]
-                b = xb1[v, x]
-                ar[x] = pr[a]
-                br[x] = pr[b]
-                ai[x] = pi[a]
-                bi[x] = pi[b]
+                tap_r64[x] = pair_r64[a]
+                tap_i64[x] = pair_i64[a]
             for x in range(nx):  # in float64, as _columns_abs (its weights are 1 - w)
                 u = float(xf[v, x])
                 u1 = 1.0 - u
-                vr = ar[x] * u1 + br[x] * u
-                vi = ai[x] * u1 + bi[x] * u
+                vr = tap_r[2 * x] * u1 + tap_r[2 * x + 1] * u
+                vi = tap_i[2 * x] * u1 + tap_i[2 * x + 1] * u
                 out[v, y - y0, x] = math.sqrt(vr * vr + vi * vi)
 
 

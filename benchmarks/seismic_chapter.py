@@ -18,6 +18,60 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
+Eleventh round, 2026-12-25 (what changed: the pick's exp and the band-limited voices' x pass;
+every data output of both sections byte for byte the tenth round's, and the 22 whole-F3
+arrays of the kernel check the same bytes as the per-pixel kernel's):
+
+* where the surrogate pick's time went (one process, the kernel alone, per pixel of 64 rows
+  of an F3 surrogate): replacing ``exp(e)`` by ``e`` took it from 2.0 to 1.5 us.  libm's
+  ``expf`` is a call, so the lane loop around it ran scalar.  ``peaks_fast._expf`` writes
+  glibc's ``expf`` out (a cubic in double precision, two table gathers) and vectorises: it is
+  libm's bit for bit on every float32 of the kernel's domain [-27.6, 0] (1.1e9 values, a slow
+  test), so the peaks are unchanged.  Six alternations, medians: the surrogate pick 1.57 ->
+  1.35 us, the data's four peaks with derived widths 5.0 -> 3.7 us.
+* the interpolation's second pass was half gathers (replacing them by a constant halved it).
+  Each pixel's two taps are now one 64-bit gather of a pair laid out (c[q], c[q + 1 mod Mx]):
+  an F3 surrogate's rows 0.34-0.39 -> 0.26-0.29 CPU s, the same bits.
+* tried and not kept, each measured against the code before it: the voices' runs of equal
+  taps written without gathers (median coarse width 216 of 951: runs of ~4, no faster); the
+  spectra copied into the kernel's lane layout before the pick, or written in it by the
+  interpolation (a cold 90 MB block picked 25% faster, but blocks as the jobs read them, just
+  written or read, no faster: 0.95-1.12 against 0.90-1.39 CPU s a surrogate pick); skipping
+  the last residual's energy where only the second height follows (no measurable change).
+* jobs alone, 3035268 (the tenth round) and this round alternately, five times each, F3, the
+  same output bytes; CPU s, range and median:
+
+  | job | tenth round | this round |
+  | --- | --- | --- |
+  | peak tile (half the section, 4 peaks) | 2.10-2.65, 2.45 | 2.01-2.37, 2.06 (-16%) |
+  | surrogate tile (10 surrogates) | 15.7-19.5, 18.8 | 13.6-20.8, 15.9 (-15%) |
+
+  On an empty numba cache, alone, ``kernels_seismic`` compiles in 11.5 CPU s, peak RSS 266 MB.
+* the chapter runs: r29 (this round's exp, the F3 run on a cache the edit had emptied:
+  ``kernels_seismic`` compiled for 17.9 CPU s), r30 and r31 (both changes, a warm cache):
+
+  | F3 | r28 (tenth round) | r29 | r30 | r31 |
+  | --- | --- | --- | --- | --- |
+  | transform, CPU s | 5.4 | 6.4 | 5.1 | 4.2 |
+  | peaks | 0.93x | 0.76x | 0.77x | 0.89x |
+  | surrogates, CPU s | 46.7 = 8.62x | 36.6 = 5.68x | 29.0 = 5.70x | 26.1 = 6.16x |
+  | the other rules | 7.2x | 9.3x (6.5x without the compile) | 6.5x | 7.0x |
+  | chapter without the experiments, CPU s | 85.9 = 15.9x | 96.2 = 14.9x (78.3 = 12.2x without the compile) | 61.9 = 12.2x | 55.7 = 13.1x |
+
+  Penobscot (a warm cache in all three): transform 9.2 / 10.2 / 9.4 / 7.7 CPU s; peaks 0.96x
+  / 0.74x / 0.68x / 0.79x; surrogates 71.8 / 68.9 / 52.0 / 48.4 CPU s = 7.8x / 6.75x / 5.54x
+  / 6.29x; chapter 127.5 / 124.9 / 100.9 / 94.5 CPU s = 13.9x / 12.2x / 10.8x / 12.3x.  Every
+  tile job within memory_mb 256 and every job within its mem_mb; every data output of r30
+  the same bytes as r28's on both sections (``summary.json`` differs in its commit,
+  ``kernels.json`` in the x pass's signature).
+* 12x: met once (Penobscot, r30), missed by 1.7-9% in the other five.  The chapter's CPU
+  seconds fell by a quarter to a third against r28, but on F3 the rules other than the
+  surrogates are 6.5-7.0x alone: about twenty jobs that each pay their imports (0.3-0.8 CPU s;
+  ~0.8 s more with numba's cache) and their reads of ``peaks.parquet``, which do not shrink
+  with the transform.  In r31, 12x left the F3 surrogates 1.12 CPU s each against 1.38 spent
+  (Penobscot 2.44 against 2.55).  One F3 surrogate measured apart: the pick 39%, the
+  interpolation 29%, the voices 21%.
+
 Tenth round, 2026-12-25 (what changed: the Gaussian-subtraction kernel and the band-limited
 voices; every data output of both sections byte for byte r26's: peaks, boundaries, layer
 contrasts, classes, claims, ``layers.json``, ``sparse.json``, the band-limited dominant peaks;

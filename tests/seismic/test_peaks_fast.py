@@ -253,7 +253,6 @@ def test_derived_gaussians_equal_the_direct_exp_to_float32_rounding():
     assert worst[1] <= 7 * u and worst[2] <= 2 * u, worst  # both well inside 1e-6
 
 
-
 def _expf_against_libm(step: int) -> tuple[int, int]:
     """Every ``step``-th float32 of the kernel's exp domain [-27.6, -0] (by bit pattern, -0
     and the subnormals included, and -27.6 itself) through ``peaks_fast._expf`` and the libm
@@ -296,8 +295,9 @@ def _glibc_expf() -> bool:
 def test_expf_is_libm_expf_and_correctly_rounded_but_rarely():
     # The kernel's exp is written out (so that it vectorises over the lanes).  On glibc it is
     # libm's expf bit for bit, which keeps the peaks those of the kernel that called libm; on
-    # any platform it is within one unit in the last place of the correctly rounded exp (an
-    # independent reference: float64 exp rounded to float32), and rarely off it.
+    # any platform it is within one unit in the last place of an independent reference,
+    # float64's exp rounded to float32 (nearly the correctly rounded exp: a double rounding),
+    # and rarely off it.
     from ipsw9.seismic.peaks_fast import _expf
 
     n, differ = _expf_against_libm(step=97)
@@ -312,12 +312,54 @@ def test_expf_is_libm_expf_and_correctly_rounded_but_rarely():
     assert ulps.max() <= 1 and (ulps > 0).mean() < 1e-3
 
 
+
+@needs_numba
+def test_the_vectorised_exp_lanes_are_libms_exp_lane_by_lane():
+    # The kernel runs _expf vectorised over the lanes (_exp_lanes), not the scalar function
+    # the tests above call: its factors against a scalar loop of libm's exp with the floor,
+    # over full and short passes, with NaN, infinite and zero widths and wavenumbers.
+    import math
+
+    import numba
+
+    from ipsw9.seismic.peaks_fast import LANES, _exp_lanes, _expf
+
+    @numba.njit
+    def libm_factors(e, lo, tail):
+        out = np.empty_like(e)
+        for i in range(e.shape[0]):
+            for q in range(e.shape[1]):
+                out[i, q] = math.exp(e[i, q]) if e[i, q] > lo else tail
+        return out
+
+    rng = np.random.default_rng(3)
+    k = rng.uniform(-1, 1, 2000).astype(np.float32)
+    k[:2] = np.nan, np.inf
+    k0 = rng.uniform(-1, 1, LANES).astype(np.float32)
+    inv = -rng.uniform(0, 30, LANES).astype(np.float32)
+    inv[:3] = np.nan, -np.inf, -0.0
+    lo = np.float32(-27.6)
+    tail = _expf(lo)
+    for nl in (LANES, 77, 1):
+        out = np.zeros((k.size, LANES), np.float32)
+        expo = np.zeros((k.size, LANES), np.float32)
+        _exp_lanes(out, k, k0, False, inv, lo, tail, nl, expo)
+        want = libm_factors(expo[:, :nl], lo, tail)
+        live = expo[:, :nl] > lo
+        if nl == LANES:  # both the exps and the floor are exercised
+            assert 0.3 < live.mean() < 0.9
+        if _glibc_expf():
+            assert out[:, :nl].tobytes() == want.tobytes(), nl
+        else:
+            np.testing.assert_allclose(out[:, :nl], want, rtol=2**-23)
+
 @needs_numba
 @pytest.mark.slow
 @pytest.mark.skipif(not _glibc_expf(), reason="libm is not glibc >= 2.27")
 def test_expf_is_libm_expf_on_every_float32_of_the_kernels_domain():
     n, differ = _expf_against_libm(step=1)
     assert n == 0x41DCCCCD + 1 and differ == 0
+
 
 def _surrogate_variant_agrees(exact: PeakSet, fast: PeakSet) -> np.ndarray:
     """Pixels where the surrogate variant's first peak (every field) and second height agree

@@ -56,10 +56,12 @@ parts of one pixel's sum).
 The Gaussians' ``exp`` is :func:`_expf`, glibc's ``expf`` written out in double precision
 (a cubic and two table gathers) so that the compiler vectorises it over the lanes; libm's is a
 call, one lane at a time.  On every float32 the kernel passes it (``[-27.6, 0]``, 1.1e9
-values) it is libm's ``expf`` bit for bit on glibc (tests/seismic/test_peaks_fast.py), so
-the peaks are those of the kernel that called libm: the whole-F3 check above was rerun with
-it, 22 arrays, the same bytes.  Elsewhere it is within one unit in the last place of the
-correctly rounded exp (tested), and the same on every platform.  Measured in one process
+values) it is libm's ``expf`` bit for bit here (glibc 2.36 on x86-64, which runs its
+FMA-compiled ``expf`` on this CPU; the slow test in tests/seismic/test_peaks_fast.py checks
+the whole domain against whichever glibc it runs on), so the peaks are those of the kernel
+that called libm: the whole-F3 check above was rerun with it, 22 arrays, the same bytes.
+Against any libm it is within one unit in the last place of float64's exp rounded to float32
+(tested), and it gives the same bits on every platform.  Measured in one process
 (``time.process_time``, 2-core shared machine), per pixel of 64 rows of an F3 surrogate's
 band-limited voices and 32 rows of the F3 cube, six alternations, medians: a surrogate-style
 pick 1.57 -> 1.35 us, the data's four peaks with derived widths 5.0 -> 3.7 us.  Without it
@@ -436,8 +438,10 @@ _EXPF_C2 = float.fromhex("0x1.62e42ff0c52d6p-1") / _EXP2F_N
 
 
 def _expf(x):  # pragma: no cover - compiled, tested against libm
-    """``exp(x)`` of a float32 ``x`` in ``[-64 ln 2, 0]`` (the kernel's ``[-27.6, 0]``),
-    float32, glibc's ``expf`` bit for bit (see above); no branch, no call."""
+    """``exp(x)`` of a float32 ``x`` in the kernel's ``[-27.6, 0]``, float32: glibc's
+    ``expf`` bit for bit there (see above; tested on that domain only).  No branch, no call.
+    The tables hold ``x`` down to ``-64 ln 2``; below it, or for NaN, the gathers would read
+    out of bounds, so callers clamp first (:func:`_exp_lanes`)."""
     xd = np.float64(x)
     z = _EXPF_INV_LN2_N * xd
     kd = z + _EXPF_SHIFT

@@ -288,7 +288,8 @@ class BandLimitedVoices:
         # buffers, filled voice by voice: memory of the coarse voices once.  Each voice's
         # interpolation taps are packed (nvoices, N) for the compiled reader (both per row, the
         # first per column); tap indices as int32 (coarse grids are far below 2**31 samples):
-        # 40% less memory for the packed taps, 6 MB of a Penobscot surrogate job's budget.
+        # ~40% less memory for the packed taps than int64, ~5 MB of a Penobscot surrogate
+        # job's budget.
         shapes = [_coarse_shape(ny, nx, int(a), int(b), gamma, n_sd)
                   for a in self.ky_index for b in self.kx_index]
         nv = len(shapes)

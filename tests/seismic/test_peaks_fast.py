@@ -312,7 +312,6 @@ def test_expf_is_libm_expf_and_correctly_rounded_but_rarely():
     assert ulps.max() <= 1 and (ulps > 0).mean() < 1e-3
 
 
-
 @needs_numba
 def test_the_vectorised_exp_lanes_are_libms_exp_lane_by_lane():
     # The kernel runs _expf vectorised over the lanes (_exp_lanes), not the scalar function
@@ -352,6 +351,7 @@ def test_the_vectorised_exp_lanes_are_libms_exp_lane_by_lane():
             assert out[:, :nl].tobytes() == want.tobytes(), nl
         else:
             np.testing.assert_allclose(out[:, :nl], want, rtol=2**-23)
+
 
 @needs_numba
 @pytest.mark.slow

@@ -415,7 +415,8 @@ def _derived_lanes(out, src_rows, k, k0, plus, inv, how, lo,
 # first); the four constants are the algorithm's.  On every float32 of the kernel's domain
 # [-27.6, 0] this is bit for bit the libm ``expf`` numba calls on glibc, checked on all 1.1e9
 # of them (tests/seismic/test_peaks_fast.py samples them; a slow test takes them all).
-_EXP2F_N = 32
+_EXP2F_BITS = 5
+_EXP2F_N = 1 << _EXP2F_BITS
 
 
 def _exp2_fraction_table(n: int) -> np.ndarray:
@@ -429,7 +430,8 @@ def _exp2_fraction_table(n: int) -> np.ndarray:
 
 
 _EXP2F_FRACTIONS = _exp2_fraction_table(_EXP2F_N)
-_EXP2F_POWERS = np.array([2.0**e for e in range(-64, 1)])  # 2^(k >> 5), k >> 5 in [-64, 0]
+# 2^floor(k / N) for floor(k / N) in [-64, 0] (x down to -64 ln 2), from index 0
+_EXP2F_POWERS = np.array([2.0**e for e in range(-64, 1)])
 _EXPF_INV_LN2_N = float.fromhex("0x1.71547652b82fep+0") * _EXP2F_N
 _EXPF_SHIFT = float.fromhex("0x1.8p+52")  # adding it rounds to an integer, ties to even
 _EXPF_C0 = float.fromhex("0x1.c6af84b912394p-5") / _EXP2F_N / _EXP2F_N / _EXP2F_N
@@ -449,7 +451,8 @@ def _expf(x):  # pragma: no cover - compiled, tested against libm
     r = z - kd
     k = np.int64(kd)
     # 2^(k/N) = 2^((k mod N)/N) 2^floor(k/N): the second factor a power of two, exact
-    s = _EXP2F_FRACTIONS[k & (_EXP2F_N - 1)] * _EXP2F_POWERS[(k >> 5) + 64]
+    s = (_EXP2F_FRACTIONS[k & (_EXP2F_N - 1)]
+         * _EXP2F_POWERS[(k >> _EXP2F_BITS) + _EXP2F_POWERS.size - 1])
     c = _EXPF_C0 * r + _EXPF_C1
     r2 = r * r
     y = _EXPF_C2 * r + 1.0

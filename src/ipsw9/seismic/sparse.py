@@ -535,13 +535,11 @@ def _rows_kernel(re, im, base, first, band_of_row, width, ya0, ya1, yf, xb0, xf,
     nv, _, nx = out.shape
     f32 = np.float32
     one = f32(1.0)
-    pr = np.empty(width.max(), np.float32)
-    pi = np.empty(width.max(), np.float32)
     # Each row's two taps gathered into contiguous rows first, so that the arithmetic below
     # runs over contiguous memory (SIMD): 15% less time for the same bits.  The taps are
-    # gathered as pairs: the row's samples are laid out (c[q], c[q + 1 mod Mx]) for every q,
-    # so that one 64-bit gather fetches both taps of a pixel (half the gathered elements:
-    # the F3 surrogate's rows 0.34-0.39 -> 0.26-0.29 CPU s, the same bits).
+    # gathered as pairs: the y pass lays the row's samples out (c[q], c[q + 1 mod Mx]) for
+    # every q, so that one 64-bit gather fetches both taps of a pixel (half the gathered
+    # elements: the F3 surrogate's rows 0.34-0.39 -> 0.26-0.29 CPU s, the same bits).
     pair_r = np.empty(2 * width.max(), np.float32)
     pair_i = np.empty(2 * width.max(), np.float32)
     pair_r64 = pair_r.view(np.uint64)
@@ -565,17 +563,15 @@ def _rows_kernel(re, im, base, first, band_of_row, width, ya0, ya1, yf, xb0, xf,
                 r0 = o + (ya0[v, y] - lo) * m
                 r1 = r0 + m
             for q in range(m):
-                pr[q] = re[r0 + q] * w1 + re[r1 + q] * w
-                pi[q] = im[r0 + q] * w1 + im[r1 + q] * w
-            for q in range(m - 1):
-                pair_r[2 * q] = pr[q]
-                pair_r[2 * q + 1] = pr[q + 1]
-                pair_i[2 * q] = pi[q]
-                pair_i[2 * q + 1] = pi[q + 1]
-            pair_r[2 * m - 2] = pr[m - 1]  # the last sample's next one is the first
-            pair_r[2 * m - 1] = pr[0]
-            pair_i[2 * m - 2] = pi[m - 1]
-            pair_i[2 * m - 1] = pi[0]
+                cr = re[r0 + q] * w1 + re[r1 + q] * w
+                ci = im[r0 + q] * w1 + im[r1 + q] * w
+                # c[q] opens pair q and closes pair q - 1 (the last pair for q = 0: the last
+                # sample's next one is the first)
+                closes = 2 * q - 1 if q > 0 else 2 * m - 1
+                pair_r[2 * q] = cr
+                pair_r[closes] = cr
+                pair_i[2 * q] = ci
+                pair_i[closes] = ci
             for x in range(nx):
                 a = xb0[v, x]
                 tap_r64[x] = pair_r64[a]

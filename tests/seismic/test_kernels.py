@@ -44,6 +44,8 @@ def test_compiles_the_signatures_the_jobs_call_and_leaves_nothing(fresh_python, 
     assert any("float32, 3d, C" in s and "none, none, none" in s for s in pick)
     assert len(kernels["kernels"]["sparse._columns_abs"]) == 1
     assert len(kernels["kernels"]["sparse._rows_compiled"]) == 1
+    assert len(kernels["kernels"]["sparse._voice_spectrum"]) == 1
+    assert len(kernels["kernels"]["sparse._voice_samples"]) == 1
 
 
 def test_every_compiled_kernel_of_the_chapter_is_reported():

@@ -147,6 +147,56 @@ def test_coarse_voices_are_their_formula_bit_for_bit(tmp_path):
         assert all(h.tobytes() == e.tobytes() for h, e in zip(held, expect)), workdir
 
 
+def _signed_values(rng, n):
+    """Values from 1e-8 to 1e8 and zeros of both signs, mixed: no product of two underflows
+    (where one does, numpy's fused multiply-adds on FMA hardware can give the zero the other
+    sign; an amplitude is the same either way)."""
+    pool = np.array([0.0, -0.0, 1.5, -1.5])
+    v = rng.standard_normal(n) * 10.0 ** rng.integers(-8, 8, n)
+    pick = rng.random(n) < 0.4
+    v[pick] = rng.choice(pool, pick.sum())
+    return v
+
+
+def test_compiled_voice_products_are_numpys_bit_for_bit_signed_zeros_included():
+    # The compiled gather-and-window and scale-and-cast write numpy's complex arithmetic out
+    # (times (g + 0j), divided by (n + 0j)): the same bits as numpy's operators, the signs of
+    # zeros included, on values chosen to reach every case.
+    from ipsw9.seismic.sparse import _voice_samples, _voice_spectrum
+
+    if _voice_spectrum is None:
+        pytest.skip("numba not installed")
+    rng = np.random.default_rng(31)
+    spec = (_signed_values(rng, 40 * 36) + 1j * _signed_values(rng, 40 * 36)).reshape(40, 36)
+    rows, cols = rng.integers(0, 40, 17), rng.integers(0, 36, 11)
+    gy, gx = np.abs(_signed_values(rng, 17)), _signed_values(rng, 11)
+    gy[:3] = (0.0, -0.0, 1.0)
+    got = np.empty((17, 11), np.complex128)
+    _voice_spectrum(spec, rows, cols, gy, gx, got)
+    want = spec[np.ix_(rows, cols)] * gy[:, None] * gx[None, :]
+    assert got.view(np.uint64).tobytes() == want.view(np.uint64).tobytes()
+    c = (_signed_values(rng, 23 * 19) + 1j * _signed_values(rng, 23 * 19)).reshape(23, 19)
+    re, im = np.empty(c.size, np.float32), np.empty(c.size, np.float32)
+    _voice_samples(c, float(23 * 19), 1.0 / (120 * 96), re, im)
+    want = ((c * (23 * 19)) / (120 * 96)).astype(np.complex64).ravel()
+    assert re.view(np.uint32).tobytes() == want.real.copy().view(np.uint32).tobytes()
+    assert im.view(np.uint32).tobytes() == want.imag.copy().view(np.uint32).tobytes()
+
+
+def test_held_voices_are_the_same_bits_without_the_compiled_voice_kernels(monkeypatch, tmp_path):
+    from ipsw9.seismic import sparse
+
+    rng = np.random.default_rng(8)
+    img = np.cumsum(rng.standard_normal((50, 40)), axis=1)
+    ky, kx = np.arange(-9, 10, 3), np.arange(0, 7, 2)
+    held = {wd: sparse.BandLimitedVoices(img, ky, kx, 1.0, n_sd=5.0, workdir=wd)
+            for wd in (None, tmp_path)}
+    monkeypatch.setattr(sparse, "_voice_spectrum", None)
+    for wd, fast in held.items():
+        ref = sparse.BandLimitedVoices(img, ky, kx, 1.0, n_sd=5.0, workdir=wd)
+        assert ref._re.tobytes() == fast._re.tobytes() and ref._im.tobytes() == fast._im.tobytes()
+
+
 def test_compiled_voice_reader_equals_the_numpy_one_bit_for_bit():
     from ipsw9.seismic.sparse import BandLimitedVoices, _rows_compiled
 

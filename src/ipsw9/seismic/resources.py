@@ -149,7 +149,9 @@ def release_free_heap() -> bool:
 # the cache never shows them): they are not listed.
 NUMBA_KERNELS = {"peaks_fast._kernel": ("ipsw9.seismic.peaks_fast", "_kernel"),
                  "sparse._columns_abs": ("ipsw9.seismic.sparse", "_columns_abs"),
-                 "sparse._rows_compiled": ("ipsw9.seismic.sparse", "_rows_compiled")}
+                 "sparse._rows_compiled": ("ipsw9.seismic.sparse", "_rows_compiled"),
+                 "sparse._voice_spectrum": ("ipsw9.seismic.sparse", "_voice_spectrum"),
+                 "sparse._voice_samples": ("ipsw9.seismic.sparse", "_voice_samples")}
 
 
 def numba_dispatchers() -> dict[str, Any]:

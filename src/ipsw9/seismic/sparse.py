@@ -64,25 +64,65 @@ def _coarse_shape(ny: int, nx: int, a: int, b: int, gamma: float, n_sd: float
     return coarse_size(ny, nu, gamma, n_sd), coarse_size(nx, nu, gamma, n_sd)
 
 
-def _coarse_voice(spec: np.ndarray, a: int, b: int, gamma: float, n_sd: float) -> np.ndarray:
-    """One voice on its coarse grid: shape (My, Mx), complex."""
-    ny, nx = spec.shape
+def _voice_plan(ny: int, nx: int, a: int, b: int, gamma: float, n_sd: float
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Where voice ``(a, b)`` of an ``(ny, nx)`` image reads the image's spectrum and with
+    what window: the rows ``(My,)`` and columns ``(Mx,)`` of its band (the small grid's signed
+    frequencies, in its FFT order, shifted by the voice's wavenumbers) and the window's
+    factors there, ``gy (My,)`` and ``gx (Mx,)`` (float64)."""
     nu2 = (a / ny) ** 2 + (b / nx) ** 2
     my, mx = _coarse_shape(ny, nx, a, b, gamma, n_sd)
-    # Signed frequencies kept, in FFT order of the small grid.
     py = sfft.fftfreq(my, 1.0 / my).astype(int)
     px = sfft.fftfreq(mx, 1.0 / mx).astype(int)
     gy = window(ny, nu2, gamma)[py % ny]
     gx = window(nx, nu2, gamma)[px % nx]
+    return (py + a) % ny, (px + b) % nx, gy, gx
+
+
+def _coarse_voice(spec: np.ndarray, a: int, b: int, gamma: float, n_sd: float) -> np.ndarray:
+    """One voice on its coarse grid: shape (My, Mx), complex (the reference of
+    :func:`_coarse_voice_parts`)."""
+    ny, nx = spec.shape
+    rows, cols, gy, gx = _voice_plan(ny, nx, a, b, gamma, n_sd)
+    my, mx = rows.size, cols.size
     # The same products in the same order, in place on the gathered block (a copy): no
     # temporaries, 20% less time for the 369 voices of an F3 surrogate, the same bits.
-    block = spec[np.ix_((py + a) % ny, (px + b) % nx)]
+    block = spec[np.ix_(rows, cols)]
     block *= gy[:, None]
     block *= gx[None, :]
     out = sfft.ifft2(block, overwrite_x=True)
     out *= my * mx  # then the division: the two roundings of ``* (my * mx) / (ny * nx)``
     out /= ny * nx
     return out
+
+
+def _coarse_voice_parts(spec: np.ndarray, a: int, b: int, gamma: float, n_sd: float,
+                        re: np.ndarray, im: np.ndarray) -> None:
+    """:func:`_coarse_voice` cast to complex64, its real and imaginary parts written into
+    ``re`` and ``im`` (float32, ``(My Mx,)``, row-major): the bits of
+    ``_coarse_voice(...).astype(np.complex64)`` (tests/seismic/test_sparse.py).
+
+    Compiled, the gather and the window's products (:func:`_voice_spectrum_kernel`) and the
+    scaling and the cast (:func:`_voice_samples_kernel`) are one pass each around the inverse
+    FFT, where numpy made six (the gather, two products, two scalings, the cast): an F3
+    surrogate's 369 voices 0.37-0.40 -> 0.18-0.20 CPU s (one process, alternately, the same
+    bits).  numpy multiplies a complex array by a real one as by complex numbers of zero
+    imaginary part, and divides by one by Smith's method (times the reciprocal); the kernels
+    write those operations out, signed zeros included.  Only where a product underflows to
+    zero (below 5e-324, far from any spectrum here) can its zero's sign differ, numpy fusing
+    the multiply-add on FMA hardware; the amplitudes, the voices' only use, are the same
+    either way."""
+    ny, nx = spec.shape
+    if _voice_spectrum is None:
+        c = _coarse_voice(spec, a, b, gamma, n_sd)
+        re.reshape(c.shape)[...] = c.real
+        im.reshape(c.shape)[...] = c.imag
+        return
+    rows, cols, gy, gx = _voice_plan(ny, nx, a, b, gamma, n_sd)
+    block = np.empty((rows.size, cols.size), np.complex128)
+    _voice_spectrum(spec, rows, cols, gy, gx, block)
+    out = sfft.ifft2(block, overwrite_x=True)
+    _voice_samples(out, float(rows.size * cols.size), 1.0 / (ny * nx), re, im)
 
 
 @lru_cache(maxsize=256)
@@ -344,33 +384,41 @@ class BandLimitedVoices:
         rows in place: into the buffers in memory, or written to ``files`` (real, imaginary)
         ``group`` voices at a time."""
         nv = self._height.size
-        pending: list[list[np.ndarray]] = []
+        pending: list[list[tuple[np.ndarray, np.ndarray]]] = []
         v = 0
         for a in self.ky_index:
             for b in self.kx_index:
-                c = _coarse_voice(spec, int(a), int(b), gamma, n_sd)
-                if files:
-                    c = c.astype(np.complex64)
-                m = c.shape[0]
+                m, n = int(self._height[v]), int(self._width[v])
+                o = int(self._base[0, v])
+                if not files and bands == 1 and self._first[0, v] < 0:  # stored whole
+                    _coarse_voice_parts(spec, int(a), int(b), gamma, n_sd,
+                                        self._re[o:o + m * n], self._im[o:o + m * n])
+                    v += 1
+                    continue
+                # The voice's complex64 parts, then each band's rows of them.
+                re, im = np.empty(m * n, np.float32), np.empty(m * n, np.float32)
+                _coarse_voice_parts(spec, int(a), int(b), gamma, n_sd, re, im)
+                re, im = re.reshape(m, n), im.reshape(m, n)
                 parts = []
                 for band in range(bands):
-                    o, lo, n = self._base[band, v], self._first[band, v], stored_rows[band, v]
-                    part = c if lo < 0 else c[np.arange(lo, lo + n) % m]
+                    o, lo, k = self._base[band, v], self._first[band, v], stored_rows[band, v]
+                    rows = slice(None) if lo < 0 else np.arange(lo, lo + k) % m
+                    part = (re[rows].ravel(), im[rows].ravel())
                     if files:
-                        parts.append(part.ravel())
-                    else:  # cast into the float32 buffers: a complex64 cast's rounding
-                        self._re[o:o + part.size].reshape(part.shape)[...] = part.real
-                        self._im[o:o + part.size].reshape(part.shape)[...] = part.imag
+                        parts.append(part)
+                    else:
+                        self._re[o:o + part[0].size] = part[0]
+                        self._im[o:o + part[1].size] = part[1]
                 if files:
                     pending.append(parts)
                 v += 1
                 if files and (v % group == 0 or v == nv):
                     v0 = v - len(pending)
                     for band in range(bands):
-                        chunk = np.concatenate([p[band] for p in pending])
                         at = 4 * int(self._base[band, v0])
-                        for fd, plane in zip(files, (chunk.real, chunk.imag)):
-                            _pwrite_all(fd, np.ascontiguousarray(plane), at)
+                        for fd, plane in zip(files, (0, 1)):  # real, imaginary
+                            chunk = np.concatenate([p[band][plane] for p in pending])
+                            _pwrite_all(fd, chunk, at)
                     pending = []
 
     @staticmethod
@@ -584,12 +632,50 @@ def _rows_kernel(re, im, base, first, band_of_row, width, ya0, ya1, yf, xb0, xf,
                 out[v, y - y0, x] = math.sqrt(vr * vr + vi * vi)
 
 
+def _voice_spectrum_kernel(spec, rows, cols, gy, gx, out):  # pragma: no cover - compiled
+    # out = spec[rows][:, cols] * gy[:, None] * gx[None, :] as numpy computes it: each
+    # product complex times (g + 0j), (zr g - zi 0) + (zr 0 + zi g) i, the zeros' products
+    # kept (they decide the signed zeros; no fast-math, so the compiler keeps them).
+    zero = 0.0
+    for i in range(rows.size):
+        g = gy[i]
+        r = rows[i]
+        for j in range(cols.size):
+            z = spec[r, cols[j]]
+            zr = z.real
+            zi = z.imag
+            tr = zr * g - zi * zero
+            ti = zr * zero + zi * g
+            h = gx[j]
+            out[i, j] = complex(tr * h - ti * zero, tr * zero + ti * h)
+
+
+def _voice_samples_kernel(c, scale, inv, re, im):  # pragma: no cover - compiled
+    # re + i im = complex64((c * scale) / n) as numpy computes it, inv = 1 / n: the product by
+    # (scale + 0j) as in _voice_spectrum_kernel, the division by (n + 0j) by Smith's method
+    # (ratio 0 / n = +0, then times 1 / (n + 0 * 0)), each part rounded to float32.
+    zero = 0.0
+    m, n = c.shape
+    for i in range(m):
+        for j in range(n):
+            z = c[i, j]
+            cr = z.real
+            ci = z.imag
+            ar = cr * scale - ci * zero
+            ai = cr * zero + ci * scale
+            re[i * n + j] = np.float32((ar + ai * zero) * inv)
+            im[i * n + j] = np.float32((ai - ar * zero) * inv)
+
+
 try:  # one pass instead of five full-size temporaries; numpy where numba is missing
     import numba
 
     _columns_abs = numba.njit(cache=True, nogil=True)(_columns_abs_kernel)
     _rows_compiled = numba.njit(cache=True, nogil=True)(_rows_kernel)
+    _voice_spectrum = numba.njit(cache=True, nogil=True)(_voice_spectrum_kernel)
+    _voice_samples = numba.njit(cache=True, nogil=True)(_voice_samples_kernel)
 except ImportError:  # pragma: no cover
     _columns_abs = _columns_abs_numpy
     _rows_compiled = None
+    _voice_spectrum = _voice_samples = None
 

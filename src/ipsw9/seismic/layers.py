@@ -165,10 +165,15 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
     return maps, trace_attributes(sur)
 
 
-# The band-limited surrogates' pick reads blocks of memory_mb / SURROGATE_BLOCK_PARTS: a small
-# block costs the pick nothing measurable (4 MB blocks on Penobscot: 5.0-5.6 s a pick against
-# 4.8-5.4 s for 16 MB) and leaves the budget to the coarse voices' mapped pages (14 MB less).
-SURROGATE_BLOCK_PARTS = 32
+# The band-limited surrogates' pick reads blocks of memory_mb / SURROGATE_BLOCK_PARTS (the
+# block's float32 buffer is half that: peak_blocks' rows per block).  Each block's
+# interpolation reads every voice's x taps (2.8 MB on F3) once, so blocks of few rows pay
+# that read often: at 256 MB, 32 parts gave F3 blocks of 2 rows and 16 parts give 5 (the
+# interpolation alone 0.49 -> 0.33 CPU s a surrogate at 2 and 6 rows; a whole F3 surrogate
+# 1.67 -> 1.50 s, medians of six alternations in one process, the same bits; 8 parts 1.42 s).
+# 16 keeps the budget for the coarse voices' mapped pages: the buffer grows by ~4.5 MB on F3
+# and Penobscot (benchmarks/seismic_chapter.py, twelfth round).
+SURROGATE_BLOCK_PARTS = 16
 
 
 def _surrogate_working_bytes(shape: tuple[int, int], memory_mb: float) -> int:

@@ -18,6 +18,57 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
+Twelfth round, 2026-12-25 (what changed: the band-limited voices' passes around their inverse
+FFT and the surrogates' block size; F3's data outputs the same bytes as the eleventh round's
+code gives, Penobscot's the same after each change):
+
+* where a surrogate's voices went (one F3 surrogate, 369 voices, per part): the inverse FFTs
+  0.13-0.17 CPU s, and about as much around them in numpy (the gather of the voice's band,
+  two window products, two scalings, the float32 cast).  ``sparse._voice_spectrum`` and
+  ``sparse._voice_samples`` do those in one compiled pass each, with numpy's complex
+  arithmetic written out (times ``g + 0j``, Smith's division), the same bits (two F3
+  surrogates in memory and on disk; the kernels against numpy's operators with signed
+  zeros, tests/seismic/test_sparse.py).  In one process, old and new alternately, medians
+  of eight: a surrogate's voices 0.277 -> 0.196 CPU s in memory, 0.336 -> 0.256 s on disk
+  (as the F3 and Penobscot jobs hold them).
+* the surrogates' pick read blocks of ``memory_mb / 32``: two image rows on F3, and each
+  block's interpolation reads every voice's x taps (2.8 MB) once.  The interpolation alone
+  took 0.49 CPU s a surrogate in blocks of 2 rows and 0.33 s in blocks of 6 (medians of six,
+  one process).  ``memory_mb / 16`` (5 rows on F3, 9 on Penobscot): a whole F3 surrogate
+  1.67 -> 1.50 CPU s (1.42 s at ``/ 8``), medians of six alternations in one process, the
+  same bits; a surrogate tile's peak RSS 211 -> 216 MB on F3 and 241 -> 248 MB on Penobscot
+  (run alone; ``memory_mb`` 256).
+* tried and not kept: the x taps computed in the kernel instead of read (0.49 -> 0.77 s at
+  2-row blocks: the division costs more than the read); the pick's last pass of a block
+  padded to whole vector bodies (1.860 against 1.853 us a pixel, medians of ten: the
+  compiler's vector epilogue already covers the short pass).
+* the machine ran this session's code and the eleventh round's slower than the day before:
+  one surrogate-style pick 1.86 us a pixel (1.35 the day before), and one F3 surrogate,
+  the same code in one process, took 1.7-2.7 CPU s from one minute to the next.  The chapter
+  runs, r33 (the voices' kernels), r34 and r35 (both changes):
+
+  | | r33 | r34 | r35 |
+  | --- | --- | --- | --- |
+  | F3: transform, CPU s | 5.3 | 5.3 | 4.9 |
+  | F3: peaks | 1.06x | 0.81x | 0.89x |
+  | F3: surrogates, CPU s | 42.4 = 7.95x | 29.4 = 5.58x | 30.6 = 6.26x |
+  | F3: the other rules | 8.4x | 7.1x | 7.9x |
+  | F3: chapter without the experiments, CPU s | 87.5 = 16.4x | 66.8 = 12.7x | 69.1 = 14.1x |
+  | Penobscot: transform, CPU s | 12.2 | 8.1 | 9.3 |
+  | Penobscot: surrogates, CPU s | 64.3 = 5.29x | 59.4 = 7.36x | 64.0 = 6.90x |
+  | Penobscot: chapter without the experiments, CPU s | 131.1 = 10.8x | 120.1 = 14.9x | 129.3 = 13.9x |
+
+  Every tile job within memory_mb 256 (surrogate tiles 211-213 MB on F3, 241-245 MB on
+  Penobscot), every job within its mem_mb.  r34's data outputs are r32's (the eleventh
+  round's code, F3) and r33's (Penobscot) byte for byte, but ``classes_stats.json``'s
+  k-means inertia in its 14th digit (scikit-learn sums it over threads; ``classes.npy`` is
+  the same bytes) and ``kernels.json`` (the two new kernels).
+* 12x: met in r33 on Penobscot (10.8x), missed in the five other section runs (12.7-16.4x).
+  The ratio moves with the machine more than with this round's savings (~0.25 CPU s a
+  surrogate, ~5 CPU s a chapter on F3): on this day's slower machine the rules other than
+  the surrogates alone took 7.1-8.4x on F3 (6.5-7.0x the day before), and in r34 12x left
+  each F3 surrogate 1.36 CPU s against the 1.55 its jobs spent.
+
 Eleventh round, 2026-12-25 (what changed: the pick's exp and the band-limited voices' x pass;
 every data output of both sections byte for byte the tenth round's, and the 22 whole-F3
 arrays of the kernel check the same bytes as the per-pixel kernel's):

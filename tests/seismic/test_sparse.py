@@ -183,6 +183,18 @@ def test_compiled_voice_products_are_numpys_bit_for_bit_signed_zeros_included():
     assert im.view(np.uint32).tobytes() == want.imag.copy().view(np.uint32).tobytes()
 
 
+def test_coarse_voice_parts_refuses_buffers_of_another_size():
+    import scipy.fft as sfft
+
+    from ipsw9.seismic.sparse import _coarse_shape, _coarse_voice_parts
+
+    spec = sfft.fft2(np.random.default_rng(3).standard_normal((40, 30)))
+    my, mx = _coarse_shape(40, 30, 5, 2, 1.0, 5.0)
+    good = np.empty(my * mx, np.float32)
+    with pytest.raises(ValueError, match=f"{my} x {mx} samples"):
+        _coarse_voice_parts(spec, 5, 2, 1.0, 5.0, good, np.empty(my * mx - 1, np.float32))
+
+
 def test_held_voices_are_the_same_bits_without_the_compiled_voice_kernels(monkeypatch, tmp_path):
     from ipsw9.seismic import sparse
 

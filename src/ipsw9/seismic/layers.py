@@ -172,7 +172,9 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
 # interpolation alone 0.49 -> 0.33 CPU s a surrogate at 2 and 6 rows; a whole F3 surrogate
 # 1.67 -> 1.50 s, medians of six alternations in one process, the same bits; 8 parts 1.42 s).
 # 16 keeps the budget for the coarse voices' mapped pages: the buffer grows by ~4.5 MB on F3
-# and Penobscot (benchmarks/seismic_chapter.py, twelfth round).
+# and Penobscot (benchmarks/seismic_chapter.py, twelfth round); the estimate that decides
+# whether the coarse voices fit in memory (_surrogate_working_bytes) reserves the whole
+# memory_mb / 16, 8 MB more than at 32 (a borderline field goes to disk: the same bits).
 SURROGATE_BLOCK_PARTS = 16
 
 

@@ -108,11 +108,16 @@ def _coarse_voice_parts(spec: np.ndarray, a: int, b: int, gamma: float, n_sd: fl
     surrogate's 369 voices 0.37-0.40 -> 0.18-0.20 CPU s (one process, alternately, the same
     bits).  numpy multiplies a complex array by a real one as by complex numbers of zero
     imaginary part, and divides by one by Smith's method (times the reciprocal); the kernels
-    write those operations out, signed zeros included.  Only where a product underflows to
-    zero (below 5e-324, far from any spectrum here) can its zero's sign differ, numpy fusing
-    the multiply-add on FMA hardware; the amplitudes, the voices' only use, are the same
-    either way."""
+    write those operations out, signed zeros included.  Only where a product rounds to zero
+    though it is not (magnitude at most 2^-1075) can its zero's sign differ, numpy fusing the
+    multiply-add on FMA hardware: at the default ``n_sd`` 5 the smallest window product is
+    ~1e-16 (F3, Penobscot), and the amplitudes, the voices' only use, are the same either
+    way."""
     ny, nx = spec.shape
+    my, mx = _coarse_shape(ny, nx, a, b, gamma, n_sd)
+    if re.shape != (my * mx,) or im.shape != (my * mx,):  # (the kernels check no bounds)
+        raise ValueError(f"voice ({a}, {b}) has {my} x {mx} samples: re and im must be "
+                         f"({my * mx},), got {re.shape} and {im.shape}")
     if _voice_spectrum is None:
         c = _coarse_voice(spec, a, b, gamma, n_sd)
         re.reshape(c.shape)[...] = c.real
@@ -390,7 +395,7 @@ class BandLimitedVoices:
             for b in self.kx_index:
                 m, n = int(self._height[v]), int(self._width[v])
                 o = int(self._base[0, v])
-                if not files and bands == 1 and self._first[0, v] < 0:  # stored whole
+                if not files and self._first[0, v] < 0:  # in memory, stored whole
                     _coarse_voice_parts(spec, int(a), int(b), gamma, n_sd,
                                         self._re[o:o + m * n], self._im[o:o + m * n])
                     v += 1

@@ -114,7 +114,8 @@ def _coarse_voice_parts(spec: np.ndarray, a: int, b: int, gamma: float, n_sd: fl
     ~1e-16 (F3, Penobscot), and the amplitudes, the voices' only use, are the same either
     way."""
     ny, nx = spec.shape
-    my, mx = _coarse_shape(ny, nx, a, b, gamma, n_sd)
+    rows, cols, gy, gx = _voice_plan(ny, nx, a, b, gamma, n_sd)
+    my, mx = rows.size, cols.size
     if re.shape != (my * mx,) or im.shape != (my * mx,):  # (the kernels check no bounds)
         raise ValueError(f"voice ({a}, {b}) has {my} x {mx} samples: re and im must be "
                          f"({my * mx},), got {re.shape} and {im.shape}")
@@ -123,11 +124,10 @@ def _coarse_voice_parts(spec: np.ndarray, a: int, b: int, gamma: float, n_sd: fl
         re.reshape(c.shape)[...] = c.real
         im.reshape(c.shape)[...] = c.imag
         return
-    rows, cols, gy, gx = _voice_plan(ny, nx, a, b, gamma, n_sd)
-    block = np.empty((rows.size, cols.size), np.complex128)
+    block = np.empty((my, mx), np.complex128)
     _voice_spectrum(spec, rows, cols, gy, gx, block)
     out = sfft.ifft2(block, overwrite_x=True)
-    _voice_samples(out, float(rows.size * cols.size), 1.0 / (ny * nx), re, im)
+    _voice_samples(out, float(my * mx), 1.0 / (ny * nx), re, im)
 
 
 @lru_cache(maxsize=256)
@@ -394,8 +394,8 @@ class BandLimitedVoices:
         for a in self.ky_index:
             for b in self.kx_index:
                 m, n = int(self._height[v]), int(self._width[v])
-                o = int(self._base[0, v])
-                if not files and self._first[0, v] < 0:  # in memory, stored whole
+                if not files:  # in memory: one band, every voice stored whole (_band_layout)
+                    o = int(self._base[0, v])
                     _coarse_voice_parts(spec, int(a), int(b), gamma, n_sd,
                                         self._re[o:o + m * n], self._im[o:o + m * n])
                     v += 1
@@ -406,18 +406,12 @@ class BandLimitedVoices:
                 re, im = re.reshape(m, n), im.reshape(m, n)
                 parts = []
                 for band in range(bands):
-                    o, lo, k = self._base[band, v], self._first[band, v], stored_rows[band, v]
+                    lo, k = self._first[band, v], stored_rows[band, v]
                     rows = slice(None) if lo < 0 else np.arange(lo, lo + k) % m
-                    part = (re[rows].ravel(), im[rows].ravel())
-                    if files:
-                        parts.append(part)
-                    else:
-                        self._re[o:o + part[0].size] = part[0]
-                        self._im[o:o + part[1].size] = part[1]
-                if files:
-                    pending.append(parts)
+                    parts.append((re[rows].ravel(), im[rows].ravel()))
+                pending.append(parts)
                 v += 1
-                if files and (v % group == 0 or v == nv):
+                if v % group == 0 or v == nv:
                     v0 = v - len(pending)
                     for band in range(bands):
                         at = 4 * int(self._base[band, v0])

@@ -34,7 +34,7 @@ def main(argv: list[str] | None = None) -> int:
     save_npy(res.contrast.astype(np.float32), a.contrast)
     write_json(res.stats(), a.stats)
     log.info("%d surrogates from %d tiles\n%s", res.n_surrogates, len(a.nulls),
-             res.summary_frame().to_string())
+             res.summary_text())
     return 0
 
 

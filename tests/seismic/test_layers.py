@@ -34,6 +34,24 @@ def test_phase_surrogate_keeps_amplitude_spectrum_and_is_real():
     assert np.corrcoef(sur.ravel(), img.ravel())[0, 1] < 0.5
 
 
+def test_phase_surrogate_of_a_known_amplitude_is_the_same_bits():
+    # write_surrogate_maps works the image's amplitude spectrum out once for all its
+    # surrogates, and the product is formed in place: each surrogate is the bits of the
+    # definition's expression, from the image alone.
+    from ipsw9.seismic.layers import surrogate_amplitude
+
+    img = np.random.default_rng(0).standard_normal((31, 40)) + np.linspace(0, 3, 40)
+    amp = surrogate_amplitude(img)
+    np.testing.assert_array_equal(amp, np.abs(np.fft.rfft2(img)))
+    for i in range(3):
+        phase = np.angle(np.fft.rfft2(surrogate_rng(2, i).standard_normal(img.shape)))
+        phase[0, 0] = 0.0
+        want = np.fft.irfft2(np.abs(np.fft.rfft2(img)) * np.exp(1j * phase), s=img.shape)
+        for got in (phase_surrogate(img, surrogate_rng(2, i), amplitude=amp),
+                    phase_surrogate(img, surrogate_rng(2, i))):
+            assert got.tobytes() == want.tobytes()
+
+
 def test_contrast_peaks_at_a_step_and_detection_against_noise_null():
     rng = np.random.default_rng(0)
     f = rng.standard_normal((2, 60, 50)) * 0.3
@@ -382,6 +400,15 @@ def test_layer_test_null_with_derived_widths_is_the_exact_kernels(image, layer_t
     np.testing.assert_array_equal(c1["pvalue"], c0["pvalue"])
     np.testing.assert_allclose(c1["z"], c0["z"], rtol=1e-6, atol=1e-6)
     assert exact.boundaries.any()  # the test has boundaries to agree on
+    # The log's text (no pandas) holds summary_frame's rows: the header, then a feature set
+    # a line, its numbers to six digits.
+    frame, lines = exact.summary_frame(), exact.summary_text().splitlines()
+    assert lines[0].split() == list(frame.columns) and len(lines) == len(frame) + 1
+    for line, (_, row) in zip(lines[1:], frame.iterrows()):
+        cells = line.split()
+        assert cells[0] == row["features"]
+        np.testing.assert_allclose([float(c) for c in cells[1:]],
+                                   row.drop("features").astype(float), rtol=1e-5)
 
 
 def test_local_peaks_of_a_stack_are_each_images_alone():

@@ -78,3 +78,17 @@ def test_wilson_interval_contains_perfect_and_zero_rates():
         ref_lo, ref_hi = proportion_confint(k, n, method="wilson")
         assert 0.0 <= lo <= k / n <= hi <= 1.0
         assert lo == pytest.approx(ref_lo, abs=1e-12) and hi == pytest.approx(ref_hi, abs=1e-12)
+
+
+def test_wilson_interval_is_statsmodels_bit_for_bit():
+    """The closed form does statsmodels' operations in their order: its bounds, clipped to
+    [0, 1] and to the rate, are the same floats for every count of every n up to 60 and 400,
+    at four levels."""
+    from statsmodels.stats.proportion import proportion_confint
+
+    for n in [*range(1, 61), 400]:
+        for k in range(n + 1):
+            for alpha in (0.05, 0.1, 0.01, 0.32):
+                lo, hi = wilson_interval(k / n, n, alpha=alpha)
+                ref_lo, ref_hi = proportion_confint(k, n, alpha=alpha, method="wilson")
+                assert (lo, hi) == (min(max(ref_lo, 0.0), k / n), max(min(ref_hi, 1.0), k / n))

@@ -209,6 +209,40 @@ def test_held_voices_are_the_same_bits_without_the_compiled_voice_kernels(monkey
         assert ref._re.tobytes() == fast._re.tobytes() and ref._im.tobytes() == fast._im.tobytes()
 
 
+def test_voices_of_a_cached_geometry_are_those_worked_out_afresh(tmp_path):
+    # The layer test's surrogates share one shape and voice grid: their coarse grids, taps,
+    # band layout and window plans are worked out once (_voices_geometry, _voice_plan) and
+    # reused.  Every field's voices are the bits of a geometry worked out for it alone, in
+    # memory and on disk, and using a geometry writes nothing into it.
+    from ipsw9.seismic import sparse
+
+    rng = np.random.default_rng(9)
+    fields = [np.cumsum(rng.standard_normal((44, 52)), axis=i) for i in (0, 1, 0)]
+    ky, kx = np.arange(-9, 10, 3), np.arange(0, 7, 2)
+    for wd in (None, tmp_path):
+        sparse._voices_geometry.cache_clear()
+        sparse._voice_plan.cache_clear()
+        first = sparse.BandLimitedVoices(fields[0], ky, kx, 1.0, n_sd=5.0, workdir=wd)
+        geo = sparse._voices_geometry(44, 52, tuple(ky.tolist()), tuple(kx.tolist()), 1.0,
+                                      5.0, 1 if wd is None else sparse.DISK_BANDS)
+        before = [np.array(a, copy=True) for a in (geo.height, geo.width, *geo.ytaps,
+                                                   *geo.xtaps, geo.base, geo.first)]
+        cached = [first] + [sparse.BandLimitedVoices(f, ky, kx, 1.0, n_sd=5.0, workdir=wd)
+                            for f in fields[1:]]
+        assert sparse._voices_geometry.cache_info().hits == 3  # (the lookup above is one)
+        assert sparse._voice_plan.cache_info().hits == 2 * ky.size * kx.size
+        for a, b in zip(before, (geo.height, geo.width, *geo.ytaps, *geo.xtaps, geo.base,
+                                 geo.first)):
+            np.testing.assert_array_equal(a, b)
+        for f, bl in zip(fields, cached):
+            sparse._voices_geometry.cache_clear()
+            sparse._voice_plan.cache_clear()
+            fresh = sparse.BandLimitedVoices(f, ky, kx, 1.0, n_sd=5.0, workdir=wd)
+            assert fresh._re.tobytes() == bl._re.tobytes()
+            assert fresh._im.tobytes() == bl._im.tobytes()
+            np.testing.assert_array_equal(fresh.rows(0, 44), bl.rows(0, 44))
+
+
 def test_compiled_voice_reader_equals_the_numpy_one_bit_for_bit():
     from ipsw9.seismic.sparse import BandLimitedVoices, _rows_compiled
 

@@ -62,6 +62,7 @@ __all__ = [
     "peak_attributes_from_table",
     "phase_surrogate",
     "robust_scale",
+    "surrogate_amplitude",
     "surrogate_attributes",
     "surrogate_maps",
     "surrogate_rng",
@@ -101,7 +102,8 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
                          index: int, *, gamma: float, method: str, sig: float,
                          memory_mb: float, voices: str, n_sd: float | None = None,
                          workdir: str | os.PathLike[str] | None = None,
-                         derived_widths: bool = True) -> tuple[np.ndarray, np.ndarray]:
+                         derived_widths: bool = True, amplitude: np.ndarray | None = None
+                         ) -> tuple[np.ndarray, np.ndarray]:
     """Raw attribute maps of phase-randomised surrogate ``index``: ``(4, Ny, Nx)`` peak
     attributes (:func:`attribute_maps`, computed in float64 and held as float32, the precision
     :func:`write_surrogate_maps` stores) and ``(2, Ny, Nx)`` trace attributes (float64).
@@ -126,9 +128,12 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
 
     ``derived_widths`` (Gaussian subtraction): the narrow and wide widths' Gaussians derived
     from the middle ones' (:func:`~ipsw9.seismic.peaks_fast.gaussian_subtraction_fast`); the
-    null made so is the exact kernel's (tests/seismic/test_layers.py).
+    null made so is the exact kernel's (tests/seismic/test_layers.py).  ``amplitude``: the
+    image's :func:`surrogate_amplitude`, where the caller holds it for several surrogates.
     """
-    sur = phase_surrogate(np.asarray(image, dtype=float), surrogate_rng(seed, index))
+    # With the amplitude known the image gives only its shape: no float64 copy of it.
+    sur = phase_surrogate(image if amplitude is not None else np.asarray(image, dtype=float),
+                          surrogate_rng(seed, index), amplitude=amplitude)
     if voices == "band_limited":
         from ipsw9.seismic.sparse import BandLimitedVoices, redundancy
 
@@ -384,16 +389,31 @@ def contrast_map(features: np.ndarray, half_window: int, lateral: int | None = N
     return (e, out[0], out[1]) if return_parts else e
 
 
-def phase_surrogate(image: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+def phase_surrogate(image: np.ndarray, rng: np.random.Generator, *,
+                    amplitude: np.ndarray | None = None) -> np.ndarray:
     """Same 2D amplitude spectrum as ``image``, random phases (real, Hermitian-symmetric).
 
     The phases are those of the DFT of white noise, so the surrogate is real; the mean (DC) is
-    kept.
+    kept.  ``amplitude``: :func:`surrogate_amplitude` of ``image``, where it is already known
+    (every surrogate of one image shares it).
     """
-    spec = np.fft.rfft2(image)
+    if amplitude is None:
+        amplitude = surrogate_amplitude(image)
     noise_phase = np.angle(np.fft.rfft2(rng.standard_normal(image.shape)))
     noise_phase[0, 0] = 0.0
-    return np.fft.irfft2(np.abs(spec) * np.exp(1j * noise_phase), s=image.shape)
+    # amplitude * exp(1j * noise_phase), the same operations in place in one complex array:
+    # a surrogate job's peak resident set is here, and a second one was 7 MB of Penobscot's.
+    spectrum = np.multiply(1j, noise_phase)
+    del noise_phase
+    np.exp(spectrum, out=spectrum)
+    np.multiply(amplitude, spectrum, out=spectrum)
+    return np.fft.irfft2(spectrum, s=image.shape)
+
+
+def surrogate_amplitude(image: np.ndarray) -> np.ndarray:
+    """``|rfft2(image)|``: the amplitude spectrum every :func:`phase_surrogate` of ``image``
+    keeps, shape ``(Ny, Nx // 2 + 1)``."""
+    return np.abs(np.fft.rfft2(image))
 
 
 def correlation_test(data: np.ndarray, surrogates: Sequence[np.ndarray]) -> dict[str, np.ndarray]:
@@ -546,7 +566,11 @@ def write_surrogate_maps(image: np.ndarray, path: str | os.PathLike[str], ky: np
     """
     from ipsw9.io import atomic_path
 
-    img = np.asarray(image, dtype=float)
+    img = np.asarray(image)
+    # Every surrogate's amplitude spectrum, worked out once (from the image in float64); the
+    # image is then held as it came (the job's is float32, the precision stored: 3.6 MB of a
+    # Penobscot surrogate job's budget less than in float64).
+    amplitude = surrogate_amplitude(np.asarray(img, dtype=float))
     out = Path(path)
     with atomic_path(out) as tmp:
         mm = np.lib.format.open_memmap(tmp, mode="w+", dtype=np.float32,
@@ -557,7 +581,8 @@ def write_surrogate_maps(image: np.ndarray, path: str | os.PathLike[str], ky: np
             for j, i in enumerate(indices):  # each surrogate is a whole transform + peaks
                 spec, trace = surrogate_attributes(
                     img, ky, kx, seed, i, gamma=gamma, method=method, sig=sig,
-                    memory_mb=memory_mb, voices=voices, n_sd=n_sd, workdir=out.parent)
+                    memory_mb=memory_mb, voices=voices, n_sd=n_sd, workdir=out.parent,
+                    amplitude=amplitude)
                 # The peak maps (float32 already) and the trace maps cast to float32 go in
                 # one after the other: no six-field copy (22 MB on Penobscot, 43 MB as float64).
                 at = offset + j * SURROGATE_FIELDS * img.size * 4
@@ -645,11 +670,9 @@ class LayerTest:
             out["scores_tolerance_px"] = self.settings["tolerance"]
         return out
 
-    def summary_frame(self) -> pd.DataFrame:
+    def summary_rows(self) -> list[dict[str, object]]:
         """One row per feature set: boundary fraction, the null's 95% contrast and, with
         truth, precision/recall/F1."""
-        import pandas as pd
-
         rows = []
         for k, e in self.edges.items():
             row = {"features": k, "boundary_fraction": float(e.boundaries.mean()),
@@ -657,7 +680,23 @@ class LayerTest:
             if self.scores is not None:
                 row.update({m: self.scores[k][m] for m in ("precision", "recall", "f1")})
             rows.append(row)
-        return pd.DataFrame(rows)
+        return rows
+
+    def summary_frame(self) -> pd.DataFrame:
+        """:meth:`summary_rows` as a DataFrame."""
+        import pandas as pd
+
+        return pd.DataFrame(self.summary_rows())
+
+    def summary_text(self) -> str:
+        """:meth:`summary_rows` as aligned text, for a log: without pandas, whose import
+        cost the layer gather ~0.4 CPU s for its last log line."""
+        rows = self.summary_rows()
+        names = list(rows[0])
+        cells = [names] + [[f"{r[n]:.6g}" if isinstance(r[n], float) else str(r[n])
+                            for n in names] for r in rows]
+        widths = [max(len(c[j]) for c in cells) for j in range(len(names))]
+        return "\n".join("  ".join(c.rjust(w) for c, w in zip(line, widths)) for line in cells)
 
 
 def layer_test(image: np.ndarray, peak_attributes: np.ndarray,

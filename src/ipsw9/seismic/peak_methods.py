@@ -12,6 +12,7 @@ planted spectra.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 
@@ -37,20 +38,14 @@ __all__ = [
 ]
 
 
-# scipy.optimize and statsmodels are imported when first used: the peak-picking jobs need
-# neither, and importing them cost each job ~0.5 s and ~40 MB of its memory budget.
+# scipy.optimize is imported when first used: the peak-picking jobs do not need it, and
+# importing it cost each job ~0.5 s and ~40 MB of its memory budget.
 def least_squares(*args, **kwargs):
     """``scipy.optimize.least_squares``, imported on first use."""
     from scipy.optimize import least_squares as fn
 
     return fn(*args, **kwargs)
 
-
-def proportion_confint(*args, **kwargs):
-    """``statsmodels.stats.proportion.proportion_confint``, imported on first use."""
-    from statsmodels.stats.proportion import proportion_confint as fn
-
-    return fn(*args, **kwargs)
 
 PEAK_METHODS_SCHEMA = TableSchema(
     columns=(
@@ -372,14 +367,29 @@ def method_row(name: str, found: PeakSet, k_true: np.ndarray, a_true: np.ndarray
 
 
 def wilson_interval(rate: float, n: int, alpha: float = 0.05) -> tuple[float, float]:
-    """Wilson score interval of a binomial proportion observed as ``rate`` over ``n`` trials.
+    """Wilson score interval (two-sided, level ``1 - alpha``) of a binomial proportion observed
+    as ``rate`` over ``n`` trials.
 
-    The bounds are clipped to ``[0, 1]`` and to contain ``rate``: in floating point the upper
-    bound for ``n`` successes out of ``n`` is 0.9999999999999999, below the rate 1.0, which made
-    the error bar of a perfect score negative (matplotlib refuses it).
+    With ``k = round(rate n)``, ``q = k / n`` and ``z`` the normal quantile ``1 - alpha / 2``:
+    ``(q + z^2 / 2n) / (1 + z^2 / n) -+ z sqrt(q (1 - q) / n + z^2 / 4n^2) / (1 + z^2 / n)``,
+    the operations of ``statsmodels.stats.proportion.proportion_confint(k, n, alpha,
+    method="wilson")`` in their order, so the bounds are its bits (tested); written out because
+    importing statsmodels for it cost the comparison's job ~0.8 CPU s.  The bounds are clipped to
+    ``[0, 1]`` and to contain ``rate``: in floating point the upper bound for ``n`` successes
+    out of ``n`` is 0.9999999999999999, below the rate 1.0, which made the error bar of a
+    perfect score negative (matplotlib refuses it).
     """
+    from scipy.special import ndtri  # scipy.stats.norm.isf(p) is -ndtri(p)
 
-    lo, hi = proportion_confint(round(rate * n), n, alpha=alpha, method="wilson")
+    k, n = round(rate * n), int(n)
+    q = k / n
+    z = -float(ndtri(alpha / 2.0))
+    z2 = z**2
+    denom = 1 + z2 / n
+    centre = (q + z2 / (2 * n)) / denom
+    dist = z * math.sqrt(q * (1.0 - q) / n + z2 / (4.0 * n**2))
+    dist /= denom
+    lo, hi = centre - dist, centre + dist
     return float(min(max(lo, 0.0), rate)), float(max(min(hi, 1.0), rate))
 
 

@@ -21,7 +21,7 @@ import time
 from collections.abc import Sequence
 from functools import lru_cache
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import scipy.fft as sfft
@@ -64,12 +64,17 @@ def _coarse_shape(ny: int, nx: int, a: int, b: int, gamma: float, n_sd: float
     return coarse_size(ny, nu, gamma, n_sd), coarse_size(nx, nu, gamma, n_sd)
 
 
+@lru_cache(maxsize=1024)
 def _voice_plan(ny: int, nx: int, a: int, b: int, gamma: float, n_sd: float
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Where voice ``(a, b)`` of an ``(ny, nx)`` image reads the image's spectrum and with
     what window: the rows ``(My,)`` and columns ``(Mx,)`` of its band (the small grid's signed
     frequencies, in its FFT order, shifted by the voice's wavenumbers) and the window's
-    factors there, ``gy (My,)`` and ``gx (Mx,)`` (float64)."""
+    factors there, ``gy (My,)`` and ``gx (Mx,)`` (float64).
+
+    Cached (the arrays are shared, never written): the layer test's surrogates ask for the
+    same 369 plans each (two windows of the image's length each, ~0.03 CPU s an F3
+    surrogate)."""
     nu2 = (a / ny) ** 2 + (b / nx) ** 2
     my, mx = _coarse_shape(ny, nx, a, b, gamma, n_sd)
     py = sfft.fftfreq(my, 1.0 / my).astype(int)
@@ -330,40 +335,24 @@ class BandLimitedVoices:
         self.meta = {"gamma": gamma, "n_sd": n_sd, "ky_index": self.ky_index.tolist(),
                      "kx_index": self.kx_index.tolist()}
         # Every voice's complex64 samples as real and imaginary parts in two flat float32
-        # buffers, filled voice by voice: memory of the coarse voices once.  Each voice's
-        # interpolation taps are packed (nvoices, N) for the compiled reader (both per row, the
-        # first per column); tap indices as int32 (coarse grids are far below 2**31 samples):
-        # ~40% less memory for the packed taps than int64, ~5 MB of a Penobscot surrogate
-        # job's budget.
-        shapes = [_coarse_shape(ny, nx, int(a), int(b), gamma, n_sd)
-                  for a in self.ky_index for b in self.kx_index]
-        nv = len(shapes)
-        self._height = np.array([m for m, _ in shapes], dtype=np.int64)
-        self._width = np.array([n for _, n in shapes], dtype=np.int64)
-        ty = [_taps(ny, m) for m, _ in shapes]
-        tx = [_taps(nx, n) for _, n in shapes]
-        tap_type = (np.int32, np.int32, np.float32)
-        self._ytaps = tuple(np.array([t[k] for t in ty], dtype=tap_type[k]).reshape(nv, ny)
-                            for k in range(3))
-        # The x pass needs each pixel's first tap and weight only: the second tap is the next
-        # coarse sample, periodically (_taps), which the compiled reader pairs with the first.
-        self._xtaps = tuple(np.array([t[k] for t in tx], dtype=tap_type[k]).reshape(nv, nx)
-                            for k in (0, 2))
-        # The layout (:func:`_band_layout`): in memory, voice after voice, each whole; with
-        # ``workdir`` (fields whose coarse voices exceed the job's memory) the buffers are
-        # unlinked temporary files mapped into memory and laid out band-major: for each of
-        # DISK_BANDS bands of image rows, the coarse rows of every voice that band reads, so
-        # that a block touches one band's pages (the kernel maps 64 KB around each page fault:
-        # voice-major, a block of a few rows mapped a third of Penobscot's voices).  The pages
-        # of the bands already read are given back (:meth:`_release`): memory of a band, not
-        # of every coarse voice.
+        # buffers, filled voice by voice: memory of the coarse voices once.  The layout
+        # (:func:`_band_layout`): in memory, voice after voice, each whole; with ``workdir``
+        # (fields whose coarse voices exceed the job's memory) the buffers are unlinked
+        # temporary files mapped into memory and laid out band-major: for each of DISK_BANDS
+        # bands of image rows, the coarse rows of every voice that band reads, so that a block
+        # touches one band's pages (the kernel maps 64 KB around each page fault: voice-major,
+        # a block of a few rows mapped a third of Penobscot's voices).  The pages of the bands
+        # already read are given back (:meth:`_release`): memory of a band, not of every
+        # coarse voice.  The grids, taps and layout are the geometry's (:func:`_voices_geometry`).
         bands = 1 if workdir is None else min(DISK_BANDS, ny)
-        self._band_edges = np.linspace(0, ny, bands + 1).round().astype(np.int64)
-        self._band_of_row = (np.searchsorted(self._band_edges, np.arange(ny), side="right")
-                             - 1).astype(np.int32)
-        self._base, self._first, stored_rows = _band_layout(self._ytaps[0], self._height,
-                                                            self._width, self._band_edges)
-        total = int((stored_rows * self._width[None, :]).sum())
+        geo = _voices_geometry(ny, nx, tuple(self.ky_index.tolist()),
+                               tuple(self.kx_index.tolist()), float(gamma), float(n_sd), bands)
+        nv = geo.height.size
+        self._height, self._width = geo.height, geo.width
+        self._ytaps, self._xtaps = geo.ytaps, geo.xtaps
+        self._band_edges, self._band_of_row = geo.band_edges, geo.band_of_row
+        self._base, self._first = geo.base, geo.first
+        total = geo.total
         self._maps: list[Any] = []
         self._released_below = 0  # bands whose pages were given back
         # On disk the voices go in by positioned writes, a group of voices (1/WRITE_GROUPS of
@@ -375,7 +364,7 @@ class BandLimitedVoices:
             self._re, self._im = (np.empty(total, np.float32) for _ in range(2))
         group = max(1, nv // WRITE_GROUPS) if files else nv
         try:
-            self._fill(spec, gamma, n_sd, bands, stored_rows, files, group)
+            self._fill(spec, gamma, n_sd, bands, geo.band_rows, files, group)
         except BaseException:
             for fd in files:  # not yet mapped: the descriptors are all that hold the files
                 os.close(fd)
@@ -384,10 +373,12 @@ class BandLimitedVoices:
             self._re, self._im = (self._map(fd, total) for fd in files)
 
     def _fill(self, spec: np.ndarray, gamma: float, n_sd: float, bands: int,
-              stored_rows: np.ndarray, files: list[int], group: int) -> None:
+              band_rows: tuple[tuple[slice | np.ndarray, ...], ...], files: list[int],
+              group: int) -> None:
         """Compute every coarse voice from the image's spectrum ``spec`` and put its bands'
         rows in place: into the buffers in memory, or written to ``files`` (real, imaginary)
-        ``group`` voices at a time."""
+        ``group`` voices at a time (``band_rows[v][band]`` the coarse rows of voice ``v`` that
+        ``band`` stores, :func:`_voices_geometry`)."""
         nv = self._height.size
         pending: list[list[tuple[np.ndarray, np.ndarray]]] = []
         v = 0
@@ -404,11 +395,7 @@ class BandLimitedVoices:
                 re, im = np.empty(m * n, np.float32), np.empty(m * n, np.float32)
                 _coarse_voice_parts(spec, int(a), int(b), gamma, n_sd, re, im)
                 re, im = re.reshape(m, n), im.reshape(m, n)
-                parts = []
-                for band in range(bands):
-                    lo, k = self._first[band, v], stored_rows[band, v]
-                    rows = slice(None) if lo < 0 else np.arange(lo, lo + k) % m
-                    parts.append((re[rows].ravel(), im[rows].ravel()))
+                parts = [(re[rows].ravel(), im[rows].ravel()) for rows in band_rows[v]]
                 pending.append(parts)
                 v += 1
                 if v % group == 0 or v == nv:
@@ -545,6 +532,64 @@ def _pwrite_all(fd: int, data: np.ndarray, offset: int) -> None:
     while view.nbytes:
         n = os.pwrite(fd, view, offset)
         view, offset = view[n:], offset + n
+
+
+class _VoicesGeometry(NamedTuple):
+    """What :class:`BandLimitedVoices` needs of its field's shape and voices, not of its
+    values (:func:`_voices_geometry`).  Shared by every instance of that geometry, so never
+    written; not flagged read-only, as numba would type (and compile) its kernels apart for
+    read-only arrays."""
+
+    height: np.ndarray  # (nvoices,) int64: each voice's coarse rows My
+    width: np.ndarray  # (nvoices,) int64: its coarse columns Mx
+    ytaps: tuple[np.ndarray, np.ndarray, np.ndarray]  # (nvoices, Ny): first, second, weight
+    xtaps: tuple[np.ndarray, np.ndarray]  # (nvoices, Nx): first tap, weight
+    band_edges: np.ndarray  # (bands + 1,) image rows
+    band_of_row: np.ndarray  # (Ny,) int32
+    base: np.ndarray  # (bands, nvoices) int64: _band_layout's
+    first: np.ndarray
+    stored_rows: np.ndarray
+    total: int  # samples of each buffer
+    band_rows: tuple[tuple[slice | np.ndarray, ...], ...]  # [v][band]: the rows it stores
+
+
+@lru_cache(maxsize=4)
+def _voices_geometry(ny: int, nx: int, ky: tuple[int, ...], kx: tuple[int, ...], gamma: float,
+                     n_sd: float, bands: int) -> _VoicesGeometry:
+    """The coarse grids, interpolation taps and band layout of the voices ``ky x kx`` of an
+    ``(ny, nx)`` field held in ``bands`` bands: the same for every field of that shape, so
+    the layer test's surrogates (one shape, one voice grid) work them out once a job and not
+    once a surrogate (~0.03 CPU s of an F3 surrogate).  Cached for four geometries: a job's
+    surrogates and the kernels' 16 x 16 warm-up (:func:`ipsw9.seismic.layers.
+    _load_surrogate_kernels`) take two."""
+    shapes = [_coarse_shape(ny, nx, a, b, gamma, n_sd) for a in ky for b in kx]
+    nv = len(shapes)
+    height = np.array([m for m, _ in shapes], dtype=np.int64)
+    width = np.array([n for _, n in shapes], dtype=np.int64)
+    # Each voice's interpolation taps packed (nvoices, N) for the compiled reader (both per
+    # row, the first per column); tap indices as int32 (coarse grids are far below 2**31
+    # samples): ~40% less memory for the packed taps than int64, ~5 MB of a Penobscot
+    # surrogate job's budget.
+    ty = [_taps(ny, m) for m, _ in shapes]
+    tx = [_taps(nx, n) for _, n in shapes]
+    tap_type = (np.int32, np.int32, np.float32)
+    ytaps = tuple(np.array([t[k] for t in ty], dtype=tap_type[k]).reshape(nv, ny)
+                  for k in range(3))
+    # The x pass needs each pixel's first tap and weight only: the second tap is the next
+    # coarse sample, periodically (_taps), which the compiled reader pairs with the first.
+    xtaps = tuple(np.array([t[k] for t in tx], dtype=tap_type[k]).reshape(nv, nx)
+                  for k in (0, 2))
+    band_edges = np.linspace(0, ny, bands + 1).round().astype(np.int64)
+    band_of_row = (np.searchsorted(band_edges, np.arange(ny), side="right") - 1).astype(np.int32)
+    base, first, stored = _band_layout(ytaps[0], height, width, band_edges)
+    total = int((stored * width[None, :]).sum())
+    band_rows = tuple(
+        tuple(slice(None) if first[band, v] < 0 else
+              np.arange(first[band, v], first[band, v] + stored[band, v]) % height[v]
+              for band in range(bands))
+        for v in range(nv))
+    return _VoicesGeometry(height, width, ytaps, xtaps, band_edges, band_of_row, base, first,
+                           stored, total, band_rows)
 
 
 def _band_layout(ya0: np.ndarray, height: np.ndarray, width: np.ndarray,

@@ -10,11 +10,13 @@ import pytest
 
 from ipsw9.io import (
     Column,
+    InputError,
     TableSchema,
     atomic_path,
     pread_exact,
     read_columns,
     read_mapped,
+    read_records,
     read_table,
     save_npy,
     validate_columns,
@@ -327,6 +329,26 @@ def test_read_columns_keeps_large_integers_exact(tmp_path):
     pd.DataFrame({"y": np.array([2**53 + 1, 0], dtype=np.int64)}).to_parquet(path, index=False)
     got = read_columns(path, TableSchema(columns=(Column("y", "int"),)))
     assert got["y"].tolist() == [2**53 + 1, 0]
+
+
+def test_read_records_are_pandas_records_without_pandas(tmp_path):
+    # A small table between rules read without pandas: the values of pandas' own records
+    # (text, floats, integers, booleans, a stored index left out), one line for a bad file.
+    df = pd.DataFrame({"method": ["a", "b", "c"], "rate": [0.5, np.nan, 1.0],
+                       "n": [3, 4, 5], "ok": [True, False, True]}, index=[7, 8, 9])
+    df.to_parquet(tmp_path / "t.parquet")
+    got = read_records(tmp_path / "t.parquet")
+    want = pd.read_parquet(tmp_path / "t.parquet").to_dict("records")
+    assert [list(r) for r in got] == [list(r) for r in want]
+    for g, w in zip(got, want):
+        for k in g:
+            assert g[k] == w[k] or (g[k] is None and np.isnan(w[k]))
+    (tmp_path / "bad.parquet").write_text("method,rate\na,1\n")
+    with pytest.raises(InputError, match=r"bad\.parquet: not a Parquet file \(text"):
+        read_records(tmp_path / "bad.parquet")
+    (tmp_path / "cut.parquet").write_bytes((tmp_path / "t.parquet").read_bytes()[:-9] + b"PAR1")
+    with pytest.raises(InputError, match=r"cut\.parquet: corrupt Parquet file"):
+        read_records(tmp_path / "cut.parquet")
 
 
 def test_read_columns_names_a_bad_file_as_read_table_does(tmp_path):

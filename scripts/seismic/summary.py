@@ -4,12 +4,10 @@ from __future__ import annotations
 
 import argparse
 
-import pandas as pd
-
 from ipsw9.cli import configure_logging, params_arg
-from ipsw9.io import read_json
+from ipsw9.io import read_json, read_records
 from ipsw9.provenance import write_summary
-from ipsw9.seismic.claims import chapter_headline
+from ipsw9.seismic.headline import chapter_headline
 from ipsw9.seismic.stransform import open_cube
 
 
@@ -26,7 +24,7 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     configure_logging()
     meta = read_json(a.meta)
-    headline = chapter_headline(meta, open_cube(a.cube).meta, pd.read_parquet(a.methods),
+    headline = chapter_headline(meta, open_cube(a.cube).meta, read_records(a.methods),
                                 read_json(a.layers), read_json(a.sparse))
     write_summary(a.summary, headline, chapter="seismic", inputs=a.inputs, config=a.params,
                   synthetic=bool(meta["synthetic"]))

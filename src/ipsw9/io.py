@@ -56,6 +56,7 @@ __all__ = [
     "read_csv_checked",
     "read_mapped",
     "read_parquet_checked",
+    "read_records",
     "read_table",
     "save_npy",
     "validate_columns",
@@ -712,6 +713,36 @@ def read_columns(path: str | os.PathLike[str], schema: TableSchema, *,
 
     df = read_table(p, schema, columns=asked)
     return {name: df[name].to_numpy(copy=True) for name in df.columns}
+
+
+def read_records(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
+    """A small Parquet table's rows as dicts (column name to Python value; a stored pandas
+    index is not a column), read by pyarrow without pandas: for a job that needs a few values
+    of a table between rules (validated where it was written) and not pandas' import (~0.5
+    CPU s).  The same values as ``pandas.read_parquet(path).to_dict("records")`` (missing
+    values None, not NaN; tests/test_io.py); a file that is not Parquet, or that pyarrow
+    cannot read, is one :class:`InputError` line, as :func:`read_table` words it."""
+    import pyarrow.parquet as pq
+
+    p = Path(path)
+    if not p.exists():
+        raise FileNotFoundError(f"{p}: no such file")
+    if p.suffix.lower() not in (".parquet", ".pq"):
+        raise InputError(f"{p}: read_records reads Parquet tables; use read_table")
+    _check_parquet_file(p)
+    try:
+        with pq.ParquetFile(p) as pf:
+            index = [c for c in (pf.schema_arrow.pandas_metadata or {}).get("index_columns", [])
+                     if isinstance(c, str)]
+            names = [n for n in pf.schema_arrow.names if n not in index]
+            err = _duplicate_name_error(p, names)
+            if err is not None:
+                raise err
+            return pf.read(columns=names).to_pylist()
+    except (MemoryError, InputError):
+        raise
+    except Exception as e:  # pyarrow raises many types (ArrowInvalid, OSError, ...)
+        raise InputError(f"{p}: corrupt Parquet file: {_first_line(e)}") from None
 
 
 def _numpy_column(column: Any) -> np.ndarray:

@@ -289,6 +289,14 @@ def test_headline_recovery_rates_carry_their_wilson_intervals_to_the_overview():
                             {"redundancy_ratio": 12.0,
                              "sparse_dominant_agreement_within_one_step": 0.99,
                              "dominant_agreement_within_one_step": 0.99})
+    # The summary job passes the table's rows (read_records, no pandas): the same headline.
+    assert chapter_headline({"shape": [40, 30], "source": "x"},
+                            {"shape": [17, 5], "tiles": [0], "gamma": 1.0},
+                            methods.to_dict("records"),
+                            {"boundary_fraction": 0.1, "correlation_z": [[1.0]], "lags": [1]},
+                            {"redundancy_ratio": 12.0,
+                             "sparse_dominant_agreement_within_one_step": 0.99,
+                             "dominant_agreement_within_one_step": 0.99}) == head
     sub = methods.set_index("method").loc["gaussian_subtraction"]
     got = head["peak_methods"]["gaussian_subtraction"]
     assert (got["dominant_found"], got["dominant_found_ci_low"], got["dominant_found_ci_high"]) \

@@ -25,6 +25,7 @@ import numpy as np
 import pandas as pd
 
 from ipsw9.claims import Claim, ledger
+from ipsw9.seismic.headline import chapter_headline
 from ipsw9.seismic.layers import robust_scale, trace_attributes
 from ipsw9.seismic.peaks import PeakSet, gaussian_subtraction
 from ipsw9.seismic.stransform import stransform2d
@@ -420,32 +421,3 @@ def chapter_claims(methods: pd.DataFrame, layers: Mapping[str, Any], sparse: Map
         "Open: what the enhanced pseudosection means for interpretation of real seismic.",
         "Not computable without interpreted real sections.", "open", data, n_trials=0))
     return ledger(rows)
-
-
-def chapter_headline(meta: Mapping[str, Any], cube: Mapping[str, Any], methods: pd.DataFrame,
-                     layers: Mapping[str, Any], sparse: Mapping[str, Any]) -> dict[str, Any]:
-    """``summary.json``'s headline: section, voices, the peak methods' recovery rates (with their
-    Wilson intervals), the layer test and the band-limited comparison (no timings: they differ
-    run to run)."""
-    m = methods.set_index("method")
-    la, sp = layers, sparse
-    return {
-        "image_shape": meta["shape"], "source": meta["source"],
-        "voices": cube["shape"][0] * cube["shape"][1], "n_tiles": len(cube["tiles"]),
-        "gamma": cube["gamma"],
-        # each recovery rate with its Wilson 95 % interval as <name>_ci_low / <name>_ci_high
-        "peak_methods": {
-            k: {f"{c}{end}": float(r[f"{c}{end}"])
-                for c in ("dominant_found", "secondary_recall")
-                for end in ("", "_ci_low", "_ci_high")}
-            for k, r in m.iterrows()},
-        "subtraction_secondary_recall": float(m.loc["gaussian_subtraction", "secondary_recall"]),
-        "boundary_fraction": la["boundary_fraction"],
-        "boundary_scores": la.get("scores"),
-        "boundary_f1_by_features": ({k: v["f1"] for k, v in la["scores_by_features"].items()}
-                                    if "scores_by_features" in la else None),
-        "lateral_correlation_z_lag4_wavenumber": la["correlation_z"][0][
-            la["lags"].index(4)] if 4 in la["lags"] else None,
-        "sparse_redundancy_ratio": sp["redundancy_ratio"],
-        "sparse_dominant_agreement_within_one_step": sp["dominant_agreement_within_one_step"],
-    }

@@ -243,6 +243,44 @@ def test_voices_of_a_cached_geometry_are_those_worked_out_afresh(tmp_path):
             np.testing.assert_array_equal(fresh.rows(0, 44), bl.rows(0, 44))
 
 
+def test_voices_written_to_disk_are_their_bytes_however_the_writes_fall(tmp_path, monkeypatch):
+    # The coarse voices go to disk by one pwritev of a group's rows a band (views, no
+    # concatenated copy): a write that stops short, anywhere in a buffer, is resumed, and
+    # without pwritev the concatenation is written.
+    import os
+
+    from ipsw9.seismic import sparse
+
+    rng = np.random.default_rng(4)
+    arrays = [rng.standard_normal(k).astype(np.float32) for k in (5, 0, 17, 1, 9)]
+    want = np.concatenate(arrays).tobytes()
+    real = os.pwritev
+
+    def short(fd, buffers, offset):  # at most 7 bytes a call
+        head, left = [], 7
+        for b in buffers:
+            if not left:
+                break
+            head.append(memoryview(b)[:left])
+            left -= head[-1].nbytes
+        return real(fd, head, offset)
+
+    for name, patch in (("short", short), ("none", None)):
+        path = tmp_path / name
+        path.write_bytes(b"\0" * (len(want) + 8))
+        if patch is None:
+            monkeypatch.delattr(os, "pwritev")
+        else:
+            monkeypatch.setattr(os, "pwritev", patch)
+        fd = os.open(path, os.O_RDWR)
+        try:
+            sparse._pwritev_all(fd, arrays, 4)
+        finally:
+            os.close(fd)
+        monkeypatch.undo()
+        assert path.read_bytes() == b"\0" * 4 + want + b"\0" * 4
+
+
 def test_compiled_voice_reader_equals_the_numpy_one_bit_for_bit():
     from ipsw9.seismic.sparse import BandLimitedVoices, _rows_compiled
 

@@ -395,6 +395,7 @@ class BandLimitedVoices:
                 re, im = np.empty(m * n, np.float32), np.empty(m * n, np.float32)
                 _coarse_voice_parts(spec, int(a), int(b), gamma, n_sd, re, im)
                 re, im = re.reshape(m, n), im.reshape(m, n)
+                # (a band's run of rows is a view; only a run that wraps round is a copy)
                 parts = [(re[rows].ravel(), im[rows].ravel()) for rows in band_rows[v]]
                 pending.append(parts)
                 v += 1
@@ -403,8 +404,7 @@ class BandLimitedVoices:
                     for band in range(bands):
                         at = 4 * int(self._base[band, v0])
                         for fd, plane in zip(files, (0, 1)):  # real, imaginary
-                            chunk = np.concatenate([p[band][plane] for p in pending])
-                            _pwrite_all(fd, chunk, at)
+                            _pwritev_all(fd, [p[band][plane] for p in pending], at)
                     pending = []
 
     @staticmethod
@@ -534,6 +534,29 @@ def _pwrite_all(fd: int, data: np.ndarray, offset: int) -> None:
         view, offset = view[n:], offset + n
 
 
+def _pwritev_all(fd: int, arrays: Sequence[np.ndarray], offset: int) -> None:
+    """Write the bytes of the contiguous arrays ``arrays``, one after the other, at ``offset``
+    of file ``fd``, all of them: one ``pwritev`` (no concatenated copy) where the platform has
+    it, else one ``pwrite`` of their concatenation."""
+    if not hasattr(os, "pwritev"):
+        _pwrite_all(fd, np.concatenate(arrays), offset)
+        return
+    views = [memoryview(a).cast("B") for a in arrays if a.size]
+    try:
+        limit = max(16, int(os.sysconf("SC_IOV_MAX")))  # buffers a call (Linux 1024)
+    except (ValueError, OSError):
+        limit = 16  # POSIX's least
+    while views:
+        batch = views[:limit]
+        n = os.pwritev(fd, batch, offset)
+        offset += n
+        while views and n >= views[0].nbytes:  # the buffers written whole
+            n -= views[0].nbytes
+            views.pop(0)
+        if n:  # one written in part
+            views[0] = views[0][n:]
+
+
 class _VoicesGeometry(NamedTuple):
     """What :class:`BandLimitedVoices` needs of its field's shape and voices, not of its
     values (:func:`_voices_geometry`).  Shared by every instance of that geometry, so never
@@ -583,8 +606,12 @@ def _voices_geometry(ny: int, nx: int, ky: tuple[int, ...], kx: tuple[int, ...],
     band_of_row = (np.searchsorted(band_edges, np.arange(ny), side="right") - 1).astype(np.int32)
     base, first, stored = _band_layout(ytaps[0], height, width, band_edges)
     total = int((stored * width[None, :]).sum())
+    # A band's rows of a voice: all of them, a run (a slice: a view of the voice, no copy)
+    # or, where the run wraps round past the last coarse row, their indices.
     band_rows = tuple(
         tuple(slice(None) if first[band, v] < 0 else
+              slice(int(first[band, v]), int(first[band, v] + stored[band, v]))
+              if first[band, v] + stored[band, v] <= height[v] else
               np.arange(first[band, v], first[band, v] + stored[band, v]) % height[v]
               for band in range(bands))
         for v in range(nv))

@@ -18,6 +18,64 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
+Thirteenth round, 2026-12-25 (what changed: what each surrogate job worked out again for every
+surrogate, and what three small jobs imported; every data output of both sections the same
+bytes as the twelfth round's, but ``classes_stats.json``'s k-means inertia in its 14th digit):
+
+* where a surrogate's time outside its kernels went (one process): for each surrogate the job
+  worked out again what depends only on the section's shape and the voice grid, the window
+  plans of the 369 voices (0.021 CPU s on F3, 0.023 on Penobscot), their coarse grids, taps
+  and band layout (0.022 / 0.023 s) and the image's amplitude spectrum (0.021 / 0.041 s).
+  They are worked out once a job now (``sparse._voice_plan``, ``sparse._voices_geometry``,
+  ``layers.surrogate_amplitude``; the voices the bits of a geometry worked out afresh, in
+  memory and on disk: tests/seismic/test_sparse.py).  On disk (F3 and Penobscot) each
+  voice's band rows were copied and then concatenated a group of voices at a time before
+  their write; a band's run of rows is now a view, written by one ``pwritev`` a band and
+  group.  An F3 surrogate's voices on disk, 4 in one process under cProfile: 0.44 -> 0.28
+  CPU s with the caches, 0.21 with ``pwritev``.
+* memory: the surrogate's spectrum is formed in place (the job's peak was there: a second
+  complex array, 7 MB on Penobscot) and the job holds its image as stored (float32); with the
+  caches held a surrogate tile's peak RSS, run alone, 210.7 -> 214.1 MB on F3 and 242.0 ->
+  245.5 MB on Penobscot (``memory_mb`` 256); 213-214 and 246 MB in the chapter runs.
+* jobs alone, the twelfth round (3af0459) and this one alternately, the same output bytes
+  every time; CPU s of a surrogate tile (10 surrogates): F3 16.6 / 17.5 / 17.5 -> 14.6 / 15.6
+  / 16.7 (the caches), then 16.5 / 18.2 / 15.8 -> 16.0 / 17.3 / 14.6 (with ``pwritev``);
+  Penobscot 32.9 / 31.6 -> 32.2 / 27.9 (the caches).
+* three small jobs: the peak-method comparison imported statsmodels for the Wilson interval
+  (0.4-0.8 CPU s); it is written out with statsmodels' operations in their order, the same
+  bits in 9,164 cases (tested; 42,644 checked once): the job alone 2.8 / 3.5 / 3.0 -> 2.3 /
+  3.1 / 3.0 CPU s, ``peak_methods.parquet`` the same bytes.  The summary job reads the
+  method table without pandas and imports nothing of the chapter's science
+  (``ipsw9.seismic.headline``, ``ipsw9.io.read_records``): 0.6-0.7 -> 0.2 CPU s in the
+  chapter runs.  The layer gather's last log line no longer imports pandas.
+* tried and not kept: the surrogates' pick in blocks of ``memory_mb / 8``, not 16 (a
+  Penobscot surrogate tile alone, three alternations: 31.3-36.0 against 32.3-38.9 CPU s, but
+  250-251 MB of the 256 against 243-246): too little for the margin it takes.
+* the chapter runs, r36 (the caches and the small jobs' imports but the summary's), r37
+  (and the summary's), r38 (and ``pwritev``); r38 ran on a faster hour (every rule's CPU
+  seconds a sixth to a quarter below r37's, the transform's too):
+
+  | | r36 | r37 | r38 |
+  | --- | --- | --- | --- |
+  | F3: transform, CPU s | 4.9 | 4.7 | 4.1 |
+  | F3: peaks | 0.83x | 1.08x | 0.90x |
+  | F3: surrogates, CPU s | 28.5 = 5.84x | 28.9 = 6.22x | 24.7 = 6.09x |
+  | F3: the other rules | 6.8x | 8.1x | 7.0x |
+  | F3: chapter without the experiments, CPU s | 61.8 = 12.7x | 66.8 = 14.4x | 53.1 = 13.1x |
+  | Penobscot: transform, CPU s | 8.8 | 10.0 | 6.4 |
+  | Penobscot: surrogates, CPU s | 60.3 = 6.86x | 59.4 = 5.96x | 42.5 = 6.69x |
+  | Penobscot: chapter without the experiments, CPU s | 120.8 = 13.7x | 119.9 = 12.04x | 86.0 = 13.5x |
+
+  Every tile job within memory_mb 256, every job within its mem_mb.  The data outputs of
+  r36, r37 and r38 are r35's (the twelfth round's code) byte for byte on both sections, but
+  the F3 k-means inertia's 14th digit (scikit-learn sums it over threads; ``classes.npy``
+  the same bytes) and ``summary.json``'s commit.
+* 12x: missed in all six section runs (12.04-14.4x).  In r38 12x leaves each F3 surrogate
+  1.06 CPU s against the 1.30 its jobs spent (one measured apart: 1.03 s, the pick 47%, the
+  interpolation 27%, the voices 16%), and the rules other than the surrogates take 7.0x
+  alone: their ~20 jobs' start-ups and reads, and the figures' drawing, do not shrink with
+  the transform.
+
 Twelfth round, 2026-12-25 (what changed: the band-limited voices' passes around their inverse
 FFT and the surrogates' block size; F3's data outputs the same bytes as the eleventh round's
 code gives, Penobscot's the same after each change):

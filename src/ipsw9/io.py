@@ -661,6 +661,26 @@ def read_parquet_checked(path: str | os.PathLike[str],
     return df
 
 
+def _parquet_path(path: str | os.PathLike[str], reader: str) -> Path:
+    """``path`` checked at the door for the pandas-free readers (``reader`` names the one):
+    it exists, is named as Parquet and looks like it (:func:`_check_parquet_file`)."""
+    p = Path(path)
+    if not p.exists():
+        raise FileNotFoundError(f"{p}: no such file")
+    if p.suffix.lower() not in (".parquet", ".pq"):
+        raise InputError(f"{p}: {reader} reads Parquet tables; use read_table")
+    _check_parquet_file(p)
+    return p
+
+
+def _parquet_columns(pf: Any) -> list[str]:
+    """The column names of an open ``pyarrow.parquet.ParquetFile`` as pandas reads them: a
+    stored index is not a column (a range index is stored as metadata only)."""
+    index = [c for c in (pf.schema_arrow.pandas_metadata or {}).get("index_columns", [])
+             if isinstance(c, str)]
+    return [n for n in pf.schema_arrow.names if n not in index]
+
+
 def read_columns(path: str | os.PathLike[str], schema: TableSchema, *,
                  columns: Sequence[str] | None = None) -> dict[str, np.ndarray]:
     """``columns`` (default or empty: all, as pandas reads them: a stored index is not a
@@ -681,19 +701,12 @@ def read_columns(path: str | os.PathLike[str], schema: TableSchema, *,
     """
     import pyarrow.parquet as pq
 
-    p = Path(path)
-    if not p.exists():
-        raise FileNotFoundError(f"{p}: no such file")
-    if p.suffix.lower() not in (".parquet", ".pq"):
-        raise InputError(f"{p}: read_columns reads Parquet tables; use read_table")
-    _check_parquet_file(p)
+    p = _parquet_path(path, "read_columns")
     asked = list(columns) if columns else None
     table = None
     try:
         with pq.ParquetFile(p) as pf:
-            index = [c for c in (pf.schema_arrow.pandas_metadata or {}).get("index_columns", [])
-                     if isinstance(c, str)]  # (a range index is stored as metadata only)
-            names = [n for n in pf.schema_arrow.names if n not in index]
+            names = _parquet_columns(pf)
             if len(set(names)) == len(names) and (asked is None or (
                     len(set(asked)) == len(asked) and set(asked) <= set(names))):
                 table = pf.read(columns=asked or names)
@@ -724,17 +737,10 @@ def read_records(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
     cannot read, is one :class:`InputError` line, as :func:`read_table` words it."""
     import pyarrow.parquet as pq
 
-    p = Path(path)
-    if not p.exists():
-        raise FileNotFoundError(f"{p}: no such file")
-    if p.suffix.lower() not in (".parquet", ".pq"):
-        raise InputError(f"{p}: read_records reads Parquet tables; use read_table")
-    _check_parquet_file(p)
+    p = _parquet_path(path, "read_records")
     try:
         with pq.ParquetFile(p) as pf:
-            index = [c for c in (pf.schema_arrow.pandas_metadata or {}).get("index_columns", [])
-                     if isinstance(c, str)]
-            names = [n for n in pf.schema_arrow.names if n not in index]
+            names = _parquet_columns(pf)
             err = _duplicate_name_error(p, names)
             if err is not None:
                 raise err

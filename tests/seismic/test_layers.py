@@ -266,6 +266,21 @@ def test_trace_attributes_in_bands_of_traces_are_the_whole_sections(monkeypatch)
     np.testing.assert_allclose(whole, want, rtol=1e-12, atol=1e-12)
 
 
+def test_surrogate_maps_of_the_stored_float32_image_are_its_float64_ones(tmp_path):
+    # The surrogate job passes the image as stored (float32); its maps are the bytes of the
+    # same image in float64 (the amplitude spectrum is worked out in float64 either way).
+    from ipsw9.seismic.layers import write_surrogate_maps
+
+    img = (np.cumsum(np.random.default_rng(2).standard_normal((40, 48)), axis=1)
+           ).astype(np.float32)
+    kw = dict(seed=2, gamma=1.0, method="subtraction", sig=1.5, memory_mb=64,
+              voices="band_limited", n_sd=5.0)
+    ky, kx = np.arange(-8, 9, 4), np.arange(0, 7, 3)
+    for name, im in (("f32", img), ("f64", img.astype(float))):
+        write_surrogate_maps(im, tmp_path / f"{name}.npy", ky, kx, [0, 3], **kw)
+    assert (tmp_path / "f32.npy").read_bytes() == (tmp_path / "f64.npy").read_bytes()
+
+
 def test_surrogate_maps_are_the_files_surrogates_in_order(tmp_path):
     # Read by positioned reads (not a memory map that would stay resident): the files' float32
     # maps in file order, as float64, an empty tile's none; a file of another shape is named.

@@ -92,3 +92,5 @@ def test_wilson_interval_is_statsmodels_bit_for_bit():
                 lo, hi = wilson_interval(k / n, n, alpha=alpha)
                 ref_lo, ref_hi = proportion_confint(k, n, alpha=alpha, method="wilson")
                 assert (lo, hi) == (min(max(ref_lo, 0.0), k / n), max(min(ref_hi, 1.0), k / n))
+    with pytest.raises(ValueError, match="at least one trial, got n = 0"):
+        wilson_interval(0.0, 0)

@@ -211,36 +211,55 @@ def test_held_voices_are_the_same_bits_without_the_compiled_voice_kernels(monkey
 
 def test_voices_of_a_cached_geometry_are_those_worked_out_afresh(tmp_path):
     # The layer test's surrogates share one shape and voice grid: their coarse grids, taps,
-    # band layout and window plans are worked out once (_voices_geometry, _voice_plan) and
-    # reused.  Every field's voices are the bits of a geometry worked out for it alone, in
-    # memory and on disk, and using a geometry writes nothing into it.
+    # band layout and window plans are worked out once (_voices_taps, _voices_geometry,
+    # _voice_plan) and reused.  Every field's voices are the bits of a geometry worked out
+    # for it alone, in memory and on disk, and using a geometry (building voices on it,
+    # reading their rows and coarse voices) writes nothing into it.
     from ipsw9.seismic import sparse
+
+    def clear():
+        for cached in (sparse._voices_taps, sparse._voices_geometry, sparse._voice_plan):
+            cached.cache_clear()
+
+    def arrays(geo):
+        return [geo.height, geo.width, *geo.ytaps, *geo.xtaps, geo.band_edges, geo.band_of_row,
+                geo.base, geo.first, geo.stored_rows,
+                *(r for rows in geo.band_rows for r in rows if isinstance(r, np.ndarray))]
 
     rng = np.random.default_rng(9)
     fields = [np.cumsum(rng.standard_normal((44, 52)), axis=i) for i in (0, 1, 0)]
     ky, kx = np.arange(-9, 10, 3), np.arange(0, 7, 2)
     for wd in (None, tmp_path):
-        sparse._voices_geometry.cache_clear()
-        sparse._voice_plan.cache_clear()
+        clear()
         first = sparse.BandLimitedVoices(fields[0], ky, kx, 1.0, n_sd=5.0, workdir=wd)
         geo = sparse._voices_geometry(44, 52, tuple(ky.tolist()), tuple(kx.tolist()), 1.0,
                                       5.0, 1 if wd is None else sparse.DISK_BANDS)
-        before = [np.array(a, copy=True) for a in (geo.height, geo.width, *geo.ytaps,
-                                                   *geo.xtaps, geo.base, geo.first)]
+        if wd is not None:  # some runs wrap round: their rows are indices, copied
+            assert any(isinstance(r, np.ndarray) for rows in geo.band_rows for r in rows)
+        before = [np.array(a, copy=True) for a in arrays(geo)]
         cached = [first] + [sparse.BandLimitedVoices(f, ky, kx, 1.0, n_sd=5.0, workdir=wd)
                             for f in fields[1:]]
         assert sparse._voices_geometry.cache_info().hits == 3  # (the lookup above is one)
         assert sparse._voice_plan.cache_info().hits == 2 * ky.size * kx.size
-        for a, b in zip(before, (geo.height, geo.width, *geo.ytaps, *geo.xtaps, geo.base,
-                                 geo.first)):
+        got = [(bl.rows(0, 44).copy(), [bl.coarse_voice(i, j) for i, j in
+                                        np.ndindex(ky.size, kx.size)]) for bl in cached]
+        for a, b in zip(before, arrays(geo)):
             np.testing.assert_array_equal(a, b)
-        for f, bl in zip(fields, cached):
-            sparse._voices_geometry.cache_clear()
-            sparse._voice_plan.cache_clear()
+        for f, bl, (rows, voices) in zip(fields, cached, got):
+            clear()
             fresh = sparse.BandLimitedVoices(f, ky, kx, 1.0, n_sd=5.0, workdir=wd)
             assert fresh._re.tobytes() == bl._re.tobytes()
             assert fresh._im.tobytes() == bl._im.tobytes()
-            np.testing.assert_array_equal(fresh.rows(0, 44), bl.rows(0, 44))
+            np.testing.assert_array_equal(fresh.rows(0, 44), rows)
+            for (i, j), v in zip(np.ndindex(ky.size, kx.size), voices):
+                np.testing.assert_array_equal(fresh.coarse_voice(i, j), v)
+    # Voices in memory and on disk in one job share the taps; a float32 gamma is its own key.
+    clear()
+    for wd in (None, tmp_path):
+        sparse.BandLimitedVoices(fields[0], ky, kx, 1.0, n_sd=5.0, workdir=wd)
+    assert sparse._voices_taps.cache_info().currsize == 1
+    sparse._voices_taps(44, 52, tuple(ky.tolist()), tuple(kx.tolist()), np.float32(1.0), 5.0)
+    assert sparse._voices_taps.cache_info().currsize == 2
 
 
 def test_voices_written_to_disk_are_their_bytes_however_the_writes_fall(tmp_path, monkeypatch):

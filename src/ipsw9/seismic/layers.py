@@ -568,8 +568,9 @@ def write_surrogate_maps(image: np.ndarray, path: str | os.PathLike[str], ky: np
 
     img = np.asarray(image)
     # Every surrogate's amplitude spectrum, worked out once (from the image in float64); the
-    # image is then held as it came (the job's is float32, the precision stored: 3.6 MB of a
-    # Penobscot surrogate job's budget less than in float64).
+    # image then gives only its shape, and is held as it came (the job's is float32, the
+    # precision stored: 3.6 MB of a Penobscot surrogate job's budget, which the amplitude
+    # spectrum, also 3.6 MB, takes back; no surrogate's rfft2 of the image is made).
     amplitude = surrogate_amplitude(np.asarray(img, dtype=float))
     out = Path(path)
     with atomic_path(out) as tmp:
@@ -692,9 +693,11 @@ class LayerTest:
         """:meth:`summary_rows` as aligned text, for a log: without pandas, whose import
         cost the layer gather ~0.4 CPU s for its last log line."""
         rows = self.summary_rows()
+        if not rows:
+            return ""
         names = list(rows[0])
-        cells = [names] + [[f"{r[n]:.6g}" if isinstance(r[n], float) else str(r[n])
-                            for n in names] for r in rows]
+        cells = [names] + [[f"{r[n]:.6g}" if isinstance(r[n], (float, np.floating)) else
+                            str(r[n]) for n in names] for r in rows]
         widths = [max(len(c[j]) for c in cells) for j in range(len(names))]
         return "\n".join("  ".join(c.rjust(w) for c, w in zip(line, widths)) for line in cells)
 

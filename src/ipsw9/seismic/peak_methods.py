@@ -381,7 +381,9 @@ def wilson_interval(rate: float, n: int, alpha: float = 0.05) -> tuple[float, fl
     """
     from scipy.special import ndtri  # scipy.stats.norm.isf(p) is -ndtri(p)
 
-    k, n = round(rate * n), int(n)
+    if not n > 0:
+        raise ValueError(f"a Wilson interval needs at least one trial, got n = {n}")
+    k = round(rate * n)
     q = k / n
     z = -float(ndtri(alpha / 2.0))
     z2 = z**2

@@ -64,7 +64,7 @@ def _coarse_shape(ny: int, nx: int, a: int, b: int, gamma: float, n_sd: float
     return coarse_size(ny, nu, gamma, n_sd), coarse_size(nx, nu, gamma, n_sd)
 
 
-@lru_cache(maxsize=1024)
+@lru_cache(maxsize=1024, typed=True)
 def _voice_plan(ny: int, nx: int, a: int, b: int, gamma: float, n_sd: float
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Where voice ``(a, b)`` of an ``(ny, nx)`` image reads the image's spectrum and with
@@ -327,6 +327,8 @@ class BandLimitedVoices:
         img = np.asarray(image, dtype=float)
         self.image_shape = img.shape
         ny, nx = img.shape
+        # (0-d arrays as their numpy scalars, of the same type: the cached plans' keys)
+        gamma, n_sd = (v[()] if isinstance(v, np.ndarray) else v for v in (gamma, n_sd))
         spec = sfft.fft2(img)
         self.ky_index = np.asarray(ky, dtype=np.int64)
         self.kx_index = np.asarray(kx, dtype=np.int64)
@@ -346,7 +348,7 @@ class BandLimitedVoices:
         # coarse voice.  The grids, taps and layout are the geometry's (:func:`_voices_geometry`).
         bands = 1 if workdir is None else min(DISK_BANDS, ny)
         geo = _voices_geometry(ny, nx, tuple(self.ky_index.tolist()),
-                               tuple(self.kx_index.tolist()), float(gamma), float(n_sd), bands)
+                               tuple(self.kx_index.tolist()), gamma, n_sd, bands)
         nv = geo.height.size
         self._height, self._width = geo.height, geo.width
         self._ytaps, self._xtaps = geo.ytaps, geo.xtaps
@@ -576,15 +578,13 @@ class _VoicesGeometry(NamedTuple):
     band_rows: tuple[tuple[slice | np.ndarray, ...], ...]  # [v][band]: the rows it stores
 
 
-@lru_cache(maxsize=4)
-def _voices_geometry(ny: int, nx: int, ky: tuple[int, ...], kx: tuple[int, ...], gamma: float,
-                     n_sd: float, bands: int) -> _VoicesGeometry:
-    """The coarse grids, interpolation taps and band layout of the voices ``ky x kx`` of an
-    ``(ny, nx)`` field held in ``bands`` bands: the same for every field of that shape, so
-    the layer test's surrogates (one shape, one voice grid) work them out once a job and not
-    once a surrogate (~0.03 CPU s of an F3 surrogate).  Cached for four geometries: a job's
-    surrogates and the kernels' 16 x 16 warm-up (:func:`ipsw9.seismic.layers.
-    _load_surrogate_kernels`) take two."""
+@lru_cache(maxsize=2, typed=True)
+def _voices_taps(ny: int, nx: int, ky: tuple[int, ...], kx: tuple[int, ...], gamma: float,
+                 n_sd: float) -> tuple[np.ndarray, np.ndarray, tuple[np.ndarray, ...],
+                                       tuple[np.ndarray, ...]]:
+    """Each voice's coarse rows and columns ``(nvoices,)`` (int64) and its interpolation taps
+    packed ``(nvoices, Ny)`` (first, second, weight) and ``(nvoices, Nx)`` (first, weight), for
+    :func:`_voices_geometry`."""
     shapes = [_coarse_shape(ny, nx, a, b, gamma, n_sd) for a in ky for b in kx]
     nv = len(shapes)
     height = np.array([m for m, _ in shapes], dtype=np.int64)
@@ -602,6 +602,23 @@ def _voices_geometry(ny: int, nx: int, ky: tuple[int, ...], kx: tuple[int, ...],
     # coarse sample, periodically (_taps), which the compiled reader pairs with the first.
     xtaps = tuple(np.array([t[k] for t in tx], dtype=tap_type[k]).reshape(nv, nx)
                   for k in (0, 2))
+    return height, width, ytaps, xtaps
+
+
+@lru_cache(maxsize=4, typed=True)
+def _voices_geometry(ny: int, nx: int, ky: tuple[int, ...], kx: tuple[int, ...], gamma: float,
+                     n_sd: float, bands: int) -> _VoicesGeometry:
+    """The coarse grids, interpolation taps and band layout of the voices ``ky x kx`` of an
+    ``(ny, nx)`` field held in ``bands`` bands: the same for every field of that shape, so
+    the layer test's surrogates (one shape, one voice grid) work them out once a job and not
+    once a surrogate (~0.03 CPU s of an F3 surrogate).  Cached for four geometries: a job's
+    surrogates and the kernels' 16 x 16 warm-up (:func:`ipsw9.seismic.layers.
+    _load_surrogate_kernels`) take two, and a job whose surrogates go some to memory (one
+    band), some to disk, three: the taps, which do not depend on the bands, are cached apart
+    (:func:`_voices_taps`) and held once.  Typed, as :func:`_voice_plan`: ``gamma`` and
+    ``n_sd`` as the voices get them (a float32 gamma computes in float32)."""
+    height, width, ytaps, xtaps = _voices_taps(ny, nx, ky, kx, gamma, n_sd)
+    nv = height.size
     band_edges = np.linspace(0, ny, bands + 1).round().astype(np.int64)
     band_of_row = (np.searchsorted(band_edges, np.arange(ny), side="right") - 1).astype(np.int32)
     base, first, stored = _band_layout(ytaps[0], height, width, band_edges)

@@ -48,6 +48,14 @@ bytes as the twelfth round's, but ``classes_stats.json``'s k-means inertia in it
   method table without pandas and imports nothing of the chapter's science
   (``ipsw9.seismic.headline``, ``ipsw9.io.read_records``): 0.6-0.7 -> 0.2 CPU s in the
   chapter runs.  The layer gather's last log line no longer imports pandas.
+* a helper reviewed the diff against the twelfth round's code (the voices of 6 geometries
+  in memory and on disk, the in-place product on six shapes, ``pwritev``'s short writes and
+  batches fuzzed, the Wilson interval on 20,000 random cases): no bytes differ on the
+  pipeline's path.  Mended after it: the caches are typed and keyed on the ``gamma`` and
+  ``n_sd`` the voices are given (a float32 ``gamma`` computes in float32), and the taps are
+  cached apart from the band layout, so a job whose surrogates go some to memory, some to
+  disk holds them once; an F3 and a Penobscot surrogate tile again the twelfth round's bytes
+  (213 and 244.5 MB alone).
 * tried and not kept: the surrogates' pick in blocks of ``memory_mb / 8``, not 16 (a
   Penobscot surrogate tile alone, three alternations: 31.3-36.0 against 32.3-38.9 CPU s, but
   250-251 MB of the 256 against 243-246): too little for the margin it takes.

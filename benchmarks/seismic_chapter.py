@@ -78,11 +78,16 @@ bytes as the twelfth round's, but ``classes_stats.json``'s k-means inertia in it
   r36, r37 and r38 are r35's (the twelfth round's code) byte for byte on both sections, but
   the F3 k-means inertia's 14th digit (scikit-learn sums it over threads; ``classes.npy``
   the same bytes) and ``summary.json``'s commit.
-* 12x: missed in all six section runs (12.04-14.4x).  In r38 12x leaves each F3 surrogate
-  1.06 CPU s against the 1.30 its jobs spent (one measured apart: 1.03 s, the pick 47%, the
-  interpolation 27%, the voices 16%), and the rules other than the surrogates take 7.0x
-  alone: their ~20 jobs' start-ups and reads, and the figures' drawing, do not shrink with
-  the transform.
+* r39, the round's last code (the review's mends below), a warm cache: F3 transform 5.2 CPU
+  s, peaks 0.81x, surrogates 27.3 CPU s = 5.22x, the other rules 6.7x, the chapter without
+  the experiments 62.5 CPU s = **11.9x**; Penobscot transform 8.6 CPU s, surrogates 65.3 s =
+  7.59x, the chapter 127.9 s = 14.9x.  Surrogate tiles 213 and 244 MB; every tile job within
+  memory_mb, every job within its mem_mb; the data outputs r35's bytes as above.
+* 12x: met once in eight section runs, F3 in r39 (11.9x); missed in the other seven
+  (12.04-14.9x).  In r38 12x leaves each F3 surrogate 1.06 CPU s against the 1.30 its jobs
+  spent (one measured apart: 1.03 s, the pick 47%, the interpolation 27%, the voices 16%),
+  and the rules other than the surrogates take 6.7-8.1x alone: their ~20 jobs' start-ups and
+  reads, and the figures' drawing, do not shrink with the transform.
 
 Twelfth round, 2026-12-25 (what changed: the band-limited voices' passes around their inverse
 FFT and the surrogates' block size; F3's data outputs the same bytes as the eleventh round's

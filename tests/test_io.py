@@ -455,3 +455,25 @@ def test_read_mapped_gives_the_maps_bytes_and_names_a_truncated_file(tmp_path):
     os.truncate(tmp_path / "a.npy", mapped.offset + 50 * 4)  # shorter than its header says
     with pytest.raises(OSError, match=r"a\.npy: truncated \(80 bytes at \d+ asked, 40 there\)"):
         read_mapped(mapped, 40 * 4, np.empty(20, "<f4"))
+
+
+def test_arrow_threads_follow_the_jobs_thread_budget(tmp_path):
+    """pyarrow reads with its pools only where the process has more than one thread (Snakemake
+    sets OMP_NUM_THREADS to a rule's threads); the table is the same either way."""
+    import os
+    import subprocess
+    import sys
+
+    pd.DataFrame(numeric_columns()).to_parquet(tmp_path / "t.parquet", index=False)
+    code = ("from ipsw9.io import Column, TableSchema, arrow_threads, read_columns\n"
+            f"cols = read_columns({str(tmp_path / 't.parquet')!r}, TableSchema(columns=(\n"
+            "    Column('y', 'int'), Column('weight', 'float', nullable=True)),\n"
+            "    allow_extra=True), columns=['y', 'weight'])\n"
+            "print(arrow_threads(), cols['y'].tobytes().hex(), cols['weight'].tobytes().hex())\n")
+    out = {}
+    for n in ("1", "2"):
+        env = dict(os.environ, OMP_NUM_THREADS=n)
+        out[n] = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                                check=True, env=env).stdout.split()
+    assert out["1"][0] == "False" and out["2"][0] == "True"
+    assert out["1"][1:] == out["2"][1:]

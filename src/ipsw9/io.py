@@ -45,6 +45,7 @@ __all__ = [
     "OrphanedJobError",
     "TableSchema",
     "arrow_table",
+    "arrow_threads",
     "atomic_path",
     "binary_format",
     "check_input_digest",
@@ -652,13 +653,26 @@ def read_parquet_checked(path: str | os.PathLike[str],
     p = Path(path)
     _check_parquet_file(p)
     try:
-        df = pd.read_parquet(p, columns=list(columns) if columns else None)
+        df = pd.read_parquet(p, columns=list(columns) if columns else None,
+                             use_threads=arrow_threads())
     except Exception as e:  # pyarrow raises many types (ArrowInvalid, OSError, ...)
         raise InputError(f"{p}: corrupt Parquet file: {_first_line(e)}") from None
     err = _duplicate_name_error(p, df.columns)
     if err is not None:
         raise err
     return df
+
+
+def arrow_threads() -> bool:
+    """Whether pyarrow may read with its thread pools: only where the process has more than
+    one thread to use.  Arrow's CPU count follows ``OMP_NUM_THREADS``, which Snakemake sets to
+    a rule's ``threads`` (1 for most jobs).  A first read of F3's ``peaks.parquet`` (1.8
+    million rows) in eight fresh processes each: 0.12-0.19 CPU s single-threaded, 0.12-0.88
+    with the pools (means 0.15 and 0.28: their start-up and the allocator's page churn; the
+    benchmark's fourteenth round).  The same table either way."""
+    import pyarrow as pa
+
+    return pa.cpu_count() > 1
 
 
 def _parquet_path(path: str | os.PathLike[str], reader: str) -> Path:
@@ -709,7 +723,7 @@ def read_columns(path: str | os.PathLike[str], schema: TableSchema, *,
             names = _parquet_columns(pf)
             if len(set(names)) == len(names) and (asked is None or (
                     len(set(asked)) == len(asked) and set(asked) <= set(names))):
-                table = pf.read(columns=asked or names)
+                table = pf.read(columns=asked or names, use_threads=arrow_threads())
     except MemoryError:
         raise
     except Exception:  # pyarrow raises many types: read_table names the problem
@@ -744,7 +758,7 @@ def read_records(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
             err = _duplicate_name_error(p, names)
             if err is not None:
                 raise err
-            return pf.read(columns=names).to_pylist()
+            return pf.read(columns=names, use_threads=arrow_threads()).to_pylist()
     except (MemoryError, InputError):
         raise
     except Exception as e:  # pyarrow raises many types (ArrowInvalid, OSError, ...)

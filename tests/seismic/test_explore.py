@@ -95,6 +95,32 @@ def test_page_fits_budget_and_embeds_the_cube_and_peaks_at_kept_pixels(explorer_
         explorer_page(data, max_mb=0.5)
 
 
+def test_explorer_reads_the_peaks_as_numpy_columns_without_pandas(explorer_dir):
+    """load_explorer holds the peaks as validated numpy columns (no pandas import in the job):
+    the same grids as from the DataFrame pandas reads, at every stride."""
+    import subprocess
+    import sys
+
+    data = load_explorer(explorer_dir)
+    assert all(isinstance(v, np.ndarray) for v in data.peaks.values())
+    table = pd.read_parquet(explorer_dir / "peaks.parquet")
+    ny, nx = data.section.shape
+    for s in (1, 2, 5):
+        a, b = peaks_grid(data.peaks, (ny, nx), s), peaks_grid(table, (ny, nx), s)
+        for k in ("ky", "kx", "amplitude"):
+            assert a[k].dtype == b[k].dtype == np.float32
+            np.testing.assert_array_equal(a[k], b[k])
+    # rows in another order give the same grid (peaks_grid sorts by pixel and rank)
+    shuffled = table.sample(frac=1.0, random_state=0)
+    np.testing.assert_array_equal(peaks_grid(shuffled, (ny, nx), 3)["ky"],
+                                  peaks_grid(data.peaks, (ny, nx), 3)["ky"])
+    code = ("import sys\nfrom ipsw9.seismic.explore import load_explorer\n"
+            f"d = load_explorer({str(explorer_dir)!r})\nprint('pandas' in sys.modules)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == ["False"]
+
+
 def test_peaks_grid_rejects_a_table_missing_pixels(explorer_dir):
     table = pd.read_parquet(explorer_dir / "peaks.parquet")
     with pytest.raises(ValueError, match="expected"):

@@ -38,10 +38,9 @@ from typing import Any
 from urllib.parse import parse_qs, urlparse
 
 import numpy as np
-import pandas as pd
 
 from ipsw9.interactive import b64_float32, page_html, script_json
-from ipsw9.io import read_json
+from ipsw9.io import read_columns, read_json
 from ipsw9.seismic.stransform import STCube, open_cube
 
 __all__ = [
@@ -153,35 +152,37 @@ def decimate_cube(cube: STCube, stride: int) -> np.ndarray:
     return out
 
 
-def peaks_grid(peaks: pd.DataFrame, shape: tuple[int, int], stride: int = 1
+def peaks_grid(peaks: Mapping[str, Any], shape: tuple[int, int], stride: int = 1
                ) -> dict[str, np.ndarray]:
     """Picked peaks at the kept pixels: ``ky, kx, amplitude`` each ``(ny', nx', n_peaks)``.
 
-    ``peaks`` is the ``peaks.parquet`` table (one row per pixel and rank); rows of pixels off the
-    kept grid are dropped.  Raises ``ValueError`` if a kept pixel lacks a rank.
+    ``peaks`` is the ``peaks.parquet`` table (one row per pixel and rank), as numpy columns
+    (:func:`load_explorer_files`) or a DataFrame; rows of pixels off the kept grid are dropped.
+    Raises ``ValueError`` if a kept pixel lacks a rank.
     """
     ny, nx = shape
-    keep = (peaks["y"].to_numpy() % stride == 0) & (peaks["x"].to_numpy() % stride == 0)
-    d = peaks.loc[keep, ["y", "x", "rank", "ky", "kx", "amplitude"]].sort_values(
-        ["y", "x", "rank"])
-    n = int(peaks["rank"].max()) + 1
+    y, x, rank = (np.asarray(peaks[c]) for c in ("y", "x", "rank"))
+    keep = np.flatnonzero((y % stride == 0) & (x % stride == 0))
+    keep = keep[np.lexsort((rank[keep], x[keep], y[keep]))]  # by (y, x, rank)
+    n = int(rank.max()) + 1
     ky, kx = _kept(ny, stride), _kept(nx, stride)
-    if len(d) != ky * kx * n:
-        raise ValueError(f"peaks table has {len(d)} rows on the kept {ky} x {kx} grid; "
+    if keep.size != ky * kx * n:
+        raise ValueError(f"peaks table has {keep.size} rows on the kept {ky} x {kx} grid; "
                          f"expected {ky * kx * n} ({n} peaks per pixel)")
-    return {c: d[c].to_numpy(dtype=np.float32).reshape(ky, kx, n)
+    return {c: np.asarray(peaks[c])[keep].astype(np.float32).reshape(ky, kx, n)
             for c in ("ky", "kx", "amplitude")}
 
 
 @dataclass
 class ExplorerData:
     """What the explorer shows: section ``(Ny, Nx)``, pseudosection classes ``(Ny, Nx)`` int,
-    the cube, the peaks table and the section's metadata (``image.json``)."""
+    the cube, the peaks table (its columns: numpy arrays, or a DataFrame) and the section's
+    metadata (``image.json``)."""
 
     section: np.ndarray
     classes: np.ndarray
     cube: STCube
-    peaks: pd.DataFrame
+    peaks: Mapping[str, Any]
     meta: dict[str, Any]
 
     def __post_init__(self) -> None:
@@ -198,11 +199,14 @@ def load_explorer_files(image: _Path, meta: _Path, classes: _Path, peaks: _Path,
                         ) -> ExplorerData:
     """Read the explorer's inputs; the cube (its ``.json`` sidecar or tile index) is opened,
     not read (its values are read on request), and of the peaks only the position, ky, kx and
-    amplitude columns."""
+    amplitude columns, validated as numpy columns (:func:`ipsw9.io.read_columns`: no pandas,
+    whose import and frame were ~0.8 of the job's 1.8 CPU s on F3)."""
+    from ipsw9.seismic.peaks import PEAKS_SCHEMA
+
     cols = ["y", "x", "rank", "ky", "kx", "amplitude"]
     return ExplorerData(
         section=np.load(image), classes=np.load(classes), cube=open_cube(cube),
-        peaks=pd.read_parquet(peaks, columns=cols), meta=read_json(meta))
+        peaks=read_columns(peaks, PEAKS_SCHEMA.select(cols), columns=cols), meta=read_json(meta))
 
 
 def load_explorer(seismic_dir: _Path) -> ExplorerData:
@@ -408,15 +412,15 @@ def _cells(k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return (edges[1:] + edges[:-1]) / 2, np.diff(edges)
 
 
-def _initial_voice(cube: STCube, peaks: pd.DataFrame) -> int:
+def _initial_voice(cube: STCube, peaks: Mapping[str, Any]) -> int:
     """The voice nearest the dominant (rank-0) peak most often: the section's main wavevector.
 
     Counted on at most about 20 000 pixels (an even subsample of the table).
     """
     nkx = cube.shape[1]
-    r0 = peaks[peaks["rank"] == 0]
-    r0 = r0.iloc[:: max(1, len(r0) // 20000)]
-    ky, kx = r0["ky"].to_numpy(dtype=float), r0["kx"].to_numpy(dtype=float)
+    r0 = np.flatnonzero(np.asarray(peaks["rank"]) == 0)
+    r0 = r0[:: max(1, r0.size // 20000)]
+    ky, kx = (np.asarray(peaks[c], dtype=float)[r0] for c in ("ky", "kx"))
     ok = np.isfinite(ky) & np.isfinite(kx)
     if not ok.any():
         return 0
@@ -476,7 +480,7 @@ def _fill(shell: str, data: ExplorerData, *, mode: str, stride: int, voice0: int
     nky, nkx = data.cube.shape[:2]
     d: dict[str, Any] = {
         "mode": mode, "ny": ny, "nx": nx, "nky": nky, "nkx": nkx,
-        "n_peaks": int(data.peaks["rank"].max()) + 1,
+        "n_peaks": int(np.max(data.peaks["rank"])) + 1,
         "ky": [float(v) for v in data.cube.ky_cps], "kx": [float(v) for v in data.cube.kx_cps],
         "stride": stride, "kept_ny": _kept(ny, stride), "kept_nx": _kept(nx, stride),
         "initial_voice": voice0, "initial_pixel": [ny // 2, nx // 2],
@@ -498,7 +502,7 @@ def explorer_page(data: ExplorerData, max_mb: float = 20.0) -> tuple[str, Decima
     budget = int(max_mb * 2**20)
     ny, nx = data.section.shape
     nky, nkx = data.cube.shape[:2]
-    n_peaks = int(data.peaks["rank"].max()) + 1
+    n_peaks = int(np.max(data.peaks["rank"])) + 1
     t = _section_stride((ny, nx), budget)
     voice0 = _initial_voice(data.cube, data.peaks)
     shell = _page_shell(data, section_stride=t, voice0=voice0)

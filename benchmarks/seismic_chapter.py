@@ -18,6 +18,78 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
+Fourteenth round, 2026-12-25 (what changed: how pyarrow reads a table in a job with one
+thread, and how the explorer reads the peaks; every data output of both sections the same
+bytes as the thirteenth round's, r38 against r40, the explorer page the same but for Bokeh's
+random ids):
+
+* Parquet reads: pyarrow read with its thread pools, in jobs that Snakemake runs with one
+  thread (it sets ``OMP_NUM_THREADS``, which Arrow's CPU count follows).  A first read of
+  F3's ``peaks.parquet`` (1.8 million rows) in eight fresh processes each: 0.12-0.19 CPU s
+  single-threaded, 0.12-0.88 with the pools (means 0.15 and 0.28).  ``ipsw9.io.arrow_threads``
+  reads single-threaded where the process has one thread (every reader in ``ipsw9.io``; the
+  same table either way, tested).  Five of the chapter's jobs read that table; run alone,
+  old and new alternately three times each, the pseudosection, layers, figures and claims
+  jobs moved within the noise.
+* the explorer read the peaks with pandas (its import and the frame); it reads them as
+  validated numpy columns (``read_columns``: the door's checks, which it did not have).  The
+  job alone, six alternations: 1.26-2.24 CPU s (median 1.5) -> 1.03-1.58 (median 1.15); in
+  the chapter runs 1.4 -> 1.2 CPU s and 459 -> 406 MB peak RSS.
+* where a numba job's start-up goes (F3, one process, three runs): numpy 0.09-0.10 CPU s,
+  numba 0.24-0.28, the chapter's modules (``peaks_fast``, ``sparse``) 0.28-0.31, then the
+  first call's load of one cached kernel 0.22-0.29 (numba's first load imports
+  ``scipy.linalg``, 0.15 s, to look for a BLAS the kernels do not use).  About 0.8 CPU s before any work, in 8 of the chapter's ~22 jobs.
+* the machine's noise: one F3 surrogate tile (10 surrogates), the same code and inputs, run
+  twice in a row took 12.2 and 16.9 user CPU s; the same read of the peaks table cost 0.02-0.79
+  system CPU s (first-touch page faults).  Savings of a few per cent are measured in one
+  process, old and new alternately, not by whole jobs.
+* tried and not kept (each gave the same bits):
+
+  - the pick's spectra laid out in lanes: ``(passes, voices, 128)`` slabs, each pass's 128
+    pixels one contiguous read, written so by the band-limited voices' reader and by the
+    cube's.  The pick alone was a sixth faster (an F3 surrogate's blocks of 5 rows:
+    1.41-1.50 -> 1.17-1.24 us a pixel), but the reader's scattered writes
+    cost nearly as much (0.78 -> 0.95): reader and pick 2.49 -> 2.42 and 2.30 -> 2.23 us a
+    pixel (medians of 10 and 16 alternations), the cube's read and four-peak pick 4.67 ->
+    4.65.  Too little for the code it takes;
+  - the next 128-pixel pass prefetched in software (``llvm.prefetch``): 2.34 -> 2.43 us;
+  - the pass's read in the voices' memory order: 2.28 -> 2.32 us;
+  - the six widths' bilinear forms in one pass over the residual (each sum in its order):
+    2.60 -> 2.71 us;
+  - the interpolation fused into the pick (each pass interpolated from the coarse voices,
+    no block): the same values, but 1.68 us a pixel in memory and 2.48 on disk against the
+    block reader's 0.83-0.86, as each pass reads every voice's taps and coarse rows apart.
+* 2048 x 2048, one surrogate alone (``memory_mb`` 256): 183 MB once the surrogate, the image
+  and its amplitude spectrum are held (the loaded kernels ~170 MB of it), 366 MB at the peak
+  of its voices (the full complex spectrum, 67 MB), 386 MB with its four attribute maps (67
+  MB) and 402 MB with its trace attributes.  It would fit only with the maps written block
+  by block, the voices from a half spectrum and the trace attributes in column blocks: not
+  done.
+* the chapter runs r40 and r41 (this round's code, a warm numba cache) beside r39 (the
+  thirteenth round's last code):
+
+  | | r39 | r40 | r41 |
+  | --- | --- | --- | --- |
+  | F3: transform, CPU s | 5.2 | 5.2 | 6.2 |
+  | F3: peaks | 0.81x | 0.81x | 0.63x |
+  | F3: surrogates, CPU s | 27.3 = 5.22x | 31.5 = 6.05x | 33.8 = 5.46x |
+  | F3: the other rules | 6.7x | 7.1x | 6.3x |
+  | F3: chapter without the experiments, CPU s | 62.5 = 11.9x | 68.5 = 13.2x | 72.7 = 11.8x |
+  | Penobscot: transform, CPU s | 8.6 | 10.7 | 10.0 |
+  | Penobscot: surrogates, CPU s | 65.3 = 7.59x | 63.5 = 5.93x | 63.5 = 6.37x |
+  | Penobscot: chapter without the experiments, CPU s | 127.9 = 14.9x | 127.4 = 11.9x | 130.2 = 13.1x |
+
+  The explorer job 1.2 and 1.4 CPU s and 406 MB on F3 (1.4 s and 459 MB in r39), 2.7 and
+  2.5 s and 612 MB on Penobscot (2.8 s and 648 MB).  Surrogate tiles 213 and 244 MB; every
+  tile job within memory_mb, every job within its mem_mb; the data outputs of r40 and r41
+  r38's bytes on both sections, ``summary.json``'s commit aside.
+* 12x: met in r41 on F3 (11.8x) and in r40 on Penobscot (11.9x), missed in the other two
+  section runs (13.2x and 13.1x).  In the nine F3 runs of the last three rounds (r33-r41) it
+  was met twice (11.9x, 11.8x; median 13.1x), in the nine Penobscot runs twice (10.8x,
+  11.9x; median 13.5x).  The ratio moved more between runs of the same code (F3 11.8x to
+  13.2x) than this round's changes can move it (~0.5 CPU s, under 1%): the transform itself
+  took 5.2 and 6.2 CPU s in r40 and r41.
+
 Thirteenth round, 2026-12-25 (what changed: what each surrogate job worked out again for every
 surrogate, and what three small jobs imported; every data output of both sections the same
 bytes as the twelfth round's, but ``classes_stats.json``'s k-means inertia in its 14th digit):

@@ -89,6 +89,19 @@ random ids):
   11.9x; median 13.5x).  The ratio moved more between runs of the same code (F3 11.8x to
   13.2x) than this round's changes can move it (~0.5 CPU s, under 1%): the transform itself
   took 5.2 and 6.2 CPU s in r40 and r41.
+* synthetic 2048 x 2048 end to end with this round's code (r42, wall 743 s against 956 and
+  1231 s in the last runs, rounds ago): transform 30.6 CPU s, peaks 1.02x (2.00x then), the 19
+  surrogates 287.3 CPU s = 9.37x (18.6x), the chapter without the experiments 557.2 CPU s =
+  18.2x (28.4x).  Over ``memory_mb``: the band-limited, surrogate and denoising tiles (385,
+  405 and 362 MB; see above).  Over its declared memory: the band-limited gather
+  (``sparse_seismic``, 1854 MB of 1540), which reads the full cube's peaks table whole (its
+  five columns in Arrow and in numpy: the read alone 1813 MB, the same with the last round's
+  code); declared 500 MB + 400 bytes a pixel since (2100 MB here, 667 on F3, 844 on
+  Penobscot, where it took 367 and 535).  Every other job within its declared memory (the
+  layer gather 5387 MB of 7200, the pseudosection 4299 of 6600, the explorer 2174 of 2780,
+  the claims 741 of 940).  That read alone, the last round's code and this one's: 1.09 + 5.77
+  -> 0.88 + 0.18 user + system CPU s (pyarrow's pools' page churn: the single-threaded reads
+  save most at this size).
 
 Thirteenth round, 2026-12-25 (what changed: what each surrogate job worked out again for every
 surrogate, and what three small jobs imported; every data output of both sections the same

@@ -352,7 +352,10 @@ rule sparse_seismic:
     benchmark:
         bench_path("seismic", "sparse_seismic")
     resources:
-        mem_mb=mem_for_section(500, 260),
+        # The full cube's peaks table is read whole (5 columns of 4 peaks a pixel, in Arrow and
+        # in numpy): 1854 MB at 2048 x 2048 (1540 declared before), 367 MB on F3, 535 on
+        # Penobscot (benchmarks/seismic_chapter.py, fourteenth round).
+        mem_mb=mem_for_section(500, 400),
     params:
         run=step("seismic/sparse.py"),
         files=files(skip=("amps", "kernels")),

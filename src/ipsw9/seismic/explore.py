@@ -199,8 +199,8 @@ def load_explorer_files(image: _Path, meta: _Path, classes: _Path, peaks: _Path,
                         ) -> ExplorerData:
     """Read the explorer's inputs; the cube (its ``.json`` sidecar or tile index) is opened,
     not read (its values are read on request), and of the peaks only the position, ky, kx and
-    amplitude columns, validated as numpy columns (:func:`ipsw9.io.read_columns`: no pandas,
-    whose import and frame were ~0.8 of the job's 1.8 CPU s on F3)."""
+    amplitude columns, validated as numpy columns (:func:`ipsw9.io.read_columns`: no pandas;
+    the F3 job alone, six alternations, medians 1.5 -> 1.15 CPU s)."""
     from ipsw9.seismic.peaks import PEAKS_SCHEMA
 
     cols = ["y", "x", "rank", "ky", "kx", "amplitude"]

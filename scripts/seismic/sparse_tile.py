@@ -15,7 +15,7 @@ import numpy as np
 from ipsw9.cli import configure_logging, params_arg
 from ipsw9.io import read_json, write_json
 from ipsw9.seismic.resources import compiled_here
-from ipsw9.seismic.sparse import write_sparse_tile
+from ipsw9.seismic.sparse import HermitianSpectrum, write_sparse_tile
 from ipsw9.seismic.stransform import merge_tile_sidecars
 
 
@@ -43,7 +43,6 @@ def main(argv: list[str] | None = None) -> int:
     for f, d, amp_path in zip(a.full_side, sides, a.full_amp, strict=True):
         if Path(amp_path).name != d["amplitude"]:  # paired by position: check each pair
             raise ValueError(f"{f}: its amplitude file is {d['amplitude']}, not {amp_path}")
-    img = np.load(a.image).astype(float)
     held = [k for k, d in enumerate(sides) if d["shape"][0] > 0]  # surplus tiles are empty
     # merge_tile_sidecars drops the empty tiles itself; with none held, the first's entries.
     side = merge_tile_sidecars(sides, a.full_side) if held else dict(sides[0])
@@ -53,7 +52,9 @@ def main(argv: list[str] | None = None) -> int:
     side["provenance"] = {**prov, "tiles": [d.get("provenance", {}).get("tile") for d in sides]}
     full = [np.load(a.full_amp[k], mmap_mode="r") for k in held]
     ky, kx = np.asarray(side["ky_index"], dtype=np.int64), np.asarray(side["kx_index"])
-    res = write_sparse_tile(img, amp, ky, kx, full, side["gamma"], n_sd=p["n_sd"])
+    # The image's spectrum only: the image is not held beside it (its memory at 2048 x 2048).
+    res = write_sparse_tile(HermitianSpectrum(np.load(a.image)), amp, ky, kx, full, side["gamma"],
+                            n_sd=p["n_sd"])
     timing = {k: res.pop(k) for k in ("cpu_seconds_coarse", "cpu_seconds_interpolation")}
     # The full tiles' sidecar, pointing at these voices: the gather opens them as a cube.
     write_json({**side, "amplitude": amp.name, "phase": None,

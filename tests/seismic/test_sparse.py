@@ -88,6 +88,89 @@ def test_a_tile_over_several_full_tiles_is_their_tiles_bytes_side_by_side(tmp_pa
     assert not (tmp_path / "bad.npy").exists()
 
 
+@pytest.mark.parametrize("shape", [(40, 56), (37, 51), (463, 951), (64, 1), (1, 9)])
+def test_hermitian_spectrum_gives_the_whole_spectrums_bits(shape, monkeypatch):
+    """The half spectrum's gathers are fft2's values bit for bit, the mirrored columns
+    included, compiled and in numpy, and into a given buffer (shapes even and odd, F3's)."""
+    import scipy.fft as sfft
+
+    from ipsw9.seismic import sparse
+
+    rng = np.random.default_rng(sum(shape))
+    img = rng.standard_normal(shape).astype(np.float32)
+    full = sfft.fft2(img.astype(float))
+    spec = sparse.HermitianSpectrum(img)
+    assert spec.shape == shape and spec.half and spec.nbytes == full[:, :shape[1] // 2 + 1].nbytes
+    ny, nx = shape
+    picks = [(np.arange(ny), np.arange(nx)),  # the whole spectrum back
+             (rng.integers(0, ny, 7), rng.integers(0, nx, 11)),
+             ((np.arange(-3, 4) + 2) % ny, (np.arange(-4, 5) + 1) % nx)]  # a voice's band
+    compiled = sparse._hermitian_take
+    for rows, cols in picks:
+        want = full[np.ix_(rows, cols)]
+        assert spec.take(rows, cols).tobytes() == want.tobytes()
+        buf = np.full(rows.size * cols.size + 5, np.nan, np.complex128)
+        got = spec.take(rows, cols, buf[:want.size].reshape(want.shape))
+        assert got.base is buf and buf[:want.size].tobytes() == want.tobytes()
+        monkeypatch.setattr(sparse, "_hermitian_take", None)  # the numpy path
+        assert spec.take(rows, cols).tobytes() == want.tobytes()
+        monkeypatch.setattr(sparse, "_hermitian_take", compiled)
+
+
+def test_hermitian_spectrum_keeps_the_whole_where_a_mirror_differs(monkeypatch):
+    """Where the FFT's second half is not its first's conjugates bit for bit (another
+    implementation), the whole spectrum is kept: the same values."""
+    import scipy.fft as sfft
+
+    from ipsw9.seismic import sparse
+
+    img = np.random.default_rng(3).standard_normal((12, 10))
+    full = sfft.fft2(img)
+    off = full.copy()
+    off[5, 7] += 1e-12  # one upper-half value, not its mirror's conjugate
+    monkeypatch.setattr(sparse.sfft, "fft2", lambda x: off.copy())
+    spec = sparse.HermitianSpectrum(img)
+    assert not spec.half and spec.data.shape == (12, 10)
+    rows, cols = np.arange(12), np.arange(10)
+    assert spec.take(rows, cols).tobytes() == off.tobytes()
+    assert sparse._mirrors_exactly(full, 6) and not sparse._mirrors_exactly(off, 6)
+    with_nan = full.copy()
+    with_nan[2, 8] = np.nan  # a NaN is not its mirror
+    assert not sparse._mirrors_exactly(with_nan, 6)
+
+
+def test_tile_written_by_blocks_of_rows_is_each_voices_whole_bytes(tmp_path, monkeypatch):
+    """write_sparse_tile interpolates, writes and compares a voice by blocks of rows: every
+    voice is interpolate_voice's bytes of the whole coarse voice, the agreement the whole
+    cube's, however many rows a block holds, from the image or its spectrum."""
+    from ipsw9.seismic import sparse
+    from ipsw9.seismic.stransform import write_cube
+
+    rng = np.random.default_rng(5)
+    img = np.cumsum(rng.standard_normal((45, 38)), axis=0).astype(np.float32)
+    ky, kx = np.array([-9, -2, 0, 6]), np.array([0, 3, 7])
+    write_cube(img, tmp_path / "full.npy", ky, kx, memory_mb=64)
+    full = np.load(tmp_path / "full.npy", mmap_mode="r")
+    spec = sparse.HermitianSpectrum(img)
+    whole = np.fft.fft2(img.astype(float))  # (any spectrum: the voices' own, in a buffer below)
+    buf = np.empty(45 * 38, np.complex128)
+    for a, b in ((-9, 0), (6, 7)):
+        alone = sparse._coarse_voice(whole, a, b, 1.0, 5.0)
+        assert sparse._coarse_voice(whole, a, b, 1.0, 5.0, buf).tobytes() == alone.tobytes()
+    want = np.stack([[sparse.interpolate_voice(
+        sparse._coarse_voice(spec, int(a), int(b), 1.0, 5.0), img.shape) for b in kx]
+        for a in ky])
+    diff = np.float32(np.abs(np.asarray(full) - want).max())
+    for rows_a_block in (1, 7, 45, 200):
+        monkeypatch.setattr(sparse, "_TILE_BLOCK_BYTES", 4 * 38 * rows_a_block)
+        for source in (img, spec):
+            out = tmp_path / f"tile_{rows_a_block}.npy"
+            res = sparse.write_sparse_tile(source, out, ky, kx, full, 1.0, n_sd=5.0)
+            assert np.load(out).tobytes() == want.tobytes(), rows_a_block
+            assert res["max_abs_difference"] == diff
+            assert res["max_amplitude"] == np.asarray(full).max()
+
+
 def test_band_limited_voices_read_like_a_cube_and_equal_the_interpolated_transform():
     from ipsw9.seismic.sparse import BandLimitedVoices, _columns_abs, _columns_abs_numpy
 

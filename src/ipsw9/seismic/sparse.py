@@ -32,9 +32,9 @@ from ipsw9.seismic.stransform import window
 DISK_BANDS = 16  # bands of image rows of the coarse voices held on disk (BandLimitedVoices)
 WRITE_GROUPS = 64  # groups of voices written at a time to the coarse voices on disk
 
-__all__ = ["BandLimitedVoices", "band_limited_speed", "coarse_size", "dominant_comparison",
-           "interpolate_voice", "interpolation_matrix", "redundancy", "sparse_stransform2d",
-           "write_sparse_tile"]
+__all__ = ["BandLimitedVoices", "HermitianSpectrum", "band_limited_speed", "coarse_size",
+           "dominant_comparison", "interpolate_voice", "interpolation_matrix", "redundancy",
+           "sparse_stransform2d", "write_sparse_tile"]
 
 
 def coarse_size(n: int, nu: float, gamma: float = 1.0, n_sd: float = 5.0) -> int:
@@ -84,15 +84,99 @@ def _voice_plan(ny: int, nx: int, a: int, b: int, gamma: float, n_sd: float
     return (py + a) % ny, (px + b) % nx, gy, gx
 
 
-def _coarse_voice(spec: np.ndarray, a: int, b: int, gamma: float, n_sd: float) -> np.ndarray:
+# Columns of the Hermitian check's blocks: ~8 MB of temporaries at a time.
+_MIRROR_CHECK_BYTES = 8 * 2**20
+
+
+class HermitianSpectrum:
+    """``scipy.fft.fft2`` of a real image held as its columns ``0 .. Nx // 2``: half the
+    memory of the whole spectrum (a 2048 x 2048 section's is 67 MB), the voices read the same
+    values.
+
+    The other columns are their mirrors' conjugates, ``F[r, c] = conj(F[-r mod Ny, Nx - c])``:
+    scipy's pocketfft makes a real input's ``fft2`` so (a real-to-complex transform, the second
+    half filled in by conjugation), so :meth:`take` gives the whole spectrum's values bit for
+    bit.  That is an implementation's way, not a documented promise, so the constructor checks
+    every mirrored column against the whole spectrum it has just computed, and keeps the whole
+    spectrum where any differs (``half`` False; the same values either way).  The whole
+    spectrum is made, checked and dropped before anything else is held: the job's peak is the
+    FFT's, not the FFT's and the voices' together.
+
+    ``shape`` is the whole spectrum's ``(Ny, Nx)``.
+    """
+
+    def __init__(self, image: np.ndarray) -> None:
+        full = sfft.fft2(np.asarray(image, dtype=float))  # a float32 image's copy goes at once
+        ny, nx = full.shape
+        self.shape = (ny, nx)
+        h = nx // 2 + 1
+        self.half = _mirrors_exactly(full, h)
+        self.data = full[:, :h].copy() if self.half else full
+        del full
+
+    @property
+    def nbytes(self) -> int:
+        return self.data.nbytes
+
+    def take(self, rows: np.ndarray, cols: np.ndarray, out: np.ndarray | None = None
+             ) -> np.ndarray:
+        """``F[np.ix_(rows, cols)]`` of the whole spectrum ``F``: complex128 ``(rows, cols)``,
+        in ``out`` (C-contiguous, of that shape) or a new array (``rows``, ``cols``
+        non-negative int64 indices below ``shape``)."""
+        if out is None:
+            out = np.empty((rows.size, cols.size), np.complex128)
+        if not self.half:
+            out[...] = self.data[np.ix_(rows, cols)]
+            return out
+        ny, nx = self.shape
+        h = self.data.shape[1]
+        if _hermitian_take is not None:  # one pass, no temporaries (a job's peak is here)
+            _hermitian_take(self.data, rows, (-rows) % ny, cols, h, nx, out)
+            return out
+        lower = cols < h
+        out[:, lower] = self.data[np.ix_(rows, cols[lower])]
+        upper = ~lower
+        if upper.any():
+            out[:, upper] = np.conj(self.data[np.ix_((-rows) % ny, nx - cols[upper])])
+        return out
+
+
+def _mirrors_exactly(full: np.ndarray, h: int) -> bool:
+    """Whether columns ``h ..`` of ``full`` (a real image's ``fft2``, ``h = Nx // 2 + 1``) are
+    the conjugates of their mirrors ``F[-r, Nx - c]``, bit for bit (compared in blocks of
+    columns: ~8 MB of temporaries)."""
+    ny, nx = full.shape
+    mirror_rows = (-np.arange(ny)) % ny
+    step = max(1, _MIRROR_CHECK_BYTES // (16 * max(ny, 1)))
+    for c0 in range(h, nx, step):
+        cols = np.arange(c0, min(c0 + step, nx))
+        want = np.conj(full[np.ix_(mirror_rows, nx - cols)])
+        # (array_equal on the bytes: a NaN, or a signed zero that differs, keeps the whole)
+        if want.tobytes() != full[:, cols[0]:cols[-1] + 1].tobytes():
+            return False
+    return True
+
+
+def _coarse_voice(spec: np.ndarray | HermitianSpectrum, a: int, b: int, gamma: float,
+                  n_sd: float, buffer: np.ndarray | None = None) -> np.ndarray:
     """One voice on its coarse grid: shape (My, Mx), complex (the reference of
-    :func:`_coarse_voice_parts`)."""
+    :func:`_coarse_voice_parts`), from the image's ``fft2`` whole or as its
+    :class:`HermitianSpectrum` (the same bits).  ``buffer``: flat complex128 memory of at
+    least My Mx samples for the voice (reused from voice to voice: a job that makes a new
+    array for each leaves its heap fragmented, ~15 MB of a 2048 x 2048 tile's peak)."""
     ny, nx = spec.shape
     rows, cols, gy, gx = _voice_plan(ny, nx, a, b, gamma, n_sd)
     my, mx = rows.size, cols.size
+    out = None if buffer is None else buffer[:my * mx].reshape(my, mx)
     # The same products in the same order, in place on the gathered block (a copy): no
     # temporaries, 20% less time for the 369 voices of an F3 surrogate, the same bits.
-    block = spec[np.ix_(rows, cols)]
+    if isinstance(spec, HermitianSpectrum):
+        block = spec.take(rows, cols, out)
+    elif out is None:
+        block = spec[np.ix_(rows, cols)]
+    else:
+        block = out
+        block[...] = spec[np.ix_(rows, cols)]
     block *= gy[:, None]
     block *= gx[None, :]
     out = sfft.ifft2(block, overwrite_x=True)
@@ -149,13 +233,21 @@ def interpolate_voice(coarse: np.ndarray, shape: Sequence[int]) -> np.ndarray:
     :func:`interpolation_matrix`, by two taps per axis (``O(Ny Nx)``, not dense products):
     float32 amplitude of shape ``shape``."""
     ny, nx = (int(v) for v in shape)
-    c = np.asarray(coarse, dtype=np.complex64)
-    a0, a1, fy = _taps(ny, c.shape[0])
-    b0, b1, fx = _taps(nx, c.shape[1])
-    rows = c[a0] * (1 - fy)[:, None] + c[a1] * fy[:, None]  # (Ny, Mx)
     out = np.empty((ny, nx), dtype=np.float32)
-    _columns_abs(rows, b0, b1, fx, out)
+    _interpolate_rows(np.asarray(coarse, dtype=np.complex64), (ny, nx), 0, ny, out)
     return out
+
+
+def _interpolate_rows(c: np.ndarray, shape: Sequence[int], y0: int, y1: int,
+                      out: np.ndarray) -> None:
+    """Rows ``[y0, y1)`` of :func:`interpolate_voice` of the complex64 coarse voice ``c``
+    into ``out`` (float32 ``(y1 - y0, Nx)``): each row is its own two taps, so a voice made
+    block by block is the whole one's bytes."""
+    ny, nx = shape
+    a0, a1, fy = (t[y0:y1] for t in _taps(ny, c.shape[0]))
+    b0, b1, fx = _taps(nx, c.shape[1])
+    rows = c[a0] * (1 - fy)[:, None] + c[a1] * fy[:, None]  # (y1 - y0, Mx)
+    _columns_abs(rows, b0, b1, fx, out)
 
 
 def sparse_stransform2d(image: np.ndarray, ky: Sequence[int], kx: Sequence[int],
@@ -180,7 +272,8 @@ def sparse_stransform2d(image: np.ndarray, ky: Sequence[int], kx: Sequence[int],
     return out
 
 
-def write_sparse_tile(image: np.ndarray, path: str | os.PathLike[str], ky: Sequence[int],
+def write_sparse_tile(image: np.ndarray | HermitianSpectrum, path: str | os.PathLike[str],
+                      ky: Sequence[int],
                       kx: Sequence[int], full_amplitude: np.ndarray | Sequence[np.ndarray],
                       gamma: float, *, n_sd: float) -> dict[str, Any]:
     """One tile of band-limited voices, interpolated and streamed to a float32 ``.npy`` cube
@@ -188,47 +281,85 @@ def write_sparse_tile(image: np.ndarray, path: str | os.PathLike[str], ky: Seque
 
     ``full_amplitude`` is the full cube's tile of the same voices (``np.load(...,
     mmap_mode="r")``), or consecutive tiles whose ky voices together are ``ky`` (a job that
-    takes several of the transform's tiles), read one voice at a time by positioned reads
-    (pages of a map would count in the job's RSS) for the agreement.  Each voice is computed
-    alone, so its bytes do not depend on how the voices are split into tiles.  Returns CPU
-    seconds of the coarse voices and of the interpolation, and the largest absolute
-    difference and amplitude.
+    takes several of the transform's tiles), read by positioned reads (pages of a map would
+    count in the job's RSS) for the agreement.  Each voice is computed alone, so its bytes do
+    not depend on how the voices are split into tiles.  Returns CPU seconds of the coarse
+    voices and of the interpolation, and the largest absolute difference and amplitude.
+
+    ``image`` is the section ``(Ny, Nx)`` or its :class:`HermitianSpectrum` (a caller that
+    makes the spectrum itself need not hold the image beside it).  Memory: the image's spectrum
+    as its :class:`HermitianSpectrum` (half the whole one's), one coarse voice, and blocks of
+    ``_TILE_BLOCK_BYTES`` of interpolated and full rows (a voice is interpolated, written and
+    compared block by block: the same bytes as whole).
     """
-    img = np.asarray(image, dtype=float)
-    ny, nx = img.shape
+    spec = image if isinstance(image, HermitianSpectrum) else HermitianSpectrum(image)
+    ny, nx = spec.shape
     fulls = [full_amplitude] if isinstance(full_amplitude, np.ndarray) else list(full_amplitude)
     # Voice (i, j) of this tile is voice (k, j) of full tile ``slab``: (slab, k) per i.
     full_voice = [(f, k) for f in fulls for k in range(f.shape[0])]
     if len(full_voice) != len(ky) or any(f.shape[1:] != (len(kx), ny, nx) for f in fulls):
         raise ValueError(f"the full tiles {[f.shape for f in fulls]} do not hold the "
                          f"({len(ky)}, {len(kx)}, {ny}, {nx}) voices of this tile")
-    spec = sfft.fft2(img)
+    _load_tile_kernels()
     t_coarse = t_interp = 0.0
     max_diff = max_amp = 0.0
     path = Path(path)
+    step = max(1, _TILE_BLOCK_BYTES // (4 * max(nx, 1)))
+    amp = np.empty((min(step, ny), nx), dtype=np.float32)
+    ref = np.empty_like(amp)
+    # Every voice's coarse samples in the same two buffers, sized for the largest voice.
+    largest = max((math.prod(_coarse_shape(ny, nx, int(a), int(b), gamma, n_sd))
+                   for a in ky for b in kx), default=0)  # (a surplus tile holds none)
+    voice128 = np.empty(largest, np.complex128)
+    voice64 = np.empty(largest, np.complex64)
     with atomic_path(path) as tmp:
         mm = np.lib.format.open_memmap(tmp, mode="w+", dtype=np.float32,
                                        shape=(len(ky), len(kx), ny, nx))
         offset = mm.offset
         del mm  # header on disk; voices go in by positioned writes (not in RSS)
-        ref = np.empty((ny, nx), dtype=np.float32)
         with open(tmp, "r+b") as fh:
             for i, a in enumerate(ky):
-                for j, b in enumerate(kx):  # one voice at a time: memory O(Ny Nx)
+                full, k = full_voice[i]
+                for j, b in enumerate(kx):  # one voice at a time, by blocks of rows
                     c0 = time.process_time()
-                    c = _coarse_voice(spec, int(a), int(b), gamma, n_sd)
+                    c128 = _coarse_voice(spec, int(a), int(b), gamma, n_sd, voice128)
                     c1 = time.process_time()
-                    amp = np.ascontiguousarray(interpolate_voice(c, (ny, nx)), np.float32)
+                    c = voice64[:c128.size].reshape(c128.shape)
+                    c[...] = c128  # interpolate_voice's cast to complex64
                     t_coarse += c1 - c0
                     t_interp += time.process_time() - c1
-                    os.pwrite(fh.fileno(), memoryview(amp).cast("B"),
-                              offset + 4 * ny * nx * (i * len(kx) + j))
-                    full, k = full_voice[i]
-                    read_mapped(full, 4 * ny * nx * (k * len(kx) + j), ref)
-                    max_diff = max(max_diff, float(np.abs(ref - amp).max()))
-                    max_amp = max(max_amp, float(ref.max()))
+                    at = 4 * ny * nx * (i * len(kx) + j)
+                    full_at = 4 * ny * nx * (k * len(kx) + j)
+                    for y0 in range(0, ny, step):
+                        y1 = min(y0 + step, ny)
+                        part, want = amp[:y1 - y0], ref[:y1 - y0]
+                        c1 = time.process_time()
+                        _interpolate_rows(c, (ny, nx), y0, y1, part)
+                        t_interp += time.process_time() - c1
+                        os.pwrite(fh.fileno(), memoryview(part).cast("B"),
+                                  offset + at + 4 * nx * y0)
+                        read_mapped(full, full_at + 4 * nx * y0, want)
+                        max_amp = max(max_amp, float(want.max()))
+                        np.subtract(want, part, out=want)  # |full - band-limited|, in place
+                        max_diff = max(max_diff, float(np.abs(want, out=want).max()))
     return {"cpu_seconds_coarse": t_coarse, "cpu_seconds_interpolation": t_interp,
             "max_abs_difference": max_diff, "max_amplitude": max_amp}
+
+
+def _load_tile_kernels() -> None:
+    """Load write_sparse_tile's compiled kernels (the spectrum's gather and the interpolation)
+    on a 4 x 4 field, with the same signatures: numba's first load of a cached kernel takes
+    ~50 MB for a moment (LLVM's start), which the job then pays beside the spectrum alone,
+    not beside the spectrum and its first voice (a 2048 x 2048 tile's peak)."""
+    spec = HermitianSpectrum(np.cos(np.arange(16.0)).reshape(4, 4))
+    rows = np.arange(4, dtype=np.int64)
+    c = spec.take(rows, rows).astype(np.complex64)
+    _interpolate_rows(c, (4, 4), 0, 4, np.empty((4, 4), np.float32))
+
+
+# Bytes of a block of interpolated (and of full) rows in write_sparse_tile: 2 MB (an F3 voice
+# in one block, a Penobscot one in two, a 2048 x 2048 one in eight).
+_TILE_BLOCK_BYTES = 2 * 2**20
 
 
 def redundancy(shape: Sequence[int], ky: Sequence[int], kx: Sequence[int], gamma: float, *,
@@ -738,6 +869,21 @@ def _voice_spectrum_kernel(spec, rows, cols, gy, gx, out):  # pragma: no cover -
             out[i, j] = complex(tr * h - ti * zero, tr * zero + ti * h)
 
 
+def _hermitian_take_kernel(data, rows, mirror_rows, cols, h, nx, out):  # pragma: no cover
+    # out = F[np.ix_(rows, cols)] of the whole spectrum F from its columns 0 .. h - 1 (compiled):
+    # a column c >= h is the conjugate of column nx - c at the mirrored row (exact: a sign).
+    for i in range(rows.size):
+        r = rows[i]
+        q = mirror_rows[i]
+        for j in range(cols.size):
+            c = cols[j]
+            if c < h:
+                out[i, j] = data[r, c]
+            else:
+                z = data[q, nx - c]
+                out[i, j] = complex(z.real, -z.imag)
+
+
 def _voice_samples_kernel(c, scale, inv, re, im):  # pragma: no cover - compiled
     # re + i im = complex64((c * scale) / n) as numpy computes it, inv = 1 / n: the product by
     # (scale + 0j) as in _voice_spectrum_kernel, the division by (n + 0j) by Smith's method
@@ -762,8 +908,9 @@ try:  # one pass instead of five full-size temporaries; numpy where numba is mis
     _rows_compiled = numba.njit(cache=True, nogil=True)(_rows_kernel)
     _voice_spectrum = numba.njit(cache=True, nogil=True)(_voice_spectrum_kernel)
     _voice_samples = numba.njit(cache=True, nogil=True)(_voice_samples_kernel)
+    _hermitian_take = numba.njit(cache=True, nogil=True)(_hermitian_take_kernel)
 except ImportError:  # pragma: no cover
     _columns_abs = _columns_abs_numpy
     _rows_compiled = None
-    _voice_spectrum = _voice_samples = None
+    _voice_spectrum = _voice_samples = _hermitian_take = None
 

@@ -300,7 +300,6 @@ def write_sparse_tile(image: np.ndarray | HermitianSpectrum, path: str | os.Path
     if len(full_voice) != len(ky) or any(f.shape[1:] != (len(kx), ny, nx) for f in fulls):
         raise ValueError(f"the full tiles {[f.shape for f in fulls]} do not hold the "
                          f"({len(ky)}, {len(kx)}, {ny}, {nx}) voices of this tile")
-    _load_tile_kernels()
     t_coarse = t_interp = 0.0
     max_diff = max_amp = 0.0
     path = Path(path)
@@ -344,17 +343,6 @@ def write_sparse_tile(image: np.ndarray | HermitianSpectrum, path: str | os.Path
                         max_diff = max(max_diff, float(np.abs(want, out=want).max()))
     return {"cpu_seconds_coarse": t_coarse, "cpu_seconds_interpolation": t_interp,
             "max_abs_difference": max_diff, "max_amplitude": max_amp}
-
-
-def _load_tile_kernels() -> None:
-    """Load write_sparse_tile's compiled kernels (the spectrum's gather and the interpolation)
-    on a 4 x 4 field, with the same signatures: numba's first load of a cached kernel takes
-    ~50 MB for a moment (LLVM's start), which the job then pays beside the spectrum alone,
-    not beside the spectrum and its first voice (a 2048 x 2048 tile's peak)."""
-    spec = HermitianSpectrum(np.cos(np.arange(16.0)).reshape(4, 4))
-    rows = np.arange(4, dtype=np.int64)
-    c = spec.take(rows, rows).astype(np.complex64)
-    _interpolate_rows(c, (4, 4), 0, 4, np.empty((4, 4), np.float32))
 
 
 # Bytes of a block of interpolated (and of full) rows in write_sparse_tile: 2 MB (an F3 voice

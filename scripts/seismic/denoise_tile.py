@@ -33,7 +33,7 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     log = configure_logging()
     p = a.params
-    img = np.load(a.image).astype(float)
+    img = np.load(a.image)  # as stored (float32): no float64 copy held beside the windows
     cal = read_json(a.calibration)
     t0, c0 = time.perf_counter(), time.process_time()
     tiles = section_st_tiles(img, cal["calibrated"], tile=p["tile"], gamma=p["gamma"],

@@ -318,6 +318,15 @@ def test_windows_in_parts_blend_to_the_one_process_section_bit_for_bit(shape, n_
              for k in range(n_parts)]
     blended = blend_tiles(shape, 16, np.concatenate([p for p in parts if len(p)]))
     assert whole.shape == (2, *shape) and blended.tobytes() == whole.tobytes()
+    # A float32 section (as the jobs load it) is padded as given, then in float64: the
+    # windows of its float64 copy, bit for bit.
+    img32 = img.astype(np.float32)
+    mine = corners[tile_part(len(corners), 0, n_parts)]
+    assert (denoised_tiles(img32, fn, 16, mine, batch=3).tobytes()
+            == denoised_tiles(img32.astype(float), fn, 16, mine, batch=3).tobytes())
+    if len(corners) > 1:  # (a section of one window is that window, fn's result as it is)
+        with pytest.raises(ValueError, match="results for a stack of"):
+            denoised_tiles(img, lambda t: fn(t)[1:], 16, corners, batch=3)
     with pytest.raises(ValueError, match="denoised tiles"):
         blend_tiles(shape, 16, np.concatenate([p for p in parts if len(p)])[1:])
 

@@ -255,8 +255,13 @@ def test_compiled_voice_products_are_numpys_bit_for_bit_signed_zeros_included():
     gy, gx = np.abs(_signed_values(rng, 17)), _signed_values(rng, 11)
     gy[:3] = (0.0, -0.0, 1.0)
     got = np.empty((17, 11), np.complex128)
-    _voice_spectrum(spec, rows, cols, gy, gx, got)
+    _voice_spectrum(spec, rows, rows, cols, 36, 36, gy, gx, got)  # a whole spectrum (h = nx)
     want = spec[np.ix_(rows, cols)] * gy[:, None] * gx[None, :]
+    assert got.view(np.uint64).tobytes() == want.view(np.uint64).tobytes()
+    # Its Hermitian half (columns 0 .. 18): the upper columns the mirrors' conjugates.
+    herm = spec + np.conj(spec[(-np.arange(40)) % 40][:, (-np.arange(36)) % 36])
+    _voice_spectrum(herm[:, :19].copy(), rows, (-rows) % 40, cols, 19, 36, gy, gx, got)
+    want = herm[np.ix_(rows, cols)] * gy[:, None] * gx[None, :]
     assert got.view(np.uint64).tobytes() == want.view(np.uint64).tobytes()
     c = (_signed_values(rng, 23 * 19) + 1j * _signed_values(rng, 23 * 19)).reshape(23, 19)
     re, im = np.empty(c.size, np.float32), np.empty(c.size, np.float32)

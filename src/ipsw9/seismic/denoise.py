@@ -553,16 +553,28 @@ def denoised_tiles(image: np.ndarray, fn: Callable[[np.ndarray], np.ndarray], ti
     section of one tile).  Each window's result is the same whatever stack it is in, so the
     corners can be split over jobs and :func:`blend_tiles` gives :func:`denoise_tiled`'s bits.
     """
-    img = np.asarray(image, dtype=float)
+    image = np.asarray(image)
     if batch < 1:
         raise ValueError(f"batch must be >= 1 tile, got {batch}")
-    widths = _pad_widths(img.shape, tile)
+    widths = _pad_widths(image.shape, tile)
     if widths is None:  # one window: the whole section
-        return fn(img[None]) if len(corners) else np.empty((0,))
-    pad = np.pad(img, widths, mode="reflect")
-    parts = [fn(np.stack([pad[y0: y0 + tile, x0: x0 + tile] for y0, x0 in corners[b0: b0 + batch]]))
-             for b0 in range(0, len(corners), batch)]
-    return np.concatenate(parts) if parts else np.empty((0,))
+        return fn(np.asarray(image, dtype=float)[None]) if len(corners) else np.empty((0,))
+    # Padded as given, then in float64 (a reflection moves values, and float32 -> float64 is
+    # exact: the bits of padding the float64 image), so no float64 copy of the image is held.
+    pad = np.pad(image, widths, mode="reflect").astype(float, copy=False)
+    # Each stack's result goes straight into the output (allocated at the first stack's shape
+    # and dtype): the stacks are not held beside their concatenation (a 2048 x 2048 part's
+    # 68 MB of windows twice).
+    out = None
+    for b0 in range(0, len(corners), batch):
+        stack = corners[b0: b0 + batch]
+        part = fn(np.stack([pad[y0: y0 + tile, x0: x0 + tile] for y0, x0 in stack]))
+        if part.shape[0] != len(stack):
+            raise ValueError(f"fn gave {part.shape[0]} results for a stack of {len(stack)} windows")
+        if out is None:
+            out = np.empty((len(corners), *part.shape[1:]), part.dtype)
+        out[b0: b0 + part.shape[0]] = part
+    return out if out is not None else np.empty((0,))
 
 
 def blend_tiles(shape: Sequence[int], tile: int, tiles: np.ndarray) -> np.ndarray:
@@ -699,17 +711,17 @@ def section_st_tiles(image: np.ndarray, chosen: Mapping[str, Mapping[str, float]
     :func:`noise_sigma` in every part.
     The parts' windows, concatenated in part order, are :func:`denoise_section`'s ``st_tiles``
     (the same bits as one process, tested)."""
-    img = np.asarray(image, dtype=float)
+    image = np.asarray(image)  # float32 as stored: denoised_tiles pads it, then in float64
     st = [m for m in methods if m.startswith("st_")]
     if not st:
         raise ValueError(f"no S-transform denoiser among {tuple(methods)}")
-    corners = tile_corners(img.shape, tile)
+    corners = tile_corners(image.shape, tile)
     mine = corners[tile_part(len(corners), part, n_parts)]
     if not mine:  # more parts than windows: this part has none
         return np.empty((0, len(st), tile, tile))
-    fn = _st_stack_fn(noise_sigma(img), chosen, st, gamma=gamma, voices=voices,
-                      n_peaks=n_peaks)
-    return denoised_tiles(img, fn, tile, mine, batch=_st_batch(tile))
+    fn = _st_stack_fn(noise_sigma(np.asarray(image, dtype=float)), chosen, st, gamma=gamma,
+                      voices=voices, n_peaks=n_peaks)
+    return denoised_tiles(image, fn, tile, mine, batch=_st_batch(tile))
 
 
 def denoise_section(image: np.ndarray, chosen: Mapping[str, Mapping[str, float]], *, tile: int,

@@ -111,8 +111,7 @@ class HermitianSpectrum:
         self.shape = (ny, nx)
         h = nx // 2 + 1
         self.half = _mirrors_exactly(full, h)
-        self.data = full[:, :h].copy() if self.half else full
-        del full
+        self.data = _first_columns_in_place(full, h) if self.half else full
 
     @property
     def nbytes(self) -> int:
@@ -139,6 +138,22 @@ class HermitianSpectrum:
         if upper.any():
             out[:, upper] = np.conj(self.data[np.ix_((-rows) % ny, nx - cols[upper])])
         return out
+
+
+def _first_columns_in_place(a: np.ndarray, h: int) -> np.ndarray:
+    """Columns ``0 .. h - 1`` of the C-contiguous 2-D array ``a``, which owns its memory and of
+    which no view is held, moved to the front of that memory row after row and the rest given
+    back (``ndarray.resize``): the half spectrum without a second buffer beside the whole one
+    (a 2048 x 2048 spectrum's 67 MB and its half's 34 at once).  ``a`` is consumed."""
+    ny, nx = a.shape
+    if not (a.flags.c_contiguous and a.flags.owndata):  # (then a copy, as before)
+        return a[:, :h].copy()
+    flat = a.reshape(-1)
+    for r in range(1, ny):  # to lower addresses, in order: a row never overwrites one unread
+        flat[r * h:(r + 1) * h] = flat[r * nx:r * nx + h]
+    del flat
+    a.resize((ny * h,), refcheck=False)  # (no view of it is held: the memory past ny h goes)
+    return a.reshape(ny, h)
 
 
 def _mirrors_exactly(full: np.ndarray, h: int) -> bool:
@@ -185,11 +200,13 @@ def _coarse_voice(spec: np.ndarray | HermitianSpectrum, a: int, b: int, gamma: f
     return out
 
 
-def _coarse_voice_parts(spec: np.ndarray, a: int, b: int, gamma: float, n_sd: float,
-                        re: np.ndarray, im: np.ndarray) -> None:
+def _coarse_voice_parts(spec: np.ndarray | HermitianSpectrum, a: int, b: int, gamma: float,
+                        n_sd: float, re: np.ndarray, im: np.ndarray,
+                        buffer: np.ndarray | None = None) -> None:
     """:func:`_coarse_voice` cast to complex64, its real and imaginary parts written into
     ``re`` and ``im`` (float32, ``(My Mx,)``, row-major): the bits of
-    ``_coarse_voice(...).astype(np.complex64)`` (tests/seismic/test_sparse.py).
+    ``_coarse_voice(...).astype(np.complex64)`` (tests/seismic/test_sparse.py), from the
+    image's ``fft2`` or its :class:`HermitianSpectrum`; ``buffer`` as :func:`_coarse_voice`'s.
 
     Compiled, the gather and the window's products (:func:`_voice_spectrum_kernel`) and the
     scaling and the cast (:func:`_voice_samples_kernel`) are one pass each around the inverse
@@ -213,8 +230,11 @@ def _coarse_voice_parts(spec: np.ndarray, a: int, b: int, gamma: float, n_sd: fl
         re.reshape(c.shape)[...] = c.real
         im.reshape(c.shape)[...] = c.imag
         return
-    block = np.empty((my, mx), np.complex128)
-    _voice_spectrum(spec, rows, cols, gy, gx, block)
+    block = (np.empty((my, mx), np.complex128) if buffer is None
+             else buffer[:my * mx].reshape(my, mx))
+    data, h = (spec.data, spec.data.shape[1]) if isinstance(spec, HermitianSpectrum) else (
+        spec, nx)
+    _voice_spectrum(data, rows, (-rows) % ny, cols, h, nx, gy, gx, block)
     out = sfft.ifft2(block, overwrite_x=True)
     _voice_samples(out, float(my * mx), 1.0 / (ny * nx), re, im)
 
@@ -448,7 +468,9 @@ class BandLimitedVoices:
         ny, nx = img.shape
         # (0-d arrays as their numpy scalars, of the same type: the cached plans' keys)
         gamma, n_sd = (v[()] if isinstance(v, np.ndarray) else v for v in (gamma, n_sd))
-        spec = sfft.fft2(img)
+        # The spectrum as its Hermitian half: a 2048 x 2048 surrogate's voices took its whole
+        # 67 MB beside the surrogate (the same voices, bit for bit).
+        spec = HermitianSpectrum(img)
         self.ky_index = np.asarray(ky, dtype=np.int64)
         self.kx_index = np.asarray(kx, dtype=np.int64)
         self.ky_cps = self.ky_index / ny
@@ -493,7 +515,7 @@ class BandLimitedVoices:
         if files:
             self._re, self._im = (self._map(fd, total) for fd in files)
 
-    def _fill(self, spec: np.ndarray, gamma: float, n_sd: float, bands: int,
+    def _fill(self, spec: HermitianSpectrum, gamma: float, n_sd: float, bands: int,
               band_rows: tuple[tuple[slice | np.ndarray, ...], ...], files: list[int],
               group: int) -> None:
         """Compute every coarse voice from the image's spectrum ``spec`` and put its bands'
@@ -502,6 +524,9 @@ class BandLimitedVoices:
         ``band`` stores, :func:`_voices_geometry`)."""
         nv = self._height.size
         pending: list[list[tuple[np.ndarray, np.ndarray]]] = []
+        # Every voice's spectrum block in one buffer, sized for the largest voice (a new one
+        # each voice fragments the heap).
+        buffer = np.empty(int((self._height * self._width).max(initial=0)), np.complex128)
         v = 0
         for a in self.ky_index:
             for b in self.kx_index:
@@ -509,12 +534,12 @@ class BandLimitedVoices:
                 if not files:  # in memory: one band, every voice stored whole (_band_layout)
                     o = int(self._base[0, v])
                     _coarse_voice_parts(spec, int(a), int(b), gamma, n_sd,
-                                        self._re[o:o + m * n], self._im[o:o + m * n])
+                                        self._re[o:o + m * n], self._im[o:o + m * n], buffer)
                     v += 1
                     continue
                 # The voice's complex64 parts, then each band's rows of them.
                 re, im = np.empty(m * n, np.float32), np.empty(m * n, np.float32)
-                _coarse_voice_parts(spec, int(a), int(b), gamma, n_sd, re, im)
+                _coarse_voice_parts(spec, int(a), int(b), gamma, n_sd, re, im, buffer)
                 re, im = re.reshape(m, n), im.reshape(m, n)
                 # (a band's run of rows is a view; only a run that wraps round is a copy)
                 parts = [(re[rows].ravel(), im[rows].ravel()) for rows in band_rows[v]]
@@ -839,22 +864,32 @@ def _rows_kernel(re, im, base, first, band_of_row, width, ya0, ya1, yf, xb0, xf,
                 out[v, y - y0, x] = math.sqrt(vr * vr + vi * vi)
 
 
-def _voice_spectrum_kernel(spec, rows, cols, gy, gx, out):  # pragma: no cover - compiled
-    # out = spec[rows][:, cols] * gy[:, None] * gx[None, :] as numpy computes it: each
-    # product complex times (g + 0j), (zr g - zi 0) + (zr 0 + zi g) i, the zeros' products
-    # kept (they decide the signed zeros; no fast-math, so the compiler keeps them).
+def _voice_spectrum_kernel(spec, rows, mirror_rows, cols, h, nx, gy, gx,
+                           out):  # pragma: no cover - compiled
+    # out = F[rows][:, cols] * gy[:, None] * gx[None, :] as numpy computes it, F the whole
+    # spectrum: spec's columns c < h are F's, a column c >= h is the conjugate of column nx - c
+    # at the mirrored row (HermitianSpectrum; h = nx for a whole spectrum).  Each product is
+    # complex times (g + 0j), (zr g - zi 0) + (zr 0 + zi g) i, the zeros' products kept (they
+    # decide the signed zeros; no fast-math, so the compiler keeps them).
     zero = 0.0
     for i in range(rows.size):
         g = gy[i]
         r = rows[i]
+        q = mirror_rows[i]
         for j in range(cols.size):
-            z = spec[r, cols[j]]
-            zr = z.real
-            zi = z.imag
+            c = cols[j]
+            if c < h:
+                z = spec[r, c]
+                zr = z.real
+                zi = z.imag
+            else:
+                z = spec[q, nx - c]
+                zr = z.real
+                zi = -z.imag
             tr = zr * g - zi * zero
             ti = zr * zero + zi * g
-            h = gx[j]
-            out[i, j] = complex(tr * h - ti * zero, tr * zero + ti * h)
+            w = gx[j]
+            out[i, j] = complex(tr * w - ti * zero, tr * zero + ti * w)
 
 
 def _hermitian_take_kernel(data, rows, mirror_rows, cols, h, nx, out):  # pragma: no cover

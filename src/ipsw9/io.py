@@ -53,6 +53,7 @@ __all__ = [
     "digest_key",
     "expected_digest",
     "pread_exact",
+    "pwrite_all",
     "read_columns",
     "read_csv_checked",
     "read_mapped",
@@ -924,6 +925,15 @@ def pread_exact(fd: int, n: int, offset: int, name: str | os.PathLike[str]) -> b
     if len(data) != n:
         raise OSError(f"{name}: truncated ({n} bytes at {offset} asked, {len(data)} there)")
     return data
+
+
+def pwrite_all(fd: int, data: np.ndarray, offset: int) -> None:
+    """Write the bytes of the C-contiguous array ``data`` at ``offset`` of file ``fd``, all of
+    them: a positioned write may write fewer than asked, so it goes on until done."""
+    view = memoryview(data).cast("B")
+    while view.nbytes:
+        n = os.pwrite(fd, view, offset)
+        view, offset = view[n:], offset + n
 
 
 def read_mapped(source: np.memmap, byte_offset: int, out: np.ndarray) -> np.ndarray:

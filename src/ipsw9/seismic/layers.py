@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import os
 import tempfile
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy import ndimage
 
-from ipsw9.io import read_columns
+from ipsw9.io import pwrite_all, read_columns
 from ipsw9.seismic.peaks import (
     PEAKS_SCHEMA,
     PeakSet,
@@ -131,11 +131,41 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
     null made so is the exact kernel's (tests/seismic/test_layers.py).  ``amplitude``: the
     image's :func:`surrogate_amplitude`, where the caller holds it for several surrogates.
     """
+    parts = dict(_surrogate_parts(image, ky, kx, seed, index, gamma=gamma, method=method,
+                                  sig=sig, memory_mb=memory_mb, voices=voices, n_sd=n_sd,
+                                  workdir=workdir, derived_widths=derived_widths,
+                                  amplitude=amplitude))
+    return parts["peaks"], parts["trace"]
+
+
+PeakBlockSink = Callable[[int, np.ndarray], None]
+
+
+def _surrogate_parts(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed: int, index: int,
+                     *, gamma: float, method: str, sig: float, memory_mb: float, voices: str,
+                     n_sd: float | None = None,
+                     workdir: str | os.PathLike[str] | None = None,
+                     derived_widths: bool = True, amplitude: np.ndarray | None = None,
+                     peak_sink: PeakBlockSink | None = None
+                     ) -> Iterator[tuple[str, np.ndarray | None]]:
+    """:func:`surrogate_attributes`' two parts one after the other, each computed once the
+    last is let go, so that a caller that stores each as it comes holds one at a time:
+    ``("trace", (2, Ny, Nx) float64)``, then ``("peaks", (4, Ny, Nx) float32)``; with
+    ``peak_sink`` the peak attributes go to it block by block instead
+    (``peak_sink(p0, maps)``, ``maps`` the ``(4, n)`` float32 attributes of flat pixels
+    ``p0 .. p0 + n``) and ``("peaks", None)`` comes last.  The surrogate field is let go once
+    its spectrum (band-limited voices) or its cube (full voices) is made: the trace attributes
+    come first for that.  A 2048 x 2048 surrogate held the field, its whole spectrum and both
+    parts at once: 402 MB (benchmarks/seismic_chapter.py, fourteenth round)."""
     # With the amplitude known the image gives only its shape: no float64 copy of it.
     sur = phase_surrogate(image if amplitude is not None else np.asarray(image, dtype=float),
                           surrogate_rng(seed, index), amplitude=amplitude)
+    shape = sur.shape
+    trace = trace_attributes(sur)
+    yield "trace", trace
+    del trace
     if voices == "band_limited":
-        from ipsw9.seismic.sparse import BandLimitedVoices, redundancy
+        from ipsw9.seismic.sparse import BandLimitedVoices, HermitianSpectrum, redundancy
 
         if n_sd is None:
             raise ValueError("band-limited surrogate voices need their n_sd")
@@ -146,28 +176,33 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
         _load_surrogate_kernels(gamma=gamma, method=method, sig=sig,
                                 derived_widths=derived_widths)
         release_free_heap()  # the last surrogate's freed temporaries out of the resident set
-        coarse_bytes = 8 * redundancy(sur.shape, ky, kx, gamma, n_sd=n_sd)["sparse_samples"]
+        coarse_bytes = 8 * redundancy(shape, ky, kx, gamma, n_sd=n_sd)["sparse_samples"]
         on_disk = None
-        if resident_set_bytes() + coarse_bytes + _surrogate_working_bytes(sur.shape, memory_mb) > (
+        if resident_set_bytes() + coarse_bytes + _surrogate_working_bytes(shape, memory_mb) > (
                 memory_mb * 2**20):
             on_disk = tempfile.gettempdir() if workdir is None else workdir
-        bl = BandLimitedVoices(sur, ky, kx, gamma, n_sd=n_sd, workdir=on_disk)
+        spec = HermitianSpectrum(sur)
+        del sur
+        bl = BandLimitedVoices(spec, ky, kx, gamma, n_sd=n_sd, workdir=on_disk)
+        del spec
         release_free_heap()  # the voices' temporaries too, before the pick's peak
         maps = _attribute_maps_of_cube(bl, method=method, sig=sig,
                                        memory_mb=memory_mb / SURROGATE_BLOCK_PARTS,
-                                       derived_widths=derived_widths)
+                                       derived_widths=derived_widths, sink=peak_sink)
         del bl
-        return maps, trace_attributes(sur)
+        yield "peaks", maps
+        return
     if voices != "full":
         raise ValueError(f"voices must be 'full' or 'band_limited', got {voices!r}")
     with tempfile.TemporaryDirectory(dir=workdir, prefix="surrogate_") as d:
         path = Path(d) / "cube.npy"
         write_cube(sur, path, ky, kx, gamma=gamma, memory_mb=memory_mb)
+        del sur
         cube = open_cube(path.with_suffix(".json"))
         maps = _attribute_maps_of_cube(cube, method=method, sig=sig, memory_mb=memory_mb / 8,
-                                       derived_widths=derived_widths)
+                                       derived_widths=derived_widths, sink=peak_sink)
         del cube
-    return maps, trace_attributes(sur)
+    yield "peaks", maps
 
 
 # The band-limited surrogates' pick reads blocks of memory_mb / SURROGATE_BLOCK_PARTS (the
@@ -210,19 +245,25 @@ def _load_surrogate_kernels(*, gamma: float, method: str, sig: float,
 
 
 def _attribute_maps_of_cube(cube, *, method: str, sig: float, memory_mb: float,
-                            derived_widths: bool = True) -> np.ndarray:
+                            derived_widths: bool = True, sink: PeakBlockSink | None = None
+                            ) -> np.ndarray | None:
     """:func:`attribute_maps` of the first two peaks of every pixel of ``cube`` (the second's
     height only, ``second_amplitude_only``), filled block by block: the job holds the four
-    maps (float32), not the whole section's peaks (five fields of two peaks).  Gaussian subtraction with
-    ``derived_widths`` (:func:`~ipsw9.seismic.peaks_fast.gaussian_subtraction_fast`: a third
-    of the exps; the same null, tests/seismic/test_layers.py)."""
+    maps (float32), not the whole section's peaks (five fields of two peaks); with ``sink``,
+    each block's ``(4, n)`` float32 maps go to ``sink(p0, maps)`` and nothing is held (None
+    is returned).  Gaussian subtraction with ``derived_widths``
+    (:func:`~ipsw9.seismic.peaks_fast.gaussian_subtraction_fast`: a third of the exps; the
+    same null, tests/seismic/test_layers.py)."""
     _, _, ny, nx = cube.shape
-    out = np.empty((4, ny * nx), np.float32)
+    out = np.empty((4, ny * nx), np.float32) if sink is None else None
     for p0, ps in peak_blocks(cube, 2, method=method, sig=sig, memory_mb=memory_mb,
                               second_amplitude_only=True, derived_widths=derived_widths):
         n = ps.ky.shape[0]
-        out[:, p0:p0 + n] = attribute_maps(ps, (n,))
-    return out.reshape(4, ny, nx)
+        if out is None:
+            sink(p0, attribute_maps(ps, (n,)).astype(np.float32))
+        else:
+            out[:, p0:p0 + n] = attribute_maps(ps, (n,))
+    return None if out is None else out.reshape(4, ny, nx)
 
 
 def attribute_maps(peaks: PeakSet, shape: tuple[int, int]) -> np.ndarray:
@@ -578,20 +619,27 @@ def write_surrogate_maps(image: np.ndarray, path: str | os.PathLike[str], ky: np
                                        shape=(len(indices), SURROGATE_FIELDS, *img.shape))
         offset = mm.offset
         del mm  # header on disk; each surrogate goes in by a positioned write
+        npix = img.size
         with open(tmp, "r+b") as fh:
+            fd = fh.fileno()
             for j, i in enumerate(indices):  # each surrogate is a whole transform + peaks
-                spec, trace = surrogate_attributes(
-                    img, ky, kx, seed, i, gamma=gamma, method=method, sig=sig,
-                    memory_mb=memory_mb, voices=voices, n_sd=n_sd, workdir=out.parent,
-                    amplitude=amplitude)
-                # The peak maps (float32 already) and the trace maps cast to float32 go in
-                # one after the other: no six-field copy (22 MB on Penobscot, 43 MB as float64).
-                at = offset + j * SURROGATE_FIELDS * img.size * 4
-                for part in (spec, trace):
-                    part32 = np.ascontiguousarray(part, dtype=np.float32)
-                    os.pwrite(fh.fileno(), memoryview(part32).cast("B"), at)
-                    at += part32.nbytes
-                del spec, trace, part, part32  # not held while the next surrogate is computed
+                at = offset + j * SURROGATE_FIELDS * npix * 4  # its 4 peak, then 2 trace fields
+
+                def peak_block(p0: int, maps: np.ndarray, at: int = at) -> None:
+                    for f in range(4):  # each field's run of pixels p0 .. p0 + n
+                        pwrite_all(fd, maps[f], at + 4 * (f * npix + p0))
+
+                # Each part goes in as it comes, the trace attributes cast to float32 a field at
+                # a time, the peak attributes block by block: one part held at a time.
+                for name, part in _surrogate_parts(
+                        img, ky, kx, seed, i, gamma=gamma, method=method, sig=sig,
+                        memory_mb=memory_mb, voices=voices, n_sd=n_sd, workdir=out.parent,
+                        amplitude=amplitude, peak_sink=peak_block):
+                    if name == "trace":
+                        for f in range(2):
+                            pwrite_all(fd, part[f].astype(np.float32),
+                                        at + 4 * ((4 + f) * npix))
+                    del part  # not held while the next part is computed
 
 
 def surrogate_maps(paths: Iterable[str | os.PathLike[str]]) -> Iterator[np.ndarray]:

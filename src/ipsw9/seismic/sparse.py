@@ -26,7 +26,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import scipy.fft as sfft
 
-from ipsw9.io import atomic_path, read_mapped
+from ipsw9.io import atomic_path, pwrite_all, read_mapped
 from ipsw9.seismic.stransform import window
 
 DISK_BANDS = 16  # bands of image rows of the coarse voices held on disk (BandLimitedVoices)
@@ -164,10 +164,11 @@ def _mirrors_exactly(full: np.ndarray, h: int) -> bool:
     mirror_rows = (-np.arange(ny)) % ny
     step = max(1, _MIRROR_CHECK_BYTES // (16 * max(ny, 1)))
     for c0 in range(h, nx, step):
-        cols = np.arange(c0, min(c0 + step, nx))
-        want = np.conj(full[np.ix_(mirror_rows, nx - cols)])
-        # (array_equal on the bytes: a NaN, or a signed zero that differs, keeps the whole)
-        if want.tobytes() != full[:, cols[0]:cols[-1] + 1].tobytes():
+        c1 = min(c0 + step, nx)
+        want = full[np.ix_(mirror_rows, nx - np.arange(c0, c1))]
+        np.conjugate(want, out=want)
+        # Compared as their bits (a NaN, or a signed zero that differs, keeps the whole).
+        if not np.array_equal(want.view(np.uint64), full[:, c0:c1].view(np.uint64)):
             return False
     return True
 
@@ -355,8 +356,7 @@ def write_sparse_tile(image: np.ndarray | HermitianSpectrum, path: str | os.Path
                         c1 = time.process_time()
                         _interpolate_rows(c, (ny, nx), y0, y1, part)
                         t_interp += time.process_time() - c1
-                        os.pwrite(fh.fileno(), memoryview(part).cast("B"),
-                                  offset + at + 4 * nx * y0)
+                        pwrite_all(fh.fileno(), part, offset + at + 4 * nx * y0)
                         read_mapped(full, full_at + 4 * nx * y0, want)
                         max_amp = max(max_amp, float(want.max()))
                         np.subtract(want, part, out=want)  # |full - band-limited|, in place
@@ -461,16 +461,17 @@ class BandLimitedVoices:
     bits.
     """
 
-    def __init__(self, image: np.ndarray, ky: Sequence[int], kx: Sequence[int], gamma: float,
-                 *, n_sd: float, workdir: str | os.PathLike[str] | None = None) -> None:
-        img = np.asarray(image, dtype=float)
-        self.image_shape = img.shape
-        ny, nx = img.shape
+    def __init__(self, image: np.ndarray | HermitianSpectrum, ky: Sequence[int],
+                 kx: Sequence[int], gamma: float, *, n_sd: float,
+                 workdir: str | os.PathLike[str] | None = None) -> None:
+        # The spectrum as its Hermitian half (the same voices, bit for bit): a 2048 x 2048
+        # surrogate's voices took its whole 67 MB.  A caller that makes it from the field
+        # (``image`` a HermitianSpectrum) need not hold the field beside the voices.
+        spec = image if isinstance(image, HermitianSpectrum) else HermitianSpectrum(image)
+        self.image_shape = spec.shape
+        ny, nx = spec.shape
         # (0-d arrays as their numpy scalars, of the same type: the cached plans' keys)
         gamma, n_sd = (v[()] if isinstance(v, np.ndarray) else v for v in (gamma, n_sd))
-        # The spectrum as its Hermitian half: a 2048 x 2048 surrogate's voices took its whole
-        # 67 MB beside the surrogate (the same voices, bit for bit).
-        spec = HermitianSpectrum(img)
         self.ky_index = np.asarray(ky, dtype=np.int64)
         self.kx_index = np.asarray(kx, dtype=np.int64)
         self.ky_cps = self.ky_index / ny
@@ -671,21 +672,12 @@ def _columns_abs_kernel(part, b0, b1, fx, out):  # pragma: no cover - compiled
             out[y, x] = math.sqrt(v.real * v.real + v.imag * v.imag)
 
 
-def _pwrite_all(fd: int, data: np.ndarray, offset: int) -> None:
-    """Write the bytes of the contiguous array ``data`` at ``offset`` of file ``fd``, all of
-    them (``os.pwrite`` may write fewer)."""
-    view = memoryview(data).cast("B")
-    while view.nbytes:
-        n = os.pwrite(fd, view, offset)
-        view, offset = view[n:], offset + n
-
-
 def _pwritev_all(fd: int, arrays: Sequence[np.ndarray], offset: int) -> None:
     """Write the bytes of the contiguous arrays ``arrays``, one after the other, at ``offset``
     of file ``fd``, all of them: one ``pwritev`` (no concatenated copy) where the platform has
     it, else one ``pwrite`` of their concatenation."""
     if not hasattr(os, "pwritev"):
-        _pwrite_all(fd, np.concatenate(arrays), offset)
+        pwrite_all(fd, np.concatenate(arrays), offset)
         return
     views = [memoryview(a).cast("B") for a in arrays if a.size]
     try:

@@ -281,6 +281,29 @@ def test_surrogate_maps_of_the_stored_float32_image_are_its_float64_ones(tmp_pat
     assert (tmp_path / "f32.npy").read_bytes() == (tmp_path / "f64.npy").read_bytes()
 
 
+@pytest.mark.parametrize("voices", ["band_limited", "full"])
+def test_surrogate_maps_written_part_by_part_are_surrogate_attributes(tmp_path, voices):
+    """The job writes a surrogate's trace attributes first, then its peak attributes block by
+    block as they are picked (one part held at a time): the file is each surrogate's
+    surrogate_attributes in float32, peak fields then trace fields, blocks of a few rows
+    (memory_mb small) included."""
+    from ipsw9.seismic.layers import SURROGATE_FIELDS, write_surrogate_maps
+
+    img = np.cumsum(np.random.default_rng(6).standard_normal((36, 44)), axis=0)
+    ky, kx = np.arange(-8, 9, 4), np.arange(0, 7, 3)
+    kw = dict(gamma=1.0, method="subtraction", sig=1.5, voices=voices, n_sd=5.0)
+    for memory_mb in (0.05, 64.0):
+        out = tmp_path / f"{voices}_{memory_mb}.npy"
+        write_surrogate_maps(img, out, ky, kx, [4, 1], seed=9, memory_mb=memory_mb, **kw)
+        got = np.load(out)
+        assert got.shape == (2, SURROGATE_FIELDS, 36, 44) and got.dtype == np.float32
+        for j, i in enumerate((4, 1)):
+            spec, trace = surrogate_attributes(img, ky, kx, 9, i, memory_mb=memory_mb,
+                                               workdir=tmp_path, **kw)
+            want = np.concatenate([spec, trace]).astype(np.float32)
+            assert got[j].tobytes() == want.tobytes(), (memory_mb, i)
+
+
 def test_surrogate_maps_are_the_files_surrogates_in_order(tmp_path):
     # Read by positioned reads (not a memory map that would stay resident): the files' float32
     # maps in file order, as float64, an empty tile's none; a file of another shape is named.

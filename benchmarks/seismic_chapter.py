@@ -18,6 +18,73 @@ the voices (``max``), as a peak picker must at least do.
 Sections: ``f3`` the whole F3 inline 362 (463 x 951, .npy), ``penobscot`` the Penobscot
 crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section at 2048 x 2048.
 
+Fifteenth round, 2026-12-25 (what changed: what the band-limited, surrogate and denoising tile
+jobs hold at once; every data output of both sections the same bytes as the thirteenth
+round's, r38 against r43, ``kernels.json`` listing one kernel more):
+
+* the image's spectrum as its Hermitian half (``sparse.HermitianSpectrum``).  scipy's
+  ``fft2`` of a real image is a real-to-complex transform whose second half pocketfft fills
+  in by conjugation, so columns ``0 .. Nx // 2`` give every value back bit for bit; that is
+  the implementation's way, not a promise, so each spectrum's mirrored columns are checked
+  against the whole one just computed (1.6 ms an F3 field; 10.5 ms when compared through
+  byte copies), which is kept where one differs.  The half is moved to the front of the
+  whole one's memory and the rest given back (``ndarray.resize``): no second buffer.  A
+  2048 x 2048 spectrum: 67 -> 34 MB held.
+* band-limited tiles: each voice interpolated, written and compared with the full cube by
+  blocks of rows (2 MB), its coarse samples in two buffers reused from voice to voice (a new
+  array a voice left the heap fragmented: with glibc's mmap threshold pinned the same job
+  took 235 MB every time, 242-257 MB without), the image not held beside its spectrum.
+  Tile 0 of 2 at 2048 x 2048, the last round's code and this one's, the same bytes: 394 ->
+  235-242 MB, 23.2 -> 7.6-11.7 s wall (system CPU 15.7 -> 2.2-5.0 s: the page faults of the
+  whole-voice temporaries); F3 190 -> 180 MB.
+* surrogate tiles: the voices from the half spectrum (the compiled gather reads a mirrored
+  column as its mirror's conjugate, exactly), and a surrogate's parts one at a time: its trace
+  attributes first, written as float32 a field at a time, the field let go once its spectrum
+  is made, the peak attributes written block by block as they are picked
+  (``layers._surrogate_parts``; the file is each surrogate's ``surrogate_attributes``, tested).
+  Two surrogates of a made-up 2048 x 2048 section in one job (``memory_mb`` 256, the same
+  bytes): 468 MB with the last round's code, 397 with the half spectrum, 342 with the parts
+  one at a time.  An F3 surrogate tile (10 surrogates) 218 -> 208 MB.  The voices of an F3
+  surrogate, old and new code in one process, eight alternations: medians 0.153-0.159 ->
+  0.161-0.169 CPU s (the check and the mirrored reads, ~8 ms a surrogate, ~0.15 CPU s a run).
+* what a 2048 x 2048 surrogate still holds at its peaks (in-process, by stage): 236 MB before
+  it starts (the modules and loaded kernels ~166 MB, the image and its amplitude spectrum 34,
+  the rest freed memory the allocator keeps), 340 MB inside ``phase_surrogate`` (the white
+  noise, its spectrum and the inverse FFT's temporaries, ~100 MB) and 341 MB with its trace
+  attributes (float64, 67 MB).  Within 256 MB it would need the surrogate's FFTs in place and
+  the trace attributes in float32 with their envelope kept apart: not done, and the kernels'
+  166 MB alone leave 90.
+* denoising tiles (issue 16): the windows go into one output as each stack is denoised (the
+  stacks and their concatenation were held together) and are padded from the float32 section
+  (the float64 copy is not held).  Part 0 of 4 at 2048 x 2048, the same bytes: 370 -> 239
+  MB, 158 and 161-171 s wall.
+* the chapter run r43 (this round's code, a warm numba cache) beside r41 (the last round's):
+
+  | | r41 | r43 |
+  | --- | --- | --- |
+  | F3: transform, CPU s | 6.2 | 6.2 |
+  | F3: band-limited tiles, CPU s and MB | 4.5, 191 | 3.1, 178 |
+  | F3: surrogates, CPU s and MB | 33.8 = 5.46x, 213 | 33.8 = 5.46x, 203 |
+  | F3: chapter without the experiments, CPU s | 72.7 = 11.8x | 72.5 = 11.7x |
+  | Penobscot: transform, CPU s | 10.0 | 11.2 |
+  | Penobscot: band-limited tiles, CPU s and MB | 7.5, 216 | 5.6, 187 |
+  | Penobscot: surrogates, CPU s and MB | 63.5 = 6.37x, 244 | 53.4 = 4.76x, 224 |
+  | Penobscot: chapter without the experiments, CPU s | 130.2 = 13.1x | 111.6 = 9.9x |
+
+  Every tile job within memory_mb, every job within its mem_mb.  12x met on both sections,
+  but Penobscot's transform took more than in any of the last rounds' runs (8.6-10.7 CPU s),
+  which flatters its ratio.  Over the ten F3 runs r33-r43 12x was met three times (11.9x,
+  11.8x, 11.7x; median 12.9x), over the ten Penobscot runs three times (10.8x, 11.9x, 9.9x;
+  median 13.3x).
+* synthetic 2048 x 2048 end to end (r44, this round's code): 766 s wall (743 in r42); every
+  data output r42's bytes.  Over ``memory_mb`` only the surrogate tiles (357 MB; 405 in
+  r42): the band-limited tiles 230 MB (385), the denoising tiles 236 (362), the transform
+  tiles 230.  Every job within its declared memory (the band-limited gather 1854 MB of 2100).
+  The transform took 25.9 CPU s (30.6 in r42, the same code), so the ratios read higher for
+  the same work: peaks 34.5 CPU s = 1.33x (31.3 = 1.02x), the 19 surrogates 286.3 CPU s =
+  11.05x (287.3 = 9.37x), the chapter without the experiments 569.9 CPU s = 22.0x (557.2 =
+  18.2x).
+
 Fourteenth round, 2026-12-25 (what changed: how pyarrow reads a table in a job with one
 thread, and how the explorer reads the peaks; every data output of both sections the same
 bytes as the thirteenth round's, r38 against r40, the explorer page the same but for Bokeh's

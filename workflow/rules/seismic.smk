@@ -30,8 +30,9 @@ SEIS_MB = SEIS["transform"]["memory_mb"]
 # output (peaks, attribute maps) and the interpreter's numpy/pandas/numba (~150 MB) is fixed.
 SEIS_TILE_MB = int(SEIS_MB * 1.2)
 # Surrogate tiles as the other tiles: their band-limited voices are held in memory only where
-# they fit memory_mb beside the job's resident set, else on disk (measured 2026-12-24, 19
-# surrogates in 2 tiles: F3 205 MB, Penobscot 237 MB; 4 tiles at 2048 x 2048: 387-393 MB).
+# they fit memory_mb beside the job's resident set, else on disk (measured 2026-12-25, 19
+# surrogates in 2 tiles: F3 203 MB, Penobscot 224 MB, 2048 x 2048 357 MB, the one kind of tile
+# job over memory_mb there; benchmarks/seismic_chapter.py, fifteenth round).
 
 
 wildcard_constraints:

@@ -1065,15 +1065,17 @@ def surrogate_cost(workdir: Path) -> dict[str, float]:
     part: ``field`` (the phase-randomised field), ``voices`` (its band-limited voices, or its
     cube written with ``voices="full"``), ``rows`` (the blocks of rows the pick reads: the
     voices' interpolation, or the cube's reads), ``pick`` (Gaussian subtraction or ``pick``),
-    ``trace`` (the trace attributes) and ``rest``; ``total``.  The same call as a surrogate
+    ``trace`` (the trace attributes) and ``rest``; ``total``.  The same work as a surrogate
     job's (:func:`~ipsw9.seismic.layers.surrogate_attributes` with the job's settings, read from
-    its command line in the run's rusage log; surrogate 0), each part timed where it is called,
-    the compiled kernels loaded first.  Measured at another time than the run, under another
-    load: the report uses its shares, beside the run's own CPU seconds a surrogate."""
+    its command line in the run's rusage log; surrogate 0; it returns both parts, so it holds
+    more memory than the job, which writes each as it comes), each part timed where it is
+    called (the outermost call only: the spectrum of the voices is made in them or before
+    them), the compiled kernels loaded first.  Measured at another time than the run, under
+    another load: the report uses its shares, beside the run's own CPU seconds a surrogate."""
     import ipsw9.seismic.layers as layers
     import ipsw9.seismic.peaks as peaks
     import ipsw9.seismic.peaks_fast as peaks_fast
-    from ipsw9.seismic.sparse import BandLimitedVoices
+    from ipsw9.seismic.sparse import BandLimitedVoices, HermitianSpectrum
     from ipsw9.seismic.stransform import STCube, open_cube
 
     res = workdir / "results" / "seismic"
@@ -1086,17 +1088,24 @@ def surrogate_cost(workdir: Path) -> dict[str, float]:
     img = np.load(res / "image.npy").astype(float)
     parts: dict[str, float] = defaultdict(float)
 
+    inside = [False]
+
     def timed(part, fn):
         def run(*args, **kw):
+            if inside[0]:  # called by another timed part: counted there
+                return fn(*args, **kw)
+            inside[0] = True
             c0 = time.process_time()
             try:
                 return fn(*args, **kw)
             finally:
                 parts[part] += time.process_time() - c0
+                inside[0] = False
         return run
 
-    # Where each part is called (none of them calls another).
+    # Where each part is called (the band-limited voices' spectrum is made before them).
     patches = [(layers, "phase_surrogate", "field"), (layers, "trace_attributes", "trace"),
+               (HermitianSpectrum, "__init__", "voices"),
                (BandLimitedVoices, "__init__", "voices"), (layers, "write_cube", "voices"),
                (BandLimitedVoices, "rows", "rows"), (STCube, "rows", "rows"),
                (peaks_fast, "gaussian_subtraction_fast", "pick"), (peaks, "pick_gaus1", "pick")]

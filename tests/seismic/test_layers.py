@@ -302,6 +302,9 @@ def test_surrogate_maps_written_part_by_part_are_surrogate_attributes(tmp_path, 
                                                workdir=tmp_path, **kw)
             want = np.concatenate([spec, trace]).astype(np.float32)
             assert got[j].tobytes() == want.tobytes(), (memory_mb, i)
+            # The trace fields are the surrogate field's own, computed apart.
+            alone = trace_attributes(phase_surrogate(img, surrogate_rng(9, i)))
+            assert got[j, 4:].tobytes() == alone.astype(np.float32).tobytes()
 
 
 def test_surrogate_maps_are_the_files_surrogates_in_order(tmp_path):

@@ -137,6 +137,12 @@ def test_hermitian_spectrum_keeps_the_whole_where_a_mirror_differs(monkeypatch):
     with_nan = full.copy()
     with_nan[2, 8] = np.nan  # a NaN is not its mirror
     assert not sparse._mirrors_exactly(with_nan, 6)
+    assert not sparse._mirrors_exactly(np.asfortranarray(full), 6)  # another layout: whole
+    # Checked in blocks of columns: a difference in the last block is found too.
+    monkeypatch.setattr(sparse, "_MIRROR_CHECK_BYTES", 16 * 12)  # one column a block
+    late = full.copy()
+    late[3, 9] = np.conj(late[-3 % 12, 1]) * (1 + 1e-15)
+    assert sparse._mirrors_exactly(full, 6) and not sparse._mirrors_exactly(late, 6)
 
 
 def test_tile_written_by_blocks_of_rows_is_each_voices_whole_bytes(tmp_path, monkeypatch):

@@ -131,6 +131,8 @@ def surrogate_attributes(image: np.ndarray, ky: np.ndarray, kx: np.ndarray, seed
     null made so is the exact kernel's (tests/seismic/test_layers.py).  ``amplitude``: the
     image's :func:`surrogate_amplitude`, where the caller holds it for several surrogates.
     """
+    # Both parts are returned, so both are held (the trace attributes from the start: the jobs,
+    # write_surrogate_maps, write each as it comes and hold one).
     parts = dict(_surrogate_parts(image, ky, kx, seed, index, gamma=gamma, method=method,
                                   sig=sig, memory_mb=memory_mb, voices=voices, n_sd=n_sd,
                                   workdir=workdir, derived_widths=derived_widths,
@@ -600,7 +602,9 @@ def write_surrogate_maps(image: np.ndarray, path: str | os.PathLike[str], ky: np
                          n_sd: float | None = None) -> None:
     """The layer test's null for surrogates ``indices``: ``(len(indices), 6, Ny, Nx)`` float32
     ``.npy`` at ``path`` (:func:`surrogate_attributes`' 4 peak and 2 trace attributes), each
-    surrogate written by a positioned write as soon as it is done (memory of one surrogate).
+    surrogate's parts written by positioned writes as they come (:func:`_surrogate_parts`: the
+    trace attributes a field at a time, then the peak attributes block by block), so the job
+    holds one part of one surrogate at a time.
 
     Surrogate ``i`` has its own random stream (:func:`surrogate_rng`), so the null is the same
     however the indices are split over jobs; ``voices``/``n_sd`` as there.

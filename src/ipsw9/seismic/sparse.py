@@ -161,6 +161,8 @@ def _mirrors_exactly(full: np.ndarray, h: int) -> bool:
     the conjugates of their mirrors ``F[-r, Nx - c]``, bit for bit (compared in blocks of
     columns: ~8 MB of temporaries)."""
     ny, nx = full.shape
+    if not full.flags.c_contiguous:  # (another FFT backend's layout: kept whole)
+        return False
     mirror_rows = (-np.arange(ny)) % ny
     step = max(1, _MIRROR_CHECK_BYTES // (16 * max(ny, 1)))
     for c0 in range(h, nx, step):
@@ -321,6 +323,7 @@ def write_sparse_tile(image: np.ndarray | HermitianSpectrum, path: str | os.Path
     if len(full_voice) != len(ky) or any(f.shape[1:] != (len(kx), ny, nx) for f in fulls):
         raise ValueError(f"the full tiles {[f.shape for f in fulls]} do not hold the "
                          f"({len(ky)}, {len(kx)}, {ny}, {nx}) voices of this tile")
+    _load_tile_kernels()  # (numba's loads out of the timers: they time the voices' work)
     t_coarse = t_interp = 0.0
     max_diff = max_amp = 0.0
     path = Path(path)
@@ -350,6 +353,7 @@ def write_sparse_tile(image: np.ndarray | HermitianSpectrum, path: str | os.Path
                     t_interp += time.process_time() - c1
                     at = 4 * ny * nx * (i * len(kx) + j)
                     full_at = 4 * ny * nx * (k * len(kx) + j)
+                    block_amp, block_diff = [], []  # each block's largest, then the voice's
                     for y0 in range(0, ny, step):
                         y1 = min(y0 + step, ny)
                         part, want = amp[:y1 - y0], ref[:y1 - y0]
@@ -358,11 +362,26 @@ def write_sparse_tile(image: np.ndarray | HermitianSpectrum, path: str | os.Path
                         t_interp += time.process_time() - c1
                         pwrite_all(fh.fileno(), part, offset + at + 4 * nx * y0)
                         read_mapped(full, full_at + 4 * nx * y0, want)
-                        max_amp = max(max_amp, float(want.max()))
+                        block_amp.append(want.max())
                         np.subtract(want, part, out=want)  # |full - band-limited|, in place
-                        max_diff = max(max_diff, float(np.abs(want, out=want).max()))
+                        block_diff.append(np.abs(want, out=want).max())
+                    # A voice's largest as the whole voice's max (a NaN anywhere makes it NaN),
+                    # then over voices as before.
+                    max_amp = max(max_amp, float(np.max(block_amp)))
+                    max_diff = max(max_diff, float(np.max(block_diff)))
     return {"cpu_seconds_coarse": t_coarse, "cpu_seconds_interpolation": t_interp,
             "max_abs_difference": max_diff, "max_amplitude": max_amp}
+
+
+def _load_tile_kernels() -> None:
+    """Load write_sparse_tile's compiled kernels (the spectrum's gather, the interpolation) on
+    a 4 x 4 field with the same signatures, before its timers start: their first call loads
+    them from numba's cache (0.1-0.3 CPU s), which would otherwise count as the coarse voices'
+    or the interpolation's time (sparse.timing.json's speed-ups)."""
+    spec = HermitianSpectrum(np.cos(np.arange(16.0)).reshape(4, 4))
+    rows = np.arange(4, dtype=np.int64)
+    c = spec.take(rows, rows).astype(np.complex64)
+    _interpolate_rows(c, (4, 4), 0, 4, np.empty((4, 4), np.float32))
 
 
 # Bytes of a block of interpolated (and of full) rows in write_sparse_tile: 2 MB (an F3 voice

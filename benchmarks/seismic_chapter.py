@@ -58,24 +58,31 @@ round's, r38 against r43, ``kernels.json`` listing one kernel more):
   stacks and their concatenation were held together) and are padded from the float32 section
   (the float64 copy is not held).  Part 0 of 4 at 2048 x 2048, the same bytes: 370 -> 239
   MB, 158 and 161-171 s wall.
-* the chapter run r43 (this round's code, a warm numba cache) beside r41 (the last round's):
+* the band-limited tiles' timers leave numba's kernel loads out (loaded before them): the
+  first voice's load had moved into the coarse voices' CPU seconds (F3's ``sparse.timing.json``
+  coarse 0.40 s in r41, 0.74 s in r43), so its speed-ups over the transform read 11.4x coarse
+  and 3.6x with the interpolation in r45 (10.0x and 2.3x in r41, 5.8x and 2.9x in r43).
+* the chapter runs r43 and r45 (this round's code, a warm numba cache; r45 with the review's
+  mends) beside r41 (the last round's):
 
-  | | r41 | r43 |
-  | --- | --- | --- |
-  | F3: transform, CPU s | 6.2 | 6.2 |
-  | F3: band-limited tiles, CPU s and MB | 4.5, 191 | 3.1, 178 |
-  | F3: surrogates, CPU s and MB | 33.8 = 5.46x, 213 | 33.8 = 5.46x, 203 |
-  | F3: chapter without the experiments, CPU s | 72.7 = 11.8x | 72.5 = 11.7x |
-  | Penobscot: transform, CPU s | 10.0 | 11.2 |
-  | Penobscot: band-limited tiles, CPU s and MB | 7.5, 216 | 5.6, 187 |
-  | Penobscot: surrogates, CPU s and MB | 63.5 = 6.37x, 244 | 53.4 = 4.76x, 224 |
-  | Penobscot: chapter without the experiments, CPU s | 130.2 = 13.1x | 111.6 = 9.9x |
+  | | r41 | r43 | r45 |
+  | --- | --- | --- | --- |
+  | F3: transform, CPU s | 6.2 | 6.2 | 5.1 |
+  | F3: band-limited tiles, CPU s and MB | 4.5, 191 | 3.1, 178 | 3.0, 179 |
+  | F3: surrogates, CPU s and MB | 33.8 = 5.46x, 213 | 33.8 = 5.46x, 203 | 28.2 = 5.53x, 203 |
+  | F3: chapter without the experiments, CPU s | 72.7 = 11.8x | 72.5 = 11.7x | 62.7 = 12.3x |
+  | Penobscot: transform, CPU s | 10.0 | 11.2 | 8.5 |
+  | Penobscot: band-limited tiles, CPU s and MB | 7.5, 216 | 5.6, 187 | 5.4, 187 |
+  | Penobscot: surrogates, CPU s and MB | 63.5 = 6.37x, 244 | 53.4 = 4.76x, 224 | 52.7 = 6.19x, 225 |
+  | Penobscot: chapter without the experiments, CPU s | 130.2 = 13.1x | 111.6 = 9.9x | 106.3 = 12.5x |
 
-  Every tile job within memory_mb, every job within its mem_mb.  12x met on both sections,
-  but Penobscot's transform took more than in any of the last rounds' runs (8.6-10.7 CPU s),
-  which flatters its ratio.  Over the ten F3 runs r33-r43 12x was met three times (11.9x,
-  11.8x, 11.7x; median 12.9x), over the ten Penobscot runs three times (10.8x, 11.9x, 9.9x;
-  median 13.3x).
+  Every tile job within memory_mb, every job within its mem_mb; the data outputs of r43 and
+  r45 r38's bytes on both sections.  12x met on both sections in r43 and on neither in r45,
+  whose chapter took the fewest CPU seconds of any run (F3 62.7) beside its fastest transform
+  (5.1): Penobscot's transform in r43 (11.2 CPU s, 8.5-10.7 in the other runs) flattered its
+  ratio.  Over the eleven F3 runs r33-r45 12x was met three times (11.9x, 11.8x, 11.7x;
+  median 12.7x), over the eleven Penobscot runs three times (10.8x, 11.9x, 9.9x; median
+  13.1x).
 * synthetic 2048 x 2048 end to end (r44, this round's code): 766 s wall (743 in r42); every
   data output r42's bytes.  Over ``memory_mb`` only the surrogate tiles (357 MB; 405 in
   r42): the band-limited tiles 230 MB (385), the denoising tiles 236 (362), the transform

@@ -20,7 +20,7 @@ crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section a
 
 Fifteenth round, 2026-12-25 (what changed: what the band-limited, surrogate and denoising tile
 jobs hold at once; every data output of both sections the same bytes as the thirteenth
-round's, r38 against r43, ``kernels.json`` listing one kernel more):
+round's, r38 against r43 and r45, ``kernels.json`` listing one kernel more):
 
 * the image's spectrum as its Hermitian half (``sparse.HermitianSpectrum``).  scipy's
   ``fft2`` of a real image is a real-to-complex transform whose second half pocketfft fills
@@ -83,10 +83,10 @@ round's, r38 against r43, ``kernels.json`` listing one kernel more):
   ratio.  Over the eleven F3 runs r33-r45 12x was met three times (11.9x, 11.8x, 11.7x;
   median 12.7x), over the eleven Penobscot runs three times (10.8x, 11.9x, 9.9x; median
   13.1x).
-* synthetic 2048 x 2048 end to end (r44, this round's code): 766 s wall (743 in r42); every
-  data output r42's bytes.  Over ``memory_mb`` only the surrogate tiles (357 MB; 405 in
-  r42): the band-limited tiles 230 MB (385), the denoising tiles 236 (362), the transform
-  tiles 230.  Every job within its declared memory (the band-limited gather 1854 MB of 2100).
+* synthetic 2048 x 2048 end to end (r44, this round's code before the review's mends, which
+  change no output byte): 766 s wall (743 in r42); every data output r42's bytes.  Over
+  ``memory_mb`` only the surrogate tiles (357 MB; 405 in r42): the band-limited tiles 230 MB
+  (385), the denoising tiles 236 (362), the transform tiles 230.  Every job within its declared memory (the band-limited gather 1854 MB of 2100).
   The transform took 25.9 CPU s (30.6 in r42, the same code), so the ratios read higher for
   the same work: peaks 34.5 CPU s = 1.33x (31.3 = 1.02x), the 19 surrogates 286.3 CPU s =
   11.05x (287.3 = 9.37x), the chapter without the experiments 569.9 CPU s = 22.0x (557.2 =

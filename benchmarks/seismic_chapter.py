@@ -33,7 +33,9 @@ round's, r38 against r43 and r45, ``kernels.json`` listing one kernel more):
 * band-limited tiles: each voice interpolated, written and compared with the full cube by
   blocks of rows (2 MB), its coarse samples in two buffers reused from voice to voice (a new
   array a voice left the heap fragmented: with glibc's mmap threshold pinned the same job
-  took 235 MB every time, 242-257 MB without), the image not held beside its spectrum.
+  took 235 MB every time, 242-257 MB without), the image not held beside its spectrum, each
+  coarse voice made by the surrogates' compiled passes (``_coarse_voice_parts``: its
+  complex64 samples, the amplitudes' same bytes), not by a gather of its own.
   Tile 0 of 2 at 2048 x 2048, the last round's code and this one's, the same bytes: 394 ->
   235-242 MB, 23.2 -> 7.6-11.7 s wall (system CPU 15.7 -> 2.2-5.0 s: the page faults of the
   whole-voice temporaries); F3 190 -> 180 MB.

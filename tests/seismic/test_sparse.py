@@ -89,9 +89,9 @@ def test_a_tile_over_several_full_tiles_is_their_tiles_bytes_side_by_side(tmp_pa
 
 
 @pytest.mark.parametrize("shape", [(40, 56), (37, 51), (463, 951), (64, 1), (1, 9)])
-def test_hermitian_spectrum_gives_the_whole_spectrums_bits(shape, monkeypatch):
+def test_hermitian_spectrum_gives_the_whole_spectrums_bits(shape):
     """The half spectrum's gathers are fft2's values bit for bit, the mirrored columns
-    included, compiled and in numpy, and into a given buffer (shapes even and odd, F3's)."""
+    included, and into a given buffer (shapes even and odd, F3's)."""
     import scipy.fft as sfft
 
     from ipsw9.seismic import sparse
@@ -105,16 +105,12 @@ def test_hermitian_spectrum_gives_the_whole_spectrums_bits(shape, monkeypatch):
     picks = [(np.arange(ny), np.arange(nx)),  # the whole spectrum back
              (rng.integers(0, ny, 7), rng.integers(0, nx, 11)),
              ((np.arange(-3, 4) + 2) % ny, (np.arange(-4, 5) + 1) % nx)]  # a voice's band
-    compiled = sparse._hermitian_take
     for rows, cols in picks:
         want = full[np.ix_(rows, cols)]
         assert spec.take(rows, cols).tobytes() == want.tobytes()
         buf = np.full(rows.size * cols.size + 5, np.nan, np.complex128)
         got = spec.take(rows, cols, buf[:want.size].reshape(want.shape))
         assert got.base is buf and buf[:want.size].tobytes() == want.tobytes()
-        monkeypatch.setattr(sparse, "_hermitian_take", None)  # the numpy path
-        assert spec.take(rows, cols).tobytes() == want.tobytes()
-        monkeypatch.setattr(sparse, "_hermitian_take", compiled)
 
 
 def test_hermitian_spectrum_keeps_the_whole_where_a_mirror_differs(monkeypatch):

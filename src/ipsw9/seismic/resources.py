@@ -151,8 +151,7 @@ NUMBA_KERNELS = {"peaks_fast._kernel": ("ipsw9.seismic.peaks_fast", "_kernel"),
                  "sparse._columns_abs": ("ipsw9.seismic.sparse", "_columns_abs"),
                  "sparse._rows_compiled": ("ipsw9.seismic.sparse", "_rows_compiled"),
                  "sparse._voice_spectrum": ("ipsw9.seismic.sparse", "_voice_spectrum"),
-                 "sparse._voice_samples": ("ipsw9.seismic.sparse", "_voice_samples"),
-                 "sparse._hermitian_take": ("ipsw9.seismic.sparse", "_hermitian_take")}
+                 "sparse._voice_samples": ("ipsw9.seismic.sparse", "_voice_samples")}
 
 
 def numba_dispatchers() -> dict[str, Any]:

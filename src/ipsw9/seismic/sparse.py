@@ -128,11 +128,7 @@ class HermitianSpectrum:
             out[...] = self.data[np.ix_(rows, cols)]
             return out
         ny, nx = self.shape
-        h = self.data.shape[1]
-        if _hermitian_take is not None:  # one pass, no temporaries (a job's peak is here)
-            _hermitian_take(self.data, rows, (-rows) % ny, cols, h, nx, out)
-            return out
-        lower = cols < h
+        lower = cols < self.data.shape[1]
         out[:, lower] = self.data[np.ix_(rows, cols[lower])]
         upper = ~lower
         if upper.any():
@@ -334,6 +330,7 @@ def write_sparse_tile(image: np.ndarray | HermitianSpectrum, path: str | os.Path
     largest = max((math.prod(_coarse_shape(ny, nx, int(a), int(b), gamma, n_sd))
                    for a in ky for b in kx), default=0)  # (a surplus tile holds none)
     voice128 = np.empty(largest, np.complex128)
+    voice_re, voice_im = np.empty(largest, np.float32), np.empty(largest, np.float32)
     voice64 = np.empty(largest, np.complex64)
     with atomic_path(path) as tmp:
         mm = np.lib.format.open_memmap(tmp, mode="w+", dtype=np.float32,
@@ -345,12 +342,13 @@ def write_sparse_tile(image: np.ndarray | HermitianSpectrum, path: str | os.Path
                 full, k = full_voice[i]
                 for j, b in enumerate(kx):  # one voice at a time, by blocks of rows
                     c0 = time.process_time()
-                    c128 = _coarse_voice(spec, int(a), int(b), gamma, n_sd, voice128)
-                    c1 = time.process_time()
-                    c = voice64[:c128.size].reshape(c128.shape)
-                    c[...] = c128  # interpolate_voice's cast to complex64
-                    t_coarse += c1 - c0
-                    t_interp += time.process_time() - c1
+                    # interpolate_voice's complex64 voice, as the surrogates' voices are made
+                    my, mx = _coarse_shape(ny, nx, int(a), int(b), gamma, n_sd)
+                    re, im = voice_re[:my * mx], voice_im[:my * mx]
+                    _coarse_voice_parts(spec, int(a), int(b), gamma, n_sd, re, im, voice128)
+                    c = voice64[:my * mx].reshape(my, mx)
+                    c.real, c.imag = re.reshape(my, mx), im.reshape(my, mx)
+                    t_coarse += time.process_time() - c0
                     at = 4 * ny * nx * (i * len(kx) + j)
                     full_at = 4 * ny * nx * (k * len(kx) + j)
                     block_amp, block_diff = [], []  # each block's largest, then the voice's
@@ -374,13 +372,16 @@ def write_sparse_tile(image: np.ndarray | HermitianSpectrum, path: str | os.Path
 
 
 def _load_tile_kernels() -> None:
-    """Load write_sparse_tile's compiled kernels (the spectrum's gather, the interpolation) on
-    a 4 x 4 field with the same signatures, before its timers start: their first call loads
+    """Load write_sparse_tile's compiled kernels (the coarse voice's passes, the interpolation)
+    on a 4 x 4 field with the same signatures, before its timers start: their first call loads
     them from numba's cache (0.1-0.3 CPU s), which would otherwise count as the coarse voices'
     or the interpolation's time (sparse.timing.json's speed-ups)."""
     spec = HermitianSpectrum(np.cos(np.arange(16.0)).reshape(4, 4))
-    rows = np.arange(4, dtype=np.int64)
-    c = spec.take(rows, rows).astype(np.complex64)
+    my, mx = _coarse_shape(4, 4, 1, 1, 1.0, 5.0)
+    re, im = np.empty(my * mx, np.float32), np.empty(my * mx, np.float32)
+    _coarse_voice_parts(spec, 1, 1, 1.0, 5.0, re, im, np.empty(my * mx, np.complex128))
+    c = np.empty((my, mx), np.complex64)
+    c.real, c.imag = re.reshape(my, mx), im.reshape(my, mx)
     _interpolate_rows(c, (4, 4), 0, 4, np.empty((4, 4), np.float32))
 
 
@@ -903,21 +904,6 @@ def _voice_spectrum_kernel(spec, rows, mirror_rows, cols, h, nx, gy, gx,
             out[i, j] = complex(tr * w - ti * zero, tr * zero + ti * w)
 
 
-def _hermitian_take_kernel(data, rows, mirror_rows, cols, h, nx, out):  # pragma: no cover
-    # out = F[np.ix_(rows, cols)] of the whole spectrum F from its columns 0 .. h - 1 (compiled):
-    # a column c >= h is the conjugate of column nx - c at the mirrored row (exact: a sign).
-    for i in range(rows.size):
-        r = rows[i]
-        q = mirror_rows[i]
-        for j in range(cols.size):
-            c = cols[j]
-            if c < h:
-                out[i, j] = data[r, c]
-            else:
-                z = data[q, nx - c]
-                out[i, j] = complex(z.real, -z.imag)
-
-
 def _voice_samples_kernel(c, scale, inv, re, im):  # pragma: no cover - compiled
     # re + i im = complex64((c * scale) / n) as numpy computes it, inv = 1 / n: the product by
     # (scale + 0j) as in _voice_spectrum_kernel, the division by (n + 0j) by Smith's method
@@ -942,9 +928,8 @@ try:  # one pass instead of five full-size temporaries; numpy where numba is mis
     _rows_compiled = numba.njit(cache=True, nogil=True)(_rows_kernel)
     _voice_spectrum = numba.njit(cache=True, nogil=True)(_voice_spectrum_kernel)
     _voice_samples = numba.njit(cache=True, nogil=True)(_voice_samples_kernel)
-    _hermitian_take = numba.njit(cache=True, nogil=True)(_hermitian_take_kernel)
 except ImportError:  # pragma: no cover
     _columns_abs = _columns_abs_numpy
     _rows_compiled = None
-    _voice_spectrum = _voice_samples = _hermitian_take = None
+    _voice_spectrum = _voice_samples = None
 

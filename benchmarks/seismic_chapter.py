@@ -20,7 +20,9 @@ crossline 1155 (1501 x 601, SEG-Y), ``synth2048`` the seeded synthetic section a
 
 Fifteenth round, 2026-12-25 (what changed: what the band-limited, surrogate and denoising tile
 jobs hold at once; every data output of both sections the same bytes as the thirteenth
-round's, r38 against r43 and r45, ``kernels.json`` listing one kernel more):
+round's, r38 against r43 and r45, ``kernels.json`` aside: it lists the voices' gather with
+its mirror arguments, and r43 and r45 also a gather kernel of the band-limited tiles', since
+removed for the surrogates' passes):
 
 * the image's spectrum as its Hermitian half (``sparse.HermitianSpectrum``).  scipy's
   ``fft2`` of a real image is a real-to-complex transform whose second half pocketfft fills
